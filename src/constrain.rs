@@ -1,0 +1,336 @@
+//! Constraint edge insertion by cavity retriangulation (Anglada 1997; Shewchuk and Brown
+//! 2015 discuss the same cavities).
+//!
+//! To insert segment `a -> b`: walk from `a` along the segment, recording the triangles it
+//! crosses and the cavity's boundary: the right chain `a, r1, ..., b` and the left chain
+//! `b, ..., l1, a`. Each chain is a pseudo-polygon whose constrained Delaunay triangulation
+//! is built by the classic recursion: on base edge `x -> y`, the chain vertex `c` whose
+//! circle through `x, y` holds no other chain vertex gives triangle `x y c`, and the two
+//! sides of `c` recurse. The smaller side is handled first and the larger is pushed, so
+//! the explicit stack never exceeds `log2` of the chain length. The crossed triangles are
+//! reused for the new ones (`k` crossed edges free `k + 1` triangles and the two chains need
+//! exactly `k + 1`), so the arena never grows.
+//!
+//! A vertex lying exactly on the segment splits it there. Crossing an existing constraint
+//! or running along one is reported to the caller, which names the segments.
+//!
+//! Cost: `O(k^2)` worst case per segment for `k` crossed edges (the chain scans), `O(k)`
+//! typically; segments that are already Delaunay edges cost one circulation.
+//!
+//! Scratch: the chains live in the scratch arena as `[outside twin, freed triangle]`
+//! pairs, the right chain from the bottom, the left chain from the top.
+
+use crate::mesh::{next, prev, tri, Mesh, CONSTRAINT, GHOST, NONE};
+use crate::predicates::{in_circle, orient, strictly_between, Orientation};
+
+/// Why a segment could not be inserted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Hit {
+    /// The segment crosses the constraint edge of this half-edge.
+    Cross(u32),
+    /// The segment runs along the constraint edge of this half-edge.
+    Overlap(u32),
+    /// The segment's cavity does not fit in the scratch arena, or the mesh is broken.
+    Capacity,
+    /// The vertex callback refused a vertex (the caller keeps the reason).
+    Refused,
+}
+
+#[inline(always)]
+fn pt(points: &[[f64; 2]], v: u32) -> [f64; 2] {
+    points[v as usize]
+}
+
+/// The first step from `a` toward `b` around `a`: either the half-edge leading along the
+/// segment (to `b` or to a vertex on it), or the half-edge `a -> c` whose triangle the
+/// segment enters.
+enum Step {
+    Along(u32),
+    Enter(u32),
+}
+
+fn first_step(points: &[[f64; 2]], mesh: &Mesh, vinfo: &[u32], a: u32, b: u32) -> Option<Step> {
+    let (pa, pb) = (pt(points, a), pt(points, b));
+    let start = vinfo[a as usize];
+    let mut h = start;
+    loop {
+        let c = mesh.dst(h);
+        if c == b {
+            return Some(Step::Along(h));
+        }
+        if c != GHOST {
+            let pc = pt(points, c);
+            if orient(pa, pb, pc) == Orientation::Collinear && strictly_between(pa, pb, pc) {
+                return Some(Step::Along(h));
+            }
+            let d = mesh.apex(h);
+            if d != GHOST
+                && orient(pa, pc, pb) == Orientation::Ccw
+                && orient(pa, pt(points, d), pb) == Orientation::Cw
+            {
+                return Some(Step::Enter(h));
+            }
+        }
+        h = mesh.rot_ccw(h);
+        if h == start {
+            return None;
+        }
+    }
+}
+
+/// The half-edge out of `a` that runs along segment `a -> b` (to `b` or to a vertex lying
+/// on it), if the segment is an edge chain of the mesh.
+pub fn along(points: &[[f64; 2]], mesh: &Mesh, vinfo: &[u32], a: u32, b: u32) -> Option<u32> {
+    match first_step(points, mesh, vinfo, a, b)? {
+        Step::Along(h) => Some(h),
+        Step::Enter(_) => None,
+    }
+}
+
+/// Inserts segment `a -> b` (distinct vertices) as a constraint. `on_vertex` is called for
+/// every vertex found lying on the segment, before it splits it. Returns the number of
+/// splits and the number of constraint edges created.
+pub fn insert(
+    points: &[[f64; 2]],
+    mesh: &mut Mesh,
+    vinfo: &mut [u32],
+    scratch: &mut [[u32; 2]],
+    mut a: u32,
+    b: u32,
+    on_vertex: &mut dyn FnMut(u32) -> bool,
+) -> Result<(u32, u32), Hit> {
+    let mut splits = 0;
+    let mut edges = 0;
+    while a != b {
+        let step = first_step(points, mesh, vinfo, a, b).ok_or(Hit::Capacity)?;
+        let end = match step {
+            Step::Along(h) => {
+                if mesh.is_constraint(h) {
+                    return Err(Hit::Overlap(h));
+                }
+                mesh.constrain(h);
+                edges += 1;
+                mesh.dst(h)
+            }
+            Step::Enter(h) => {
+                edges += 1;
+                cavity(points, mesh, vinfo, scratch, a, b, h)?
+            }
+        };
+        if end != b {
+            if !on_vertex(end) {
+                return Err(Hit::Refused);
+            }
+            splits += 1;
+        }
+        a = end;
+    }
+    Ok((splits, edges))
+}
+
+/// Walks the segment from `a` (entering the triangle of `h = a -> c`) to `b` or to the
+/// first vertex on it, then retriangulates the cavity. Returns the vertex reached.
+fn cavity(
+    points: &[[f64; 2]],
+    mesh: &mut Mesh,
+    vinfo: &mut [u32],
+    scratch: &mut [[u32; 2]],
+    a: u32,
+    b: u32,
+    h: u32,
+) -> Result<u32, Hit> {
+    let (pa, pb) = (pt(points, a), pt(points, b));
+    let top = scratch.len();
+    let mut nr = 0usize; // right chain: scratch[0 .. nr]
+    let mut nl = 0usize; // left chain: scratch[top - nl .. top]
+    let push_r = |s: &mut [[u32; 2]], nr: &mut usize, nl: usize, o: u32, t: u32| {
+        if *nr + nl >= top {
+            return Err(Hit::Capacity);
+        }
+        s[*nr] = [o, t];
+        *nr += 1;
+        Ok(())
+    };
+    let push_l = |s: &mut [[u32; 2]], nr: usize, nl: &mut usize, o: u32, t: u32| {
+        if nr + *nl >= top {
+            return Err(Hit::Capacity);
+        }
+        *nl += 1;
+        s[top - *nl] = [o, t];
+        Ok(())
+    };
+    push_r(scratch, &mut nr, nl, mesh.twin(h), tri(h))?;
+    push_l(scratch, nr, &mut nl, mesh.twin(prev(h)), NONE)?;
+    let mut cur = next(h); // crossed: right -> left
+    let end;
+    loop {
+        if mesh.is_constraint(cur) {
+            return Err(Hit::Cross(cur));
+        }
+        let y = mesh.twin(cur); // left -> right, in the next triangle
+        let (y1, y2) = (next(y), prev(y));
+        let e = mesh.apex(y);
+        if e == GHOST {
+            return Err(Hit::Capacity);
+        }
+        let o = if e == b {
+            Orientation::Collinear
+        } else {
+            orient(pa, pb, pt(points, e))
+        };
+        match o {
+            Orientation::Collinear => {
+                push_r(scratch, &mut nr, nl, mesh.twin(y1), tri(y))?;
+                push_l(scratch, nr, &mut nl, mesh.twin(y2), NONE)?;
+                end = e;
+                break;
+            }
+            Orientation::Ccw => {
+                push_l(scratch, nr, &mut nl, mesh.twin(y2), tri(y))?;
+                cur = y1;
+            }
+            Orientation::Cw => {
+                push_r(scratch, &mut nr, nl, mesh.twin(y1), tri(y))?;
+                cur = y2;
+            }
+        }
+    }
+    // The freed triangles, in chain order.
+    let mut pool = Pool {
+        idx: 0,
+        nr,
+        nl,
+        top,
+    };
+    let (right, rest) = scratch.split_at_mut(nr);
+    let left_from = rest.len() - nl;
+    let left = &mut rest[left_from..];
+    let hr = solve(points, mesh, vinfo, right, left, &mut pool, end, a, true)?;
+    let hl = solve(points, mesh, vinfo, left, right, &mut pool, a, end, false)?;
+    mesh.link(hr, hl);
+    mesh.constrain(hr);
+    Ok(end)
+}
+
+/// Hands out the triangles freed by the cavity.
+struct Pool {
+    idx: usize,
+    nr: usize,
+    nl: usize,
+    top: usize,
+}
+
+impl Pool {
+    fn take(&mut self, right: &[[u32; 2]], left: &[[u32; 2]]) -> Option<u32> {
+        while self.idx < self.nr + self.nl {
+            let i = self.idx;
+            self.idx += 1;
+            let t = if i < self.nr {
+                right[i][1]
+            } else {
+                left[i - self.nr][1]
+            };
+            if t != NONE {
+                return Some(t);
+            }
+        }
+        let _ = self.top;
+        None
+    }
+}
+
+/// Triangulates the pseudo-polygon with base edge `x -> y` and chain edges `chain`
+/// (edge `i` runs from vertex `i` to vertex `i + 1`; vertex 0 is `y`, the last is `x`).
+/// Returns the base half-edge `x -> y` of the new triangles.
+#[allow(clippy::too_many_arguments)]
+fn solve(
+    points: &[[f64; 2]],
+    mesh: &mut Mesh,
+    vinfo: &mut [u32],
+    chain: &[[u32; 2]],
+    other: &[[u32; 2]],
+    pool: &mut Pool,
+    x: u32,
+    y: u32,
+    chain_is_right: bool,
+) -> Result<u32, Hit> {
+    let q = chain.len();
+    if q < 2 {
+        return Err(Hit::Capacity);
+    }
+    debug_assert_eq!(mesh.org(chain[q - 1][0]), x);
+    // Vertex i of the chain: y, then the origin of each outside twin.
+    let vert = |mesh: &Mesh, i: usize| -> u32 {
+        if i == 0 {
+            y
+        } else {
+            mesh.org(chain[i - 1][0])
+        }
+    };
+    let (right, left) = if chain_is_right {
+        (chain, other)
+    } else {
+        (other, chain)
+    };
+    let mut stack: heapless::Vec<(u32, u32, u32), 64> = heapless::Vec::new();
+    let mut current = Some((0u32, (q - 1) as u32, NONE));
+    let mut top_edge = NONE;
+    while let Some((lo, hi, link)) = current.take().or_else(|| stack.pop()) {
+        let (lo, hi) = (lo as usize, hi as usize);
+        let vx = vert(mesh, hi + 1);
+        let vy = vert(mesh, lo);
+        let (px, py) = (pt(points, vx), pt(points, vy));
+        let mut best = lo + 1;
+        let mut pc = pt(points, vert(mesh, best));
+        for j in lo + 2..=hi {
+            let pj = pt(points, vert(mesh, j));
+            if in_circle(px, py, pc, pj) {
+                best = j;
+                pc = pj;
+            }
+        }
+        let vc = vert(mesh, best);
+        let t = pool.take(right, left).ok_or(Hit::Capacity)?;
+        let e = mesh.reset(t, vx, vy, vc);
+        vinfo[vx as usize] = e;
+        vinfo[vy as usize] = e + 1;
+        vinfo[vc as usize] = e + 2;
+        if link == NONE {
+            top_edge = e;
+        } else {
+            mesh.link(e, link);
+        }
+        // Side 1: base c -> y over chain edges lo .. best-1; side 2: base x -> c over
+        // chain edges best .. hi.
+        let mut pending: [Option<(u32, u32, u32)>; 2] = [None, None];
+        for (k, (l2, h2, he)) in [(lo, best - 1, e + 1), (best, hi, e + 2)]
+            .into_iter()
+            .enumerate()
+        {
+            if l2 == h2 {
+                let o = chain[l2][0];
+                mesh.link(he, o);
+                if mesh.is_constraint(o) {
+                    mesh.set_flags(he, CONSTRAINT);
+                }
+            } else {
+                pending[k] = Some((l2 as u32, h2 as u32, he));
+            }
+        }
+        match pending {
+            [Some(s1), Some(s2)] => {
+                let (small, large) = if s1.1 - s1.0 <= s2.1 - s2.0 {
+                    (s1, s2)
+                } else {
+                    (s2, s1)
+                };
+                stack.push(large).map_err(|_| Hit::Capacity)?;
+                current = Some(small);
+            }
+            [Some(s), None] | [None, Some(s)] => current = Some(s),
+            [None, None] => {}
+        }
+    }
+    let _ = next;
+    Ok(top_edge)
+}

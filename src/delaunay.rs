@@ -1,0 +1,245 @@
+//! Delaunay triangulation by incremental insertion (Lawson's flip algorithm).
+//!
+//! Method: points are inserted in Hilbert order (`sort`); each is located by a visibility
+//! walk from the previous one, which terminates on a Delaunay triangulation with exact
+//! predicates (Edelsbrunner); the triangle (or edge) found is split and the new vertex's
+//! link is made locally Delaunay by flips. The convex hull is closed by ghost triangles on
+//! a vertex at infinity, so a point outside the hull is "inside" a ghost triangle and needs
+//! no special case: a ghost triangle `(u, v, GHOST)` contains, in the circle sense, the
+//! open half-plane to the right of the hull edge `v -> u`.
+//!
+//! Legalisation needs no stack: every edge flipped while inserting `p` is an edge of `p`'s
+//! link, so the loop circulates around `p`, flipping where needed, until it has gone once
+//! around without a flip.
+//!
+//! Cost: expected `O(n log n)` for the sort, and near-linear walking and flipping on
+//! spatially coherent input. Invariants on return: every real triangle counter-clockwise,
+//! every edge locally Delaunay (exact `incircle`), every point either a vertex or marked as
+//! the duplicate of one in `vinfo`.
+
+use crate::mesh::{next, prev, tri, Mesh, GHOST};
+use crate::predicates::{in_circle, orient, Orientation};
+use crate::{Error, Observer};
+
+/// `vinfo` value of a point not inserted yet.
+pub const UNSET: u32 = 0x7FFF_FFFF;
+/// `vinfo` flag: the point is a duplicate of the point in the low 31 bits.
+pub const DUP: u32 = 1 << 31;
+
+pub struct Built {
+    pub duplicates: usize,
+    pub vertices: usize,
+}
+
+#[inline(always)]
+fn pt(points: &[[f64; 2]], v: u32) -> [f64; 2] {
+    points[v as usize]
+}
+
+/// Builds the Delaunay triangulation of `points`, inserting them in `order`. Fills
+/// `vinfo` with one outgoing half-edge per vertex, or `DUP | representative`.
+pub fn build(
+    points: &[[f64; 2]],
+    order: &[[u32; 2]],
+    mesh: &mut Mesh,
+    vinfo: &mut [u32],
+    observer: &mut dyn Observer,
+) -> Result<Built, Error> {
+    let n = points.len();
+    for v in vinfo.iter_mut() {
+        *v = UNSET;
+    }
+    if n == 0 {
+        return Err(Error::TooFewPoints { distinct: 0 });
+    }
+    let v0 = order[0][1];
+    let p0 = pt(points, v0);
+    let Some(i1) = order.iter().position(|o| pt(points, o[1]) != p0) else {
+        return Err(Error::TooFewPoints { distinct: 1 });
+    };
+    let v1 = order[i1][1];
+    let p1 = pt(points, v1);
+    let Some(i2) = order
+        .iter()
+        .position(|o| orient(p0, p1, pt(points, o[1])) != Orientation::Collinear)
+    else {
+        let third = order.iter().any(|o| {
+            let p = pt(points, o[1]);
+            p != p0 && p != p1
+        });
+        return Err(if third {
+            Error::AllCollinear
+        } else {
+            Error::TooFewPoints { distinct: 2 }
+        });
+    };
+    let v2 = order[i2][1];
+    let (a, b, c) = if orient(p0, p1, pt(points, v2)) == Orientation::Ccw {
+        (v0, v1, v2)
+    } else {
+        (v0, v2, v1)
+    };
+    let cap = || Error::CapacityExceeded {
+        what: "triangle arena",
+    };
+    let e = mesh.add(a, b, c).ok_or_else(cap)?;
+    let g0 = mesh.add(b, a, GHOST).ok_or_else(cap)?;
+    let g1 = mesh.add(c, b, GHOST).ok_or_else(cap)?;
+    let g2 = mesh.add(a, c, GHOST).ok_or_else(cap)?;
+    mesh.link(e, g0);
+    mesh.link(e + 1, g1);
+    mesh.link(e + 2, g2);
+    mesh.link(g0 + 1, g2 + 2);
+    mesh.link(g1 + 1, g0 + 2);
+    mesh.link(g2 + 1, g1 + 2);
+    for v in [a, b, c] {
+        vinfo[v as usize] = 0;
+    }
+
+    let mut hint = e;
+    let mut duplicates = 0usize;
+    let mut step = 0u32;
+    for (k, o) in order.iter().enumerate() {
+        let v = o[1];
+        if vinfo[v as usize] != UNSET {
+            continue;
+        }
+        if k & 0xFFFF == 0 {
+            observer.progress(k, n);
+        }
+        let p = pt(points, v);
+        let (e, loc) = locate(points, mesh, hint, p, &mut step);
+        let out = match loc {
+            Loc::Vertex => {
+                vinfo[v as usize] = DUP | mesh.org(e);
+                duplicates += 1;
+                continue;
+            }
+            Loc::Inside => mesh.split_triangle(e, v).ok_or_else(cap)?,
+            Loc::OnEdge => mesh.split_edge(e, v).ok_or_else(cap)?,
+        };
+        vinfo[v as usize] = 0;
+        let degree = if loc == Loc::OnEdge { 4 } else { 3 };
+        hint = legalize(points, mesh, out, v, degree);
+    }
+    // One outgoing half-edge per vertex.
+    for e in 0..3 * mesh.triangles {
+        let v = mesh.org(e);
+        if v != GHOST {
+            vinfo[v as usize] = e;
+        }
+    }
+    Ok(Built {
+        duplicates,
+        vertices: n - duplicates,
+    })
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Loc {
+    /// Strictly inside the triangle of the returned half-edge (or in a ghost triangle).
+    Inside,
+    /// On the returned half-edge.
+    OnEdge,
+    /// Equal to the origin of the returned half-edge.
+    Vertex,
+}
+
+/// Visibility walk from the triangle of `start` to the triangle containing `p`.
+fn locate(points: &[[f64; 2]], mesh: &Mesh, start: u32, p: [f64; 2], step: &mut u32) -> (u32, Loc) {
+    let mut t = tri(start);
+    'walk: loop {
+        // Rotate the first edge tried, so that the walk cannot circle.
+        *step = step.wrapping_add(1);
+        let base = 3 * t;
+        let mut on = [false; 3];
+        for i in 0..3 {
+            let e = base + (i + *step) % 3;
+            let (a, b) = (mesh.org(e), mesh.dst(e));
+            if a == GHOST || b == GHOST {
+                continue;
+            }
+            match orient(pt(points, a), pt(points, b), p) {
+                Orientation::Cw => {
+                    t = tri(mesh.twin(e));
+                    if mesh.is_ghost(t) {
+                        // Strictly outside the hull edge a -> b.
+                        return (3 * t, Loc::Inside);
+                    }
+                    continue 'walk;
+                }
+                Orientation::Collinear => on[((e - base) % 3) as usize] = true,
+                Orientation::Ccw => {}
+            }
+        }
+        return match on.iter().filter(|&&x| x).count() {
+            0 => (base, Loc::Inside),
+            1 => (
+                base + on.iter().position(|&x| x).unwrap_or(0) as u32,
+                Loc::OnEdge,
+            ),
+            _ => {
+                // Two edge lines meet only at their common vertex.
+                let i = (0..3).find(|&i| on[i] && on[(i + 2) % 3]).unwrap_or(0);
+                (base + i as u32, Loc::Vertex)
+            }
+        };
+    }
+}
+
+/// Does the link edge `l` of the new vertex `v` (its triangle is `x y v`) need a flip?
+#[inline]
+fn needs_flip(points: &[[f64; 2]], mesh: &Mesh, l: u32, v: u32) -> bool {
+    let (x, y) = (mesh.org(l), mesh.dst(l));
+    let f = mesh.twin(l);
+    let z = mesh.apex(f);
+    let p = pt(points, v);
+    if x == GHOST {
+        // opposite triangle (y, GHOST, z) = ghost of hull edge y -> z
+        orient(pt(points, z), pt(points, y), p) == Orientation::Ccw
+    } else if y == GHOST {
+        // opposite triangle (GHOST, x, z) = ghost of hull edge z -> x
+        orient(pt(points, x), pt(points, z), p) == Orientation::Ccw
+    } else if z == GHOST {
+        false
+    } else {
+        in_circle(pt(points, x), pt(points, y), p, pt(points, z))
+    }
+}
+
+/// Restores the Delaunay property around new vertex `v`, starting from `h` (out of `v`).
+/// Returns a half-edge of a real triangle next to `v`, as the next walk's start.
+fn legalize(points: &[[f64; 2]], mesh: &mut Mesh, mut h: u32, v: u32, mut degree: u32) -> u32 {
+    let mut clean = 0;
+    loop {
+        let l = next(h);
+        if needs_flip(points, mesh, l, v) {
+            let f = mesh.twin(l);
+            mesh.flip(l);
+            h = next(f);
+            degree += 1;
+            clean = 0;
+            continue;
+        }
+        clean += 1;
+        if clean >= degree {
+            break;
+        }
+        h = mesh.rot_ccw(h);
+    }
+    for _ in 0..degree {
+        if !mesh.is_ghost(tri(h)) {
+            return h;
+        }
+        h = mesh.rot_ccw(h);
+    }
+    h
+}
+
+/// Walks from `e`'s triangle; exported for hole-seed location.
+pub fn locate_point(points: &[[f64; 2]], mesh: &Mesh, start: u32, p: [f64; 2]) -> u32 {
+    let mut step = 0;
+    let (e, _) = locate(points, mesh, start, p, &mut step);
+    let _ = prev(e);
+    e
+}

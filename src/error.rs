@@ -1,0 +1,170 @@
+//! Errors. Every failure names the item at fault: a point by its input index, a ring or
+//! breakline by its input number, an edge by its position in its polyline (edge `i` of a
+//! polyline joins its vertices `i` and `i + 1`; edge `len - 1` of a ring closes it).
+
+use core::fmt;
+
+/// Which input polyline an item belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Polyline {
+    /// Closed ring number `k` of [`crate::Input::rings`].
+    Ring(u32),
+    /// Open breakline number `k` of [`crate::Input::breaklines`].
+    Breakline(u32),
+}
+
+/// One input constraint segment: edge `edge` of a polyline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Segment {
+    /// The polyline the segment belongs to.
+    pub polyline: Polyline,
+    /// Edge number within the polyline (edge `i` joins its vertices `i` and `i + 1`).
+    pub edge: u32,
+}
+
+/// Everything that can go wrong. Variants are never renumbered in the C ABI.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+#[allow(missing_docs)] // the fields are named for what they hold
+pub enum Error {
+    /// More points than 32-bit half-edge indices allow ([`crate::MAX_POINTS`]).
+    TooManyPoints { count: usize, max: usize },
+    /// Fewer than 3 distinct points.
+    TooFewPoints { distinct: usize },
+    /// All points lie on one line: there is no triangle.
+    AllCollinear,
+    /// A coordinate is NaN or infinite.
+    NonFiniteCoordinate { point: u32 },
+    /// A coordinate's magnitude is outside the range where the predicates are exact
+    /// (0, or between [`crate::MIN_COORDINATE`] and [`crate::MAX_COORDINATE`]).
+    CoordinateOutOfRange { point: u32, value: f64 },
+    /// A hole seed is NaN, infinite or out of range.
+    BadHoleSeed { seed: u32 },
+    /// The `starts` array of a polyline set is not a non-decreasing list ending at the
+    /// number of indices.
+    BadPolylineStarts { breaklines: bool, position: u32 },
+    /// A polyline refers to a point that does not exist.
+    PointIndexOutOfRange {
+        polyline: Polyline,
+        position: u32,
+        index: u32,
+    },
+    /// A ring has fewer than 3 distinct vertices (after dropping a repeated closing point
+    /// and consecutive repeats).
+    RingTooShort { ring: u32, distinct: u32 },
+    /// A breakline has fewer than 2 distinct vertices.
+    BreaklineTooShort { breakline: u32 },
+    /// A ring has zero area or a spike at its extreme vertex.
+    RingDegenerate { ring: u32 },
+    /// A ring passes through the same point twice (`point` is its input index).
+    RingSelfTouching { ring: u32, point: u32 },
+    /// Two constraint segments cross (or a segment crosses itself).
+    ConstraintsCross { first: Segment, second: Segment },
+    /// Two constraint segments overlap along a piece of line (or one is given twice).
+    ConstraintsOverlap { first: Segment, second: Segment },
+    /// Two rings meet at a point and cross each other there.
+    RingsCross { first: u32, second: u32, point: u32 },
+    /// The caller's workspace is smaller than [`crate::workspace_size`] asks for.
+    WorkspaceTooSmall { needed: usize, got: usize },
+    /// An output array is shorter than the number of triangles to write.
+    OutputTooSmall { needed: usize, got: usize },
+    /// A fixed internal capacity was exhausted (documented in the README's limits).
+    CapacityExceeded { what: &'static str },
+}
+
+impl fmt::Display for Polyline {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Polyline::Ring(k) => write!(f, "ring {k}"),
+            Polyline::Breakline(k) => write!(f, "breakline {k}"),
+        }
+    }
+}
+
+impl fmt::Display for Segment {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} edge {}", self.polyline, self.edge)
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use Error::*;
+        match *self {
+            TooManyPoints { count, max } => {
+                write!(f, "{count} points given, at most {max} are supported")
+            }
+            TooFewPoints { distinct } => {
+                write!(f, "{distinct} distinct points given, at least 3 are needed")
+            }
+            AllCollinear => write!(f, "all points are collinear: there is no triangle"),
+            NonFiniteCoordinate { point } => {
+                write!(f, "point {point} has a NaN or infinite coordinate")
+            }
+            CoordinateOutOfRange { point, value } => write!(
+                f,
+                "point {point} has coordinate {value:e}, outside the exact range \
+                 (0, or 2^-190 to 2^250 in magnitude)"
+            ),
+            BadHoleSeed { seed } => {
+                write!(
+                    f,
+                    "hole seed {seed} has a NaN, infinite or out-of-range coordinate"
+                )
+            }
+            BadPolylineStarts {
+                breaklines,
+                position,
+            } => write!(
+                f,
+                "{} starts array is invalid at position {position}",
+                if breaklines { "breakline" } else { "ring" }
+            ),
+            PointIndexOutOfRange {
+                polyline,
+                position,
+                index,
+            } => write!(
+                f,
+                "{polyline} vertex {position} refers to point {index}, which does not exist"
+            ),
+            RingTooShort { ring, distinct } => write!(
+                f,
+                "ring {ring} has {distinct} distinct vertices, at least 3 are needed"
+            ),
+            BreaklineTooShort { breakline } => write!(
+                f,
+                "breakline {breakline} has fewer than 2 distinct vertices"
+            ),
+            RingDegenerate { ring } => write!(f, "ring {ring} has zero area or a spike"),
+            RingSelfTouching { ring, point } => {
+                write!(f, "ring {ring} passes through point {point} twice")
+            }
+            ConstraintsCross { first, second } => {
+                if first == second {
+                    write!(f, "{first} crosses itself")
+                } else {
+                    write!(f, "{first} crosses {second}")
+                }
+            }
+            ConstraintsOverlap { first, second } => write!(f, "{first} overlaps {second}"),
+            RingsCross {
+                first,
+                second,
+                point,
+            } => write!(f, "ring {first} and ring {second} cross at point {point}"),
+            WorkspaceTooSmall { needed, got } => write!(
+                f,
+                "workspace of {got} bytes is too small, {needed} bytes are needed"
+            ),
+            OutputTooSmall { needed, got } => write!(
+                f,
+                "output has room for {got} triangles, {needed} are needed"
+            ),
+            CapacityExceeded { what } => write!(f, "capacity exceeded: {what}"),
+        }
+    }
+}
+
+#[cfg(feature = "alloc")]
+impl core::error::Error for Error {}

@@ -1,0 +1,361 @@
+//! # islets
+//!
+//! Constrained Delaunay triangulation (CDT) of terrain points with islets: an outer
+//! boundary, lakes (holes), islands in lakes, nested to any depth, and open breaklines.
+//! The method is the one of Dong Wei and Xinghua Liu, *Study on Delaunay Triangulation
+//! with the Islets Constraints* (2010): triangulate every point, embed every ring edge as
+//! a constraint, then find the triangles inside each islet by a stack-driven search that
+//! crosses only non-constraint edges, and delete them or keep them with a region id.
+//!
+//! The core is `#![no_std]` and does not allocate inside the algorithm: every arena lives
+//! in one caller-provided workspace of [`workspace_size`] bytes ([`triangulate_into`]).
+//! With the `alloc` feature (default), [`triangulate`] sizes that workspace once with a
+//! `Vec` and returns a [`Mesh`].
+//!
+//! ```
+//! use islets::{triangulate, Input, Options, PolylineSet};
+//! // A 4x4 square of land with a 2x2 lake in the middle.
+//! let points = [
+//!     [0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0],
+//!     [1.0, 1.0], [3.0, 1.0], [3.0, 3.0], [1.0, 3.0],
+//! ];
+//! let rings = PolylineSet::from_slices(&[&[0, 1, 2, 3], &[4, 5, 6, 7]]);
+//! let input = Input { rings: rings.as_polylines(), ..Input::points(&points) };
+//! let mesh = triangulate(&input, &Options::default()).unwrap();
+//! assert_eq!(mesh.triangles.len(), 8); // the lake's 2 triangles are removed
+//! assert_eq!(mesh.summary.removed, 2);
+//! ```
+#![no_std]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
+#[cfg(feature = "alloc")]
+pub mod check;
+mod constrain;
+mod delaunay;
+pub mod error;
+mod islets;
+mod mesh;
+pub mod metrics;
+pub mod predicates;
+mod sort;
+pub mod storage;
+
+pub use error::{Error, Polyline, Segment};
+pub use storage::{max_triangles, workspace_size, workspace_words, MAX_POINTS};
+
+/// Smallest non-zero coordinate magnitude accepted: below it the exact predicates could
+/// underflow (2^-190).
+pub const MIN_COORDINATE: f64 = f64::from_bits((1023 - 190) << 52);
+/// Largest coordinate magnitude accepted: above it the exact predicates could overflow
+/// (2^250).
+pub const MAX_COORDINATE: f64 = f64::from_bits((1023 + 250) << 52);
+
+/// A set of polylines (rings or breaklines) in compressed form: polyline `k` is
+/// `indices[starts[k] .. starts[k + 1]]`, a list of point indices. `starts` has one more
+/// entry than there are polylines and ends with `indices.len()`; an empty `starts` means
+/// no polylines.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Polylines<'a> {
+    /// Point indices of all polylines, one after another.
+    pub indices: &'a [u32],
+    /// Where each polyline starts in `indices`, plus the end.
+    pub starts: &'a [u32],
+}
+
+impl<'a> Polylines<'a> {
+    /// No polylines at all.
+    pub const EMPTY: Polylines<'static> = Polylines {
+        indices: &[],
+        starts: &[],
+    };
+
+    /// Wraps the two arrays; they are checked when triangulating.
+    pub const fn new(indices: &'a [u32], starts: &'a [u32]) -> Self {
+        Polylines { indices, starts }
+    }
+
+    /// Number of polylines.
+    pub fn len(&self) -> usize {
+        self.starts.len().saturating_sub(1)
+    }
+
+    /// True when there are no polylines.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Polyline `k`, or `None` when it does not exist or `starts` is malformed there.
+    pub fn get(&self, k: usize) -> Option<&'a [u32]> {
+        let lo = *self.starts.get(k)? as usize;
+        let hi = *self.starts.get(k + 1)? as usize;
+        self.indices.get(lo..hi)
+    }
+}
+
+/// An owned [`Polylines`], built from nested lists.
+#[cfg(feature = "alloc")]
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct PolylineSet {
+    /// Point indices of all polylines.
+    pub indices: alloc::vec::Vec<u32>,
+    /// Start of each polyline, plus the end.
+    pub starts: alloc::vec::Vec<u32>,
+}
+
+#[cfg(feature = "alloc")]
+impl PolylineSet {
+    /// Builds the set from one slice of point indices per polyline.
+    pub fn from_slices<S: AsRef<[u32]>>(polylines: &[S]) -> Self {
+        let mut set = PolylineSet::default();
+        for p in polylines {
+            set.push(p.as_ref());
+        }
+        set
+    }
+
+    /// Appends one polyline.
+    pub fn push(&mut self, polyline: &[u32]) {
+        if self.starts.is_empty() {
+            self.starts.push(0);
+        }
+        self.indices.extend_from_slice(polyline);
+        self.starts.push(self.indices.len() as u32);
+    }
+
+    /// Borrows the set as [`Polylines`].
+    pub fn as_polylines(&self) -> Polylines<'_> {
+        Polylines::new(&self.indices, &self.starts)
+    }
+}
+
+/// What to triangulate. Points are never copied; output triangles refer to them by index.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Input<'a> {
+    /// The points `(x, y)`. A `z` rides along with the caller: it is never needed here.
+    pub points: &'a [[f64; 2]],
+    /// Closed rings (boundaries and islets), in any orientation; a repeated closing point
+    /// is allowed. Their roles come from nesting (see [`Domain`]).
+    pub rings: Polylines<'a>,
+    /// Open breaklines: constraint edges that do not bound a region.
+    pub breaklines: Polylines<'a>,
+    /// Hole seed points, used only by [`Domain::HoleSeeds`].
+    pub hole_seeds: &'a [[f64; 2]],
+}
+
+impl<'a> Input<'a> {
+    /// Just points: the Delaunay triangulation of their convex hull.
+    pub fn points(points: &'a [[f64; 2]]) -> Self {
+        Input {
+            points,
+            ..Input::default()
+        }
+    }
+
+    /// Total number of polyline vertex entries (rings plus breaklines): the
+    /// `n_segments` argument of [`workspace_size`] for this input.
+    pub fn segment_entries(&self) -> usize {
+        self.rings.indices.len() + self.breaklines.indices.len()
+    }
+}
+
+/// Which triangles make up the domain.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Domain {
+    /// Regions by nesting parity, as CGAL's `mark_domain_in_triangulation`: outside every
+    /// ring is out, inside an outermost ring is land (depth 0), a ring inside it is an
+    /// islet (depth 1), a ring inside that is an island (depth 2, land), and so on. With no
+    /// rings at all the domain is the convex hull.
+    #[default]
+    Nesting,
+    /// The convex hull is the outer boundary (depth 0) and every outermost ring is an
+    /// islet (depth 1); nesting continues below that.
+    ConvexHull,
+    /// Triangle-style: every ring and breakline is a plain constraint; the triangles
+    /// reachable from each hole seed, and from the convex hull, without crossing a
+    /// constraint are removed (when there is at least one constraint).
+    HoleSeeds,
+}
+
+/// How to triangulate.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Options {
+    /// Which triangles make up the domain.
+    pub domain: Domain,
+    /// Keep islet triangles (with their region id) instead of removing them.
+    pub keep_islets: bool,
+}
+
+/// Where [`triangulate_into`] writes its result. Triangle `i` is `triangles[i]`,
+/// counter-clockwise, by input point index; `regions[i]` is 0 for land and `k + 1` for
+/// a triangle inside islet ring `k` (hole seed `k` in [`Domain::HoleSeeds`]); `depths[i]`
+/// is the nesting depth of the region (0 for the outermost land). Arrays of at least
+/// [`max_triangles`] entries always suffice.
+#[derive(Debug)]
+pub struct Output<'o> {
+    /// Output triangles.
+    pub triangles: &'o mut [[u32; 3]],
+    /// Region id per triangle (optional).
+    pub regions: Option<&'o mut [u32]>,
+    /// Nesting depth per triangle (optional).
+    pub depths: Option<&'o mut [u32]>,
+}
+
+/// Counts from one triangulation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Summary {
+    /// Input points.
+    pub points: usize,
+    /// Distinct points in the triangulation.
+    pub vertices: usize,
+    /// Points merged into an equal earlier point.
+    pub duplicates: usize,
+    /// Triangles written.
+    pub triangles: usize,
+    /// Triangles of the convex hull removed (outside the rings, or in islets).
+    pub removed: usize,
+    /// Triangles inside islets (removed, or kept with a region id).
+    pub islet_triangles: usize,
+    /// Constraint edges in the mesh (after splitting at points on them).
+    pub constraint_edges: usize,
+    /// Times a constraint segment was split at a point lying on it.
+    pub splits: usize,
+    /// Rings.
+    pub rings: usize,
+    /// Workspace bytes used.
+    pub workspace_bytes: usize,
+}
+
+/// The phases of a triangulation, reported to an [`Observer`] as each starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Checking the input.
+    Validate,
+    /// Spatial sort and Delaunay triangulation of all points.
+    Delaunay,
+    /// Embedding ring and breakline edges.
+    Constrain,
+    /// Ring nesting and the islet search.
+    Islets,
+    /// Writing the output triangles.
+    Output,
+    /// Finished.
+    Done,
+}
+
+/// Watches a triangulation's progress (for timing or a progress bar).
+pub trait Observer {
+    /// Called when `phase` starts.
+    fn phase(&mut self, _phase: Phase) {}
+    /// Called now and then within a phase with work done out of `total`.
+    fn progress(&mut self, _done: usize, _total: usize) {}
+}
+
+/// An observer that ignores everything.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Quiet;
+impl Observer for Quiet {}
+
+/// Triangulates `input` entirely inside `workspace` (at least
+/// `workspace_words(points, segment entries)` words; see [`workspace_size`]) and writes
+/// the triangles into `out`. Nothing is allocated. On error, `out` may be partly written.
+pub fn triangulate_into(
+    input: &Input<'_>,
+    options: &Options,
+    workspace: &mut [u32],
+    out: Output<'_>,
+    observer: &mut dyn Observer,
+) -> Result<Summary, Error> {
+    islets::run::<{ islets::DEFAULT_STACK }>(input, options, workspace, out, observer)
+}
+
+/// As [`triangulate_into`], with an islet search stack of `STACK` entries. The result is
+/// the same for every `STACK >= 1`; a small stack only costs rescans.
+pub fn triangulate_into_with_stack<const STACK: usize>(
+    input: &Input<'_>,
+    options: &Options,
+    workspace: &mut [u32],
+    out: Output<'_>,
+    observer: &mut dyn Observer,
+) -> Result<Summary, Error> {
+    islets::run::<STACK>(input, options, workspace, out, observer)
+}
+
+/// A triangulation owned in `Vec`s.
+#[cfg(feature = "alloc")]
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// Triangles, counter-clockwise, by input point index.
+    pub triangles: alloc::vec::Vec<[u32; 3]>,
+    /// Region id per triangle (0 = land, `k + 1` = islet ring `k`).
+    pub regions: alloc::vec::Vec<u32>,
+    /// Nesting depth per triangle.
+    pub depths: alloc::vec::Vec<u32>,
+    /// Counts.
+    pub summary: Summary,
+}
+
+/// Triangulates `input`: sizes the workspace once, then runs [`triangulate_into`].
+#[cfg(feature = "alloc")]
+pub fn triangulate(input: &Input<'_>, options: &Options) -> Result<Mesh, Error> {
+    triangulate_observed(input, options, &mut Quiet)
+}
+
+/// As [`triangulate`], reporting phases to `observer`.
+#[cfg(feature = "alloc")]
+pub fn triangulate_observed(
+    input: &Input<'_>,
+    options: &Options,
+    observer: &mut dyn Observer,
+) -> Result<Mesh, Error> {
+    triangulate_vec::<{ islets::DEFAULT_STACK }>(input, options, observer)
+}
+
+/// As [`triangulate`], with an islet search stack of `STACK` entries.
+#[cfg(feature = "alloc")]
+pub fn triangulate_with_stack<const STACK: usize>(
+    input: &Input<'_>,
+    options: &Options,
+) -> Result<Mesh, Error> {
+    triangulate_vec::<STACK>(input, options, &mut Quiet)
+}
+
+#[cfg(feature = "alloc")]
+fn triangulate_vec<const STACK: usize>(
+    input: &Input<'_>,
+    options: &Options,
+    observer: &mut dyn Observer,
+) -> Result<Mesh, Error> {
+    use alloc::vec;
+    let n = input.points.len();
+    if n > MAX_POINTS {
+        return Err(Error::TooManyPoints {
+            count: n,
+            max: MAX_POINTS,
+        });
+    }
+    let words = workspace_words(n, input.segment_entries())?;
+    let mut workspace = vec![0u32; words];
+    let cap = max_triangles(n);
+    let mut triangles = vec![[0u32; 3]; cap];
+    let mut regions = vec![0u32; if options.keep_islets { cap } else { 0 }];
+    let mut depths = vec![0u32; if options.keep_islets { cap } else { 0 }];
+    let out = Output {
+        triangles: &mut triangles,
+        regions: options.keep_islets.then_some(&mut regions[..]),
+        depths: options.keep_islets.then_some(&mut depths[..]),
+    };
+    let summary = islets::run::<STACK>(input, options, &mut workspace, out, observer)?;
+    triangles.truncate(summary.triangles);
+    regions.truncate(summary.triangles);
+    depths.truncate(summary.triangles);
+    Ok(Mesh {
+        triangles,
+        regions,
+        depths,
+        summary,
+    })
+}

@@ -1,0 +1,356 @@
+//! The half-edge arena: topology only, never coordinates.
+//!
+//! Triangle `t` owns half-edges `3t, 3t+1, 3t+2`, in counter-clockwise order:
+//!
+//! ```text
+//!            c
+//!           / \        e = 3t   : a -> b
+//!    prev  /   \ next  next(e)  : b -> c   (3t+1)
+//!         /  t  \      prev(e)  : c -> a   (3t+2)
+//!        a ----> b
+//!            e
+//! ```
+//!
+//! `origin[e]` is the input index of the vertex `e` starts from, or [`GHOST`] for the
+//! vertex at infinity: every convex-hull edge has a ghost triangle on its outer side, so
+//! the mesh is closed and every half-edge has a twin. `twin[e]` holds the opposite
+//! half-edge in its low 30 bits and two flags on top: [`CONSTRAINT`] (set on both halves
+//! of a constraint edge) and [`INNER`] (set on the half of a ring edge whose triangle is
+//! inside the ring). Invariants: `twin(twin(e)) == e`, `origin[twin(e)] == origin[next(e)]`.
+
+/// The vertex at infinity.
+pub const GHOST: u32 = u32::MAX;
+/// No half-edge.
+pub const NONE: u32 = (1 << 30) - 1;
+/// Flag: this edge is a constraint.
+pub const CONSTRAINT: u32 = 1 << 31;
+/// Flag: this half-edge's triangle lies inside the ring the edge belongs to.
+pub const INNER: u32 = 1 << 30;
+const INDEX: u32 = (1 << 30) - 1;
+
+/// Next half-edge of the same triangle (counter-clockwise).
+#[inline(always)]
+pub fn next(e: u32) -> u32 {
+    if e % 3 == 2 {
+        e - 2
+    } else {
+        e + 1
+    }
+}
+
+/// Previous half-edge of the same triangle.
+#[inline(always)]
+pub fn prev(e: u32) -> u32 {
+    if e % 3 == 0 {
+        e + 2
+    } else {
+        e - 1
+    }
+}
+
+/// The triangle that owns half-edge `e`.
+#[inline(always)]
+pub fn tri(e: u32) -> u32 {
+    e / 3
+}
+
+/// The arena over two slices of the workspace.
+pub struct Mesh<'w> {
+    pub origin: &'w mut [u32],
+    pub twin: &'w mut [u32],
+    /// Triangles in use (ids `0 .. triangles`).
+    pub triangles: u32,
+}
+
+impl<'w> Mesh<'w> {
+    pub fn new(origin: &'w mut [u32], twin: &'w mut [u32]) -> Self {
+        Mesh {
+            origin,
+            twin,
+            triangles: 0,
+        }
+    }
+
+    /// Origin vertex of `e`.
+    #[inline(always)]
+    pub fn org(&self, e: u32) -> u32 {
+        self.origin[e as usize]
+    }
+
+    /// Destination vertex of `e`.
+    #[inline(always)]
+    pub fn dst(&self, e: u32) -> u32 {
+        self.origin[next(e) as usize]
+    }
+
+    /// The vertex opposite `e` in its triangle.
+    #[inline(always)]
+    pub fn apex(&self, e: u32) -> u32 {
+        self.origin[prev(e) as usize]
+    }
+
+    /// Opposite half-edge of `e`.
+    #[inline(always)]
+    pub fn twin(&self, e: u32) -> u32 {
+        self.twin[e as usize] & INDEX
+    }
+
+    /// Flags of `e` ([`CONSTRAINT`], [`INNER`]).
+    #[inline(always)]
+    pub fn flags(&self, e: u32) -> u32 {
+        self.twin[e as usize] & !INDEX
+    }
+
+    #[inline(always)]
+    pub fn is_constraint(&self, e: u32) -> bool {
+        self.twin[e as usize] & CONSTRAINT != 0
+    }
+
+    #[inline(always)]
+    pub fn is_inner(&self, e: u32) -> bool {
+        self.twin[e as usize] & INNER != 0
+    }
+
+    /// A ring edge: one of its halves is inner.
+    #[inline(always)]
+    pub fn is_ring(&self, e: u32) -> bool {
+        self.is_inner(e) || self.is_inner(self.twin(e))
+    }
+
+    #[inline(always)]
+    pub fn set_flags(&mut self, e: u32, flags: u32) {
+        let w = &mut self.twin[e as usize];
+        *w |= flags;
+    }
+
+    /// Marks both halves of the edge of `e` as a constraint.
+    pub fn constrain(&mut self, e: u32) {
+        let t = self.twin(e);
+        self.set_flags(e, CONSTRAINT);
+        self.set_flags(t, CONSTRAINT);
+    }
+
+    /// True when triangle `t` has the ghost vertex.
+    #[inline(always)]
+    pub fn is_ghost(&self, t: u32) -> bool {
+        let b = 3 * t as usize;
+        self.origin[b] == GHOST || self.origin[b + 1] == GHOST || self.origin[b + 2] == GHOST
+    }
+
+    /// Links `a` and `b` as twins, keeping each one's flags.
+    #[inline(always)]
+    pub fn link(&mut self, a: u32, b: u32) {
+        let fa = self.twin[a as usize] & !INDEX;
+        let fb = self.twin[b as usize] & !INDEX;
+        self.twin[a as usize] = fa | b;
+        self.twin[b as usize] = fb | a;
+    }
+
+    /// Writes the raw twin word (index and flags) of `e` and points the twin back at `e`.
+    #[inline(always)]
+    fn put(&mut self, e: u32, org: u32, word: u32) {
+        self.origin[e as usize] = org;
+        self.twin[e as usize] = word;
+        let t = (word & INDEX) as usize;
+        if t != NONE as usize {
+            self.twin[t] = (self.twin[t] & !INDEX) | e;
+        }
+    }
+
+    /// Counter-clockwise rotation around the origin of `e`: the next half-edge out of the
+    /// same vertex.
+    #[inline(always)]
+    pub fn rot_ccw(&self, e: u32) -> u32 {
+        self.twin(prev(e))
+    }
+
+    /// Appends a triangle `a, b, c` with unlinked half-edges; returns its first half-edge.
+    pub fn add(&mut self, a: u32, b: u32, c: u32) -> Option<u32> {
+        let t = self.triangles as usize;
+        if 3 * t + 3 > self.origin.len() {
+            return None;
+        }
+        self.triangles += 1;
+        let e = 3 * t as u32;
+        for (i, v) in [a, b, c].into_iter().enumerate() {
+            self.origin[3 * t + i] = v;
+            self.twin[3 * t + i] = NONE;
+        }
+        Some(e)
+    }
+
+    /// Rewrites triangle `t` as `a, b, c` with unlinked, flag-free half-edges.
+    pub fn reset(&mut self, t: u32, a: u32, b: u32, c: u32) -> u32 {
+        let e = 3 * t;
+        for (i, v) in [a, b, c].into_iter().enumerate() {
+            self.origin[(e + i as u32) as usize] = v;
+            self.twin[(e + i as u32) as usize] = NONE;
+        }
+        e
+    }
+
+    /// Splits the triangle of `e0` at new vertex `p` into three; returns a half-edge out
+    /// of `p`. Needs two free triangles.
+    ///
+    /// ```text
+    ///         c                  c
+    ///        / \                /|\
+    ///       /   \      =>      / p \
+    ///      a --- b            a --- b
+    /// ```
+    pub fn split_triangle(&mut self, e0: u32, p: u32) -> Option<u32> {
+        let e1 = next(e0);
+        let e2 = next(e1);
+        let (a, b, c) = (self.org(e0), self.org(e1), self.org(e2));
+        let w1 = self.twin[e1 as usize];
+        let w2 = self.twin[e2 as usize];
+        let f = self.add(b, c, p)?; // f: b->c, f+1: c->p, f+2: p->b
+        let g = self.add(c, a, p)?; // g: c->a, g+1: a->p, g+2: p->c
+        self.put(f, b, w1);
+        self.put(g, c, w2);
+        // triangle e0: a->b, b->p, p->a
+        self.origin[e1 as usize] = b;
+        self.origin[e2 as usize] = p;
+        self.twin[e1 as usize] = NONE;
+        self.twin[e2 as usize] = NONE;
+        self.link(e1, f + 2);
+        self.link(f + 1, g + 2);
+        self.link(g + 1, e2);
+        let _ = a;
+        Some(e2)
+    }
+
+    /// Splits the edge of `e` (a -> b, triangles `a b c` and `b a d`) at new vertex `p`
+    /// lying on it, into four triangles; returns a half-edge out of `p`. Needs two free
+    /// triangles. Constraint flags of the split edge are kept on both of its pieces.
+    ///
+    /// ```text
+    ///        c                c
+    ///       / \              /|\
+    ///      a---b     =>     a-p-b
+    ///       \ /              \|/
+    ///        d                d
+    /// ```
+    pub fn split_edge(&mut self, e: u32, p: u32) -> Option<u32> {
+        let f = self.twin(e);
+        let fl_e = self.flags(e);
+        let fl_f = self.flags(f);
+        let (e1, e2) = (next(e), prev(e));
+        let (f1, f2) = (next(f), prev(f));
+        let (a, b, c) = (self.org(e), self.org(e1), self.org(e2));
+        let d = self.org(f2);
+        let w_e1 = self.twin[e1 as usize]; // b->c
+        let w_f2 = self.twin[f2 as usize]; // d->b
+                                           // t(e): a->p, p->c, c->a     new g: p->b, b->c, c->p
+                                           // t(f): b->a ... becomes p->a, a->d, d->p   new h: b->p, p->d, d->b
+        let g = self.add(p, b, c)?;
+        let h = self.add(b, p, d)?;
+        self.put(g + 1, b, w_e1);
+        self.put(h + 2, d, w_f2);
+        self.origin[e1 as usize] = p;
+        self.twin[e1 as usize] = NONE;
+        // e stays a->p (keep flags), e2 stays c->a
+        self.origin[f as usize] = p; // p->a
+        self.origin[f2 as usize] = d; // d->p
+        self.twin[f2 as usize] = NONE;
+        // f1 stays a->d
+        self.twin[g as usize] = fl_e | NONE;
+        self.twin[h as usize] = fl_f | NONE;
+        self.link(e, f);
+        self.link(g, h);
+        self.link(e1, g + 2); // p->c with c->p
+        self.link(f2, h + 1); // d->p with p->d
+        let _ = (a, f1);
+        Some(e1)
+    }
+
+    /// Flips the edge of `e`: triangles `a b c` (e = a -> b) and `b a d` become
+    /// `c d b` and `d c a`. Afterwards `e` is `c -> d` and its twin `d -> c`. The edge must
+    /// not be a constraint; the caller checks the quadrilateral is convex.
+    ///
+    /// ```text
+    ///        c                c
+    ///       / \              /|\
+    ///      a---b     =>     a | b
+    ///       \ /              \|/
+    ///        d                d
+    /// ```
+    pub fn flip(&mut self, e: u32) {
+        let f = self.twin(e);
+        let (n1, n2) = (next(e), prev(e));
+        let (m1, m2) = (next(f), prev(f));
+        let (a, b, c) = (self.org(e), self.org(n1), self.org(n2));
+        let d = self.org(m2);
+        let w_n1 = self.twin[n1 as usize]; // b->c
+        let w_n2 = self.twin[n2 as usize]; // c->a
+        let w_m1 = self.twin[m1 as usize]; // a->d
+        let w_m2 = self.twin[m2 as usize]; // d->b
+        self.origin[e as usize] = c;
+        self.origin[f as usize] = d;
+        self.put(n1, d, w_m2);
+        self.put(n2, b, w_n1);
+        self.put(m1, c, w_n2);
+        self.put(m2, a, w_m1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check_links(m: &Mesh) {
+        for e in 0..3 * m.triangles {
+            let t = m.twin(e);
+            assert_ne!(t, NONE, "half-edge {e} unlinked");
+            assert_eq!(m.twin(t), e);
+            assert_eq!(m.org(t), m.dst(e), "half-edge {e}");
+        }
+    }
+
+    /// A closed mesh: triangle 0 1 2 and its three ghosts.
+    fn base<'a>(o: &'a mut [u32], t: &'a mut [u32]) -> Mesh<'a> {
+        let mut m = Mesh::new(o, t);
+        let e = m.add(0, 1, 2).unwrap();
+        let g0 = m.add(1, 0, GHOST).unwrap();
+        let g1 = m.add(2, 1, GHOST).unwrap();
+        let g2 = m.add(0, 2, GHOST).unwrap();
+        m.link(e, g0);
+        m.link(e + 1, g1);
+        m.link(e + 2, g2);
+        m.link(g0 + 1, g2 + 2);
+        m.link(g1 + 1, g0 + 2);
+        m.link(g2 + 1, g1 + 2);
+        m
+    }
+
+    #[test]
+    fn split_flip_keep_links() {
+        let (mut o, mut t) = ([0u32; 60], [0u32; 60]);
+        let mut m = base(&mut o, &mut t);
+        check_links(&m);
+        let p = m.split_triangle(0, 3).unwrap();
+        check_links(&m);
+        assert_eq!(m.org(p), 3);
+        let mut deg = 0;
+        let mut h = p;
+        loop {
+            deg += 1;
+            h = m.rot_ccw(h);
+            assert_eq!(m.org(h), 3);
+            if h == p {
+                break;
+            }
+        }
+        assert_eq!(deg, 3);
+        let q = m.split_edge(p, 4).unwrap();
+        check_links(&m);
+        assert_eq!(m.org(q), 4);
+        m.constrain(q);
+        let e = next(q);
+        m.flip(e);
+        check_links(&m);
+        // The constraint edge moved slots in the flip but kept its flags on both halves.
+        let flagged = (0..3 * m.triangles).filter(|&h| m.is_constraint(h)).count();
+        assert_eq!(flagged, 2);
+    }
+}

@@ -1,0 +1,145 @@
+//! Capacity bounds and the layout of the caller's workspace.
+//!
+//! n points give at most `2n - 2` triangles once the convex hull is closed by ghost
+//! triangles around one vertex at infinity (Euler's formula on the sphere), so `6n`
+//! half-edges always suffice, and embedding non-crossing constraints adds no vertex.
+//! Every arena is therefore sized once, before the run, from `n` and the number `s` of
+//! polyline vertex entries (rings plus breaklines):
+//!
+//! | arena | words | use |
+//! | --- | --- | --- |
+//! | `origin` | `6n` | vertex at the start of each half-edge |
+//! | `twin` | `6n` | opposite half-edge, with 2 flag bits on top |
+//! | `vinfo` | `n` | per point: one outgoing half-edge, or its duplicate's representative |
+//! | `scratch` | `2(n + s)` | the spatial sort keys, then each segment's cavity, then the ring edge table |
+//! | `marks` | `2n / 32` | one bit per triangle for the islet search |
+//! | `rings` | `3(s / 3 + 1)` | per ring: depth, parent, order |
+//!
+//! That is `60.25` bytes per point plus `12` bytes per polyline vertex.
+
+use crate::Error;
+
+/// Most points one triangulation accepts: `6n` half-edge indices must fit in 30 bits
+/// (the top 2 bits of `twin` hold the constraint flags).
+pub const MAX_POINTS: usize = (1 << 30) / 6 - 1;
+
+/// Bytes of workspace needed for `n_points` points and `n_segments` polyline vertex
+/// entries (`Input::segment_entries`). Exact: [`crate::triangulate_into`] uses all of it.
+pub fn workspace_size(n_points: usize, n_segments: usize) -> Result<usize, Error> {
+    Ok(workspace_words(n_points, n_segments)? * 4)
+}
+
+/// [`workspace_size`] in 32-bit words: the length of the `&mut [u32]` workspace.
+pub fn workspace_words(n_points: usize, n_segments: usize) -> Result<usize, Error> {
+    Ok(Layout::new(n_points, n_segments)?.total)
+}
+
+/// Triangles an output array must hold for `n_points` points, whatever the input:
+/// `2n - 5` for `n >= 3` (a triangulation of n points has `2n - 2 - h` triangles, h >= 3
+/// hull vertices).
+pub fn max_triangles(n_points: usize) -> usize {
+    (2 * n_points).saturating_sub(5).max(1)
+}
+
+/// Word offsets of each arena in the workspace.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Layout {
+    pub half_edges: usize,
+    pub n: usize,
+    pub scratch: usize,
+    pub marks: usize,
+    pub ring_slots: usize,
+    pub total: usize,
+}
+
+impl Layout {
+    pub fn new(n_points: usize, n_segments: usize) -> Result<Layout, Error> {
+        if n_points > MAX_POINTS {
+            return Err(Error::TooManyPoints {
+                count: n_points,
+                max: MAX_POINTS,
+            });
+        }
+        let too_many = Error::CapacityExceeded {
+            what: "polyline entries overflow the workspace size",
+        };
+        let nv = n_points.max(3);
+        let half_edges = 6 * nv;
+        let scratch = n_points
+            .checked_add(n_segments)
+            .and_then(|x| x.checked_mul(2))
+            .ok_or(too_many)?;
+        let marks = (2 * nv).div_ceil(32);
+        let ring_slots = n_segments / 3 + 1;
+        let total = (2 * half_edges + n_points + marks)
+            .checked_add(scratch)
+            .and_then(|x| x.checked_add(3 * ring_slots))
+            .ok_or(too_many)?;
+        if total > (isize::MAX as usize) / 4 {
+            return Err(too_many);
+        }
+        Ok(Layout {
+            half_edges,
+            n: n_points,
+            scratch,
+            marks,
+            ring_slots,
+            total,
+        })
+    }
+}
+
+/// The workspace cut into its arenas.
+pub(crate) struct Arenas<'w> {
+    pub origin: &'w mut [u32],
+    pub twin: &'w mut [u32],
+    pub vinfo: &'w mut [u32],
+    pub scratch: &'w mut [u32],
+    pub marks: &'w mut [u32],
+    pub rings: &'w mut [u32],
+}
+
+impl Layout {
+    pub fn split<'w>(&self, workspace: &'w mut [u32]) -> Result<Arenas<'w>, Error> {
+        if workspace.len() < self.total {
+            return Err(Error::WorkspaceTooSmall {
+                needed: self.total * 4,
+                got: workspace.len() * 4,
+            });
+        }
+        let (origin, rest) = workspace.split_at_mut(self.half_edges);
+        let (twin, rest) = rest.split_at_mut(self.half_edges);
+        let (vinfo, rest) = rest.split_at_mut(self.n);
+        let (scratch, rest) = rest.split_at_mut(self.scratch);
+        let (marks, rest) = rest.split_at_mut(self.marks);
+        let (rings, _) = rest.split_at_mut(3 * self.ring_slots);
+        Ok(Arenas {
+            origin,
+            twin,
+            vinfo,
+            scratch,
+            marks,
+            rings,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bytes_per_point_stay_under_64() {
+        let n = 1_000_000;
+        let bytes = workspace_size(n, 0).unwrap();
+        assert!(bytes as f64 / n as f64 <= 64.0, "{bytes}");
+    }
+
+    #[test]
+    fn too_many_points_is_an_error() {
+        assert!(matches!(
+            workspace_size(MAX_POINTS + 1, 0),
+            Err(Error::TooManyPoints { .. })
+        ));
+    }
+}
