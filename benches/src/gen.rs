@@ -1,0 +1,166 @@
+//! Deterministic input generators (SplitMix64, seeded) and the `.poly` converter.
+
+use crate::format::{BenchInput, UNKNOWN_DEPTH};
+use std::f64::consts::TAU;
+
+/// SplitMix64: small, fast, and the same sequence on every machine.
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Rng(seed ^ 0x5EED_1513_7E75_0000)
+    }
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+    pub fn below(&mut self, n: u64) -> u64 {
+        self.next_u64() % n
+    }
+}
+
+/// Side of the square domain.
+pub const SIDE: f64 = 10_000.0;
+
+/// `n` scattered points in a square whose boundary ring (depth 0) has `per_side` points on
+/// each side, and `islets` islet rings (depth 1): 8- to 16-gons, star-shaped around their
+/// centre, one per cell of a jittered `m x m` grid (`m = ceil(sqrt(islets))`, cells drawn
+/// at random when `islets < m*m`). Each islet stays inside 0.45 of its cell, so islets
+/// never overlap and never touch the boundary. Scattered points fall anywhere inside the
+/// square, in islets too (they are triangulated and then removed with the islet).
+/// The islet vertices come on top of the `n` scattered points.
+pub fn random(n: usize, islets: usize, seed: u64) -> BenchInput {
+    let mut rng = Rng::new(seed);
+    let mut inp = BenchInput::default();
+    let per_side = ((n as f64).sqrt() / 2.0).clamp(8.0, 1024.0) as usize;
+    inp.begin_ring(0);
+    for side in 0..4 {
+        for i in 0..per_side {
+            let t = SIDE * i as f64 / per_side as f64;
+            inp.push_ring_point(match side {
+                0 => [t, 0.0],
+                1 => [SIDE, t],
+                2 => [SIDE - t, SIDE],
+                _ => [0.0, SIDE - t],
+            });
+        }
+    }
+    if islets > 0 {
+        let m = (islets as f64).sqrt().ceil() as usize;
+        // A margin of one cell's tenth keeps islets off the boundary.
+        let margin = SIDE * 0.02;
+        let cell = (SIDE - 2.0 * margin) / m as f64;
+        let mut cells: Vec<u32> = (0..(m * m) as u32).collect();
+        for i in 0..islets {
+            let j = i + rng.below((cells.len() - i) as u64) as usize;
+            cells.swap(i, j);
+        }
+        let mut chosen = cells[..islets].to_vec();
+        chosen.sort_unstable(); // islets in grid order, as a survey would list them
+        for c in chosen {
+            let (cx, cy) = ((c as usize % m) as f64, (c as usize / m) as f64);
+            let centre = [
+                margin + (cx + 0.5 + rng.range(-0.15, 0.15)) * cell,
+                margin + (cy + 0.5 + rng.range(-0.15, 0.15)) * cell,
+            ];
+            let radius = 0.3 * cell * rng.range(0.6, 1.0);
+            let k = 8 + rng.below(9) as usize;
+            inp.begin_ring(1);
+            for v in 0..k {
+                let a = TAU * (v as f64 + rng.range(-0.3, 0.3)) / k as f64;
+                let r = radius * rng.range(0.7, 1.0);
+                inp.push_ring_point([centre[0] + r * a.cos(), centre[1] + r * a.sin()]);
+            }
+            inp.seeds.push(centre);
+        }
+    }
+    for _ in 0..n {
+        // Strictly inside the square: never on the boundary ring.
+        let x = rng.range(1e-6, 1.0 - 1e-6) * SIDE;
+        let y = rng.range(1e-6, 1.0 - 1e-6) * SIDE;
+        inp.points.push([x, y]);
+    }
+    inp
+}
+
+/// An `m x m` lattice of integer points and no rings: every cell is four cocircular
+/// points, rows and columns are collinear runs.
+pub fn lattice(m: usize) -> BenchInput {
+    let mut inp = BenchInput::default();
+    for j in 0..m {
+        for i in 0..m {
+            inp.points.push([i as f64, j as f64]);
+        }
+    }
+    inp
+}
+
+/// Reads a Triangle `.poly` file whose segments are listed ring by ring (marker = ring
+/// id), as in `shared/data/*/poly`. Each ring is rebuilt from its chain of segments.
+pub fn from_poly(text: &str) -> Result<BenchInput, String> {
+    let mut lines = text
+        .lines()
+        .map(|l| l.split('#').next().unwrap().trim())
+        .filter(|l| !l.is_empty());
+    let mut next = |what: &str| lines.next().ok_or_else(|| format!("missing {what}"));
+    let nums = |l: &str| -> Vec<f64> { l.split_whitespace().map(|t| t.parse().unwrap_or(f64::NAN)).collect() };
+    let head = nums(next("vertex header")?);
+    let nv = head[0] as usize;
+    let mut inp = BenchInput::default();
+    let mut first_id = None;
+    for _ in 0..nv {
+        let v = nums(next("vertex")?);
+        first_id.get_or_insert(v[0] as i64);
+        inp.points.push([v[1], v[2]]);
+    }
+    let base = first_id.unwrap_or(1);
+    let sh = nums(next("segment header")?);
+    let ns = sh[0] as usize;
+    let mut ring: Vec<u32> = Vec::new();
+    let mut ring_id = f64::NAN;
+    let flush = |inp: &mut BenchInput, ring: &mut Vec<u32>| {
+        if !ring.is_empty() {
+            inp.begin_ring(UNKNOWN_DEPTH);
+            inp.ring_indices.extend_from_slice(ring);
+            *inp.ring_starts.last_mut().unwrap() = inp.ring_indices.len() as u32;
+            ring.clear();
+        }
+    };
+    let mut last_b = None;
+    for _ in 0..ns {
+        let s = nums(next("segment")?);
+        let (a, b) = ((s[1] as i64 - base) as u32, (s[2] as i64 - base) as u32);
+        let id = s.get(3).copied().unwrap_or(0.0);
+        let continues = id == ring_id && last_b == Some(a);
+        if !continues {
+            flush(&mut inp, &mut ring);
+            ring_id = id;
+        }
+        ring.push(a);
+        last_b = Some(b);
+        // A ring closes when its chain comes back to its first point.
+        if Some(&b) == ring.first() {
+            flush(&mut inp, &mut ring);
+            last_b = None;
+        }
+    }
+    if !ring.is_empty() {
+        return Err(format!("ring {ring_id} does not close"));
+    }
+    let nh = next("hole header").map(|l| nums(l)[0] as usize).unwrap_or(0);
+    for _ in 0..nh {
+        let h = nums(next("hole")?);
+        inp.seeds.push([h[1], h[2]]);
+    }
+    Ok(inp)
+}

@@ -1,0 +1,171 @@
+//! `islets-bench`: input generator and the Rust side of the benchmark harness.
+//!
+//! ```text
+//! islets-bench gen random N ISLETS SEED OUT     scattered points + islets in a square
+//! islets-bench gen lattice M OUT                an M x M integer lattice, no rings
+//! islets-bench gen poly IN.poly OUT             convert a ring-by-ring .poly file
+//! islets-bench run PEER INPUT REPS              PEER = islets | islets_into | spade | cdt
+//! islets-bench table1 INPUT REPS                islet search vs centroid point-in-polygon
+//! ```
+//! `run` and `table1` print one JSON object on stdout. `run.sh` / `bench.py` drive it.
+
+mod format;
+mod gen;
+mod mem;
+mod peers;
+mod table1;
+
+use format::BenchInput;
+use std::fmt::Write as _;
+use std::process::ExitCode;
+
+fn load(path: &str) -> Result<BenchInput, String> {
+    let mut f = std::io::BufReader::new(std::fs::File::open(path).map_err(|e| format!("{path}: {e}"))?);
+    BenchInput::read(&mut f).map_err(|e| format!("{path}: {e}"))
+}
+
+fn save(inp: &BenchInput, path: &str) -> Result<(), String> {
+    let tmp = format!("{path}.tmp");
+    {
+        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp).map_err(|e| format!("{tmp}: {e}"))?);
+        inp.write(&mut f).map_err(|e| format!("{tmp}: {e}"))?;
+    }
+    std::fs::rename(&tmp, path).map_err(|e| format!("{path}: {e}"))?;
+    eprintln!("wrote {path}: {} points, {} rings, {} ring vertices", inp.points.len(), inp.n_rings(), inp.ring_indices.len());
+    Ok(())
+}
+
+fn num<T: std::str::FromStr>(s: Option<&String>, what: &str) -> Result<T, String> {
+    s.ok_or(format!("missing {what}"))?.parse().map_err(|_| format!("bad {what}"))
+}
+
+fn json_str(s: &str) -> String {
+    let mut o = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => o.push_str("\\\""),
+            '\\' => o.push_str("\\\\"),
+            c if (c as u32) < 0x20 => { let _ = write!(o, "\\u{:04x}", c as u32); }
+            c => o.push(c),
+        }
+    }
+    o.push('"');
+    o
+}
+
+fn json_f(x: f64) -> String {
+    if x.is_finite() { format!("{x}") } else { "null".into() }
+}
+
+fn run_peer(peer: &str, path: &str, reps: usize) -> Result<String, String> {
+    let b = load(path)?;
+    let islets_inp = peers::IsletsInput::new(&b);
+    // The base is taken before the no-alloc buffers, so both islets peers count them.
+    let rss_base = mem::rss_kb();
+    let mut into_buf = if peer == "islets_into" { Some(peers::IntoBuffers::new(&islets_inp)?) } else { None };
+    let mut times = Vec::new();
+    let mut last = None;
+    for _ in 0..reps.max(1) {
+        let r = match peer {
+            "islets" => peers::run_islets(&islets_inp),
+            "islets_into" => peers::run_islets_into(&islets_inp, into_buf.as_mut().unwrap()),
+            "spade" => peers::run_spade(&b),
+            "cdt" => peers::run_cdt(&b),
+            _ => return Err(format!("unknown peer {peer}")),
+        }?;
+        times.push(r.ms);
+        last = Some(r);
+    }
+    let r = last.unwrap();
+    let mut o = format!(
+        "{{\"peer\":{},\"input\":{},\"points\":{},\"segments\":{},\"times_ms\":[{}],\"triangles\":{},\"rss_base_kb\":{},\"rss_peak_kb\":{}",
+        json_str(peer),
+        json_str(path),
+        b.points.len(),
+        b.ring_indices.len(),
+        times.iter().map(|t| json_f(*t)).collect::<Vec<_>>().join(","),
+        r.triangles,
+        rss_base,
+        mem::peak_kb()
+    );
+    for (k, v) in &r.extra {
+        let _ = write!(o, ",{}:{}", json_str(k), json_f(*v));
+    }
+    o.push('}');
+    Ok(o)
+}
+
+fn run_table1(path: &str, reps: usize) -> Result<String, String> {
+    let b = load(path)?;
+    let mut rows = Vec::new();
+    for _ in 0..reps.max(1) {
+        rows.push(table1::run(&b)?);
+    }
+    let med = |f: &dyn Fn(&table1::Table1Row) -> f64| {
+        let mut v: Vec<f64> = rows.iter().map(f).collect();
+        v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        v[v.len() / 2]
+    };
+    let r = &rows[0];
+    let islets = (0..b.n_rings()).filter(|&k| b.ring_depth[k] % 2 == 1).count();
+    Ok(format!(
+        "{{\"input\":{},\"points\":{},\"islets\":{},\"triangles\":{},\"islet_triangles\":{},\"full_triangles\":{},\"centroid_islet_triangles\":{},\"total_ms\":{},\"search_ms\":{},\"islets_to_done_ms\":{},\"full_tri_ms\":{},\"centroid_ms\":{},\"reps\":{}}}",
+        json_str(path),
+        b.points.len(),
+        islets,
+        r.triangles,
+        r.islet_triangles,
+        r.full_triangles,
+        r.centroid_islet_triangles,
+        json_f(med(&|r| r.total_ms)),
+        json_f(med(&|r| r.search_ms)),
+        json_f(med(&|r| r.islets_to_done_ms)),
+        json_f(med(&|r| r.full_tri_ms)),
+        json_f(med(&|r| r.centroid_ms)),
+        rows.len()
+    ))
+}
+
+fn real_main(args: &[String]) -> Result<(), String> {
+    match args.first().map(String::as_str) {
+        Some("gen") => {
+            let inp = match args.get(1).map(String::as_str) {
+                Some("random") => gen::random(num(args.get(2), "N")?, num(args.get(3), "ISLETS")?, num(args.get(4), "SEED")?),
+                Some("lattice") => gen::lattice(num(args.get(2), "M")?),
+                Some("poly") => {
+                    let p = args.get(2).ok_or("missing IN.poly")?;
+                    gen::from_poly(&std::fs::read_to_string(p).map_err(|e| format!("{p}: {e}"))?).map_err(|e| format!("{p}: {e}"))?
+                }
+                _ => return Err("gen random|lattice|poly ...".into()),
+            };
+            let out = args.last().filter(|_| args.len() >= 3).ok_or("missing OUT")?;
+            save(&inp, out)
+        }
+        Some("run") => {
+            let out = run_peer(
+                args.get(1).ok_or("missing PEER")?,
+                args.get(2).ok_or("missing INPUT")?,
+                num(args.get(3), "REPS")?,
+            )?;
+            println!("{out}");
+            Ok(())
+        }
+        Some("table1") => {
+            let out = run_table1(args.get(1).ok_or("missing INPUT")?, num(args.get(2), "REPS")?)?;
+            println!("{out}");
+            Ok(())
+        }
+        _ => Err("usage: islets-bench gen|run|table1 ... (see src/main.rs)".into()),
+    }
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match real_main(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,150 @@
+//! The Rust peers. Each `run_*` does its set-up (copies, index lists, buffers) outside
+//! the timed region and times only the triangulation plus islet/hole removal; dropping
+//! the result is not timed either.
+
+use crate::format::BenchInput;
+use std::time::Instant;
+
+/// What one timed run produced.
+pub struct Run {
+    pub ms: f64,
+    pub triangles: usize,
+    /// Extra numbers for the report (name, value).
+    pub extra: Vec<(&'static str, f64)>,
+}
+
+fn ms_since(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+pub struct IsletsInput {
+    pub points: Vec<[f64; 2]>,
+    pub rings: islets::PolylineSet,
+}
+
+impl IsletsInput {
+    pub fn new(b: &BenchInput) -> Self {
+        let rings = islets::PolylineSet { indices: b.ring_indices.clone(), starts: b.ring_starts.clone() };
+        IsletsInput { points: b.points.clone(), rings }
+    }
+    pub fn input(&self) -> islets::Input<'_> {
+        islets::Input { rings: self.rings.as_polylines(), ..islets::Input::points(&self.points) }
+    }
+}
+
+/// `islets::triangulate` with the default options (nesting parity, islets removed).
+/// It allocates its workspace and output inside the timed call, as the other peers do.
+pub fn run_islets(inp: &IsletsInput) -> Result<Run, String> {
+    let input = inp.input();
+    let opts = islets::Options::default();
+    let t = Instant::now();
+    let mesh = islets::triangulate(&input, &opts).map_err(|e| format!("{e:?}"))?;
+    let ms = ms_since(t);
+    let s = mesh.summary;
+    Ok(Run {
+        ms,
+        triangles: mesh.triangles.len(),
+        extra: vec![
+            ("workspace_bytes", s.workspace_bytes as f64),
+            ("vertices", s.vertices as f64),
+            ("duplicates", s.duplicates as f64),
+            ("islet_triangles", s.islet_triangles as f64),
+            ("removed", s.removed as f64),
+        ],
+    })
+}
+
+/// Buffers for the no-alloc path, allocated (and touched) once, outside the timing.
+pub struct IntoBuffers {
+    pub workspace: Vec<u32>,
+    pub out: Vec<[u32; 3]>,
+}
+
+impl IntoBuffers {
+    pub fn new(inp: &IsletsInput) -> Result<Self, String> {
+        let input = inp.input();
+        let words = islets::workspace_words(input.points.len(), input.segment_entries()).map_err(|e| format!("{e:?}"))?;
+        // vec![1; n] writes every page, so no page fault is left for the timed region.
+        Ok(IntoBuffers { workspace: vec![1u32; words], out: vec![[1u32; 3]; islets::max_triangles(input.points.len())] })
+    }
+}
+
+/// `islets::triangulate_into` in a preallocated workspace: no allocation at all.
+pub fn run_islets_into(inp: &IsletsInput, buf: &mut IntoBuffers) -> Result<Run, String> {
+    let input = inp.input();
+    let opts = islets::Options::default();
+    let t = Instant::now();
+    let out = islets::Output { triangles: &mut buf.out, regions: None, depths: None };
+    let s = islets::triangulate_into(&input, &opts, &mut buf.workspace, out, &mut islets::Quiet)
+        .map_err(|e| format!("{e:?}"))?;
+    let ms = ms_since(t);
+    Ok(Run { ms, triangles: s.triangles, extra: vec![("workspace_bytes", s.workspace_bytes as f64)] })
+}
+
+/// spade's `ConstrainedDelaunayTriangulation::bulk_load_cdt`, then a nesting-parity flood
+/// over its faces (spade has no domain marking of its own): from the convex hull, every
+/// constraint edge crossed flips inside/outside; odd faces are the domain.
+pub fn run_spade(b: &BenchInput) -> Result<Run, String> {
+    use spade::handles::{FixedFaceHandle, InnerTag};
+    use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
+    let verts: Vec<Point2<f64>> = b.points.iter().map(|p| Point2::new(p[0], p[1])).collect();
+    let edges = b.segments();
+    let t = Instant::now();
+    let cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::bulk_load_cdt(verts, edges)
+        .map_err(|e| format!("{e:?}"))?;
+    let count = if cdt.num_constraints() == 0 {
+        cdt.num_inner_faces()
+    } else {
+        let mut level = vec![u32::MAX; cdt.num_all_faces()];
+        let mut stack: Vec<FixedFaceHandle<InnerTag>> = Vec::new();
+        for e in cdt.convex_hull() {
+            let e = if e.face().is_outer() { e.rev() } else { e };
+            if let Some(f) = e.face().as_inner() {
+                let f = f.fix();
+                if level[f.index()] == u32::MAX {
+                    level[f.index()] = e.is_constraint_edge() as u32;
+                    stack.push(f);
+                }
+            }
+        }
+        let mut odd = 0;
+        while let Some(f) = stack.pop() {
+            let l = level[f.index()];
+            odd += (l & 1) as usize;
+            for e in cdt.face(f).adjacent_edges() {
+                if let Some(n) = e.rev().face().as_inner() {
+                    let n = n.fix();
+                    if level[n.index()] == u32::MAX {
+                        level[n.index()] = l + e.is_constraint_edge() as u32;
+                        stack.push(n);
+                    }
+                }
+            }
+        }
+        odd
+    };
+    let ms = ms_since(t);
+    drop(cdt);
+    Ok(Run { ms, triangles: count, extra: vec![] })
+}
+
+/// The `cdt` crate (Formlabs): `triangulate_with_edges`, which removes the triangles
+/// outside the rings and inside holes by its own odd-even flood.
+pub fn run_cdt(b: &BenchInput) -> Result<Run, String> {
+    let pts: Vec<(f64, f64)> = b.points.iter().map(|p| (p[0], p[1])).collect();
+    let edges: Vec<(usize, usize)> = b.segments().iter().map(|s| (s[0], s[1])).collect();
+    let t = Instant::now();
+    let r = std::panic::catch_unwind(|| {
+        if edges.is_empty() {
+            cdt::triangulate_points(&pts)
+        } else {
+            cdt::triangulate_with_edges(&pts, &edges)
+        }
+    });
+    let ms = ms_since(t);
+    match r {
+        Ok(Ok(tris)) => Ok(Run { ms, triangles: tris.len(), extra: vec![] }),
+        Ok(Err(e)) => Err(format!("{e:?}")),
+        Err(_) => Err("panic".into()),
+    }
+}
