@@ -1,0 +1,227 @@
+//! The firmware path: sizes up front, then one triangulation entirely in caller memory.
+//! Nothing here calls the allocator (`c_tests/test_no_malloc.c` proves it).
+
+use core::ffi::c_void;
+
+use islets::{Output, Quiet, Summary};
+
+use crate::detail::{islets_error_detail, Failure};
+use crate::input::{self, islets_input, islets_options, no_overlap, out_ptr, Span};
+use crate::status::islets_status::{self, *};
+
+/// Most points one triangulation accepts (`islets_workspace_size` and the triangulate
+/// calls fail with `ISLETS_TOO_MANY_POINTS` above it).
+pub const ISLETS_MAX_POINTS: usize = (1 << 30) / 6 - 1;
+// A literal, so that cbindgen can print it; it must follow the core.
+const _: () = assert!(ISLETS_MAX_POINTS == islets::MAX_POINTS);
+
+/// Counts from one triangulation. Output only, owned by the caller.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct islets_summary {
+    /// Input points.
+    pub points: usize,
+    /// Distinct points in the triangulation.
+    pub vertices: usize,
+    /// Points merged into an equal earlier point (triangles use the first one).
+    pub duplicates: usize,
+    /// Triangles written.
+    pub triangles: usize,
+    /// Triangles of the convex hull removed (outside the rings, or in islets).
+    pub removed: usize,
+    /// Triangles inside islets (removed, or kept with a region id).
+    pub islet_triangles: usize,
+    /// Constraint edges in the mesh (after splitting at points lying on them).
+    pub constraint_edges: usize,
+    /// Times a constraint segment was split at a point lying on it.
+    pub splits: usize,
+    /// Rings.
+    pub rings: usize,
+    /// Workspace bytes used.
+    pub workspace_bytes: usize,
+}
+
+impl From<Summary> for islets_summary {
+    fn from(s: Summary) -> Self {
+        islets_summary {
+            points: s.points,
+            vertices: s.vertices,
+            duplicates: s.duplicates,
+            triangles: s.triangles,
+            removed: s.removed,
+            islet_triangles: s.islet_triangles,
+            constraint_edges: s.constraint_edges,
+            splits: s.splits,
+            rings: s.rings,
+            workspace_bytes: s.workspace_bytes,
+        }
+    }
+}
+
+/// Computes the exact workspace size in bytes for `n_points` points and
+/// `n_segment_entries` polyline vertex entries (`n_ring_indices + n_breakline_indices`
+/// of the input).
+///
+/// # Returns
+/// `ISLETS_OK` and `*out_bytes` set; `ISLETS_NULL_ARGUMENT` or `ISLETS_MISALIGNED` for a
+/// bad `out_bytes`; `ISLETS_TOO_MANY_POINTS` above `ISLETS_MAX_POINTS`;
+/// `ISLETS_CAPACITY_EXCEEDED` when the size overflows. `*out_bytes` is written only on
+/// success.
+///
+/// # Safety
+/// `out_bytes` must be NULL or valid for writing one `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn islets_workspace_size(
+    n_points: usize,
+    n_segment_entries: usize,
+    out_bytes: *mut usize,
+) -> islets_status {
+    crate::status_of(crate::run(|| {
+        out_ptr(out_bytes, c"out_bytes")?;
+        let bytes = islets::workspace_size(n_points, n_segment_entries)
+            .map_err(|e| Failure::from_error(&e))?;
+        // SAFETY: checked non-NULL and aligned; the caller guarantees it is writable.
+        unsafe { out_bytes.write(bytes) };
+        Ok(())
+    }))
+}
+
+/// Computes a triangle capacity that always suffices for `n_points` points (`2n - 5`
+/// for `n >= 3`, at least 1), for the output arrays of `islets_triangulate_into`.
+///
+/// # Returns
+/// `ISLETS_OK` and `*out_triangles` set; `ISLETS_NULL_ARGUMENT` or `ISLETS_MISALIGNED`
+/// for a bad `out_triangles`; `ISLETS_TOO_MANY_POINTS` above `ISLETS_MAX_POINTS`.
+///
+/// # Safety
+/// `out_triangles` must be NULL or valid for writing one `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn islets_max_triangles(
+    n_points: usize,
+    out_triangles: *mut usize,
+) -> islets_status {
+    crate::status_of(crate::run(|| {
+        out_ptr(out_triangles, c"out_triangles")?;
+        if n_points > islets::MAX_POINTS {
+            return Err(Failure::from_error(&islets::Error::TooManyPoints {
+                count: n_points,
+                max: islets::MAX_POINTS,
+            }));
+        }
+        // SAFETY: checked non-NULL and aligned; the caller guarantees it is writable.
+        unsafe { out_triangles.write(islets::max_triangles(n_points)) };
+        Ok(())
+    }))
+}
+
+/// Triangulates `input` entirely in caller memory, without calling the allocator.
+///
+/// Phases: check every argument (NULL, alignment, overlap, options); zero the workspace
+/// and the output arrays; run the core's `triangulate_into`; write `*out_summary`.
+///
+/// * `workspace`, `workspace_bytes`: scratch memory of at least
+///   `islets_workspace_size(n_points, n_ring_indices + n_breakline_indices)` bytes,
+///   4-byte aligned, owned by the caller; its content after the call is meaningless.
+///   NULL/0 is allowed and fails with `ISLETS_WORKSPACE_TOO_SMALL`, `detail->needed`
+///   giving the size.
+/// * `triangles`, `triangles_cap`: the output triangles, counter-clockwise, by input
+///   point index (a duplicate point is replaced by its first occurrence). An array of
+///   `islets_max_triangles(n_points)` always suffices; with NULL/0 the call fails with
+///   `ISLETS_OUTPUT_TOO_SMALL` and `detail->needed` is the exact count.
+/// * `regions`, `regions_cap` (optional, NULL/0 for none): per triangle, 0 for land and
+///   `k + 1` inside islet ring `k` (hole seed `k` with `ISLETS_DOMAIN_HOLE_SEEDS`).
+/// * `depths`, `depths_cap` (optional, NULL/0 for none): per triangle, the nesting depth
+///   of its region (0 for the outermost land, 1 for an islet, 2 for an island in it...).
+/// * `out_summary`: required, receives the counts (`out_summary->triangles` is the number
+///   of triangles written).
+/// * `out_detail`: optional, filled on failure.
+///
+/// # Returns
+/// `ISLETS_OK`, or a 1xx status for a bad argument, a 2xx status for an invalid input,
+/// `ISLETS_WORKSPACE_TOO_SMALL` / `ISLETS_OUTPUT_TOO_SMALL` / `ISLETS_CAPACITY_EXCEEDED`,
+/// or `ISLETS_PANIC`. On failure `*out_summary` is untouched but the output arrays and
+/// the workspace may have been written (their content is then unspecified).
+///
+/// # Safety
+/// `input` must be NULL or point to an `islets_input` whose arrays are valid for their
+/// lengths; `options` NULL or valid; each output array NULL or valid for writes of its
+/// capacity in elements (`3 * triangles_cap` `uint32_t` for `triangles`); `workspace`
+/// NULL or valid for writes of `workspace_bytes` bytes; no output array or the
+/// workspace may overlap another buffer (this is checked) or be used by another thread
+/// during the call; `out_summary` and `out_detail` NULL or valid for one write.
+#[no_mangle]
+pub unsafe extern "C" fn islets_triangulate_into(
+    input: *const islets_input,
+    options: *const islets_options,
+    workspace: *mut c_void,
+    workspace_bytes: usize,
+    triangles: *mut [u32; 3],
+    triangles_cap: usize,
+    regions: *mut u32,
+    regions_cap: usize,
+    depths: *mut u32,
+    depths_cap: usize,
+    out_summary: *mut islets_summary,
+    out_detail: *mut islets_error_detail,
+) -> islets_status {
+    let result = crate::run(|| {
+        // SAFETY: `input` is NULL or valid (caller contract).
+        let Some(c_input) = (unsafe { input::struct_in(input, c"input")? }) else {
+            return Err(Failure::argument(ISLETS_NULL_ARGUMENT, c"input", "is NULL"));
+        };
+        // SAFETY: `options` is NULL or valid (caller contract).
+        let opts = input::options(unsafe { input::struct_in(options, c"options")? })?;
+        out_ptr(out_summary, c"out_summary")?;
+        // SAFETY: the arrays of `c_input` are valid for their lengths.
+        let borrowed = unsafe { input::input(c_input)? };
+        let ws_words = workspace_bytes / 4;
+        // The workspace is typed `u32`: check alignment 4 before anything is zeroed.
+        if ws_words > 0 && !(workspace as usize).is_multiple_of(4) {
+            return Err(Failure::argument(
+                ISLETS_MISALIGNED,
+                c"workspace",
+                "is not aligned to 4 bytes",
+            ));
+        }
+        let plan = [
+            span_of(workspace.cast::<u32>(), ws_words, c"workspace"),
+            span_of(triangles, triangles_cap, c"triangles"),
+            span_of(regions, regions_cap, c"regions"),
+            span_of(depths, depths_cap, c"depths"),
+        ];
+        no_overlap(&plan, &borrowed.spans)?;
+        // SAFETY: the caller guarantees each buffer is writable for its capacity;
+        // `u32` and `[u32; 3]` are valid when zeroed; the buffers do not overlap each
+        // other or the inputs (checked above), so the `&mut` slices are exclusive.
+        let (ws, tri, reg, dep) = unsafe {
+            (
+                input::slice_out(workspace.cast::<u32>(), ws_words, c"workspace")?,
+                input::slice_out(triangles, triangles_cap, c"triangles")?,
+                input::slice_out(regions, regions_cap, c"regions")?,
+                input::slice_out(depths, depths_cap, c"depths")?,
+            )
+        };
+        let out = Output {
+            triangles: tri,
+            regions: (!regions.is_null() || regions_cap > 0).then_some(reg),
+            depths: (!depths.is_null() || depths_cap > 0).then_some(dep),
+        };
+        let summary = islets::triangulate_into(&borrowed.input, &opts, ws, out, &mut Quiet)
+            .map_err(|e| Failure::from_error(&e))?;
+        // SAFETY: checked non-NULL and aligned; the caller guarantees it is writable.
+        unsafe { out_summary.write(summary.into()) };
+        Ok(())
+    });
+    // SAFETY: `out_detail` is NULL or writable (caller contract).
+    unsafe { crate::finish(out_detail, result) }
+}
+
+/// The byte span a buffer would cover, for the overlap check (before any slice exists).
+fn span_of<T>(ptr: *mut T, len: usize, name: &'static core::ffi::CStr) -> Span {
+    Span {
+        start: ptr as usize,
+        bytes: len.saturating_mul(core::mem::size_of::<T>()),
+        name,
+    }
+}

@@ -1,0 +1,241 @@
+//! The desktop path: an opaque `islets_mesh` handle owning its arrays.
+//!
+//! Memory is reserved with `try_reserve_exact`, so running out of memory is
+//! `ISLETS_OUT_OF_MEMORY`, never an abort; every error path drops what it reserved.
+
+use islets::{Output, Quiet};
+
+use crate::detail::{islets_error_detail, Failure};
+use crate::firmware::islets_summary;
+use crate::input::{self, islets_input, islets_options, out_ptr};
+use crate::status::islets_status::{self, *};
+
+/// A triangulation owned by the library: triangles, region ids, depths and counts.
+/// Opaque: created by `islets_triangulate`, read through the `islets_mesh_*` accessors,
+/// released by `islets_mesh_free`. It keeps no pointer into the caller's input.
+#[allow(non_camel_case_types)]
+pub struct islets_mesh {
+    triangles: Vec<[u32; 3]>,
+    regions: Vec<u32>,
+    depths: Vec<u32>,
+    summary: islets_summary,
+}
+
+/// A zeroed `Vec` of `len` elements, or `ISLETS_OUT_OF_MEMORY`.
+fn zeroed<T: Copy + Default>(len: usize) -> Result<Vec<T>, Failure> {
+    let mut v = Vec::new();
+    if v.try_reserve_exact(len).is_err() {
+        let mut f = Failure::new(ISLETS_OUT_OF_MEMORY);
+        let bytes = len.saturating_mul(core::mem::size_of::<T>());
+        f.detail.needed = bytes;
+        f.message(format_args!("could not allocate {bytes} bytes"));
+        return Err(f);
+    }
+    v.resize(len, T::default());
+    Ok(v)
+}
+
+/// Triangulates `input` into a new mesh owned by the library (the desktop path: it
+/// allocates the workspace and the arrays itself and frees the workspace before
+/// returning). Region ids and depths are always computed: see `islets_mesh_regions`.
+///
+/// * `input`: required; `options`: NULL for the defaults;
+/// * `out_mesh`: required; on success `*out_mesh` receives the new mesh, which the
+///   caller owns and must release with `islets_mesh_free`; on failure it is untouched
+///   and nothing stays allocated;
+/// * `out_detail`: optional, filled on failure.
+///
+/// # Returns
+/// `ISLETS_OK`, or the status of the failure (as `islets_triangulate_into`, plus
+/// `ISLETS_OUT_OF_MEMORY`).
+///
+/// # Safety
+/// `input` must be NULL or point to an `islets_input` whose arrays are valid for their
+/// lengths; `options` NULL or valid; `out_mesh` and `out_detail` NULL or valid for one
+/// write.
+#[no_mangle]
+pub unsafe extern "C" fn islets_triangulate(
+    input: *const islets_input,
+    options: *const islets_options,
+    out_mesh: *mut *mut islets_mesh,
+    out_detail: *mut islets_error_detail,
+) -> islets_status {
+    let result = crate::run(|| {
+        // SAFETY: `input` is NULL or valid (caller contract).
+        let Some(c_input) = (unsafe { input::struct_in(input, c"input")? }) else {
+            return Err(Failure::argument(ISLETS_NULL_ARGUMENT, c"input", "is NULL"));
+        };
+        // SAFETY: `options` is NULL or valid (caller contract).
+        let opts = input::options(unsafe { input::struct_in(options, c"options")? })?;
+        out_ptr(out_mesh, c"out_mesh")?;
+        // SAFETY: the arrays of `c_input` are valid for their lengths.
+        let borrowed = unsafe { input::input(c_input)? };
+        let n = borrowed.input.points.len();
+        let words = islets::workspace_words(n, borrowed.input.segment_entries())
+            .map_err(|e| Failure::from_error(&e))?;
+        let cap = islets::max_triangles(n);
+        let mut workspace = zeroed::<u32>(words)?;
+        let mut triangles = zeroed::<[u32; 3]>(cap)?;
+        let mut regions = zeroed::<u32>(cap)?;
+        let mut depths = zeroed::<u32>(cap)?;
+        let out = Output {
+            triangles: &mut triangles,
+            regions: Some(&mut regions),
+            depths: Some(&mut depths),
+        };
+        let summary =
+            islets::triangulate_into(&borrowed.input, &opts, &mut workspace, out, &mut Quiet)
+                .map_err(|e| Failure::from_error(&e))?;
+        drop(workspace);
+        let t = summary.triangles;
+        triangles.truncate(t);
+        regions.truncate(t);
+        depths.truncate(t);
+        triangles.shrink_to_fit();
+        regions.shrink_to_fit();
+        depths.shrink_to_fit();
+        let mesh = Box::new(islets_mesh {
+            triangles,
+            regions,
+            depths,
+            summary: summary.into(),
+        });
+        // SAFETY: checked non-NULL and aligned; the caller guarantees it is writable.
+        unsafe { out_mesh.write(Box::into_raw(mesh)) };
+        Ok(())
+    });
+    // SAFETY: `out_detail` is NULL or writable (caller contract).
+    unsafe { crate::finish(out_detail, result) }
+}
+
+/// Borrows a mesh handle.
+///
+/// # Safety
+/// `mesh` must be NULL or a live pointer returned by `islets_triangulate`.
+unsafe fn borrow<'a>(mesh: *const islets_mesh) -> Option<&'a islets_mesh> {
+    if mesh.is_null() || !mesh.is_aligned() {
+        return None;
+    }
+    // SAFETY: non-NULL; the caller guarantees it came from `islets_triangulate` and has
+    // not been freed, so it points to a live `islets_mesh`.
+    Some(unsafe { &*mesh })
+}
+
+/// Returns the number of triangles of `mesh`.
+///
+/// # Returns
+/// The count, or 0 when `mesh` is NULL.
+///
+/// # Safety
+/// `mesh` must be NULL or a live mesh from `islets_triangulate`.
+#[no_mangle]
+pub unsafe extern "C" fn islets_mesh_triangle_count(mesh: *const islets_mesh) -> usize {
+    crate::quiet(0, || {
+        // SAFETY: caller contract.
+        let m = unsafe { borrow(mesh) };
+        m.map_or(0, |m| m.triangles.len())
+    })
+}
+
+/// Returns the triangles of `mesh`: `3 * islets_mesh_triangle_count(mesh)` vertex
+/// indices, three per triangle, counter-clockwise, by input point index.
+///
+/// # Returns
+/// A pointer owned by the mesh, valid until `islets_mesh_free(mesh)`; NULL when `mesh`
+/// is NULL or has no triangle.
+///
+/// # Safety
+/// `mesh` must be NULL or a live mesh from `islets_triangulate`.
+#[no_mangle]
+pub unsafe extern "C" fn islets_mesh_triangles(mesh: *const islets_mesh) -> *const u32 {
+    crate::quiet(core::ptr::null(), || {
+        // SAFETY: caller contract.
+        let m = unsafe { borrow(mesh) };
+        m.filter(|m| !m.triangles.is_empty())
+            .map_or(core::ptr::null(), |m| m.triangles.as_ptr().cast::<u32>())
+    })
+}
+
+/// Returns the region id of each triangle of `mesh`: 0 for land, `k + 1` for a
+/// triangle inside islet ring `k` (hole seed `k` with `ISLETS_DOMAIN_HOLE_SEEDS`); only
+/// islet triangles kept with `keep_islets = 1` have a non-zero id.
+///
+/// # Returns
+/// `islets_mesh_triangle_count(mesh)` values owned by the mesh, valid until
+/// `islets_mesh_free(mesh)`; NULL when `mesh` is NULL or has no triangle.
+///
+/// # Safety
+/// `mesh` must be NULL or a live mesh from `islets_triangulate`.
+#[no_mangle]
+pub unsafe extern "C" fn islets_mesh_regions(mesh: *const islets_mesh) -> *const u32 {
+    crate::quiet(core::ptr::null(), || {
+        // SAFETY: caller contract.
+        let m = unsafe { borrow(mesh) };
+        m.filter(|m| !m.regions.is_empty())
+            .map_or(core::ptr::null(), |m| m.regions.as_ptr())
+    })
+}
+
+/// Returns the nesting depth of each triangle's region: 0 for the outermost land, 1 for
+/// an islet, 2 for an island inside an islet, and so on.
+///
+/// # Returns
+/// `islets_mesh_triangle_count(mesh)` values owned by the mesh, valid until
+/// `islets_mesh_free(mesh)`; NULL when `mesh` is NULL or has no triangle.
+///
+/// # Safety
+/// `mesh` must be NULL or a live mesh from `islets_triangulate`.
+#[no_mangle]
+pub unsafe extern "C" fn islets_mesh_depths(mesh: *const islets_mesh) -> *const u32 {
+    crate::quiet(core::ptr::null(), || {
+        // SAFETY: caller contract.
+        let m = unsafe { borrow(mesh) };
+        m.filter(|m| !m.depths.is_empty())
+            .map_or(core::ptr::null(), |m| m.depths.as_ptr())
+    })
+}
+
+/// Copies the counts of `mesh` into `*out_summary`.
+///
+/// # Returns
+/// `ISLETS_OK`; `ISLETS_NULL_ARGUMENT` when `mesh` or `out_summary` is NULL;
+/// `ISLETS_MISALIGNED` for a misaligned pointer. `*out_summary` is written only on
+/// success.
+///
+/// # Safety
+/// `mesh` must be NULL or a live mesh from `islets_triangulate`; `out_summary` NULL or
+/// valid for one write.
+#[no_mangle]
+pub unsafe extern "C" fn islets_mesh_summary(
+    mesh: *const islets_mesh,
+    out_summary: *mut islets_summary,
+) -> islets_status {
+    crate::status_of(crate::run(|| {
+        // SAFETY: caller contract.
+        let Some(m) = (unsafe { borrow(mesh) }) else {
+            return Err(Failure::argument(ISLETS_NULL_ARGUMENT, c"mesh", "is NULL"));
+        };
+        out_ptr(out_summary, c"out_summary")?;
+        // SAFETY: checked non-NULL and aligned; the caller guarantees it is writable.
+        unsafe { out_summary.write(m.summary) };
+        Ok(())
+    }))
+}
+
+/// Releases `mesh` and every array it owns. `islets_mesh_free(NULL)` does nothing.
+///
+/// # Safety
+/// `mesh` must be NULL or a live mesh from `islets_triangulate`, not used again after
+/// this call (pointers from the accessors become dangling).
+#[no_mangle]
+pub unsafe extern "C" fn islets_mesh_free(mesh: *mut islets_mesh) {
+    if mesh.is_null() {
+        return;
+    }
+    // Dropping Vecs of integers cannot panic; the guard is there for the rule.
+    crate::quiet((), || {
+        // SAFETY: the caller guarantees `mesh` came from `Box::into_raw` in
+        // `islets_triangulate` and is freed only once.
+        drop(unsafe { Box::from_raw(mesh) });
+    })
+}
