@@ -1,0 +1,850 @@
+/*
+ * test_api.c: C99 tests of every entry point of libislets, every status code that an
+ * input can produce, and every NULL argument. Built -std=c99 -Wall -Wextra -Werror
+ * -pedantic, run once under ASan/UBSan and once under valgrind (run.sh).
+ *
+ * Prints one line per failed check and a final "N passed, N failed"; exits 1 on failure.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "islets.h"
+
+static int passed, failed;
+
+#define CHECK(cond)                                                                 \
+    do {                                                                            \
+        if (cond) {                                                                 \
+            passed++;                                                               \
+        } else {                                                                    \
+            failed++;                                                               \
+            printf("FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond);                  \
+        }                                                                           \
+    } while (0)
+
+#define CHECK_STATUS(call, want)                                                    \
+    do {                                                                            \
+        islets_status got_ = (call);                                                \
+        if (got_ == (islets_status)(want)) {                                        \
+            passed++;                                                               \
+        } else {                                                                    \
+            failed++;                                                               \
+            printf("FAIL %s:%d: %s returned %u (%s), expected %s\n", __FILE__,      \
+                   __LINE__, #call, (unsigned)got_, islets_status_str(got_), #want); \
+        }                                                                           \
+    } while (0)
+
+/* A 4x4 square of land with a 2x2 lake: 10 triangles in the hull, 8 kept. */
+static const double SQUARE_XY[] = {0, 0, 4, 0, 4, 4, 0, 4, 1, 1, 3, 1, 3, 3, 1, 3};
+static const uint32_t SQUARE_RING_INDICES[] = {0, 1, 2, 3, 4, 5, 6, 7};
+static const uint32_t SQUARE_RING_STARTS[] = {0, 4, 8};
+
+static islets_input square_input(void) {
+    islets_input in;
+    memset(&in, 0, sizeof in);
+    in.points_xy = SQUARE_XY;
+    in.n_points = 8;
+    in.ring_indices = SQUARE_RING_INDICES;
+    in.n_ring_indices = 8;
+    in.ring_starts = SQUARE_RING_STARTS;
+    in.n_ring_starts = 3;
+    return in;
+}
+
+static islets_input points_input(const double *xy, size_t n) {
+    islets_input in;
+    memset(&in, 0, sizeof in);
+    in.points_xy = xy;
+    in.n_points = n;
+    return in;
+}
+
+static void fill_detail(islets_error_detail *d) { memset(d, 0xAB, sizeof *d); }
+
+static int detail_untouched(const islets_error_detail *d) {
+    const unsigned char *b = (const unsigned char *)d;
+    size_t i;
+    for (i = 0; i < sizeof *d; i++) {
+        if (b[i] != 0xAB) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Runs the handle API on `in` and expects `want`; on failure *out_mesh must stay as it
+ * was and the detail must carry the same status. Returns the detail. */
+static islets_error_detail expect_failure(const islets_input *in, const islets_options *opt,
+                                          islets_status want, int line) {
+    islets_error_detail d;
+    islets_mesh *sentinel = (islets_mesh *)&d; /* any non-NULL value, never dereferenced */
+    islets_mesh *mesh = sentinel;
+    islets_status s;
+    fill_detail(&d);
+    s = islets_triangulate(in, opt, &mesh, &d);
+    if (s != want) {
+        failed++;
+        printf("FAIL line %d: status %u (%s: %s), expected %u\n", line, (unsigned)s,
+               islets_status_str(s), s == ISLETS_OK ? "" : d.message, (unsigned)want);
+    } else {
+        passed++;
+    }
+    CHECK(mesh == sentinel);
+    CHECK(d.status == (uint32_t)want);
+    CHECK(strlen(d.message) > 0 && strlen(d.message) < ISLETS_MESSAGE_BYTES);
+    if (s == ISLETS_OK && mesh != sentinel) {
+        islets_mesh_free(mesh);
+    }
+    return d;
+}
+
+/* Canonical form of a triangle list: each rotated to put its smallest vertex first,
+ * then sorted. */
+static int cmp_tri(const void *a, const void *b) {
+    const uint32_t *x = (const uint32_t *)a, *y = (const uint32_t *)b;
+    int k;
+    for (k = 0; k < 3; k++) {
+        if (x[k] != y[k]) {
+            return x[k] < y[k] ? -1 : 1;
+        }
+    }
+    return 0;
+}
+
+static void canonical(uint32_t *t, size_t n) {
+    size_t i;
+    for (i = 0; i < n; i++) {
+        uint32_t *v = t + 3 * i;
+        while (v[0] > v[1] || v[0] > v[2]) {
+            uint32_t a = v[0];
+            v[0] = v[1];
+            v[1] = v[2];
+            v[2] = a;
+        }
+    }
+    qsort(t, n, 3 * sizeof(uint32_t), cmp_tri);
+}
+
+static void test_version_and_status_strings(void) {
+    char want[64];
+    static const uint32_t all[] = {
+        ISLETS_OK, ISLETS_NULL_ARGUMENT, ISLETS_MISALIGNED, ISLETS_BAD_ARGUMENT,
+        ISLETS_INVALID_OPTION, ISLETS_TOO_MANY_POINTS, ISLETS_TOO_FEW_POINTS,
+        ISLETS_ALL_COLLINEAR, ISLETS_NON_FINITE_COORDINATE, ISLETS_COORDINATE_OUT_OF_RANGE,
+        ISLETS_BAD_HOLE_SEED, ISLETS_BAD_POLYLINE_STARTS, ISLETS_POINT_INDEX_OUT_OF_RANGE,
+        ISLETS_RING_TOO_SHORT, ISLETS_BREAKLINE_TOO_SHORT, ISLETS_RING_DEGENERATE,
+        ISLETS_RING_SELF_TOUCHING, ISLETS_CONSTRAINTS_CROSS, ISLETS_CONSTRAINTS_OVERLAP,
+        ISLETS_RINGS_CROSS, ISLETS_WORKSPACE_TOO_SMALL, ISLETS_OUTPUT_TOO_SMALL,
+        ISLETS_CAPACITY_EXCEEDED, ISLETS_INVALID_VERTEX, ISLETS_INVALID_ORIENTATION,
+        ISLETS_INVALID_EDGE_USED_TWICE, ISLETS_INVALID_NOT_DELAUNAY,
+        ISLETS_INVALID_MISSING_RING_EDGE, ISLETS_INVALID_MISSING_BREAKLINE,
+        ISLETS_INVALID_STRAY_BOUNDARY, ISLETS_INVALID_HULL_NOT_COVERED, ISLETS_PANIC,
+        ISLETS_OUT_OF_MEMORY, ISLETS_UNKNOWN_ERROR};
+    size_t n = sizeof all / sizeof all[0], i, j;
+    const char *unknown = islets_status_str(123456u);
+
+    sprintf(want, "%d.%d.%d", ISLETS_VERSION_MAJOR, ISLETS_VERSION_MINOR, ISLETS_VERSION_PATCH);
+    CHECK(islets_version() != NULL && strcmp(islets_version(), want) == 0);
+
+    CHECK(unknown != NULL && strcmp(unknown, "unknown status value") == 0);
+    CHECK(islets_status_str(1u) == unknown && islets_status_str(UINT32_MAX) == unknown);
+    CHECK(strcmp(islets_status_str(ISLETS_OK), "success") == 0);
+    /* Never renumbered: a few spot checks of the ABI numbers. */
+    CHECK(ISLETS_OK == 0 && ISLETS_NULL_ARGUMENT == 100 && ISLETS_TOO_MANY_POINTS == 200);
+    CHECK(ISLETS_WORKSPACE_TOO_SMALL == 300 && ISLETS_INVALID_VERTEX == 400);
+    CHECK(ISLETS_PANIC == 900 && ISLETS_UNKNOWN_ERROR == 999);
+    for (i = 0; i < n; i++) {
+        const char *s = islets_status_str(all[i]);
+        CHECK(s != NULL && s[0] != '\0' && s != unknown);
+        for (j = 0; j < i; j++) {
+            CHECK(strcmp(s, islets_status_str(all[j])) != 0);
+        }
+    }
+}
+
+static void test_sizes(void) {
+    size_t bytes = 12345, tris = 12345;
+    union {
+        size_t s[3];
+        char c[3 * sizeof(size_t)];
+    } buf;
+
+    CHECK_STATUS(islets_workspace_size(8, 8, &bytes), ISLETS_OK);
+    CHECK(bytes > 0 && bytes % 4 == 0);
+    CHECK_STATUS(islets_workspace_size(8, 8, NULL), ISLETS_NULL_ARGUMENT);
+    CHECK_STATUS(islets_workspace_size(8, 8, (size_t *)(void *)(buf.c + 1)), ISLETS_MISALIGNED);
+    bytes = 777;
+    CHECK_STATUS(islets_workspace_size(ISLETS_MAX_POINTS + 1, 0, &bytes),
+                 ISLETS_TOO_MANY_POINTS);
+    CHECK_STATUS(islets_workspace_size(10, SIZE_MAX, &bytes), ISLETS_CAPACITY_EXCEEDED);
+    CHECK(bytes == 777); /* outputs written only on success */
+    CHECK_STATUS(islets_workspace_size(ISLETS_MAX_POINTS, 0, &bytes), ISLETS_OK);
+    CHECK(bytes > (size_t)ISLETS_MAX_POINTS * 60);
+
+    CHECK_STATUS(islets_max_triangles(8, &tris), ISLETS_OK);
+    CHECK(tris == 11);
+    CHECK_STATUS(islets_max_triangles(0, &tris), ISLETS_OK);
+    CHECK(tris == 1);
+    CHECK_STATUS(islets_max_triangles(8, NULL), ISLETS_NULL_ARGUMENT);
+    CHECK_STATUS(islets_max_triangles(8, (size_t *)(void *)(buf.c + 1)), ISLETS_MISALIGNED);
+    tris = 777;
+    CHECK_STATUS(islets_max_triangles(ISLETS_MAX_POINTS + 1, &tris), ISLETS_TOO_MANY_POINTS);
+    CHECK(tris == 777);
+}
+
+/* Workspace and output arrays for the firmware tests, statically allocated. */
+static uint32_t g_ws[4096];
+static uint32_t g_tris[64][3];
+static uint32_t g_regions[64], g_depths[64];
+
+static void test_firmware_path(void) {
+    islets_input in = square_input();
+    islets_options opt = {ISLETS_DOMAIN_NESTING, 0};
+    islets_summary sum, untouched;
+    islets_error_detail d;
+    size_t ws_bytes = 0, i;
+    union {
+        double d[20];
+        char c[20 * sizeof(double)];
+    } mis;
+    islets_input bad;
+
+    CHECK_STATUS(islets_workspace_size(8, 8, &ws_bytes), ISLETS_OK);
+    CHECK(ws_bytes <= sizeof g_ws);
+
+    fill_detail(&d);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 64,
+                                         g_depths, 64, &sum, &d),
+                 ISLETS_OK);
+    CHECK(detail_untouched(&d)); /* the detail is written only on failure */
+    CHECK(sum.triangles == 8 && sum.removed == 2 && sum.points == 8 && sum.vertices == 8);
+    CHECK(sum.rings == 2 && sum.duplicates == 0 && sum.islet_triangles == 2);
+    CHECK(sum.workspace_bytes == ws_bytes && sum.constraint_edges == 8 && sum.splits == 0);
+    for (i = 0; i < sum.triangles; i++) {
+        CHECK(g_regions[i] == 0 && g_depths[i] == 0);
+        /* no triangle uses only lake vertices */
+        CHECK(!(g_tris[i][0] >= 4 && g_tris[i][1] >= 4 && g_tris[i][2] >= 4));
+    }
+    CHECK_STATUS(islets_validate(&in, &opt, (const uint32_t(*)[3])g_tris, sum.triangles, &d),
+                 ISLETS_OK);
+
+    /* NULL options mean the defaults; regions and depths are optional. */
+    CHECK_STATUS(islets_triangulate_into(&in, NULL, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         &sum, NULL),
+                 ISLETS_OK);
+    CHECK(sum.triangles == 8);
+
+    /* keep_islets: the lake's 2 triangles come back with region 2 (ring 1) and depth 1. */
+    opt.keep_islets = 1;
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 64,
+                                         g_depths, 64, &sum, NULL),
+                 ISLETS_OK);
+    CHECK(sum.triangles == 10 && sum.islet_triangles == 2);
+    {
+        size_t lake = 0;
+        for (i = 0; i < sum.triangles; i++) {
+            if (g_regions[i] != 0) {
+                lake++;
+                CHECK(g_regions[i] == 2 && g_depths[i] == 1);
+            } else {
+                CHECK(g_depths[i] == 0);
+            }
+        }
+        CHECK(lake == 2);
+    }
+    opt.keep_islets = 0;
+
+    /* Size queries through NULL/0. */
+    fill_detail(&d);
+    memset(&untouched, 0x5A, sizeof untouched);
+    sum = untouched;
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, NULL, 0, g_tris, 64, NULL, 0, NULL, 0, &sum,
+                                         &d),
+                 ISLETS_WORKSPACE_TOO_SMALL);
+    CHECK(d.status == ISLETS_WORKSPACE_TOO_SMALL && d.needed == ws_bytes && d.got == 0);
+    CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes - 4, g_tris, 64, NULL, 0, NULL,
+                                         0, &sum, &d),
+                 ISLETS_WORKSPACE_TOO_SMALL);
+    CHECK(d.needed == ws_bytes && d.got == ws_bytes - 4);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, NULL, 0, NULL, 0, NULL, 0,
+                                         &sum, &d),
+                 ISLETS_OUTPUT_TOO_SMALL);
+    CHECK(d.needed == 8 && d.got == 0);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 7, NULL, 0, NULL, 0,
+                                         &sum, &d),
+                 ISLETS_OUTPUT_TOO_SMALL);
+    CHECK(d.needed == 8 && d.got == 7);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 3,
+                                         NULL, 0, &sum, &d),
+                 ISLETS_OUTPUT_TOO_SMALL);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, g_depths,
+                                         5, &sum, &d),
+                 ISLETS_OUTPUT_TOO_SMALL);
+    CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
+
+    /* NULL arguments. */
+    CHECK_STATUS(islets_triangulate_into(NULL, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         &sum, &d),
+                 ISLETS_NULL_ARGUMENT);
+    CHECK(d.argument != NULL && strcmp(d.argument, "input") == 0);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         NULL, &d),
+                 ISLETS_NULL_ARGUMENT);
+    CHECK(strcmp(d.argument, "out_summary") == 0);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, NULL, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         &sum, &d),
+                 ISLETS_NULL_ARGUMENT);
+    CHECK(strcmp(d.argument, "workspace") == 0);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, NULL, 64, NULL, 0, NULL, 0,
+                                         &sum, &d),
+                 ISLETS_NULL_ARGUMENT);
+    CHECK(strcmp(d.argument, "triangles") == 0);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 64, NULL, 0,
+                                         &sum, &d),
+                 ISLETS_NULL_ARGUMENT);
+    CHECK(strcmp(d.argument, "regions") == 0);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 64,
+                                         &sum, &d),
+                 ISLETS_NULL_ARGUMENT);
+    CHECK(strcmp(d.argument, "depths") == 0);
+    {
+        static const char *names[] = {"input->points_xy", "input->ring_indices",
+                                      "input->ring_starts", "input->breakline_indices",
+                                      "input->breakline_starts", "input->hole_seeds_xy"};
+        int k;
+        for (k = 0; k < 6; k++) {
+            bad = square_input();
+            switch (k) {
+            case 0: bad.points_xy = NULL; break;
+            case 1: bad.ring_indices = NULL; break;
+            case 2: bad.ring_starts = NULL; break;
+            case 3: bad.n_breakline_indices = 2; break;
+            case 4: bad.n_breakline_starts = 2; break;
+            default: bad.n_hole_seeds = 1; break;
+            }
+            CHECK_STATUS(islets_triangulate_into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0,
+                                                 NULL, 0, &sum, &d),
+                         ISLETS_NULL_ARGUMENT);
+            CHECK(d.argument != NULL && strcmp(d.argument, names[k]) == 0);
+            CHECK(expect_failure(&bad, NULL, ISLETS_NULL_ARGUMENT, __LINE__).argument != NULL);
+            CHECK_STATUS(islets_validate(&bad, NULL, NULL, 0, &d), ISLETS_NULL_ARGUMENT);
+        }
+    }
+    CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
+
+    /* Misaligned pointers. */
+    memcpy(mis.c + 1, SQUARE_XY, sizeof SQUARE_XY);
+    bad = square_input();
+    bad.points_xy = (const double *)(void *)(mis.c + 1);
+    CHECK_STATUS(islets_triangulate_into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         &sum, &d),
+                 ISLETS_MISALIGNED);
+    CHECK(strcmp(d.argument, "input->points_xy") == 0);
+    bad = square_input();
+    bad.ring_indices = (const uint32_t *)(const void *)((const char *)SQUARE_RING_INDICES + 2);
+    bad.n_ring_indices = 4;
+    CHECK_STATUS(islets_triangulate_into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         &sum, &d),
+                 ISLETS_MISALIGNED);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, (char *)g_ws + 1, ws_bytes, g_tris, 64, NULL,
+                                         0, NULL, 0, &sum, &d),
+                 ISLETS_MISALIGNED);
+    CHECK(strcmp(d.argument, "workspace") == 0);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes,
+                                         (uint32_t(*)[3])(void *)((char *)g_tris + 2), 60, NULL,
+                                         0, NULL, 0, &sum, &d),
+                 ISLETS_MISALIGNED);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         (islets_summary *)(void *)((char *)&mis + 4), &d),
+                 ISLETS_MISALIGNED);
+
+    /* Overlapping buffers. */
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, (uint32_t(*)[3])g_ws, 16,
+                                         NULL, 0, NULL, 0, &sum, &d),
+                 ISLETS_BAD_ARGUMENT);
+    CHECK(strstr(d.message, "overlaps") != NULL);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_tris[0], 64,
+                                         NULL, 0, &sum, &d),
+                 ISLETS_BAD_ARGUMENT);
+    {
+        /* An output on top of the input points. */
+        double pts[32];
+        islets_input alias = square_input();
+        memcpy(pts, SQUARE_XY, sizeof SQUARE_XY);
+        alias.points_xy = pts;
+        CHECK_STATUS(islets_triangulate_into(&alias, &opt, g_ws, ws_bytes, g_tris, 64,
+                                             (uint32_t *)(void *)pts, 8, NULL, 0, &sum, &d),
+                     ISLETS_BAD_ARGUMENT);
+        CHECK(memcmp(pts, SQUARE_XY, sizeof SQUARE_XY) == 0); /* nothing was zeroed */
+    }
+    /* A byte size that overflows the address space. */
+    bad = square_input();
+    bad.n_ring_indices = SIZE_MAX / 2;
+    CHECK_STATUS(islets_triangulate_into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         &sum, &d),
+                 ISLETS_BAD_ARGUMENT);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, SIZE_MAX / 4, NULL, 0,
+                                         NULL, 0, &sum, &d),
+                 ISLETS_BAD_ARGUMENT);
+
+    /* Invalid option values. */
+    opt.domain = 3;
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         &sum, &d),
+                 ISLETS_INVALID_OPTION);
+    CHECK(strcmp(d.argument, "options->domain") == 0);
+    opt.domain = ISLETS_DOMAIN_NESTING;
+    opt.keep_islets = 2;
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         &sum, &d),
+                 ISLETS_INVALID_OPTION);
+    CHECK(strcmp(d.argument, "options->keep_islets") == 0);
+    CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
+
+    /* Too many points: the count is checked before any pointer is used. */
+    bad = points_input(SQUARE_XY, (size_t)ISLETS_MAX_POINTS + 1);
+    CHECK_STATUS(islets_triangulate_into(&bad, NULL, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         &sum, &d),
+                 ISLETS_TOO_MANY_POINTS);
+    CHECK(d.needed == ISLETS_MAX_POINTS && d.got == (size_t)ISLETS_MAX_POINTS + 1);
+}
+
+static void test_handle_path(void) {
+    islets_input in = square_input();
+    islets_options opt = {ISLETS_DOMAIN_NESTING, 0};
+    islets_mesh *mesh = NULL;
+    islets_summary sum;
+    islets_error_detail d;
+    uint32_t fw[64 * 3];
+    size_t ws_bytes = 0, n, i;
+    const uint32_t *tris;
+    union {
+        void *p[2];
+        char c[2 * sizeof(void *)];
+    } mis;
+
+    fill_detail(&d);
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
+    CHECK(mesh != NULL && detail_untouched(&d));
+    n = islets_mesh_triangle_count(mesh);
+    CHECK(n == 8);
+    tris = islets_mesh_triangles(mesh);
+    CHECK(tris != NULL && islets_mesh_regions(mesh) != NULL && islets_mesh_depths(mesh) != NULL);
+    CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
+    CHECK(sum.triangles == n && sum.removed == 2 && sum.rings == 2);
+    CHECK_STATUS(islets_mesh_summary(mesh, NULL), ISLETS_NULL_ARGUMENT);
+    CHECK_STATUS(islets_mesh_summary(mesh, (islets_summary *)(void *)(mis.c + 1)),
+                 ISLETS_MISALIGNED);
+    CHECK_STATUS(islets_validate(&in, &opt, (const uint32_t(*)[3])tris, n, &d), ISLETS_OK);
+
+    /* The same triangles as the firmware path. */
+    CHECK_STATUS(islets_workspace_size(8, 8, &ws_bytes), ISLETS_OK);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         &sum, NULL),
+                 ISLETS_OK);
+    CHECK(sum.triangles == n);
+    if (sum.triangles == n) {
+        memcpy(fw, g_tris, n * 3 * sizeof(uint32_t));
+        {
+            uint32_t *h = (uint32_t *)malloc(n * 3 * sizeof(uint32_t));
+            CHECK(h != NULL);
+            if (h) {
+                memcpy(h, tris, n * 3 * sizeof(uint32_t));
+                canonical(h, n);
+                canonical(fw, n);
+                CHECK(memcmp(h, fw, n * 3 * sizeof(uint32_t)) == 0);
+                free(h);
+            }
+        }
+    }
+    islets_mesh_free(mesh);
+
+    /* NULL handles and out-params. */
+    islets_mesh_free(NULL);
+    CHECK(islets_mesh_triangle_count(NULL) == 0);
+    CHECK(islets_mesh_triangles(NULL) == NULL);
+    CHECK(islets_mesh_regions(NULL) == NULL);
+    CHECK(islets_mesh_depths(NULL) == NULL);
+    CHECK_STATUS(islets_mesh_summary(NULL, &sum), ISLETS_NULL_ARGUMENT);
+    CHECK_STATUS(islets_triangulate(&in, &opt, NULL, &d), ISLETS_NULL_ARGUMENT);
+    CHECK(strcmp(d.argument, "out_mesh") == 0);
+    CHECK_STATUS(islets_triangulate(NULL, &opt, &mesh, &d), ISLETS_NULL_ARGUMENT);
+    CHECK(strcmp(d.argument, "input") == 0);
+    CHECK_STATUS(islets_triangulate(&in, &opt, (islets_mesh **)(void *)(mis.c + 1), NULL),
+                 ISLETS_MISALIGNED);
+    CHECK_STATUS(islets_triangulate(NULL, NULL, NULL, NULL), ISLETS_NULL_ARGUMENT);
+    opt.domain = 7;
+    expect_failure(&in, &opt, ISLETS_INVALID_OPTION, __LINE__);
+    opt.domain = 0;
+    opt.keep_islets = 0xFFFFFFFFu;
+    expect_failure(&in, &opt, ISLETS_INVALID_OPTION, __LINE__);
+
+    /* Keep mode: regions and depths through the accessors. */
+    opt.keep_islets = 1;
+    mesh = NULL;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, NULL), ISLETS_OK);
+    n = islets_mesh_triangle_count(mesh);
+    CHECK(n == 10);
+    {
+        const uint32_t *r = islets_mesh_regions(mesh), *dp = islets_mesh_depths(mesh);
+        size_t lake = 0;
+        for (i = 0; r && dp && i < n; i++) {
+            lake += r[i] == 2;
+            CHECK(dp[i] == (r[i] == 2 ? 1u : 0u));
+        }
+        CHECK(lake == 2);
+    }
+    islets_mesh_free(mesh);
+}
+
+/* An island inside a lake inside land, and the other two domains. */
+static void test_nesting_and_domains(void) {
+    static const double xy[] = {0, 0, 10, 0, 10, 10, 0, 10,   /* land */
+                                2, 2, 8,  2, 8,  8,  2, 8,    /* lake */
+                                4, 4, 6,  4, 6,  6,  4, 6};   /* island */
+    static const uint32_t idx[] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11};
+    static const uint32_t starts[] = {0, 4, 8, 12};
+    static const double seed[] = {3, 5};
+    islets_input in = points_input(xy, 12);
+    islets_options opt = {ISLETS_DOMAIN_NESTING, 1};
+    islets_mesh *mesh = NULL;
+    size_t n, i, by_depth[3] = {0, 0, 0};
+    in.ring_indices = idx;
+    in.n_ring_indices = 12;
+    in.ring_starts = starts;
+    in.n_ring_starts = 4;
+
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, NULL), ISLETS_OK);
+    n = islets_mesh_triangle_count(mesh);
+    CHECK(n == 2 * 12 - 2 - 4); /* every hull triangle is kept */
+    for (i = 0; i < n; i++) {
+        uint32_t dp = islets_mesh_depths(mesh)[i], r = islets_mesh_regions(mesh)[i];
+        CHECK(dp <= 2);
+        if (dp <= 2) {
+            by_depth[dp]++;
+        }
+        CHECK(r == (dp == 1 ? 2u : 0u));
+    }
+    CHECK(by_depth[0] == 8 && by_depth[1] == 8 && by_depth[2] == 2);
+    islets_mesh_free(mesh);
+
+    opt.keep_islets = 0;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, NULL), ISLETS_OK);
+    CHECK(islets_mesh_triangle_count(mesh) == 10);
+    for (i = 0; i < islets_mesh_triangle_count(mesh); i++) {
+        CHECK(islets_mesh_depths(mesh)[i] == 0 || islets_mesh_depths(mesh)[i] == 2);
+    }
+    islets_mesh_free(mesh);
+
+    /* Convex hull domain: the outer square becomes an islet (removed), its inside too. */
+    opt.domain = ISLETS_DOMAIN_CONVEX_HULL;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, NULL), ISLETS_OK);
+    CHECK(islets_mesh_triangle_count(mesh) == 8); /* the lake ring is land at depth 2 */
+    islets_mesh_free(mesh);
+
+    /* Hole seeds: a seed in the lake removes the lake only. */
+    opt.domain = ISLETS_DOMAIN_HOLE_SEEDS;
+    in.hole_seeds_xy = seed;
+    in.n_hole_seeds = 1;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, NULL), ISLETS_OK);
+    CHECK(islets_mesh_triangle_count(mesh) == 10);
+    CHECK_STATUS(islets_validate(&in, &opt, (const uint32_t(*)[3])islets_mesh_triangles(mesh),
+                                 islets_mesh_triangle_count(mesh), NULL),
+                 ISLETS_OK);
+    islets_mesh_free(mesh);
+}
+
+static void test_input_errors(void) {
+    static const double two[] = {0, 0, 1, 1};
+    static const double line[] = {0, 0, 1, 1, 2, 2, 3, 3};
+    static const double sq[] = {0, 0, 2, 2, 0, 2, 2, 0};
+    double pts[8];
+    islets_input in;
+    islets_error_detail d;
+    islets_options seeds = {ISLETS_DOMAIN_HOLE_SEEDS, 0};
+
+    in = points_input(two, 2);
+    d = expect_failure(&in, NULL, ISLETS_TOO_FEW_POINTS, __LINE__);
+    CHECK(d.needed == 3 && d.got == 2);
+    in = points_input(NULL, 0);
+    expect_failure(&in, NULL, ISLETS_TOO_FEW_POINTS, __LINE__);
+    in = points_input(line, 4);
+    expect_failure(&in, NULL, ISLETS_ALL_COLLINEAR, __LINE__);
+
+    memcpy(pts, sq, sizeof pts);
+    pts[5] = NAN;
+    in = points_input(pts, 4);
+    d = expect_failure(&in, NULL, ISLETS_NON_FINITE_COORDINATE, __LINE__);
+    CHECK(d.point == 2);
+    pts[5] = -INFINITY;
+    d = expect_failure(&in, NULL, ISLETS_NON_FINITE_COORDINATE, __LINE__);
+    CHECK(d.point == 2);
+    pts[5] = 2;
+    pts[6] = 1e300;
+    d = expect_failure(&in, NULL, ISLETS_COORDINATE_OUT_OF_RANGE, __LINE__);
+    CHECK(d.point == 3 && d.value == 1e300);
+    pts[6] = 1e-300;
+    d = expect_failure(&in, NULL, ISLETS_COORDINATE_OUT_OF_RANGE, __LINE__);
+    CHECK(d.point == 3);
+    pts[6] = 2;
+
+    {
+        double seed[4] = {1, 1, NAN, 0};
+        in = points_input(sq, 4);
+        in.hole_seeds_xy = seed;
+        in.n_hole_seeds = 2;
+        d = expect_failure(&in, &seeds, ISLETS_BAD_HOLE_SEED, __LINE__);
+        CHECK(d.seed == 1);
+    }
+    {
+        static const uint32_t idx[] = {0, 3, 1, 2};
+        static const uint32_t bad_starts[] = {0, 5};
+        static const uint32_t bad_first[] = {1, 4};
+        static const uint32_t oob[] = {0, 3, 9};
+        static const uint32_t oob_starts[] = {0, 3};
+        static const uint32_t two_idx[] = {0, 3};
+        static const uint32_t two_starts[] = {0, 2};
+        static const uint32_t rep_idx[] = {1, 1};
+        in = points_input(sq, 4);
+        in.ring_indices = idx;
+        in.n_ring_indices = 4;
+        in.ring_starts = bad_starts;
+        in.n_ring_starts = 2;
+        d = expect_failure(&in, NULL, ISLETS_BAD_POLYLINE_STARTS, __LINE__);
+        CHECK(d.first.kind == ISLETS_POLYLINE_RING && d.position == 1);
+        CHECK_STATUS(islets_validate(&in, NULL, NULL, 0, &d), ISLETS_BAD_POLYLINE_STARTS);
+        in.ring_starts = bad_first;
+        d = expect_failure(&in, NULL, ISLETS_BAD_POLYLINE_STARTS, __LINE__);
+        CHECK(d.position == 0);
+        in.ring_starts = NULL;
+        in.n_ring_starts = 0; /* indices without starts */
+        expect_failure(&in, NULL, ISLETS_BAD_POLYLINE_STARTS, __LINE__);
+        in = points_input(sq, 4);
+        in.breakline_indices = idx;
+        in.n_breakline_indices = 4;
+        in.breakline_starts = bad_starts;
+        in.n_breakline_starts = 2;
+        d = expect_failure(&in, NULL, ISLETS_BAD_POLYLINE_STARTS, __LINE__);
+        CHECK(d.first.kind == ISLETS_POLYLINE_BREAKLINE && d.position == 1);
+
+        in = points_input(sq, 4);
+        in.ring_indices = oob;
+        in.n_ring_indices = 3;
+        in.ring_starts = oob_starts;
+        in.n_ring_starts = 2;
+        d = expect_failure(&in, NULL, ISLETS_POINT_INDEX_OUT_OF_RANGE, __LINE__);
+        CHECK(d.first.kind == ISLETS_POLYLINE_RING && d.first.index == 0);
+        CHECK(d.position == 2 && d.point == 9);
+        CHECK_STATUS(islets_validate(&in, NULL, NULL, 0, &d), ISLETS_POINT_INDEX_OUT_OF_RANGE);
+        CHECK(d.point == 9);
+        in.breakline_indices = in.ring_indices;
+        in.n_breakline_indices = 3;
+        in.breakline_starts = oob_starts;
+        in.n_breakline_starts = 2;
+        in.ring_indices = NULL;
+        in.n_ring_indices = 0;
+        in.ring_starts = NULL;
+        in.n_ring_starts = 0;
+        d = expect_failure(&in, NULL, ISLETS_POINT_INDEX_OUT_OF_RANGE, __LINE__);
+        CHECK(d.first.kind == ISLETS_POLYLINE_BREAKLINE);
+
+        in = points_input(sq, 4);
+        in.ring_indices = two_idx;
+        in.n_ring_indices = 2;
+        in.ring_starts = two_starts;
+        in.n_ring_starts = 2;
+        d = expect_failure(&in, NULL, ISLETS_RING_TOO_SHORT, __LINE__);
+        CHECK(d.first.kind == ISLETS_POLYLINE_RING && d.first.index == 0 && d.got == 2);
+
+        in = points_input(sq, 4);
+        in.breakline_indices = rep_idx;
+        in.n_breakline_indices = 2;
+        in.breakline_starts = two_starts;
+        in.n_breakline_starts = 2;
+        d = expect_failure(&in, NULL, ISLETS_BREAKLINE_TOO_SHORT, __LINE__);
+        CHECK(d.first.kind == ISLETS_POLYLINE_BREAKLINE && d.first.index == 0);
+    }
+    {
+        /* A ring of three collinear points. */
+        static const double xy[] = {0, 0, 1, 0, 2, 0, 0, 5};
+        static const uint32_t idx[] = {0, 1, 2};
+        static const uint32_t starts[] = {0, 3};
+        in = points_input(xy, 4);
+        in.ring_indices = idx;
+        in.n_ring_indices = 3;
+        in.ring_starts = starts;
+        in.n_ring_starts = 2;
+        d = expect_failure(&in, NULL, ISLETS_RING_DEGENERATE, __LINE__);
+        CHECK(d.first.kind == ISLETS_POLYLINE_RING && d.first.index == 0);
+    }
+    {
+        /* A bow tie through its centre point 4 twice. */
+        static const double xy[] = {0, 0, 2, 0, 2, 2, 0, 2, 1, 1};
+        static const uint32_t idx[] = {0, 1, 4, 2, 3, 4};
+        static const uint32_t starts[] = {0, 6};
+        in = points_input(xy, 5);
+        in.ring_indices = idx;
+        in.n_ring_indices = 6;
+        in.ring_starts = starts;
+        in.n_ring_starts = 2;
+        d = expect_failure(&in, NULL, ISLETS_RING_SELF_TOUCHING, __LINE__);
+        CHECK(d.first.index == 0 && d.point == 4);
+    }
+    {
+        /* Two breaklines crossing, then one given twice. */
+        static const uint32_t idx[] = {0, 1, 2, 3};
+        static const uint32_t twice[] = {0, 1, 1, 0};
+        static const uint32_t starts[] = {0, 2, 4};
+        in = points_input(sq, 4);
+        in.breakline_indices = idx;
+        in.n_breakline_indices = 4;
+        in.breakline_starts = starts;
+        in.n_breakline_starts = 3;
+        d = expect_failure(&in, NULL, ISLETS_CONSTRAINTS_CROSS, __LINE__);
+        CHECK(d.first.kind == ISLETS_POLYLINE_BREAKLINE && d.second.kind == ISLETS_POLYLINE_BREAKLINE);
+        CHECK(d.first.index + d.second.index == 1 && d.first.edge == 0 && d.second.edge == 0);
+        in.breakline_indices = twice;
+        d = expect_failure(&in, NULL, ISLETS_CONSTRAINTS_OVERLAP, __LINE__);
+        CHECK(d.first.index + d.second.index == 1);
+    }
+    {
+        /* Two rings sharing points 0 and 2 and crossing at both. */
+        static const double xy[] = {0, 0, 2, -1, 4, 0, 2, 1, 5, 0, 5, 4, -1, 4, -1, 0};
+        static const uint32_t idx[] = {0, 1, 2, 3, 0, 2, 4, 5, 6, 7};
+        static const uint32_t starts[] = {0, 4, 10};
+        in = points_input(xy, 8);
+        in.ring_indices = idx;
+        in.n_ring_indices = 10;
+        in.ring_starts = starts;
+        in.n_ring_starts = 3;
+        d = expect_failure(&in, NULL, ISLETS_RINGS_CROSS, __LINE__);
+        CHECK(d.first.kind == ISLETS_POLYLINE_RING && d.second.kind == ISLETS_POLYLINE_RING);
+        CHECK(d.first.index + d.second.index == 1 && (d.point == 0 || d.point == 2));
+    }
+    /* Too many points through the handle API: rejected before the pointer is read. */
+    in = points_input(sq, (size_t)ISLETS_MAX_POINTS + 1);
+    d = expect_failure(&in, NULL, ISLETS_TOO_MANY_POINTS, __LINE__);
+    CHECK(d.got == (size_t)ISLETS_MAX_POINTS + 1);
+}
+
+static void test_validate(void) {
+    islets_input in = square_input();
+    islets_options opt = {ISLETS_DOMAIN_NESTING, 0};
+    islets_error_detail d;
+    islets_mesh *mesh = NULL;
+    uint32_t t[16][3];
+    size_t n, i;
+
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, NULL), ISLETS_OK);
+    n = islets_mesh_triangle_count(mesh);
+    CHECK(n == 8);
+    if (n != 8) {
+        islets_mesh_free(mesh);
+        return;
+    }
+    memcpy(t, islets_mesh_triangles(mesh), n * sizeof t[0]);
+    islets_mesh_free(mesh);
+
+    fill_detail(&d);
+    CHECK_STATUS(islets_validate(&in, &opt, (const uint32_t(*)[3])t, n, &d), ISLETS_OK);
+    CHECK(detail_untouched(&d));
+    CHECK_STATUS(islets_validate(&in, NULL, (const uint32_t(*)[3])t, n, NULL), ISLETS_OK);
+    CHECK_STATUS(islets_validate(NULL, &opt, (const uint32_t(*)[3])t, n, &d),
+                 ISLETS_NULL_ARGUMENT);
+    CHECK_STATUS(islets_validate(&in, &opt, NULL, n, &d), ISLETS_NULL_ARGUMENT);
+    CHECK(strcmp(d.argument, "triangles") == 0);
+    CHECK_STATUS(islets_validate(&in, &opt, (const uint32_t(*)[3])(const void *)((const char *)t + 1), n, &d),
+                 ISLETS_MISALIGNED);
+    opt.domain = 9;
+    CHECK_STATUS(islets_validate(&in, &opt, (const uint32_t(*)[3])t, n, &d), ISLETS_INVALID_OPTION);
+    opt.domain = 0;
+
+    /* Each broken invariant. */
+    {
+        uint32_t b[16][3];
+        memcpy(b, t, sizeof t);
+        b[3][1] = 99;
+        CHECK_STATUS(islets_validate(&in, &opt, (const uint32_t(*)[3])b, n, &d),
+                     ISLETS_INVALID_VERTEX);
+        CHECK(d.triangle == 3);
+
+        memcpy(b, t, sizeof t);
+        i = b[5][1];
+        b[5][1] = b[5][2];
+        b[5][2] = (uint32_t)i;
+        CHECK_STATUS(islets_validate(&in, &opt, (const uint32_t(*)[3])b, n, &d),
+                     ISLETS_INVALID_ORIENTATION);
+        CHECK(d.triangle == 5);
+
+        memcpy(b, t, sizeof t);
+        memcpy(b[n], b[0], sizeof b[0]);
+        CHECK_STATUS(islets_validate(&in, &opt, (const uint32_t(*)[3])b, n + 1, &d),
+                     ISLETS_INVALID_EDGE_USED_TWICE);
+        CHECK(d.from != ISLETS_NO_INDEX && d.to != ISLETS_NO_INDEX);
+
+        /* Without its last triangle, the mesh has a hole: a stray boundary or a missing
+         * ring edge, depending on which triangle is last. Remove one with a ring edge
+         * on the outer square: drop a triangle made only of outer vertices, or the
+         * first triangle with an edge strictly inside. */
+        CHECK_STATUS(islets_validate(&in, &opt, (const uint32_t(*)[3])t, 0, &d),
+                     ISLETS_INVALID_MISSING_RING_EDGE);
+        CHECK(d.first.kind == ISLETS_POLYLINE_RING && d.first.edge != ISLETS_NO_INDEX);
+    }
+    {
+        /* Not Delaunay: a flat kite must use its short diagonal 1-3, not 0-2. */
+        static const double xy[] = {0, 0, 10, -1, 20, 0, 10, 1};
+        static const uint32_t bad[2][3] = {{0, 1, 2}, {0, 2, 3}};
+        static const uint32_t good[2][3] = {{0, 1, 3}, {1, 2, 3}};
+        islets_input k = points_input(xy, 4);
+        CHECK_STATUS(islets_validate(&k, NULL, bad, 2, &d), ISLETS_INVALID_NOT_DELAUNAY);
+        CHECK((d.from == 0 && d.to == 2) || (d.from == 2 && d.to == 0));
+        CHECK_STATUS(islets_validate(&k, NULL, good, 2, &d), ISLETS_OK);
+        /* Only one triangle: its edge 1-3 is a boundary on neither ring nor hull. */
+        CHECK_STATUS(islets_validate(&k, NULL, good, 1, &d), ISLETS_INVALID_STRAY_BOUNDARY);
+        CHECK((d.from == 1 && d.to == 3) || (d.from == 3 && d.to == 1));
+    }
+    {
+        /* A breakline 0-2 through the kite's triangles when the mesh uses 1-3. */
+        static const double xy[] = {0, 0, 10, -5, 20, 0, 10, 5};
+        static const uint32_t mesh13[2][3] = {{0, 1, 3}, {1, 2, 3}};
+        static const uint32_t bl[] = {0, 2};
+        static const uint32_t bl_starts[] = {0, 2};
+        islets_input k = points_input(xy, 4);
+        k.breakline_indices = bl;
+        k.n_breakline_indices = 2;
+        k.breakline_starts = bl_starts;
+        k.n_breakline_starts = 2;
+        CHECK_STATUS(islets_validate(&k, NULL, mesh13, 2, &d), ISLETS_INVALID_MISSING_BREAKLINE);
+        CHECK(d.first.kind == ISLETS_POLYLINE_BREAKLINE && d.first.index == 0 && d.first.edge == 0);
+    }
+    {
+        /* Convex hull domain in keep mode: dropping the lake is not covering the hull. */
+        islets_options keep = {ISLETS_DOMAIN_CONVEX_HULL, 1};
+        static const uint32_t lake_ring_idx[] = {4, 5, 6, 7};
+        static const uint32_t lake_starts[] = {0, 4};
+        islets_input lake = square_input();
+        lake.ring_indices = lake_ring_idx;
+        lake.n_ring_indices = 4;
+        lake.ring_starts = lake_starts;
+        lake.n_ring_starts = 2;
+        CHECK_STATUS(islets_validate(&lake, &keep, (const uint32_t(*)[3])t, n, &d),
+                     ISLETS_INVALID_HULL_NOT_COVERED);
+        CHECK(d.needed == 10 && d.got == 8);
+    }
+}
+
+int main(void) {
+    test_version_and_status_strings();
+    test_sizes();
+    test_firmware_path();
+    test_handle_path();
+    test_nesting_and_domains();
+    test_input_errors();
+    test_validate();
+    printf("%d passed, %d failed\n", passed, failed);
+    return failed == 0 ? 0 : 1;
+}
