@@ -1,0 +1,312 @@
+//! Running the core on a [`Terrain`]: the phase timer and progress bar (an
+//! [`islets::Observer`]), the error message that names file items, and the stats.
+
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use islets::{Domain, Error, Observer, Options, Output, Phase, Polyline, Segment, Summary};
+
+use crate::error::CliError;
+use crate::terrain::Terrain;
+
+/// Output of one triangulation.
+#[derive(Clone, Debug, Default)]
+pub struct Tin {
+    /// Triangles, counter-clockwise, by point index.
+    pub triangles: Vec<[u32; 3]>,
+    /// Region per triangle: 0 land, `k + 1` inside islet ring `k` (hole seed `k`).
+    pub regions: Vec<u32>,
+    /// Nesting depth per triangle.
+    pub depths: Vec<u32>,
+    /// The core's counts.
+    pub summary: Summary,
+    /// Time in each phase.
+    pub timings: Timings,
+}
+
+/// Milliseconds per phase, file I/O excluded.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// Input checks.
+    pub validate_ms: f64,
+    /// Sort and Delaunay triangulation.
+    pub delaunay_ms: f64,
+    /// Constraint insertion.
+    pub constrain_ms: f64,
+    /// Nesting and islet search.
+    pub islets_ms: f64,
+    /// Writing triangles.
+    pub output_ms: f64,
+    /// All of it.
+    pub total_ms: f64,
+}
+
+/// Times the phases and drives an optional progress bar.
+pub struct Watch {
+    start: Instant,
+    marks: Vec<(Phase, Instant)>,
+    bar: Option<ProgressBar>,
+}
+
+impl Watch {
+    /// A watch; with `bar`, a progress bar is drawn on stderr.
+    pub fn new(bar: bool) -> Self {
+        let bar = bar.then(|| {
+            let b = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
+            if let Ok(style) =
+                ProgressStyle::with_template("{spinner} {msg:>10} [{bar:40}] {pos}/{len}")
+            {
+                b.set_style(style.progress_chars("=> "));
+            }
+            b
+        });
+        Watch {
+            start: Instant::now(),
+            marks: Vec::new(),
+            bar,
+        }
+    }
+
+    /// The time of each phase, from the marks so far.
+    pub fn timings(&self) -> Timings {
+        let ms = |d: Duration| d.as_secs_f64() * 1e3;
+        let span = |p: Phase| {
+            let i = self.marks.iter().position(|m| m.0 == p)?;
+            let end = self.marks.get(i + 1).map_or_else(Instant::now, |m| m.1);
+            Some(ms(end - self.marks[i].1))
+        };
+        let end = self
+            .marks
+            .iter()
+            .find(|m| m.0 == Phase::Done)
+            .map_or_else(Instant::now, |m| m.1);
+        Timings {
+            validate_ms: span(Phase::Validate).unwrap_or(0.0),
+            delaunay_ms: span(Phase::Delaunay).unwrap_or(0.0),
+            constrain_ms: span(Phase::Constrain).unwrap_or(0.0),
+            islets_ms: span(Phase::Islets).unwrap_or(0.0),
+            output_ms: span(Phase::Output).unwrap_or(0.0),
+            total_ms: ms(end - self.start),
+        }
+    }
+
+    /// Removes the progress bar.
+    pub fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+impl Observer for Watch {
+    fn phase(&mut self, phase: Phase) {
+        self.marks.push((phase, Instant::now()));
+        if let Some(b) = &self.bar {
+            b.set_message(format!("{phase:?}").to_lowercase());
+            b.set_position(0);
+        }
+    }
+
+    fn progress(&mut self, done: usize, total: usize) {
+        if let Some(b) = &self.bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+        }
+    }
+}
+
+/// The domain chosen on the command line.
+pub fn options(convex_hull: bool, hole_seeds: bool, keep_islets: bool) -> Options {
+    Options {
+        domain: if hole_seeds {
+            Domain::HoleSeeds
+        } else if convex_hull {
+            Domain::ConvexHull
+        } else {
+            Domain::Nesting
+        },
+        keep_islets,
+    }
+}
+
+/// Triangulates `t`, asking the core for regions and depths in every mode.
+pub fn triangulate(t: &Terrain, options: &Options, watch: &mut Watch) -> Result<Tin, CliError> {
+    let (rings, breaklines) = t.polyline_sets();
+    let input = t.input(&rings, &breaklines);
+    let n = input.points.len();
+    let result = (|| {
+        if n > islets::MAX_POINTS {
+            return Err(Error::TooManyPoints {
+                count: n,
+                max: islets::MAX_POINTS,
+            });
+        }
+        let words = islets::workspace_words(n, input.segment_entries())?;
+        let mut workspace = vec![0u32; words];
+        let cap = islets::max_triangles(n);
+        let mut triangles = vec![[0u32; 3]; cap];
+        let mut regions = vec![0u32; cap];
+        let mut depths = vec![0u32; cap];
+        let out = Output {
+            triangles: &mut triangles,
+            regions: Some(&mut regions),
+            depths: Some(&mut depths),
+        };
+        let summary = islets::triangulate_into(&input, options, &mut workspace, out, watch)?;
+        triangles.truncate(summary.triangles);
+        regions.truncate(summary.triangles);
+        depths.truncate(summary.triangles);
+        Ok(Tin {
+            triangles,
+            regions,
+            depths,
+            summary,
+            timings: Timings::default(),
+        })
+    })();
+    watch.finish();
+    match result {
+        Ok(mut tin) => {
+            tin.timings = watch.timings();
+            Ok(tin)
+        }
+        Err(e) => Err(explain(t, &e)),
+    }
+}
+
+/// The core's message for `e`, prefixed by the file (and the line of the first item it
+/// names), followed by what the named items are in the file.
+pub fn explain(t: &Terrain, e: &Error) -> CliError {
+    let mut notes: Vec<String> = Vec::new();
+    let mut line = 0;
+    let mut note_line = |l: usize| {
+        if line == 0 && l > 0 {
+            line = l;
+        }
+    };
+    let point = |p: u32, notes: &mut Vec<String>, note_line: &mut dyn FnMut(usize)| {
+        let l = t.lines.get(p as usize).copied().unwrap_or(0);
+        note_line(l);
+        notes.push(if l > 0 {
+            format!("point {p} is vertex {} at line {l}", t.id(p))
+        } else {
+            format!("point {p} is vertex {}", t.id(p))
+        });
+    };
+    let polyline = |pl: Polyline, notes: &mut Vec<String>, note_line: &mut dyn FnMut(usize)| {
+        let o = match pl {
+            Polyline::Ring(k) => t.ring_origin.get(k as usize),
+            Polyline::Breakline(k) => t.breakline_origin.get(k as usize),
+        };
+        if let Some(o) = o {
+            note_line(o.line);
+            notes.push(format!("{pl} is {}", o.label));
+        }
+    };
+    let segment = |s: Segment, notes: &mut Vec<String>, note_line: &mut dyn FnMut(usize)| {
+        let o = match s.polyline {
+            Polyline::Ring(k) => t.ring_origin.get(k as usize),
+            Polyline::Breakline(k) => t.breakline_origin.get(k as usize),
+        };
+        match o.and_then(|o| o.edges.get(s.edge as usize)) {
+            Some(edge) => {
+                note_line(edge.line);
+                notes.push(if edge.line > 0 {
+                    format!("{s} is {} at line {}", edge.label, edge.line)
+                } else {
+                    format!("{s} is {}", edge.label)
+                });
+            }
+            None => {
+                if let Some(o) = o {
+                    note_line(o.line);
+                    notes.push(format!("{} is {}", s.polyline, o.label));
+                }
+            }
+        }
+    };
+    match *e {
+        Error::NonFiniteCoordinate { point: p } | Error::CoordinateOutOfRange { point: p, .. } => {
+            point(p, &mut notes, &mut note_line)
+        }
+        Error::BadHoleSeed { seed } => {
+            if let Some(&l) = t.hole_lines.get(seed as usize) {
+                note_line(l);
+                notes.push(format!("hole seed {seed} is hole {} at line {l}", seed + 1));
+            }
+        }
+        Error::PointIndexOutOfRange { polyline: pl, .. } => {
+            polyline(pl, &mut notes, &mut note_line)
+        }
+        Error::RingTooShort { ring, .. }
+        | Error::RingDegenerate { ring }
+        | Error::BreaklineTooShort { breakline: ring } => {
+            let pl = match *e {
+                Error::BreaklineTooShort { .. } => Polyline::Breakline(ring),
+                _ => Polyline::Ring(ring),
+            };
+            polyline(pl, &mut notes, &mut note_line)
+        }
+        Error::RingSelfTouching { ring, point: p } => {
+            polyline(Polyline::Ring(ring), &mut notes, &mut note_line);
+            point(p, &mut notes, &mut note_line);
+        }
+        Error::ConstraintsCross { first, second } | Error::ConstraintsOverlap { first, second } => {
+            segment(first, &mut notes, &mut note_line);
+            if second != first {
+                segment(second, &mut notes, &mut note_line);
+            }
+        }
+        Error::RingsCross {
+            first,
+            second,
+            point: p,
+        } => {
+            polyline(Polyline::Ring(first), &mut notes, &mut note_line);
+            polyline(Polyline::Ring(second), &mut notes, &mut note_line);
+            point(p, &mut notes, &mut note_line);
+        }
+        _ => {}
+    }
+    let msg = if notes.is_empty() {
+        e.to_string()
+    } else {
+        format!("{e} ({})", notes.join("; "))
+    };
+    if line > 0 {
+        CliError::at(&t.name, line, msg)
+    } else {
+        CliError::file(&t.name, msg)
+    }
+}
+
+/// The `--stats` object.
+pub fn stats_json(t: &Terrain, options: &Options, tin: &Tin) -> serde_json::Value {
+    let s = &tin.summary;
+    let t_ms = &tin.timings;
+    let round = |x: f64| (x * 1000.0).round() / 1000.0;
+    serde_json::json!({
+        "file": t.name,
+        "points": s.points,
+        "vertices": s.vertices,
+        "duplicates": s.duplicates,
+        "rings": s.rings,
+        "breaklines": t.breaklines.len(),
+        "hole_seeds": t.hole_seeds.len(),
+        "dropped_zero_length_segments": t.dropped_segments,
+        "triangles": s.triangles,
+        "removed": s.removed,
+        "islet_triangles": s.islet_triangles,
+        "islet_triangles_removed": if options.keep_islets { 0 } else { s.islet_triangles },
+        "constraint_edges": s.constraint_edges,
+        "splits": s.splits,
+        "workspace_bytes": s.workspace_bytes,
+        "validate_ms": round(t_ms.validate_ms),
+        "delaunay_ms": round(t_ms.delaunay_ms),
+        "constrain_ms": round(t_ms.constrain_ms),
+        "islets_ms": round(t_ms.islets_ms),
+        "output_ms": round(t_ms.output_ms),
+        "total_ms": round(t_ms.total_ms),
+        "min_angle_deg": islets::metrics::min_angle_deg(&t.points, &tin.triangles),
+    })
+}
