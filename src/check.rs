@@ -9,8 +9,8 @@
 //! 3. every edge shared by two triangles that is not on a constraint is locally Delaunay
 //!    (the opposite vertex is not strictly inside the circle);
 //! 4. every ring edge is present as a chain of output edges (split at points lying on it),
-//!    and every breakline piece is either an output edge or runs through no output
-//!    triangle;
+//!    and every breakline piece (and, with hole seeds, every ring piece) is either an
+//!    output edge or runs through no output triangle;
 //! 5. every boundary edge of the output (used by one triangle) lies on a ring or on the
 //!    convex hull;
 //! 6. in `keep_islets` mode, every triangle of the convex hull is present.
@@ -133,7 +133,7 @@ pub fn check(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result
                     }
                 }
                 if !ok {
-                    if ring {
+                    if ring && options.domain != Domain::HoleSeeds {
                         return Err(Violation::MissingRingEdge { ring: k, edge: pos });
                     }
                     // The rest of the breakline must not run through an output triangle.

@@ -128,45 +128,37 @@ pub fn insert(
     Ok((splits, edges))
 }
 
-/// Walks the segment from `a` (entering the triangle of `h = a -> c`) to `b` or to the
-/// first vertex on it, then retriangulates the cavity. Returns the vertex reached.
-fn cavity(
+/// Which side of the segment a cavity boundary edge lies on.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Side {
+    Right,
+    Left,
+}
+
+/// Walks segment `a -> b` from `a`, entering the triangle of `h = a -> c`, up to `b` or
+/// to the first vertex lying on the segment, which it returns. Calls `cross` with every
+/// crossed half-edge (running from the right of the segment to its left) and `boundary`
+/// with every cavity boundary edge: its side, its half-edge inside the cavity, the crossed
+/// triangle it belongs to (`NONE` when that triangle was reported already) and whether it
+/// touches the end of the walk.
+fn walk(
     points: &[[f64; 2]],
-    mesh: &mut Mesh,
-    vinfo: &mut [u32],
-    scratch: &mut [[u32; 2]],
+    mesh: &Mesh,
     a: u32,
     b: u32,
     h: u32,
+    cross: &mut dyn FnMut(u32) -> Result<(), Hit>,
+    boundary: &mut dyn FnMut(Side, u32, u32, bool) -> Result<(), Hit>,
 ) -> Result<u32, Hit> {
     let (pa, pb) = (pt(points, a), pt(points, b));
-    let top = scratch.len();
-    let mut nr = 0usize; // right chain: scratch[0 .. nr]
-    let mut nl = 0usize; // left chain: scratch[top - nl .. top]
-    let push_r = |s: &mut [[u32; 2]], nr: &mut usize, nl: usize, o: u32, t: u32| {
-        if *nr + nl >= top {
-            return Err(Hit::Capacity);
-        }
-        s[*nr] = [o, t];
-        *nr += 1;
-        Ok(())
-    };
-    let push_l = |s: &mut [[u32; 2]], nr: usize, nl: &mut usize, o: u32, t: u32| {
-        if nr + *nl >= top {
-            return Err(Hit::Capacity);
-        }
-        *nl += 1;
-        s[top - *nl] = [o, t];
-        Ok(())
-    };
-    push_r(scratch, &mut nr, nl, mesh.twin(h), tri(h))?;
-    push_l(scratch, nr, &mut nl, mesh.twin(prev(h)), NONE)?;
-    let mut cur = next(h); // crossed: right -> left
-    let end;
+    boundary(Side::Right, h, tri(h), false)?;
+    boundary(Side::Left, prev(h), NONE, false)?;
+    let mut cur = next(h);
     loop {
         if mesh.is_constraint(cur) {
             return Err(Hit::Cross(cur));
         }
+        cross(cur)?;
         let y = mesh.twin(cur); // left -> right, in the next triangle
         let (y1, y2) = (next(y), prev(y));
         let e = mesh.apex(y);
@@ -180,20 +172,91 @@ fn cavity(
         };
         match o {
             Orientation::Collinear => {
-                push_r(scratch, &mut nr, nl, mesh.twin(y1), tri(y))?;
-                push_l(scratch, nr, &mut nl, mesh.twin(y2), NONE)?;
-                end = e;
-                break;
+                boundary(Side::Right, y1, tri(y), true)?;
+                boundary(Side::Left, y2, NONE, true)?;
+                return Ok(e);
             }
             Orientation::Ccw => {
-                push_l(scratch, nr, &mut nl, mesh.twin(y2), tri(y))?;
+                boundary(Side::Left, y2, tri(y), false)?;
                 cur = y1;
             }
             Orientation::Cw => {
-                push_r(scratch, &mut nr, nl, mesh.twin(y1), tri(y))?;
+                boundary(Side::Right, y1, tri(y), false)?;
                 cur = y2;
             }
         }
+    }
+}
+
+/// Flag in `vinfo` marking a vertex already on the current cavity's chains.
+const ON_CHAIN: u32 = 1 << 30;
+
+/// Walks the segment from `a` (entering the triangle of `h = a -> c`) to `b` or to the
+/// first vertex on it, then retriangulates the cavity. Returns the vertex reached. When
+/// the cavity's boundary passes a vertex twice (a dangling edge or a pinch, possible with
+/// long thin triangles), it falls back to [`flip_insert`].
+fn cavity(
+    points: &[[f64; 2]],
+    mesh: &mut Mesh,
+    vinfo: &mut [u32],
+    scratch: &mut [[u32; 2]],
+    a: u32,
+    b: u32,
+    h: u32,
+) -> Result<u32, Hit> {
+    let top = scratch.len();
+    let mut nr = 0usize; // right chain: scratch[0 .. nr]
+    let mut nl = 0usize; // left chain: scratch[top - nl .. top]
+    let mut simple = true;
+    let walked = {
+        let m: &Mesh = mesh;
+        walk(
+            points,
+            m,
+            a,
+            b,
+            h,
+            &mut |_| Ok(()),
+            &mut |side, inside, t, last| {
+                if nr + nl >= top {
+                    return Err(Hit::Capacity);
+                }
+                let o = m.twin(inside);
+                // The chain vertex this edge adds (none for the edge touching the end).
+                let v = match side {
+                    Side::Right => m.org(o),
+                    Side::Left => m.dst(o),
+                };
+                if !last {
+                    if vinfo[v as usize] & ON_CHAIN != 0 {
+                        simple = false;
+                    }
+                    vinfo[v as usize] |= ON_CHAIN;
+                }
+                match side {
+                    Side::Right => {
+                        scratch[nr] = [o, t];
+                        nr += 1;
+                    }
+                    Side::Left => {
+                        nl += 1;
+                        scratch[top - nl] = [o, t];
+                    }
+                }
+                Ok(())
+            },
+        )
+    };
+    // Clear the chain marks whatever happened.
+    for i in (0..nr).chain(top - nl..top) {
+        let o = scratch[i][0];
+        for v in [mesh.org(o), mesh.dst(o)] {
+            vinfo[v as usize] &= !ON_CHAIN;
+        }
+    }
+    let end = walked?;
+    if !simple {
+        return flip_insert(points, mesh, vinfo, scratch, a, b, h);
     }
     // The freed triangles, in chain order.
     let mut pool = Pool {
@@ -333,4 +396,141 @@ fn solve(
     }
     let _ = next;
     Ok(top_edge)
+}
+
+/// The half-edge `u -> v`, if that edge exists.
+fn find_edge(mesh: &Mesh, vinfo: &[u32], u: u32, v: u32) -> Option<u32> {
+    let start = vinfo[u as usize];
+    let mut h = start;
+    loop {
+        if mesh.dst(h) == v {
+            return Some(h);
+        }
+        h = mesh.rot_ccw(h);
+        if h == start {
+            return None;
+        }
+    }
+}
+
+/// [`Mesh::flip`], keeping `vinfo` pointing at half-edges out of each vertex.
+fn flip_tracked(mesh: &mut Mesh, vinfo: &mut [u32], e: u32) {
+    let f = mesh.twin(e);
+    let (a, b) = (mesh.org(e), mesh.dst(e));
+    mesh.flip(e);
+    // Now e: c -> d, next(e): d -> b, prev(e): b -> c, f: d -> c, next(f): c -> a,
+    // prev(f): a -> d.
+    vinfo[mesh.org(e) as usize] = e;
+    vinfo[mesh.org(f) as usize] = f;
+    vinfo[b as usize] = prev(e);
+    vinfo[a as usize] = prev(f);
+}
+
+/// Do segments `p q` and `r s` cross at a point interior to both?
+fn proper_cross(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2]) -> bool {
+    let o1 = orient(p, q, r);
+    let o2 = orient(p, q, s);
+    let o3 = orient(r, s, p);
+    let o4 = orient(r, s, q);
+    o1 != Orientation::Collinear
+        && o2 != Orientation::Collinear
+        && o1 != o2
+        && o3 != Orientation::Collinear
+        && o4 != Orientation::Collinear
+        && o3 != o4
+}
+
+/// Segment insertion by flips (Sloan 1993), for cavities whose boundary is not simple:
+/// flip crossed edges whose quadrilateral is strictly convex until none crosses the
+/// segment, then restore the Delaunay property on the new edges by flips. Crossed edges
+/// are kept as vertex pairs (flips move half-edges between slots): the queue at the
+/// bottom of the scratch arena, the new edges at its top. Returns the vertex reached.
+fn flip_insert(
+    points: &[[f64; 2]],
+    mesh: &mut Mesh,
+    vinfo: &mut [u32],
+    scratch: &mut [[u32; 2]],
+    a: u32,
+    b: u32,
+    h: u32,
+) -> Result<u32, Hit> {
+    let top = scratch.len();
+    let mut q = 0usize;
+    let end = {
+        let m: &Mesh = mesh;
+        walk(
+            points,
+            m,
+            a,
+            b,
+            h,
+            &mut |cur| {
+                if q >= top {
+                    return Err(Hit::Capacity);
+                }
+                scratch[q] = [m.org(cur), m.dst(cur)];
+                q += 1;
+                Ok(())
+            },
+            &mut |_, _, _, _| Ok(()),
+        )?
+    };
+    let p = |v: u32| pt(points, v);
+    let (pa, pe) = (p(a), p(end));
+    let mut nn = 0usize;
+    while q > 0 {
+        let mut w = 0;
+        let mut progressed = false;
+        for i in 0..q {
+            let [u, v] = scratch[i];
+            let e = find_edge(mesh, vinfo, u, v).ok_or(Hit::Capacity)?;
+            let (c, d) = (mesh.apex(e), mesh.apex(mesh.twin(e)));
+            let (oc, od) = (orient(p(c), p(d), p(u)), orient(p(c), p(d), p(v)));
+            if oc != Orientation::Collinear && od != Orientation::Collinear && oc != od {
+                flip_tracked(mesh, vinfo, e);
+                progressed = true;
+                if proper_cross(pa, pe, p(c), p(d)) {
+                    scratch[w] = [c, d];
+                    w += 1;
+                } else {
+                    nn += 1;
+                    scratch[top - nn] = [c, d];
+                }
+            } else {
+                scratch[w] = [u, v];
+                w += 1;
+            }
+        }
+        if !progressed {
+            return Err(Hit::Capacity);
+        }
+        q = w;
+    }
+    let e = find_edge(mesh, vinfo, a, end).ok_or(Hit::Capacity)?;
+    mesh.constrain(e);
+    // Restore the Delaunay property on the new edges.
+    loop {
+        let mut changed = false;
+        for j in top - nn..top {
+            let [u, v] = scratch[j];
+            let Some(e) = find_edge(mesh, vinfo, u, v) else {
+                continue;
+            };
+            if mesh.is_constraint(e) {
+                continue;
+            }
+            let (c, d) = (mesh.apex(e), mesh.apex(mesh.twin(e)));
+            if c == GHOST || d == GHOST {
+                continue;
+            }
+            if in_circle(p(u), p(v), p(c), p(d)) {
+                flip_tracked(mesh, vinfo, e);
+                scratch[j] = [c, d];
+                changed = true;
+            }
+        }
+        if !changed {
+            return Ok(end);
+        }
+    }
 }

@@ -776,8 +776,13 @@ fn nesting(
         let (d, p) = match reach {
             Reach::Outside => (0, NONE),
             Reach::Ring(j, inside) => {
+                if j == NONE {
+                    return Err(Error::CapacityExceeded {
+                        what: "ring nesting: ring edge missing from the table",
+                    });
+                }
                 let dj = depth[j as usize];
-                if j == NONE || dj & NOT_DONE != 0 {
+                if dj & NOT_DONE != 0 {
                     return Err(Error::CapacityExceeded {
                         what: "ring nesting order",
                     });

@@ -68,7 +68,12 @@ impl BenchInput {
 
     pub fn write(&self, w: &mut impl Write) -> io::Result<()> {
         w.write_all(MAGIC)?;
-        for n in [self.points.len(), self.n_rings(), self.ring_indices.len(), self.seeds.len()] {
+        for n in [
+            self.points.len(),
+            self.n_rings(),
+            self.ring_indices.len(),
+            self.seeds.len(),
+        ] {
             w.write_all(&(n as u64).to_le_bytes())?;
         }
         let mut buf = Vec::with_capacity(self.points.len() * 16 + self.ring_indices.len() * 4 + 64);
@@ -76,8 +81,16 @@ impl BenchInput {
             buf.extend_from_slice(&p[0].to_le_bytes());
             buf.extend_from_slice(&p[1].to_le_bytes());
         }
-        let starts: Vec<u32> = if self.ring_starts.is_empty() { vec![0] } else { self.ring_starts.clone() };
-        for v in starts.iter().chain(&self.ring_indices).chain(&self.ring_depth) {
+        let starts: Vec<u32> = if self.ring_starts.is_empty() {
+            vec![0]
+        } else {
+            self.ring_starts.clone()
+        };
+        for v in starts
+            .iter()
+            .chain(&self.ring_indices)
+            .chain(&self.ring_depth)
+        {
             buf.extend_from_slice(&v.to_le_bytes());
         }
         for p in &self.seeds {
@@ -129,6 +142,12 @@ impl BenchInput {
         if nr == 0 {
             ring_starts.clear();
         }
-        Ok(BenchInput { points, ring_starts, ring_indices, ring_depth, seeds })
+        Ok(BenchInput {
+            points,
+            ring_starts,
+            ring_indices,
+            ring_depth,
+            seeds,
+        })
     }
 }

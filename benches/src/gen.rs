@@ -113,7 +113,11 @@ pub fn from_poly(text: &str) -> Result<BenchInput, String> {
         .map(|l| l.split('#').next().unwrap().trim())
         .filter(|l| !l.is_empty());
     let mut next = |what: &str| lines.next().ok_or_else(|| format!("missing {what}"));
-    let nums = |l: &str| -> Vec<f64> { l.split_whitespace().map(|t| t.parse().unwrap_or(f64::NAN)).collect() };
+    let nums = |l: &str| -> Vec<f64> {
+        l.split_whitespace()
+            .map(|t| t.parse().unwrap_or(f64::NAN))
+            .collect()
+    };
     let head = nums(next("vertex header")?);
     let nv = head[0] as usize;
     let mut inp = BenchInput::default();
@@ -157,7 +161,9 @@ pub fn from_poly(text: &str) -> Result<BenchInput, String> {
     if !ring.is_empty() {
         return Err(format!("ring {ring_id} does not close"));
     }
-    let nh = next("hole header").map(|l| nums(l)[0] as usize).unwrap_or(0);
+    let nh = next("hole header")
+        .map(|l| nums(l)[0] as usize)
+        .unwrap_or(0);
     for _ in 0..nh {
         let h = nums(next("hole")?);
         inp.seeds.push([h[1], h[2]]);

@@ -20,23 +20,33 @@ use std::fmt::Write as _;
 use std::process::ExitCode;
 
 fn load(path: &str) -> Result<BenchInput, String> {
-    let mut f = std::io::BufReader::new(std::fs::File::open(path).map_err(|e| format!("{path}: {e}"))?);
+    let mut f =
+        std::io::BufReader::new(std::fs::File::open(path).map_err(|e| format!("{path}: {e}"))?);
     BenchInput::read(&mut f).map_err(|e| format!("{path}: {e}"))
 }
 
 fn save(inp: &BenchInput, path: &str) -> Result<(), String> {
     let tmp = format!("{path}.tmp");
     {
-        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp).map_err(|e| format!("{tmp}: {e}"))?);
+        let mut f = std::io::BufWriter::new(
+            std::fs::File::create(&tmp).map_err(|e| format!("{tmp}: {e}"))?,
+        );
         inp.write(&mut f).map_err(|e| format!("{tmp}: {e}"))?;
     }
     std::fs::rename(&tmp, path).map_err(|e| format!("{path}: {e}"))?;
-    eprintln!("wrote {path}: {} points, {} rings, {} ring vertices", inp.points.len(), inp.n_rings(), inp.ring_indices.len());
+    eprintln!(
+        "wrote {path}: {} points, {} rings, {} ring vertices",
+        inp.points.len(),
+        inp.n_rings(),
+        inp.ring_indices.len()
+    );
     Ok(())
 }
 
 fn num<T: std::str::FromStr>(s: Option<&String>, what: &str) -> Result<T, String> {
-    s.ok_or(format!("missing {what}"))?.parse().map_err(|_| format!("bad {what}"))
+    s.ok_or(format!("missing {what}"))?
+        .parse()
+        .map_err(|_| format!("bad {what}"))
 }
 
 fn json_str(s: &str) -> String {
@@ -45,7 +55,9 @@ fn json_str(s: &str) -> String {
         match c {
             '"' => o.push_str("\\\""),
             '\\' => o.push_str("\\\\"),
-            c if (c as u32) < 0x20 => { let _ = write!(o, "\\u{:04x}", c as u32); }
+            c if (c as u32) < 0x20 => {
+                let _ = write!(o, "\\u{:04x}", c as u32);
+            }
             c => o.push(c),
         }
     }
@@ -54,7 +66,11 @@ fn json_str(s: &str) -> String {
 }
 
 fn json_f(x: f64) -> String {
-    if x.is_finite() { format!("{x}") } else { "null".into() }
+    if x.is_finite() {
+        format!("{x}")
+    } else {
+        "null".into()
+    }
 }
 
 fn run_peer(peer: &str, path: &str, reps: usize) -> Result<String, String> {
@@ -62,7 +78,11 @@ fn run_peer(peer: &str, path: &str, reps: usize) -> Result<String, String> {
     let islets_inp = peers::IsletsInput::new(&b);
     // The base is taken before the no-alloc buffers, so both islets peers count them.
     let rss_base = mem::rss_kb();
-    let mut into_buf = if peer == "islets_into" { Some(peers::IntoBuffers::new(&islets_inp)?) } else { None };
+    let mut into_buf = if peer == "islets_into" {
+        Some(peers::IntoBuffers::new(&islets_inp)?)
+    } else {
+        None
+    };
     let mut times = Vec::new();
     let mut last = None;
     for _ in 0..reps.max(1) {
@@ -103,11 +123,13 @@ fn run_table1(path: &str, reps: usize) -> Result<String, String> {
     }
     let med = |f: &dyn Fn(&table1::Table1Row) -> f64| {
         let mut v: Vec<f64> = rows.iter().map(f).collect();
-        v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        v.sort_by(f64::total_cmp);
         v[v.len() / 2]
     };
     let r = &rows[0];
-    let islets = (0..b.n_rings()).filter(|&k| b.ring_depth[k] % 2 == 1).count();
+    let islets = (0..b.n_rings())
+        .filter(|&k| b.ring_depth[k] % 2 == 1)
+        .count();
     Ok(format!(
         "{{\"input\":{},\"points\":{},\"islets\":{},\"triangles\":{},\"islet_triangles\":{},\"full_triangles\":{},\"centroid_islet_triangles\":{},\"total_ms\":{},\"search_ms\":{},\"islets_to_done_ms\":{},\"full_tri_ms\":{},\"centroid_ms\":{},\"reps\":{}}}",
         json_str(path),
@@ -130,15 +152,23 @@ fn real_main(args: &[String]) -> Result<(), String> {
     match args.first().map(String::as_str) {
         Some("gen") => {
             let inp = match args.get(1).map(String::as_str) {
-                Some("random") => gen::random(num(args.get(2), "N")?, num(args.get(3), "ISLETS")?, num(args.get(4), "SEED")?),
+                Some("random") => gen::random(
+                    num(args.get(2), "N")?,
+                    num(args.get(3), "ISLETS")?,
+                    num(args.get(4), "SEED")?,
+                ),
                 Some("lattice") => gen::lattice(num(args.get(2), "M")?),
                 Some("poly") => {
                     let p = args.get(2).ok_or("missing IN.poly")?;
-                    gen::from_poly(&std::fs::read_to_string(p).map_err(|e| format!("{p}: {e}"))?).map_err(|e| format!("{p}: {e}"))?
+                    gen::from_poly(&std::fs::read_to_string(p).map_err(|e| format!("{p}: {e}"))?)
+                        .map_err(|e| format!("{p}: {e}"))?
                 }
                 _ => return Err("gen random|lattice|poly ...".into()),
             };
-            let out = args.last().filter(|_| args.len() >= 3).ok_or("missing OUT")?;
+            let out = args
+                .last()
+                .filter(|_| args.len() >= 3)
+                .ok_or("missing OUT")?;
             save(&inp, out)
         }
         Some("run") => {
@@ -151,7 +181,10 @@ fn real_main(args: &[String]) -> Result<(), String> {
             Ok(())
         }
         Some("table1") => {
-            let out = run_table1(args.get(1).ok_or("missing INPUT")?, num(args.get(2), "REPS")?)?;
+            let out = run_table1(
+                args.get(1).ok_or("missing INPUT")?,
+                num(args.get(2), "REPS")?,
+            )?;
             println!("{out}");
             Ok(())
         }

@@ -24,11 +24,20 @@ pub struct IsletsInput {
 
 impl IsletsInput {
     pub fn new(b: &BenchInput) -> Self {
-        let rings = islets::PolylineSet { indices: b.ring_indices.clone(), starts: b.ring_starts.clone() };
-        IsletsInput { points: b.points.clone(), rings }
+        let rings = islets::PolylineSet {
+            indices: b.ring_indices.clone(),
+            starts: b.ring_starts.clone(),
+        };
+        IsletsInput {
+            points: b.points.clone(),
+            rings,
+        }
     }
     pub fn input(&self) -> islets::Input<'_> {
-        islets::Input { rings: self.rings.as_polylines(), ..islets::Input::points(&self.points) }
+        islets::Input {
+            rings: self.rings.as_polylines(),
+            ..islets::Input::points(&self.points)
+        }
     }
 }
 
@@ -63,9 +72,13 @@ pub struct IntoBuffers {
 impl IntoBuffers {
     pub fn new(inp: &IsletsInput) -> Result<Self, String> {
         let input = inp.input();
-        let words = islets::workspace_words(input.points.len(), input.segment_entries()).map_err(|e| format!("{e:?}"))?;
+        let words = islets::workspace_words(input.points.len(), input.segment_entries())
+            .map_err(|e| format!("{e:?}"))?;
         // vec![1; n] writes every page, so no page fault is left for the timed region.
-        Ok(IntoBuffers { workspace: vec![1u32; words], out: vec![[1u32; 3]; islets::max_triangles(input.points.len())] })
+        Ok(IntoBuffers {
+            workspace: vec![1u32; words],
+            out: vec![[1u32; 3]; islets::max_triangles(input.points.len())],
+        })
     }
 }
 
@@ -74,11 +87,19 @@ pub fn run_islets_into(inp: &IsletsInput, buf: &mut IntoBuffers) -> Result<Run, 
     let input = inp.input();
     let opts = islets::Options::default();
     let t = Instant::now();
-    let out = islets::Output { triangles: &mut buf.out, regions: None, depths: None };
+    let out = islets::Output {
+        triangles: &mut buf.out,
+        regions: None,
+        depths: None,
+    };
     let s = islets::triangulate_into(&input, &opts, &mut buf.workspace, out, &mut islets::Quiet)
         .map_err(|e| format!("{e:?}"))?;
     let ms = ms_since(t);
-    Ok(Run { ms, triangles: s.triangles, extra: vec![("workspace_bytes", s.workspace_bytes as f64)] })
+    Ok(Run {
+        ms,
+        triangles: s.triangles,
+        extra: vec![("workspace_bytes", s.workspace_bytes as f64)],
+    })
 }
 
 /// spade's `ConstrainedDelaunayTriangulation::bulk_load_cdt`, then a nesting-parity flood
@@ -125,7 +146,11 @@ pub fn run_spade(b: &BenchInput) -> Result<Run, String> {
     };
     let ms = ms_since(t);
     drop(cdt);
-    Ok(Run { ms, triangles: count, extra: vec![] })
+    Ok(Run {
+        ms,
+        triangles: count,
+        extra: vec![],
+    })
 }
 
 /// The `cdt` crate (Formlabs): `triangulate_with_edges`, which removes the triangles
@@ -143,7 +168,11 @@ pub fn run_cdt(b: &BenchInput) -> Result<Run, String> {
     });
     let ms = ms_since(t);
     match r {
-        Ok(Ok(tris)) => Ok(Run { ms, triangles: tris.len(), extra: vec![] }),
+        Ok(Ok(tris)) => Ok(Run {
+            ms,
+            triangles: tris.len(),
+            extra: vec![],
+        }),
         Ok(Err(e)) => Err(format!("{e:?}")),
         Err(_) => Err("panic".into()),
     }

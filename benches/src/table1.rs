@@ -43,7 +43,9 @@ fn crossing_inside(xy: &[[f64; 2]], p: [f64; 2]) -> bool {
     let mut j = xy.len() - 1;
     for i in 0..xy.len() {
         let (a, b) = (xy[i], xy[j]);
-        if (a[1] > p[1]) != (b[1] > p[1]) && p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0] {
+        if (a[1] > p[1]) != (b[1] > p[1])
+            && p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0]
+        {
             inside = !inside;
         }
         j = i;
@@ -57,11 +59,20 @@ fn crossing_inside(xy: &[[f64; 2]], p: [f64; 2]) -> bool {
 fn centroid_method(points: &[[f64; 2]], triangles: &[[u32; 3]], polys: &[Poly]) -> usize {
     let mut count = 0;
     for t in triangles {
-        let (a, b, c) = (points[t[0] as usize], points[t[1] as usize], points[t[2] as usize]);
+        let (a, b, c) = (
+            points[t[0] as usize],
+            points[t[1] as usize],
+            points[t[2] as usize],
+        );
         let g = [(a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0];
         let mut depth = 0u32;
         for p in polys {
-            if g[0] >= p.lo[0] && g[0] <= p.hi[0] && g[1] >= p.lo[1] && g[1] <= p.hi[1] && crossing_inside(&p.xy, g) {
+            if g[0] >= p.lo[0]
+                && g[0] <= p.hi[0]
+                && g[1] >= p.lo[1]
+                && g[1] <= p.hi[1]
+                && crossing_inside(&p.xy, g)
+            {
                 depth += 1;
             }
         }
@@ -93,13 +104,17 @@ pub fn run(b: &BenchInput) -> Result<Table1Row, String> {
     let input = inp.input();
     let mut clock = PhaseClock::default();
     let t = Instant::now();
-    let mesh = islets::triangulate_observed(&input, &islets::Options::default(), &mut clock).map_err(|e| format!("{e:?}"))?;
+    let mesh = islets::triangulate_observed(&input, &islets::Options::default(), &mut clock)
+        .map_err(|e| format!("{e:?}"))?;
     let total_ms = t.elapsed().as_secs_f64() * 1e3;
     use islets::Phase::*;
     let search_ms = clock.between(Islets, Output);
     let islets_to_done_ms = clock.between(Islets, Done);
 
-    let full_opts = islets::Options { domain: islets::Domain::ConvexHull, keep_islets: true };
+    let full_opts = islets::Options {
+        domain: islets::Domain::ConvexHull,
+        keep_islets: true,
+    };
     let t = Instant::now();
     let full = islets::triangulate(&input, &full_opts).map_err(|e| format!("{e:?}"))?;
     let full_tri_ms = t.elapsed().as_secs_f64() * 1e3;

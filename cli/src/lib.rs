@@ -8,6 +8,7 @@ pub mod error;
 pub mod formats;
 pub mod run;
 pub mod terrain;
+pub mod tools;
 pub mod write;
 
 pub use error::{CliError, Result};

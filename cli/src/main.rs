@@ -1,21 +1,29 @@
 //! `islets`: constrained Delaunay triangulation of terrain with islets, at the shell.
 
 use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
-use islets_cli::formats::{self, InFormat};
-use islets_cli::run::{self, Watch};
-use islets_cli::write::OutFormat;
-use islets_cli::{CliError, Result};
+use islets_cli::formats::{self, poly, xyz, InFormat};
+use islets_cli::run::{self, Tin, Watch};
+use islets_cli::tools::{self, Sample};
+use islets_cli::write::{self, OutFormat};
+use islets_cli::{CliError, Result, Terrain};
+
+/// The demo input, compiled in: Africa with its lakes and the islands in them (GSHHG).
+const DEMO: &str = include_str!("../data/africa_l.poly");
 
 #[derive(Parser)]
 #[command(
     name = "islets",
     version,
-    about = "Constrained Delaunay triangulation of terrain with islets (lakes, islands in lakes, ...)",
+    about = "Constrained Delaunay triangulation of terrain with islets: lakes, islands in lakes, \
+             nested to any depth, and breaklines",
     after_help = "Examples:\n  islets demo\n  islets triangulate lake.poly --out lake.ele\n  \
-                  islets triangulate survey.xyz --rings lakes.geojson --out tin.obj --out tin.svg --stats"
+                  islets triangulate survey.xyz --rings lakes.geojson --out tin.obj --out tin.svg --stats\n  \
+                  islets interpolate tin.ele --at wells.csv\n  \
+                  islets contours --interval 10 survey.xyz --rings lakes.geojson --out contours.geojson"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -24,51 +32,72 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Triangulate points, rings and breaklines; write the mesh.
+    /// Triangulate points, rings and breaklines; write the mesh in one or more formats.
     #[command(
         after_help = "Examples:\n  islets triangulate lake.poly --out lake.ele\n  \
         islets triangulate lake.poly --keep-islets --out lake.ele --out lake.node --stats\n  \
-        islets triangulate points.xyz --rings lakes.geojson --out tin.obj --out tin.svg"
+        islets triangulate points.xyz --rings lakes.geojson --out tin.obj --out tin.svg\n  \
+        islets triangulate shore.wkt --to geojson > tin.geojson"
     )]
     Triangulate(TriangulateArgs),
+    /// Interpolate z linearly on a TIN at the points of a file; writes CSV x,y,z,status.
+    #[command(
+        after_help = "Points outside the domain get status `outside`, points in an islet \
+        `islet`; their z is empty.\n\nExamples:\n  islets interpolate tin.ele --at wells.csv\n  \
+        islets interpolate survey.xyz --rings lakes.geojson --at wells.csv --out wells_z.csv"
+    )]
+    Interpolate(InterpolateArgs),
+    /// Contour lines of a TIN every DZ, as GeoJSON LineStrings with property `z`.
+    #[command(
+        after_help = "Examples:\n  islets contours --interval 10 survey.xyz --out contours.geojson\n  \
+        islets contours --interval 0.5 --base 0.25 tin.ele --out c.geojson"
+    )]
+    Contours(ContoursArgs),
+    /// Triangulate the bundled example (Africa's lakes and the islands in them, GSHHG) and
+    /// write demo.svg and demo.obj.
+    #[command(after_help = "Example:\n  cargo run --release -p islets-cli -- demo --dir /tmp")]
+    Demo(DemoArgs),
 }
 
 #[derive(Args)]
 struct InputArgs {
-    /// Input file: .poly, .node, .geojson/.json, .wkt, .xyz/.txt, .csv
-    /// (e.g. `lake.poly`).
+    /// Input: .poly or .node (Triangle), .geojson/.json, .wkt, .xyz/.txt or .csv points
+    /// (e.g. `lake.poly`, `survey.xyz`).
     input: String,
     /// Input format, when the extension does not tell (e.g. `--from geojson`).
     #[arg(long, value_enum, value_name = "FORMAT")]
     from: Option<InFormat>,
+    /// A second file with rings and breaklines (GeoJSON, WKT or .poly) to combine with the
+    /// input's points; equal coordinates are one point (e.g. `--rings lakes.geojson`).
+    #[arg(long, value_name = "FILE")]
+    rings: Option<String>,
     /// Domain: the convex hull is the boundary and every outermost ring is an islet
-    /// (e.g. lakes given without a shore).
+    /// (e.g. lakes given without a shore line).
     #[arg(long, conflicts_with = "hole_seeds")]
     convex_hull: bool,
-    /// Domain: Triangle-style; every ring and breakline is a plain constraint and the
+    /// Domain: Triangle-style; every ring and breakline is a plain constraint, and the
     /// triangles reachable from each hole seed of the .poly (and from the hull) go.
     #[arg(long)]
     hole_seeds: bool,
-    /// Keep islet triangles, with their region id (0 land, k+1 inside ring k) as the
-    /// .ele attribute, instead of removing them.
-    #[arg(long)]
-    keep_islets: bool,
 }
 
 #[derive(Args)]
 struct TriangulateArgs {
     #[command(flatten)]
     input: InputArgs,
-    /// Output file; may be repeated, each extension picks its format:
-    /// .ele, .node (e.g. `--out tin.ele --out tin.node`).
+    /// Keep islet triangles, with their region id (0 land, k+1 inside ring k) as the
+    /// .ele attribute, instead of removing them.
+    #[arg(long)]
+    keep_islets: bool,
+    /// Output file; repeat it, each extension picks its format: .ele .node (Triangle),
+    /// .obj .ply (3-D TIN), .geojson, .svg (e.g. `--out tin.ele --out tin.node --out tin.svg`).
     #[arg(long, value_name = "FILE")]
     out: Vec<String>,
-    /// Output format for every --out, whatever its extension; `--to ele` with no --out
-    /// writes to stdout.
+    /// Output format for every --out, whatever its extension; with no --out, the mesh
+    /// goes to stdout (e.g. `--to obj`).
     #[arg(long, value_enum, value_name = "FORMAT")]
     to: Option<OutFormat>,
-    /// Print one JSON object of counts, timings (ms per phase), workspace bytes and the
-    /// smallest angle on stderr.
+    /// Print one JSON object on stderr: counts, ms per phase, workspace bytes, smallest angle.
     #[arg(long)]
     stats: bool,
     /// No progress bar and no notes on stderr.
@@ -76,9 +105,65 @@ struct TriangulateArgs {
     quiet: bool,
 }
 
+#[derive(Args)]
+struct InterpolateArgs {
+    /// The TIN: a Triangle .ele (its .node beside it), or any input to triangulate.
+    #[command(flatten)]
+    input: InputArgs,
+    /// Points to interpolate at: .csv (x,y columns, header optional) or .xyz.
+    #[arg(long, value_name = "FILE")]
+    at: String,
+    /// Output CSV (default: stdout).
+    #[arg(long, value_name = "FILE")]
+    out: Option<String>,
+    /// No notes on stderr.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+#[derive(Args)]
+struct ContoursArgs {
+    /// Contour interval: lines at base + k * DZ (e.g. `--interval 10`).
+    #[arg(long, value_name = "DZ")]
+    interval: f64,
+    /// Height of one contour line (default 0).
+    #[arg(
+        long,
+        value_name = "Z0",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    base: f64,
+    /// The TIN: a Triangle .ele (its .node beside it), or any input to triangulate.
+    #[command(flatten)]
+    input: InputArgs,
+    /// Output GeoJSON (default: stdout).
+    #[arg(long, value_name = "FILE")]
+    out: Option<String>,
+    /// No progress bar and no notes on stderr.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+#[derive(Args)]
+struct DemoArgs {
+    /// Where to write demo.svg and demo.obj (default: the current directory).
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    dir: PathBuf,
+    /// No progress bar and no summary.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match dispatch(cli) {
+    let result = match cli.command {
+        Command::Triangulate(a) => triangulate(a),
+        Command::Interpolate(a) => interpolate(a),
+        Command::Contours(a) => contours(a),
+        Command::Demo(a) => demo(a),
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
@@ -87,24 +172,57 @@ fn main() -> ExitCode {
     }
 }
 
-fn dispatch(cli: Cli) -> Result<()> {
-    match cli.command {
-        Command::Triangulate(a) => triangulate(a),
+fn bar(quiet: bool) -> Watch {
+    Watch::new(!quiet && std::io::stderr().is_terminal())
+}
+
+/// Reads the input (and `--rings`).
+fn read_input(a: &InputArgs) -> Result<Terrain> {
+    let mut t = formats::read(&a.input, a.from)?;
+    if let Some(r) = &a.rings {
+        let rings = formats::read(r, None)?;
+        t.merge(&rings);
+    }
+    Ok(t)
+}
+
+/// A TIN from an .ele (with its .node) or by triangulating the input (islets kept when
+/// `keep`, so that interpolation can tell them).
+fn read_tin(a: &InputArgs, keep: bool, quiet: bool) -> Result<(Terrain, Tin)> {
+    if a.input.to_ascii_lowercase().ends_with(".ele") {
+        let node = Path::new(&a.input).with_extension("node");
+        let node = node.to_string_lossy().into_owned();
+        let t = poly::read_node(&node, &formats::read_text(&node)?)?;
+        let tris = poly::read_ele(&a.input, &formats::read_text(&a.input)?, &t)?;
+        let tin = Tin {
+            triangles: tris,
+            ..Tin::default()
+        };
+        return Ok((t, tin));
+    }
+    let t = read_input(a)?;
+    let options = run::options(a.convex_hull, a.hole_seeds, keep);
+    let tin = run::triangulate(&t, &options, &mut bar(quiet))?;
+    Ok((t, tin))
+}
+
+fn write_file(path: Option<&str>, bytes: &[u8]) -> Result<()> {
+    match path {
+        Some(p) => std::fs::write(p, bytes).map_err(|e| CliError::io(p, &e)),
+        None => std::io::stdout()
+            .write_all(bytes)
+            .map_err(|e| CliError::io("stdout", &e)),
     }
 }
 
 fn triangulate(a: TriangulateArgs) -> Result<()> {
-    let t = formats::read(&a.input.input, a.input.from)?;
-    let options = run::options(a.input.convex_hull, a.input.hole_seeds, a.input.keep_islets);
-    let mut watch = Watch::new(!a.quiet && std::io::stderr().is_terminal());
-    let tin = run::triangulate(&t, &options, &mut watch)?;
     let mut targets: Vec<(Option<&str>, OutFormat)> = Vec::new();
     for path in &a.out {
         let format = match a.to {
             Some(f) => f,
             None => OutFormat::from_path(path).ok_or_else(|| {
                 CliError::new(format!(
-                    "{path}: unknown output format; use an extension .ele, .node, or --to"
+                    "{path}: unknown output format; use .ele .node .obj .ply .geojson .svg, or --to"
                 ))
             })?,
         };
@@ -115,15 +233,13 @@ fn triangulate(a: TriangulateArgs) -> Result<()> {
             targets.push((None, f));
         }
     }
+    let t = read_input(&a.input)?;
+    let options = run::options(a.input.convex_hull, a.input.hole_seeds, a.keep_islets);
+    let tin = run::triangulate(&t, &options, &mut bar(a.quiet))?;
     for (path, format) in targets {
         let mut buf: Vec<u8> = Vec::new();
-        islets_cli::write::write(&mut buf, format, &t, &tin, &options).map_err(CliError::new)?;
-        match path {
-            Some(p) => std::fs::write(p, &buf).map_err(|e| CliError::io(p, &e))?,
-            None => std::io::stdout()
-                .write_all(&buf)
-                .map_err(|e| CliError::io("stdout", &e))?,
-        }
+        write::write(&mut buf, format, &t, &tin, &options).map_err(CliError::new)?;
+        write_file(path, &buf)?;
     }
     if a.stats {
         eprintln!("{}", run::stats_json(&t, &options, &tin));
@@ -140,6 +256,94 @@ fn triangulate(a: TriangulateArgs) -> Result<()> {
             } else {
                 "removed"
             }
+        );
+    }
+    Ok(())
+}
+
+fn interpolate(a: InterpolateArgs) -> Result<()> {
+    let (t, tin) = read_tin(&a.input, true, a.quiet)?;
+    if !t.has_z {
+        return Err(CliError::file(
+            &t.name,
+            "the TIN has no z values to interpolate",
+        ));
+    }
+    let z = write::filled_z(&t, &tin);
+    let csv = a.at.to_ascii_lowercase().ends_with(".csv");
+    let rows = xyz::read_rows(&a.at, &formats::read_text(&a.at)?, csv)?;
+    let queries: Vec<[f64; 2]> = rows.iter().map(|r| r.xy).collect();
+    let samples = tools::interpolate(&t.points, &z, &tin, &queries);
+    let mut out = String::from("x,y,z,status\n");
+    let (mut outside, mut islet) = (0, 0);
+    for (q, s) in queries.iter().zip(&samples) {
+        match s {
+            Sample::Z(v) => out.push_str(&format!("{},{},{v},ok\n", q[0], q[1])),
+            Sample::Islet => {
+                islet += 1;
+                out.push_str(&format!("{},{},,islet\n", q[0], q[1]));
+            }
+            Sample::Outside => {
+                outside += 1;
+                out.push_str(&format!("{},{},,outside\n", q[0], q[1]));
+            }
+        }
+    }
+    write_file(a.out.as_deref(), out.as_bytes())?;
+    if !a.quiet && outside + islet > 0 {
+        eprintln!(
+            "note: {} of {} points have no z: {outside} outside the domain, {islet} inside an islet",
+            outside + islet,
+            queries.len()
+        );
+    }
+    Ok(())
+}
+
+fn contours(a: ContoursArgs) -> Result<()> {
+    let (t, tin) = read_tin(&a.input, false, a.quiet)?;
+    if !t.has_z {
+        return Err(CliError::file(
+            &t.name,
+            "the TIN has no z values to contour",
+        ));
+    }
+    let z = write::filled_z(&t, &tin);
+    let lines = tools::contours(&t.points, &z, &tin.triangles, a.interval, a.base)
+        .map_err(CliError::new)?;
+    write_file(a.out.as_deref(), tools::contours_geojson(&lines).as_bytes())?;
+    if !a.quiet {
+        eprintln!("{}: {} contour lines", t.name, lines.len());
+    }
+    Ok(())
+}
+
+fn demo(a: DemoArgs) -> Result<()> {
+    let name = "africa_l.poly (bundled)";
+    let t = poly::read_poly(name, DEMO, &mut || {
+        Err(CliError::new("the demo lists its vertices"))
+    })?;
+    let options = run::options(false, false, false);
+    let tin = run::triangulate(&t, &options, &mut bar(a.quiet))?;
+    std::fs::create_dir_all(&a.dir).map_err(|e| CliError::io(&a.dir.to_string_lossy(), &e))?;
+    for (file, format) in [("demo.svg", OutFormat::Svg), ("demo.obj", OutFormat::Obj)] {
+        let path = a.dir.join(file);
+        let mut buf = Vec::new();
+        write::write(&mut buf, format, &t, &tin, &options).map_err(CliError::new)?;
+        write_file(Some(&path.to_string_lossy()), &buf)?;
+    }
+    if !a.quiet {
+        let s = &tin.summary;
+        eprintln!(
+            "Africa (GSHHG, low resolution): {} points, {} rings, {} lakes' triangles removed, {} triangles \
+             in {:.1} ms\nwrote {} and {}",
+            s.points,
+            s.rings,
+            s.islet_triangles,
+            s.triangles,
+            tin.timings.total_ms,
+            a.dir.join("demo.svg").display(),
+            a.dir.join("demo.obj").display()
         );
     }
     Ok(())

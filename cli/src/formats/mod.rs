@@ -1,6 +1,8 @@
 //! Input formats, chosen by extension or `--from`.
 
+pub mod geo;
 pub mod poly;
+pub mod xyz;
 
 use std::path::Path;
 
@@ -74,9 +76,9 @@ pub fn parse(path: &str, text: &str, format: InFormat) -> Result<Terrain> {
             Ok((node, text))
         }),
         InFormat::Node => poly::read_node(path, text),
-        _ => Err(CliError::file(
-            path,
-            "this input format is not supported yet",
-        )),
+        InFormat::Geojson => geo::read_geojson(path, text),
+        InFormat::Wkt => geo::read_wkt(path, text),
+        InFormat::Xyz => xyz::read_points(path, text, false),
+        InFormat::Csv => xyz::read_points(path, text, true),
     }
 }

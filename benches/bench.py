@@ -1,0 +1,430 @@
+"""Runs islets and its peers side by side on the same inputs and writes the tables.
+
+Driven by run.sh (which builds everything first); standard library only.
+Each peer runs in its own process per input (so its peak memory is its own), reads the
+same ISLB0001 input file before its timed region, runs REPS times and prints one JSON
+object; the median is reported.
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import shlex
+import signal
+import statistics
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+TARGET = os.path.join(HERE, "target")
+INPUTS = os.path.join(TARGET, "inputs")
+BIN = os.path.join(TARGET, "release", "islets-bench")
+CGAL = os.path.join(TARGET, "cgal_cdt")
+VENV_PY = os.path.join(HERE, "venv", "bin", "python")
+GSHHG = "/work/shared/data/gshhg_basemap"
+GSHHG_FILES = ["baltic_islands_l", "australia_l", "africa_l", "world_c", "north_america_l"]
+SEED = 1
+# Bump when a generator changes, so cached inputs are rebuilt.
+GEN_VERSION = 1
+
+PEERS = ["islets", "islets_into", "cgal", "triangle", "spade", "cdt"]
+PEER_TITLE = {
+    "islets": "islets",
+    "islets_into": "islets (no-alloc)",
+    "cgal": "CGAL 5.5",
+    "triangle": "Triangle",
+    "spade": "spade",
+    "cdt": "cdt",
+}
+
+
+def log(*a):
+    print(*a, file=sys.stderr, flush=True)
+
+
+def shared_dir():
+    """shared/ sits beside the repository; fall back to /work/shared."""
+    cand = os.path.join(os.path.dirname(ROOT), "shared", "data", "gshhg_basemap")
+    return cand if os.path.isdir(cand) else GSHHG
+
+
+class Spec:
+    def __init__(self, name, gen_args, group, **meta):
+        self.name, self.gen_args, self.group, self.meta = name, gen_args, group, meta
+        self.path = os.path.join(INPUTS, f"{name}.v{GEN_VERSION}.islb")
+
+    def ensure(self):
+        if not os.path.exists(self.path):
+            os.makedirs(INPUTS, exist_ok=True)
+            subprocess.run([BIN, "gen", *self.gen_args, self.path], check=True, stderr=subprocess.DEVNULL)
+        return self.path
+
+
+def random_spec(n, k, group="matrix"):
+    return Spec(f"rand_n{n}_k{k}", ["random", str(n), str(k), str(SEED)], group, n=n, k=k)
+
+
+def matrix_specs(quick):
+    sizes = [10_000, 100_000] if quick else [10_000, 100_000, 1_000_000, 4_000_000]
+    specs = [random_spec(n, k) for n in sizes for k in (10, 1_000, 10_000)]
+    g = shared_dir()
+    for f in GSHHG_FILES:
+        p = os.path.join(g, f + ".poly")
+        if os.path.exists(p):
+            specs.append(Spec(f"gshhg_{f}", ["poly", p], "gshhg", poly=f))
+    m = 300 if quick else 1000
+    specs.append(Spec(f"lattice_{m}x{m}", ["lattice", str(m)], "lattice", m=m))
+    return specs
+
+
+def table1_specs(quick):
+    sizes = [10_000, 100_000] if quick else [10_000, 100_000, 1_000_000]
+    return [random_spec(n, k, "table1") for n in sizes for k in (2, 3, 4, 5, 100, 1_000, 10_000)]
+
+
+def peer_cmd(peer, path, reps):
+    if peer == "cgal":
+        return [CGAL, path, str(reps)]
+    if peer == "triangle":
+        return [VENV_PY, os.path.join(HERE, "peer_triangle.py"), path, str(reps)]
+    return [BIN, "run", peer, path, str(reps)]
+
+
+def run_json(cmd, timeout):
+    """Runs cmd; returns (parsed JSON or None, error string or None)."""
+    t0 = time.monotonic()
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None, f"timeout>{timeout:g}s"
+    if p.returncode != 0:
+        if p.returncode < 0:
+            try:
+                return None, signal.Signals(-p.returncode).name
+            except ValueError:
+                return None, f"signal {-p.returncode}"
+        lines = p.stderr.strip().splitlines()
+        msg = next((lines[i + 1] if i + 1 < len(lines) else l for i, l in enumerate(lines) if "panicked at" in l),
+                   None) or next((l for l in reversed(lines) if l.startswith("error")), None) or \
+            (lines[-1] if lines else f"exit {p.returncode}")
+        return None, ("panic: " if any("panicked at" in l for l in lines) else "") + msg.strip()[:100]
+    try:
+        out = json.loads(p.stdout.strip().splitlines()[-1])
+    except (ValueError, IndexError):
+        return None, "no JSON output"
+    out["wall_s"] = time.monotonic() - t0
+    return out, None
+
+
+def reps_for(points, args):
+    if args.reps:
+        return args.reps
+    return 3 if args.quick or points > 300_000 else 5
+
+
+def skip_reason(peer, row, args):
+    if peer in args.skip_peers:
+        return "skipped"
+    # The no-alloc path runs the same code: after a hang, do not wait for it twice.
+    if peer == "islets_into" and str(row["peers"].get("islets", {}).get("error", "")).startswith("timeout"):
+        return "skipped (islets timed out)"
+    return None
+
+
+def fmt_ms(x):
+    if x is None:
+        return "—"
+    if x < 10:
+        return f"{x:.2f}"
+    if x < 100:
+        return f"{x:.1f}"
+    return f"{x:.0f}"
+
+
+def fmt_ratio(x):
+    return f"{x:.2f}x" if x < 10 else f"{x:.1f}x"
+
+
+def mb(kb):
+    return kb / 1024.0
+
+
+def machine_info():
+    def sh(cmd):
+        try:
+            return subprocess.run(cmd, shell=True, capture_output=True, text=True).stdout.strip()
+        except OSError:
+            return ""
+    model = sh("lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1")
+    mem_kb = sh("sed -n 's/^MemTotal:[[:space:]]*\\([0-9]*\\).*/\\1/p' /proc/meminfo")
+    mem = f"{int(mem_kb) / 1024 / 1024:.1f} GiB" if mem_kb.isdigit() else "?"
+    return {
+        "nproc": sh("nproc"),
+        "cpu": model,
+        "memory": mem,
+        "os": sh(". /etc/os-release && echo $PRETTY_NAME") or platform.platform(),
+        "rustc": sh("rustc --version"),
+        "gxx": sh("g++ --version | head -1"),
+        "cgal": sh("dpkg-query -W -f='${Version}' libcgal-dev"),
+        "triangle": sh(f"{shlex.quote(VENV_PY)} -m pip show triangle 2>/dev/null | sed -n 's/^Version: //p'"),
+        "numpy": sh(f"{shlex.quote(VENV_PY)} -c 'import numpy; print(numpy.__version__)'"),
+        "crates": sh(f"grep -A1 -E '^name = \"(spade|cdt)\"' {shlex.quote(os.path.join(HERE, 'Cargo.lock'))} | "
+                     "sed -n 's/^name = \"\\(.*\\)\"/\\1/p;s/^version = \"\\(.*\\)\"/\\1/p' | paste -sd' '"),
+        "islets_commit": sh(f"git -C {shlex.quote(ROOT)} log -1 --format='%h %cs %s'"),
+        "loadavg": sh("cut -d' ' -f1-3 /proc/loadavg"),
+    }
+
+
+def run_matrix(specs, args):
+    rows = []
+    for spec in specs:
+        path = spec.ensure()
+        with open(path, "rb") as f:
+            f.seek(8)
+            points = int.from_bytes(f.read(8), "little")
+            rings = int.from_bytes(f.read(8), "little")
+        row = {"spec": spec.name, "group": spec.group, "meta": spec.meta, "peers": {},
+               "points": points, "rings": rings}
+        for peer in args.peers:
+            why = skip_reason(peer, row, args)
+            if why:
+                row["peers"][peer] = {"error": why}
+                continue
+            reps = reps_for(points, args)
+            out, err = run_json(peer_cmd(peer, path, reps), args.timeout)
+            if err:
+                log(f"  {spec.name:28} {peer:12} ERROR {err}")
+                row["peers"][peer] = {"error": err}
+                continue
+            out["median_ms"] = statistics.median(out["times_ms"])
+            row["peers"][peer] = out
+            log(f"  {spec.name:28} {peer:12} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
+                f"peak={mb(out['rss_peak_kb']):.0f} MB  ({out['wall_s']:.1f} s)")
+        rows.append(row)
+    return rows
+
+
+def run_table1(specs, args):
+    rows = []
+    for spec in specs:
+        path = spec.ensure()
+        n, k = spec.meta["n"], spec.meta["k"]
+        # The centroid method costs ~ triangles x islets bbox tests: one run when big.
+        reps = args.reps or (1 if 2 * n * k > 2e9 else 3)
+        out, err = run_json([BIN, "table1", path, str(reps)], args.timeout)
+        if err:
+            log(f"  table1 {spec.name:24} ERROR {err}")
+            rows.append({"spec": spec.name, "meta": spec.meta, "error": err})
+            continue
+        out.update(spec=spec.name, meta=spec.meta)
+        log(f"  table1 {spec.name:24} search {out['islets_to_done_ms']:.2f} ms  centroid {out['centroid_ms']:.1f} ms")
+        rows.append(out)
+    return rows
+
+
+def matrix_tables(rows, peers):
+    lines = []
+    head = ["input", "points", "rings", "T (islets)"] + [PEER_TITLE[p] + " ms" for p in peers] + ["same_T"]
+    lines.append("| " + " | ".join(head) + " |")
+    lines.append("|" + "---|" * len(head))
+    notes = []
+    for r in rows:
+        ps = r["peers"]
+        isl = ps.get("islets", {})
+        base = isl.get("median_ms")
+        t_isl = isl.get("triangles")
+        t_cgal = ps.get("cgal", {}).get("triangles")
+        cells = [r["spec"], str(r["points"]), rings_count(r), str(t_isl) if t_isl is not None else "—"]
+        for p in peers:
+            v = ps.get(p, {})
+            if "error" in v:
+                cells.append(v["error"])
+                continue
+            c = fmt_ms(v["median_ms"])
+            if p != "islets" and base:
+                c += f" ({fmt_ratio(v['median_ms'] / base)})"
+            if t_cgal is not None and v["triangles"] != t_cgal:
+                c += " T≠"
+                notes.append(f"{r['spec']}: {PEER_TITLE[p]} gives T = {v['triangles']}, CGAL {t_cgal}")
+            cells.append(c)
+        if t_isl is None or t_cgal is None:
+            same = "—"
+        else:
+            same = "yes" if t_isl == t_cgal else f"NO ({t_isl} vs {t_cgal})"
+        cells.append(same)
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines, notes
+
+
+def rings_count(r):
+    if r["group"] == "matrix":
+        return f"1+{r['meta']['k']}"
+    return str(r["rings"])
+
+
+def memory_table(rows, peers):
+    head = ["input", "points", "islets workspace B/pt"] + [PEER_TITLE[p] + " peak−base MB" for p in peers]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        ps = r["peers"]
+        isl = ps.get("islets", {})
+        pts = r.get("points") or 1
+        ws = isl.get("workspace_bytes")
+        base = (isl["rss_peak_kb"] - isl["rss_base_kb"]) if "rss_peak_kb" in isl else None
+        cells = [r["spec"], str(r.get("points", "?")), f"{ws / pts:.0f}" if ws else "—"]
+        for p in peers:
+            v = ps.get(p, {})
+            if "rss_peak_kb" not in v:
+                cells.append("—")
+                continue
+            d = v["rss_peak_kb"] - v["rss_base_kb"]
+            c = f"{mb(d):.1f}"
+            if p != "islets" and base:
+                c += f" ({fmt_ratio(d / base)})"
+            cells.append(c)
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def table1_table(rows):
+    head = ["scattered points", "islets", "V", "T (land)", "islet triangles", "islets total ms",
+            "islet search ms (Islets→Done)", "full CDT ms (ConvexHull, keep)", "centroid PIP ms",
+            "centroid / search", "same islet triangles"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        m = r["meta"]
+        if "error" in r:
+            lines.append(f"| {m['n']} | {m['k']} | " + " | ".join(["—"] * 3) + f" | {r['error']} |" + " — |" * 5)
+            continue
+        s, c = r["islets_to_done_ms"], r["centroid_ms"]
+        agree = "yes" if r["islet_triangles"] == r["centroid_islet_triangles"] else \
+            f"NO ({r['islet_triangles']} vs {r['centroid_islet_triangles']})"
+        lines.append("| " + " | ".join([
+            str(m["n"]), str(m["k"]), str(r["points"]), str(r["triangles"]), str(r["islet_triangles"]),
+            fmt_ms(r["total_ms"]), fmt_ms(s), fmt_ms(r["full_tri_ms"]), fmt_ms(c),
+            fmt_ratio(c / s) if s else "—", agree]) + " |")
+    return lines
+
+
+def write_report(path, args, info, started, elapsed, matrix, t1):
+    peers = args.peers
+    L = []
+    mode = "quick" if args.quick else "full"
+    L.append(f"# islets against its peers ({mode} mode)")
+    L.append("")
+    L.append(f"- command: `{args.command}` (from the repository root)")
+    L.append(f"- date: {started} (took {elapsed / 60:.1f} min)")
+    L.append(f"- machine: {info['nproc']} cores, {info['cpu']}, {info['memory']} RAM, {info['os']}; "
+             f"load average at the end {info['loadavg']} (shared with other jobs: timings are noisy)")
+    L.append(f"- islets at `{info['islets_commit']}`, {info['rustc']}, release, `lto = true`, "
+             f"`codegen-units = 1`, no `target-cpu`")
+    L.append(f"- peers: CGAL {info['cgal']} (g++ `-O3 -DNDEBUG`, {info['gxx']}), "
+             f"Triangle via PyPI `triangle` {info['triangle']} (numpy {info['numpy']}), crates {info['crates']}")
+    L.append("")
+    L.append("Every peer runs in its own process per input and reads the same generated binary "
+             "input file before timing. The timed region is the triangulation call plus the removal of "
+             "the triangles outside the boundary and inside islets (nesting parity); no I/O. "
+             "Times are medians of "
+             + ("3 runs" if args.quick else "5 runs (3 above 300k points)")
+             + " in milliseconds; `(r x)` is that peer's time over islets' (`islets::triangulate`, "
+             "which allocates its workspace inside the call, as the peers do). "
+             "`islets (no-alloc)` is `islets::triangulate_into` in a preallocated, pre-touched workspace. "
+             "`same_T`: islets' triangle count equals CGAL's; `T≠` marks any peer whose count differs from CGAL's.")
+    L.append("")
+    L.append("## Inputs")
+    L.append("")
+    L.append("- `rand_nN_kK`: N uniformly scattered points (SplitMix64, seed 1) in a 10 000 x 10 000 square "
+             "whose boundary ring has sqrt(N)/2 points a side (8..1024), and K islets: star-shaped 8- to 16-gons "
+             "on a jittered grid (ceil(sqrt K) cells a side, each islet within 0.45 of its cell), "
+             "so they never overlap. `points` counts the islet and boundary vertices too: with "
+             "1e4 points and 10 000 islets the islet vertices (~120 000) outnumber the scattered points; the islets "
+             "shrink with the grid, so the cell stays valid and is not skipped. Scattered points fall inside islets "
+             "too (they are triangulated and then removed with the islet).")
+    L.append("- `gshhg_*`: `shared/data/gshhg_basemap/*.poly` (land, lakes, islands in lakes), rings rebuilt from "
+             "the segment chains; Triangle also gets the file's hole seeds.")
+    L.append("- `lattice_MxM`: an integer lattice with no rings: every cell cocircular, a pure Delaunay test.")
+    L.append("")
+    L.append("## Time (ms)")
+    L.append("")
+    lines, notes = matrix_tables(matrix, peers)
+    L += lines
+    if notes:
+        L.append("")
+        L.append("Triangle counts that differ from CGAL's:")
+        L += [f"- {n}" for n in notes]
+    L.append("")
+    L.append("## Memory")
+    L.append("")
+    L.append("`islets workspace B/pt` is `Summary.workspace_bytes` / points. The other columns are each peer "
+             "process's peak resident memory (VmHWM) minus its resident memory after loading the input and "
+             "before the first timed run, in MiB, and its ratio to islets' (`islets::triangulate`: workspace "
+             "plus the output `Vec`). Triangle's includes the numpy copies the Python wrapper makes.")
+    L.append("")
+    L += memory_table(matrix, peers)
+    if t1:
+        L.append("")
+        L.append("## Table 1 of the paper, reproduced and extended: islet search vs centroid point-in-polygon")
+        L.append("")
+        L.append("The paper (Wei & Liu 2010) times its islet search against the \"triangle center of gravity\" "
+                 "method on 2 to 5 islets (2.5 vs 4.5 ms ... 5.3 vs 8 ms). Here: the same `rand_nN_kK` inputs. "
+                 "*islet search* is the time from the start of islets' `Phase::Islets` to `Phase::Done` in "
+                 "`islets::triangulate_observed` with `Domain::Nesting` (ring table, ring checks, nesting, the "
+                 "search and writing the output: the core reports no separate Output phase yet). *centroid PIP* is "
+                 "the baseline run on every triangle of the full triangulation of the convex hull (islets with "
+                 "`Domain::ConvexHull`, `keep_islets = true`; its time is the *full CDT* column): the centroid "
+                 "against every islet polygon, bounding box first, then a crossing-number test, odd count = in an "
+                 "islet. *same islet triangles*: the baseline finds exactly the triangles the search found. "
+                 "Medians of 3 runs (1 run when triangles x islets > 2e9).")
+        L.append("")
+        L += table1_table(t1)
+    L.append("")
+    with open(path, "w") as f:
+        f.write("\n".join(L))
+    log(f"wrote {path}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--quick", action="store_true", help="small sizes only (< 2 minutes)")
+    ap.add_argument("--reps", type=int, default=0, help="runs per peer and input (default 3 quick, 5/3 full)")
+    ap.add_argument("--peers", default=",".join(PEERS), help="comma-separated subset of " + ",".join(PEERS))
+    ap.add_argument("--skip-peers", default="", help="peers not to run")
+    ap.add_argument("--timeout", type=float, default=0, help="seconds per peer process (default 20 quick, 300 full)")
+    ap.add_argument("--only", default="", help="run only inputs whose name contains this")
+    ap.add_argument("--no-table1", action="store_true")
+    ap.add_argument("--out", default="", help="report path (default benches/RESULTS.md, or RESULTS-quick.md)")
+    ap.add_argument("--command", default="python3 benches/bench.py " + " ".join(sys.argv[1:]))
+    args = ap.parse_args()
+    args.timeout = args.timeout or (20 if args.quick else 300)
+    args.peers = [p for p in args.peers.split(",") if p]
+    args.skip_peers = [p for p in args.skip_peers.split(",") if p]
+    for p in args.peers:
+        if p not in PEERS:
+            ap.error(f"unknown peer {p}")
+    out = args.out or os.path.join(HERE, "RESULTS-quick.md" if args.quick else "RESULTS.md")
+    started = datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
+    t0 = time.monotonic()
+    specs = [s for s in matrix_specs(args.quick) if args.only in s.name]
+    log(f"generating {len(specs)} inputs into {INPUTS}")
+    for s in specs:
+        s.ensure()
+    log("running the matrix")
+    matrix = run_matrix(specs, args)
+    t1 = []
+    if not args.no_table1:
+        log("running Table 1")
+        t1 = run_table1([s for s in table1_specs(args.quick) if args.only in s.name], args)
+    elapsed = time.monotonic() - t0
+    info = machine_info()
+    raw = os.path.join(TARGET, f"results-{'quick' if args.quick else 'full'}.json")
+    with open(raw, "w") as f:
+        json.dump({"info": info, "matrix": matrix, "table1": t1}, f, indent=1)
+    write_report(out, args, info, started, elapsed, matrix, t1)
+    print(open(out).read())
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,967 @@
+// cgal_check.cpp: differential test of libislets against CGAL 5.5.
+//
+// Every case is triangulated twice: by islets (handle API, both keep modes, and the
+// firmware API) and by CGAL::Constrained_Delaunay_triangulation_2 with
+// Exact_predicates_inexact_constructions_kernel, whose faces are marked by nesting
+// parity as in CGAL's polygon_triangulation example (mark_domains): the nesting level
+// is the number of constraint crossings from the infinite face, and a face is in the
+// domain when its level is odd.
+//
+// A case passes when
+//  * islets succeeds (or fails with an error status where the input is invalid);
+//  * islets_validate accepts islets' triangles (and CGAL's);
+//  * the triangle sets are identical in canonical form (each rotated so its smallest
+//    vertex comes first, sorted) -- required outright for inputs in general position;
+//    where cocircular ties exist, the sets may differ only in triangles that have a
+//    neighbour with which they are exactly cocircular, with the same count and area;
+//  * in keep mode, islets' depth of every triangle is CGAL's nesting level - 1;
+//  * the manifest's expected triangle count, where the data folder gives one, matches.
+//
+// Generated cases (fixed seeds) cover scattered points (with duplicates), concave
+// boundaries, many islets, nested islands, lattices, points on ring edges, islets
+// touching each other or the boundary at a vertex, and dangling breaklines. Then every
+// .poly/.node file under the data folder (argv[1]) is checked.
+//
+// Output: one line per failure or skip, then exactly "N passed, N failed".
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <cctype>
+#include <dirent.h>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "islets.h"
+
+// ---------------------------------------------------------------------------------
+// CGAL types
+
+typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
+typedef K::Point_2 Point;
+
+struct FaceInfo {
+    int nesting_level = -1;
+    bool in_domain() const { return nesting_level % 2 == 1; }
+};
+
+typedef CGAL::Triangulation_vertex_base_with_info_2<uint32_t, K> Vb;
+typedef CGAL::Triangulation_face_base_with_info_2<FaceInfo, K> Fbb;
+typedef CGAL::Constrained_triangulation_face_base_2<K, Fbb> Fb;
+typedef CGAL::Triangulation_data_structure_2<Vb, Fb> Tds;
+// Constraints that would need an intersection point throw: a valid input has none.
+typedef CGAL::No_constraint_intersection_requiring_constructions_tag Itag;
+typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds, Itag> CDT;
+
+typedef std::array<uint32_t, 3> Tri;
+typedef std::vector<uint32_t> Poly;
+
+// ---------------------------------------------------------------------------------
+// A test case
+
+enum class Expect { Ok, Error, Any };
+
+struct Case {
+    std::string name;
+    std::vector<double> xy;  // interleaved
+    std::vector<Poly> rings;
+    std::vector<Poly> breaklines;
+    bool general_position = false;  // identical triangle sets required
+    Expect expect = Expect::Ok;
+    long expected_triangles = -1;   // from a manifest, -1 when unknown
+    size_t n() const { return xy.size() / 2; }
+};
+
+struct Csr {
+    std::vector<uint32_t> idx, starts;
+    explicit Csr(const std::vector<Poly>& ps) {
+        if (ps.empty()) return;
+        starts.push_back(0);
+        for (const Poly& p : ps) {
+            idx.insert(idx.end(), p.begin(), p.end());
+            starts.push_back((uint32_t)idx.size());
+        }
+    }
+};
+
+struct CInput {
+    Csr rings, bls;
+    islets_input in;
+    explicit CInput(const Case& c) : rings(c.rings), bls(c.breaklines) {
+        in = islets_input();
+        in.points_xy = c.xy.data();
+        in.n_points = c.n();
+        in.ring_indices = rings.idx.data();
+        in.n_ring_indices = rings.idx.size();
+        in.ring_starts = rings.starts.data();
+        in.n_ring_starts = rings.starts.size();
+        in.breakline_indices = bls.idx.data();
+        in.n_breakline_indices = bls.idx.size();
+        in.breakline_starts = bls.starts.data();
+        in.n_breakline_starts = bls.starts.size();
+    }
+};
+
+static Tri canon(Tri t) {
+    while (t[0] > t[1] || t[0] > t[2]) t = Tri{t[1], t[2], t[0]};
+    return t;
+}
+
+static std::vector<Tri> canonical(std::vector<Tri> ts) {
+    for (Tri& t : ts) t = canon(t);
+    std::sort(ts.begin(), ts.end());
+    return ts;
+}
+
+// ---------------------------------------------------------------------------------
+// islets
+
+struct IsletsResult {
+    islets_status status = ISLETS_OK;
+    std::string message;
+    std::vector<Tri> tris;
+    std::vector<uint32_t> depths;
+};
+
+static IsletsResult run_islets(const Case& c, bool keep) {
+    CInput ci(c);
+    islets_options opt = {ISLETS_DOMAIN_NESTING, keep ? 1u : 0u};
+    islets_mesh* mesh = nullptr;
+    islets_error_detail d;
+    IsletsResult r;
+    r.status = islets_triangulate(&ci.in, &opt, &mesh, &d);
+    if (r.status != ISLETS_OK) {
+        r.message = d.message;
+        return r;
+    }
+    size_t n = islets_mesh_triangle_count(mesh);
+    const uint32_t* t = islets_mesh_triangles(mesh);
+    const uint32_t* dp = islets_mesh_depths(mesh);
+    for (size_t i = 0; i < n; i++) {
+        r.tris.push_back(Tri{t[3 * i], t[3 * i + 1], t[3 * i + 2]});
+        r.depths.push_back(dp[i]);
+    }
+    islets_mesh_free(mesh);
+    return r;
+}
+
+// The firmware path on the same input: must give the same triangles.
+static bool run_firmware(const Case& c, std::vector<Tri>& out, std::string& why) {
+    CInput ci(c);
+    size_t bytes = 0, cap = 0;
+    if (islets_workspace_size(c.n(), ci.in.n_ring_indices + ci.in.n_breakline_indices, &bytes) !=
+            ISLETS_OK ||
+        islets_max_triangles(c.n(), &cap) != ISLETS_OK) {
+        why = "size queries failed";
+        return false;
+    }
+    std::vector<uint32_t> ws(bytes / 4 + 1);
+    std::vector<uint32_t> tris(3 * cap);
+    islets_summary sum;
+    islets_error_detail d;
+    islets_status s = islets_triangulate_into(&ci.in, nullptr, ws.data(), bytes,
+                                              reinterpret_cast<uint32_t(*)[3]>(tris.data()), cap,
+                                              nullptr, 0, nullptr, 0, &sum, &d);
+    if (s != ISLETS_OK) {
+        why = std::string("islets_triangulate_into: ") + d.message;
+        return false;
+    }
+    for (size_t i = 0; i < sum.triangles; i++)
+        out.push_back(Tri{tris[3 * i], tris[3 * i + 1], tris[3 * i + 2]});
+    return true;
+}
+
+// ---------------------------------------------------------------------------------
+// CGAL
+
+// CGAL's mark_domains (examples/Triangulation_2/polygon_triangulation.cpp).
+static void mark_domains(CDT& ct, CDT::Face_handle start, int index,
+                         std::vector<CDT::Edge>& border) {
+    if (start->info().nesting_level != -1) return;
+    std::vector<CDT::Face_handle> queue;
+    queue.push_back(start);
+    while (!queue.empty()) {
+        CDT::Face_handle fh = queue.back();
+        queue.pop_back();
+        if (fh->info().nesting_level == -1) {
+            fh->info().nesting_level = index;
+            for (int i = 0; i < 3; i++) {
+                CDT::Edge e(fh, i);
+                CDT::Face_handle n = fh->neighbor(i);
+                if (n->info().nesting_level == -1) {
+                    if (ct.is_constrained(e))
+                        border.push_back(e);
+                    else
+                        queue.push_back(n);
+                }
+            }
+        }
+    }
+}
+
+static void mark_domains(CDT& cdt) {
+    for (CDT::Face_handle f : cdt.all_face_handles()) f->info().nesting_level = -1;
+    std::vector<CDT::Edge> border;
+    mark_domains(cdt, cdt.infinite_face(), 0, border);
+    while (!border.empty()) {
+        CDT::Edge e = border.back();
+        border.pop_back();
+        CDT::Face_handle n = e.first->neighbor(e.second);
+        if (n->info().nesting_level == -1)
+            mark_domains(cdt, n, e.first->info().nesting_level + 1, border);
+    }
+}
+
+struct CgalResult {
+    bool ok = false;
+    std::string message;
+    std::vector<Tri> tris;            // in the domain (odd level)
+    std::map<Tri, int> level;         // every finite face (canonical) -> nesting level
+};
+
+// First occurrence of each exactly equal point.
+static std::vector<uint32_t> representatives(const Case& c) {
+    std::map<std::pair<double, double>, uint32_t> first;
+    std::vector<uint32_t> rep(c.n());
+    for (size_t i = 0; i < c.n(); i++) {
+        auto key = std::make_pair(c.xy[2 * i] + 0.0, c.xy[2 * i + 1] + 0.0);  // -0 == 0
+        auto it = first.emplace(key, (uint32_t)i).first;
+        rep[i] = it->second;
+    }
+    return rep;
+}
+
+static CgalResult run_cgal(const Case& c) {
+    CgalResult r;
+    std::vector<uint32_t> rep = representatives(c);
+    std::vector<std::pair<Point, uint32_t>> pts;
+    for (size_t i = 0; i < c.n(); i++)
+        if (rep[i] == i) pts.emplace_back(Point(c.xy[2 * i], c.xy[2 * i + 1]), (uint32_t)i);
+    CDT cdt;
+    cdt.insert(pts.begin(), pts.end());
+    std::vector<CDT::Vertex_handle> vh(c.n());
+    for (CDT::Vertex_handle v : cdt.finite_vertex_handles()) vh[v->info()] = v;
+    try {
+        auto add = [&](const Poly& p, bool closed) {
+            size_t m = p.size();
+            for (size_t i = 0; i + (closed ? 0 : 1) < m; i++) {
+                uint32_t a = rep[p[i]], b = rep[p[(i + 1) % m]];
+                if (a != b) cdt.insert_constraint(vh[a], vh[b]);
+            }
+        };
+        for (const Poly& p : c.rings) add(p, true);
+        for (const Poly& p : c.breaklines) add(p, false);
+    } catch (const std::exception& e) {
+        r.message = std::string("CGAL: constraints intersect: ") + e.what();
+        return r;
+    }
+    if (!cdt.is_valid()) {
+        r.message = "CGAL: triangulation not valid";
+        return r;
+    }
+    mark_domains(cdt);
+    for (CDT::Face_handle f : cdt.finite_face_handles()) {
+        Tri t{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()};
+        // With no ring at all, the domain is the convex hull (as islets' nesting domain).
+        int level = c.rings.empty() ? 1 : f->info().nesting_level;
+        r.level[canon(t)] = level;
+        if (level % 2 == 1) r.tris.push_back(t);
+    }
+    r.ok = true;
+    return r;
+}
+
+// ---------------------------------------------------------------------------------
+// comparison
+
+static double area2(const Case& c, const std::vector<Tri>& ts) {
+    long double s = 0;
+    for (const Tri& t : ts) {
+        const double* a = &c.xy[2 * t[0]];
+        const double* b = &c.xy[2 * t[1]];
+        const double* p = &c.xy[2 * t[2]];
+        s += ((long double)b[0] - a[0]) * ((long double)p[1] - a[1]) -
+             ((long double)b[1] - a[1]) * ((long double)p[0] - a[0]);
+    }
+    return (double)s;
+}
+
+// Every triangle of `only` (in `mesh`, not in the other set) must have a neighbour in
+// `mesh` whose far vertex lies exactly on its circumcircle: a cocircular tie.
+static bool differences_are_ties(const Case& c, const std::vector<Tri>& mesh,
+                                 const std::vector<Tri>& only) {
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> opp;
+    for (const Tri& t : mesh)
+        for (int k = 0; k < 3; k++) opp[{t[k], t[(k + 1) % 3]}] = t[(k + 2) % 3];
+    auto P = [&](uint32_t v) { return Point(c.xy[2 * v], c.xy[2 * v + 1]); };
+    for (const Tri& t : only) {
+        bool tie = false;
+        for (int k = 0; k < 3 && !tie; k++) {
+            auto it = opp.find({t[(k + 1) % 3], t[k]});
+            if (it == opp.end()) continue;
+            tie = CGAL::side_of_oriented_circle(P(t[0]), P(t[1]), P(t[2]), P(it->second)) ==
+                  CGAL::ON_ORIENTED_BOUNDARY;
+        }
+        if (!tie) return false;
+    }
+    return true;
+}
+
+static std::string tri_str(const Tri& t) {
+    char b[64];
+    snprintf(b, sizeof b, "(%u %u %u)", t[0], t[1], t[2]);
+    return b;
+}
+
+static int passed = 0, failed = 0, skipped = 0;
+
+static void fail(const Case& c, const std::string& why) {
+    failed++;
+    printf("FAIL %s: %s\n", c.name.c_str(), why.c_str());
+}
+
+static void check_case(const Case& c) {
+    IsletsResult ir = run_islets(c, false);
+    if (ir.status != ISLETS_OK) {
+        if (c.expect == Expect::Ok)
+            return fail(c, std::string("islets error ") + std::to_string(ir.status) + ": " +
+                               ir.message);
+        passed++;
+        if (c.expect == Expect::Any)
+            printf("ok   %s: rejected (%u: %s)\n", c.name.c_str(), (unsigned)ir.status,
+                   ir.message.c_str());
+        return;
+    }
+    if (c.expect == Expect::Error)
+        return fail(c, "islets accepted an invalid input");
+    CInput ci(c);
+    islets_error_detail d;
+    if (islets_validate(&ci.in, nullptr, reinterpret_cast<const uint32_t(*)[3]>(ir.tris.data()),
+                        ir.tris.size(), &d) != ISLETS_OK)
+        return fail(c, std::string("islets_validate rejects islets' output: ") + d.message);
+    std::vector<Tri> fw;
+    std::string why;
+    if (!run_firmware(c, fw, why)) return fail(c, why);
+    if (canonical(fw) != canonical(ir.tris))
+        return fail(c, "firmware and handle paths differ");
+    if (c.expected_triangles >= 0 && (long)ir.tris.size() != c.expected_triangles)
+        return fail(c, "islets gives " + std::to_string(ir.tris.size()) +
+                           " triangles, the manifest expects " +
+                           std::to_string(c.expected_triangles));
+
+    CgalResult cr = run_cgal(c);
+    if (!cr.ok) return fail(c, "islets accepted it but " + cr.message);
+    std::vector<Tri> a = canonical(ir.tris), b = canonical(cr.tris);
+    if (a != b) {
+        std::vector<Tri> only_a, only_b;
+        std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(only_a));
+        std::set_difference(b.begin(), b.end(), a.begin(), a.end(), std::back_inserter(only_b));
+        std::string diff = std::to_string(only_a.size()) + " triangles only in islets" +
+                           (only_a.empty() ? "" : " e.g. " + tri_str(only_a[0])) + ", " +
+                           std::to_string(only_b.size()) + " only in CGAL" +
+                           (only_b.empty() ? "" : " e.g. " + tri_str(only_b[0]));
+        if (c.general_position) return fail(c, "triangles differ in general position: " + diff);
+        if (a.size() != b.size())
+            return fail(c, "triangle counts differ: islets " + std::to_string(a.size()) +
+                               ", CGAL " + std::to_string(b.size()) + ": " + diff);
+        double aa = area2(c, a), ab = area2(c, b);
+        if (std::fabs(aa - ab) > 1e-9 * std::max(std::fabs(aa), 1e-300))
+            return fail(c, "areas differ: " + diff);
+        if (islets_validate(&ci.in, nullptr, reinterpret_cast<const uint32_t(*)[3]>(b.data()),
+                            b.size(), &d) != ISLETS_OK)
+            return fail(c, std::string("islets_validate rejects CGAL's output: ") + d.message);
+        if (!differences_are_ties(c, a, only_a) || !differences_are_ties(c, b, only_b))
+            return fail(c, "triangles differ outside cocircular ties: " + diff);
+    }
+
+    // Keep mode: every face of the rings' union, with depth = CGAL level - 1.
+    IsletsResult kr = run_islets(c, true);
+    if (kr.status != ISLETS_OK) return fail(c, "keep mode: islets error " + kr.message);
+    size_t want = 0;
+    for (const auto& kv : cr.level) want += kv.second >= 1;
+    if (kr.tris.size() != want)
+        return fail(c, "keep mode: " + std::to_string(kr.tris.size()) +
+                           " triangles, CGAL has " + std::to_string(want) + " at level >= 1");
+    for (size_t i = 0; i < kr.tris.size(); i++) {
+        auto it = cr.level.find(canon(kr.tris[i]));
+        if (it == cr.level.end()) {
+            if (c.general_position) return fail(c, "keep mode: triangle not in CGAL");
+            continue;  // a tie flipped differently
+        }
+        if ((long)kr.depths[i] != it->second - 1)
+            return fail(c, "keep mode: triangle " + tri_str(kr.tris[i]) + " has depth " +
+                               std::to_string(kr.depths[i]) + ", CGAL level " +
+                               std::to_string(it->second));
+    }
+    passed++;
+}
+
+// ---------------------------------------------------------------------------------
+// generated cases
+
+struct Gen {
+    std::mt19937_64 rng;
+    explicit Gen(uint64_t seed) : rng(seed) {}
+    double u(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+    size_t i(size_t lo, size_t hi) { return std::uniform_int_distribution<size_t>(lo, hi)(rng); }
+};
+
+static uint32_t add_point(Case& c, double x, double y) {
+    c.xy.push_back(x);
+    c.xy.push_back(y);
+    return (uint32_t)(c.n() - 1);
+}
+
+// A star-shaped polygon around (cx, cy) with vertex radii in [rmin, rmax], as a ring.
+// The angles are stratified (k >= 3 strata, each vertex in the middle half of its
+// stratum), so consecutive vertices are less than pi apart and the centre is inside.
+static Poly star(Case& c, Gen& g, double cx, double cy, double rmin, double rmax, size_t k) {
+    Poly p;
+    double phase = g.u(0, 2 * M_PI);
+    for (size_t j = 0; j < k; j++) {
+        double a = phase + 2 * M_PI * ((double)j + g.u(0.25, 0.75)) / (double)k;
+        double r = g.u(rmin, rmax);
+        p.push_back(add_point(c, cx + r * std::cos(a), cy + r * std::sin(a)));
+    }
+    if (g.i(0, 1)) std::reverse(p.begin(), p.end());  // orientation is never trusted
+    return p;
+}
+
+// Distance from (cx, cy) to the nearest edge of ring p: the ring contains that disc.
+static double inradius(const Case& c, const Poly& p, double cx, double cy) {
+    double best = 1e300;
+    for (size_t i = 0; i < p.size(); i++) {
+        double ax = c.xy[2 * p[i]] - cx, ay = c.xy[2 * p[i] + 1] - cy;
+        double bx = c.xy[2 * p[(i + 1) % p.size()]] - cx;
+        double by = c.xy[2 * p[(i + 1) % p.size()] + 1] - cy;
+        double dx = bx - ax, dy = by - ay;
+        double t = std::max(0.0, std::min(1.0, -(ax * dx + ay * dy) / (dx * dx + dy * dy)));
+        best = std::min(best, std::hypot(ax + t * dx, ay + t * dy));
+    }
+    return best;
+}
+
+static void scatter(Case& c, Gen& g, size_t n, double lo, double hi) {
+    for (size_t j = 0; j < n; j++) add_point(c, g.u(lo, hi), g.u(lo, hi));
+}
+
+static std::vector<Case> generated() {
+    std::vector<Case> cases;
+    char name[64];
+    for (int s = 0; s < 60; s++) {  // scattered points, some duplicated
+        Gen g(1000 + s);
+        Case c;
+        snprintf(name, sizeof name, "gen/scattered-%d", s);
+        c.name = name;
+        c.general_position = true;
+        scatter(c, g, g.i(3, s < 30 ? 60 : 1500), -100, 100);
+        size_t dups = s % 3 == 0 ? g.i(1, 5) : 0;
+        for (size_t j = 0; j < dups; j++) {
+            size_t k = g.i(0, c.n() - 1);
+            add_point(c, c.xy[2 * k], c.xy[2 * k + 1]);
+        }
+        cases.push_back(c);
+    }
+    for (int s = 0; s < 60; s++) {  // concave boundary with points inside and out
+        Gen g(2000 + s);
+        Case c;
+        snprintf(name, sizeof name, "gen/concave-%d", s);
+        c.name = name;
+        c.general_position = true;
+        c.rings.push_back(star(c, g, 0, 0, 20, 100, g.i(5, 80)));
+        scatter(c, g, g.i(0, 400), -110, 110);
+        cases.push_back(c);
+    }
+    for (int s = 0; s < 60; s++) {  // many islets in a grid of cells
+        Gen g(3000 + s);
+        Case c;
+        snprintf(name, sizeof name, "gen/islets-%d", s);
+        c.name = name;
+        c.general_position = true;
+        size_t m = g.i(1, 7);
+        double cell = 200.0 / (double)m;
+        // An outer ring around the whole 200 x 200 grid (its inradius exceeds the half
+        // diagonal 141.5 once there are 8 or more vertices at radius >= 175).
+        c.rings.push_back(star(c, g, 100, 100, 175, 250, g.i(8, 30)));
+        for (size_t a = 0; a < m; a++)
+            for (size_t b = 0; b < m; b++)
+                if (g.i(0, 3))
+                    c.rings.push_back(star(c, g, cell * (a + 0.5), cell * (b + 0.5),
+                                           0.1 * cell, 0.45 * cell, g.i(3, 12)));
+        scatter(c, g, g.i(10, 600), 0, 200);
+        cases.push_back(c);
+    }
+    for (int s = 0; s < 60; s++) {  // nested: land > lake > island > pond ...
+        Gen g(4000 + s);
+        Case c;
+        snprintf(name, sizeof name, "gen/nested-%d", s);
+        c.name = name;
+        c.general_position = true;
+        size_t depth = g.i(2, 5);
+        double r = 100;
+        for (size_t d = 0; d < depth; d++) {
+            Poly p = star(c, g, 0, 0, 0.75 * r, r, g.i(3, 40));
+            c.rings.push_back(p);
+            double inr = inradius(c, p, 0, 0);
+            if (d == 1 && g.i(0, 1)) {
+                // A side islet in the ring-free band between 0.55 and 0.85 of the
+                // inradius, outside the next ring (radius <= 0.45 of it).
+                double a = g.u(0, 2 * M_PI);
+                c.rings.push_back(star(c, g, 0.7 * inr * std::cos(a), 0.7 * inr * std::sin(a),
+                                       0.08 * inr, 0.15 * inr, g.i(3, 8)));
+                r = 0.45 * inr;
+            } else {
+                r = 0.9 * inr;
+            }
+        }
+        scatter(c, g, g.i(0, 500), -120, 120);
+        cases.push_back(c);
+    }
+    for (int s = 0; s < 40; s++) {  // lattice: cocircular everywhere
+        Gen g(5000 + s);
+        Case c;
+        snprintf(name, sizeof name, "gen/lattice-%d", s);
+        c.name = name;
+        int w = (int)g.i(3, 30), h = (int)g.i(3, 30);
+        double step = s % 2 ? 1.0 : 0.5;
+        for (int y = 0; y < h; y++)
+            for (int x = 0; x < w; x++) add_point(c, x * step, y * step);
+        auto at = [&](int x, int y) { return (uint32_t)(y * w + x); };
+        if (s % 4 != 0) {
+            c.rings.push_back({at(0, 0), at(w - 1, 0), at(w - 1, h - 1), at(0, h - 1)});
+            if (w >= 5 && h >= 5) {  // a lattice-aligned lake, sometimes with an island
+                int x0 = (int)g.i(1, w - 4), y0 = (int)g.i(1, h - 4);
+                int x1 = (int)g.i(x0 + 2, w - 2), y1 = (int)g.i(y0 + 2, h - 2);
+                c.rings.push_back({at(x0, y0), at(x1, y0), at(x1, y1), at(x0, y1)});
+                if (x1 - x0 >= 4 && y1 - y0 >= 4 && g.i(0, 1))
+                    c.rings.push_back({at(x0 + 1, y0 + 1), at(x0 + 2, y0 + 1),
+                                       at(x0 + 2, y0 + 2), at(x0 + 1, y0 + 2)});
+            }
+        }
+        cases.push_back(c);
+    }
+    for (int s = 0; s < 40; s++) {  // points lying exactly on ring edges
+        Gen g(6000 + s);
+        Case c;
+        snprintf(name, sizeof name, "gen/on-edge-%d", s);
+        c.name = name;
+        // Outer square and a diamond lake with integer corners; points at exact
+        // fractions of their edges (multiples of 1/8 are exact in binary).
+        double L = 64;
+        Poly outer = {add_point(c, 0, 0), add_point(c, L, 0), add_point(c, L, L),
+                      add_point(c, 0, L)};
+        Poly lake = {add_point(c, 32, 8), add_point(c, 56, 32), add_point(c, 32, 56),
+                     add_point(c, 8, 32)};
+        c.rings.push_back(outer);
+        c.rings.push_back(lake);
+        for (size_t j = 0, k = g.i(1, 20); j < k; j++) {
+            double t = (double)g.i(1, 63) / 64.0;
+            switch (g.i(0, 3)) {
+                case 0: add_point(c, t * L, 0); break;
+                case 1: add_point(c, L, t * L); break;
+                case 2: add_point(c, 32 + 24 * t, 8 + 24 * t); break;  // lake edge 0
+                default: add_point(c, 32 - 24 * t, 56 - 24 * t); break;  // lake edge 2
+            }
+        }
+        scatter(c, g, g.i(0, 200), 0.5, 63.5);
+        cases.push_back(c);
+    }
+    for (int s = 0; s < 40; s++) {  // islets touching each other or the boundary
+        Gen g(7000 + s);
+        Case c;
+        snprintf(name, sizeof name, "gen/touching-%d", s);
+        c.name = name;
+        c.general_position = true;
+        // Outer ring with a vertex V in the middle of its bottom edge; an islet with
+        // vertex V touches the boundary there.
+        double vx = g.u(30, 70);
+        uint32_t V = 0;
+        Poly outer = {add_point(c, 0, 0), V = add_point(c, vx, 0), add_point(c, 100, 0),
+                      add_point(c, 100, 100), add_point(c, 0, 100)};
+        c.rings.push_back(outer);
+        if (s % 2 == 0)
+            c.rings.push_back({V, add_point(c, vx + g.u(3, 10), g.u(5, 15)),
+                               add_point(c, vx - g.u(3, 10), g.u(5, 15))});
+        // Pairs of triangular islets sharing one vertex, in cells of a 3x3 grid above.
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) {
+                if (!g.i(0, 2)) continue;
+                double cx = 20 + 30 * a + g.u(-2, 2), cy = 30 + 25 * b + g.u(-2, 2);
+                uint32_t P = add_point(c, cx, cy);
+                double th = g.u(0, 2 * M_PI);
+                auto pt = [&](double ang, double r) {
+                    return add_point(c, cx + r * std::cos(ang), cy + r * std::sin(ang));
+                };
+                c.rings.push_back({P, pt(th, g.u(4, 9)), pt(th + g.u(0.3, 1.0), g.u(4, 9))});
+                c.rings.push_back({P, pt(th + M_PI, g.u(4, 9)),
+                                   pt(th + M_PI + g.u(0.3, 1.0), g.u(4, 9))});
+            }
+        scatter(c, g, g.i(0, 300), 0.1, 99.9);
+        cases.push_back(c);
+    }
+    for (int s = 0; s < 30; s++) {  // dangling breaklines: constraints, not boundaries
+        Gen g(8000 + s);
+        Case c;
+        snprintf(name, sizeof name, "gen/breaklines-%d", s);
+        c.name = name;
+        c.general_position = true;
+        Poly outer = star(c, g, 0, 0, 90, 100, g.i(6, 20));
+        c.rings.push_back(outer);
+        double rmax = 0.9 * inradius(c, outer, 0, 0);
+        c.rings.push_back(star(c, g, 0, 0, 10, 20, g.i(3, 10)));  // a lake
+        // Polylines in disjoint sectors of the annulus 25 < r < rmax, each step under
+        // 0.5 rad: they cross nothing and bound nothing.
+        size_t k = g.i(1, 8);
+        for (size_t j = 0; j < k; j++) {
+            double a0 = 2 * M_PI * j / k + 0.05, a1 = 2 * M_PI * (j + 1) / k - 0.05;
+            size_t m = g.i(2, 5);
+            double step = std::min((a1 - a0) / (double)(m - 1), 0.5);
+            Poly bl;
+            for (size_t q = 0; q < m; q++) {
+                double a = a0 + step * (double)q, rr = g.u(25, rmax);
+                bl.push_back(add_point(c, rr * std::cos(a), rr * std::sin(a)));
+            }
+            c.breaklines.push_back(bl);
+        }
+        scatter(c, g, g.i(0, 300), -100, 100);
+        cases.push_back(c);
+    }
+    return cases;
+}
+
+// ---------------------------------------------------------------------------------
+// data files
+
+// A minimal JSON reader: enough for the manifests (objects, arrays, numbers, strings).
+struct Json {
+    enum T { Null, Num, Str, Arr, Obj } t = Null;
+    double num = 0;
+    std::string str;
+    std::vector<Json> arr;
+    std::map<std::string, Json> obj;
+    const Json* get(const std::string& k) const {
+        auto it = obj.find(k);
+        return it == obj.end() ? nullptr : &it->second;
+    }
+    double number(const std::string& k, double dflt) const {
+        const Json* j = get(k);
+        return j && j->t == Num ? j->num : dflt;
+    }
+};
+
+struct JsonParser {
+    const std::string& s;
+    size_t p = 0;
+    explicit JsonParser(const std::string& text) : s(text) {}
+    void ws() {
+        while (p < s.size() && isspace((unsigned char)s[p])) p++;
+    }
+    std::string string() {
+        std::string out;
+        p++;  // "
+        while (p < s.size() && s[p] != '"') {
+            if (s[p] == '\\') p++;
+            if (p < s.size()) out += s[p++];
+        }
+        p++;
+        return out;
+    }
+    Json value() {
+        ws();
+        Json j;
+        if (p >= s.size()) return j;
+        char ch = s[p];
+        if (ch == '{') {
+            j.t = Json::Obj;
+            p++;
+            ws();
+            while (p < s.size() && s[p] != '}') {
+                ws();
+                std::string k = string();
+                ws();
+                p++;  // :
+                j.obj[k] = value();
+                ws();
+                if (p < s.size() && s[p] == ',') p++;
+                ws();
+            }
+            p++;
+        } else if (ch == '[') {
+            j.t = Json::Arr;
+            p++;
+            ws();
+            while (p < s.size() && s[p] != ']') {
+                j.arr.push_back(value());
+                ws();
+                if (p < s.size() && s[p] == ',') p++;
+                ws();
+            }
+            p++;
+        } else if (ch == '"') {
+            j.t = Json::Str;
+            j.str = string();
+        } else if (ch == 't' || ch == 'f' || ch == 'n') {
+            while (p < s.size() && isalpha((unsigned char)s[p])) p++;
+        } else {
+            j.t = Json::Num;
+            size_t q = p;
+            while (q < s.size() && (isdigit((unsigned char)s[q]) || strchr("+-.eE", s[q]))) q++;
+            j.num = atof(s.substr(p, q - p).c_str());
+            p = q;
+        }
+        return j;
+    }
+};
+
+static Json read_json(const std::string& path) {
+    std::ifstream f(path);
+    if (!f) return Json();
+    std::stringstream ss;
+    ss << f.rdbuf();
+    std::string text = ss.str();
+    return JsonParser(text).value();
+}
+
+// Tokens of a Triangle file without comments.
+static std::vector<std::string> tokens_of(const std::string& path) {
+    std::ifstream f(path);
+    std::vector<std::string> lines;
+    std::string line;
+    std::vector<std::string> tok;
+    while (std::getline(f, line)) {
+        size_t h = line.find('#');
+        if (h != std::string::npos) line = line.substr(0, h);
+        std::istringstream ls(line);
+        std::string t;
+        std::vector<std::string> row;
+        while (ls >> t) row.push_back(t);
+        if (row.empty()) continue;
+        tok.push_back("\n");  // line marker
+        tok.insert(tok.end(), row.begin(), row.end());
+    }
+    return tok;
+}
+
+// Lines of numbers of a Triangle file.
+static std::vector<std::vector<double>> number_lines(const std::string& path) {
+    std::vector<std::vector<double>> out;
+    for (const std::string& t : tokens_of(path)) {
+        if (t == "\n")
+            out.emplace_back();
+        else
+            out.back().push_back(atof(t.c_str()));
+    }
+    return out;
+}
+
+// Reads the vertices of a .node or .poly; returns the index of the next line.
+static bool read_vertices(const std::vector<std::vector<double>>& L, size_t& line, Case& c,
+                          long& base, std::string& why) {
+    if (line >= L.size() || L[line].size() < 2) return why = "no vertex header", false;
+    size_t nv = (size_t)L[line][0];
+    line++;
+    base = -1;
+    for (size_t i = 0; i < nv; i++, line++) {
+        if (line >= L.size() || L[line].size() < 3) return why = "short vertex list", false;
+        if (base < 0) base = (long)L[line][0];
+        add_point(c, L[line][1], L[line][2]);
+    }
+    return true;
+}
+
+// Assembles closed rings from a segment list. By marker (1-based ring id, segments of
+// each ring in order) when `by_marker`; otherwise from the segment graph: a component
+// whose vertices all have degree 2 is a ring, a simple path is a breakline, and any
+// vertex of degree 3 or more makes the file unreadable as rings.
+static bool assemble(const std::vector<std::array<uint32_t, 3>>& segs, size_t n, bool by_marker,
+                     Case& c, std::string& why) {
+    if (by_marker) {
+        std::map<uint32_t, std::vector<std::pair<uint32_t, uint32_t>>> per;
+        for (const auto& s : segs) per[s[2]].push_back({s[0], s[1]});
+        for (auto& kv : per) {
+            if (kv.first == 0) return why = "segment with marker 0", false;
+            Poly ring;
+            const auto& es = kv.second;
+            for (size_t i = 0; i < es.size(); i++) {
+                if (i > 0 && es[i].first != es[i - 1].second)
+                    return why = "ring " + std::to_string(kv.first) + " is not a chain", false;
+                ring.push_back(es[i].first);
+            }
+            if (es.back().second != es.front().first)
+                return why = "ring " + std::to_string(kv.first) + " is not closed", false;
+            c.rings.push_back(ring);
+        }
+        return true;
+    }
+    std::vector<std::vector<uint32_t>> adj(n);
+    std::set<std::pair<uint32_t, uint32_t>> seen;
+    for (const auto& s : segs) {
+        auto key = std::make_pair(std::min(s[0], s[1]), std::max(s[0], s[1]));
+        if (s[0] == s[1] || !seen.insert(key).second)
+            return why = "zero-length or repeated segment", false;
+        adj[s[0]].push_back(s[1]);
+        adj[s[1]].push_back(s[0]);
+    }
+    for (size_t v = 0; v < n; v++)
+        if (adj[v].size() > 2)
+            return why = "vertex " + std::to_string(v) + " has " +
+                         std::to_string(adj[v].size()) + " segments: no ring structure",
+                   false;
+    std::vector<bool> done(n, false);
+    auto walk = [&](uint32_t start) {
+        Poly p{start};
+        done[start] = true;
+        uint32_t prev = UINT32_MAX, cur = start;
+        for (;;) {
+            uint32_t next = UINT32_MAX;
+            for (uint32_t w : adj[cur])
+                if (w != prev && !done[w]) {
+                    next = w;
+                    break;
+                }
+            if (next == UINT32_MAX) break;
+            p.push_back(next);
+            done[next] = true;
+            prev = cur;
+            cur = next;
+        }
+        return p;
+    };
+    for (size_t v = 0; v < n; v++)  // paths first, from their ends
+        if (!done[v] && adj[v].size() == 1) c.breaklines.push_back(walk((uint32_t)v));
+    for (size_t v = 0; v < n; v++)
+        if (!done[v] && adj[v].size() == 2) c.rings.push_back(walk((uint32_t)v));
+    return true;
+}
+
+static bool read_poly(const std::string& path, bool by_marker, Case& c, std::string& why) {
+    auto L = number_lines(path);
+    size_t line = 0;
+    long base = 0;
+    if (!read_vertices(L, line, c, base, why)) return false;
+    if (line >= L.size()) return why = "no segment header", false;
+    size_t ns = (size_t)L[line][0];
+    bool markers = L[line].size() > 1 && L[line][1] != 0;
+    line++;
+    std::vector<std::array<uint32_t, 3>> segs;
+    for (size_t i = 0; i < ns; i++, line++) {
+        if (line >= L.size() || L[line].size() < 3) return why = "short segment list", false;
+        long a = (long)L[line][1] - base, b = (long)L[line][2] - base;
+        if (a < 0 || b < 0 || (size_t)a >= c.n() || (size_t)b >= c.n())
+            return why = "segment index out of range", false;
+        uint32_t m = markers && L[line].size() > 3 ? (uint32_t)L[line][3] : 0;
+        segs.push_back({(uint32_t)a, (uint32_t)b, m});
+    }
+    return assemble(segs, c.n(), by_marker && markers, c, why);
+}
+
+static std::vector<std::string> list_dir(const std::string& dir) {
+    std::vector<std::string> out;
+    if (DIR* d = opendir(dir.c_str())) {
+        while (dirent* e = readdir(d)) out.push_back(e->d_name);
+        closedir(d);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+static bool ends_with(const std::string& s, const std::string& suf) {
+    return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
+}
+
+static void data_cases(const std::string& root) {
+    // The inputs data/README.md lists as clean (valid, must triangulate).
+    static const std::set<std::string> earcut_clean = {
+        "building", "dude",    "earcut",  "eberly-6", "filtered-bridge-jhl",
+        "hilbert",  "issue16", "issue17", "issue29",  "issue34",
+        "issue35",  "issue52", "water-huge3", "touching2"};
+    struct Folder {
+        std::string dir, manifest;
+        bool by_marker;
+    };
+    const Folder folders[] = {
+        {"earcut/poly", "earcut/poly/manifest.json", true},
+        {"gshhg_basemap", "gshhg_basemap/manifest.json", true},
+        {"cdt/poly", "cdt/poly/manifest.json", false},
+        {"triangle_pypi", "", false},
+        {"terrain_matplotlib", "", false},
+    };
+    for (const Folder& f : folders) {
+        Json manifest = f.manifest.empty() ? Json() : read_json(root + "/" + f.manifest);
+        for (const std::string& file : list_dir(root + "/" + f.dir)) {
+            bool poly = ends_with(file, ".poly"), node = ends_with(file, ".node");
+            if (!poly && !node) continue;
+            std::string stem = file.substr(0, file.size() - 5);
+            Case c;
+            c.name = f.dir + "/" + file;
+            std::string why;
+            bool ok;
+            if (node) {
+                auto L = number_lines(root + "/" + f.dir + "/" + file);
+                size_t line = 0;
+                long base = 0;
+                ok = read_vertices(L, line, c, base, why);
+            } else {
+                ok = read_poly(root + "/" + f.dir + "/" + file, f.by_marker, c, why);
+            }
+            if (!ok) {
+                skipped++;
+                printf("skip %s: %s\n", c.name.c_str(), why.c_str());
+                continue;
+            }
+            const Json* m = manifest.get(stem);
+            c.expect = Expect::Any;
+            if (f.dir == "earcut/poly") {
+                if (earcut_clean.count(stem)) {
+                    c.expect = Expect::Ok;
+                    if (m && m->number("duplicate_points", 1) == 0)
+                        c.expected_triangles = (long)m->number("v_plus_2h_minus_2", -1);
+                }
+            } else if (f.dir == "gshhg_basemap") {
+                c.expect = Expect::Ok;  // all five are valid and clean
+                if (m) c.expected_triangles = (long)m->number("expected_triangles", -1);
+            } else if (f.dir == "cdt/poly" && m) {
+                static const char* bad[] = {"duplicate_points", "duplicate_segments",
+                                            "zero_length_segments",
+                                            "crossing_or_touching_segment_pairs",
+                                            "dangling_segment_ends"};
+                bool clean = true;
+                for (const char* k : bad) clean = clean && m->number(k, 1) == 0;
+                const Json* ce = m->get("cdt_expected");
+                const Json* aa = ce ? ce->get("auto_ignore_auto") : nullptr;
+                if (clean && aa) {
+                    c.expect = Expect::Ok;
+                    c.expected_triangles = (long)aa->number("triangles", -1);
+                }
+            } else if (node) {
+                c.expect = Expect::Ok;  // plain point sets
+            }
+            check_case(c);
+        }
+    }
+}
+
+int main(int argc, char** argv) {
+    for (const Case& c : generated()) check_case(c);
+    int generated_total = passed + failed;
+    printf("generated cases: %d\n", generated_total);
+    if (argc > 1) data_cases(argv[1]);
+    printf("skipped: %d\n", skipped);
+    printf("%d passed, %d failed\n", passed, failed);
+    return failed == 0 ? 0 : 1;
+}

@@ -1,0 +1,193 @@
+/*
+ * test_no_malloc.c: proves that the firmware path (islets_workspace_size,
+ * islets_max_triangles, islets_triangulate_into) never calls the allocator, on success
+ * and on failure. Linked with -Wl,--wrap=malloc,--wrap=calloc,... so that every
+ * allocator call made by libislets.a goes through the counting wrappers below. As a
+ * control, the handle API (islets_triangulate) must be seen allocating.
+ */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "islets.h"
+
+/* The wrappers. The prototypes of __real_* are provided by the linker's --wrap. */
+void *__real_malloc(size_t size);
+void *__real_calloc(size_t n, size_t size);
+void *__real_realloc(void *p, size_t size);
+void __real_free(void *p);
+int __real_posix_memalign(void **out, size_t align, size_t size);
+void *__real_aligned_alloc(size_t align, size_t size);
+void *__real_memalign(size_t align, size_t size);
+
+void *__wrap_malloc(size_t size);
+void *__wrap_calloc(size_t n, size_t size);
+void *__wrap_realloc(void *p, size_t size);
+void __wrap_free(void *p);
+int __wrap_posix_memalign(void **out, size_t align, size_t size);
+void *__wrap_aligned_alloc(size_t align, size_t size);
+void *__wrap_memalign(size_t align, size_t size);
+
+static volatile long calls;
+
+void *__wrap_malloc(size_t size) { calls++; return __real_malloc(size); }
+void *__wrap_calloc(size_t n, size_t size) { calls++; return __real_calloc(n, size); }
+void *__wrap_realloc(void *p, size_t size) { calls++; return __real_realloc(p, size); }
+void __wrap_free(void *p) { calls++; __real_free(p); }
+int __wrap_posix_memalign(void **out, size_t align, size_t size) {
+    calls++;
+    return __real_posix_memalign(out, align, size);
+}
+void *__wrap_aligned_alloc(size_t align, size_t size) {
+    calls++;
+    return __real_aligned_alloc(align, size);
+}
+void *__wrap_memalign(size_t align, size_t size) {
+    calls++;
+    return __real_memalign(align, size);
+}
+
+#define NP 3000
+#define GRID 10                   /* islets: GRID x GRID small squares */
+#define NRING (4 + 4 * GRID * GRID)
+
+static double g_xy[2 * NP];
+static uint32_t g_ring_idx[NRING];
+static uint32_t g_ring_starts[2 + GRID * GRID];
+static uint32_t g_bl_idx[2];
+static uint32_t g_bl_starts[2];
+/* The budget is fixed at compile time, as on a device: 64 bytes a point is plenty. */
+static uint32_t g_ws[(64 * NP + 16 * NRING) / 4];
+static uint32_t g_tris[2 * NP][3];
+static uint32_t g_regions[2 * NP], g_depths[2 * NP];
+
+static uint64_t lcg(uint64_t *s) {
+    *s = *s * 6364136223846793005ull + 1442695040888963407ull;
+    return *s >> 11;
+}
+
+static int failures;
+#define CHECK(cond)                                                                 \
+    do {                                                                            \
+        if (!(cond)) {                                                              \
+            failures++;                                                             \
+            printf("FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond);                  \
+        }                                                                           \
+    } while (0)
+
+int main(void) {
+    uint64_t seed = 42;
+    size_t n = 0, r = 0, nr = 0, i, j, ws_bytes = 0, ws_bytes2 = 0, cap = 0;
+    long seen;
+    islets_input in;
+    islets_options opt = {ISLETS_DOMAIN_NESTING, 1};
+    islets_summary sum, sum2;
+    islets_error_detail detail;
+    islets_status st[8];
+    islets_mesh *mesh = NULL;
+
+    /* Outer square 0..100, GRID x GRID islets of side 4, random points elsewhere. */
+    g_ring_starts[nr++] = 0;
+    {
+        static const double corner[4][2] = {{0, 0}, {100, 0}, {100, 100}, {0, 100}};
+        for (i = 0; i < 4; i++) {
+            g_xy[2 * n] = corner[i][0];
+            g_xy[2 * n + 1] = corner[i][1];
+            g_ring_idx[r++] = (uint32_t)n++;
+        }
+        g_ring_starts[nr++] = (uint32_t)r;
+    }
+    for (i = 0; i < GRID; i++) {
+        for (j = 0; j < GRID; j++) {
+            double x0 = 5 + 9.5 * (double)i, y0 = 5 + 9.5 * (double)j;
+            double sq[4][2];
+            int k;
+            sq[0][0] = x0; sq[0][1] = y0;
+            sq[1][0] = x0 + 4; sq[1][1] = y0;
+            sq[2][0] = x0 + 4; sq[2][1] = y0 + 4;
+            sq[3][0] = x0; sq[3][1] = y0 + 4;
+            for (k = 0; k < 4; k++) {
+                g_xy[2 * n] = sq[k][0];
+                g_xy[2 * n + 1] = sq[k][1];
+                g_ring_idx[r++] = (uint32_t)n++;
+            }
+            g_ring_starts[nr++] = (uint32_t)r;
+        }
+    }
+    while (n < NP) {
+        g_xy[2 * n] = 0.5 + (double)(lcg(&seed) % 99000) / 1000.0;
+        g_xy[2 * n + 1] = 0.5 + (double)(lcg(&seed) % 99000) / 1000.0 + 1e-7 * (double)(n % 7);
+        n++;
+    }
+    memset(&in, 0, sizeof in);
+    in.points_xy = g_xy;
+    in.n_points = n;
+    in.ring_indices = g_ring_idx;
+    in.n_ring_indices = r;
+    in.ring_starts = g_ring_starts;
+    in.n_ring_starts = nr;
+
+    calls = 0;
+    st[0] = islets_workspace_size(n, r, &ws_bytes);
+    st[1] = islets_max_triangles(n, &cap);
+    st[2] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, cap, g_regions, cap,
+                                    g_depths, cap, &sum, &detail);
+    /* Failure paths must not allocate either. */
+    st[3] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes / 2, g_tris, cap, NULL, 0, NULL, 0,
+                                    &sum, &detail);
+    st[4] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 10, NULL, 0, NULL, 0, &sum,
+                                    &detail);
+    st[5] = islets_triangulate_into(NULL, &opt, g_ws, ws_bytes, g_tris, cap, NULL, 0, NULL, 0,
+                                    &sum, &detail);
+    /* A breakline crossing an islet edge: an input error found deep in the run. */
+    g_bl_idx[0] = 3; /* outer corner (0, 100) */
+    g_bl_idx[1] = 1; /* outer corner (100, 0): x + y = 100 cuts the islets with i + j = 9 */
+    g_bl_starts[0] = 0;
+    g_bl_starts[1] = 2;
+    in.breakline_indices = g_bl_idx;
+    in.n_breakline_indices = 2;
+    in.breakline_starts = g_bl_starts;
+    in.n_breakline_starts = 2;
+    st[6] = islets_workspace_size(n, r + 2, &ws_bytes2);
+    if (st[6] == ISLETS_OK) {
+        st[6] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes2, g_tris, cap, NULL, 0, NULL, 0,
+                                        &sum2, &detail);
+    }
+    seen = calls;
+    in.breakline_indices = NULL;
+    in.n_breakline_indices = 0;
+    in.breakline_starts = NULL;
+    in.n_breakline_starts = 0;
+
+    CHECK(seen == 0);
+    CHECK(st[0] == ISLETS_OK && st[1] == ISLETS_OK);
+    CHECK(ws_bytes <= sizeof g_ws && cap <= sizeof g_tris / sizeof g_tris[0]);
+    CHECK(st[2] == ISLETS_OK);
+    CHECK(st[3] == ISLETS_WORKSPACE_TOO_SMALL);
+    CHECK(st[4] == ISLETS_OUTPUT_TOO_SMALL);
+    CHECK(st[5] == ISLETS_NULL_ARGUMENT);
+    CHECK(st[6] == ISLETS_CONSTRAINTS_CROSS);
+    if (st[6] != ISLETS_CONSTRAINTS_CROSS) {
+        printf("  crossing breakline: status %u (%s)\n", (unsigned)st[6], detail.message);
+    }
+
+    /* Control: the handle API allocates, and the wrappers see it. */
+    calls = 0;
+    st[7] = islets_triangulate(&in, &opt, &mesh, NULL);
+    CHECK(st[7] == ISLETS_OK);
+    CHECK(calls > 0);
+    if (st[7] == ISLETS_OK && st[2] == ISLETS_OK) {
+        CHECK(islets_mesh_triangle_count(mesh) == sum.triangles || sum.triangles == 0);
+    }
+    islets_mesh_free(mesh);
+
+    printf("no-malloc: %ld allocator calls on the firmware path (%u triangles, %zu bytes of "
+           "workspace), %s\n",
+           seen, st[2] == ISLETS_OK ? (unsigned)sum.triangles : 0u, ws_bytes,
+           failures ? "FAILED" : "ok");
+    if (st[2] != ISLETS_OK) {
+        printf("  triangulate_into: %s\n", detail.message);
+    }
+    return failures == 0 ? 0 : 1;
+}
