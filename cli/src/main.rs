@@ -335,7 +335,7 @@ fn demo(a: DemoArgs) -> Result<()> {
     if !a.quiet {
         let s = &tin.summary;
         eprintln!(
-            "Africa (GSHHG, low resolution): {} points, {} rings, {} lakes' triangles removed, {} triangles \
+            "Africa (GSHHG, low resolution): {} points, {} rings, {} triangles in lakes removed, {} triangles \
              in {:.1} ms\nwrote {} and {}",
             s.points,
             s.rings,

@@ -237,7 +237,8 @@ fn contours_of_a_plane_are_straight_lines_at_their_heights() {
         }
         levels.push(z);
     }
-    // One straight line per level that crosses the square (the plane has no lake here).
+    // One straight line per level that crosses the square (the plane has no lake here); a
+    // level met only at a corner is a point, not a line.
     let corners = [
         plane(0.0, 0.0),
         plane(100.0, 0.0),
@@ -249,6 +250,7 @@ fn contours_of_a_plane_are_straight_lines_at_their_heights() {
         .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
     let expected: Vec<f64> = ((lo / dz).ceil() as i64..=(hi / dz).floor() as i64)
         .map(|k| k as f64 * dz)
+        .filter(|&z| lo < z && z < hi)
         .collect();
     levels.sort_by(f64::total_cmp);
     assert_eq!(levels, expected);
@@ -297,7 +299,7 @@ fn demo_writes_a_picture_that_renders() {
         .count();
     let blue = px
         .iter()
-        .filter(|p| p.blue() > p.red() + 40 && p.blue() > p.green())
+        .filter(|p| i32::from(p.blue()) > i32::from(p.red()) + 40 && p.blue() > p.green())
         .count();
     assert!(
         non_white * 10 > px.len(),

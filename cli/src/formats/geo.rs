@@ -101,22 +101,22 @@ fn geojson_geometry(b: &mut Builder, g: &Geometry, what: &str) -> Result<()> {
             }
         }
         GeometryValue::LineString { coordinates } => {
-            b.line(&&s(coordinates), 0, format!("{what} (line string)"))?
+            b.line(&s(coordinates), 0, format!("{what} (line string)"))?
         }
         GeometryValue::MultiLineString { coordinates } => {
             for (i, l) in coordinates.iter().enumerate() {
-                b.line(&&s(l), 0, format!("{what} line string {i}"))?;
+                b.line(&s(l), 0, format!("{what} line string {i}"))?;
             }
         }
         GeometryValue::Polygon { coordinates } => {
             for (r, ring) in coordinates.iter().enumerate() {
-                b.ring(&&s(ring), 0, format!("{what} ring {r}"))?;
+                b.ring(&s(ring), 0, format!("{what} ring {r}"))?;
             }
         }
         GeometryValue::MultiPolygon { coordinates } => {
             for (p, poly) in coordinates.iter().enumerate() {
                 for (r, ring) in poly.iter().enumerate() {
-                    b.ring(&&s(ring), 0, format!("{what} polygon {p} ring {r}"))?;
+                    b.ring(&s(ring), 0, format!("{what} polygon {p} ring {r}"))?;
                 }
             }
         }
@@ -181,21 +181,21 @@ fn wkt_geometry(b: &mut Builder, g: &wkt::Wkt<f64>, line: usize, what: &str) -> 
                 }
             }
         }
-        Wkt::LineString(l) => b.line(&&coords(l), line, format!("{what} (LINESTRING)"))?,
+        Wkt::LineString(l) => b.line(&coords(l), line, format!("{what} (LINESTRING)"))?,
         Wkt::MultiLineString(m) => {
             for (i, l) in m.line_strings().iter().enumerate() {
-                b.line(&&coords(l), line, format!("{what} line string {i}"))?;
+                b.line(&coords(l), line, format!("{what} line string {i}"))?;
             }
         }
         Wkt::Polygon(p) => {
             for (r, ring) in p.rings().iter().enumerate() {
-                b.ring(&&coords(ring), line, format!("{what} ring {r}"))?;
+                b.ring(&coords(ring), line, format!("{what} ring {r}"))?;
             }
         }
         Wkt::MultiPolygon(m) => {
             for (i, p) in m.polygons().iter().enumerate() {
                 for (r, ring) in p.rings().iter().enumerate() {
-                    b.ring(&&coords(ring), line, format!("{what} polygon {i} ring {r}"))?;
+                    b.ring(&coords(ring), line, format!("{what} polygon {i} ring {r}"))?;
                 }
             }
         }
