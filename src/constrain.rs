@@ -34,6 +34,8 @@ pub enum Hit {
     Capacity,
     /// The vertex callback refused a vertex (the caller keeps the reason).
     Refused,
+    /// Internal: the cavity boundary passes a vertex twice.
+    NonSimple,
 }
 
 #[inline(always)]
@@ -207,7 +209,6 @@ fn cavity(
     let top = scratch.len();
     let mut nr = 0usize; // right chain: scratch[0 .. nr]
     let mut nl = 0usize; // left chain: scratch[top - nl .. top]
-    let mut simple = true;
     let walked = {
         let m: &Mesh = mesh;
         walk(
@@ -218,9 +219,6 @@ fn cavity(
             h,
             &mut |_| Ok(()),
             &mut |side, inside, t, last| {
-                if nr + nl >= top {
-                    return Err(Hit::Capacity);
-                }
                 let o = m.twin(inside);
                 // The chain vertex this edge adds (none for the edge touching the end).
                 let v = match side {
@@ -229,9 +227,12 @@ fn cavity(
                 };
                 if !last {
                     if vinfo[v as usize] & ON_CHAIN != 0 {
-                        simple = false;
+                        return Err(Hit::NonSimple);
                     }
                     vinfo[v as usize] |= ON_CHAIN;
+                }
+                if nr + nl >= top {
+                    return Err(Hit::Capacity);
                 }
                 match side {
                     Side::Right => {
@@ -254,10 +255,10 @@ fn cavity(
             vinfo[v as usize] &= !ON_CHAIN;
         }
     }
-    let end = walked?;
-    if !simple {
-        return flip_insert(points, mesh, vinfo, scratch, a, b, h);
-    }
+    let end = match walked {
+        Err(Hit::NonSimple) => return flip_insert(points, mesh, vinfo, scratch, a, b, h),
+        r => r?,
+    };
     // The freed triangles, in chain order.
     let mut pool = Pool {
         idx: 0,
@@ -443,8 +444,8 @@ fn proper_cross(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2]) -> bool {
 /// Segment insertion by flips (Sloan 1993), for cavities whose boundary is not simple:
 /// flip crossed edges whose quadrilateral is strictly convex until none crosses the
 /// segment, then restore the Delaunay property on the new edges by flips. Crossed edges
-/// are kept as vertex pairs (flips move half-edges between slots): the queue at the
-/// bottom of the scratch arena, the new edges at its top. Returns the vertex reached.
+/// are kept as vertex pairs (flips move half-edges between slots), one scratch entry per
+/// crossed edge, updated in place. Returns the vertex reached.
 fn flip_insert(
     points: &[[f64; 2]],
     mesh: &mut Mesh,
@@ -477,12 +478,17 @@ fn flip_insert(
     };
     let p = |v: u32| pt(points, v);
     let (pa, pe) = (p(a), p(end));
-    let mut nn = 0usize;
-    while q > 0 {
-        let mut w = 0;
+    // Entries stay in place: a crossed edge still to flip, or (flag NEW) a new edge.
+    const NEW: u32 = 1 << 31;
+    let entries = &mut scratch[..q];
+    loop {
+        let mut pending = false;
         let mut progressed = false;
-        for i in 0..q {
-            let [u, v] = scratch[i];
+        for entry in entries.iter_mut() {
+            let [u, v] = *entry;
+            if u & NEW != 0 {
+                continue;
+            }
             let e = find_edge(mesh, vinfo, u, v).ok_or(Hit::Capacity)?;
             let (c, d) = (mesh.apex(e), mesh.apex(mesh.twin(e)));
             let (oc, od) = (orient(p(c), p(d), p(u)), orient(p(c), p(d), p(v)));
@@ -490,29 +496,29 @@ fn flip_insert(
                 flip_tracked(mesh, vinfo, e);
                 progressed = true;
                 if proper_cross(pa, pe, p(c), p(d)) {
-                    scratch[w] = [c, d];
-                    w += 1;
+                    *entry = [c, d];
+                    pending = true;
                 } else {
-                    nn += 1;
-                    scratch[top - nn] = [c, d];
+                    *entry = [c | NEW, d];
                 }
             } else {
-                scratch[w] = [u, v];
-                w += 1;
+                pending = true;
             }
+        }
+        if !pending {
+            break;
         }
         if !progressed {
             return Err(Hit::Capacity);
         }
-        q = w;
     }
     let e = find_edge(mesh, vinfo, a, end).ok_or(Hit::Capacity)?;
     mesh.constrain(e);
     // Restore the Delaunay property on the new edges.
     loop {
         let mut changed = false;
-        for j in top - nn..top {
-            let [u, v] = scratch[j];
+        for entry in entries.iter_mut() {
+            let [u, v] = [entry[0] & !NEW, entry[1]];
             let Some(e) = find_edge(mesh, vinfo, u, v) else {
                 continue;
             };
@@ -525,7 +531,7 @@ fn flip_insert(
             }
             if in_circle(p(u), p(v), p(c), p(d)) {
                 flip_tracked(mesh, vinfo, e);
-                scratch[j] = [c, d];
+                *entry = [c | NEW, d];
                 changed = true;
             }
         }

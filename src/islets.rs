@@ -571,7 +571,7 @@ fn hit_error(
         Hit::Cross(h) | Hit::Overlap(h) => h,
         _ => {
             return Error::CapacityExceeded {
-                what: "segment cavity larger than the scratch arena",
+                what: "a segment crosses more edges than the scratch arena holds",
             }
         }
     };

@@ -11,7 +11,7 @@
 //! | `origin` | `6n` | vertex at the start of each half-edge |
 //! | `twin` | `6n` | opposite half-edge, with 2 flag bits on top |
 //! | `vinfo` | `n` | per point: one outgoing half-edge, or its duplicate's representative |
-//! | `scratch` | `2(n + s)` | the spatial sort keys, then each segment's cavity, then the ring edge table |
+//! | `scratch` | `2(n + s + 8)` | the spatial sort keys, then each segment's cavity, then the ring edge table |
 //! | `marks` | `2n / 32` | one bit per triangle for the islet search |
 //! | `rings` | `3(s / 3 + 1)` | per ring: depth, parent, order |
 //!
@@ -22,6 +22,10 @@ use crate::Error;
 /// Most points one triangulation accepts: `6n` half-edge indices must fit in 30 bits
 /// (the top 2 bits of `twin` hold the constraint flags).
 pub const MAX_POINTS: usize = (1 << 30) / 6 - 1;
+
+/// Extra scratch pairs beyond `n + s`: a segment's cavity holds one pair per crossed edge
+/// plus 3, and crosses fewer edges than there are points when its boundary is simple.
+const SCRATCH_SLACK: usize = 8;
 
 /// Bytes of workspace needed for `n_points` points and `n_segments` polyline vertex
 /// entries (`Input::segment_entries`). Exact: [`crate::triangulate_into`] uses all of it.
@@ -67,6 +71,7 @@ impl Layout {
         let half_edges = 6 * nv;
         let scratch = n_points
             .checked_add(n_segments)
+            .and_then(|x| x.checked_add(SCRATCH_SLACK))
             .and_then(|x| x.checked_mul(2))
             .ok_or(too_many)?;
         let marks = (2 * nv).div_ceil(32);

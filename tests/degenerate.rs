@@ -439,3 +439,48 @@ fn utm_coordinates_keep_millimetres() {
     let d = run(&c, Options::default()).unwrap();
     assert!(!d.triangles.is_empty());
 }
+
+/// artem-ogre/CDT's `hanging3` input: the segment's cavity surrounds vertex 2 and has a
+/// dangling edge (2, 5), so the cavity method falls back to flips.
+#[test]
+fn regression_cavity_with_a_dangling_edge() {
+    let mut c = Case::default();
+    for p in [
+        [1534.79, 789.063],
+        [-785.078, 788.629],
+        [789.094, 533.067],
+        [1034.16, 789.067],
+        [785.067, 513.067],
+        [784.0, 664.004],
+        [513.064, 789.067],
+    ] {
+        c.add(p);
+    }
+    c.breaklines = vec![vec![0, 1]];
+    let m = run(&c, Options::default()).unwrap();
+    assert_eq!(m.triangles.len(), 7);
+    assert_eq!(m.summary.constraint_edges, 1);
+}
+
+/// artem-ogre/CDT's `triple-hanging` input: a segment under a column of points whose
+/// cavity passes the column twice, in a workspace sized for only 8 points.
+#[test]
+fn regression_cavity_passing_a_vertex_twice_in_a_tiny_workspace() {
+    let mut c = Case::default();
+    for p in [
+        [0.0, 40.0],
+        [20.0, 37.0],
+        [30.0, 43.0],
+        [40.0, 37.0],
+        [60.0, 40.0],
+        [30.0, 45.0],
+        [30.0, 48.0],
+        [30.0, 55.0],
+    ] {
+        c.add(p);
+    }
+    c.breaklines = vec![vec![0, 4]];
+    let m = run(&c, Options::default()).unwrap();
+    assert_eq!(m.summary.constraint_edges, 1);
+    assert_eq!(m.triangles.len(), 2 * 8 - 2 - 5);
+}

@@ -1,0 +1,138 @@
+//! The no-alloc entry point allocates nothing: a counting global allocator sees zero
+//! allocations on this thread while `triangulate_into` runs (every phase, including the
+//! islet search and an error path).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+// SAFETY: every call forwards to the system allocator unchanged; the counter is a
+// const-initialised thread-local `Cell`, which needs no allocation itself.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        COUNT.with(|c| c.set(c.get() + 1));
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new: usize) -> *mut u8 {
+        COUNT.with(|c| c.set(c.get() + 1));
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> usize {
+    COUNT.with(|c| c.get())
+}
+
+#[test]
+fn triangulate_into_allocates_nothing() {
+    use islets::*;
+    // Land with a lake and an island, points on a jittered grid, a breakline.
+    let mut pts = Vec::new();
+    for i in 0..60 {
+        for j in 0..60 {
+            pts.push([
+                i as f64 + 0.3 * ((i * 7 + j * 3) % 5) as f64 / 5.0,
+                j as f64 + 0.2 * ((i + j) % 3) as f64,
+            ]);
+        }
+    }
+    let base = pts.len() as u32;
+    for p in [
+        [-5.0, -5.0],
+        [70.0, -5.0],
+        [70.0, 70.0],
+        [-5.0, 70.0],
+        [10.5, 10.5],
+        [40.5, 10.5],
+        [40.5, 40.5],
+        [10.5, 40.5],
+        [20.5, 20.5],
+        [30.5, 20.5],
+        [25.5, 30.5],
+        [50.5, 50.5],
+        [55.5, 52.5],
+    ] {
+        pts.push(p);
+    }
+    let rings = [
+        base,
+        base + 1,
+        base + 2,
+        base + 3,
+        base + 4,
+        base + 5,
+        base + 6,
+        base + 7,
+        base + 8,
+        base + 9,
+        base + 10,
+    ];
+    let starts = [0u32, 4, 8, 11];
+    let lines = [base + 11, base + 12];
+    let line_starts = [0u32, 2];
+    let input = Input {
+        points: &pts,
+        rings: Polylines::new(&rings, &starts),
+        breaklines: Polylines::new(&lines, &line_starts),
+        hole_seeds: &[],
+    };
+    let words = workspace_words(pts.len(), input.segment_entries()).unwrap();
+    let mut workspace = vec![0u32; words];
+    let cap = max_triangles(pts.len());
+    let mut tris = vec![[0u32; 3]; cap];
+    let mut regions = vec![0u32; cap];
+    let mut depths = vec![0u32; cap];
+    for keep_islets in [false, true] {
+        let options = Options {
+            domain: Domain::Nesting,
+            keep_islets,
+        };
+        let before = allocations();
+        let out = Output {
+            triangles: &mut tris,
+            regions: Some(&mut regions),
+            depths: Some(&mut depths),
+        };
+        let summary = triangulate_into(&input, &options, &mut workspace, out, &mut Quiet).unwrap();
+        let after = allocations();
+        assert_eq!(after - before, 0, "allocations during triangulate_into");
+        assert!(summary.islet_triangles > 0);
+        assert_eq!(summary.workspace_bytes, workspace.len() * 4);
+        let options = Options {
+            domain: Domain::Nesting,
+            keep_islets,
+        };
+        check::check(&input, &options, &tris[..summary.triangles]).unwrap();
+    }
+    // An error path allocates nothing either.
+    let small = &mut workspace[..words - 1];
+    let before = allocations();
+    let out = Output {
+        triangles: &mut tris,
+        regions: None,
+        depths: None,
+    };
+    let err = triangulate_into(&input, &Options::default(), small, out, &mut Quiet).unwrap_err();
+    assert_eq!(allocations() - before, 0);
+    assert_eq!(
+        err,
+        Error::WorkspaceTooSmall {
+            needed: words * 4,
+            got: (words - 1) * 4
+        }
+    );
+}
