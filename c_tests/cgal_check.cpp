@@ -38,6 +38,8 @@
 #include <cstring>
 #include <cctype>
 #include <dirent.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -82,8 +84,14 @@ struct Case {
     std::vector<Poly> rings;
     std::vector<Poly> breaklines;
     bool general_position = false;  // identical triangle sets required
+    // Rings neither touch nor share points: islets' depth is exactly CGAL's level - 1.
+    // (Where rings touch, the fewest crossings from outside can exceed the nesting
+    // depth, e.g. for a pocket of land closed off by a chain of touching lakes; then
+    // only the parity must agree.)
+    bool exact_depth = false;
     Expect expect = Expect::Ok;
     long expected_triangles = -1;   // from a manifest, -1 when unknown
+    std::vector<std::array<uint32_t, 3>> raw_segments;  // as read from a .poly (a, b, marker)
     size_t n() const { return xy.size() / 2; }
 };
 
@@ -126,6 +134,10 @@ static std::vector<Tri> canonical(std::vector<Tri> ts) {
     for (Tri& t : ts) t = canon(t);
     std::sort(ts.begin(), ts.end());
     return ts;
+}
+
+static bool ends_with_poly(const std::string& s) {
+    return s.size() >= 5 && s.compare(s.size() - 5, 5, ".poly") == 0;
 }
 
 // ---------------------------------------------------------------------------------
@@ -330,9 +342,39 @@ static std::string tri_str(const Tri& t) {
 
 static int passed = 0, failed = 0, skipped = 0;
 
+// With CGAL_CHECK_DUMP=DIR, a failed case is written to DIR as a .poly file (1-based;
+// ring k's segments have marker k + 1, breakline k's segments marker 1000001 + k) for a
+// reproducer.
+static void dump_case(const Case& c) {
+    const char* dir = getenv("CGAL_CHECK_DUMP");
+    if (!dir) return;
+    std::string file = c.name;
+    for (char& ch : file)
+        if (ch == '/') ch = '_';
+    std::ofstream f(std::string(dir) + "/" + file + (ends_with_poly(file) ? "" : ".poly"));
+    f.precision(17);
+    f << "# " << c.name << " (cgal_check dump)\n" << c.n() << " 2 0 0\n";
+    for (size_t i = 0; i < c.n(); i++) f << i + 1 << " " << c.xy[2 * i] << " " << c.xy[2 * i + 1] << "\n";
+    size_t ns = 0;
+    for (const Poly& p : c.rings) ns += p.size();
+    for (const Poly& p : c.breaklines) ns += p.size() - 1;
+    f << ns << " 1\n";
+    size_t k = 1;
+    for (size_t r = 0; r < c.rings.size(); r++)
+        for (size_t i = 0; i < c.rings[r].size(); i++)
+            f << k++ << " " << c.rings[r][i] + 1 << " " << c.rings[r][(i + 1) % c.rings[r].size()] + 1
+              << " " << r + 1 << "\n";
+    for (size_t b = 0; b < c.breaklines.size(); b++)
+        for (size_t i = 0; i + 1 < c.breaklines[b].size(); i++)
+            f << k++ << " " << c.breaklines[b][i] + 1 << " " << c.breaklines[b][i + 1] + 1 << " "
+              << 1000001 + b << "\n";
+    f << "0\n";
+}
+
 static void fail(const Case& c, const std::string& why) {
     failed++;
     printf("FAIL %s: %s\n", c.name.c_str(), why.c_str());
+    dump_case(c);
 }
 
 static void check_case(const Case& c) {
@@ -359,10 +401,6 @@ static void check_case(const Case& c) {
     if (!run_firmware(c, fw, why)) return fail(c, why);
     if (canonical(fw) != canonical(ir.tris))
         return fail(c, "firmware and handle paths differ");
-    if (c.expected_triangles >= 0 && (long)ir.tris.size() != c.expected_triangles)
-        return fail(c, "islets gives " + std::to_string(ir.tris.size()) +
-                           " triangles, the manifest expects " +
-                           std::to_string(c.expected_triangles));
 
     CgalResult cr = run_cgal(c);
     if (!cr.ok) return fail(c, "islets accepted it but " + cr.message);
@@ -389,6 +427,11 @@ static void check_case(const Case& c) {
             return fail(c, "triangles differ outside cocircular ties: " + diff);
     }
 
+    if (c.expected_triangles >= 0 && (long)ir.tris.size() != c.expected_triangles)
+        return fail(c, "islets gives " + std::to_string(ir.tris.size()) +
+                           " triangles, the manifest (and Triangle) expect " +
+                           std::to_string(c.expected_triangles));
+
     // Keep mode: every face of the rings' union, with depth = CGAL level - 1.
     IsletsResult kr = run_islets(c, true);
     if (kr.status != ISLETS_OK) return fail(c, "keep mode: islets error " + kr.message);
@@ -403,12 +446,44 @@ static void check_case(const Case& c) {
             if (c.general_position) return fail(c, "keep mode: triangle not in CGAL");
             continue;  // a tie flipped differently
         }
-        if ((long)kr.depths[i] != it->second - 1)
+        long want_depth = it->second - 1;
+        bool same = c.exact_depth ? (long)kr.depths[i] == want_depth
+                                  : (long)kr.depths[i] % 2 == want_depth % 2;
+        if (!same)
             return fail(c, "keep mode: triangle " + tri_str(kr.tris[i]) + " has depth " +
                                std::to_string(kr.depths[i]) + ", CGAL level " +
                                std::to_string(it->second));
     }
     passed++;
+}
+
+// Runs check_case in a child process with a time limit, so that a hang or a crash of
+// the library is one failed case, not a dead test run.
+static void run_case(const Case& c, unsigned seconds = 120) {
+    fflush(stdout);
+    pid_t pid = fork();
+    if (pid < 0) {
+        perror("fork");
+        exit(2);
+    }
+    if (pid == 0) {
+        alarm(seconds);
+        passed = failed = 0;
+        check_case(c);
+        fflush(stdout);
+        _exit(failed == 0 && passed == 1 ? 0 : 1);
+    }
+    int st = 0;
+    waitpid(pid, &st, 0);
+    if (WIFEXITED(st) && WEXITSTATUS(st) == 0) {
+        passed++;
+    } else if (WIFEXITED(st)) {
+        failed++;  // the child printed why
+    } else {
+        int sig = WIFSIGNALED(st) ? WTERMSIG(st) : 0;
+        fail(c, sig == SIGALRM ? "timed out after " + std::to_string(seconds) + " s (a hang?)"
+                               : "crashed with signal " + std::to_string(sig));
+    }
 }
 
 // ---------------------------------------------------------------------------------
@@ -482,6 +557,7 @@ static std::vector<Case> generated() {
         Case c;
         snprintf(name, sizeof name, "gen/concave-%d", s);
         c.name = name;
+        c.exact_depth = true;
         c.general_position = true;
         c.rings.push_back(star(c, g, 0, 0, 20, 100, g.i(5, 80)));
         scatter(c, g, g.i(0, 400), -110, 110);
@@ -492,6 +568,7 @@ static std::vector<Case> generated() {
         Case c;
         snprintf(name, sizeof name, "gen/islets-%d", s);
         c.name = name;
+        c.exact_depth = true;
         c.general_position = true;
         size_t m = g.i(1, 7);
         double cell = 200.0 / (double)m;
@@ -511,6 +588,7 @@ static std::vector<Case> generated() {
         Case c;
         snprintf(name, sizeof name, "gen/nested-%d", s);
         c.name = name;
+        c.exact_depth = true;
         c.general_position = true;
         size_t depth = g.i(2, 5);
         double r = 100;
@@ -537,6 +615,7 @@ static std::vector<Case> generated() {
         Case c;
         snprintf(name, sizeof name, "gen/lattice-%d", s);
         c.name = name;
+        c.exact_depth = true;
         int w = (int)g.i(3, 30), h = (int)g.i(3, 30);
         double step = s % 2 ? 1.0 : 0.5;
         for (int y = 0; y < h; y++)
@@ -560,6 +639,7 @@ static std::vector<Case> generated() {
         Case c;
         snprintf(name, sizeof name, "gen/on-edge-%d", s);
         c.name = name;
+        c.exact_depth = true;
         // Outer square and a diamond lake with integer corners; points at exact
         // fractions of their edges (multiples of 1/8 are exact in binary).
         double L = 64;
@@ -619,6 +699,7 @@ static std::vector<Case> generated() {
         Case c;
         snprintf(name, sizeof name, "gen/breaklines-%d", s);
         c.name = name;
+        c.exact_depth = true;
         c.general_position = true;
         Poly outer = star(c, g, 0, 0, 90, 100, g.i(6, 20));
         c.rings.push_back(outer);
@@ -802,8 +883,9 @@ static bool assemble(const std::vector<std::array<uint32_t, 3>>& segs, size_t n,
                     return why = "ring " + std::to_string(kv.first) + " is not a chain", false;
                 ring.push_back(es[i].first);
             }
-            if (es.back().second != es.front().first)
-                return why = "ring " + std::to_string(kv.first) + " is not closed", false;
+            // An open chain (a ring reduced to 1 or 2 points) is passed on as it is:
+            // rings are implicitly closed, and islets must reject what is too short.
+            if (es.back().second != es.front().first) ring.push_back(es.back().second);
             c.rings.push_back(ring);
         }
         return true;
@@ -867,6 +949,7 @@ static bool read_poly(const std::string& path, bool by_marker, Case& c, std::str
         uint32_t m = markers && L[line].size() > 3 ? (uint32_t)L[line][3] : 0;
         segs.push_back({(uint32_t)a, (uint32_t)b, m});
     }
+    c.raw_segments = segs;
     return assemble(segs, c.n(), by_marker && markers, c, why);
 }
 
@@ -884,7 +967,29 @@ static bool ends_with(const std::string& s, const std::string& suf) {
     return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
 }
 
-static void data_cases(const std::string& root) {
+// Triangle's triangle counts from data/triangle_reference_check.txt, for the files where
+// it inserted no vertex ("FILE ok V v S s H h T t Vout v").
+static std::map<std::string, long> triangle_counts(const std::string& root) {
+    std::map<std::string, long> out;
+    std::ifstream f(root + "/triangle_reference_check.txt");
+    std::string line;
+    while (std::getline(f, line)) {
+        std::istringstream ls(line);
+        std::string file, status, key;
+        long v = -1, t = -1, vout = -2, x;
+        ls >> file >> status;
+        while (ls >> key >> x) {
+            if (key == "V") v = x;
+            if (key == "T") t = x;
+            if (key == "Vout") vout = x;
+        }
+        if (status == "ok" && v == vout) out[file] = t;
+    }
+    return out;
+}
+
+static void data_cases(const std::string& root, unsigned limit) {
+    std::map<std::string, long> triangle_t = triangle_counts(root);
     // The inputs data/README.md lists as clean (valid, must triangulate).
     static const std::set<std::string> earcut_clean = {
         "building", "dude",    "earcut",  "eberly-6", "filtered-bridge-jhl",
@@ -918,6 +1023,16 @@ static void data_cases(const std::string& root) {
                 ok = read_vertices(L, line, c, base, why);
             } else {
                 ok = read_poly(root + "/" + f.dir + "/" + file, f.by_marker, c, why);
+                if (!ok && !c.raw_segments.empty()) {
+                    // No ring structure: check the segments as breaklines over the convex
+                    // hull instead (a CDT comparison that needs no nesting).
+                    printf("note %s: %s: segments checked as breaklines\n", c.name.c_str(),
+                           why.c_str());
+                    c.rings.clear();
+                    c.breaklines.clear();
+                    for (const auto& sg : c.raw_segments) c.breaklines.push_back({sg[0], sg[1]});
+                    ok = true;
+                }
             }
             if (!ok) {
                 skipped++;
@@ -929,8 +1044,13 @@ static void data_cases(const std::string& root) {
             if (f.dir == "earcut/poly") {
                 if (earcut_clean.count(stem)) {
                     c.expect = Expect::Ok;
-                    if (m && m->number("duplicate_points", 1) == 0)
-                        c.expected_triangles = (long)m->number("v_plus_2h_minus_2", -1);
+                    // V + 2H - 2C holds when rings neither touch nor share points: use it
+                    // where Triangle's count agrees (touching2 is clean but touches).
+                    auto t = triangle_t.find("earcut/" + file);
+                    long formula = m ? (long)m->number("v_plus_2h_minus_2", -1) : -1;
+                    if (m && m->number("duplicate_points", 1) == 0 &&
+                        (t == triangle_t.end() || t->second == formula))
+                        c.expected_triangles = formula;
                 }
             } else if (f.dir == "gshhg_basemap") {
                 c.expect = Expect::Ok;  // all five are valid and clean
@@ -951,16 +1071,18 @@ static void data_cases(const std::string& root) {
             } else if (node) {
                 c.expect = Expect::Ok;  // plain point sets
             }
-            check_case(c);
+            run_case(c, limit);
         }
     }
 }
 
 int main(int argc, char** argv) {
-    for (const Case& c : generated()) check_case(c);
+    setvbuf(stdout, nullptr, _IOLBF, 0);
+    unsigned limit = getenv("CGAL_CHECK_TIMEOUT") ? (unsigned)atoi(getenv("CGAL_CHECK_TIMEOUT")) : 120;
+    for (const Case& c : generated()) run_case(c, limit);
     int generated_total = passed + failed;
     printf("generated cases: %d\n", generated_total);
-    if (argc > 1) data_cases(argv[1]);
+    if (argc > 1) data_cases(argv[1], limit);
     printf("skipped: %d\n", skipped);
     printf("%d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;

@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# Builds libislets in release, checks the header is fresh, then builds and runs every C
+# test: the API tests under ASan/UBSan and under valgrind, the no-malloc test, the
+# README example (checked against README.md), and the CGAL cross-check.
+# Needs: cargo, gcc, g++, valgrind, CGAL 5.5 headers (see c_tests/apt-packages.txt).
+# Usage: c_tests/run.sh [DATA_DIR]   (default /work/shared/data)
+# Exits non-zero if anything fails; every step runs even after an earlier failure.
+set -uo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+data="${1:-${ISLETS_DATA:-/work/shared/data}}"
+build="$root/c_tests/build"
+mkdir -p "$build"
+cd "$root"
+
+failures=()
+step() { echo; echo "=== $*"; }
+record() { # record NAME STATUS
+    if [ "$2" -ne 0 ]; then failures+=("$1"); echo "--- $1: FAILED"; else echo "--- $1: ok"; fi
+}
+
+step "cargo build -p islets-ffi --release"
+cargo build -p islets-ffi --release || { echo "build failed"; exit 1; }
+lib="$root/target/release"
+# The system libraries a Rust staticlib needs (rustc --print native-static-libs).
+native="-lgcc_s -lutil -lrt -lpthread -lm -ldl -lc"
+
+step "header is fresh"
+"$root/c_tests/check_header.sh"; record header $?
+
+CFLAGS="-std=c99 -Wall -Wextra -Werror -pedantic -I$root/include"
+
+step "test_api under ASan/UBSan (static lib)"
+gcc $CFLAGS -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined \
+    -fno-omit-frame-pointer "$root/c_tests/test_api.c" "$lib/libislets.a" $native \
+    -o "$build/test_api_asan" &&
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+        "$build/test_api_asan"
+record test_api_asan $?
+
+step "test_api under valgrind (release, static lib)"
+gcc $CFLAGS -O2 -g "$root/c_tests/test_api.c" "$lib/libislets.a" $native \
+    -o "$build/test_api" &&
+    valgrind -q --error-exitcode=1 --leak-check=full \
+        --errors-for-leak-kinds=definite,indirect,possible --show-leak-kinds=definite,indirect,possible \
+        "$build/test_api"
+record test_api_valgrind $?
+
+step "test_no_malloc (allocator wrapped)"
+wrap="-Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free"
+wrap="$wrap,--wrap=posix_memalign,--wrap=aligned_alloc,--wrap=memalign"
+gcc $CFLAGS -O2 "$root/c_tests/test_no_malloc.c" "$lib/libislets.a" $wrap $native \
+    -o "$build/test_no_malloc" && "$build/test_no_malloc"
+record test_no_malloc $?
+
+step "README example (shared lib)"
+rc=0
+if [ -f "$root/README.md" ] && grep -q '^<!-- c-example -->' "$root/README.md"; then
+    # The ```c block between the markers must be c_tests/readme_example.c, exactly.
+    awk '/^<!-- c-example -->/{on=1; next} /^<!-- \/c-example -->/{on=0} on' "$root/README.md" |
+        awk '/^```c[[:space:]]*$/{inb=1; next} /^```[[:space:]]*$/{if (inb) exit} inb' \
+            > "$build/readme_block.c"
+    if ! diff -u "$root/c_tests/readme_example.c" "$build/readme_block.c"; then
+        echo "README.md's C example differs from c_tests/readme_example.c"
+        rc=1
+    else
+        echo "README.md's C example is c_tests/readme_example.c"
+    fi
+else
+    echo "README.md has no <!-- c-example --> block yet: compiling c_tests/readme_example.c only"
+fi
+if gcc $CFLAGS "$root/c_tests/readme_example.c" -L"$lib" -lislets -Wl,-rpath,"$lib" \
+    -o "$build/readme_example"; then
+    out="$("$build/readme_example")"; ex=$?
+    echo "$out"
+    [ $ex -eq 0 ] && [ "$out" = "8 triangles" ] || rc=1
+else
+    rc=1
+fi
+record readme_example $rc
+
+step "CGAL cross-check"
+if [ -d "$data" ]; then
+    echo "data: $data"
+else
+    echo "data folder $data not found: generated cases only"
+    data=""
+fi
+g++ -std=c++17 -O2 -Wall -Wextra -Werror -I"$root/include" "$root/c_tests/cgal_check.cpp" \
+    "$lib/libislets.a" -lgmp -lmpfr $native -o "$build/cgal_check" &&
+    "$build/cgal_check" $data
+record cgal_check $?
+
+echo
+if [ ${#failures[@]} -eq 0 ]; then
+    echo "run.sh: all C tests passed"
+    exit 0
+fi
+echo "run.sh: FAILED: ${failures[*]}"
+exit 1
