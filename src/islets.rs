@@ -291,7 +291,6 @@ pub fn run<const STACK: usize>(
                 distinct: count as u32,
             });
         }
-        ring_ccw(points, raw, vinfo).ok_or(Error::RingDegenerate { ring: k as u32 })?;
         let mut result = Ok(());
         let mut first: Option<(u32, u32)> = None;
         let mut last: Option<(u32, u32)> = None;
@@ -350,6 +349,8 @@ pub fn run<const STACK: usize>(
         // Clear the marks of this ring's chain (its vertices and the points it split at).
         clear_chain(points, &mesh, vinfo, raw, &mut marks);
         result?;
+        // After the edges, so that a crossing or an overlap is named first.
+        ring_ccw(points, raw, vinfo).ok_or(Error::RingDegenerate { ring: k as u32 })?;
     }
     for k in 0..input.breaklines.len() {
         let raw = input.breaklines.get(k).unwrap_or(&[]);

@@ -303,9 +303,9 @@ fn named_errors() {
             distinct: 2
         }
     );
-    // A flat ring: its extreme turn is collinear.
+    // A flat ring doubles back over its own middle point.
     c.rings = vec![vec![0, 2, 3]];
-    assert_eq!(err(&c), Error::RingDegenerate { ring: 0 });
+    assert_eq!(err(&c), Error::RingSelfTouching { ring: 0, point: 2 });
     c.rings.clear();
     c.breaklines = vec![vec![2, 2]];
     assert_eq!(err(&c), Error::BreaklineTooShort { breakline: 0 });
