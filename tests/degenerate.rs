@@ -303,9 +303,21 @@ fn named_errors() {
             distinct: 2
         }
     );
-    // A flat ring doubles back over its own middle point.
+    // A flat ring doubles back over its own edge.
     c.rings = vec![vec![0, 2, 3]];
-    assert_eq!(err(&c), Error::RingSelfTouching { ring: 0, point: 2 });
+    assert_eq!(
+        err(&c),
+        Error::ConstraintsOverlap {
+            first: Segment {
+                polyline: Polyline::Ring(0),
+                edge: 2
+            },
+            second: Segment {
+                polyline: Polyline::Ring(0),
+                edge: 1
+            }
+        }
+    );
     c.rings.clear();
     c.breaklines = vec![vec![2, 2]];
     assert_eq!(err(&c), Error::BreaklineTooShort { breakline: 0 });
