@@ -92,6 +92,8 @@ struct Case {
     Expect expect = Expect::Ok;
     long expected_triangles = -1;   // from a manifest, -1 when unknown
     std::vector<std::array<uint32_t, 3>> raw_segments;  // as read from a .poly (a, b, marker)
+    bool verbose = false;   // print a line when the case passes
+    bool fallback = false;  // segments read as breaklines: the manifest counts do not apply
     size_t n() const { return xy.size() / 2; }
 };
 
@@ -405,6 +407,7 @@ static void check_case(const Case& c) {
     CgalResult cr = run_cgal(c);
     if (!cr.ok) return fail(c, "islets accepted it but " + cr.message);
     std::vector<Tri> a = canonical(ir.tris), b = canonical(cr.tris);
+    std::string verdict = "identical to CGAL";
     if (a != b) {
         std::vector<Tri> only_a, only_b;
         std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(only_a));
@@ -425,6 +428,8 @@ static void check_case(const Case& c) {
             return fail(c, std::string("islets_validate rejects CGAL's output: ") + d.message);
         if (!differences_are_ties(c, a, only_a) || !differences_are_ties(c, b, only_b))
             return fail(c, "triangles differ outside cocircular ties: " + diff);
+        verdict = "same count and area as CGAL, " + std::to_string(only_a.size()) +
+                  " triangles differ by cocircular ties";
     }
 
     if (c.expected_triangles >= 0 && (long)ir.tris.size() != c.expected_triangles)
@@ -455,6 +460,9 @@ static void check_case(const Case& c) {
                                std::to_string(it->second));
     }
     passed++;
+    if (c.verbose)
+        printf("ok   %s: %zu triangles, %s%s\n", c.name.c_str(), a.size(), verdict.c_str(),
+               c.expected_triangles >= 0 ? ", as the manifest expects" : "");
 }
 
 // Runs check_case in a child process with a time limit, so that a hang or a crash of
@@ -538,13 +546,13 @@ static void scatter(Case& c, Gen& g, size_t n, double lo, double hi) {
 static std::vector<Case> generated() {
     std::vector<Case> cases;
     char name[64];
-    for (int s = 0; s < 60; s++) {  // scattered points, some duplicated
+    for (int s = 0; s < 100; s++) {  // scattered points, some duplicated
         Gen g(1000 + s);
         Case c;
         snprintf(name, sizeof name, "gen/scattered-%d", s);
         c.name = name;
         c.general_position = true;
-        scatter(c, g, g.i(3, s < 30 ? 60 : 1500), -100, 100);
+        scatter(c, g, g.i(3, s < 50 ? 60 : 3000), -100, 100);
         size_t dups = s % 3 == 0 ? g.i(1, 5) : 0;
         for (size_t j = 0; j < dups; j++) {
             size_t k = g.i(0, c.n() - 1);
@@ -552,7 +560,7 @@ static std::vector<Case> generated() {
         }
         cases.push_back(c);
     }
-    for (int s = 0; s < 60; s++) {  // concave boundary with points inside and out
+    for (int s = 0; s < 100; s++) {  // concave boundary with points inside and out
         Gen g(2000 + s);
         Case c;
         snprintf(name, sizeof name, "gen/concave-%d", s);
@@ -563,7 +571,7 @@ static std::vector<Case> generated() {
         scatter(c, g, g.i(0, 400), -110, 110);
         cases.push_back(c);
     }
-    for (int s = 0; s < 60; s++) {  // many islets in a grid of cells
+    for (int s = 0; s < 100; s++) {  // many islets in a grid of cells
         Gen g(3000 + s);
         Case c;
         snprintf(name, sizeof name, "gen/islets-%d", s);
@@ -583,7 +591,7 @@ static std::vector<Case> generated() {
         scatter(c, g, g.i(10, 600), 0, 200);
         cases.push_back(c);
     }
-    for (int s = 0; s < 60; s++) {  // nested: land > lake > island > pond ...
+    for (int s = 0; s < 100; s++) {  // nested: land > lake > island > pond ...
         Gen g(4000 + s);
         Case c;
         snprintf(name, sizeof name, "gen/nested-%d", s);
@@ -610,7 +618,7 @@ static std::vector<Case> generated() {
         scatter(c, g, g.i(0, 500), -120, 120);
         cases.push_back(c);
     }
-    for (int s = 0; s < 40; s++) {  // lattice: cocircular everywhere
+    for (int s = 0; s < 60; s++) {  // lattice: cocircular everywhere
         Gen g(5000 + s);
         Case c;
         snprintf(name, sizeof name, "gen/lattice-%d", s);
@@ -634,7 +642,7 @@ static std::vector<Case> generated() {
         }
         cases.push_back(c);
     }
-    for (int s = 0; s < 40; s++) {  // points lying exactly on ring edges
+    for (int s = 0; s < 60; s++) {  // points lying exactly on ring edges
         Gen g(6000 + s);
         Case c;
         snprintf(name, sizeof name, "gen/on-edge-%d", s);
@@ -661,7 +669,7 @@ static std::vector<Case> generated() {
         scatter(c, g, g.i(0, 200), 0.5, 63.5);
         cases.push_back(c);
     }
-    for (int s = 0; s < 40; s++) {  // islets touching each other or the boundary
+    for (int s = 0; s < 60; s++) {  // islets touching each other or the boundary
         Gen g(7000 + s);
         Case c;
         snprintf(name, sizeof name, "gen/touching-%d", s);
@@ -694,7 +702,7 @@ static std::vector<Case> generated() {
         scatter(c, g, g.i(0, 300), 0.1, 99.9);
         cases.push_back(c);
     }
-    for (int s = 0; s < 30; s++) {  // dangling breaklines: constraints, not boundaries
+    for (int s = 0; s < 60; s++) {  // dangling breaklines: constraints, not boundaries
         Gen g(8000 + s);
         Case c;
         snprintf(name, sizeof name, "gen/breaklines-%d", s);
@@ -1031,6 +1039,7 @@ static void data_cases(const std::string& root, unsigned limit) {
                     c.rings.clear();
                     c.breaklines.clear();
                     for (const auto& sg : c.raw_segments) c.breaklines.push_back({sg[0], sg[1]});
+                    c.fallback = true;
                     ok = true;
                 }
             }
@@ -1040,6 +1049,7 @@ static void data_cases(const std::string& root, unsigned limit) {
                 continue;
             }
             const Json* m = manifest.get(stem);
+            c.verbose = true;
             c.expect = Expect::Any;
             if (f.dir == "earcut/poly") {
                 if (earcut_clean.count(stem)) {
@@ -1064,7 +1074,7 @@ static void data_cases(const std::string& root, unsigned limit) {
                 for (const char* k : bad) clean = clean && m->number(k, 1) == 0;
                 const Json* ce = m->get("cdt_expected");
                 const Json* aa = ce ? ce->get("auto_ignore_auto") : nullptr;
-                if (clean && aa) {
+                if (clean && aa && !c.fallback) {
                     c.expect = Expect::Ok;
                     c.expected_triangles = (long)aa->number("triangles", -1);
                 }

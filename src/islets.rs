@@ -270,7 +270,8 @@ pub fn run<const STACK: usize>(
     observer.phase(Phase::Delaunay);
     let (pairs, _) = arenas.scratch.as_chunks_mut::<2>();
     hilbert_sort(points, &mut pairs[..n]);
-    let mut mesh = Mesh::new(arenas.origin, arenas.twin);
+    let (half_edges, _) = arenas.half_edges.as_chunks_mut::<2>();
+    let mut mesh = Mesh::new(half_edges);
     let vinfo = arenas.vinfo;
     let built = delaunay::build(points, &pairs[..n], &mut mesh, vinfo, observer)?;
 

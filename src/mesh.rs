@@ -11,9 +11,9 @@
 //!            e
 //! ```
 //!
-//! `origin[e]` is the input index of the vertex `e` starts from, or [`GHOST`] for the
+//! `origin(e)` is the input index of the vertex `e` starts from, or [`GHOST`] for the
 //! vertex at infinity: every convex-hull edge has a ghost triangle on its outer side, so
-//! the mesh is closed and every half-edge has a twin. `twin[e]` holds the opposite
+//! the mesh is closed and every half-edge has a twin. `twin(e)` holds the opposite
 //! half-edge in its low 30 bits and two flags on top: [`CONSTRAINT`] (set on both halves
 //! of a constraint edge) and [`INNER`] (set on the half of a ring edge whose triangle is
 //! inside the ring). Invariants: `twin(twin(e)) == e`, `origin[twin(e)] == origin[next(e)]`.
@@ -56,59 +56,55 @@ pub fn tri(e: u32) -> u32 {
 
 /// The arena over two slices of the workspace.
 pub struct Mesh<'w> {
-    pub origin: &'w mut [u32],
-    pub twin: &'w mut [u32],
+    /// `[origin, twin]` per half-edge: 8 bytes, one cache line holds a triangle and more.
+    he: &'w mut [[u32; 2]],
     /// Triangles in use (ids `0 .. triangles`).
     pub triangles: u32,
 }
 
 impl<'w> Mesh<'w> {
-    pub fn new(origin: &'w mut [u32], twin: &'w mut [u32]) -> Self {
-        Mesh {
-            origin,
-            twin,
-            triangles: 0,
-        }
+    pub fn new(he: &'w mut [[u32; 2]]) -> Self {
+        Mesh { he, triangles: 0 }
     }
 
     /// Origin vertex of `e`.
     #[inline(always)]
     pub fn org(&self, e: u32) -> u32 {
-        self.origin[e as usize]
+        self.he[e as usize][0]
     }
 
     /// Destination vertex of `e`.
     #[inline(always)]
     pub fn dst(&self, e: u32) -> u32 {
-        self.origin[next(e) as usize]
+        self.he[next(e) as usize][0]
     }
 
     /// The vertex opposite `e` in its triangle.
     #[inline(always)]
     pub fn apex(&self, e: u32) -> u32 {
-        self.origin[prev(e) as usize]
+        self.he[prev(e) as usize][0]
     }
 
     /// Opposite half-edge of `e`.
     #[inline(always)]
     pub fn twin(&self, e: u32) -> u32 {
-        self.twin[e as usize] & INDEX
+        self.he[e as usize][1] & INDEX
     }
 
     /// Flags of `e` ([`CONSTRAINT`], [`INNER`]).
     #[inline(always)]
     pub fn flags(&self, e: u32) -> u32 {
-        self.twin[e as usize] & !INDEX
+        self.he[e as usize][1] & !INDEX
     }
 
     #[inline(always)]
     pub fn is_constraint(&self, e: u32) -> bool {
-        self.twin[e as usize] & CONSTRAINT != 0
+        self.he[e as usize][1] & CONSTRAINT != 0
     }
 
     #[inline(always)]
     pub fn is_inner(&self, e: u32) -> bool {
-        self.twin[e as usize] & INNER != 0
+        self.he[e as usize][1] & INNER != 0
     }
 
     /// A ring edge: one of its halves is inner.
@@ -119,7 +115,7 @@ impl<'w> Mesh<'w> {
 
     #[inline(always)]
     pub fn set_flags(&mut self, e: u32, flags: u32) {
-        let w = &mut self.twin[e as usize];
+        let w = &mut self.he[e as usize][1];
         *w |= flags;
     }
 
@@ -134,26 +130,26 @@ impl<'w> Mesh<'w> {
     #[inline(always)]
     pub fn is_ghost(&self, t: u32) -> bool {
         let b = 3 * t as usize;
-        self.origin[b] == GHOST || self.origin[b + 1] == GHOST || self.origin[b + 2] == GHOST
+        self.he[b][0] == GHOST || self.he[b + 1][0] == GHOST || self.he[b + 2][0] == GHOST
     }
 
     /// Links `a` and `b` as twins, keeping each one's flags.
     #[inline(always)]
     pub fn link(&mut self, a: u32, b: u32) {
-        let fa = self.twin[a as usize] & !INDEX;
-        let fb = self.twin[b as usize] & !INDEX;
-        self.twin[a as usize] = fa | b;
-        self.twin[b as usize] = fb | a;
+        let fa = self.he[a as usize][1] & !INDEX;
+        let fb = self.he[b as usize][1] & !INDEX;
+        self.he[a as usize][1] = fa | b;
+        self.he[b as usize][1] = fb | a;
     }
 
     /// Writes the raw twin word (index and flags) of `e` and points the twin back at `e`.
     #[inline(always)]
     fn put(&mut self, e: u32, org: u32, word: u32) {
-        self.origin[e as usize] = org;
-        self.twin[e as usize] = word;
+        self.he[e as usize][0] = org;
+        self.he[e as usize][1] = word;
         let t = (word & INDEX) as usize;
         if t != NONE as usize {
-            self.twin[t] = (self.twin[t] & !INDEX) | e;
+            self.he[t][1] = (self.he[t][1] & !INDEX) | e;
         }
     }
 
@@ -167,14 +163,14 @@ impl<'w> Mesh<'w> {
     /// Appends a triangle `a, b, c` with unlinked half-edges; returns its first half-edge.
     pub fn add(&mut self, a: u32, b: u32, c: u32) -> Option<u32> {
         let t = self.triangles as usize;
-        if 3 * t + 3 > self.origin.len() {
+        if 3 * t + 3 > self.he.len() {
             return None;
         }
         self.triangles += 1;
         let e = 3 * t as u32;
         for (i, v) in [a, b, c].into_iter().enumerate() {
-            self.origin[3 * t + i] = v;
-            self.twin[3 * t + i] = NONE;
+            self.he[3 * t + i][0] = v;
+            self.he[3 * t + i][1] = NONE;
         }
         Some(e)
     }
@@ -183,8 +179,8 @@ impl<'w> Mesh<'w> {
     pub fn reset(&mut self, t: u32, a: u32, b: u32, c: u32) -> u32 {
         let e = 3 * t;
         for (i, v) in [a, b, c].into_iter().enumerate() {
-            self.origin[(e + i as u32) as usize] = v;
-            self.twin[(e + i as u32) as usize] = NONE;
+            self.he[(e + i as u32) as usize][0] = v;
+            self.he[(e + i as u32) as usize][1] = NONE;
         }
         e
     }
@@ -202,17 +198,17 @@ impl<'w> Mesh<'w> {
         let e1 = next(e0);
         let e2 = next(e1);
         let (a, b, c) = (self.org(e0), self.org(e1), self.org(e2));
-        let w1 = self.twin[e1 as usize];
-        let w2 = self.twin[e2 as usize];
+        let w1 = self.he[e1 as usize][1];
+        let w2 = self.he[e2 as usize][1];
         let f = self.add(b, c, p)?; // f: b->c, f+1: c->p, f+2: p->b
         let g = self.add(c, a, p)?; // g: c->a, g+1: a->p, g+2: p->c
         self.put(f, b, w1);
         self.put(g, c, w2);
         // triangle e0: a->b, b->p, p->a
-        self.origin[e1 as usize] = b;
-        self.origin[e2 as usize] = p;
-        self.twin[e1 as usize] = NONE;
-        self.twin[e2 as usize] = NONE;
+        self.he[e1 as usize][0] = b;
+        self.he[e2 as usize][0] = p;
+        self.he[e1 as usize][1] = NONE;
+        self.he[e2 as usize][1] = NONE;
         self.link(e1, f + 2);
         self.link(f + 1, g + 2);
         self.link(g + 1, e2);
@@ -239,23 +235,23 @@ impl<'w> Mesh<'w> {
         let (f1, f2) = (next(f), prev(f));
         let (a, b, c) = (self.org(e), self.org(e1), self.org(e2));
         let d = self.org(f2);
-        let w_e1 = self.twin[e1 as usize]; // b->c
-        let w_f2 = self.twin[f2 as usize]; // d->b
-                                           // t(e): a->p, p->c, c->a     new g: p->b, b->c, c->p
-                                           // t(f): b->a ... becomes p->a, a->d, d->p   new h: b->p, p->d, d->b
+        let w_e1 = self.he[e1 as usize][1]; // b->c
+        let w_f2 = self.he[f2 as usize][1]; // d->b
+                                            // t(e): a->p, p->c, c->a     new g: p->b, b->c, c->p
+                                            // t(f): b->a ... becomes p->a, a->d, d->p   new h: b->p, p->d, d->b
         let g = self.add(p, b, c)?;
         let h = self.add(b, p, d)?;
         self.put(g + 1, b, w_e1);
         self.put(h + 2, d, w_f2);
-        self.origin[e1 as usize] = p;
-        self.twin[e1 as usize] = NONE;
+        self.he[e1 as usize][0] = p;
+        self.he[e1 as usize][1] = NONE;
         // e stays a->p (keep flags), e2 stays c->a
-        self.origin[f as usize] = p; // p->a
-        self.origin[f2 as usize] = d; // d->p
-        self.twin[f2 as usize] = NONE;
+        self.he[f as usize][0] = p; // p->a
+        self.he[f2 as usize][0] = d; // d->p
+        self.he[f2 as usize][1] = NONE;
         // f1 stays a->d
-        self.twin[g as usize] = fl_e | NONE;
-        self.twin[h as usize] = fl_f | NONE;
+        self.he[g as usize][1] = fl_e | NONE;
+        self.he[h as usize][1] = fl_f | NONE;
         self.link(e, f);
         self.link(g, h);
         self.link(e1, g + 2); // p->c with c->p
@@ -281,12 +277,12 @@ impl<'w> Mesh<'w> {
         let (m1, m2) = (next(f), prev(f));
         let (a, b, c) = (self.org(e), self.org(n1), self.org(n2));
         let d = self.org(m2);
-        let w_n1 = self.twin[n1 as usize]; // b->c
-        let w_n2 = self.twin[n2 as usize]; // c->a
-        let w_m1 = self.twin[m1 as usize]; // a->d
-        let w_m2 = self.twin[m2 as usize]; // d->b
-        self.origin[e as usize] = c;
-        self.origin[f as usize] = d;
+        let w_n1 = self.he[n1 as usize][1]; // b->c
+        let w_n2 = self.he[n2 as usize][1]; // c->a
+        let w_m1 = self.he[m1 as usize][1]; // a->d
+        let w_m2 = self.he[m2 as usize][1]; // d->b
+        self.he[e as usize][0] = c;
+        self.he[f as usize][0] = d;
         self.put(n1, d, w_m2);
         self.put(n2, b, w_n1);
         self.put(m1, c, w_n2);
@@ -308,8 +304,8 @@ mod tests {
     }
 
     /// A closed mesh: triangle 0 1 2 and its three ghosts.
-    fn base<'a>(o: &'a mut [u32], t: &'a mut [u32]) -> Mesh<'a> {
-        let mut m = Mesh::new(o, t);
+    fn base(he: &mut [[u32; 2]]) -> Mesh<'_> {
+        let mut m = Mesh::new(he);
         let e = m.add(0, 1, 2).unwrap();
         let g0 = m.add(1, 0, GHOST).unwrap();
         let g1 = m.add(2, 1, GHOST).unwrap();
@@ -325,8 +321,8 @@ mod tests {
 
     #[test]
     fn split_flip_keep_links() {
-        let (mut o, mut t) = ([0u32; 60], [0u32; 60]);
-        let mut m = base(&mut o, &mut t);
+        let mut he = [[0u32; 2]; 60];
+        let mut m = base(&mut he);
         check_links(&m);
         let p = m.split_triangle(0, 3).unwrap();
         check_links(&m);

@@ -8,8 +8,7 @@
 //!
 //! | arena | words | use |
 //! | --- | --- | --- |
-//! | `origin` | `6n` | vertex at the start of each half-edge |
-//! | `twin` | `6n` | opposite half-edge, with 2 flag bits on top |
+//! | `half_edges` | `2 * 6n` | per half-edge: its origin vertex, and its twin with 2 flag bits on top |
 //! | `vinfo` | `n` | per point: one outgoing half-edge, or its duplicate's representative |
 //! | `scratch` | `2(n + s + 8)` | the spatial sort keys, then each segment's cavity, then the ring edge table |
 //! | `marks` | `2n / 32` | one bit per triangle for the islet search |
@@ -96,8 +95,7 @@ impl Layout {
 
 /// The workspace cut into its arenas.
 pub(crate) struct Arenas<'w> {
-    pub origin: &'w mut [u32],
-    pub twin: &'w mut [u32],
+    pub half_edges: &'w mut [u32],
     pub vinfo: &'w mut [u32],
     pub scratch: &'w mut [u32],
     pub marks: &'w mut [u32],
@@ -112,15 +110,13 @@ impl Layout {
                 got: workspace.len() * 4,
             });
         }
-        let (origin, rest) = workspace.split_at_mut(self.half_edges);
-        let (twin, rest) = rest.split_at_mut(self.half_edges);
+        let (half_edges, rest) = workspace.split_at_mut(2 * self.half_edges);
         let (vinfo, rest) = rest.split_at_mut(self.n);
         let (scratch, rest) = rest.split_at_mut(self.scratch);
         let (marks, rest) = rest.split_at_mut(self.marks);
         let (rings, _) = rest.split_at_mut(3 * self.ring_slots);
         Ok(Arenas {
-            origin,
-            twin,
+            half_edges,
             vinfo,
             scratch,
             marks,
