@@ -669,7 +669,10 @@ static void test_input_errors(void) {
         CHECK(d.first.kind == ISLETS_POLYLINE_BREAKLINE && d.first.index == 0);
     }
     {
-        /* A ring of three collinear points. */
+        /* A ring of three collinear points: its closing edge 2 runs back over edges 0
+         * and 1, which the core names as an overlap of ring 0 with itself (before it
+         * would call the ring flat: ISLETS_RING_DEGENERATE, which valid-looking input
+         * can no longer reach). */
         static const double xy[] = {0, 0, 1, 0, 2, 0, 0, 5};
         static const uint32_t idx[] = {0, 1, 2};
         static const uint32_t starts[] = {0, 3};
@@ -678,8 +681,10 @@ static void test_input_errors(void) {
         in.n_ring_indices = 3;
         in.ring_starts = starts;
         in.n_ring_starts = 2;
-        d = expect_failure(&in, NULL, ISLETS_RING_DEGENERATE, __LINE__);
+        d = expect_failure(&in, NULL, ISLETS_CONSTRAINTS_OVERLAP, __LINE__);
         CHECK(d.first.kind == ISLETS_POLYLINE_RING && d.first.index == 0);
+        CHECK(d.second.kind == ISLETS_POLYLINE_RING && d.second.index == 0);
+        CHECK(d.first.edge != d.second.edge && d.first.edge <= 2 && d.second.edge <= 2);
     }
     {
         /* A bow tie through its centre point 4 twice. */
