@@ -8,9 +8,10 @@
 //! no special case: a ghost triangle `(u, v, GHOST)` contains, in the circle sense, the
 //! open half-plane to the right of the hull edge `v -> u`.
 //!
-//! Legalisation needs no stack: every edge flipped while inserting `p` is an edge of `p`'s
-//! link, so the loop circulates around `p`, flipping where needed, until it has gone once
-//! around without a flip.
+//! Legalisation: every edge flipped while inserting `p` is an edge of `p`'s link. Link
+//! edges wait on a small fixed stack; should it ever fill, a stack-free loop takes over
+//! that circulates around `p`, flipping where needed, until it has gone once around
+//! without a flip.
 //!
 //! Cost: expected `O(n log n)` for the sort, and near-linear walking and flipping on
 //! spatially coherent input. Invariants on return: every real triangle counter-clockwise,
@@ -207,9 +208,37 @@ fn needs_flip(points: &[[f64; 2]], mesh: &Mesh, l: u32, v: u32) -> bool {
     }
 }
 
-/// Restores the Delaunay property around new vertex `v`, starting from `h` (out of `v`).
-/// Returns a half-edge of a real triangle next to `v`, as the next walk's start.
-fn legalize(points: &[[f64; 2]], mesh: &mut Mesh, mut h: u32, v: u32, mut degree: u32) -> u32 {
+/// Restores the Delaunay property around new vertex `v`, starting from `h` (out of `v`)
+/// in a star of `degree` triangles. Link edges to check wait on a small fixed stack (a
+/// flip replaces one link edge by two, always in the two triangles it rewrites, so waiting
+/// slots never move); if it overflows, [`circulate`] finishes the job. Returns a half-edge
+/// of a real triangle next to `v`, as the next walk's start.
+fn legalize(points: &[[f64; 2]], mesh: &mut Mesh, h: u32, v: u32, degree: u32) -> u32 {
+    let mut stack: heapless::Vec<u32, 64> = heapless::Vec::new();
+    let mut x = h;
+    for _ in 0..degree {
+        let _ = stack.push(next(x));
+        x = mesh.rot_ccw(x);
+    }
+    let mut out = h;
+    let mut flips = 0;
+    while let Some(l) = stack.pop() {
+        if needs_flip(points, mesh, l, v) {
+            let f = mesh.twin(l);
+            mesh.flip(l);
+            flips += 1;
+            out = l; // now v -> z
+            if stack.push(next(l)).is_err() || stack.push(prev(f)).is_err() {
+                return circulate(points, mesh, out, v, degree + flips);
+            }
+        }
+    }
+    real_start(mesh, out, degree + flips)
+}
+
+/// The stack-free form: circulate around `v`, flipping where needed, until a full turn
+/// passes without a flip.
+fn circulate(points: &[[f64; 2]], mesh: &mut Mesh, mut h: u32, v: u32, mut degree: u32) -> u32 {
     let mut clean = 0;
     loop {
         let l = next(h);
@@ -227,6 +256,11 @@ fn legalize(points: &[[f64; 2]], mesh: &mut Mesh, mut h: u32, v: u32, mut degree
         }
         h = mesh.rot_ccw(h);
     }
+    real_start(mesh, h, degree)
+}
+
+/// A half-edge out of the same vertex as `h` whose triangle is real.
+fn real_start(mesh: &Mesh, mut h: u32, degree: u32) -> u32 {
     for _ in 0..degree {
         if !mesh.is_ghost(tri(h)) {
             return h;
