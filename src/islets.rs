@@ -766,8 +766,8 @@ fn nesting(
             }
         }
     });
-    for idx in 0..n_rings {
-        let k = order[idx] as usize;
+    for &k in order.iter() {
+        let k = k as usize;
         let v = depth[k] & !NOT_DONE;
         let w = parent[k];
         let h0 =

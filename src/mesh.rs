@@ -41,7 +41,7 @@ pub fn next(e: u32) -> u32 {
 /// Previous half-edge of the same triangle.
 #[inline(always)]
 pub fn prev(e: u32) -> u32 {
-    if e % 3 == 0 {
+    if e.is_multiple_of(3) {
         e + 2
     } else {
         e - 1

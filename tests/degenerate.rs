@@ -193,11 +193,8 @@ fn duplicates_are_merged_and_counted() {
     assert_eq!(m.summary.vertices, 5);
     assert_eq!(m.triangles.len(), 4);
     // Output refers to first occurrences only.
-    assert!(m
-        .triangles
-        .iter()
-        .flatten()
-        .all(|&v| v <= 4 && v != 4 || v == 6 || v < 4));
+    let used: std::collections::BTreeSet<u32> = m.triangles.iter().flatten().copied().collect();
+    assert_eq!(used.into_iter().collect::<Vec<_>>(), vec![0, 1, 2, 3, 6]);
 }
 
 #[test]
