@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds libislets in release, checks the header is fresh, then builds and runs every C
 # test: the API tests under ASan/UBSan and under valgrind, the no-malloc test, the
-# README example (checked against README.md), and the CGAL cross-check.
+# out-of-memory test, the README example (checked against README.md), and the CGAL
+# cross-check.
 # Needs: cargo, gcc, g++, valgrind, CGAL 5.5 headers (see c_tests/apt-packages.txt).
 # Usage: c_tests/run.sh [DATA_DIR]   (default /work/shared/data)
 # Exits non-zero if anything fails; every step runs even after an earlier failure.
@@ -51,6 +52,11 @@ wrap="$wrap,--wrap=posix_memalign,--wrap=aligned_alloc,--wrap=memalign"
 gcc $CFLAGS -O2 "$root/c_tests/test_no_malloc.c" "$lib/libislets.a" $wrap $native \
     -o "$build/test_no_malloc" && "$build/test_no_malloc"
 record test_no_malloc $?
+
+step "test_oom (address space limited: ISLETS_OUT_OF_MEMORY, no abort)"
+gcc $CFLAGS -O2 "$root/c_tests/test_oom.c" "$lib/libislets.a" $native -o "$build/test_oom" &&
+    "$build/test_oom"
+record test_oom $?
 
 step "README example (shared lib)"
 rc=0

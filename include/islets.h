@@ -676,6 +676,9 @@ islets_status islets_mesh_summary(const struct islets_mesh *mesh,
 /**
  * Releases `mesh` and every array it owns. `islets_mesh_free(NULL)` does nothing.
  *
+ * # Returns
+ * Nothing: releasing cannot fail.
+ *
  * # Safety
  * `mesh` must be NULL or a live mesh from `islets_triangulate`, not used again after
  * this call (pointers from the accessors become dangling).

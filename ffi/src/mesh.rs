@@ -224,6 +224,9 @@ pub unsafe extern "C" fn islets_mesh_summary(
 
 /// Releases `mesh` and every array it owns. `islets_mesh_free(NULL)` does nothing.
 ///
+/// # Returns
+/// Nothing: releasing cannot fail.
+///
 /// # Safety
 /// `mesh` must be NULL or a live mesh from `islets_triangulate`, not used again after
 /// this call (pointers from the accessors become dangling).
