@@ -188,13 +188,21 @@ def run_matrix(specs, args):
             rings = int.from_bytes(f.read(8), "little")
         row = {"spec": spec.name, "group": spec.group, "meta": spec.meta, "peers": {},
                "points": points, "rings": rings}
-        for peer in args.peers:
+        # islets runs last, with a timeout scaled from the peers' wall times on this
+        # input, so a hang in the core costs seconds, not the full --timeout.
+        order = [p for p in args.peers if not p.startswith("islets")] + \
+                [p for p in args.peers if p.startswith("islets")]
+        for peer in order:
+            timeout = args.timeout
+            walls = [v["wall_s"] for v in row["peers"].values() if "wall_s" in v]
+            if peer.startswith("islets") and walls:
+                timeout = min(args.timeout, max(args.min_timeout, 10 * max(walls)))
             why = skip_reason(peer, row, args)
             if why:
                 row["peers"][peer] = {"error": why}
                 continue
             reps = reps_for(points, args)
-            out, err = run_json(peer_cmd(peer, path, reps), args.timeout)
+            out, err = run_json(peer_cmd(peer, path, reps), timeout)
             if err:
                 log(f"  {spec.name:28} {peer:12} ERROR {err}")
                 row["peers"][peer] = {"error": err}
@@ -214,7 +222,11 @@ def run_table1(specs, args):
         n, k = spec.meta["n"], spec.meta["k"]
         # The centroid method costs ~ triangles x islets bbox tests: one run when big.
         reps = args.reps or (1 if 2 * n * k > 2e9 else 3)
-        out, err = run_json([BIN, "table1", path, str(reps)], args.timeout)
+        # Generous against a rough cost model (two triangulations of ~5 us a point, and
+        # ~1 ns per bbox test), so a hang in the core does not cost the full --timeout.
+        guess = reps * (5e-6 * n + 2e-9 * 2 * n * k)
+        timeout = min(args.timeout, max(args.min_timeout, 10 * guess))
+        out, err = run_json([BIN, "table1", path, str(reps)], timeout)
         if err:
             log(f"  table1 {spec.name:24} ERROR {err}")
             rows.append({"spec": spec.name, "meta": spec.meta, "error": err})
@@ -393,6 +405,8 @@ def main():
     ap.add_argument("--peers", default=",".join(PEERS), help="comma-separated subset of " + ",".join(PEERS))
     ap.add_argument("--skip-peers", default="", help="peers not to run")
     ap.add_argument("--timeout", type=float, default=0, help="seconds per peer process (default 20 quick, 300 full)")
+    ap.add_argument("--min-timeout", type=float, default=15,
+                    help="least timeout for islets when it is scaled from the peers' times")
     ap.add_argument("--only", default="", help="run only inputs whose name contains this")
     ap.add_argument("--no-table1", action="store_true")
     ap.add_argument("--out", default="", help="report path (default benches/RESULTS.md, or RESULTS-quick.md)")
