@@ -361,3 +361,8 @@ fn triangulate_vec<const STACK: usize>(
         summary,
     })
 }
+
+/// The README's Rust examples, compiled and run as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
