@@ -302,23 +302,66 @@ def memory_table(rows, peers):
 
 
 def table1_table(rows):
-    head = ["scattered points", "islets", "V", "T (land)", "islet triangles", "islets total ms",
-            "islet search ms (Islets→Done)", "full CDT ms (ConvexHull, keep)", "centroid PIP ms",
-            "centroid / search", "same islet triangles"]
+    head = ["scattered points", "islets", "V", "T (land)", "islet triangles",
+            "CDT ms (to Phase::Islets)", "islet search ms (Islets→Done)", "centroid PIP ms",
+            "centroid / search", "islets total ms", "CDT + centroid ms", "same islet triangles"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         m = r["meta"]
         if "error" in r:
-            lines.append(f"| {m['n']} | {m['k']} | " + " | ".join(["—"] * 3) + f" | {r['error']} |" + " — |" * 5)
+            lines.append(f"| {m['n']} | {m['k']} | — | — | — | {r['error']} |" + " — |" * 6)
             continue
-        s, c = r["islets_to_done_ms"], r["centroid_ms"]
+        s, c, cdt = r["islets_to_done_ms"], r["centroid_ms"], r.get("cdt_ms")
         agree = "yes" if r["islet_triangles"] == r["centroid_islet_triangles"] else \
             f"NO ({r['islet_triangles']} vs {r['centroid_islet_triangles']})"
         lines.append("| " + " | ".join([
             str(m["n"]), str(m["k"]), str(r["points"]), str(r["triangles"]), str(r["islet_triangles"]),
-            fmt_ms(r["total_ms"]), fmt_ms(s), fmt_ms(r["full_tri_ms"]), fmt_ms(c),
-            fmt_ratio(c / s) if s else "—", agree]) + " |")
+            fmt_ms(cdt), fmt_ms(s), fmt_ms(c), fmt_ratio(c / s) if s else "—",
+            fmt_ms(r["total_ms"]), fmt_ms(cdt + c) if cdt is not None else "—", agree]) + " |")
     return lines
+
+
+def run_notes(rows, peers):
+    notes = []
+    try:
+        manifest = json.load(open(os.path.join(shared_dir(), "manifest.json")))
+    except (OSError, ValueError):
+        manifest = {}
+    checked = []
+    for r in rows:
+        if r["group"] != "gshhg":
+            continue
+        want = manifest.get(r["meta"]["poly"], {}).get("expected_triangles")
+        got = {p: v["triangles"] for p, v in r["peers"].items() if "triangles" in v}
+        if want is None:
+            continue
+        wrong = [f"{PEER_TITLE[p]} {t}" for p, t in got.items() if t != want]
+        checked.append(f"{r['spec']} (T = {want})" + (f": differs for {', '.join(wrong)}" if wrong else ""))
+    if checked:
+        notes.append("GSHHG: the manifest's expected triangle count `V + 2H - 2C`, checked for every peer: "
+                     + "; ".join(checked) + ".")
+    if any(r["group"] == "gshhg" and r["peers"].get("cdt", {}).get("triangles") not in
+           (None, r["peers"].get("cgal", {}).get("triangles")) for r in rows):
+        notes.append("The `cdt` crate removes holes with its own odd-even flood from one hull edge; on the GSHHG "
+                     "inputs with islands in lakes its count differs from CGAL's and from the manifest's "
+                     "expected count, so its times there are for a different (wrong) domain.")
+    errors = [f"{r['spec']} / {PEER_TITLE[p]}: {v['error']}" for r in rows for p, v in r["peers"].items()
+              if "error" in v]
+    if errors:
+        notes.append("Runs that did not finish (timeouts are per process; islets runs last, with a timeout of "
+                     "10x the slowest peer's wall time on that input): " + "; ".join(errors) + ".")
+    big = [r for r in rows if r.get("points", 0) >= 4_000_000]
+    if big:
+        ran = sorted({PEER_TITLE[p] for r in big for p, v in r["peers"].items() if "triangles" in v})
+        notes.append(f"4e6 points: every peer was run ({', '.join(ran)} finished), 3 runs each; nothing was "
+                     "limited for memory (the largest peak is in the memory table).")
+    notes.append("Triangle's time includes the PyPI wrapper's copies between numpy and Triangle's C arrays (in and "
+                 "out), which are part of its call.")
+    notes.append("CGAL inserts the points by its range insert (spatial sort), then each ring edge by "
+                 "`insert_constraint` on vertex handles, then runs `mark_domains` as in its polygon_triangulation "
+                 "example (`std::list` queues). spade uses `bulk_load_cdt` and a nesting-parity flood written "
+                 "here (spade has none).")
+    return notes
 
 
 def write_report(path, args, info, started, elapsed, matrix, t1):
@@ -368,6 +411,10 @@ def write_report(path, args, info, started, elapsed, matrix, t1):
         L.append("Triangle counts that differ from CGAL's:")
         L += [f"- {n}" for n in notes]
     L.append("")
+    L.append("Notes:")
+    L.append("")
+    L += [f"- {n}" for n in run_notes(matrix, peers)]
+    L.append("")
     L.append("## Memory")
     L.append("")
     L.append("`islets workspace B/pt` is `Summary.workspace_bytes` / points. The other columns are each peer "
@@ -381,15 +428,23 @@ def write_report(path, args, info, started, elapsed, matrix, t1):
         L.append("## Table 1 of the paper, reproduced and extended: islet search vs centroid point-in-polygon")
         L.append("")
         L.append("The paper (Wei & Liu 2010) times its islet search against the \"triangle center of gravity\" "
-                 "method on 2 to 5 islets (2.5 vs 4.5 ms ... 5.3 vs 8 ms). Here: the same `rand_nN_kK` inputs. "
-                 "*islet search* is the time from the start of islets' `Phase::Islets` to `Phase::Done` in "
-                 "`islets::triangulate_observed` with `Domain::Nesting` (ring table, ring checks, nesting, the "
-                 "search and writing the output: the core reports no separate Output phase yet). *centroid PIP* is "
-                 "the baseline run on every triangle of the full triangulation of the convex hull (islets with "
-                 "`Domain::ConvexHull`, `keep_islets = true`; its time is the *full CDT* column): the centroid "
-                 "against every islet polygon, bounding box first, then a crossing-number test, odd count = in an "
-                 "islet. *same islet triangles*: the baseline finds exactly the triangles the search found. "
-                 "Medians of 3 runs (1 run when triangles x islets > 2e9).")
+                 "method on 2 to 5 islets (2.5 vs 4.5 ms ... 5.3 vs 8 ms). Here, on the `rand_nN_kK` inputs:")
+        L.append("")
+        L.append("- *islet search*: from the start of `Phase::Islets` to `Phase::Done` in "
+                 "`islets::triangulate_observed` with `Domain::Nesting` (islets removed). This span holds the ring "
+                 "table, the ring checks, the nesting, the search, and writing every output triangle. The core "
+                 "does not report a separate `Phase::Output` yet, so at 2 to 5 islets this O(T) output write "
+                 "costs more than the search does.")
+        L.append("- *CDT*: from `Phase::Validate` to `Phase::Islets` in the same call: the triangulation and its "
+                 "constraints, before any classification. It is the input both methods need.")
+        L.append("- *centroid PIP*: the baseline. It runs over every triangle of the full triangulation of the "
+                 "convex hull (islets with `Domain::ConvexHull`, `keep_islets = true`; the boundary ring lies on "
+                 "the hull here). Each triangle's centroid is tested against every islet polygon: bounding box "
+                 "first, then a crossing-number test; an odd count puts it in an islet. *CDT + centroid* is the "
+                 "whole baseline pipeline, and *islets total* is islets' whole call.")
+        L.append("- *same islet triangles*: the baseline finds exactly as many islet triangles as the search "
+                 "(`Summary.islet_triangles`).")
+        L.append("- Medians of 3 runs (1 run when 2 x points x islets > 2e9).")
         L.append("")
         L += table1_table(t1)
     L.append("")

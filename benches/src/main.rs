@@ -131,7 +131,7 @@ fn run_table1(path: &str, reps: usize) -> Result<String, String> {
         .filter(|&k| b.ring_depth[k] % 2 == 1)
         .count();
     Ok(format!(
-        "{{\"input\":{},\"points\":{},\"islets\":{},\"triangles\":{},\"islet_triangles\":{},\"full_triangles\":{},\"centroid_islet_triangles\":{},\"total_ms\":{},\"search_ms\":{},\"islets_to_done_ms\":{},\"full_tri_ms\":{},\"centroid_ms\":{},\"reps\":{}}}",
+        "{{\"input\":{},\"points\":{},\"islets\":{},\"triangles\":{},\"islet_triangles\":{},\"full_triangles\":{},\"centroid_islet_triangles\":{},\"total_ms\":{},\"cdt_ms\":{},\"search_ms\":{},\"islets_to_done_ms\":{},\"full_tri_ms\":{},\"centroid_ms\":{},\"reps\":{}}}",
         json_str(path),
         b.points.len(),
         islets,
@@ -140,6 +140,7 @@ fn run_table1(path: &str, reps: usize) -> Result<String, String> {
         r.full_triangles,
         r.centroid_islet_triangles,
         json_f(med(&|r| r.total_ms)),
+        json_f(med(&|r| r.cdt_ms)),
         json_f(med(&|r| r.search_ms)),
         json_f(med(&|r| r.islets_to_done_ms)),
         json_f(med(&|r| r.full_tri_ms)),

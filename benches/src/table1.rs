@@ -85,6 +85,9 @@ pub struct Table1Row {
     pub triangles: usize,
     pub islet_triangles: usize,
     pub total_ms: f64,
+    /// Validate start to Islets start: the CDT with its constraints, before any
+    /// classification (what the centroid baseline needs as its input).
+    pub cdt_ms: f64,
     /// Islets phase start to Output phase start: ring nesting plus the search.
     pub search_ms: f64,
     /// Islets phase start to Done, as the brief defines it (includes writing the output).
@@ -109,6 +112,7 @@ pub fn run(b: &BenchInput) -> Result<Table1Row, String> {
     let total_ms = t.elapsed().as_secs_f64() * 1e3;
     use islets::Phase::*;
     let search_ms = clock.between(Islets, Output);
+    let cdt_ms = clock.between(Validate, Islets);
     let islets_to_done_ms = clock.between(Islets, Done);
 
     let full_opts = islets::Options {
@@ -141,6 +145,7 @@ pub fn run(b: &BenchInput) -> Result<Table1Row, String> {
         triangles: mesh.triangles.len(),
         islet_triangles: mesh.summary.islet_triangles,
         total_ms,
+        cdt_ms,
         search_ms,
         islets_to_done_ms,
         full_tri_ms,
