@@ -83,6 +83,7 @@ struct Case {
     std::vector<double> xy;  // interleaved
     std::vector<Poly> rings;
     std::vector<Poly> breaklines;
+    std::vector<double> seeds;  // hole seeds, interleaved (ISLETS_DOMAIN_HOLE_SEEDS)
     bool general_position = false;  // identical triangle sets required
     // Rings neither touch nor share points: islets' depth is exactly CGAL's level - 1.
     // (Where rings touch, the fewest crossings from outside can exceed the nesting
@@ -124,6 +125,8 @@ struct CInput {
         in.n_breakline_indices = bls.idx.size();
         in.breakline_starts = bls.starts.data();
         in.n_breakline_starts = bls.starts.size();
+        in.hole_seeds_xy = c.seeds.data();
+        in.n_hole_seeds = c.seeds.size() / 2;
     }
 };
 
@@ -152,9 +155,9 @@ struct IsletsResult {
     std::vector<uint32_t> depths;
 };
 
-static IsletsResult run_islets(const Case& c, bool keep) {
+static IsletsResult run_islets(const Case& c, bool keep, uint32_t domain = ISLETS_DOMAIN_NESTING) {
     CInput ci(c);
-    islets_options opt = {ISLETS_DOMAIN_NESTING, keep ? 1u : 0u};
+    islets_options opt = {domain, keep ? 1u : 0u};
     islets_mesh* mesh = nullptr;
     islets_error_detail d;
     IsletsResult r;
@@ -246,6 +249,7 @@ struct CgalResult {
     std::string message;
     std::vector<Tri> tris;            // in the domain (odd level)
     std::map<Tri, int> level;         // every finite face (canonical) -> nesting level
+    std::vector<Tri> hole_tris;       // kept in the hole-seeds domain
 };
 
 // First occurrence of each exactly equal point.
@@ -296,6 +300,29 @@ static CgalResult run_cgal(const Case& c) {
         r.level[canon(t)] = level;
         if (level % 2 == 1) r.tris.push_back(t);
     }
+    // The hole-seeds domain (Triangle's): remove what is reachable without crossing a
+    // constraint from the hull (when there is a constraint) and from each seed.
+    for (CDT::Face_handle f : cdt.all_face_handles()) f->info().nesting_level = -1;
+    auto flood = [&](CDT::Face_handle start) {
+        std::vector<CDT::Face_handle> stack{start};
+        while (!stack.empty()) {
+            CDT::Face_handle f = stack.back();
+            stack.pop_back();
+            if (f->info().nesting_level == 0) continue;
+            f->info().nesting_level = 0;
+            for (int i = 0; i < 3; i++)
+                if (!cdt.is_constrained(CDT::Edge(f, i)) && f->neighbor(i)->info().nesting_level != 0)
+                    stack.push_back(f->neighbor(i));
+        }
+    };
+    if (cdt.constrained_edges_begin() != cdt.constrained_edges_end()) flood(cdt.infinite_face());
+    for (size_t k = 0; k < c.seeds.size() / 2; k++) {
+        CDT::Face_handle f = cdt.locate(Point(c.seeds[2 * k], c.seeds[2 * k + 1]));
+        if (f != CDT::Face_handle() && !cdt.is_infinite(f)) flood(f);
+    }
+    for (CDT::Face_handle f : cdt.finite_face_handles())
+        if (f->info().nesting_level != 0)
+            r.hole_tris.push_back(Tri{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
     r.ok = true;
     return r;
 }
@@ -431,6 +458,9 @@ static void check_case(const Case& c) {
         verdict = "same count and area as CGAL, " + std::to_string(only_a.size()) +
                   " triangles differ by cocircular ties";
     }
+    if (!c.seeds.empty()) {
+        verdict += "; hole-seeds domain (" + std::to_string(c.seeds.size() / 2) + " seeds) also matches";
+    }
 
     if (c.expected_triangles >= 0 && (long)ir.tris.size() != c.expected_triangles)
         return fail(c, "islets gives " + std::to_string(ir.tris.size()) +
@@ -458,6 +488,28 @@ static void check_case(const Case& c) {
             return fail(c, "keep mode: triangle " + tri_str(kr.tris[i]) + " has depth " +
                                std::to_string(kr.depths[i]) + ", CGAL level " +
                                std::to_string(it->second));
+    }
+    // The hole-seeds domain against the same CGAL triangulation.
+    IsletsResult hr = run_islets(c, false, ISLETS_DOMAIN_HOLE_SEEDS);
+    if (hr.status != ISLETS_OK) return fail(c, "hole seeds: islets error " + hr.message);
+    {
+        islets_options hopt = {ISLETS_DOMAIN_HOLE_SEEDS, 0};
+        if (islets_validate(&ci.in, &hopt, reinterpret_cast<const uint32_t(*)[3]>(hr.tris.data()),
+                            hr.tris.size(), &d) != ISLETS_OK)
+            return fail(c, std::string("hole seeds: islets_validate rejects: ") + d.message);
+        std::vector<Tri> ha = canonical(hr.tris), hb = canonical(cr.hole_tris);
+        if (ha != hb) {
+            std::vector<Tri> oa, ob;
+            std::set_difference(ha.begin(), ha.end(), hb.begin(), hb.end(), std::back_inserter(oa));
+            std::set_difference(hb.begin(), hb.end(), ha.begin(), ha.end(), std::back_inserter(ob));
+            std::string diff = std::to_string(oa.size()) + " only in islets, " +
+                               std::to_string(ob.size()) + " only in CGAL (of " +
+                               std::to_string(hb.size()) + ")";
+            if (c.general_position || ha.size() != hb.size() ||
+                std::fabs(area2(c, ha) - area2(c, hb)) > 1e-9 * std::max(std::fabs(area2(c, hb)), 1e-300) ||
+                !differences_are_ties(c, ha, oa) || !differences_are_ties(c, hb, ob))
+                return fail(c, "hole seeds: triangles differ: " + diff);
+        }
     }
     passed++;
     if (c.verbose)
@@ -543,13 +595,15 @@ static void scatter(Case& c, Gen& g, size_t n, double lo, double hi) {
     for (size_t j = 0; j < n; j++) add_point(c, g.u(lo, hi), g.u(lo, hi));
 }
 
-static std::vector<Case> generated() {
+static std::vector<Case> generated(int round) {
     std::vector<Case> cases;
     char name[64];
+    const uint64_t R = 100000 * (uint64_t)round;  // seed offset of this round
+    const std::string prefix = round ? "gen" + std::to_string(round) + "/" : "gen/";
     for (int s = 0; s < 100; s++) {  // scattered points, some duplicated
-        Gen g(1000 + s);
+        Gen g(R + 1000 + s);
         Case c;
-        snprintf(name, sizeof name, "gen/scattered-%d", s);
+        snprintf(name, sizeof name, "%sscattered-%d", prefix.c_str(), s);
         c.name = name;
         c.general_position = true;
         scatter(c, g, g.i(3, s < 50 ? 60 : 3000), -100, 100);
@@ -561,9 +615,9 @@ static std::vector<Case> generated() {
         cases.push_back(c);
     }
     for (int s = 0; s < 100; s++) {  // concave boundary with points inside and out
-        Gen g(2000 + s);
+        Gen g(R + 2000 + s);
         Case c;
-        snprintf(name, sizeof name, "gen/concave-%d", s);
+        snprintf(name, sizeof name, "%sconcave-%d", prefix.c_str(), s);
         c.name = name;
         c.exact_depth = true;
         c.general_position = true;
@@ -572,9 +626,9 @@ static std::vector<Case> generated() {
         cases.push_back(c);
     }
     for (int s = 0; s < 100; s++) {  // many islets in a grid of cells
-        Gen g(3000 + s);
+        Gen g(R + 3000 + s);
         Case c;
-        snprintf(name, sizeof name, "gen/islets-%d", s);
+        snprintf(name, sizeof name, "%sislets-%d", prefix.c_str(), s);
         c.name = name;
         c.exact_depth = true;
         c.general_position = true;
@@ -592,9 +646,9 @@ static std::vector<Case> generated() {
         cases.push_back(c);
     }
     for (int s = 0; s < 100; s++) {  // nested: land > lake > island > pond ...
-        Gen g(4000 + s);
+        Gen g(R + 4000 + s);
         Case c;
-        snprintf(name, sizeof name, "gen/nested-%d", s);
+        snprintf(name, sizeof name, "%snested-%d", prefix.c_str(), s);
         c.name = name;
         c.exact_depth = true;
         c.general_position = true;
@@ -619,9 +673,9 @@ static std::vector<Case> generated() {
         cases.push_back(c);
     }
     for (int s = 0; s < 60; s++) {  // lattice: cocircular everywhere
-        Gen g(5000 + s);
+        Gen g(R + 5000 + s);
         Case c;
-        snprintf(name, sizeof name, "gen/lattice-%d", s);
+        snprintf(name, sizeof name, "%slattice-%d", prefix.c_str(), s);
         c.name = name;
         c.exact_depth = true;
         int w = (int)g.i(3, 30), h = (int)g.i(3, 30);
@@ -643,9 +697,9 @@ static std::vector<Case> generated() {
         cases.push_back(c);
     }
     for (int s = 0; s < 60; s++) {  // points lying exactly on ring edges
-        Gen g(6000 + s);
+        Gen g(R + 6000 + s);
         Case c;
-        snprintf(name, sizeof name, "gen/on-edge-%d", s);
+        snprintf(name, sizeof name, "%son-edge-%d", prefix.c_str(), s);
         c.name = name;
         c.exact_depth = true;
         // Outer square and a diamond lake with integer corners; points at exact
@@ -670,9 +724,9 @@ static std::vector<Case> generated() {
         cases.push_back(c);
     }
     for (int s = 0; s < 60; s++) {  // islets touching each other or the boundary
-        Gen g(7000 + s);
+        Gen g(R + 7000 + s);
         Case c;
-        snprintf(name, sizeof name, "gen/touching-%d", s);
+        snprintf(name, sizeof name, "%stouching-%d", prefix.c_str(), s);
         c.name = name;
         c.general_position = true;
         // Outer ring with a vertex V in the middle of its bottom edge; an islet with
@@ -703,9 +757,9 @@ static std::vector<Case> generated() {
         cases.push_back(c);
     }
     for (int s = 0; s < 60; s++) {  // dangling breaklines: constraints, not boundaries
-        Gen g(8000 + s);
+        Gen g(R + 8000 + s);
         Case c;
-        snprintf(name, sizeof name, "gen/breaklines-%d", s);
+        snprintf(name, sizeof name, "%sbreaklines-%d", prefix.c_str(), s);
         c.name = name;
         c.exact_depth = true;
         c.general_position = true;
@@ -728,6 +782,71 @@ static std::vector<Case> generated() {
             c.breaklines.push_back(bl);
         }
         scatter(c, g, g.i(0, 300), -100, 100);
+        cases.push_back(c);
+    }
+    for (int s = 0; s < 100; s++) {  // everything at once
+        Gen g(R + 9000 + s);
+        Case c;
+        snprintf(name, sizeof name, "%smixed-%d", prefix.c_str(), s);
+        c.name = name;
+        // Outer square 0..128 with collinear vertices along its edges (multiples of 8),
+        // sometimes with a repeated closing point.
+        Poly outer;
+        for (int side = 0; side < 4; side++)
+            for (int k = 0; k < 16; k++) {
+                if (k > 0 && g.i(0, 2)) continue;  // keep the corner, some edge points
+                double t = 8.0 * k;
+                double x = side == 0 ? t : side == 1 ? 128 : side == 2 ? 128 - t : 0;
+                double y = side == 0 ? 0 : side == 1 ? t : side == 2 ? 128 : 128 - t;
+                outer.push_back(add_point(c, x, y));
+            }
+        if (g.i(0, 1)) outer.push_back(outer[0]);
+        c.rings.push_back(outer);
+        // A dangling breakline from an outer ring vertex inwards, with a point exactly
+        // on it.
+        {
+            uint32_t a = outer[g.i(0, outer.size() - 1)];
+            double ax = c.xy[2 * a], ay = c.xy[2 * a + 1];
+            double bx = ax + (ax < 64 ? 8 : -8), by = ay + (ay < 64 ? 6 : -6);
+            uint32_t b = add_point(c, bx, by);
+            c.breaklines.push_back({a, b});
+            add_point(c, (ax + bx) / 2, (ay + by) / 2);  // exact: coordinates are small integers
+        }
+        // Fans of islets around shared centres (3 x 3 cells of 40 x 40 from 4 to 124),
+        // the centre sometimes given as a separate, duplicate point per islet.
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) {
+                if (g.i(0, 3) == 0) continue;
+                double cx = 24 + 40 * a + g.u(-3, 3), cy = 24 + 40 * b + g.u(-3, 3);
+                uint32_t P = add_point(c, cx, cy);
+                size_t m = g.i(1, 5);
+                double th = g.u(0, 2 * M_PI);
+                bool dup_centre = g.i(0, 1);
+                for (size_t j = 0; j < m; j++) {
+                    double a0 = th + 2 * M_PI * (double)j / (double)m;
+                    double a1 = a0 + g.u(0.3, 0.8) * 2 * M_PI / (double)m;
+                    uint32_t centre = dup_centre && j > 0 ? add_point(c, cx, cy) : P;
+                    Poly islet = {centre};
+                    size_t corners = g.i(2, 4);
+                    for (size_t q = 0; q < corners; q++) {
+                        double ang = a0 + (a1 - a0) * (double)q / (double)(corners - 1);
+                        double r = g.u(6, 15);
+                        islet.push_back(add_point(c, cx + r * std::cos(ang), cy + r * std::sin(ang)));
+                    }
+                    if (g.i(0, 3) == 0) islet.push_back(centre);  // repeated closing point
+                    c.rings.push_back(islet);
+                    // Sometimes an island inside a wedge islet (a small triangle).
+                    // (m >= 2 keeps the wedge's outer chords beyond radius 4.8.)
+                    if (m >= 2 && corners >= 3 && g.i(0, 2) == 0) {
+                        double am = (a0 + a1) / 2, rm = 3.5;
+                        double ix = cx + rm * std::cos(am), iy = cy + rm * std::sin(am);
+                        double e = 0.4 * std::min(1.0, rm * std::sin((a1 - a0) / 2));
+                        c.rings.push_back({add_point(c, ix - e, iy - e), add_point(c, ix + e, iy - e),
+                                           add_point(c, ix, iy + e)});
+                    }
+                }
+            }
+        scatter(c, g, g.i(0, 800), 0.01, 127.99);
         cases.push_back(c);
     }
     return cases;
@@ -958,6 +1077,14 @@ static bool read_poly(const std::string& path, bool by_marker, Case& c, std::str
         segs.push_back({(uint32_t)a, (uint32_t)b, m});
     }
     c.raw_segments = segs;
+    if (line < L.size() && !L[line].empty()) {  // hole seeds: i x y
+        size_t nh = (size_t)L[line][0];
+        line++;
+        for (size_t i = 0; i < nh && line < L.size() && L[line].size() >= 3; i++, line++) {
+            c.seeds.push_back(L[line][1]);
+            c.seeds.push_back(L[line][2]);
+        }
+    }
     return assemble(segs, c.n(), by_marker && markers, c, why);
 }
 
@@ -1089,7 +1216,10 @@ static void data_cases(const std::string& root, unsigned limit) {
 int main(int argc, char** argv) {
     setvbuf(stdout, nullptr, _IOLBF, 0);
     unsigned limit = getenv("CGAL_CHECK_TIMEOUT") ? (unsigned)atoi(getenv("CGAL_CHECK_TIMEOUT")) : 120;
-    for (const Case& c : generated()) run_case(c, limit);
+    // CGAL_CHECK_ROUNDS=k runs k rounds of generated cases with other seeds (default 1).
+    int rounds = getenv("CGAL_CHECK_ROUNDS") ? atoi(getenv("CGAL_CHECK_ROUNDS")) : 1;
+    for (int round = 0; round < rounds; round++)
+        for (const Case& c : generated(round)) run_case(c, limit);
     int generated_total = passed + failed;
     printf("generated cases: %d\n", generated_total);
     if (argc > 1) data_cases(argv[1], limit);
