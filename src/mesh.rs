@@ -142,15 +142,15 @@ impl<'w> Mesh<'w> {
         self.he[b as usize][1] = fb | a;
     }
 
-    /// Writes the raw twin word (index and flags) of `e` and points the twin back at `e`.
+    /// Writes origin and raw twin word (index and flags) of `e`, and points the twin back
+    /// at `e`. The twin must be linked.
     #[inline(always)]
     fn put(&mut self, e: u32, org: u32, word: u32) {
-        self.he[e as usize][0] = org;
-        self.he[e as usize][1] = word;
+        self.he[e as usize] = [org, word];
         let t = (word & INDEX) as usize;
-        if t != NONE as usize {
-            self.he[t][1] = (self.he[t][1] & !INDEX) | e;
-        }
+        debug_assert_ne!(t, NONE as usize, "moving an unlinked half-edge");
+        let w = &mut self.he[t][1];
+        *w = (*w & !INDEX) | e;
     }
 
     /// Counter-clockwise rotation around the origin of `e`: the next half-edge out of the
