@@ -48,7 +48,9 @@ pub fn hilbert_sort(points: &[[f64; 2]], pairs: &mut [[u32; 2]]) {
         let qy = ((p[1] - y0) * sy).clamp(0.0, 65535.0) as u32;
         pairs[i] = [hilbert(qx, qy), i as u32];
     }
-    pairs[..points.len()].sort_unstable_by_key(|p| p[0]);
+    // By key, then by index: of equal points the first is inserted first and represents
+    // the others.
+    pairs[..points.len()].sort_unstable();
 }
 
 #[cfg(test)]
