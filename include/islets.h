@@ -10,7 +10,10 @@
  *    exactly when its length is 0; islets_mesh_free(NULL) is a no-op;
  *  - the library never frees what it did not allocate and keeps no pointer into the
  *    caller's input after a call returns;
- *  - no panic or abort crosses the boundary: an internal failure is ISLETS_PANIC.
+ *  - no panic or abort crosses the boundary: an internal failure is ISLETS_PANIC, and
+ *    running out of memory in the handle API is ISLETS_OUT_OF_MEMORY;
+ *  - there is no global state: every function may be called from any thread, on
+ *    distinct buffers (a mesh handle may be read from several threads at once).
  *
  * Two ways to triangulate: islets_triangulate_into (all memory from the caller, no
  * allocator call: for firmware) and islets_triangulate (an islets_mesh handle).
