@@ -394,8 +394,14 @@ pub fn run<const STACK: usize>(
     let islet_triangles;
     let written;
     if options.domain == Domain::HoleSeeds {
-        (removed, islet_triangles, written) =
-            hole_seeds::<STACK>(&mut ctx, input, options, &mut out, observer)?;
+        (removed, islet_triangles, written) = hole_seeds::<STACK>(
+            &mut ctx,
+            input,
+            options,
+            constraint_edges > 0,
+            &mut out,
+            observer,
+        )?;
     } else {
         // Ring table: (inner half-edge, ring), sorted by half-edge.
         let mut len = 0usize;
@@ -436,11 +442,14 @@ pub fn run<const STACK: usize>(
         (removed, islet_triangles, written) = search::<STACK>(
             &mut ctx,
             &pairs[..len],
-            depth,
-            parent,
-            hull_is_domain,
+            Depths {
+                depth,
+                parent,
+                hull_is_domain,
+            },
             options,
             &mut out,
+            observer,
         )?;
     }
 
@@ -959,20 +968,55 @@ fn check_room(out: &Output, needed: usize) -> Result<(), Error> {
     Ok(())
 }
 
+/// Calls `f` with the hull half-edge (both ends real, in the ghost triangle) of every
+/// ghost triangle, walking around the vertex at infinity: `O(hull)`, not `O(mesh)`.
+/// Returns the number of ghost triangles.
+fn for_each_hull_edge(mesh: &Mesh, mut f: impl FnMut(u32)) -> usize {
+    // The first ghost triangle in the arena is found within the first few triangles.
+    let Some(t) = (0..mesh.triangles).find(|&t| mesh.is_ghost(t)) else {
+        return 0;
+    };
+    let g0 = (3 * t..3 * t + 3)
+        .find(|&e| mesh.org(e) == GHOST)
+        .unwrap_or(3 * t);
+    let mut g = g0;
+    let mut count = 0;
+    loop {
+        f(next(g)); // g: GHOST -> b, next(g): b -> a, the hull edge seen from outside
+        count += 1;
+        g = mesh.rot_ccw(g);
+        if g == g0 || count > mesh.triangles as usize {
+            return count;
+        }
+    }
+}
+
+/// Real triangles in the mesh: all but the ghosts (one per hull edge).
 fn real_triangles(mesh: &Mesh) -> usize {
-    (0..mesh.triangles).filter(|&t| !mesh.is_ghost(t)).count()
+    mesh.triangles as usize - for_each_hull_edge(mesh, |_| {})
+}
+
+/// What phase 5 found: each ring's depth and parent, and whether the hull is the domain.
+struct Depths<'a> {
+    depth: &'a [u32],
+    parent: &'a [u32],
+    hull_is_domain: bool,
 }
 
 /// Phase 6 for the ring domains. Returns (removed, islet triangles, written).
 fn search<const STACK: usize>(
     ctx: &mut Ctx,
     table: &[[u32; 2]],
-    depth: &[u32],
-    parent: &[u32],
-    hull_is_domain: bool,
+    rings: Depths,
     options: &Options,
     out: &mut Output,
+    observer: &mut dyn Observer,
 ) -> Result<(usize, usize, usize), Error> {
+    let Depths {
+        depth,
+        parent,
+        hull_is_domain,
+    } = rings;
     let keep = options.keep_islets;
     let o: i64 = i64::from(hull_is_domain);
     let face_of = |ring: u32, inner: bool| -> Face {
@@ -1009,6 +1053,7 @@ fn search<const STACK: usize>(
     });
     let kept = real_triangles(mesh) - removed;
     check_room(out, kept)?;
+    observer.phase(Phase::Output);
     let mut written = 0usize;
     let full = keep || out.depths.is_some();
     if full {
@@ -1057,16 +1102,11 @@ fn for_each_seed(
         f(tri(h), face_of(ring, true));
         f(tri(mesh.twin(h)), face_of(ring, false));
     }
-    for t in 0..mesh.triangles {
-        if !mesh.is_ghost(t) {
-            continue;
+    for_each_hull_edge(mesh, |e| {
+        if !mesh.is_ring(e) {
+            f(tri(mesh.twin(e)), exterior);
         }
-        for e in 3 * t..3 * t + 3 {
-            if mesh.org(e) != GHOST && mesh.dst(e) != GHOST && !mesh.is_ring(e) {
-                f(tri(mesh.twin(e)), exterior);
-            }
-        }
-    }
+    });
 }
 
 /// Phase 6 for [`Domain::HoleSeeds`].
@@ -1074,28 +1114,22 @@ fn hole_seeds<const STACK: usize>(
     ctx: &mut Ctx,
     input: &Input,
     options: &Options,
+    any_constraint: bool,
     out: &mut Output,
     observer: &mut dyn Observer,
 ) -> Result<(usize, usize, usize), Error> {
-    let _ = observer;
     let keep = options.keep_islets;
     let points = ctx.points;
     let Ctx { mesh, marks, .. } = ctx;
     marks.clear_all();
     let stop = |m: &Mesh, e: u32| m.is_constraint(e);
-    let any_constraint = (0..3 * mesh.triangles).any(|e| mesh.is_constraint(e));
     let mut removed = 0;
     if any_constraint {
-        for t in 0..mesh.triangles {
-            if !mesh.is_ghost(t) {
-                continue;
+        for_each_hull_edge(mesh, |e| {
+            if !mesh.is_constraint(e) {
+                removed += flood::<STACK>(mesh, marks, tri(mesh.twin(e)), stop, |_, _| {});
             }
-            for e in 3 * t..3 * t + 3 {
-                if mesh.org(e) != GHOST && mesh.dst(e) != GHOST && !mesh.is_constraint(e) {
-                    removed += flood::<STACK>(mesh, marks, tri(mesh.twin(e)), stop, |_, _| {});
-                }
-            }
-        }
+        });
     }
     // Locate the seeds (a seed outside the hull lies in no triangle and is ignored).
     let start = (0..mesh.triangles)
@@ -1113,6 +1147,7 @@ fn hole_seeds<const STACK: usize>(
     }
     let kept = real_triangles(mesh) - removed;
     check_room(out, kept)?;
+    observer.phase(Phase::Output);
     let mut written = 0;
     if keep {
         for (k, s) in input.hole_seeds.iter().enumerate() {

@@ -240,9 +240,9 @@ pub enum Phase {
     Delaunay,
     /// Embedding ring and breakline edges.
     Constrain,
-    /// Ring nesting and the islet search.
+    /// Ring nesting and the islet search (the removed faces).
     Islets,
-    /// Writing the output triangles.
+    /// Writing the output triangles (in keep mode, flooding the kept faces as it writes).
     Output,
     /// Finished.
     Done,
