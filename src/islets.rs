@@ -884,7 +884,8 @@ fn flood<const STACK: usize>(
     stop: impl Fn(&Mesh, u32) -> bool,
     mut visit: impl FnMut(&Mesh, u32),
 ) -> usize {
-    if marks.get(seed) || mesh.is_ghost(seed) {
+    // Ghost triangles are marked before any flood.
+    if marks.get(seed) {
         return 0;
     }
     let mut stack: heapless::Vec<u32, STACK> = heapless::Vec::new();
@@ -901,7 +902,7 @@ fn flood<const STACK: usize>(
                     continue;
                 }
                 let u = tri(mesh.twin(e));
-                if marks.get(u) || mesh.is_ghost(u) {
+                if marks.get(u) {
                     continue;
                 }
                 if stack.push(u).is_ok() {
@@ -918,7 +919,8 @@ fn flood<const STACK: usize>(
         // belongs to the face being flooded (earlier faces are complete).
         overflow = false;
         for t in 0..mesh.triangles {
-            if !marks.get(t) {
+            // Ghosts are marked too, but belong to no face.
+            if !marks.get(t) || mesh.is_ghost(t) {
                 continue;
             }
             for e in 3 * t..3 * t + 3 {
@@ -926,7 +928,7 @@ fn flood<const STACK: usize>(
                     continue;
                 }
                 let u = tri(mesh.twin(e));
-                if marks.get(u) || mesh.is_ghost(u) {
+                if marks.get(u) {
                     continue;
                 }
                 if stack.push(u).is_ok() {
@@ -991,9 +993,9 @@ fn for_each_hull_edge(mesh: &Mesh, mut f: impl FnMut(u32)) -> usize {
     }
 }
 
-/// Real triangles in the mesh: all but the ghosts (one per hull edge).
-fn real_triangles(mesh: &Mesh) -> usize {
-    mesh.triangles as usize - for_each_hull_edge(mesh, |_| {})
+/// Marks every ghost triangle, so that no flood enters one; returns how many there are.
+fn mark_ghosts(mesh: &Mesh, marks: &mut Bits) -> usize {
+    for_each_hull_edge(mesh, |e| marks.set(tri(e)))
 }
 
 /// What phase 5 found: each ring's depth and parent, and whether the hull is the domain.
@@ -1041,6 +1043,7 @@ fn search<const STACK: usize>(
     let mut islets = 0usize;
     let Ctx { mesh, marks, .. } = ctx;
     marks.clear_all();
+    let ghosts = mark_ghosts(mesh, marks);
     // Pass 1: the removed faces.
     for_each_seed(mesh, table, &face_of, exterior, |seed, face| {
         if face.removed(keep) {
@@ -1051,7 +1054,7 @@ fn search<const STACK: usize>(
             }
         }
     });
-    let kept = real_triangles(mesh) - removed;
+    let kept = mesh.triangles as usize - ghosts - removed;
     check_room(out, kept)?;
     observer.phase(Phase::Output);
     let mut written = 0usize;
@@ -1074,7 +1077,7 @@ fn search<const STACK: usize>(
             region: 0,
         };
         for t in 0..mesh.triangles {
-            if !marks.get(t) && !mesh.is_ghost(t) {
+            if !marks.get(t) {
                 emit(mesh, out, written, t, land);
                 written += 1;
             }
@@ -1122,6 +1125,7 @@ fn hole_seeds<const STACK: usize>(
     let points = ctx.points;
     let Ctx { mesh, marks, .. } = ctx;
     marks.clear_all();
+    let ghosts = mark_ghosts(mesh, marks);
     let stop = |m: &Mesh, e: u32| m.is_constraint(e);
     let mut removed = 0;
     if any_constraint {
@@ -1145,7 +1149,7 @@ fn hole_seeds<const STACK: usize>(
             islets += c;
         }
     }
-    let kept = real_triangles(mesh) - removed;
+    let kept = mesh.triangles as usize - ghosts - removed;
     check_room(out, kept)?;
     observer.phase(Phase::Output);
     let mut written = 0;
@@ -1167,7 +1171,7 @@ fn hole_seeds<const STACK: usize>(
         region: 0,
     };
     for t in 0..mesh.triangles {
-        if !marks.get(t) && !mesh.is_ghost(t) {
+        if !marks.get(t) {
             emit(mesh, out, written, t, land);
             written += 1;
         }

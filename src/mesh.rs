@@ -107,10 +107,11 @@ impl<'w> Mesh<'w> {
         self.he[e as usize][1] & INNER != 0
     }
 
-    /// A ring edge: one of its halves is inner.
+    /// A ring edge: a constraint one of whose halves is inner (the constraint test comes
+    /// first: it reads only `e`'s own word, and most edges are not constraints).
     #[inline(always)]
     pub fn is_ring(&self, e: u32) -> bool {
-        self.is_inner(e) || self.is_inner(self.twin(e))
+        self.is_constraint(e) && (self.is_inner(e) || self.is_inner(self.twin(e)))
     }
 
     #[inline(always)]
