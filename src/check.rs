@@ -249,3 +249,105 @@ fn hull_edges(pts: &[[f64; 2]], rep: &[u32]) -> HashSet<(u32, u32)> {
     }
     set
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{PolylineSet, Polylines};
+    use alloc::vec;
+
+    const SQUARE: [[f64; 2]; 5] = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0], [1.0, 1.0]];
+
+    fn fan() -> Vec<[u32; 3]> {
+        vec![[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]]
+    }
+
+    #[test]
+    fn accepts_a_valid_mesh() {
+        let input = Input::points(&SQUARE);
+        assert_eq!(check(&input, &Options::default(), &fan()), Ok(()));
+    }
+
+    #[test]
+    fn catches_each_broken_invariant() {
+        let input = Input::points(&SQUARE);
+        let o = Options::default();
+        let mut cw = fan();
+        cw[0] = [0, 4, 1];
+        assert_eq!(
+            check(&input, &o, &cw),
+            Err(Violation::NotCounterClockwise { triangle: 0 })
+        );
+        let mut twice = fan();
+        twice.push([0, 1, 4]);
+        assert!(matches!(
+            check(&input, &o, &twice),
+            Err(Violation::EdgeUsedTwice { .. })
+        ));
+        let mut bad = fan();
+        bad[1] = [1, 2, 9];
+        assert_eq!(
+            check(&input, &o, &bad),
+            Err(Violation::BadVertex { triangle: 1 })
+        );
+        // A stray hole: drop one triangle, leaving a boundary edge inside the hull.
+        let hole = fan()[1..].to_vec();
+        assert!(matches!(
+            check(&input, &o, &hole),
+            Err(Violation::StrayBoundary { .. })
+        ));
+        // Not Delaunay: a thin quad split along its long diagonal.
+        let thin = [[0.0, 0.0], [10.0, -1.0], [20.0, 0.0], [10.0, 1.0]];
+        let input = Input::points(&thin);
+        let long = [[0, 1, 2], [0, 2, 3]];
+        assert!(matches!(
+            check(&input, &o, &long),
+            Err(Violation::NotDelaunay { .. })
+        ));
+        assert_eq!(check(&input, &o, &[[0, 1, 3], [1, 2, 3]]), Ok(()));
+        // The long diagonal is fine when it is a constraint.
+        let line = PolylineSet::from_slices(&[&[0u32, 2][..]]);
+        let input = Input {
+            breaklines: line.as_polylines(),
+            ..Input::points(&thin)
+        };
+        assert_eq!(check(&input, &o, &long), Ok(()));
+        // But then the short-diagonal mesh misses the breakline.
+        assert!(matches!(
+            check(&input, &o, &[[0, 1, 3], [1, 2, 3]]),
+            Err(Violation::MissingBreakline { breakline: 0, .. })
+        ));
+        // A ring edge that is missing.
+        let idx = [0u32, 1, 2, 3];
+        let starts = [0u32, 4];
+        let input = Input {
+            rings: Polylines::new(&idx, &starts),
+            ..Input::points(&thin)
+        };
+        assert_eq!(check(&input, &o, &[[0, 1, 3], [1, 2, 3]]), Ok(()));
+        let idx = [0u32, 1, 2];
+        let starts = [0u32, 3];
+        let input = Input {
+            rings: Polylines::new(&idx, &starts),
+            ..Input::points(&thin)
+        };
+        assert!(matches!(
+            check(&input, &o, &[[0, 1, 3], [1, 2, 3]]),
+            Err(Violation::MissingRingEdge { ring: 0, .. })
+        ));
+    }
+
+    #[test]
+    fn keep_mode_must_cover_the_hull() {
+        let input = Input::points(&SQUARE);
+        let o = Options {
+            domain: Domain::ConvexHull,
+            keep_islets: true,
+        };
+        assert_eq!(check(&input, &o, &fan()), Ok(()));
+        assert!(matches!(
+            check(&input, &o, &fan()[..3]),
+            Err(Violation::StrayBoundary { .. }) | Err(Violation::HullNotCovered { .. })
+        ));
+    }
+}

@@ -540,3 +540,99 @@ fn flip_insert(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::delaunay::build;
+    use crate::sort::hilbert_sort;
+    use crate::Quiet;
+
+    struct Fixture {
+        he: [[u32; 2]; 6 * 32],
+        vinfo: [u32; 32],
+        pairs: [[u32; 2]; 64],
+    }
+
+    fn with_mesh(pts: &[[f64; 2]], f: impl FnOnce(&mut Mesh, &mut [u32], &mut [[u32; 2]])) {
+        let n = pts.len();
+        let mut fx = Fixture {
+            he: [[0; 2]; 6 * 32],
+            vinfo: [0; 32],
+            pairs: [[0; 2]; 64],
+        };
+        hilbert_sort(pts, &mut fx.pairs[..n]);
+        let mut mesh = Mesh::new(&mut fx.he[..6 * n]);
+        build(
+            pts,
+            &fx.pairs[..n],
+            &mut mesh,
+            &mut fx.vinfo[..n],
+            &mut Quiet,
+        )
+        .unwrap();
+        f(&mut mesh, &mut fx.vinfo[..n], &mut fx.pairs);
+    }
+
+    /// A segment across a fan of thin triangles, and a point on it.
+    fn fan() -> [[f64; 2]; 12] {
+        let mut pts = [[0.0; 2]; 12];
+        pts[0] = [0.0, 0.0];
+        pts[1] = [20.0, 0.5];
+        for i in 0..5 {
+            pts[2 + 2 * i] = [2.0 + 3.0 * i as f64, 3.0 + (i % 2) as f64];
+            pts[3 + 2 * i] = [3.0 + 3.0 * i as f64, -3.0 - (i % 3) as f64];
+        }
+        pts
+    }
+
+    #[test]
+    fn insert_across_a_fan() {
+        let pts = fan();
+        with_mesh(&pts, |mesh, vinfo, scratch| {
+            assert!(along(&pts, mesh, vinfo, 0, 1).is_none());
+            let r = insert(&pts, mesh, vinfo, scratch, 0, 1, &mut |_| true);
+            assert_eq!(r, Ok((0, 1)));
+            let h = along(&pts, mesh, vinfo, 0, 1).unwrap();
+            assert_eq!(mesh.dst(h), 1);
+            assert!(mesh.is_constraint(h) && mesh.is_constraint(mesh.twin(h)));
+            // Inserting it again is an overlap; a crossing segment is named by its hit.
+            assert!(matches!(
+                insert(&pts, mesh, vinfo, scratch, 1, 0, &mut |_| true),
+                Err(Hit::Overlap(_))
+            ));
+            assert!(matches!(
+                insert(&pts, mesh, vinfo, scratch, 2, 3, &mut |_| true),
+                Err(Hit::Cross(_))
+            ));
+        });
+    }
+
+    #[test]
+    fn a_point_on_the_segment_splits_it() {
+        let mut pts = [[0.0; 2]; 7];
+        pts[..6].copy_from_slice(&[
+            [0.0, 0.0],
+            [8.0, 0.0],
+            [4.0, 3.0],
+            [4.0, -3.0],
+            [2.0, 1.0],
+            [6.0, -1.0],
+        ]);
+        pts[6] = [4.0, 0.0];
+        with_mesh(&pts, |mesh, vinfo, scratch| {
+            let mut seen = [false; 7];
+            let r = insert(&pts, mesh, vinfo, scratch, 0, 1, &mut |v| {
+                seen[v as usize] = true;
+                true
+            });
+            assert_eq!(r, Ok((1, 2)));
+            assert!(seen[6]);
+            let h = along(&pts, mesh, vinfo, 0, 1).unwrap();
+            assert_eq!(mesh.dst(h), 6);
+            // The callback may refuse the point (a ring passing it twice).
+            let r = insert(&pts, mesh, vinfo, scratch, 2, 3, &mut |_| false);
+            assert_eq!(r, Err(Hit::Refused));
+        });
+    }
+}

@@ -277,3 +277,86 @@ pub fn locate_point(points: &[[f64; 2]], mesh: &Mesh, start: u32, p: [f64; 2]) -
     let _ = prev(e);
     e
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::predicates::circle_sign;
+    use crate::sort::hilbert_sort;
+    use crate::Quiet;
+
+    /// Builds the triangulation of `pts` in local arrays and checks every edge.
+    fn build_and_check(pts: &[[f64; 2]]) -> (usize, usize) {
+        let n = pts.len();
+        let mut he = [[0u32; 2]; 6 * 64];
+        let mut vinfo = [0u32; 64];
+        let mut pairs = [[0u32; 2]; 64];
+        hilbert_sort(pts, &mut pairs[..n]);
+        let mut mesh = Mesh::new(&mut he[..6 * n.max(3)]);
+        let built = build(pts, &pairs[..n], &mut mesh, &mut vinfo[..n], &mut Quiet).unwrap();
+        let mut real = 0;
+        for t in 0..mesh.triangles {
+            if mesh.is_ghost(t) {
+                continue;
+            }
+            real += 1;
+            let e = 3 * t;
+            let p = |v: u32| pts[v as usize];
+            assert_eq!(
+                orient(p(mesh.org(e)), p(mesh.org(e + 1)), p(mesh.org(e + 2))),
+                Orientation::Ccw
+            );
+            for e in e..e + 3 {
+                let z = mesh.apex(mesh.twin(e));
+                if z != GHOST {
+                    let s = circle_sign(p(mesh.org(e)), p(mesh.dst(e)), p(mesh.apex(e)), p(z));
+                    assert!(s <= 0, "edge {e} not locally Delaunay");
+                }
+            }
+        }
+        for v in 0..n {
+            let i = vinfo[v];
+            if i & DUP == 0 {
+                assert_eq!(mesh.org(i), v as u32, "vinfo of {v}");
+            }
+        }
+        (real, built.duplicates)
+    }
+
+    #[test]
+    fn grid_with_duplicates_and_collinear_start() {
+        // The first points are collinear, then a 5x5 grid (cocircular cells), then copies.
+        let mut pts = [[0.0f64; 2]; 40];
+        for i in 0..5 {
+            pts[i] = [i as f64, 0.0];
+        }
+        for k in 0..25 {
+            pts[5 + k] = [(k % 5) as f64, (k / 5) as f64 + 1.0];
+        }
+        for k in 0..10 {
+            pts[30 + k] = pts[k * 3];
+        }
+        let (real, dups) = build_and_check(&pts);
+        assert_eq!(dups, 10);
+        // 30 distinct points on a 5x6 grid: 2 * 4 * 5 triangles.
+        assert_eq!(real, 40);
+    }
+
+    #[test]
+    fn points_outside_the_hull_and_on_its_edges() {
+        let pts = [
+            [0.0, 0.0],
+            [4.0, 0.0],
+            [0.0, 4.0],
+            [2.0, 0.0],
+            [-3.0, -3.0],
+            [2.0, 2.0],
+            [10.0, 10.0],
+            [1.0, 0.0],
+            [5.0, -1.0],
+        ];
+        let (real, dups) = build_and_check(&pts);
+        assert_eq!(dups, 0);
+        assert!(real >= pts.len() - 2);
+    }
+}

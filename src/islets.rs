@@ -1179,3 +1179,35 @@ fn hole_seeds<const STACK: usize>(
     let _ = NONE;
     Ok((removed, islets, written))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn effective_vertices_drop_repeats_and_the_closing_point() {
+        // Point 4 duplicates point 0.
+        let vinfo = [0, 0, 0, 0, DUP];
+        let raw = [0u32, 1, 1, 2, 3, 4, 0];
+        let v: heapless::Vec<(u32, u32), 8> = Effective::new(&raw, &vinfo, true).collect();
+        assert_eq!(&v[..], &[(0, 0), (1, 1), (3, 2), (4, 3)]);
+        let v: heapless::Vec<(u32, u32), 8> = Effective::new(&raw, &vinfo, false).collect();
+        assert_eq!(&v[..], &[(0, 0), (1, 1), (3, 2), (4, 3), (5, 0)]);
+        // Before the triangulation duplicates are unknown: point 4 still counts.
+        assert_eq!(raw_distinct(&raw, true), 5);
+    }
+
+    #[test]
+    fn orientation_from_the_extreme_vertex() {
+        let pts = [[0.0, 0.0], [2.0, 0.0], [1.0, 1.0], [2.0, 2.0], [0.0, 2.0]];
+        let vinfo = [0u32; 5];
+        // A concave pentagon, counter-clockwise, then reversed.
+        let ccw = [0u32, 1, 2, 3, 4];
+        let cw = [4u32, 3, 2, 1, 0];
+        assert_eq!(ring_ccw(&pts, &ccw, &vinfo), Some(true));
+        assert_eq!(ring_ccw(&pts, &cw, &vinfo), Some(false));
+        assert_eq!(extreme(&pts, &ccw, &vinfo), Some((0, 4, 1)));
+        let flat = [0u32, 2, 3];
+        assert_eq!(ring_ccw(&pts, &flat, &vinfo), None);
+    }
+}
