@@ -314,8 +314,7 @@ mod tests {
                 }
             }
         }
-        for v in 0..n {
-            let i = vinfo[v];
+        for (v, &i) in vinfo[..n].iter().enumerate() {
             if i & DUP == 0 {
                 assert_eq!(mesh.org(i), v as u32, "vinfo of {v}");
             }
@@ -327,8 +326,8 @@ mod tests {
     fn grid_with_duplicates_and_collinear_start() {
         // The first points are collinear, then a 5x5 grid (cocircular cells), then copies.
         let mut pts = [[0.0f64; 2]; 40];
-        for i in 0..5 {
-            pts[i] = [i as f64, 0.0];
+        for (i, p) in pts.iter_mut().take(5).enumerate() {
+            *p = [i as f64, 0.0];
         }
         for k in 0..25 {
             pts[5 + k] = [(k % 5) as f64, (k / 5) as f64 + 1.0];
