@@ -489,6 +489,46 @@ static void check_case(const Case& c) {
                                std::to_string(kr.depths[i]) + ", CGAL level " +
                                std::to_string(it->second));
     }
+    // The convex-hull domain: the hull is land at depth 0, so a face is in the domain
+    // when its CGAL level is even, and in keep mode its depth is the level.
+    for (int keep = 0; keep < 2; keep++) {
+        IsletsResult hr = run_islets(c, keep, ISLETS_DOMAIN_CONVEX_HULL);
+        if (hr.status != ISLETS_OK) return fail(c, "convex hull: islets error " + hr.message);
+        std::vector<Tri> want_ch;
+        for (const auto& kv : cr.level)
+            if (keep || kv.second % 2 == 0) want_ch.push_back(kv.first);
+        if (c.rings.empty()) want_ch.clear(), std::transform(cr.level.begin(), cr.level.end(),
+                                                            std::back_inserter(want_ch),
+                                                            [](const std::pair<const Tri, int>& kv) { return kv.first; });
+        std::vector<Tri> ha = canonical(hr.tris), hb = canonical(want_ch);
+        if (ha.size() != hb.size())
+            return fail(c, std::string("convex hull") + (keep ? " keep" : "") + ": " +
+                               std::to_string(ha.size()) + " triangles, CGAL " +
+                               std::to_string(hb.size()));
+        if (ha != hb) {
+            std::vector<Tri> oa, ob;
+            std::set_difference(ha.begin(), ha.end(), hb.begin(), hb.end(), std::back_inserter(oa));
+            std::set_difference(hb.begin(), hb.end(), ha.begin(), ha.end(), std::back_inserter(ob));
+            if (c.general_position ||
+                std::fabs(area2(c, ha) - area2(c, hb)) > 1e-9 * std::max(std::fabs(area2(c, hb)), 1e-300) ||
+                !differences_are_ties(c, ha, oa) || !differences_are_ties(c, hb, ob))
+                return fail(c, std::string("convex hull") + (keep ? " keep" : "") +
+                                   ": triangles differ: " + std::to_string(oa.size()) +
+                                   " only in islets, " + std::to_string(ob.size()) + " only in CGAL");
+        }
+        for (size_t i = 0; keep && i < hr.tris.size(); i++) {
+            auto it = cr.level.find(canon(hr.tris[i]));
+            if (it == cr.level.end()) continue;
+            long want_depth = c.rings.empty() ? 0 : it->second;
+            bool same = c.exact_depth ? (long)hr.depths[i] == want_depth
+                                      : (long)hr.depths[i] % 2 == want_depth % 2;
+            if (!same)
+                return fail(c, "convex hull keep: triangle " + tri_str(hr.tris[i]) + " has depth " +
+                                   std::to_string(hr.depths[i]) + ", CGAL level " +
+                                   std::to_string(it->second));
+        }
+    }
+
     // The hole-seeds domain against the same CGAL triangulation.
     IsletsResult hr = run_islets(c, false, ISLETS_DOMAIN_HOLE_SEEDS);
     if (hr.status != ISLETS_OK) return fail(c, "hole seeds: islets error " + hr.message);
@@ -639,9 +679,14 @@ static std::vector<Case> generated(int round) {
         c.rings.push_back(star(c, g, 100, 100, 175, 250, g.i(8, 30)));
         for (size_t a = 0; a < m; a++)
             for (size_t b = 0; b < m; b++)
-                if (g.i(0, 3))
+                if (g.i(0, 3)) {
                     c.rings.push_back(star(c, g, cell * (a + 0.5), cell * (b + 0.5),
                                            0.1 * cell, 0.45 * cell, g.i(3, 12)));
+                    if (g.i(0, 1)) {  // a hole seed at the centre, inside the islet
+                        c.seeds.push_back(cell * (a + 0.5));
+                        c.seeds.push_back(cell * (b + 0.5));
+                    }
+                }
         scatter(c, g, g.i(10, 600), 0, 200);
         cases.push_back(c);
     }
@@ -847,6 +892,42 @@ static std::vector<Case> generated(int round) {
                 }
             }
         scatter(c, g, g.i(0, 800), 0.01, 127.99);
+        cases.push_back(c);
+    }
+    for (int s = 0; s < 40; s++) {  // a lattice perturbed by a few ulps: near ties
+        Gen g(R + 10000 + s);
+        Case c;
+        snprintf(name, sizeof name, "%snear-lattice-%d", prefix.c_str(), s);
+        c.name = name;
+        c.exact_depth = true;
+        int w = (int)g.i(3, 25), h = (int)g.i(3, 25);
+        for (int y = 0; y < h; y++)
+            for (int x = 0; x < w; x++) {
+                double px = 1000 + x, py = 1000 + y;
+                for (int k = (int)g.i(0, 3); k > 0; k--) px = std::nextafter(px, g.i(0, 1) ? 1e9 : 0.0);
+                for (int k = (int)g.i(0, 3); k > 0; k--) py = std::nextafter(py, g.i(0, 1) ? 1e9 : 0.0);
+                add_point(c, px, py);
+            }
+        auto at = [&](int x, int y) { return (uint32_t)(y * w + x); };
+        if (w >= 5 && h >= 5 && s % 2) {
+            c.rings.push_back({at(0, 0), at(w - 1, 0), at(w - 1, h - 1), at(0, h - 1)});
+            c.rings.push_back({at(1, 1), at(w - 2, 1), at(w - 2, h - 2), at(1, h - 2)});
+        }
+        cases.push_back(c);
+    }
+    for (int s = 0; s < 2; s++) {  // big: 30000 points, up to 400 islets
+        Gen g(R + 11000 + s);
+        Case c;
+        snprintf(name, sizeof name, "%sbig-%d", prefix.c_str(), s);
+        c.name = name;
+        c.general_position = true;
+        c.exact_depth = true;
+        c.rings.push_back(star(c, g, 500, 500, 720, 800, 64));
+        for (int a = 0; a < 20; a++)
+            for (int b = 0; b < 20; b++)
+                if (g.i(0, 4))
+                    c.rings.push_back(star(c, g, 50 * (a + 0.5), 50 * (b + 0.5), 5, 22, g.i(3, 16)));
+        scatter(c, g, 30000 - c.n(), 0, 1000);
         cases.push_back(c);
     }
     return cases;
