@@ -18,7 +18,7 @@
 //! every edge locally Delaunay (exact `incircle`), every point either a vertex or marked as
 //! the duplicate of one in `vinfo`.
 
-use crate::mesh::{next, prev, tri, Mesh, GHOST};
+use crate::mesh::{next, prev, tri, Mesh, GHOST, NONE};
 use crate::predicates::{in_circle, orient, Orientation};
 use crate::{Error, Observer};
 
@@ -149,20 +149,32 @@ enum Loc {
 /// Visibility walk from the triangle of `start` to the triangle containing `p`.
 fn locate(points: &[[f64; 2]], mesh: &Mesh, start: u32, p: [f64; 2], step: &mut u32) -> (u32, Loc) {
     let mut t = tri(start);
+    let mut came = NONE; // the half-edge we entered by: p is strictly left of it
+    let mut steps = 0u32;
     'walk: loop {
-        // Rotate the first edge tried, so that the walk cannot circle.
+        // Rotate the first edge tried, so that the walk cannot circle; in a triangulation
+        // that is not Delaunay (hole seeds in a CDT) a walk may still circle, so past
+        // one step per triangle a scan of the arena decides.
         *step = step.wrapping_add(1);
+        steps += 1;
+        if steps > mesh.triangles {
+            return scan(points, mesh, p);
+        }
         let base = 3 * t;
         let mut on = [false; 3];
         for i in 0..3 {
             let e = base + (i + *step) % 3;
+            if e == came {
+                continue;
+            }
             let (a, b) = (mesh.org(e), mesh.dst(e));
             if a == GHOST || b == GHOST {
                 continue;
             }
             match orient(pt(points, a), pt(points, b), p) {
                 Orientation::Cw => {
-                    t = tri(mesh.twin(e));
+                    came = mesh.twin(e);
+                    t = tri(came);
                     if mesh.is_ghost(t) {
                         // Strictly outside the hull edge a -> b.
                         return (3 * t, Loc::Inside);
@@ -173,19 +185,54 @@ fn locate(points: &[[f64; 2]], mesh: &Mesh, start: u32, p: [f64; 2], step: &mut 
                 Orientation::Ccw => {}
             }
         }
-        return match on.iter().filter(|&&x| x).count() {
-            0 => (base, Loc::Inside),
-            1 => (
-                base + on.iter().position(|&x| x).unwrap_or(0) as u32,
-                Loc::OnEdge,
-            ),
-            _ => {
-                // Two edge lines meet only at their common vertex.
-                let i = (0..3).find(|&i| on[i] && on[(i + 2) % 3]).unwrap_or(0);
-                (base + i as u32, Loc::Vertex)
-            }
-        };
+        return classify(base, on);
     }
+}
+
+/// Where `p` is in a triangle, from which of its edges' lines it lies on.
+fn classify(base: u32, on: [bool; 3]) -> (u32, Loc) {
+    match on.iter().filter(|&&x| x).count() {
+        0 => (base, Loc::Inside),
+        1 => (
+            base + on.iter().position(|&x| x).unwrap_or(0) as u32,
+            Loc::OnEdge,
+        ),
+        _ => {
+            // Two edge lines meet only at their common vertex.
+            let i = (0..3).find(|&i| on[i] && on[(i + 2) % 3]).unwrap_or(0);
+            (base + i as u32, Loc::Vertex)
+        }
+    }
+}
+
+/// Locates `p` by testing every real triangle: the walk's fallback.
+fn scan(points: &[[f64; 2]], mesh: &Mesh, p: [f64; 2]) -> (u32, Loc) {
+    let mut outside = NONE;
+    for t in 0..mesh.triangles {
+        let base = 3 * t;
+        let mut on = [false; 3];
+        let mut inside = true;
+        for e in base..base + 3 {
+            let (a, b) = (mesh.org(e), mesh.dst(e));
+            if a == GHOST || b == GHOST {
+                continue;
+            }
+            match orient(pt(points, a), pt(points, b), p) {
+                Orientation::Cw => {
+                    inside = false;
+                    if mesh.is_ghost(tri(mesh.twin(e))) {
+                        outside = mesh.twin(e);
+                    }
+                }
+                Orientation::Collinear => on[(e - base) as usize] = true,
+                Orientation::Ccw => {}
+            }
+        }
+        if inside && !mesh.is_ghost(t) {
+            return classify(base, on);
+        }
+    }
+    (3 * tri(outside), Loc::Inside)
 }
 
 /// Does the link edge `l` of the new vertex `v` (its triangle is `x y v`) need a flip?

@@ -7,6 +7,10 @@
 //! input whose coordinates are 0 or between [`crate::MIN_COORDINATE`] and
 //! [`crate::MAX_COORDINATE`] in magnitude: there no intermediate product of the
 //! expansions can overflow or underflow. No other module compares raw determinants.
+//!
+//! `orient` and `in_circle` inline the first stage of Shewchuk's adaptive tests (the
+//! float determinant against its forward error bound, with his constants) and call
+//! `robust` only when that stage cannot decide.
 
 use robust::Coord;
 
@@ -26,10 +30,30 @@ fn c(p: [f64; 2]) -> Coord<f64> {
     Coord { x: p[0], y: p[1] }
 }
 
+/// Shewchuk's epsilon: half an ulp of 1 (2^-53).
+const EPSILON: f64 = f64::EPSILON / 2.0;
+/// Forward error bound of the float orientation determinant, relative to the sum of the
+/// magnitudes of its two products (Shewchuk 1997, `ccwerrboundA`).
+const CCW_BOUND: f64 = (3.0 + 16.0 * EPSILON) * EPSILON;
+/// Forward error bound of the float in-circle determinant, relative to its permanent
+/// (Shewchuk 1997, `iccerrboundA`).
+const ICC_BOUND: f64 = (10.0 + 96.0 * EPSILON) * EPSILON;
+
 /// Exact orientation of `c` relative to the directed line `a -> b`.
+///
+/// The float determinant decides when it is farther from zero than its error bound (the
+/// first, inlined stage of Shewchuk's adaptive test); otherwise `robust` decides exactly.
 #[inline]
 pub fn orient(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Orientation {
-    let d = robust::orient2d(c(a), c(b), c(cc));
+    let left = (a[0] - cc[0]) * (b[1] - cc[1]);
+    let right = (a[1] - cc[1]) * (b[0] - cc[0]);
+    let det = left - right;
+    let sum = (left + right).abs();
+    let d = if det.abs() > CCW_BOUND * sum {
+        det
+    } else {
+        robust::orient2d(c(a), c(b), c(cc))
+    };
     if d > 0.0 {
         Orientation::Ccw
     } else if d < 0.0 {
@@ -43,6 +67,22 @@ pub fn orient(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Orientation {
 /// `a, b, c` (exact; cocircular points are not inside).
 #[inline]
 pub fn in_circle(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> bool {
+    let (adx, ady) = (a[0] - d[0], a[1] - d[1]);
+    let (bdx, bdy) = (b[0] - d[0], b[1] - d[1]);
+    let (cdx, cdy) = (cc[0] - d[0], cc[1] - d[1]);
+    let (bc, cb) = (bdx * cdy, cdx * bdy);
+    let (ca, ac) = (cdx * ady, adx * cdy);
+    let (ab, ba) = (adx * bdy, bdx * ady);
+    let alift = adx * adx + ady * ady;
+    let blift = bdx * bdx + bdy * bdy;
+    let clift = cdx * cdx + cdy * cdy;
+    let det = alift * (bc - cb) + blift * (ca - ac) + clift * (ab - ba);
+    let permanent = (bc.abs() + cb.abs()) * alift
+        + (ca.abs() + ac.abs()) * blift
+        + (ab.abs() + ba.abs()) * clift;
+    if det.abs() > ICC_BOUND * permanent {
+        return det > 0.0;
+    }
     robust::incircle(c(a), c(b), c(cc), c(d)) > 0.0
 }
 
