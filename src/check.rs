@@ -42,6 +42,9 @@ pub enum Violation {
     StrayBoundary { from: u32, to: u32 },
     /// Keep mode lost triangles: the output does not cover the convex hull.
     HullNotCovered { expected: usize, got: usize },
+    /// The input itself is malformed (a polyline's `starts` or a point index out of
+    /// range), so there is nothing to check against.
+    BadInput { rings: bool, polyline: usize },
 }
 
 /// Checks `triangles` as the output of triangulating `input` with `options`.
@@ -56,6 +59,24 @@ pub fn check(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result
         rep.push(*first.entry(key).or_insert(i as u32));
     }
     let p = |v: u32| pts[v as usize];
+    for (set, rings) in [(&input.rings, true), (&input.breaklines, false)] {
+        let bad_starts = set.starts.windows(2).any(|w| w[0] > w[1])
+            || set
+                .starts
+                .last()
+                .is_some_and(|&e| e as usize > set.indices.len());
+        if bad_starts {
+            return Err(Violation::BadInput { rings, polyline: 0 });
+        }
+        for k in 0..set.len() {
+            if set
+                .get(k)
+                .is_some_and(|r| r.iter().any(|&v| v as usize >= n))
+            {
+                return Err(Violation::BadInput { rings, polyline: k });
+            }
+        }
+    }
 
     // 1, 2.
     let mut edges: HashMap<(u32, u32), u32> = HashMap::with_capacity(3 * triangles.len());
@@ -317,6 +338,20 @@ mod tests {
             check(&input, &o, &[[0, 1, 3], [1, 2, 3]]),
             Err(Violation::MissingBreakline { breakline: 0, .. })
         ));
+        // Malformed input is reported, not a panic.
+        let idx = [0u32, 1, 99];
+        let starts = [0u32, 3];
+        let input = Input {
+            rings: Polylines::new(&idx, &starts),
+            ..Input::points(&thin)
+        };
+        assert_eq!(
+            check(&input, &o, &long),
+            Err(Violation::BadInput {
+                rings: true,
+                polyline: 0
+            })
+        );
         // A ring edge that is missing.
         let idx = [0u32, 1, 2, 3];
         let starts = [0u32, 4];

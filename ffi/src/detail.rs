@@ -290,6 +290,8 @@ impl Failure {
             Violation::MissingBreakline { .. } => ISLETS_INVALID_MISSING_BREAKLINE,
             Violation::StrayBoundary { .. } => ISLETS_INVALID_STRAY_BOUNDARY,
             Violation::HullNotCovered { .. } => ISLETS_INVALID_HULL_NOT_COVERED,
+            // The input checks before `check` rule this out; kept for completeness.
+            Violation::BadInput { .. } => ISLETS_POINT_INDEX_OUT_OF_RANGE,
         };
         let mut f = Failure::new(status);
         let d = &mut f.detail;
@@ -346,6 +348,15 @@ impl Failure {
                 f.message(format_args!(
                     "{got} triangles given, the convex hull needs {expected}"
                 ));
+            }
+            Violation::BadInput { rings, polyline } => {
+                let kind = if rings { "ring" } else { "breakline" };
+                d.first = if rings {
+                    islets_segment_ref::ring(small(polyline))
+                } else {
+                    islets_segment_ref::breakline(small(polyline))
+                };
+                f.message(format_args!("{kind} {polyline} is malformed"));
             }
         }
         f
