@@ -493,6 +493,18 @@ def main():
         json.dump({"info": info, "matrix": matrix, "table1": t1}, f, indent=1)
     write_report(out, args, info, started, elapsed, matrix, t1)
     print(open(out).read())
+    # A wrong count is a failure of the run, not just a number in the table.
+    bad = [f"{r['spec']}: islets T = {r['peers']['islets']['triangles']}, CGAL T = {r['peers']['cgal']['triangles']}"
+           for r in matrix if "triangles" in r["peers"].get("islets", {}) and "triangles" in r["peers"].get("cgal", {})
+           and r["peers"]["islets"]["triangles"] != r["peers"]["cgal"]["triangles"]]
+    bad += [f"table1 {r['spec']}: search {r['islet_triangles']} islet triangles, centroid {r['centroid_islet_triangles']}"
+            for r in t1 if "error" not in r and r["islet_triangles"] != r["centroid_islet_triangles"]]
+    bad += [f"{r['spec']}: islets failed: {r['peers']['islets']['error']}" for r in matrix
+            if "error" in r["peers"].get("islets", {}) and r["peers"]["islets"]["error"] != "skipped"]
+    bad += [f"table1 {r['spec']}: {r['error']}" for r in t1 if "error" in r]
+    for b in bad:
+        log("MISMATCH " + b)
+    sys.exit(1 if bad else 0)
 
 
 if __name__ == "__main__":
