@@ -1,0 +1,321 @@
+//! The C ABI through its Rust entry points, with valid pointers built from fuzz data
+//! (some NULL with a non-zero length, some misaligned, some overlapping, bad option
+//! values): no panic, the documented status for each misuse, the desktop and firmware
+//! paths agree with each other and with the core, and every mesh passes
+//! `islets_validate`.
+#![no_main]
+
+use std::ptr;
+
+use arbitrary::{Result, Unstructured};
+use islets_ffi::islets_status::{self, *};
+use islets_ffi::{
+    islets_error_detail, islets_input, islets_max_triangles, islets_mesh, islets_mesh_depths,
+    islets_mesh_free, islets_mesh_regions, islets_mesh_summary, islets_mesh_triangle_count,
+    islets_mesh_triangles, islets_options, islets_status_str, islets_summary, islets_triangulate,
+    islets_triangulate_into, islets_validate, islets_workspace_size,
+};
+use libfuzzer_sys::fuzz_target;
+
+/// A misuse to apply to one call.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Misuse {
+    None,
+    /// `points_xy` NULL with `n_points > 0`.
+    NullPoints,
+    /// `points_xy` one byte off (a copy of the points in a byte buffer).
+    MisalignedPoints,
+    /// The triangles array inside the workspace (firmware path).
+    Overlap,
+}
+
+struct Ffi {
+    xy: Vec<f64>,
+    rings: (Vec<u32>, Vec<u32>),
+    breaklines: (Vec<u32>, Vec<u32>),
+    seeds: Vec<f64>,
+    options: islets_options,
+    null_options: bool,
+    misuse: Misuse,
+}
+
+fn flat(p: &[[f64; 2]]) -> Vec<f64> {
+    p.iter().flat_map(|q| q.iter().copied()).collect()
+}
+
+fn decode(u: &mut Unstructured) -> Result<Ffi> {
+    let case = islets_fuzz::decode(u)?;
+    let domain = match u.int_in_range(0u8..=15)? {
+        0 => u.arbitrary()?,
+        _ => case.options.domain as u32,
+    };
+    let keep_islets = match u.int_in_range(0u8..=15)? {
+        0 => u.arbitrary()?,
+        _ => u32::from(case.options.keep_islets),
+    };
+    let misuse = match u.int_in_range(0u8..=15)? {
+        0 => Misuse::NullPoints,
+        1 => Misuse::MisalignedPoints,
+        2 => Misuse::Overlap,
+        _ => Misuse::None,
+    };
+    Ok(Ffi {
+        xy: flat(&case.points),
+        rings: case.rings,
+        breaklines: case.breaklines,
+        seeds: flat(&case.seeds),
+        options: islets_options {
+            domain,
+            keep_islets,
+        },
+        null_options: u.int_in_range(0u8..=15)? == 0,
+        misuse,
+    })
+}
+
+fn empty_detail() -> islets_error_detail {
+    // SAFETY: `islets_error_detail` is plain C data (integers, a pointer, a char array):
+    // all-zero bytes are a valid value.
+    unsafe { std::mem::zeroed() }
+}
+
+fn ptr_or_null<T>(v: &[T]) -> *const T {
+    if v.is_empty() {
+        ptr::null()
+    } else {
+        v.as_ptr()
+    }
+}
+
+fn status_ok(s: islets_status, what: &str) {
+    assert_ne!(s, ISLETS_PANIC, "{what}: a panic crossed into a status");
+    assert_ne!(s, ISLETS_UNKNOWN_ERROR, "{what}: unknown error");
+    // SAFETY: `islets_status_str` takes any `u32` and returns a static string.
+    let text = islets_status_str(s as u32);
+    assert!(!text.is_null(), "{what}: no status string");
+}
+
+fuzz_target!(|data: &[u8]| {
+    let mut u = Unstructured::new(data);
+    let Ok(f) = decode(&mut u) else {
+        return;
+    };
+    let n = f.xy.len() / 2;
+    // A misaligned copy of the points: one byte into a byte buffer.
+    let mut bytes = vec![0u8; f.xy.len() * 8 + 8];
+    let base = bytes.as_mut_ptr();
+    let off = if (base as usize).is_multiple_of(8) {
+        1
+    } else {
+        0
+    };
+    for (i, x) in f.xy.iter().enumerate() {
+        bytes[off + 8 * i..off + 8 * i + 8].copy_from_slice(&x.to_ne_bytes());
+    }
+    let points_xy = match f.misuse {
+        Misuse::NullPoints => ptr::null(),
+        // SAFETY: `off` is within the buffer; the pointer is only handed to the ABI,
+        // which must refuse it as misaligned (when n > 0) before reading.
+        Misuse::MisalignedPoints => unsafe { bytes.as_ptr().add(off) }.cast::<f64>(),
+        _ => ptr_or_null(&f.xy),
+    };
+    let input = islets_input {
+        points_xy,
+        n_points: n,
+        ring_indices: ptr_or_null(&f.rings.0),
+        n_ring_indices: f.rings.0.len(),
+        ring_starts: ptr_or_null(&f.rings.1),
+        n_ring_starts: f.rings.1.len(),
+        breakline_indices: ptr_or_null(&f.breaklines.0),
+        n_breakline_indices: f.breaklines.0.len(),
+        breakline_starts: ptr_or_null(&f.breaklines.1),
+        n_breakline_starts: f.breaklines.1.len(),
+        hole_seeds_xy: ptr_or_null(&f.seeds),
+        n_hole_seeds: f.seeds.len() / 2,
+    };
+    let opts: *const islets_options = if f.null_options {
+        ptr::null()
+    } else {
+        &f.options
+    };
+    let bad_option = !f.null_options && (f.options.domain > 2 || f.options.keep_islets > 1);
+
+    // The desktop path.
+    let mut mesh: *mut islets_mesh = ptr::null_mut();
+    let mut detail = empty_detail();
+    // SAFETY: every array of `input` is valid for its length (or NULL / misaligned with
+    // a length the ABI must refuse), `opts` is NULL or valid, the out-pointers are valid.
+    let desktop = unsafe { islets_triangulate(&input, opts, &mut mesh, &mut detail) };
+    status_ok(desktop, "islets_triangulate");
+    let misused_points = n > 0 && f.misuse != Misuse::None && f.misuse != Misuse::Overlap;
+    if misused_points {
+        let want = if f.misuse == Misuse::NullPoints {
+            ISLETS_NULL_ARGUMENT
+        } else {
+            ISLETS_MISALIGNED
+        };
+        // Options are checked first.
+        if !bad_option {
+            assert_eq!(desktop, want, "misused points_xy");
+        }
+    }
+    if bad_option {
+        assert_eq!(desktop, ISLETS_INVALID_OPTION, "bad option value accepted");
+    }
+    if desktop != ISLETS_OK {
+        assert_eq!(detail.status, desktop as u32, "detail.status");
+        assert!(mesh.is_null(), "*out_mesh written on failure");
+    }
+    // The core's answer for the same input (points as given).
+    let core_pts: Vec<[f64; 2]> = f.xy.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
+    let core_seeds: Vec<[f64; 2]> = f.seeds.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
+    let core_input = islets::Input {
+        points: &core_pts,
+        rings: islets::Polylines::new(&f.rings.0, &f.rings.1),
+        breaklines: islets::Polylines::new(&f.breaklines.0, &f.breaklines.1),
+        hole_seeds: &core_seeds,
+    };
+    let core_options = if f.null_options || bad_option {
+        islets::Options::default()
+    } else {
+        islets::Options {
+            domain: match f.options.domain {
+                0 => islets::Domain::Nesting,
+                1 => islets::Domain::ConvexHull,
+                _ => islets::Domain::HoleSeeds,
+            },
+            keep_islets: f.options.keep_islets == 1,
+        }
+    };
+    let core = islets::triangulate(&core_input, &core_options);
+    let args_ok = !bad_option && !misused_points;
+    if args_ok {
+        assert_eq!(
+            desktop == ISLETS_OK,
+            core.is_ok(),
+            "desktop {desktop:?}, core {core:?}"
+        );
+    }
+    let mut desktop_tris: Vec<[u32; 3]> = Vec::new();
+    if desktop == ISLETS_OK {
+        // SAFETY: `mesh` is a live mesh from `islets_triangulate`.
+        let count = unsafe { islets_mesh_triangle_count(mesh) };
+        // SAFETY: as above; the accessors return arrays of `count` (x3) entries or NULL
+        // when the count is 0.
+        let (tris, regions, depths) = unsafe {
+            (
+                islets_mesh_triangles(mesh),
+                islets_mesh_regions(mesh),
+                islets_mesh_depths(mesh),
+            )
+        };
+        if count > 0 {
+            assert!(!tris.is_null() && !regions.is_null() && !depths.is_null());
+            // SAFETY: the mesh owns `3 * count` vertex indices at `tris`.
+            let flat = unsafe { std::slice::from_raw_parts(tris, 3 * count) };
+            desktop_tris = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        }
+        let mut summary = islets_summary::default();
+        // SAFETY: `mesh` is live, `summary` writable.
+        let s = unsafe { islets_mesh_summary(mesh, &mut summary) };
+        assert_eq!(s, ISLETS_OK);
+        assert_eq!(summary.triangles, count);
+        if let Ok(m) = &core {
+            // Same triangles; the order may differ (regions and depths are asked for).
+            assert_eq!(
+                islets_fuzz::sorted(m.triangles.iter().copied()),
+                islets_fuzz::sorted(desktop_tris.iter().copied()),
+                "desktop triangles differ from core"
+            );
+        }
+        let mut vd = empty_detail();
+        // SAFETY: `input` as above; `desktop_tris` holds `count` triangles.
+        let v = unsafe {
+            islets_validate(
+                &input,
+                opts,
+                ptr_or_null(&desktop_tris),
+                desktop_tris.len(),
+                &mut vd,
+            )
+        };
+        if v != ISLETS_OK {
+            // Only the checker's known false alarms (see `islets_fuzz::checker`).
+            let known = (v == ISLETS_INVALID_HULL_NOT_COVERED
+                && core_options.domain == islets::Domain::HoleSeeds
+                && core_options.keep_islets)
+                || (v == ISLETS_INVALID_MISSING_RING_EDGE
+                    && core_options.domain == islets::Domain::ConvexHull
+                    && !core_options.keep_islets);
+            let ours = islets_fuzz::checker(&core_input, &core_options, &desktop_tris);
+            assert!(
+                known && ours.is_ok(),
+                "islets_validate refused the library's own mesh: {v:?}, {ours:?}\ninput: {core_input:?}\noptions: {core_options:?}"
+            );
+        }
+        // SAFETY: `mesh` is live and freed once.
+        unsafe { islets_mesh_free(mesh) };
+    }
+    // SAFETY: freeing NULL is a no-op.
+    unsafe { islets_mesh_free(ptr::null_mut()) };
+
+    // The firmware path.
+    let entries = f.rings.0.len() + f.breaklines.0.len();
+    let mut ws_bytes = 0usize;
+    // SAFETY: `ws_bytes` is writable.
+    let s = unsafe { islets_workspace_size(n, entries, &mut ws_bytes) };
+    assert_eq!(s, ISLETS_OK, "workspace size of a small input");
+    let mut cap = 0usize;
+    // SAFETY: `cap` is writable.
+    let s = unsafe { islets_max_triangles(n, &mut cap) };
+    assert_eq!(s, ISLETS_OK);
+    for short in [0usize, 1] {
+        let words = (ws_bytes / 4).saturating_sub(short);
+        let mut ws = vec![0u32; words.max(1)];
+        let mut tris = vec![[0u32; 3]; cap];
+        let mut regions = vec![0u32; cap];
+        let mut depths = vec![0u32; cap];
+        let overlap = f.misuse == Misuse::Overlap && words >= 3 && cap > 0;
+        let (tri_ptr, tri_cap) = if overlap {
+            (ws.as_mut_ptr().cast::<[u32; 3]>(), 1)
+        } else {
+            (tris.as_mut_ptr(), cap)
+        };
+        let mut summary = islets_summary::default();
+        let mut detail = empty_detail();
+        // SAFETY: the workspace is valid for `4 * words` bytes, each output array for its
+        // capacity (the overlapping one lies inside the workspace, which the ABI must
+        // refuse before writing), the input as above, the out-pointers writable.
+        let fw = unsafe {
+            islets_triangulate_into(
+                &input,
+                opts,
+                ws.as_mut_ptr().cast(),
+                words * 4,
+                tri_ptr,
+                tri_cap,
+                regions.as_mut_ptr(),
+                cap,
+                depths.as_mut_ptr(),
+                cap,
+                &mut summary,
+                &mut detail,
+            )
+        };
+        status_ok(fw, "islets_triangulate_into");
+        if overlap && !bad_option && !misused_points {
+            assert_eq!(fw, ISLETS_BAD_ARGUMENT, "overlapping buffers accepted");
+            continue;
+        }
+        if short == 0 {
+            assert_eq!(fw, desktop, "firmware and desktop statuses differ");
+            if fw == ISLETS_OK {
+                tris.truncate(summary.triangles);
+                assert_eq!(tris, desktop_tris, "firmware and desktop triangles differ");
+            }
+        } else if desktop == ISLETS_OK && ws_bytes >= 4 {
+            assert_eq!(fw, ISLETS_WORKSPACE_TOO_SMALL, "one word short");
+            assert_eq!((detail.needed, detail.got), (ws_bytes, ws_bytes - 4));
+        }
+    }
+});

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Builds every fuzz target and runs each briefly from the seed corpus. Exits non-zero on
+# the first crash, panic, leak, timeout or out-of-memory (libFuzzer's own exit status).
+#
+#   bash fuzz/smoke.sh                 # about 15 s per target after the build
+#   SMOKE_SECONDS=60 bash fuzz/smoke.sh
+#
+# Needs the nightly toolchain and cargo-fuzz (installed here when missing). Works with no
+# terminal; the fuzz corpus goes to a temporary directory, crashes to fuzz/artifacts/.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+seconds="${SMOKE_SECONDS:-15}"
+if ! rustup toolchain list | grep -q '^nightly'; then
+    rustup toolchain install nightly --profile minimal
+fi
+if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
+    cargo install cargo-fuzz --locked
+fi
+
+targets=$(cargo +nightly fuzz list)
+cargo +nightly fuzz build -O
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+status=0
+for t in $targets; do
+    mkdir -p "$work/$t" "seeds/$t"
+    echo "== fuzz $t (${seconds}s)"
+    if cargo +nightly fuzz run -O "$t" "$work/$t" "seeds/$t" -- \
+        -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
+        -print_final_stats=1 >"$work/$t.log" 2>&1; then
+        grep -E '^(Done|stat::number_of_executed_units)' "$work/$t.log" || true
+    else
+        status=1
+        echo "!! fuzz target $t failed:"
+        grep -E -A8 'panicked at|ERROR: libFuzzer|SUMMARY' "$work/$t.log" | head -40 || tail -40 "$work/$t.log"
+        grep -E 'Test unit written to' "$work/$t.log" || true
+    fi
+done
+exit "$status"

@@ -1,0 +1,604 @@
+//! Shared pieces of the fuzz targets: decoding fuzz bytes into a core input, and the
+//! checks every result must pass. A failed check panics, which libFuzzer reports as a
+//! crash with the input that caused it.
+
+use arbitrary::{Result, Unstructured};
+use islets::predicates::{orient, Orientation};
+use islets::{
+    check::{check, Violation},
+    max_triangles, triangulate, triangulate_into, workspace_words, Domain, Error, Input, Mesh,
+    Options, Output, Polylines, Quiet,
+};
+
+/// Fails the current check with a message (the caller adds the input).
+macro_rules! fail {
+    ($($m:tt)+) => {
+        return Err(format!($($m)+))
+    };
+}
+
+/// Fails unless the condition holds.
+macro_rules! ensure {
+    ($c:expr, $($m:tt)+) => {
+        if !$c {
+            fail!($($m)+);
+        }
+    };
+}
+
+/// Fails unless both sides are equal.
+macro_rules! ensure_eq {
+    ($a:expr, $b:expr, $($m:tt)+) => {{
+        let (a, b) = (&$a, &$b);
+        if a != b {
+            fail!("{}: {:?} != {:?}", format!($($m)+), a, b);
+        }
+    }};
+}
+
+/// What a check returns: `Err` with a message when something is wrong.
+pub type Checked = core::result::Result<(), String>;
+
+/// A decoded core input, owning its arrays.
+#[derive(Clone, Debug, Default)]
+pub struct Case {
+    /// Points.
+    pub points: Vec<[f64; 2]>,
+    /// Ring indices and starts (possibly malformed).
+    pub rings: (Vec<u32>, Vec<u32>),
+    /// Breakline indices and starts (possibly malformed).
+    pub breaklines: (Vec<u32>, Vec<u32>),
+    /// Hole seeds.
+    pub seeds: Vec<[f64; 2]>,
+    /// Options.
+    pub options: Options,
+}
+
+impl Case {
+    /// The core's view of the case.
+    pub fn input(&self) -> Input<'_> {
+        Input {
+            points: &self.points,
+            rings: Polylines::new(&self.rings.0, &self.rings.1),
+            breaklines: Polylines::new(&self.breaklines.0, &self.breaklines.1),
+            hole_seeds: &self.seeds,
+        }
+    }
+}
+
+/// How coordinates are drawn.
+#[derive(Clone, Copy, Debug)]
+enum Coords {
+    /// Small integers: many collinear, cocircular and equal points.
+    Small,
+    /// Anything, from raw bits: NaN, infinities, subnormals, huge values.
+    Raw,
+    /// UTM-like: 6,000,000 m with millimetre detail.
+    Utm,
+    /// Small integers times one power of two near the ends of the exact range.
+    Scaled(i32),
+}
+
+fn coord(u: &mut Unstructured, mode: Coords) -> Result<f64> {
+    Ok(match mode {
+        Coords::Small => f64::from(u.int_in_range(-8i8..=8)?),
+        Coords::Raw => match u.int_in_range(0u8..=3)? {
+            0 => f64::from_bits(u.arbitrary()?),
+            1 => f64::from(u.arbitrary::<i16>()?) + f64::from(u.arbitrary::<u8>()?) / 256.0,
+            _ => f64::from(u.int_in_range(-4i8..=4)?),
+        },
+        Coords::Utm => 6_000_000.0 + f64::from(u.int_in_range(-64i16..=64)?) * 0.001,
+        Coords::Scaled(e) => f64::from(u.int_in_range(-8i8..=8)?) * 2f64.powi(e),
+    })
+}
+
+fn point(u: &mut Unstructured, mode: Coords) -> Result<[f64; 2]> {
+    Ok([coord(u, mode)?, coord(u, mode)?])
+}
+
+/// One polyline: random indices (sometimes out of range), or a star-shaped ring around
+/// the mean of a random subset of points (a simple ring, often with points inside).
+fn polyline(u: &mut Unstructured, points: &mut Vec<[f64; 2]>, mode: Coords) -> Result<Vec<u32>> {
+    let n = points.len() as u32;
+    match u.int_in_range(0u8..=3)? {
+        0 | 1 => {
+            let len = u.int_in_range(0u8..=10)?;
+            let mut v = Vec::with_capacity(len as usize);
+            for _ in 0..len {
+                v.push(match u.int_in_range(0u8..=31)? {
+                    0 => u.arbitrary()?,
+                    _ => u32::from(u.arbitrary::<u8>()?) % (n + 2),
+                });
+            }
+            Ok(v)
+        }
+        2 if n >= 3 => {
+            // A star-shaped ring through a subset of the existing points.
+            let k = u.int_in_range(3..=n.min(12))?;
+            let mut idx: Vec<u32> = (0..k)
+                .map(|_| Ok(u32::from(u.arbitrary::<u8>()?) % n))
+                .collect::<Result<_>>()?;
+            idx.sort_unstable();
+            idx.dedup();
+            star(&mut idx, points);
+            Ok(idx)
+        }
+        _ => {
+            // A rectangle of new points, maybe with a point on an edge.
+            let a = point(u, mode)?;
+            let b = point(u, mode)?;
+            let base = points.len() as u32;
+            points.extend([a, [b[0], a[1]], b, [a[0], b[1]]]);
+            let mut v = vec![base, base + 1, base + 2, base + 3];
+            if u.arbitrary::<bool>()? {
+                points.push([(a[0] + b[0]) / 2.0, a[1]]);
+                v.insert(1, base + 4);
+            }
+            if u.arbitrary::<bool>()? {
+                v.reverse();
+            }
+            Ok(v)
+        }
+    }
+}
+
+/// Orders `idx` by angle around the mean of its points.
+fn star(idx: &mut [u32], points: &[[f64; 2]]) {
+    let k = idx.len() as f64;
+    let (mx, my) = idx.iter().fold((0.0, 0.0), |(x, y), &i| {
+        let p = points[i as usize];
+        (x + p[0] / k, y + p[1] / k)
+    });
+    idx.sort_by(|&i, &j| {
+        let a = points[i as usize];
+        let b = points[j as usize];
+        let ta = (a[1] - my).atan2(a[0] - mx);
+        let tb = (b[1] - my).atan2(b[0] - mx);
+        ta.total_cmp(&tb)
+    });
+}
+
+fn polylines(
+    u: &mut Unstructured,
+    points: &mut Vec<[f64; 2]>,
+    mode: Coords,
+    max: u8,
+) -> Result<(Vec<u32>, Vec<u32>)> {
+    let count = u.int_in_range(0..=max)?;
+    let (mut indices, mut starts) = (Vec::new(), Vec::new());
+    for _ in 0..count {
+        starts.push(indices.len() as u32);
+        indices.extend(polyline(u, points, mode)?);
+    }
+    if count > 0 {
+        starts.push(indices.len() as u32);
+    }
+    // Now and then, malformed starts.
+    if u.int_in_range(0u8..=15)? == 0 {
+        let len = u.int_in_range(0u8..=6)?;
+        starts = (0..len)
+            .map(|_| {
+                Ok(match u.int_in_range(0u8..=3)? {
+                    0 => u.arbitrary()?,
+                    _ => u32::from(u.arbitrary::<u8>()?) % (indices.len() as u32 + 2),
+                })
+            })
+            .collect::<Result<_>>()?;
+    }
+    Ok((indices, starts))
+}
+
+/// Decodes a whole case from fuzz bytes.
+pub fn decode(u: &mut Unstructured) -> Result<Case> {
+    let mode = match u.int_in_range(0u8..=5)? {
+        0 | 1 => Coords::Small,
+        2 => Coords::Raw,
+        3 => Coords::Utm,
+        _ => Coords::Scaled(u.int_in_range(-200i32..=260)?),
+    };
+    let domain = match u.int_in_range(0u8..=2)? {
+        0 => Domain::Nesting,
+        1 => Domain::ConvexHull,
+        _ => Domain::HoleSeeds,
+    };
+    let keep_islets = u.arbitrary()?;
+    let n = u.int_in_range(0u8..=48)?;
+    let mut points = (0..n).map(|_| point(u, mode)).collect::<Result<Vec<_>>>()?;
+    let rings = polylines(u, &mut points, mode, 5)?;
+    let breaklines = polylines(u, &mut points, mode, 3)?;
+    let n_seeds = u.int_in_range(0u8..=3)?;
+    let seeds = (0..n_seeds)
+        .map(|_| point(u, mode))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Case {
+        points,
+        rings,
+        breaklines,
+        seeds,
+        options: Options {
+            domain,
+            keep_islets,
+        },
+    })
+}
+
+/// Number of distinct points on the convex hull's boundary (collinear ones included), by
+/// exact predicates; `None` when all points are collinear.
+pub fn hull_points(points: &[[f64; 2]]) -> Option<usize> {
+    // `+ 0.0` turns -0 into +0: equal values, one point.
+    let mut p: Vec<[f64; 2]> = points.iter().map(|q| [q[0] + 0.0, q[1] + 0.0]).collect();
+    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    p.dedup_by(|a, b| a[0] == b[0] && a[1] == b[1]);
+    if p.len() < 3 {
+        return None;
+    }
+    // Monotone chain keeping collinear boundary points: pop only on a right turn.
+    let chain = |pts: &mut dyn Iterator<Item = [f64; 2]>| {
+        let mut h: Vec<[f64; 2]> = Vec::new();
+        for q in pts {
+            while h.len() >= 2 && orient(h[h.len() - 2], h[h.len() - 1], q) == Orientation::Cw {
+                h.pop();
+            }
+            h.push(q);
+        }
+        h
+    };
+    let lower = chain(&mut p.iter().copied());
+    let upper = chain(&mut p.iter().rev().copied());
+    if p[2..]
+        .iter()
+        .all(|&q| orient(p[0], p[1], q) == Orientation::Collinear)
+    {
+        return None;
+    }
+    let total = lower.len() + upper.len() - 2;
+    Some(total)
+}
+
+/// A triangle rotated to start at its smallest vertex.
+pub fn normalise(t: [u32; 3]) -> [u32; 3] {
+    let k = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
+    [t[k], t[(k + 1) % 3], t[(k + 2) % 3]]
+}
+
+/// Triangles as a sorted list of rotated triangles (order-free comparison).
+pub fn sorted(ts: impl IntoIterator<Item = [u32; 3]>) -> Vec<[u32; 3]> {
+    let mut v: Vec<[u32; 3]> = ts.into_iter().map(normalise).collect();
+    v.sort_unstable();
+    v
+}
+
+/// [`check`], minus two known false alarms (each with a regression test in
+/// tests/adversarial.rs; drop the exception when the checker or the core changes):
+/// * the checker wants the whole convex hull in keep mode for every domain but nesting,
+///   while the core (as the README says) removes the hole-seed domain's exterior
+///   (reachable from the hull) in keep mode too
+///   (`regression_hole_seeds_keep_mode_exterior`): hole-seed keep meshes are checked
+///   with the delete-mode rules 1-5;
+/// * the checker wants every ring edge in the output, but in the convex-hull domain an
+///   islet edge on the hull has the exterior on one side and the removed islet on the
+///   other (`regression_convex_hull_islet_edge_on_hull`); the keep-mode mesh, which must
+///   hold that edge, is checked in full by [`run_core`].
+pub fn checker(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result<(), Violation> {
+    let checked = if options.domain == Domain::HoleSeeds && options.keep_islets {
+        Options {
+            keep_islets: false,
+            ..*options
+        }
+    } else {
+        *options
+    };
+    // -0.0 and 0.0 are one point to the core but two to the checker, which keys points
+    // by their bits (`regression_checker_negative_zero_is_zero`): check with +0.0.
+    let plus: Vec<[f64; 2]>;
+    let mut input = *input;
+    if input
+        .points
+        .iter()
+        .flatten()
+        .any(|x| x.to_bits() == (-0.0f64).to_bits())
+    {
+        plus = input
+            .points
+            .iter()
+            .map(|q| [q[0] + 0.0, q[1] + 0.0])
+            .collect();
+        input.points = &plus;
+    }
+    let input = &input;
+    match check(input, &checked, triangles) {
+        Err(Violation::MissingRingEdge { ring, edge })
+            if options.domain == Domain::ConvexHull
+                && !options.keep_islets
+                && ring_edge_on_hull(input, ring, edge) =>
+        {
+            Ok(())
+        }
+        // The checker walks each breakline from its start and stops at the first piece
+        // outside the domain, missing the constrained pieces after it
+        // (`regression_checker_breakline_leaving_the_domain`).
+        Err(Violation::NotDelaunay { from, to } | Violation::StrayBoundary { from, to })
+            if on_a_segment(input, from, to) =>
+        {
+            Ok(())
+        }
+        other => other,
+    }
+}
+
+/// Whether the edge `from -> to` lies along one input ring or breakline segment.
+fn on_a_segment(input: &Input, from: u32, to: u32) -> bool {
+    let (p, q) = (input.points[from as usize], input.points[to as usize]);
+    let within = |a: [f64; 2], b: [f64; 2], x: [f64; 2]| {
+        (0..2).all(|k| a[k].min(b[k]) <= x[k] && x[k] <= a[k].max(b[k]))
+    };
+    let mut segments = Vec::new();
+    for (set, closed) in [(&input.rings, true), (&input.breaklines, false)] {
+        for k in 0..set.len() {
+            let line = set.get(k).unwrap_or(&[]);
+            for i in 0..line.len() {
+                if i + 1 < line.len() {
+                    segments.push((line[i], line[i + 1]));
+                } else if closed && line.len() > 2 {
+                    segments.push((line[i], line[0]));
+                }
+            }
+        }
+    }
+    segments.iter().any(|&(a, b)| {
+        let (a, b) = (input.points[a as usize], input.points[b as usize]);
+        a != b
+            && orient(a, b, p) == Orientation::Collinear
+            && orient(a, b, q) == Orientation::Collinear
+            && within(a, b, p)
+            && within(a, b, q)
+    })
+}
+
+/// Checks one `Ok` mesh of `triangulate` against the checker and its own summary.
+pub fn check_mesh(input: &Input, options: &Options, mesh: &Mesh) -> Checked {
+    if let Err(v) = checker(input, options, &mesh.triangles) {
+        fail!("checker: {v:?}");
+    }
+    let s = &mesh.summary;
+    let n = input.points.len();
+    ensure_eq!(s.triangles, mesh.triangles.len(), "summary.triangles");
+    ensure_eq!(s.points, n, "summary.points");
+    ensure_eq!(s.vertices + s.duplicates, n, "vertices + duplicates");
+    ensure!(s.triangles <= max_triangles(n), "more than max_triangles");
+    ensure_eq!(
+        s.workspace_bytes,
+        islets::workspace_size(n, input.segment_entries()).unwrap(),
+        "workspace_bytes"
+    );
+    if options.keep_islets {
+        ensure_eq!(mesh.regions.len(), s.triangles, "regions");
+        ensure_eq!(mesh.depths.len(), s.triangles, "depths");
+        for (&r, &d) in mesh.regions.iter().zip(&mesh.depths) {
+            ensure_eq!(r == 0, d % 2 == 0, "region {r} at depth {d}");
+        }
+    }
+    Ok(())
+}
+
+/// Whether edge `edge` of ring `ring` (from its vertex at position `edge` to the next
+/// different point) lies on the convex hull's boundary: no point strictly on either side.
+fn ring_edge_on_hull(input: &Input, ring: usize, edge: usize) -> bool {
+    let Some(raw) = input.rings.get(ring) else {
+        return false;
+    };
+    let pt = |i: u32| input.points[i as usize];
+    let Some(&a) = raw.get(edge) else {
+        return false;
+    };
+    let a = pt(a);
+    let Some(b) = (1..raw.len())
+        .map(|k| pt(raw[(edge + k) % raw.len()]))
+        .find(|&q| q != a)
+    else {
+        return false;
+    };
+    let (mut ccw, mut cw) = (false, false);
+    for &q in input.points {
+        match orient(a, b, q) {
+            Orientation::Ccw => ccw = true,
+            Orientation::Cw => cw = true,
+            Orientation::Collinear => {}
+        }
+    }
+    !(ccw && cw)
+}
+
+/// An error must display, and `triangulate` (which sizes every buffer) must never say a
+/// buffer is too small.
+pub fn check_error(input: &Input, e: &Error) -> Checked {
+    let msg = e.to_string();
+    ensure!(!msg.is_empty(), "empty message for {e:?}");
+    match e {
+        Error::WorkspaceTooSmall { .. } | Error::OutputTooSmall { .. } => {
+            fail!("triangulate sized its own buffers, yet: {e}")
+        }
+        Error::CapacityExceeded { .. } if input.rings.len() < 64 => {
+            fail!("capacity exceeded with {} rings: {e}", input.rings.len())
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// Runs `triangulate_into` with exact buffers of the given sizes.
+fn into(
+    input: &Input,
+    options: &Options,
+    words: usize,
+    cap: usize,
+) -> core::result::Result<(Vec<[u32; 3]>, islets::Summary), Error> {
+    let mut ws = vec![0u32; words];
+    let mut tri = vec![[0u32; 3]; cap];
+    let out = Output {
+        triangles: &mut tri,
+        regions: None,
+        depths: None,
+    };
+    let s = triangulate_into(input, options, &mut ws, out, &mut Quiet)?;
+    tri.truncate(s.triangles);
+    Ok((tri, s))
+}
+
+/// Everything the core target checks for one input.
+pub fn run_core(input: &Input, options: &Options) {
+    if let Err(msg) = core_checks(input, options) {
+        panic!("{msg}\ninput: {input:?}\noptions: {options:?}");
+    }
+}
+
+fn core_checks(input: &Input, options: &Options) -> Checked {
+    let n = input.points.len();
+    let result = triangulate(input, options);
+    match &result {
+        Ok(mesh) => check_mesh(input, options, mesh)?,
+        Err(e) => check_error(input, e)?,
+    }
+    let Ok(words) = workspace_words(n, input.segment_entries()) else {
+        return Ok(());
+    };
+    // The firmware path, exact workspace: the same result.
+    let cap = max_triangles(n);
+    let exact = into(input, options, words, cap);
+    match (&result, &exact) {
+        (Ok(m), Ok((t, s))) => {
+            ensure_eq!(&m.triangles, t, "triangulate_into differs");
+            ensure_eq!(&m.summary, s, "triangulate_into summary differs");
+        }
+        (Err(a), Err(b)) => ensure_eq!(a, b, "triangulate_into error differs"),
+        (a, b) => fail!("triangulate {a:?} but triangulate_into {b:?}"),
+    }
+    // One word less.
+    if words > 0 {
+        let short = into(input, options, words - 1, cap);
+        match (&result, short) {
+            (Ok(_), Err(Error::WorkspaceTooSmall { needed, got })) => {
+                ensure_eq!(
+                    (needed, got),
+                    (4 * words, 4 * (words - 1)),
+                    "WorkspaceTooSmall sizes"
+                );
+            }
+            (Ok(_), other) => fail!("one word short: {other:?}"),
+            (Err(_), Ok(_)) => fail!("one word short succeeded where the full size failed"),
+            (Err(_), Err(_)) => {}
+        }
+    }
+    let Ok(mesh) = result else { return Ok(()) };
+    // Output: exactly enough, then one too few.
+    let t = mesh.summary.triangles;
+    match into(input, options, words, t) {
+        Ok(tight) => ensure_eq!(tight.0, mesh.triangles, "output of exactly the count"),
+        Err(e) => fail!("output of exactly the triangle count: {e:?}"),
+    }
+    if t > 0 {
+        match into(input, options, words, t - 1) {
+            Err(Error::OutputTooSmall { needed, got }) => {
+                ensure_eq!((needed, got), (t, t - 1), "OutputTooSmall sizes")
+            }
+            other => fail!("output one short: {other:?}"),
+        }
+    }
+    // Keep and delete: the same mesh, islets kept or not (nothing lost either way).
+    let other = Options {
+        keep_islets: !options.keep_islets,
+        ..*options
+    };
+    let (keep, delete) = match triangulate(input, &other) {
+        Ok(m2) => {
+            check_mesh(input, &other, &m2)?;
+            if options.keep_islets {
+                (mesh, m2)
+            } else {
+                (m2, mesh)
+            }
+        }
+        Err(e) => fail!("ok with {options:?}, {e:?} with {other:?}"),
+    };
+    let land = keep
+        .triangles
+        .iter()
+        .zip(&keep.depths)
+        .filter(|(_, &d)| d % 2 == 0)
+        .map(|(t, _)| *t);
+    ensure_eq!(
+        sorted(land),
+        sorted(delete.triangles.iter().copied()),
+        "keep mode's land differs from delete mode's triangles"
+    );
+    let islet = keep.depths.iter().filter(|&&d| d % 2 == 1).count();
+    ensure_eq!(
+        islet,
+        keep.summary.islet_triangles,
+        "islet_triangles (keep)"
+    );
+    ensure_eq!(
+        islet,
+        delete.summary.islet_triangles,
+        "islet_triangles (delete)"
+    );
+    // No constraints: the Delaunay triangulation of the hull, 2v - 2 - h triangles. (Not
+    // with hole seeds: the core lets a seed eat the whole hull when there is no
+    // constraint, see `regression_hole_seeds_without_constraints_remove_nothing`.)
+    let seeds = options.domain == Domain::HoleSeeds && !input.hole_seeds.is_empty();
+    if input.rings.is_empty() && input.breaklines.is_empty() && !seeds {
+        if let Some(h) = hull_points(input.points) {
+            let v = delete.summary.vertices;
+            ensure_eq!(delete.summary.triangles, 2 * v - 2 - h, "2v - 2 - h");
+        }
+    }
+    Ok(())
+}
+
+/// What the reader targets do with a reader's result: an error must be one clean line;
+/// a terrain is triangulated through the CLI (which names file items in its errors) and
+/// through [`run_core`].
+pub fn run_terrain(opt: u8, read: islets_cli::Result<islets_cli::Terrain>) {
+    let t = match read {
+        Ok(t) => t,
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(
+                !msg.is_empty() && !msg.contains('\n'),
+                "reader error: {msg:?}"
+            );
+            return;
+        }
+    };
+    // Keep the core runs small: the readers are the target here.
+    if t.points.len() > 4096 {
+        return;
+    }
+    let options = islets_cli::run::options(opt & 1 != 0, opt & 2 != 0, opt & 4 != 0);
+    let (rings, breaklines) = t.polyline_sets();
+    let input = t.input(&rings, &breaklines);
+    if let Err(msg) = cli_checks(&t, &input, &options) {
+        panic!("{msg}\ninput: {input:?}\noptions: {options:?}");
+    }
+    run_core(&input, &options);
+}
+
+fn cli_checks(t: &islets_cli::Terrain, input: &Input, options: &Options) -> Checked {
+    let mut watch = islets_cli::run::Watch::new(false);
+    match islets_cli::run::triangulate(t, options, &mut watch) {
+        Ok(tin) => {
+            let mesh = Mesh {
+                triangles: tin.triangles,
+                regions: tin.regions,
+                depths: tin.depths,
+                summary: tin.summary,
+            };
+            check_mesh(input, options, &mesh)
+        }
+        Err(e) => {
+            let msg = e.to_string();
+            ensure!(!msg.is_empty() && !msg.contains('\n'), "cli error: {msg:?}");
+            Ok(())
+        }
+    }
+}
