@@ -897,20 +897,7 @@ fn flood<const STACK: usize>(
         while let Some(t) = stack.pop() {
             visit(mesh, t);
             count += 1;
-            for e in 3 * t..3 * t + 3 {
-                if stop(mesh, e) {
-                    continue;
-                }
-                let u = tri(mesh.twin(e));
-                if marks.get(u) {
-                    continue;
-                }
-                if stack.push(u).is_ok() {
-                    marks.set(u);
-                } else {
-                    overflow = true;
-                }
-            }
+            overflow |= push_neighbours(mesh, marks, &mut stack, t, &stop);
         }
         if !overflow {
             return count;
@@ -923,25 +910,39 @@ fn flood<const STACK: usize>(
             if !marks.get(t) || mesh.is_ghost(t) {
                 continue;
             }
-            for e in 3 * t..3 * t + 3 {
-                if stop(mesh, e) {
-                    continue;
-                }
-                let u = tri(mesh.twin(e));
-                if marks.get(u) {
-                    continue;
-                }
-                if stack.push(u).is_ok() {
-                    marks.set(u);
-                } else {
-                    overflow = true;
-                }
-            }
+            overflow |= push_neighbours(mesh, marks, &mut stack, t, &stop);
         }
         if stack.is_empty() && !overflow {
             return count;
         }
     }
+}
+
+/// Pushes (and marks) the unmarked neighbours of `t` across crossable edges; returns true
+/// when one did not fit on the stack (it stays unmarked for the rescan).
+fn push_neighbours<const STACK: usize>(
+    mesh: &Mesh,
+    marks: &mut Bits,
+    stack: &mut heapless::Vec<u32, STACK>,
+    t: u32,
+    stop: &impl Fn(&Mesh, u32) -> bool,
+) -> bool {
+    let mut overflow = false;
+    for e in 3 * t..3 * t + 3 {
+        if stop(mesh, e) {
+            continue;
+        }
+        let u = tri(mesh.twin(e));
+        if marks.get(u) {
+            continue;
+        }
+        if stack.push(u).is_ok() {
+            marks.set(u);
+        } else {
+            overflow = true;
+        }
+    }
+    overflow
 }
 
 /// Writes triangle `t` as output number `i`.
