@@ -8,12 +8,12 @@
 //! 2. every directed edge is used once at most (a consistently oriented manifold);
 //! 3. every edge shared by two triangles that is not on a constraint is locally Delaunay
 //!    (the opposite vertex is not strictly inside the circle);
-//! 4. every ring edge is present as a chain of output edges (split at points lying on it),
-//!    and every breakline piece (and, with hole seeds, every ring piece) is either an
-//!    output edge or runs through no output triangle;
+//! 4. every piece of a ring or breakline (split at points lying on it) is an output
+//!    edge, or runs through no output triangle (both its sides were removed);
 //! 5. every boundary edge of the output (used by one triangle) lies on a ring or on the
 //!    convex hull;
-//! 6. in `keep_islets` mode, every triangle of the convex hull is present.
+//! 6. in `keep_islets` mode with the convex hull as domain, every triangle of the hull is
+//!    present.
 
 use alloc::vec::Vec;
 use hashbrown::{HashMap, HashSet};
@@ -34,7 +34,7 @@ pub enum Violation {
     EdgeUsedTwice { from: u32, to: u32 },
     /// A non-constraint edge is not locally Delaunay.
     NotDelaunay { from: u32, to: u32 },
-    /// A ring edge is missing from the output.
+    /// A ring piece runs through an output triangle without being an edge.
     MissingRingEdge { ring: usize, edge: usize },
     /// A breakline piece passes through an output triangle without being an edge.
     MissingBreakline { breakline: usize, edge: usize },
@@ -55,7 +55,8 @@ pub fn check(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result
     let mut first: HashMap<(u64, u64), u32> = HashMap::with_capacity(n);
     let mut rep = Vec::with_capacity(n);
     for (i, p) in pts.iter().enumerate() {
-        let key = (p[0].to_bits(), p[1].to_bits());
+        // -0.0 and 0.0 are one point.
+        let key = ((p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits());
         rep.push(*first.entry(key).or_insert(i as u32));
     }
     let p = |v: u32| pts[v as usize];
@@ -128,9 +129,10 @@ pub fn check(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result
             }
             for w in verts.windows(2) {
                 let ((pos, a), (_, b)) = (w[0], w[1]);
-                // Walk from a to b along collinear output edges.
+                // Walk from a to b along collinear output edges. A piece that is not an
+                // output edge must run through no output triangle (both its sides were
+                // removed); the walk then steps to the next point on the segment.
                 let mut u = a;
-                let mut ok = true;
                 while u != b {
                     let next = around.get(&u).and_then(|outs| {
                         outs.iter().copied().find(|&x| {
@@ -139,33 +141,28 @@ pub fn check(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result
                                     && strictly_between(p(u), p(b), p(x)))
                         })
                     });
-                    match next {
-                        Some(x) => {
-                            constraint.insert((u.min(x), u.max(x)));
-                            if ring {
-                                ring_pieces.insert((u.min(x), u.max(x)));
-                            }
-                            u = x;
+                    if let Some(x) = next {
+                        constraint.insert((u.min(x), u.max(x)));
+                        if ring {
+                            ring_pieces.insert((u.min(x), u.max(x)));
                         }
-                        None => {
-                            ok = false;
-                            break;
-                        }
+                        u = x;
+                        continue;
                     }
-                }
-                if !ok {
-                    if ring && options.domain != Domain::HoleSeeds {
-                        return Err(Violation::MissingRingEdge { ring: k, edge: pos });
-                    }
-                    // The rest of the breakline must not run through an output triangle.
-                    if runs_through(&out_of, &edges, pts, u, b)
-                        || runs_through(&out_of, &edges, pts, b, u)
+                    let x = next_on_segment(pts, &rep, a, b, u);
+                    if runs_through(&out_of, &edges, pts, u, x)
+                        || runs_through(&out_of, &edges, pts, x, u)
                     {
-                        return Err(Violation::MissingBreakline {
-                            breakline: k,
-                            edge: pos,
+                        return Err(if ring {
+                            Violation::MissingRingEdge { ring: k, edge: pos }
+                        } else {
+                            Violation::MissingBreakline {
+                                breakline: k,
+                                edge: pos,
+                            }
                         });
                     }
+                    u = x;
                 }
             }
         }
@@ -199,7 +196,7 @@ pub fn check(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result
     }
 
     // 6.
-    if options.keep_islets && options.domain != Domain::Nesting {
+    if options.keep_islets && options.domain == Domain::ConvexHull {
         let distinct = first.len();
         let h = hull.len();
         let expected = (2 * distinct).saturating_sub(2 + h);
@@ -211,6 +208,24 @@ pub fn check(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result
         }
     }
     Ok(())
+}
+
+/// The point nearest to `u` lying on segment `a b` strictly between `u` and `b`, or `b`.
+fn next_on_segment(pts: &[[f64; 2]], rep: &[u32], a: u32, b: u32, u: u32) -> u32 {
+    let p = |v: u32| pts[v as usize];
+    let mut best = b;
+    for (i, &r) in rep.iter().enumerate() {
+        let x = i as u32;
+        if r != x || x == u || x == b {
+            continue;
+        }
+        if orient(p(a), p(b), p(x)) == Orientation::Collinear
+            && strictly_between(p(u), p(best), p(x))
+        {
+            best = x;
+        }
+    }
+    best
 }
 
 /// Does the segment from `u` toward `b` start inside an output triangle at `u`?

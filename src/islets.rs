@@ -1142,8 +1142,14 @@ fn hole_seeds<const STACK: usize>(
         .unwrap_or(0)
         * 3;
     let mut islets = 0;
+    // Without a constraint nothing stops a seed: nothing is removed (README).
+    let seeds = if any_constraint {
+        input.hole_seeds
+    } else {
+        &[]
+    };
     if !keep {
-        for s in input.hole_seeds {
+        for s in seeds {
             let e = delaunay::locate_point(points, mesh, start, *s);
             let c = flood::<STACK>(mesh, marks, tri(e), stop, |_, _| {});
             removed += c;
@@ -1155,7 +1161,7 @@ fn hole_seeds<const STACK: usize>(
     observer.phase(Phase::Output);
     let mut written = 0;
     if keep {
-        for (k, s) in input.hole_seeds.iter().enumerate() {
+        for (k, s) in seeds.iter().enumerate() {
             let e = delaunay::locate_point(points, mesh, start, *s);
             let face = Face {
                 depth: 1,

@@ -41,7 +41,7 @@ pub fn workspace_words(n_points: usize, n_segments: usize) -> Result<usize, Erro
 /// `2n - 5` for `n >= 3` (a triangulation of n points has `2n - 2 - h` triangles, h >= 3
 /// hull vertices).
 pub fn max_triangles(n_points: usize) -> usize {
-    (2 * n_points).saturating_sub(5).max(1)
+    n_points.saturating_mul(2).saturating_sub(5).max(1)
 }
 
 /// Word offsets of each arena in the workspace.
