@@ -24,6 +24,17 @@ cargo +nightly fuzz build -O
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 status=0
+# Known crashers stay here until fixed (one input per bug, named for it); each must pass.
+for t in $targets; do
+    [ -d "regressions/$t" ] || continue
+    echo "== replay regressions/$t"
+    if ! cargo +nightly fuzz run -O "$t" "regressions/$t" -- -runs=0 -rss_limit_mb=2048 \
+        >"$work/$t.replay.log" 2>&1; then
+        status=1
+        echo "!! a regression input of $t fails:"
+        grep -E -A8 'panicked at|ERROR: libFuzzer|SUMMARY' "$work/$t.replay.log" | head -40
+    fi
+done
 for t in $targets; do
     mkdir -p "$work/$t" "seeds/$t"
     echo "== fuzz $t (${seconds}s)"
