@@ -413,6 +413,11 @@ fn bad_files_give_one_error_line() {
     let f = w("short.node", "5 2 0 0\n1 0 0\n2 1 0\n");
     assert!(error_of(&["triangulate", &f])
         .starts_with(&format!("error: {f}:3: unexpected end of file")));
+    // A header claiming half a billion vertices is an error at the end of the file, not
+    // a 9 GB allocation (found by the `poly` fuzz target).
+    let f = w("huge.poly", "583312558 2 0 0\n1 0 0\n2 1 0\n");
+    assert!(error_of(&["triangulate", &f])
+        .starts_with(&format!("error: {f}:3: unexpected end of file")));
     // A bow tie: the core names the ring and edges, the CLI the segments and lines.
     let f = w(
         "bowtie.poly",

@@ -14,6 +14,10 @@
 
 use std::str::FromStr;
 
+/// Most items reserved up front from a count in a file header (a hostile header must
+/// not ask for gigabytes before a single line is read).
+const PREALLOCATE: usize = 1 << 16;
+
 use crate::error::{CliError, Result};
 use crate::terrain::{add_assembled, assemble, Seg, Terrain};
 
@@ -137,7 +141,8 @@ fn read_vertices(tok: &mut Tokens, t: &mut Terrain, what: &str) -> Result<()> {
             format!("boundary marker count is {nmark}, must be 0 or 1"),
         ));
     }
-    t.points.reserve(nv);
+    // The header's count is not trusted for memory: grow as lines arrive.
+    t.points.reserve(nv.min(PREALLOCATE));
     for i in 0..nv {
         let (l, v) = tok.next(&format!("vertex {} of {nv}", i + 1))?;
         let num: i64 = tok.parse(l, &v, 0, "vertex number")?;
@@ -241,7 +246,7 @@ pub fn read_poly(
             format!("segment marker count is {smark}, must be 0 or 1"),
         ));
     }
-    let mut segs = Vec::with_capacity(ns);
+    let mut segs = Vec::with_capacity(ns.min(PREALLOCATE));
     for i in 0..ns {
         let (l, s) = tok.next(&format!("segment {} of {ns}", i + 1))?;
         let number: i64 = tok.parse(l, &s, 0, "segment number")?;
@@ -356,7 +361,7 @@ pub fn read_ele(name: &str, text: &str, t: &Terrain) -> Result<Vec<[u32; 3]>> {
         ));
     }
     let n = t.points.len() as i64;
-    let mut tris = Vec::with_capacity(nt);
+    let mut tris = Vec::with_capacity(nt.min(PREALLOCATE));
     for i in 0..nt {
         let (l, s) = tok.next(&format!("triangle {} of {nt}", i + 1))?;
         let mut tri = [0u32; 3];
