@@ -512,8 +512,7 @@ fn islet_outside_the_boundary_is_separate_land() {
     let d = tri(&input, &NESTING).unwrap();
     assert_eq!(sorted(&d.triangles), sorted(&m.triangles));
     // As islets of the convex hull both are removed: the hull minus two squares.
-    // (Not through `tri`: see `regression_convex_hull_islet_edge_on_hull`.)
-    let h = triangulate(&input, &HULL).unwrap();
+    let h = tri(&input, &HULL).unwrap();
     // The hull (0,0) (12,0) (12,2) (4,4) (0,4) has area 40.
     assert_eq!(area(&p, &h.triangles), 40.0 - 20.0);
     let hk = tri(&input, &HULL_KEEP).unwrap();

@@ -239,20 +239,11 @@ fuzz_target!(|data: &[u8]| {
                 &mut vd,
             )
         };
-        if v != ISLETS_OK {
-            // Only the checker's known false alarms (see `islets_fuzz::checker`).
-            let known = (v == ISLETS_INVALID_HULL_NOT_COVERED
-                && core_options.domain == islets::Domain::HoleSeeds
-                && core_options.keep_islets)
-                || (v == ISLETS_INVALID_MISSING_RING_EDGE
-                    && core_options.domain == islets::Domain::ConvexHull
-                    && !core_options.keep_islets);
-            let ours = islets_fuzz::checker(&core_input, &core_options, &desktop_tris);
-            assert!(
-                known && ours.is_ok(),
-                "islets_validate refused the library's own mesh: {v:?}, {ours:?}\ninput: {core_input:?}\noptions: {core_options:?}"
-            );
-        }
+        assert_eq!(
+            v,
+            ISLETS_OK,
+            "islets_validate refused the library's own mesh\ninput: {core_input:?}\noptions: {core_options:?}"
+        );
         // SAFETY: `mesh` is live and freed once.
         unsafe { islets_mesh_free(mesh) };
     }

@@ -268,91 +268,9 @@ pub fn sorted(ts: impl IntoIterator<Item = [u32; 3]>) -> Vec<[u32; 3]> {
     v
 }
 
-/// [`check`], minus two known false alarms (each with a regression test in
-/// tests/adversarial.rs; drop the exception when the checker or the core changes):
-/// * the checker wants the whole convex hull in keep mode for every domain but nesting,
-///   while the core (as the README says) removes the hole-seed domain's exterior
-///   (reachable from the hull) in keep mode too
-///   (`regression_hole_seeds_keep_mode_exterior`): hole-seed keep meshes are checked
-///   with the delete-mode rules 1-5;
-/// * the checker wants every ring edge in the output, but in the convex-hull domain an
-///   islet edge on the hull has the exterior on one side and the removed islet on the
-///   other (`regression_convex_hull_islet_edge_on_hull`); the keep-mode mesh, which must
-///   hold that edge, is checked in full by [`run_core`].
+/// The invariant checker (one place to add a known exception, should one be needed).
 pub fn checker(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result<(), Violation> {
-    let checked = if options.domain == Domain::HoleSeeds && options.keep_islets {
-        Options {
-            keep_islets: false,
-            ..*options
-        }
-    } else {
-        *options
-    };
-    // -0.0 and 0.0 are one point to the core but two to the checker, which keys points
-    // by their bits (`regression_checker_negative_zero_is_zero`): check with +0.0.
-    let plus: Vec<[f64; 2]>;
-    let mut input = *input;
-    if input
-        .points
-        .iter()
-        .flatten()
-        .any(|x| x.to_bits() == (-0.0f64).to_bits())
-    {
-        plus = input
-            .points
-            .iter()
-            .map(|q| [q[0] + 0.0, q[1] + 0.0])
-            .collect();
-        input.points = &plus;
-    }
-    let input = &input;
-    match check(input, &checked, triangles) {
-        Err(Violation::MissingRingEdge { ring, edge })
-            if options.domain == Domain::ConvexHull
-                && !options.keep_islets
-                && ring_edge_on_hull(input, ring, edge) =>
-        {
-            Ok(())
-        }
-        // The checker walks each breakline from its start and stops at the first piece
-        // outside the domain, missing the constrained pieces after it
-        // (`regression_checker_breakline_leaving_the_domain`).
-        Err(Violation::NotDelaunay { from, to } | Violation::StrayBoundary { from, to })
-            if on_a_segment(input, from, to) =>
-        {
-            Ok(())
-        }
-        other => other,
-    }
-}
-
-/// Whether the edge `from -> to` lies along one input ring or breakline segment.
-fn on_a_segment(input: &Input, from: u32, to: u32) -> bool {
-    let (p, q) = (input.points[from as usize], input.points[to as usize]);
-    let within = |a: [f64; 2], b: [f64; 2], x: [f64; 2]| {
-        (0..2).all(|k| a[k].min(b[k]) <= x[k] && x[k] <= a[k].max(b[k]))
-    };
-    let mut segments = Vec::new();
-    for (set, closed) in [(&input.rings, true), (&input.breaklines, false)] {
-        for k in 0..set.len() {
-            let line = set.get(k).unwrap_or(&[]);
-            for i in 0..line.len() {
-                if i + 1 < line.len() {
-                    segments.push((line[i], line[i + 1]));
-                } else if closed && line.len() > 2 {
-                    segments.push((line[i], line[0]));
-                }
-            }
-        }
-    }
-    segments.iter().any(|&(a, b)| {
-        let (a, b) = (input.points[a as usize], input.points[b as usize]);
-        a != b
-            && orient(a, b, p) == Orientation::Collinear
-            && orient(a, b, q) == Orientation::Collinear
-            && within(a, b, p)
-            && within(a, b, q)
-    })
+    check(input, options, triangles)
 }
 
 /// Checks one `Ok` mesh of `triangulate` against the checker and its own summary.
@@ -379,34 +297,6 @@ pub fn check_mesh(input: &Input, options: &Options, mesh: &Mesh) -> Checked {
         }
     }
     Ok(())
-}
-
-/// Whether edge `edge` of ring `ring` (from its vertex at position `edge` to the next
-/// different point) lies on the convex hull's boundary: no point strictly on either side.
-fn ring_edge_on_hull(input: &Input, ring: usize, edge: usize) -> bool {
-    let Some(raw) = input.rings.get(ring) else {
-        return false;
-    };
-    let pt = |i: u32| input.points[i as usize];
-    let Some(&a) = raw.get(edge) else {
-        return false;
-    };
-    let a = pt(a);
-    let Some(b) = (1..raw.len())
-        .map(|k| pt(raw[(edge + k) % raw.len()]))
-        .find(|&q| q != a)
-    else {
-        return false;
-    };
-    let (mut ccw, mut cw) = (false, false);
-    for &q in input.points {
-        match orient(a, b, q) {
-            Orientation::Ccw => ccw = true,
-            Orientation::Cw => cw = true,
-            Orientation::Collinear => {}
-        }
-    }
-    !(ccw && cw)
 }
 
 /// An error must display, and `triangulate` (which sizes every buffer) must never say a
@@ -542,11 +432,9 @@ fn core_checks(input: &Input, options: &Options) -> Checked {
         delete.summary.islet_triangles,
         "islet_triangles (delete)"
     );
-    // No constraints: the Delaunay triangulation of the hull, 2v - 2 - h triangles. (Not
-    // with hole seeds: the core lets a seed eat the whole hull when there is no
-    // constraint, see `regression_hole_seeds_without_constraints_remove_nothing`.)
-    let seeds = options.domain == Domain::HoleSeeds && !input.hole_seeds.is_empty();
-    if input.rings.is_empty() && input.breaklines.is_empty() && !seeds {
+    // No constraints: the Delaunay triangulation of the hull, 2v - 2 - h triangles, in
+    // every domain (hole seeds remove nothing without a constraint).
+    if input.rings.is_empty() && input.breaklines.is_empty() {
         if let Some(h) = hull_points(input.points) {
             let v = delete.summary.vertices;
             ensure_eq!(delete.summary.triangles, 2 * v - 2 - h, "2v - 2 - h");
