@@ -8,8 +8,9 @@
 //! 2. every directed edge is used once at most (a consistently oriented manifold);
 //! 3. every edge shared by two triangles that is not on a constraint is locally Delaunay
 //!    (the opposite vertex is not strictly inside the circle);
-//! 4. every piece of a ring or breakline (split at points lying on it) is an output
-//!    edge, or runs through no output triangle (both its sides were removed);
+//! 4. every piece of a ring (split at points lying on it) is an output edge; every piece
+//!    of a breakline, and with the convex hull or hole seeds as domain of a ring, is an
+//!    output edge or runs through no output triangle (both its sides were removed);
 //! 5. every boundary edge of the output (used by one triangle) lies on a ring or on the
 //!    convex hull;
 //! 6. in `keep_islets` mode with the convex hull as domain, every triangle of the hull is
@@ -150,7 +151,12 @@ pub fn check(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result
                         continue;
                     }
                     let x = next_on_segment(pts, &rep, a, b, u);
-                    if runs_through(&out_of, &edges, pts, u, x)
+                    // With nesting every ring piece has land on one side, so it must be
+                    // there; in the other domains both sides may be gone (an islet edge on
+                    // the hull, a ring eaten from a seed).
+                    let strict = ring && options.domain == Domain::Nesting;
+                    if strict
+                        || runs_through(&out_of, &edges, pts, u, x)
                         || runs_through(&out_of, &edges, pts, x, u)
                     {
                         return Err(if ring {
@@ -353,6 +359,22 @@ mod tests {
             check(&input, &o, &[[0, 1, 3], [1, 2, 3]]),
             Err(Violation::MissingBreakline { breakline: 0, .. })
         ));
+        // With nesting a ring always has land on one side: no triangles is wrong.
+        let idx = [0u32, 1, 2, 3];
+        let starts = [0u32, 4];
+        let input = Input {
+            rings: Polylines::new(&idx, &starts),
+            ..Input::points(&thin)
+        };
+        assert!(matches!(
+            check(&input, &o, &[]),
+            Err(Violation::MissingRingEdge { ring: 0, .. })
+        ));
+        let hull = Options {
+            domain: Domain::ConvexHull,
+            keep_islets: false,
+        };
+        assert_eq!(check(&input, &hull, &[]), Ok(()));
         // Malformed input is reported, not a panic.
         let idx = [0u32, 1, 99];
         let starts = [0u32, 3];
