@@ -166,15 +166,9 @@ pub unsafe extern "C" fn islets_triangulate_into(
     out_detail: *mut islets_error_detail,
 ) -> islets_status {
     let result = crate::run(|| {
-        // SAFETY: `input` is NULL or valid (caller contract).
-        let Some(c_input) = (unsafe { input::struct_in(input, c"input")? }) else {
-            return Err(Failure::argument(ISLETS_NULL_ARGUMENT, c"input", "is NULL"));
-        };
-        // SAFETY: `options` is NULL or valid (caller contract).
-        let opts = input::options(unsafe { input::struct_in(options, c"options")? })?;
+        // SAFETY: `input` and `options` are NULL or valid (caller contract).
+        let (borrowed, opts) = unsafe { input::arguments(input, options)? };
         out_ptr(out_summary, c"out_summary")?;
-        // SAFETY: the arrays of `c_input` are valid for their lengths.
-        let borrowed = unsafe { input::input(c_input)? };
         let ws_words = workspace_bytes / 4;
         // The workspace is typed `u32`: check alignment 4 before anything is zeroed.
         if ws_words > 0 && !(workspace as usize).is_multiple_of(4) {

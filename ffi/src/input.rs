@@ -226,7 +226,7 @@ pub(crate) fn out_ptr<T>(ptr: *mut T, name: &'static CStr) -> Result<(), Failure
 }
 
 /// Converts C options (NULL means the defaults).
-pub(crate) fn options(opts: Option<&islets_options>) -> Result<Options, Failure> {
+pub(crate) fn options_in(opts: Option<&islets_options>) -> Result<Options, Failure> {
     let Some(o) = opts else {
         return Ok(Options::default());
     };
@@ -255,6 +255,27 @@ pub(crate) fn options(opts: Option<&islets_options>) -> Result<Options, Failure>
         domain,
         keep_islets,
     })
+}
+
+/// Reads the `input` and `options` arguments of an entry point: `input` must not be NULL,
+/// NULL `options` means the defaults.
+///
+/// # Safety
+/// `input` must be NULL or point to an `islets_input` whose arrays are valid for their
+/// lengths during `'a`; `options` NULL or valid for reading.
+pub(crate) unsafe fn arguments<'a>(
+    input: *const islets_input,
+    options: *const islets_options,
+) -> Result<(Borrowed<'a>, Options), Failure> {
+    // SAFETY: `input` is NULL or valid (caller contract).
+    let Some(c_input) = (unsafe { struct_in(input, c"input")? }) else {
+        return Err(Failure::argument(ISLETS_NULL_ARGUMENT, c"input", "is NULL"));
+    };
+    // SAFETY: `options` is NULL or valid (caller contract).
+    let opts = options_in(unsafe { struct_in(options, c"options")? })?;
+    // SAFETY: the arrays of `c_input` are valid for their lengths (caller contract).
+    let borrowed = unsafe { self::input(c_input)? };
+    Ok((borrowed, opts))
 }
 
 /// An input converted to the core's types, with the byte spans it reads.

@@ -61,15 +61,9 @@ pub unsafe extern "C" fn islets_triangulate(
     out_detail: *mut islets_error_detail,
 ) -> islets_status {
     let result = crate::run(|| {
-        // SAFETY: `input` is NULL or valid (caller contract).
-        let Some(c_input) = (unsafe { input::struct_in(input, c"input")? }) else {
-            return Err(Failure::argument(ISLETS_NULL_ARGUMENT, c"input", "is NULL"));
-        };
-        // SAFETY: `options` is NULL or valid (caller contract).
-        let opts = input::options(unsafe { input::struct_in(options, c"options")? })?;
+        // SAFETY: `input` and `options` are NULL or valid (caller contract).
+        let (borrowed, opts) = unsafe { input::arguments(input, options)? };
         out_ptr(out_mesh, c"out_mesh")?;
-        // SAFETY: the arrays of `c_input` are valid for their lengths.
-        let borrowed = unsafe { input::input(c_input)? };
         let n = borrowed.input.points.len();
         let words = islets::workspace_words(n, borrowed.input.segment_entries())
             .map_err(|e| Failure::from_error(&e))?;

@@ -4,7 +4,7 @@ use islets::{Error, Polyline, Polylines};
 
 use crate::detail::{islets_error_detail, Failure};
 use crate::input::{self, islets_input, islets_options};
-use crate::status::islets_status::{self, *};
+use crate::status::islets_status;
 
 /// The checker indexes points by the polylines' entries, so they must be well formed
 /// first: the same checks, and the same errors, as the core's input validation.
@@ -85,14 +85,8 @@ pub unsafe extern "C" fn islets_validate(
     out_detail: *mut islets_error_detail,
 ) -> islets_status {
     let result = crate::run(|| {
-        // SAFETY: `input` is NULL or valid (caller contract).
-        let Some(c_input) = (unsafe { input::struct_in(input, c"input")? }) else {
-            return Err(Failure::argument(ISLETS_NULL_ARGUMENT, c"input", "is NULL"));
-        };
-        // SAFETY: `options` is NULL or valid (caller contract).
-        let opts = input::options(unsafe { input::struct_in(options, c"options")? })?;
-        // SAFETY: the arrays of `c_input` are valid for their lengths.
-        let borrowed = unsafe { input::input(c_input)? };
+        // SAFETY: `input` and `options` are NULL or valid (caller contract).
+        let (borrowed, opts) = unsafe { input::arguments(input, options)? };
         // SAFETY: `triangles` is valid for `n_triangles` reads (caller contract).
         let tris = unsafe { input::slice_in(triangles, n_triangles, c"triangles")? };
         let inp = &borrowed.input;
