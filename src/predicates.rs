@@ -9,8 +9,9 @@
 //! expansions can overflow or underflow. No other module compares raw determinants.
 //!
 //! `orient` and `in_circle` inline the first stage of Shewchuk's adaptive tests (the
-//! float determinant against its forward error bound, with his constants) and call
-//! `robust` only when that stage cannot decide.
+//! float determinant against its forward error bound, with his constants). When that
+//! stage cannot decide and every coordinate is an integer below 2^29 in magnitude, the
+//! determinant is evaluated exactly in `i128`; otherwise `robust` decides.
 
 use robust::Coord;
 
@@ -51,6 +52,8 @@ pub fn orient(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Orientation {
     let sum = (left + right).abs();
     let d = if det.abs() > CCW_BOUND * sum {
         det
+    } else if let Some(sign) = orient_small_integers(a, b, cc) {
+        sign
     } else {
         robust::orient2d(c(a), c(b), c(cc))
     };
@@ -83,13 +86,58 @@ pub fn in_circle(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> bool {
     if det.abs() > ICC_BOUND * permanent {
         return det > 0.0;
     }
+    if let Some(sign) = in_circle_small_integers(a, b, cc, d) {
+        return sign > 0.0;
+    }
     robust::incircle(c(a), c(b), c(cc), c(d)) > 0.0
+}
+
+/// Below this magnitude an integral coordinate's differences are exact integers under
+/// 2^30, so the determinants below fit in `i128` without overflow.
+const SMALL: f64 = (1u64 << 29) as f64;
+
+/// Every coordinate an integer below [`SMALL`] in magnitude: then the float differences
+/// are exact and the determinants can be evaluated exactly in integers. This is the
+/// common case where the float filter fails: lattices, and survey data in integer units.
+#[inline]
+fn small_integers(ps: &[[f64; 2]]) -> bool {
+    ps.iter()
+        .flatten()
+        .all(|&v| v.abs() < SMALL && v == libm::trunc(v))
+}
+
+/// Exact orientation determinant's sign for small integer coordinates, else `None`.
+#[inline(never)]
+fn orient_small_integers(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Option<f64> {
+    if !small_integers(&[a, b, cc]) {
+        return None;
+    }
+    let i = |v: f64| v as i64 as i128;
+    let det = i(a[0] - cc[0]) * i(b[1] - cc[1]) - i(a[1] - cc[1]) * i(b[0] - cc[0]);
+    Some(det.signum() as f64)
+}
+
+/// Exact in-circle determinant's sign for small integer coordinates, else `None`.
+#[inline(never)]
+fn in_circle_small_integers(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> Option<f64> {
+    if !small_integers(&[a, b, cc, d]) {
+        return None;
+    }
+    let i = |v: f64| v as i64 as i128;
+    let (adx, ady) = (i(a[0] - d[0]), i(a[1] - d[1]));
+    let (bdx, bdy) = (i(b[0] - d[0]), i(b[1] - d[1]));
+    let (cdx, cdy) = (i(cc[0] - d[0]), i(cc[1] - d[1]));
+    let det = (adx * adx + ady * ady) * (bdx * cdy - cdx * bdy)
+        + (bdx * bdx + bdy * bdy) * (cdx * ady - adx * cdy)
+        + (cdx * cdx + cdy * cdy) * (adx * bdy - bdx * ady);
+    Some(det.signum() as f64)
 }
 
 /// Exact sign of the circle test: `> 0` inside, `0` cocircular, `< 0` outside.
 #[inline]
 pub fn circle_sign(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> i8 {
-    let v = robust::incircle(c(a), c(b), c(cc), c(d));
+    let v = in_circle_small_integers(a, b, cc, d)
+        .unwrap_or_else(|| robust::incircle(c(a), c(b), c(cc), c(d)));
     if v > 0.0 {
         1
     } else if v < 0.0 {
@@ -161,6 +209,30 @@ mod tests {
         assert!(strictly_between([0.0, 0.0], [2.0, 2.0], [1.0, 1.0]));
         assert!(!strictly_between([0.0, 0.0], [2.0, 2.0], [2.0, 2.0]));
         assert!(strictly_between([0.0, 3.0], [0.0, 1.0], [0.0, 2.0]));
+    }
+
+    #[test]
+    fn integer_path_agrees_with_robust() {
+        let mut s = 12345u64;
+        let mut r = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            ((s % 9) as f64 - 4.0) * if s.is_multiple_of(5) { 1e8 } else { 1.0 }
+        };
+        for _ in 0..20000 {
+            let p: [[f64; 2]; 4] = core::array::from_fn(|_| [r(), r()]);
+            let o = robust::orient2d(c(p[0]), c(p[1]), c(p[2]));
+            if let Some(x) = orient_small_integers(p[0], p[1], p[2]) {
+                assert_eq!(x, o.signum() * f64::from(o != 0.0), "{p:?}");
+            }
+            let ic = robust::incircle(c(p[0]), c(p[1]), c(p[2]), c(p[3]));
+            if let Some(x) = in_circle_small_integers(p[0], p[1], p[2], p[3]) {
+                assert_eq!(x, ic.signum() * f64::from(ic != 0.0), "{p:?}");
+            }
+        }
+        assert!(orient_small_integers([0.5, 0.0], [1.0, 1.0], [2.0, 2.0]).is_none());
+        assert!(orient_small_integers([1e12, 0.0], [1.0, 1.0], [2.0, 2.0]).is_none());
     }
 
     #[test]
