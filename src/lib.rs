@@ -313,7 +313,7 @@ pub fn triangulate_observed(
     options: &Options,
     observer: &mut dyn Observer,
 ) -> Result<Mesh, Error> {
-    triangulate_vec::<{ islets::DEFAULT_STACK }>(input, options, observer)
+    triangulate_vec::<{ islets::DEFAULT_STACK }>(input, options, observer, options.keep_islets)
 }
 
 /// As [`triangulate`], with an islet search stack of `STACK` entries.
@@ -322,7 +322,18 @@ pub fn triangulate_with_stack<const STACK: usize>(
     input: &Input<'_>,
     options: &Options,
 ) -> Result<Mesh, Error> {
-    triangulate_vec::<STACK>(input, options, &mut Quiet)
+    triangulate_vec::<STACK>(input, options, &mut Quiet, options.keep_islets)
+}
+
+/// As [`triangulate_observed`], with region ids and depths for every kept triangle in
+/// delete mode too (land is region 0; its depth tells an island from the outer land).
+#[cfg(feature = "alloc")]
+pub fn triangulate_with_regions(
+    input: &Input<'_>,
+    options: &Options,
+    observer: &mut dyn Observer,
+) -> Result<Mesh, Error> {
+    triangulate_vec::<{ islets::DEFAULT_STACK }>(input, options, observer, true)
 }
 
 #[cfg(feature = "alloc")]
@@ -330,6 +341,7 @@ fn triangulate_vec<const STACK: usize>(
     input: &Input<'_>,
     options: &Options,
     observer: &mut dyn Observer,
+    with_regions: bool,
 ) -> Result<Mesh, Error> {
     use alloc::vec;
     let n = input.points.len();
@@ -343,12 +355,12 @@ fn triangulate_vec<const STACK: usize>(
     let mut workspace = vec![0u32; words];
     let cap = max_triangles(n);
     let mut triangles = vec![[0u32; 3]; cap];
-    let mut regions = vec![0u32; if options.keep_islets { cap } else { 0 }];
-    let mut depths = vec![0u32; if options.keep_islets { cap } else { 0 }];
+    let mut regions = vec![0u32; if with_regions { cap } else { 0 }];
+    let mut depths = vec![0u32; if with_regions { cap } else { 0 }];
     let out = Output {
         triangles: &mut triangles,
-        regions: options.keep_islets.then_some(&mut regions[..]),
-        depths: options.keep_islets.then_some(&mut depths[..]),
+        regions: with_regions.then_some(&mut regions[..]),
+        depths: with_regions.then_some(&mut depths[..]),
     };
     let summary = islets::run::<STACK>(input, options, &mut workspace, out, observer)?;
     triangles.truncate(summary.triangles);

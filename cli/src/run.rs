@@ -4,7 +4,7 @@
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use islets::{Domain, Error, Observer, Options, Output, Phase, Polyline, Segment, Summary};
+use islets::{Domain, Error, Observer, Options, Phase, Polyline, Segment, Summary};
 
 use crate::error::CliError;
 use crate::terrain::Terrain;
@@ -133,37 +133,13 @@ pub fn options(convex_hull: bool, hole_seeds: bool, keep_islets: bool) -> Option
 pub fn triangulate(t: &Terrain, options: &Options, watch: &mut Watch) -> Result<Tin, CliError> {
     let (rings, breaklines) = t.polyline_sets();
     let input = t.input(&rings, &breaklines);
-    let n = input.points.len();
-    let result = (|| {
-        if n > islets::MAX_POINTS {
-            return Err(Error::TooManyPoints {
-                count: n,
-                max: islets::MAX_POINTS,
-            });
-        }
-        let words = islets::workspace_words(n, input.segment_entries())?;
-        let mut workspace = vec![0u32; words];
-        let cap = islets::max_triangles(n);
-        let mut triangles = vec![[0u32; 3]; cap];
-        let mut regions = vec![0u32; cap];
-        let mut depths = vec![0u32; cap];
-        let out = Output {
-            triangles: &mut triangles,
-            regions: Some(&mut regions),
-            depths: Some(&mut depths),
-        };
-        let summary = islets::triangulate_into(&input, options, &mut workspace, out, watch)?;
-        triangles.truncate(summary.triangles);
-        regions.truncate(summary.triangles);
-        depths.truncate(summary.triangles);
-        Ok(Tin {
-            triangles,
-            regions,
-            depths,
-            summary,
-            timings: Timings::default(),
-        })
-    })();
+    let result = islets::triangulate_with_regions(&input, options, watch).map(|m| Tin {
+        triangles: m.triangles,
+        regions: m.regions,
+        depths: m.depths,
+        summary: m.summary,
+        timings: Timings::default(),
+    });
     watch.finish();
     match result {
         Ok(mut tin) => {
