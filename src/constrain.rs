@@ -561,7 +561,7 @@ mod tests {
             vinfo: [0; 32],
             pairs: [[0; 2]; 64],
         };
-        hilbert_sort(pts, &mut fx.pairs[..n]);
+        hilbert_sort(pts, &mut fx.pairs[..n], &mut []);
         let mut mesh = Mesh::new(&mut fx.he[..6 * n]);
         build(
             pts,

@@ -20,12 +20,13 @@
 
 use crate::mesh::{next, prev, tri, Mesh, GHOST, NONE};
 use crate::predicates::{in_circle, orient, Orientation};
-use crate::{Error, Observer};
+use crate::{prefetch, Error, Observer};
 
-/// `vinfo` value of a point not inserted yet.
-pub const UNSET: u32 = 0x7FFF_FFFF;
 /// `vinfo` flag: the point is a duplicate of the point in the low 31 bits.
 pub const DUP: u32 = 1 << 31;
+
+/// How many insertions ahead the next point's coordinates are prefetched.
+const LOOKAHEAD: usize = 8;
 
 pub struct Built {
     pub duplicates: usize,
@@ -47,9 +48,6 @@ pub fn build(
     observer: &mut dyn Observer,
 ) -> Result<Built, Error> {
     let n = points.len();
-    for v in vinfo.iter_mut() {
-        *v = UNSET;
-    }
     if n == 0 {
         return Err(Error::TooFewPoints { distinct: 0 });
     }
@@ -93,16 +91,19 @@ pub fn build(
     mesh.link(g0 + 1, g2 + 2);
     mesh.link(g1 + 1, g0 + 2);
     mesh.link(g2 + 1, g1 + 2);
-    for v in [a, b, c] {
-        vinfo[v as usize] = 0;
-    }
 
+    // Every point is either inserted (its `vinfo` is set by the pass after the loop) or a
+    // duplicate (set in the loop), so the loop reads no `vinfo`: in input order, that
+    // would be a cache miss per point.
     let mut hint = e;
     let mut duplicates = 0usize;
     let mut step = 0u32;
     for (k, o) in order.iter().enumerate() {
         let v = o[1];
-        if vinfo[v as usize] != UNSET {
+        if let Some(ahead) = order.get(k + LOOKAHEAD) {
+            prefetch::read(&points[ahead[1] as usize]);
+        }
+        if k == 0 || k == i1 || k == i2 {
             continue;
         }
         if k & 0xFFFF == 0 {
@@ -119,7 +120,6 @@ pub fn build(
             Loc::Inside => mesh.split_triangle(e, v).ok_or_else(cap)?,
             Loc::OnEdge => mesh.split_edge(e, v).ok_or_else(cap)?,
         };
-        vinfo[v as usize] = 0;
         let degree = if loc == Loc::OnEdge { 4 } else { 3 };
         hint = legalize(points, mesh, out, v, degree);
     }
@@ -338,7 +338,7 @@ mod tests {
         let mut he = [[0u32; 2]; 6 * 64];
         let mut vinfo = [0u32; 64];
         let mut pairs = [[0u32; 2]; 64];
-        hilbert_sort(pts, &mut pairs[..n]);
+        hilbert_sort(pts, &mut pairs[..n], &mut []);
         let mut mesh = Mesh::new(&mut he[..6 * n.max(3)]);
         let built = build(pts, &pairs[..n], &mut mesh, &mut vinfo[..n], &mut Quiet).unwrap();
         let mut real = 0;

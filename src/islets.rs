@@ -269,7 +269,7 @@ pub fn run<const STACK: usize>(
 
     observer.phase(Phase::Delaunay);
     let (pairs, _) = arenas.scratch.as_chunks_mut::<2>();
-    hilbert_sort(points, &mut pairs[..n]);
+    hilbert_sort(points, &mut pairs[..n], arenas.half_edges);
     let (half_edges, _) = arenas.half_edges.as_chunks_mut::<2>();
     let mut mesh = Mesh::new(half_edges);
     let vinfo = arenas.vinfo;

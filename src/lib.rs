@@ -26,7 +26,7 @@
 //! assert_eq!(mesh.summary.removed, 2);
 //! ```
 #![no_std]
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 #[cfg(feature = "alloc")]
@@ -43,6 +43,7 @@ mod islets;
 mod mesh;
 pub mod metrics;
 pub mod predicates;
+mod prefetch;
 mod sort;
 pub mod storage;
 

@@ -1,33 +1,81 @@
 //! Spatial sort for insertion locality: points ordered along a Hilbert curve over their
-//! bounding box (16 bits per axis). Consecutive points are close, so the walking locate of
-//! `delaunay` takes a few steps per point. Cost: `O(n log n)` for the sort; the keys live in
-//! the scratch arena as `[key, index]` pairs.
+//! bounding box (up to 16 bits per axis). Consecutive points are close, so the walking
+//! locate of `delaunay` takes a few steps per point.
+//!
+//! Method: the curve index comes from a state machine over the four orientations of the
+//! curve's base pattern, four levels (a nibble of each coordinate) per table lookup; the
+//! `[key, index]` pairs are then sorted by an LSD radix sort on the key, using the
+//! still-empty half-edge arena as the second buffer. The radix sort is stable and the pairs
+//! start in index order, so of equal keys the lower index comes first. Cost: `O(n)` for
+//! the keys and two or three passes over the pairs (below [`RADIX_MIN`] points, a
+//! comparison sort).
 
-/// Hilbert curve index of `(x, y)` on a `2^bits x 2^bits` grid (`1 <= bits <= 16`).
-fn hilbert(mut x: u32, mut y: u32, bits: u32) -> u32 {
-    let top = (1u32 << bits) - 1;
-    let mut d = 0u32;
-    let mut s = 1u32 << (bits - 1);
-    while s > 0 {
-        let rx = u32::from(x & s != 0);
-        let ry = u32::from(y & s != 0);
-        d += s * s * ((3 * rx) ^ ry);
-        if ry == 0 {
-            if rx == 1 {
-                x = top - x;
-                y = top - y;
+/// The Hilbert curve of `2^16 x 2^16` cells as a state machine. A state is the transform
+/// (swap the axes, complement both) that the current level applies to the coordinates;
+/// a level's transformed bits `(rx, ry)` give the digit `(3 rx) ^ ry`, and a quadrant
+/// with `ry == 0` composes a swap (and a complement when `rx == 1`) into the state.
+/// `NIBBLE[state << 8 | xnibble << 4 | ynibble]` = the four levels' 8 digit bits, and the
+/// state after them in bits 8..10.
+const NIBBLE: [u16; 1024] = nibble_table();
+
+const fn nibble_table() -> [u16; 1024] {
+    let mut table = [0u16; 1024];
+    let mut i = 0;
+    while i < 1024 {
+        let mut state = (i >> 8) as u32;
+        let (x, y) = ((i >> 4) as u32 & 15, i as u32 & 15);
+        let mut digits = 0u32;
+        let mut level = 4;
+        while level > 0 {
+            level -= 1;
+            let (swap, flip) = (state & 1, state >> 1);
+            let (bx, by) = ((x >> level) & 1, (y >> level) & 1);
+            let rx = (if swap == 1 { by } else { bx }) ^ flip;
+            let ry = (if swap == 1 { bx } else { by }) ^ flip;
+            digits = digits << 2 | ((3 * rx) ^ ry);
+            if ry == 0 {
+                state ^= 1 | (rx << 1);
             }
-            core::mem::swap(&mut x, &mut y);
         }
-        s >>= 1;
+        table[i] = (digits | state << 8) as u16;
+        i += 1;
+    }
+    table
+}
+
+/// Hilbert curve index of `(x, y)` on the `2^16 x 2^16` grid.
+#[inline]
+fn hilbert16(x: u32, y: u32) -> u32 {
+    let mut state = 0usize;
+    let mut d = 0u32;
+    let mut shift = 16;
+    while shift > 0 {
+        shift -= 4;
+        let nx = (x >> shift) as usize & 15;
+        let ny = (y >> shift) as usize & 15;
+        let e = NIBBLE[state << 8 | nx << 4 | ny];
+        d = d << 8 | u32::from(e & 0xFF);
+        state = usize::from(e >> 8);
     }
     d
 }
 
-/// Fills `pairs[i] = [hilbert key, i]` for every point and sorts them by key. The grid has
-/// about 16 cells per point (`2^bits` a side), finer buys no locality.
-pub fn hilbert_sort(points: &[[f64; 2]], pairs: &mut [[u32; 2]]) {
-    let log2n = usize::BITS - points.len().max(1).leading_zeros();
+/// Fewer points than this are sorted by comparison: the radix passes' fixed costs (and
+/// their counters, which live in the second buffer) do not pay off.
+pub const RADIX_MIN: usize = 1024;
+
+/// Largest radix digit, in bits: its counters (`2^12` words a pass) stay in L1/L2.
+const DIGIT_MAX: u32 = 12;
+
+/// Fills `pairs[i] = [hilbert key, i]` for every point and sorts them by key, then index.
+/// `temp` is the radix sort's second buffer and counters (the half-edge arena, not yet in
+/// use; its contents are left undefined): with [`RADIX_MIN`] points or more and at least
+/// `2n + 3 * 2^12` words, the pairs are radix sorted, otherwise sorted by comparison, to
+/// the same order. The grid has about 16 cells per point (`2^bits` a side): a finer grid
+/// buys no locality and costs radix passes.
+pub fn hilbert_sort(points: &[[f64; 2]], pairs: &mut [[u32; 2]], temp: &mut [u32]) {
+    let n = points.len();
+    let log2n = usize::BITS - n.max(1).leading_zeros();
     let bits = (log2n.div_ceil(2) + 2).clamp(1, 16);
     let cells = ((1u32 << bits) - 1) as f64;
     let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
@@ -48,19 +96,103 @@ pub fn hilbert_sort(points: &[[f64; 2]], pairs: &mut [[u32; 2]]) {
     } else {
         0.0
     };
+    let key_bits = 2 * bits;
+    let passes = key_bits.div_ceil(DIGIT_MAX);
+    let digit = key_bits.div_ceil(passes);
+    let radix = 1usize << digit;
+    let (temp_pairs, counters) = temp.split_at_mut(temp.len().min(2 * n));
+    let (temp_pairs, _) = temp_pairs.as_chunks_mut::<2>();
+    let radix_ok = n >= RADIX_MIN && temp_pairs.len() == n && counters.len() >= 3 * radix;
+    // The keys go into the buffer the last radix pass does not write into.
+    let (first, second) = if radix_ok && passes % 2 == 1 {
+        (&mut temp_pairs[..], &mut pairs[..n])
+    } else {
+        (&mut pairs[..n], &mut temp_pairs[..])
+    };
     for (i, p) in points.iter().enumerate() {
         let qx = ((p[0] - x0) * sx).clamp(0.0, cells) as u32;
         let qy = ((p[1] - y0) * sy).clamp(0.0, cells) as u32;
-        pairs[i] = [hilbert(qx, qy, bits), i as u32];
+        let key = hilbert16(qx << (16 - bits), qy << (16 - bits)) >> (32 - key_bits);
+        first[i] = [key, i as u32];
     }
-    // By key, then by index: of equal points the first is inserted first and represents
-    // the others.
-    pairs[..points.len()].sort_unstable();
+    if !radix_ok {
+        pairs[..n].sort_unstable();
+        return;
+    }
+    // All passes' counts in one read of the keys, then one scatter per pass.
+    let counters = &mut counters[..passes as usize * radix];
+    counters.fill(0);
+    let mask = radix as u32 - 1;
+    for pair in first.iter() {
+        for pass in 0..passes {
+            let d = ((pair[0] >> (pass * digit)) & mask) as usize;
+            counters[pass as usize * radix + d] += 1;
+        }
+    }
+    let (mut src, mut dst) = (first, second);
+    for pass in 0..passes {
+        let count = &mut counters[pass as usize * radix..][..radix];
+        let mut sum = 0;
+        for c in count.iter_mut() {
+            let k = *c;
+            *c = sum;
+            sum += k;
+        }
+        for pair in src.iter() {
+            let d = ((pair[0] >> (pass * digit)) & mask) as usize;
+            dst[count[d] as usize] = *pair;
+            count[d] += 1;
+        }
+        core::mem::swap(&mut src, &mut dst);
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    extern crate std;
+    use std::vec;
+    use std::vec::Vec;
+
+    /// The textbook form: one level at a time, transforming the coordinates.
+    fn hilbert_reference(mut x: u32, mut y: u32, bits: u32) -> u32 {
+        let top = (1u32 << bits) - 1;
+        let mut d = 0u32;
+        let mut s = 1u32 << (bits - 1);
+        while s > 0 {
+            let rx = u32::from(x & s != 0);
+            let ry = u32::from(y & s != 0);
+            d += s * s * ((3 * rx) ^ ry);
+            if ry == 0 {
+                if rx == 1 {
+                    x = top - x;
+                    y = top - y;
+                }
+                core::mem::swap(&mut x, &mut y);
+            }
+            s >>= 1;
+        }
+        d
+    }
+
+    #[test]
+    fn table_curve_is_the_reference_curve() {
+        let mut s = 7u64;
+        for _ in 0..20_000 {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let (x, y) = ((s >> 16) as u32 & 0xFFFF, (s >> 40) as u32 & 0xFFFF);
+            assert_eq!(hilbert16(x, y), hilbert_reference(x, y, 16), "{x} {y}");
+            // A coarser grid is the top levels of the fine one.
+            let b = 1 + (s % 16) as u32;
+            let (cx, cy) = (x >> (16 - b), y >> (16 - b));
+            assert_eq!(
+                hilbert16(cx << (16 - b), cy << (16 - b)) >> (32 - 2 * b),
+                hilbert_reference(cx, cy, b)
+            );
+        }
+    }
 
     #[test]
     fn hilbert_is_a_bijection_on_a_small_grid() {
@@ -70,7 +202,7 @@ mod tests {
         let mut seen = [false; 64];
         for x in 0..8 {
             for y in 0..8 {
-                let d = hilbert(x, y, 3) as usize;
+                let d = (hilbert16(x << 13, y << 13) >> 26) as usize;
                 assert!(!seen[d]);
                 seen[d] = true;
                 at[d] = [x, y];
@@ -85,9 +217,42 @@ mod tests {
     fn sort_keeps_every_index() {
         let pts: [[f64; 2]; 5] = [[0.0, 0.0], [5.0, 5.0], [1.0, 0.0], [0.0, 1.0], [5.0, 4.0]];
         let mut pairs = [[0u32; 2]; 5];
-        hilbert_sort(&pts, &mut pairs);
+        hilbert_sort(&pts, &mut pairs, &mut []);
         let mut idx: [u32; 5] = core::array::from_fn(|i| pairs[i][1]);
         idx.sort();
         assert_eq!(idx, [0, 1, 2, 3, 4]);
+    }
+
+    #[test]
+    fn radix_sort_equals_the_comparison_sort() {
+        // Two passes of 8, 9 and 12 bits, then three of 9 bits (2^20 points: 13 bits a
+        // side), with repeated points (equal keys keep index order) and a flat extent.
+        for (n, flat) in [
+            (1024, false),
+            (5000, true),
+            (300_000, false),
+            (1 << 20, false),
+        ] {
+            let mut s = n as u64;
+            let pts: Vec<[f64; 2]> = (0..n)
+                .map(|i| {
+                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1);
+                    let x = (s >> 11) as f64 / (1u64 << 53) as f64;
+                    let y = if flat { 3.0 } else { (s >> 20) as f64 };
+                    if i % 7 == 3 {
+                        [0.5, y]
+                    } else {
+                        [x, y]
+                    }
+                })
+                .collect();
+            let mut pairs = vec![[0u32; 2]; n];
+            let mut temp = vec![0u32; 12 * n];
+            hilbert_sort(&pts, &mut pairs, &mut temp);
+            let mut expected = vec![[0u32; 2]; n];
+            hilbert_sort(&pts, &mut expected, &mut []);
+            assert_eq!(pairs, expected, "n = {n}");
+            assert!(expected.windows(2).all(|w| w[0] < w[1]));
+        }
     }
 }

@@ -1,0 +1,23 @@
+//! A software prefetch hint, the core's one `unsafe` block.
+//!
+//! The insertion order is known in advance (the Hilbert sort), but the coordinates are
+//! read in the caller's order: each point's first read would be a cache miss (about 14%
+//! of the Delaunay phase at 1e6 points, measured with `perf`). Hinting the point a few
+//! insertions ahead hides that latency.
+#![allow(unsafe_code)]
+
+/// Asks the CPU to bring `p`'s cache line in; no effect on the program's results.
+#[inline(always)]
+pub fn read<T>(p: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: `_mm_prefetch` is only a hint: it never faults, does not read the value
+    // into the program, and `p` is a valid reference anyway. SSE is part of the x86_64
+    // baseline, so the instruction exists on every x86_64 CPU.
+    unsafe {
+        core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(
+            (p as *const T).cast(),
+        );
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}
