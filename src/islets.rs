@@ -21,9 +21,10 @@
 //! 6. The islet search of the paper: seed from every ring half-edge whose side is to be
 //!    removed (or, in keep mode, from every side), pop a triangle, record it, push its
 //!    neighbours across non-ring edges. The stack is a fixed `heapless::Vec`; when it is
-//!    full the neighbour is left unmarked and, once the stack drains, one scan of the marks
-//!    finds every marked triangle with an unmarked neighbour across a non-ring edge and
-//!    resumes from there, so the result does not depend on the capacity.
+//!    full the neighbour goes into a spill set (one bit per triangle, in the `vinfo` arena,
+//!    which nothing reads any more) and, once the stack drains, a scan of the spill set
+//!    refills it, so the result does not depend on the capacity and a face of any size
+//!    costs time in proportion to its triangles (plus a few scans of `2n` bits).
 //! 7. Output: kept triangles counter-clockwise by input index, with region id and depth.
 //!
 //! Regions: a face (a set of triangles connected across non-ring edges) just inside ring
@@ -215,6 +216,33 @@ impl Bits<'_> {
     fn clear_all(&mut self) {
         self.0.iter_mut().for_each(|w| *w = 0);
     }
+    /// Moves set bits to `stack` (clearing them) until it is full, scanning words from
+    /// `cursor` and wrapping around once; leaves `cursor` at the word it stopped in and
+    /// returns how many bits it moved.
+    fn take_into<const N: usize>(
+        &mut self,
+        cursor: &mut usize,
+        stack: &mut heapless::Vec<u32, N>,
+    ) -> usize {
+        let words = self.0.len();
+        let mut moved = 0;
+        for _ in 0..=words {
+            let i = *cursor % words.max(1);
+            let Some(w) = self.0.get_mut(i) else {
+                return moved;
+            };
+            while *w != 0 {
+                let bit = w.trailing_zeros();
+                if stack.push((i as u32) << 5 | bit).is_err() {
+                    return moved;
+                }
+                *w &= *w - 1;
+                moved += 1;
+            }
+            *cursor = i + 1;
+        }
+        moved
+    }
 }
 
 /// Runs the whole pipeline (see the module docs).
@@ -394,8 +422,10 @@ pub fn run<const STACK: usize>(
     let islet_triangles;
     let written;
     if options.domain == Domain::HoleSeeds {
+        let mut spill = spill_set(vinfo, &ctx.mesh);
         (removed, islet_triangles, written) = hole_seeds::<STACK>(
             &mut ctx,
+            &mut spill,
             input,
             options,
             constraint_edges > 0,
@@ -439,8 +469,10 @@ pub fn run<const STACK: usize>(
         let (parent, order) = rest.split_at_mut(n_rings);
         nesting(&ctx, input, vinfo, &pairs[..len], depth, parent, order)?;
         let hull_is_domain = options.domain == Domain::ConvexHull || n_rings == 0;
+        let mut spill = spill_set(vinfo, &ctx.mesh);
         (removed, islet_triangles, written) = search::<STACK>(
             &mut ctx,
+            &mut spill,
             &pairs[..len],
             Depths {
                 depth,
@@ -877,9 +909,15 @@ impl Face {
 
 /// Floods the face of triangle `seed` across edges for which `stop` is false, calling
 /// `visit` on each triangle once. Returns the number of triangles visited.
+///
+/// A triangle is marked when it is pushed. When the stack is full, a neighbour is marked
+/// and put in `spill` instead; once the stack drains, a scan of `spill` (from where the
+/// last one stopped, wrapping around) moves spilled triangles back onto the stack. Every
+/// triangle is spilled at most once, and `spill` is empty again on return.
 fn flood<const STACK: usize>(
     mesh: &Mesh,
     marks: &mut Bits,
+    spill: &mut Bits,
     seed: u32,
     stop: impl Fn(&Mesh, u32) -> bool,
     mut visit: impl FnMut(&Mesh, u32),
@@ -891,58 +929,42 @@ fn flood<const STACK: usize>(
     let mut stack: heapless::Vec<u32, STACK> = heapless::Vec::new();
     marks.set(seed);
     let _ = stack.push(seed);
-    let mut overflow = false;
+    let mut spilled = 0usize;
+    let mut cursor = 0usize;
     let mut count = 0;
     loop {
         while let Some(t) = stack.pop() {
             visit(mesh, t);
             count += 1;
-            overflow |= push_neighbours(mesh, marks, &mut stack, t, &stop);
-        }
-        if !overflow {
-            return count;
-        }
-        // Rescan: a marked triangle with an unmarked neighbour across a crossable edge
-        // belongs to the face being flooded (earlier faces are complete).
-        overflow = false;
-        for t in 0..mesh.triangles {
-            // Ghosts are marked too, but belong to no face.
-            if !marks.get(t) || mesh.is_ghost(t) {
-                continue;
+            for e in 3 * t..3 * t + 3 {
+                if stop(mesh, e) {
+                    continue;
+                }
+                let u = tri(mesh.twin(e));
+                if marks.get(u) {
+                    continue;
+                }
+                marks.set(u);
+                if stack.push(u).is_err() {
+                    spill.set(u);
+                    spilled += 1;
+                }
             }
-            overflow |= push_neighbours(mesh, marks, &mut stack, t, &stop);
         }
-        if stack.is_empty() && !overflow {
+        if spilled == 0 {
             return count;
         }
+        spilled -= spill.take_into(&mut cursor, &mut stack);
     }
 }
 
-/// Pushes (and marks) the unmarked neighbours of `t` across crossable edges; returns true
-/// when one did not fit on the stack (it stays unmarked for the rescan).
-fn push_neighbours<const STACK: usize>(
-    mesh: &Mesh,
-    marks: &mut Bits,
-    stack: &mut heapless::Vec<u32, STACK>,
-    t: u32,
-    stop: &impl Fn(&Mesh, u32) -> bool,
-) -> bool {
-    let mut overflow = false;
-    for e in 3 * t..3 * t + 3 {
-        if stop(mesh, e) {
-            continue;
-        }
-        let u = tri(mesh.twin(e));
-        if marks.get(u) {
-            continue;
-        }
-        if stack.push(u).is_ok() {
-            marks.set(u);
-        } else {
-            overflow = true;
-        }
-    }
-    overflow
+/// The islet search's spill set, one bit per triangle, in `vinfo`: its last reader is
+/// the nesting phase, and its `n` words hold 32n bits for at most `2n` triangles.
+fn spill_set<'v>(vinfo: &'v mut [u32], mesh: &Mesh) -> Bits<'v> {
+    let words = (mesh.triangles as usize).div_ceil(32).min(vinfo.len());
+    let mut spill = Bits(&mut vinfo[..words]);
+    spill.clear_all();
+    spill
 }
 
 /// Writes triangle `t` as output number `i`.
@@ -1009,6 +1031,7 @@ struct Depths<'a> {
 /// Phase 6 for the ring domains. Returns (removed, islet triangles, written).
 fn search<const STACK: usize>(
     ctx: &mut Ctx,
+    spill: &mut Bits,
     table: &[[u32; 2]],
     rings: Depths,
     options: &Options,
@@ -1048,7 +1071,7 @@ fn search<const STACK: usize>(
     // Pass 1: the removed faces.
     for_each_seed(mesh, table, &face_of, exterior, |seed, face| {
         if face.removed(keep) {
-            let c = flood::<STACK>(mesh, marks, seed, stop, |_, _| {});
+            let c = flood::<STACK>(mesh, marks, spill, seed, stop, |_, _| {});
             removed += c;
             if face.depth >= 0 {
                 islets += c;
@@ -1063,7 +1086,7 @@ fn search<const STACK: usize>(
     if full {
         for_each_seed(mesh, table, &face_of, exterior, |seed, face| {
             if !face.removed(keep) {
-                let c = flood::<STACK>(mesh, marks, seed, stop, |m, t| {
+                let c = flood::<STACK>(mesh, marks, spill, seed, stop, |m, t| {
                     emit(m, out, written, t, face);
                     written += 1;
                 });
@@ -1116,6 +1139,7 @@ fn for_each_seed(
 /// Phase 6 for [`Domain::HoleSeeds`].
 fn hole_seeds<const STACK: usize>(
     ctx: &mut Ctx,
+    spill: &mut Bits,
     input: &Input,
     options: &Options,
     any_constraint: bool,
@@ -1132,7 +1156,7 @@ fn hole_seeds<const STACK: usize>(
     if any_constraint {
         for_each_hull_edge(mesh, |e| {
             if !mesh.is_constraint(e) {
-                removed += flood::<STACK>(mesh, marks, tri(mesh.twin(e)), stop, |_, _| {});
+                removed += flood::<STACK>(mesh, marks, spill, tri(mesh.twin(e)), stop, |_, _| {});
             }
         });
     }
@@ -1151,7 +1175,7 @@ fn hole_seeds<const STACK: usize>(
     if !keep {
         for s in seeds {
             let e = delaunay::locate_point(points, mesh, start, *s);
-            let c = flood::<STACK>(mesh, marks, tri(e), stop, |_, _| {});
+            let c = flood::<STACK>(mesh, marks, spill, tri(e), stop, |_, _| {});
             removed += c;
             islets += c;
         }
@@ -1167,7 +1191,7 @@ fn hole_seeds<const STACK: usize>(
                 depth: 1,
                 region: k as u32 + 1,
             };
-            islets += flood::<STACK>(mesh, marks, tri(e), stop, |m, t| {
+            islets += flood::<STACK>(mesh, marks, spill, tri(e), stop, |m, t| {
                 emit(m, out, written, t, face);
                 written += 1;
             });
