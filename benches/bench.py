@@ -75,6 +75,8 @@ def matrix_specs(quick):
         p = os.path.join(g, f + ".poly")
         if os.path.exists(p):
             specs.append(Spec(f"gshhg_{f}", ["poly", p], "gshhg", poly=f))
+    n = 100_000 if quick else 1_000_000
+    specs.append(Spec(f"lake_n{n}", ["lake", str(n), str(SEED)], "lake", n=n))
     m = 300 if quick else 1000
     specs.append(Spec(f"lattice_{m}x{m}", ["lattice", str(m)], "lattice", m=m))
     return specs
@@ -400,6 +402,9 @@ def write_report(path, args, info, started, elapsed, matrix, t1):
              "too (they are triangulated and then removed with the islet).")
     L.append("- `gshhg_*`: `shared/data/gshhg_basemap/*.poly` (land, lakes, islands in lakes), rings rebuilt from "
              "the segment chains; Triangle also gets the file's hole seeds.")
+    L.append("- `lake_nN`: N scattered points in the same square with one big lake (a wobbly circle of radius "
+             "0.35 side, 1 024 vertices) holding an island (radius 0.12 side, 256 vertices): the lake's face is "
+             "about a third of the mesh, far larger than islets' search stack.")
     L.append("- `lattice_MxM`: an integer lattice with no rings: every cell cocircular, a pure Delaunay test.")
     L.append("")
     L.append("## Time (ms)")

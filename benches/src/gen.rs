@@ -29,19 +29,8 @@ impl Rng {
     }
 }
 
-/// Side of the square domain.
-pub const SIDE: f64 = 10_000.0;
-
-/// `n` scattered points in a square whose boundary ring (depth 0) has `per_side` points on
-/// each side, and `islets` islet rings (depth 1): 8- to 16-gons, star-shaped around their
-/// centre, one per cell of a jittered `m x m` grid (`m = ceil(sqrt(islets))`, cells drawn
-/// at random when `islets < m*m`). Each islet stays inside 0.45 of its cell, so islets
-/// never overlap and never touch the boundary. Scattered points fall anywhere inside the
-/// square, in islets too (they are triangulated and then removed with the islet).
-/// The islet vertices come on top of the `n` scattered points.
-pub fn random(n: usize, islets: usize, seed: u64) -> BenchInput {
-    let mut rng = Rng::new(seed);
-    let mut inp = BenchInput::default();
+/// The square's boundary ring (depth 0), `sqrt(n) / 2` points a side (8..1024).
+fn boundary(inp: &mut BenchInput, n: usize) {
     let per_side = ((n as f64).sqrt() / 2.0).clamp(8.0, 1024.0) as usize;
     inp.begin_ring(0);
     for side in 0..4 {
@@ -55,6 +44,54 @@ pub fn random(n: usize, islets: usize, seed: u64) -> BenchInput {
             });
         }
     }
+}
+
+/// `n` scattered points in the square of [`random`], with one big lake (depth 1: a wobbly
+/// circle of radius 0.35 side around the centre, 1,024 vertices) and an island in it
+/// (depth 2: radius 0.12 side, 256 vertices). The lake's face holds about a third of
+/// all triangles: the islet search floods one face far larger than any stack.
+pub fn lake(n: usize, seed: u64) -> BenchInput {
+    let mut rng = Rng::new(seed);
+    let mut inp = BenchInput::default();
+    boundary(&mut inp, n);
+    let c = SIDE / 2.0;
+    for (depth, radius, k) in [(1, 0.35 * SIDE, 1024), (2, 0.12 * SIDE, 256)] {
+        inp.begin_ring(depth);
+        for v in 0..k {
+            let a = TAU * v as f64 / k as f64;
+            let r = radius * (1.0 + 0.03 * (7.0 * a).sin() + rng.range(-0.005, 0.005));
+            inp.push_ring_point([c + r * a.cos(), c + r * a.sin()]);
+        }
+    }
+    // Triangle's hole seed: in the lake, outside the island.
+    inp.seeds.push([c + 0.24 * SIDE, c]);
+    scatter(&mut inp, &mut rng, n);
+    inp
+}
+
+/// `n` points uniformly strictly inside the square: never on the boundary ring.
+fn scatter(inp: &mut BenchInput, rng: &mut Rng, n: usize) {
+    for _ in 0..n {
+        let x = rng.range(1e-6, 1.0 - 1e-6) * SIDE;
+        let y = rng.range(1e-6, 1.0 - 1e-6) * SIDE;
+        inp.points.push([x, y]);
+    }
+}
+
+/// Side of the square domain.
+pub const SIDE: f64 = 10_000.0;
+
+/// `n` scattered points in a square whose boundary ring (depth 0) has `per_side` points on
+/// each side, and `islets` islet rings (depth 1): 8- to 16-gons, star-shaped around their
+/// centre, one per cell of a jittered `m x m` grid (`m = ceil(sqrt(islets))`, cells drawn
+/// at random when `islets < m*m`). Each islet stays inside 0.45 of its cell, so islets
+/// never overlap and never touch the boundary. Scattered points fall anywhere inside the
+/// square, in islets too (they are triangulated and then removed with the islet).
+/// The islet vertices come on top of the `n` scattered points.
+pub fn random(n: usize, islets: usize, seed: u64) -> BenchInput {
+    let mut rng = Rng::new(seed);
+    let mut inp = BenchInput::default();
+    boundary(&mut inp, n);
     if islets > 0 {
         let m = (islets as f64).sqrt().ceil() as usize;
         // A margin of one cell's tenth keeps islets off the boundary.
@@ -84,12 +121,7 @@ pub fn random(n: usize, islets: usize, seed: u64) -> BenchInput {
             inp.seeds.push(centre);
         }
     }
-    for _ in 0..n {
-        // Strictly inside the square: never on the boundary ring.
-        let x = rng.range(1e-6, 1.0 - 1e-6) * SIDE;
-        let y = rng.range(1e-6, 1.0 - 1e-6) * SIDE;
-        inp.points.push([x, y]);
-    }
+    scatter(&mut inp, &mut rng, n);
     inp
 }
 

@@ -2,6 +2,7 @@
 //!
 //! ```text
 //! islets-bench gen random N ISLETS SEED OUT     scattered points + islets in a square
+//! islets-bench gen lake N SEED OUT              scattered points, one big lake with an island
 //! islets-bench gen lattice M OUT                an M x M integer lattice, no rings
 //! islets-bench gen poly IN.poly OUT             convert a ring-by-ring .poly file
 //! islets-bench run PEER INPUT REPS              PEER = islets | islets_into | spade | cdt
@@ -159,12 +160,13 @@ fn real_main(args: &[String]) -> Result<(), String> {
                     num(args.get(4), "SEED")?,
                 ),
                 Some("lattice") => gen::lattice(num(args.get(2), "M")?),
+                Some("lake") => gen::lake(num(args.get(2), "N")?, num(args.get(3), "SEED")?),
                 Some("poly") => {
                     let p = args.get(2).ok_or("missing IN.poly")?;
                     gen::from_poly(&std::fs::read_to_string(p).map_err(|e| format!("{p}: {e}"))?)
                         .map_err(|e| format!("{p}: {e}"))?
                 }
-                _ => return Err("gen random|lattice|poly ...".into()),
+                _ => return Err("gen random|lake|lattice|poly ...".into()),
             };
             let out = args
                 .last()
