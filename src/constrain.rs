@@ -52,14 +52,22 @@ enum Step {
 }
 
 fn first_step(points: &[[f64; 2]], mesh: &Mesh, vinfo: &[u32], a: u32, b: u32) -> Option<Step> {
-    let (pa, pb) = (pt(points, a), pt(points, b));
     let start = vinfo[a as usize];
+    // Most segments are an edge already (ring vertices are close): find it by its end
+    // before any geometry.
     let mut h = start;
     loop {
-        let c = mesh.dst(h);
-        if c == b {
+        if mesh.dst(h) == b {
             return Some(Step::Along(h));
         }
+        h = mesh.rot_ccw(h);
+        if h == start {
+            break;
+        }
+    }
+    let (pa, pb) = (pt(points, a), pt(points, b));
+    loop {
+        let c = mesh.dst(h);
         if c != GHOST {
             let pc = pt(points, c);
             if orient(pa, pb, pc) == Orientation::Collinear && strictly_between(pa, pb, pc) {
@@ -544,8 +552,7 @@ fn flip_insert(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::delaunay::build;
-    use crate::sort::hilbert_sort;
+    use crate::delaunay::{build, sort_order};
     use crate::Quiet;
 
     struct Fixture {
@@ -561,16 +568,9 @@ mod tests {
             vinfo: [0; 32],
             pairs: [[0; 2]; 64],
         };
-        hilbert_sort(pts, &mut fx.pairs[..n], &mut []);
+        sort_order(pts, fx.he[..6 * n].as_flattened_mut());
         let mut mesh = Mesh::new(&mut fx.he[..6 * n]);
-        build(
-            pts,
-            &fx.pairs[..n],
-            &mut mesh,
-            &mut fx.vinfo[..n],
-            &mut Quiet,
-        )
-        .unwrap();
+        build(pts, &mut mesh, &mut fx.vinfo[..n], &mut Quiet).unwrap();
         f(&mut mesh, &mut fx.vinfo[..n], &mut fx.pairs);
     }
 

@@ -20,6 +20,7 @@
 
 use crate::mesh::{next, prev, tri, Mesh, GHOST, NONE};
 use crate::predicates::{in_circle, orient, Orientation};
+use crate::sort::hilbert_sort;
 use crate::{prefetch, Error, Observer};
 
 /// `vinfo` flag: the point is a duplicate of the point in the low 31 bits.
@@ -38,11 +39,31 @@ fn pt(points: &[[f64; 2]], v: u32) -> [f64; 2] {
     points[v as usize]
 }
 
-/// Builds the Delaunay triangulation of `points`, inserting them in `order`. Fills
-/// `vinfo` with one outgoing half-edge per vertex, or `DUP | representative`.
+/// Sorts the points along the Hilbert curve inside `arena`, the still empty half-edge
+/// arena (at least `12 max(n, 3)` words), and leaves the insertion order in its last `n`
+/// words, where [`build`] reads it ([`Mesh::order`]).
+///
+/// Triangles fill the arena from the front, two per inserted point, so while point `k` of
+/// the order is inserted the mesh uses at most `12k` words, and the order's unread part
+/// starts at word `12n - n + k`: the two never meet.
+pub fn sort_order(points: &[[f64; 2]], arena: &mut [u32]) {
+    let n = points.len();
+    let len = arena.len();
+    debug_assert!(len >= 12 * n.max(3));
+    let (front, temp) = arena.split_at_mut(2 * n);
+    let (pairs, _) = front.as_chunks_mut::<2>();
+    hilbert_sort(points, pairs, temp);
+    // The destination starts past word 11n, the pairs end at word 2n.
+    for j in 0..n {
+        arena[len - n + j] = arena[2 * j + 1];
+    }
+}
+
+/// Builds the Delaunay triangulation of `points`, inserting them in the order that
+/// [`sort_order`] left in the mesh arena. Fills `vinfo` with one outgoing half-edge per
+/// vertex, or `DUP | representative`.
 pub fn build(
     points: &[[f64; 2]],
-    order: &[[u32; 2]],
     mesh: &mut Mesh,
     vinfo: &mut [u32],
     observer: &mut dyn Observer,
@@ -51,19 +72,19 @@ pub fn build(
     if n == 0 {
         return Err(Error::TooFewPoints { distinct: 0 });
     }
-    let v0 = order[0][1];
+    let order = |m: &Mesh, k: usize| m.order(n, k);
+    let v0 = order(mesh, 0);
     let p0 = pt(points, v0);
-    let Some(i1) = order.iter().position(|o| pt(points, o[1]) != p0) else {
+    let Some(i1) = (0..n).find(|&k| pt(points, order(mesh, k)) != p0) else {
         return Err(Error::TooFewPoints { distinct: 1 });
     };
-    let v1 = order[i1][1];
+    let v1 = order(mesh, i1);
     let p1 = pt(points, v1);
-    let Some(i2) = order
-        .iter()
-        .position(|o| orient(p0, p1, pt(points, o[1])) != Orientation::Collinear)
+    let Some(i2) =
+        (0..n).find(|&k| orient(p0, p1, pt(points, order(mesh, k))) != Orientation::Collinear)
     else {
-        let third = order.iter().any(|o| {
-            let p = pt(points, o[1]);
+        let third = (0..n).any(|k| {
+            let p = pt(points, order(mesh, k));
             p != p0 && p != p1
         });
         return Err(if third {
@@ -72,7 +93,7 @@ pub fn build(
             Error::TooFewPoints { distinct: 2 }
         });
     };
-    let v2 = order[i2][1];
+    let v2 = order(mesh, i2);
     let (a, b, c) = if orient(p0, p1, pt(points, v2)) == Orientation::Ccw {
         (v0, v1, v2)
     } else {
@@ -98,10 +119,10 @@ pub fn build(
     let mut hint = e;
     let mut duplicates = 0usize;
     let mut step = 0u32;
-    for (k, o) in order.iter().enumerate() {
-        let v = o[1];
-        if let Some(ahead) = order.get(k + LOOKAHEAD) {
-            prefetch::read(&points[ahead[1] as usize]);
+    for k in 0..n {
+        let v = order(mesh, k);
+        if k + LOOKAHEAD < n {
+            prefetch::read(&points[order(mesh, k + LOOKAHEAD) as usize]);
         }
         if k == 0 || k == i1 || k == i2 {
             continue;
@@ -329,7 +350,6 @@ pub fn locate_point(points: &[[f64; 2]], mesh: &Mesh, start: u32, p: [f64; 2]) -
 mod tests {
     use super::*;
     use crate::predicates::circle_sign;
-    use crate::sort::hilbert_sort;
     use crate::Quiet;
 
     /// Builds the triangulation of `pts` in local arrays and checks every edge.
@@ -337,10 +357,9 @@ mod tests {
         let n = pts.len();
         let mut he = [[0u32; 2]; 6 * 64];
         let mut vinfo = [0u32; 64];
-        let mut pairs = [[0u32; 2]; 64];
-        hilbert_sort(pts, &mut pairs[..n], &mut []);
+        sort_order(pts, he[..6 * n.max(3)].as_flattened_mut());
         let mut mesh = Mesh::new(&mut he[..6 * n.max(3)]);
-        let built = build(pts, &pairs[..n], &mut mesh, &mut vinfo[..n], &mut Quiet).unwrap();
+        let built = build(pts, &mut mesh, &mut vinfo[..n], &mut Quiet).unwrap();
         let mut real = 0;
         for t in 0..mesh.triangles {
             if mesh.is_ghost(t) {

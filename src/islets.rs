@@ -9,22 +9,26 @@
 //! 4. Trace every ring's edge chain in the finished mesh: set the [`INNER`] flag on the
 //!    half of each ring edge that faces the ring's interior (orientation comes from the
 //!    exact turn at the ring's lexicographically smallest vertex, never from the caller),
-//!    and record `(half-edge, ring)` pairs in a table sorted by half-edge.
-//! 5. Nesting without touching the whole mesh: for each ring `k`, in order of its
-//!    lexicographically smallest vertex `v`, walk from the face just outside `k` at `v`
-//!    along the ray leaving `v` to the left, tilted infinitesimally upward (symbolic
-//!    perturbation: it never meets a vertex, and every test is a comparison of
-//!    coordinates), until it meets a ring edge of some ring `j` or leaves the hull. If the
-//!    walk ends inside `j`, `j` is `k`'s parent; if outside, `k` is `j`'s sibling; at the
-//!    hull, `k` is outermost. `j` is always earlier in the order, so one pass resolves all.
-//!    The walk crosses only the triangles between `k` and its nearest ring to the left.
-//! 6. The islet search of the paper: seed from every ring half-edge whose side is to be
-//!    removed (or, in keep mode, from every side), pop a triangle, record it, push its
-//!    neighbours across non-ring edges. The stack is a fixed `heapless::Vec`; when it is
-//!    full the neighbour goes into a spill set (one bit per triangle, in the `vinfo` arena,
-//!    which nothing reads any more) and, once the stack drains, a scan of the spill set
-//!    refills it, so the result does not depend on the capacity and a face of any size
-//!    costs time in proportion to its triangles (plus a few scans of `2n` bits).
+//!    and record, per ring segment, `(inner half-edge out of the segment's first vertex,
+//!    ring)` in a table sorted by half-edge: one pair per segment however often points on
+//!    it split it (see [`ring_of`]). Check every vertex where rings meet.
+//! 5. Nesting without touching the whole mesh: for each ring `k`, walk from the face just
+//!    outside `k` at its lexicographically smallest vertex `v` along the ray leaving `v`
+//!    to the left, tilted infinitesimally upward (symbolic perturbation: it never meets a
+//!    vertex, and every test is a comparison of coordinates), until it meets a ring edge
+//!    of some ring `j` or leaves the hull. If the walk ends inside `j`, `j` is `k`'s
+//!    parent; if outside, `k` is `j`'s sibling; at the hull, `k` is outermost. `j`'s
+//!    smallest vertex is smaller than `v`, so following these links always ends; they are
+//!    resolved in one pass by reversing each path of links as it is followed (no stack,
+//!    no sort). The walk crosses only the triangles between `k` and its nearest ring to
+//!    the left.
+//! 6. The islet search of the paper: seed from both sides of every ring edge (every
+//!    piece of every segment) whose side is to be removed (or, in keep mode, from every
+//!    side), pop a triangle, record it, push its neighbours across non-ring edges. The
+//!    stack is a fixed `heapless::Vec`; when it is full the neighbour goes into a spill set
+//!    (one bit per triangle, beside the marks) and, once the stack drains, a scan of the
+//!    spill set refills it, so the result does not depend on the capacity and a face of
+//!    any size costs time in proportion to its triangles (plus a few scans of `2n` bits).
 //! 7. Output: kept triangles counter-clockwise by input index, with region id and depth.
 //!
 //! Regions: a face (a set of triangles connected across non-ring edges) just inside ring
@@ -36,9 +40,8 @@
 use crate::constrain::{self, Hit};
 use crate::delaunay::{self, DUP};
 use crate::mesh::{next, prev, tri, Mesh, GHOST, INNER, NONE};
-use crate::predicates::{coordinate_ok, lex_less, orient, Orientation};
-use crate::sort::hilbert_sort;
-use crate::storage::Layout;
+use crate::predicates::{coordinate_ok, lex_less, orient, strictly_between, Orientation};
+use crate::storage::{Layout, RING_WORDS};
 use crate::{
     Domain, Error, Input, Observer, Options, Output, Phase, Polyline, Polylines, Segment, Summary,
 };
@@ -296,15 +299,16 @@ pub fn run<const STACK: usize>(
     }
 
     observer.phase(Phase::Delaunay);
-    let (pairs, _) = arenas.scratch.as_chunks_mut::<2>();
-    hilbert_sort(points, &mut pairs[..n], arenas.half_edges);
+    delaunay::sort_order(points, arenas.half_edges);
     let (half_edges, _) = arenas.half_edges.as_chunks_mut::<2>();
     let mut mesh = Mesh::new(half_edges);
     let vinfo = arenas.vinfo;
-    let built = delaunay::build(points, &pairs[..n], &mut mesh, vinfo, observer)?;
+    let built = delaunay::build(points, &mut mesh, vinfo, observer)?;
+    let (pairs, _) = arenas.scratch.as_chunks_mut::<2>();
 
     observer.phase(Phase::Constrain);
-    let mut marks = Bits(arenas.marks);
+    let (mark_words, spill_words) = arenas.marks.split_at_mut(arenas.marks.len() / 2);
+    let mut marks = Bits(mark_words);
     marks.clear_all();
     let mut splits = 0usize;
     let mut constraint_edges = 0usize;
@@ -375,8 +379,8 @@ pub fn run<const STACK: usize>(
         }
         splits += counts.0;
         constraint_edges += counts.1;
-        // Clear the marks of this ring's chain (its vertices and the points it split at).
-        clear_chain(points, &mesh, vinfo, raw, &mut marks);
+        // Clear the marks of this ring's chain: its vertices, and the points it split at.
+        clear_chain(points, &mesh, vinfo, raw, &mut marks, counts.0 > 0);
         result?;
         // After the edges, so that a crossing or an overlap is named first.
         ring_ccw(points, raw, vinfo).ok_or(Error::RingDegenerate { ring: k as u32 })?;
@@ -412,68 +416,63 @@ pub fn run<const STACK: usize>(
     }
 
     observer.phase(Phase::Islets);
+    let vinfo: &[u32] = vinfo;
+    let mut spill = Bits(spill_words);
+    spill.clear_all();
     let mut ctx = Ctx {
         points,
+        input,
+        vinfo,
         mesh,
         marks,
-        table_len: 0,
+        table: &[],
     };
     let removed;
     let islet_triangles;
     let written;
     if options.domain == Domain::HoleSeeds {
-        let mut spill = spill_set(vinfo, &ctx.mesh);
         (removed, islet_triangles, written) = hole_seeds::<STACK>(
             &mut ctx,
             &mut spill,
-            input,
             options,
             constraint_edges > 0,
             &mut out,
             observer,
         )?;
     } else {
-        // Ring table: (inner half-edge, ring), sorted by half-edge.
+        // Flag the inner half of every ring edge; the table gets, per ring segment, the
+        // inner half-edge out of the segment's first vertex (in the inner halves'
+        // direction), and is sorted by half-edge.
         let mut len = 0usize;
         for k in 0..n_rings {
             let raw = input.rings.get(k).unwrap_or(&[]);
             let ccw =
                 ring_ccw(points, raw, vinfo).ok_or(Error::RingDegenerate { ring: k as u32 })?;
-            let mut overflow = false;
-            let start = len;
-            for_chain(points, &ctx.mesh, vinfo, raw, |mesh_he| {
-                if len >= pairs.len() {
-                    overflow = true;
-                    return;
+            let mut chain = Chain::new(raw, vinfo);
+            while let Some((h, first, last)) = chain.step(points, &ctx.mesh, vinfo, raw) {
+                let inner = if ccw { h } else { ctx.mesh.twin(h) };
+                ctx.mesh.set_flags(inner, INNER);
+                if (ccw && first) || (!ccw && last) {
+                    let Some(slot) = pairs.get_mut(len) else {
+                        return Err(Error::CapacityExceeded {
+                            what: "ring edge table",
+                        });
+                    };
+                    *slot = [inner, k as u32];
+                    len += 1;
                 }
-                pairs[len] = [mesh_he, k as u32];
-                len += 1;
-            });
-            if overflow {
-                return Err(Error::CapacityExceeded {
-                    what: "ring edge table",
-                });
-            }
-            // Flag the inner halves.
-            for p in &mut pairs[start..len] {
-                let h = if ccw { p[0] } else { ctx.mesh.twin(p[0]) };
-                p[0] = h;
-                ctx.mesh.set_flags(h, INNER);
             }
         }
         pairs[..len].sort_unstable();
-        ctx.table_len = len;
-        check_ring_crossings(&ctx, &pairs[..len], vinfo)?;
-        let (ring_words, _) = arenas.rings.split_at_mut(3 * n_rings);
-        let (depth, rest) = ring_words.split_at_mut(n_rings);
-        let (parent, order) = rest.split_at_mut(n_rings);
-        nesting(&ctx, input, vinfo, &pairs[..len], depth, parent, order)?;
+        ctx.table = &pairs[..len];
+        check_ring_crossings(&mut ctx)?;
+        let (ring_words, _) = arenas.rings.split_at_mut(RING_WORDS * n_rings);
+        let (depth, parent) = ring_words.split_at_mut(n_rings);
+        nesting(&ctx, depth, parent)?;
         let hull_is_domain = options.domain == Domain::ConvexHull || n_rings == 0;
-        let mut spill = spill_set(vinfo, &ctx.mesh);
         (removed, islet_triangles, written) = search::<STACK>(
             &mut ctx,
             &mut spill,
-            &pairs[..len],
             Depths {
                 depth,
                 parent,
@@ -576,29 +575,92 @@ fn extreme(points: &[[f64; 2]], raw: &[u32], vinfo: &[u32]) -> Option<(u32, u32,
     Some((best.1, nth((best.0 + m - 1) % m)?, nth((best.0 + 1) % m)?))
 }
 
-/// Calls `f` with every mesh half-edge along the ring's edges, in ring order.
-fn for_chain(points: &[[f64; 2]], mesh: &Mesh, vinfo: &[u32], raw: &[u32], mut f: impl FnMut(u32)) {
-    let mut it = Effective::new(raw, vinfo, true);
-    let Some((_, first)) = it.next() else { return };
-    let mut u = first;
-    for (_, v) in it.chain(core::iter::once((0, first))) {
-        let mut a = u;
-        while a != v {
-            let Some(h) = constrain::along(points, mesh, vinfo, a, v) else {
-                return;
-            };
-            f(h);
-            a = mesh.dst(h);
+/// Steps through the mesh half-edges along a ring's edges, in ring order, as
+/// `(half-edge, first piece of its segment, last piece of its segment)`: a segment split
+/// at points lying on it has several pieces. Holds no borrow, so the caller may flag
+/// half-edges between steps.
+struct Chain {
+    cursor: Cursor,
+    /// The ring's first vertex (the closing segment's end).
+    start: u32,
+    /// The current segment `from -> to`, and the vertex reached along it.
+    from: u32,
+    to: u32,
+    at: u32,
+    closed: bool,
+}
+
+impl Chain {
+    fn new(raw: &[u32], vinfo: &[u32]) -> Self {
+        Chain {
+            cursor: Cursor::new(raw, vinfo, true),
+            start: NONE,
+            from: NONE,
+            to: NONE,
+            at: NONE,
+            closed: false,
         }
-        u = v;
+    }
+
+    fn step(
+        &mut self,
+        points: &[[f64; 2]],
+        mesh: &Mesh,
+        vinfo: &[u32],
+        raw: &[u32],
+    ) -> Option<(u32, bool, bool)> {
+        while self.at == self.to {
+            let v = match self.cursor.step(raw, vinfo) {
+                Some((_, v)) => v,
+                None if !self.closed && self.start != NONE => {
+                    self.closed = true;
+                    self.start
+                }
+                None => return None,
+            };
+            if self.start == NONE {
+                self.start = v;
+                (self.from, self.at, self.to) = (v, v, v);
+                continue;
+            }
+            (self.from, self.at, self.to) = (self.to, self.to, v);
+        }
+        let h = constrain::along(points, mesh, vinfo, self.at, self.to)?;
+        let first = self.at == self.from;
+        self.at = mesh.dst(h);
+        Some((h, first, self.at == self.to))
     }
 }
 
-fn clear_chain(points: &[[f64; 2]], mesh: &Mesh, vinfo: &[u32], raw: &[u32], marks: &mut Bits) {
+/// Calls `f(half-edge, first, last)` for every mesh half-edge along the ring's edges, in
+/// ring order (see [`Chain`]).
+fn for_chain(
+    points: &[[f64; 2]],
+    mesh: &Mesh,
+    vinfo: &[u32],
+    raw: &[u32],
+    mut f: impl FnMut(u32, bool, bool),
+) {
+    let mut chain = Chain::new(raw, vinfo);
+    while let Some((h, first, last)) = chain.step(points, mesh, vinfo, raw) {
+        f(h, first, last);
+    }
+}
+
+fn clear_chain(
+    points: &[[f64; 2]],
+    mesh: &Mesh,
+    vinfo: &[u32],
+    raw: &[u32],
+    marks: &mut Bits,
+    split: bool,
+) {
     for (_, v) in Effective::new(raw, vinfo, true) {
         marks.clear(v);
     }
-    for_chain(points, mesh, vinfo, raw, |h| marks.clear(mesh.dst(h)));
+    if split {
+        for_chain(points, mesh, vinfo, raw, |h, _, _| marks.clear(mesh.dst(h)));
+    }
 }
 
 /// Names the segments of a failed insertion.
@@ -682,36 +744,47 @@ fn find_segment(
 
 /// Rings may touch at a vertex but not cross there: around every vertex where ring
 /// edges of two or more rings meet, the rings' edge pairs must nest like parentheses.
-fn check_ring_crossings(ctx: &Ctx, table: &[[u32; 2]], vinfo: &[u32]) -> Result<(), Error> {
-    let mesh = &ctx.mesh;
-    for entry in table {
-        // Visit each vertex once: from the table entry whose half-edge is its vertex's
-        // smallest ring half-edge out of it.
+fn check_ring_crossings(ctx: &mut Ctx) -> Result<(), Error> {
+    // Rings meet only at a vertex of one of them (two segments passing straight through
+    // the same point cross or overlap), and every ring vertex is the origin of a table
+    // entry. The vertex marks keep each vertex to one check.
+    ctx.marks.clear_all();
+    for entry in ctx.table {
         let h0 = entry[0];
+        let v = ctx.mesh.org(h0);
+        if ctx.marks.get(v) {
+            continue;
+        }
+        ctx.marks.set(v);
+        check_vertex(ctx, h0)?;
+    }
+    Ok(())
+}
+
+/// The crossing check around the origin of ring half-edge `h0`.
+fn check_vertex(ctx: &Ctx, h0: u32) -> Result<(), Error> {
+    let mesh = &ctx.mesh;
+    {
         let v = mesh.org(h0);
         let mut h = h0;
         let mut ring_edges = 0;
-        let mut smallest = true;
         loop {
             if mesh.is_ring(h) {
                 ring_edges += 1;
-                if mesh.is_inner(h) && h < h0 {
-                    smallest = false;
-                }
             }
             h = mesh.rot_ccw(h);
             if h == h0 {
                 break;
             }
         }
-        if ring_edges <= 2 || !smallest {
-            continue;
+        if ring_edges <= 2 {
+            return Ok(());
         }
         let mut stack: heapless::Vec<u32, 64> = heapless::Vec::new();
         let mut h = h0;
         loop {
             if mesh.is_ring(h) {
-                let r = ring_of(mesh, table, h);
+                let r = ring_of(ctx, h);
                 if stack.last() == Some(&r) {
                     stack.pop();
                 } else if stack.contains(&r) {
@@ -732,25 +805,59 @@ fn check_ring_crossings(ctx: &Ctx, table: &[[u32; 2]], vinfo: &[u32]) -> Result<
                 break;
             }
         }
-        let _ = vinfo;
     }
     Ok(())
 }
 
-/// The ring of a ring half-edge, from the sorted table.
-fn ring_of(mesh: &Mesh, table: &[[u32; 2]], h: u32) -> u32 {
-    let key = if mesh.is_inner(h) { h } else { mesh.twin(h) };
-    match table.binary_search_by_key(&key, |p| p[0]) {
-        Ok(i) => table[i][1],
-        Err(_) => NONE,
+/// The ring of ring half-edge `h`: the ring whose inside is on `h`'s side if `h` is an
+/// inner half, else on its twin's. The table holds the inner half-edge out of each
+/// segment's first vertex; a piece of a segment split at points lying on it is traced
+/// back along the segment's line, through the split points, to that half-edge. `NONE`
+/// if the mesh does not have the chain.
+fn ring_of(ctx: &Ctx, h: u32) -> u32 {
+    let mesh = &ctx.mesh;
+    let pt = |v: u32| ctx.points[v as usize];
+    let mut key = if mesh.is_inner(h) { h } else { mesh.twin(h) };
+    for _ in 0..mesh.triangles {
+        if let Ok(i) = ctx.table.binary_search_by_key(&key, |p| p[0]) {
+            return ctx.table[i][1];
+        }
+        // `key` runs x -> y from a split point x: the piece before it comes into x from
+        // the opposite direction along the same line. No other ring edge can lie there
+        // (it would overlap this segment).
+        let (x, y) = (mesh.org(key), mesh.dst(key));
+        let mut q = mesh.rot_ccw(key);
+        let before = loop {
+            if q == key {
+                return NONE;
+            }
+            let w = mesh.dst(q);
+            if w != GHOST
+                && mesh.is_constraint(q)
+                && orient(pt(y), pt(x), pt(w)) == Orientation::Collinear
+                && strictly_between(pt(y), pt(w), pt(x))
+            {
+                break mesh.twin(q);
+            }
+            q = mesh.rot_ccw(q);
+        };
+        if !mesh.is_inner(before) {
+            return NONE;
+        }
+        key = before;
     }
+    NONE
 }
 
+/// What phases 4 to 7 share.
 struct Ctx<'a, 'w> {
     points: &'a [[f64; 2]],
+    input: &'a Input<'a>,
+    vinfo: &'a [u32],
     mesh: Mesh<'w>,
     marks: Bits<'w>,
-    table_len: usize,
+    /// The ring table (see [`ring_of`]).
+    table: &'a [[u32; 2]],
 }
 
 /// Where the leftward walk from a ring ended.
@@ -761,22 +868,20 @@ enum Reach {
     Ring(u32, bool),
 }
 
-/// Computes each ring's depth and parent (see the module docs, phase 5).
-fn nesting(
-    ctx: &Ctx,
-    input: &Input,
-    vinfo: &[u32],
-    table: &[[u32; 2]],
-    depth: &mut [u32],
-    parent: &mut [u32],
-    order: &mut [u32],
-) -> Result<(), Error> {
+/// Flag of a `parent` word in [`nesting`] before it is resolved: the walk met the ring in
+/// the low bits from its inside.
+const INSIDE: u32 = 1 << 31;
+
+/// Computes each ring's depth and parent (see the module docs, phase 5), in the two words
+/// per ring it returns them in.
+fn nesting(ctx: &Ctx, depth: &mut [u32], parent: &mut [u32]) -> Result<(), Error> {
     let points = ctx.points;
     let n_rings = depth.len();
+    // The walks: `parent[k]` = the ring met (with INSIDE), or NONE for the hull.
     for k in 0..n_rings {
-        let raw = input.rings.get(k).unwrap_or(&[]);
+        let raw = ctx.input.rings.get(k).unwrap_or(&[]);
         let (v, a, b) =
-            extreme(points, raw, vinfo).ok_or(Error::RingDegenerate { ring: k as u32 })?;
+            extreme(points, raw, ctx.vinfo).ok_or(Error::RingDegenerate { ring: k as u32 })?;
         // The counter-clockwise-most of the two neighbours.
         let w = if orient(points[v as usize], points[a as usize], points[b as usize])
             == Orientation::Ccw
@@ -785,67 +890,86 @@ fn nesting(
         } else {
             a
         };
-        depth[k] = v | NOT_DONE;
-        parent[k] = w;
-        order[k] = k as u32;
-    }
-    order.sort_unstable_by(|&i, &j| {
-        let (vi, vj) = (depth[i as usize] & !NOT_DONE, depth[j as usize] & !NOT_DONE);
-        let (pi, pj) = (points[vi as usize], points[vj as usize]);
-        if lex_less(pi, pj) {
-            core::cmp::Ordering::Less
-        } else if lex_less(pj, pi) {
-            core::cmp::Ordering::Greater
-        } else {
-            // Same extreme vertex: the ring whose first edge is further counter-clockwise
-            // comes first.
-            let (wi, wj) = (parent[i as usize], parent[j as usize]);
-            match orient(pi, points[wi as usize], points[wj as usize]) {
-                Orientation::Ccw => core::cmp::Ordering::Greater,
-                Orientation::Cw => core::cmp::Ordering::Less,
-                Orientation::Collinear => i.cmp(&j),
-            }
-        }
-    });
-    for &k in order.iter() {
-        let k = k as usize;
-        let v = depth[k] & !NOT_DONE;
-        let w = parent[k];
-        let h0 =
-            constrain::along(points, &ctx.mesh, vinfo, v, w).ok_or(Error::CapacityExceeded {
+        let h0 = constrain::along(points, &ctx.mesh, ctx.vinfo, v, w).ok_or(
+            Error::CapacityExceeded {
                 what: "ring chain lost",
-            })?;
-        let reach = walk_left(ctx, table, v, h0);
-        let (d, p) = match reach {
-            Reach::Outside => (0, NONE),
-            Reach::Ring(j, inside) => {
-                if j == NONE {
-                    return Err(Error::CapacityExceeded {
-                        what: "ring nesting: ring edge missing from the table",
-                    });
-                }
-                let dj = depth[j as usize];
-                if dj & NOT_DONE != 0 {
-                    return Err(Error::CapacityExceeded {
-                        what: "ring nesting order",
-                    });
-                }
-                if inside {
-                    (dj + 1, j)
-                } else {
-                    (dj, parent[j as usize])
-                }
+            },
+        )?;
+        parent[k] = match walk_left(ctx, v, h0) {
+            Reach::Outside => NONE,
+            Reach::Ring(NONE, _) => {
+                return Err(Error::CapacityExceeded {
+                    what: "ring nesting: ring edge missing from the table",
+                })
             }
+            Reach::Ring(j, _) if j as usize >= n_rings || j as usize == k => {
+                return Err(Error::CapacityExceeded {
+                    what: "ring nesting order",
+                })
+            }
+            Reach::Ring(j, inside) => j | if inside { INSIDE } else { 0 },
         };
-        depth[k] = d;
-        parent[k] = p;
+        depth[k] = NOT_DONE;
+    }
+    // Resolve: a ring met from the inside is the parent, one met from the outside is a
+    // sibling. The ring met has a smaller extreme vertex, so following the links always
+    // ends; the path down is kept by reversing the links (no stack), then resolved on
+    // the way back.
+    let resolve = |depth: &[u32], parent: &[u32], link: u32| -> (u32, u32) {
+        if link == NONE {
+            return (0, NONE);
+        }
+        let j = (link & !INSIDE) as usize;
+        if link & INSIDE != 0 {
+            (depth[j] + 1, j as u32)
+        } else {
+            (depth[j], parent[j])
+        }
+    };
+    let cycle = Error::CapacityExceeded {
+        what: "ring nesting order",
+    };
+    for k in 0..n_rings {
+        if depth[k] & NOT_DONE == 0 {
+            continue;
+        }
+        let (mut u, mut back) = (k as u32, NONE);
+        let mut steps = 0usize;
+        loop {
+            let link = parent[u as usize];
+            let j = link & !INSIDE;
+            if link == NONE || depth[j as usize] & NOT_DONE == 0 {
+                break;
+            }
+            steps += 1;
+            if steps > n_rings || j as usize >= n_rings {
+                return Err(cycle);
+            }
+            parent[u as usize] = back | (link & INSIDE);
+            (back, u) = (u, j);
+        }
+        let mut link = parent[u as usize];
+        loop {
+            let (d, p) = resolve(depth, parent, link);
+            if d & NOT_DONE != 0 {
+                return Err(cycle);
+            }
+            depth[u as usize] = d;
+            parent[u as usize] = p;
+            if back == NONE {
+                break;
+            }
+            let reversed = parent[back as usize];
+            link = u | (reversed & INSIDE);
+            (u, back) = (back, reversed & !INSIDE);
+        }
     }
     Ok(())
 }
 
 /// The walk of phase 5 from ring vertex `v`, starting on the left of `h0` (the ring's
 /// counter-clockwise-most edge at `v`, whose left side is outside the ring).
-fn walk_left(ctx: &Ctx, table: &[[u32; 2]], v: u32, h0: u32) -> Reach {
+fn walk_left(ctx: &Ctx, v: u32, h0: u32) -> Reach {
     let mesh = &ctx.mesh;
     let pv = ctx.points[v as usize];
     // Above the ray y = v.y + eps * (v.x - x), for infinitesimal eps > 0.
@@ -853,7 +977,7 @@ fn walk_left(ctx: &Ctx, table: &[[u32; 2]], v: u32, h0: u32) -> Reach {
         let p = ctx.points[q as usize];
         p[1] > pv[1] || (p[1] == pv[1] && p[0] > pv[0])
     };
-    let hit = |h: u32| Reach::Ring(ring_of(mesh, table, h), mesh.is_inner(h));
+    let hit = |h: u32| Reach::Ring(ring_of(ctx, h), mesh.is_inner(h));
     // Rotate around v through the triangles outside the ring.
     let mut h = h0;
     let mut cur;
@@ -958,15 +1082,6 @@ fn flood<const STACK: usize>(
     }
 }
 
-/// The islet search's spill set, one bit per triangle, in `vinfo`: its last reader is
-/// the nesting phase, and its `n` words hold 32n bits for at most `2n` triangles.
-fn spill_set<'v>(vinfo: &'v mut [u32], mesh: &Mesh) -> Bits<'v> {
-    let words = (mesh.triangles as usize).div_ceil(32).min(vinfo.len());
-    let mut spill = Bits(&mut vinfo[..words]);
-    spill.clear_all();
-    spill
-}
-
 /// Writes triangle `t` as output number `i`.
 fn emit(mesh: &Mesh, out: &mut Output, i: usize, t: u32, face: Face) {
     let b = 3 * t;
@@ -1032,7 +1147,6 @@ struct Depths<'a> {
 fn search<const STACK: usize>(
     ctx: &mut Ctx,
     spill: &mut Bits,
-    table: &[[u32; 2]],
     rings: Depths,
     options: &Options,
     out: &mut Output,
@@ -1065,11 +1179,16 @@ fn search<const STACK: usize>(
     let stop = |m: &Mesh, e: u32| m.is_ring(e);
     let mut removed = 0usize;
     let mut islets = 0usize;
+    let chains = Chains {
+        points: ctx.points,
+        input: ctx.input,
+        vinfo: ctx.vinfo,
+    };
     let Ctx { mesh, marks, .. } = ctx;
     marks.clear_all();
     let ghosts = mark_ghosts(mesh, marks);
     // Pass 1: the removed faces.
-    for_each_seed(mesh, table, &face_of, exterior, |seed, face| {
+    chains.for_each_seed(mesh, &face_of, exterior, |seed, face| {
         if face.removed(keep) {
             let c = flood::<STACK>(mesh, marks, spill, seed, stop, |_, _| {});
             removed += c;
@@ -1084,7 +1203,7 @@ fn search<const STACK: usize>(
     let mut written = 0usize;
     let full = keep || out.depths.is_some();
     if full {
-        for_each_seed(mesh, table, &face_of, exterior, |seed, face| {
+        chains.for_each_seed(mesh, &face_of, exterior, |seed, face| {
             if !face.removed(keep) {
                 let c = flood::<STACK>(mesh, marks, spill, seed, stop, |m, t| {
                     emit(m, out, written, t, face);
@@ -1115,39 +1234,55 @@ fn search<const STACK: usize>(
     Ok((removed, islets, written))
 }
 
-/// Calls `f(seed triangle, face)` for both sides of every ring edge, then for every real
-/// triangle on the hull behind a non-ring edge (the exterior face).
-fn for_each_seed(
-    mesh: &Mesh,
-    table: &[[u32; 2]],
-    face_of: &dyn Fn(u32, bool) -> Face,
-    exterior: Face,
-    mut f: impl FnMut(u32, Face),
-) {
-    for entry in table {
-        let (h, ring) = (entry[0], entry[1]);
-        f(tri(h), face_of(ring, true));
-        f(tri(mesh.twin(h)), face_of(ring, false));
-    }
-    for_each_hull_edge(mesh, |e| {
-        if !mesh.is_ring(e) {
-            f(tri(mesh.twin(e)), exterior);
+/// What tracing the rings' chains needs besides the mesh.
+#[derive(Clone, Copy)]
+struct Chains<'a> {
+    points: &'a [[f64; 2]],
+    input: &'a Input<'a>,
+    vinfo: &'a [u32],
+}
+
+impl Chains<'_> {
+    /// Calls `f(seed triangle, face)` for both sides of every ring edge (every piece of
+    /// every segment: a face may touch its rings only at pieces between split points),
+    /// then for every real triangle on the hull behind a non-ring edge (the exterior face).
+    fn for_each_seed(
+        &self,
+        mesh: &Mesh,
+        face_of: &dyn Fn(u32, bool) -> Face,
+        exterior: Face,
+        mut f: impl FnMut(u32, Face),
+    ) {
+        for k in 0..self.input.rings.len() {
+            let raw = self.input.rings.get(k).unwrap_or(&[]);
+            // Phase 4 refused flat rings.
+            let ccw = ring_ccw(self.points, raw, self.vinfo).unwrap_or(true);
+            let (inside, outside) = (face_of(k as u32, true), face_of(k as u32, false));
+            for_chain(self.points, mesh, self.vinfo, raw, |h, _, _| {
+                let inner = if ccw { h } else { mesh.twin(h) };
+                f(tri(inner), inside);
+                f(tri(mesh.twin(inner)), outside);
+            });
         }
-    });
+        for_each_hull_edge(mesh, |e| {
+            if !mesh.is_ring(e) {
+                f(tri(mesh.twin(e)), exterior);
+            }
+        });
+    }
 }
 
 /// Phase 6 for [`Domain::HoleSeeds`].
 fn hole_seeds<const STACK: usize>(
     ctx: &mut Ctx,
     spill: &mut Bits,
-    input: &Input,
     options: &Options,
     any_constraint: bool,
     out: &mut Output,
     observer: &mut dyn Observer,
 ) -> Result<(usize, usize, usize), Error> {
     let keep = options.keep_islets;
-    let points = ctx.points;
+    let (points, input) = (ctx.points, ctx.input);
     let Ctx { mesh, marks, .. } = ctx;
     marks.clear_all();
     let ghosts = mark_ghosts(mesh, marks);

@@ -67,6 +67,14 @@ impl<'w> Mesh<'w> {
         Mesh { he, triangles: 0 }
     }
 
+    /// Entry `k` of the insertion order of `n` points, kept in the arena's last `n` words
+    /// (see `delaunay::sort_order`) until the triangles fill them.
+    #[inline(always)]
+    pub fn order(&self, n: usize, k: usize) -> u32 {
+        let w = 2 * self.he.len() - n + k;
+        self.he[w / 2][w % 2]
+    }
+
     /// Origin vertex of `e`.
     #[inline(always)]
     pub fn org(&self, e: u32) -> u32 {

@@ -8,13 +8,14 @@
 //!
 //! | arena | words | use |
 //! | --- | --- | --- |
-//! | `half_edges` | `2 * 6n` | per half-edge: its origin vertex, and its twin with 2 flag bits on top |
+//! | `half_edges` | `2 * 6n` | per half-edge: its origin vertex, and its twin with 2 flag bits on top; before the triangulation, the spatial sort, whose insertion order then waits in the arena's last `n` words |
 //! | `vinfo` | `n` | per point: one outgoing half-edge, or its duplicate's representative |
-//! | `scratch` | `2(n + s + 8)` | the spatial sort keys, then each segment's cavity, then the ring edge table |
-//! | `marks` | `2n / 32` | one bit per triangle for the islet search |
-//! | `rings` | `3(s / 3 + 1)` | per ring: depth, parent, order |
+//! | `scratch` | `2(max(n, s) + 8)` | each segment's cavity, then the ring table (one pair per ring segment) |
+//! | `marks` | `2 (2n / 32)` | one bit per point while embedding; in the islet search, one per triangle, and the search's spill set |
+//! | `rings` | `2(s / 3 + 1)` | per ring: depth, parent |
 //!
-//! That is `60.25` bytes per point plus `12` bytes per polyline vertex.
+//! That is `52.5` bytes per point plus `8 max(n, s) + 2.67 s` bytes: `60.5` bytes per
+//! point for scattered points, `63.2` when every point is a ring vertex (`s = n`).
 
 use crate::Error;
 
@@ -22,9 +23,13 @@ use crate::Error;
 /// (the top 2 bits of `twin` hold the constraint flags).
 pub const MAX_POINTS: usize = (1 << 30) / 6 - 1;
 
-/// Extra scratch pairs beyond `n + s`: a segment's cavity holds one pair per crossed edge
-/// plus 3, and crosses fewer edges than there are points when its boundary is simple.
+/// Extra scratch pairs beyond `max(n, s)`: a segment's cavity holds one pair per crossed
+/// edge plus 3, and crosses fewer edges than there are points when its boundary is
+/// simple; the ring table holds one pair per effective ring segment, at most `s`.
 const SCRATCH_SLACK: usize = 8;
+
+/// Words per ring slot: depth and parent.
+pub(crate) const RING_WORDS: usize = 2;
 
 /// Bytes of workspace needed for `n_points` points and `n_segments` polyline vertex
 /// entries (`Input::segment_entries`). Exact: [`crate::triangulate_into`] uses all of it.
@@ -69,15 +74,15 @@ impl Layout {
         let nv = n_points.max(3);
         let half_edges = 6 * nv;
         let scratch = n_points
-            .checked_add(n_segments)
-            .and_then(|x| x.checked_add(SCRATCH_SLACK))
+            .max(n_segments)
+            .checked_add(SCRATCH_SLACK)
             .and_then(|x| x.checked_mul(2))
             .ok_or(too_many)?;
-        let marks = (2 * nv).div_ceil(32);
+        let marks = 2 * (2 * nv).div_ceil(32);
         let ring_slots = n_segments / 3 + 1;
         let total = (2 * half_edges + n_points + marks)
             .checked_add(scratch)
-            .and_then(|x| x.checked_add(3 * ring_slots))
+            .and_then(|x| x.checked_add(RING_WORDS * ring_slots))
             .ok_or(too_many)?;
         if total > (isize::MAX as usize) / 4 {
             return Err(too_many);
@@ -114,7 +119,7 @@ impl Layout {
         let (vinfo, rest) = rest.split_at_mut(self.n);
         let (scratch, rest) = rest.split_at_mut(self.scratch);
         let (marks, rest) = rest.split_at_mut(self.marks);
-        let (rings, _) = rest.split_at_mut(3 * self.ring_slots);
+        let (rings, _) = rest.split_at_mut(RING_WORDS * self.ring_slots);
         Ok(Arenas {
             half_edges,
             vinfo,
@@ -131,9 +136,12 @@ mod tests {
 
     #[test]
     fn bytes_per_point_stay_under_64() {
+        // Scattered points, and every point a ring vertex (s = n, as in GSHHG).
         let n = 1_000_000;
-        let bytes = workspace_size(n, 0).unwrap();
-        assert!(bytes as f64 / n as f64 <= 64.0, "{bytes}");
+        for s in [0, n / 100, n] {
+            let bytes = workspace_size(n, s).unwrap();
+            assert!(bytes as f64 / n as f64 <= 64.0, "s = {s}: {bytes}");
+        }
     }
 
     #[test]

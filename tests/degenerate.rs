@@ -119,6 +119,91 @@ fn islands_in_lakes_in_islands_any_depth() {
     assert!((area - expect).abs() < 1e-9, "{area} vs {expect}");
 }
 
+/// Every triangle's depth and region in keep mode agree with the containment oracle.
+fn assert_regions_match_the_oracle(c: &Case, m: &islets::Mesh) {
+    for (i, t) in m.triangles.iter().enumerate() {
+        let (count, inner) = containment(c, centroid(&c.points, t));
+        assert_eq!(m.depths[i] as usize, count - 1, "{t:?}");
+        let expect = if (count - 1) % 2 == 1 {
+            inner.unwrap() as u32 + 1
+        } else {
+            0
+        };
+        assert_eq!(m.regions[i], expect, "{t:?}");
+    }
+}
+
+#[test]
+fn pinwheel_pocket_bounded_only_by_split_pieces() {
+    // Three lakes around a triangular pocket P1 P2 P3 of land. Each side of the pocket is
+    // the end of a lake's segment that passes through the next lake's corner (a
+    // T-junction, so the segment is split there): the pocket touches its rings only at
+    // pieces between a split point and a corner. In the mirror image every ring's inner
+    // halves run the other way along the pocket, from the split point to the corner.
+    for mirror in [false, true] {
+        let f = |p: [f64; 2]| if mirror { [30.0 - p[0], p[1]] } else { p };
+        let mut c = Case::default();
+        let outer = square(&mut c, -5.0, -5.0, 35.0, 35.0);
+        let p1 = c.add(f([10.0, 10.0]));
+        let p2 = c.add(f([20.0, 10.0]));
+        let p3 = c.add(f([15.0, 18.0]));
+        let ring = |c: &mut Case, from: [f64; 2], to: u32, rest: &[[f64; 2]]| {
+            let mut r = vec![c.add(f(from)), to];
+            r.extend(rest.iter().map(|&q| c.add(f(q))));
+            r
+        };
+        // Lake B: its segment (0,10) -> P2 passes through P1, a corner of lake A.
+        let b = ring(&mut c, [0.0, 10.0], p2, &[[18.0, 4.0], [0.0, 4.0]]);
+        // Lake C: (25,2) -> P3 passes through P2.
+        let cc = ring(&mut c, [25.0, 2.0], p3, &[[22.0, 20.0], [30.0, 6.0]]);
+        // Lake A: (20,26) -> P1 passes through P3.
+        let a = ring(&mut c, [20.0, 26.0], p1, &[[4.0, 14.0], [12.0, 28.0]]);
+        let pocket = c.add(f([15.0, 13.0]));
+        c.rings = vec![outer, a, b, cc];
+        let m = run(&c, keep()).unwrap();
+        assert_eq!(m.summary.splits, 3);
+        assert_regions_match_the_oracle(&c, &m);
+        let d = run(&c, Options::default()).unwrap();
+        let in_pocket = d.triangles.iter().filter(|t| t.contains(&pocket)).count();
+        assert_eq!(in_pocket, 3, "the pocket stays land (mirror: {mirror})");
+    }
+}
+
+#[test]
+fn nesting_resolves_rings_listed_in_any_order() {
+    // A row of 300 sibling lakes listed right to left (each ring's leftward walk meets
+    // the next one in the list), and 40 nested squares listed innermost first.
+    let mut c = Case::default();
+    let mut rings = vec![square(&mut c, -10.0, -10.0, 3010.0, 100.0)];
+    for i in (0..300).rev() {
+        let x = 10.0 * i as f64;
+        rings.push(vec![
+            c.add([x, 40.0]),
+            c.add([x + 5.0, 38.0]),
+            c.add([x + 6.0, 44.0]),
+            c.add([x + 1.0, 46.0]),
+        ]);
+    }
+    let mut nest = Vec::new();
+    for d in 0..40 {
+        let lo = 1000.0 + d as f64 * 1.0;
+        let hi = 1090.0 - d as f64 * 1.0;
+        nest.push(square(
+            &mut c,
+            lo,
+            50.0 + d as f64,
+            hi,
+            99.0 - d as f64 * 0.2,
+        ));
+    }
+    nest.reverse();
+    rings.extend(nest);
+    c.rings = rings;
+    let m = run(&c, keep()).unwrap();
+    assert_regions_match_the_oracle(&c, &m);
+    assert_eq!(m.depths.iter().max(), Some(&40));
+}
+
 #[test]
 fn islet_touching_the_boundary_at_a_vertex() {
     let mut c = Case::default();
