@@ -297,6 +297,11 @@ pub fn run<const STACK: usize>(
     if n_rings > layout.ring_slots {
         return Err(Error::CapacityExceeded { what: "ring slots" });
     }
+    if n_rings >= NONE as usize {
+        return Err(Error::CapacityExceeded {
+            what: "rings (at most 2^30 - 2)",
+        });
+    }
 
     observer.phase(Phase::Delaunay);
     delaunay::sort_order(points, arenas.half_edges);
@@ -458,7 +463,8 @@ pub fn run<const STACK: usize>(
                             what: "ring edge table",
                         });
                     };
-                    *slot = [inner, k as u32];
+                    let split = if first && last { 0 } else { SPLIT };
+                    *slot = [inner, k as u32 | split];
                     len += 1;
                 }
             }
@@ -820,7 +826,7 @@ fn ring_of(ctx: &Ctx, h: u32) -> u32 {
     let mut key = if mesh.is_inner(h) { h } else { mesh.twin(h) };
     for _ in 0..mesh.triangles {
         if let Ok(i) = ctx.table.binary_search_by_key(&key, |p| p[0]) {
-            return ctx.table[i][1];
+            return ctx.table[i][1] & !SPLIT;
         }
         // `key` runs x -> y from a split point x: the piece before it comes into x from
         // the opposite direction along the same line. No other ring edge can lie there
@@ -867,6 +873,9 @@ enum Reach {
     /// Met ring `ring`, from its inside (`true`) or outside.
     Ring(u32, bool),
 }
+
+/// Flag of a ring table entry's ring word: points on the segment split it into pieces.
+const SPLIT: u32 = 1 << 31;
 
 /// Flag of a `parent` word in [`nesting`] before it is resolved: the walk met the ring in
 /// the low bits from its inside.
@@ -1179,16 +1188,23 @@ fn search<const STACK: usize>(
     let stop = |m: &Mesh, e: u32| m.is_ring(e);
     let mut removed = 0usize;
     let mut islets = 0usize;
-    let chains = Chains {
-        points: ctx.points,
-        input: ctx.input,
-        vinfo: ctx.vinfo,
+    let Ctx {
+        points,
+        mesh,
+        marks,
+        table,
+        ..
+    } = ctx;
+    let seeds = Seeds {
+        points,
+        table,
+        face_of: &face_of,
+        exterior,
     };
-    let Ctx { mesh, marks, .. } = ctx;
     marks.clear_all();
     let ghosts = mark_ghosts(mesh, marks);
     // Pass 1: the removed faces.
-    chains.for_each_seed(mesh, &face_of, exterior, |seed, face| {
+    seeds.for_each(mesh, |seed, face| {
         if face.removed(keep) {
             let c = flood::<STACK>(mesh, marks, spill, seed, stop, |_, _| {});
             removed += c;
@@ -1203,7 +1219,7 @@ fn search<const STACK: usize>(
     let mut written = 0usize;
     let full = keep || out.depths.is_some();
     if full {
-        chains.for_each_seed(mesh, &face_of, exterior, |seed, face| {
+        seeds.for_each(mesh, |seed, face| {
             if !face.removed(keep) {
                 let c = flood::<STACK>(mesh, marks, spill, seed, stop, |m, t| {
                     emit(m, out, written, t, face);
@@ -1234,42 +1250,66 @@ fn search<const STACK: usize>(
     Ok((removed, islets, written))
 }
 
-/// What tracing the rings' chains needs besides the mesh.
-#[derive(Clone, Copy)]
-struct Chains<'a> {
+/// Where the islet search starts: both sides of every ring edge, then the exterior.
+struct Seeds<'a> {
     points: &'a [[f64; 2]],
-    input: &'a Input<'a>,
-    vinfo: &'a [u32],
+    table: &'a [[u32; 2]],
+    face_of: &'a dyn Fn(u32, bool) -> Face,
+    exterior: Face,
 }
 
-impl Chains<'_> {
-    /// Calls `f(seed triangle, face)` for both sides of every ring edge (every piece of
-    /// every segment: a face may touch its rings only at pieces between split points),
-    /// then for every real triangle on the hull behind a non-ring edge (the exterior face).
-    fn for_each_seed(
-        &self,
-        mesh: &Mesh,
-        face_of: &dyn Fn(u32, bool) -> Face,
-        exterior: Face,
-        mut f: impl FnMut(u32, Face),
-    ) {
-        for k in 0..self.input.rings.len() {
-            let raw = self.input.rings.get(k).unwrap_or(&[]);
-            // Phase 4 refused flat rings.
-            let ccw = ring_ccw(self.points, raw, self.vinfo).unwrap_or(true);
-            let (inside, outside) = (face_of(k as u32, true), face_of(k as u32, false));
-            for_chain(self.points, mesh, self.vinfo, raw, |h, _, _| {
-                let inner = if ccw { h } else { mesh.twin(h) };
-                f(tri(inner), inside);
-                f(tri(mesh.twin(inner)), outside);
-            });
+impl Seeds<'_> {
+    /// Calls `f(seed triangle, face)` for both sides of every piece of every ring segment
+    /// (a face may touch its rings only at pieces between split points), then for every
+    /// real triangle on the hull behind a non-ring edge (the exterior face).
+    fn for_each(&self, mesh: &Mesh, mut f: impl FnMut(u32, Face)) {
+        for entry in self.table {
+            let ring = entry[1] & !SPLIT;
+            let (inside, outside) = ((self.face_of)(ring, true), (self.face_of)(ring, false));
+            let mut h = entry[0];
+            let mut guard = 0;
+            loop {
+                f(tri(h), inside);
+                f(tri(mesh.twin(h)), outside);
+                if entry[1] & SPLIT == 0 || guard > mesh.triangles {
+                    break;
+                }
+                guard += 1;
+                match next_piece(self.points, mesh, h) {
+                    Some(q) if self.table.binary_search_by_key(&q, |p| p[0]).is_err() => h = q,
+                    _ => break,
+                }
+            }
         }
         for_each_hull_edge(mesh, |e| {
             if !mesh.is_ring(e) {
-                f(tri(mesh.twin(e)), exterior);
+                f(tri(mesh.twin(e)), self.exterior);
             }
         });
     }
+}
+
+/// The inner ring half-edge that continues inner half-edge `h` (x -> y) straight on from
+/// `y`, if any: the next piece of a split segment, or the first piece of a collinear next
+/// segment (no other ring edge can lie there: it would overlap).
+fn next_piece(points: &[[f64; 2]], mesh: &Mesh, h: u32) -> Option<u32> {
+    let pt = |v: u32| points[v as usize];
+    let (x, y) = (mesh.org(h), mesh.dst(h));
+    let start = mesh.twin(h); // y -> x
+    let mut q = mesh.rot_ccw(start);
+    while q != start {
+        let w = mesh.dst(q);
+        if w != GHOST
+            && mesh.is_constraint(q)
+            && mesh.is_inner(q)
+            && orient(pt(x), pt(y), pt(w)) == Orientation::Collinear
+            && strictly_between(pt(x), pt(w), pt(y))
+        {
+            return Some(q);
+        }
+        q = mesh.rot_ccw(q);
+    }
+    None
 }
 
 /// Phase 6 for [`Domain::HoleSeeds`].
