@@ -305,21 +305,22 @@ def memory_table(rows, peers):
 
 def table1_table(rows):
     head = ["scattered points", "islets", "V", "T (land)", "islet triangles",
-            "CDT ms (to Phase::Islets)", "islet search ms (Islets→Done)", "centroid PIP ms",
-            "centroid / search", "islets total ms", "CDT + centroid ms", "same islet triangles"]
+            "CDT ms (to Phase::Islets)", "islet search ms (Islets→Output)", "centroid PIP ms",
+            "centroid / search", "search + output ms (Islets→Done)", "islets total ms", "CDT + centroid ms",
+            "same islet triangles"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         m = r["meta"]
         if "error" in r:
             lines.append(f"| {m['n']} | {m['k']} | — | — | — | {r['error']} |" + " — |" * 6)
             continue
-        s, c, cdt = r["islets_to_done_ms"], r["centroid_ms"], r.get("cdt_ms")
+        s, c, cdt = r["search_ms"], r["centroid_ms"], r.get("cdt_ms")
         agree = "yes" if r["islet_triangles"] == r["centroid_islet_triangles"] else \
             f"NO ({r['islet_triangles']} vs {r['centroid_islet_triangles']})"
         lines.append("| " + " | ".join([
             str(m["n"]), str(m["k"]), str(r["points"]), str(r["triangles"]), str(r["islet_triangles"]),
             fmt_ms(cdt), fmt_ms(s), fmt_ms(c), fmt_ratio(c / s) if s else "—",
-            fmt_ms(r["total_ms"]), fmt_ms(cdt + c) if cdt is not None else "—", agree]) + " |")
+            fmt_ms(r["islets_to_done_ms"]), fmt_ms(r["total_ms"]), fmt_ms(cdt + c) if cdt is not None else "—", agree]) + " |")
     return lines
 
 
@@ -435,11 +436,11 @@ def write_report(path, args, info, started, elapsed, matrix, t1):
         L.append("The paper (Wei & Liu 2010) times its islet search against the \"triangle center of gravity\" "
                  "method on 2 to 5 islets (2.5 vs 4.5 ms ... 5.3 vs 8 ms). Here, on the `rand_nN_kK` inputs:")
         L.append("")
-        L.append("- *islet search*: from the start of `Phase::Islets` to `Phase::Done` in "
-                 "`islets::triangulate_observed` with `Domain::Nesting` (islets removed). This span holds the ring "
-                 "table, the ring checks, the nesting, the search, and writing every output triangle. The core "
-                 "does not report a separate `Phase::Output` yet, so at 2 to 5 islets this O(T) output write "
-                 "costs more than the search does.")
+        L.append("- *islet search*: from the start of `Phase::Islets` to the start of `Phase::Output` in "
+                 "`islets::triangulate_observed` with `Domain::Nesting` (islets removed): the ring table, the "
+                 "ring checks, the nesting and the flood of the removed faces. *search + output* runs on to "
+                 "`Phase::Done` and adds writing every kept triangle (one O(T) pass that the centroid "
+                 "method, which only classifies, does not do).")
         L.append("- *CDT*: from `Phase::Validate` to `Phase::Islets` in the same call: the triangulation and its "
                  "constraints, before any classification. It is the input both methods need.")
         L.append("- *centroid PIP*: the baseline. It runs over every triangle of the full triangulation of the "
@@ -471,6 +472,8 @@ def main():
     ap.add_argument("--no-table1", action="store_true")
     ap.add_argument("--out", default="", help="report path (default benches/RESULTS.md, or RESULTS-quick.md)")
     ap.add_argument("--command", default="python3 benches/bench.py " + " ".join(sys.argv[1:]))
+    ap.add_argument("--report-from", default="",
+                    help="rewrite the report from a saved target/results-*.json without running anything")
     args = ap.parse_args()
     args.timeout = args.timeout or (20 if args.quick else 300)
     args.peers = [p for p in args.peers.split(",") if p]
@@ -479,6 +482,13 @@ def main():
         if p not in PEERS:
             ap.error(f"unknown peer {p}")
     out = args.out or os.path.join(HERE, "RESULTS-quick.md" if args.quick else "RESULTS.md")
+    if args.report_from:
+        saved = json.load(open(args.report_from))
+        args.command = saved["command"]
+        write_report(out, args, saved["info"], saved["started"], saved["elapsed"], saved["matrix"],
+                     saved["table1"])
+        print(open(out).read())
+        return
     started = datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
     t0 = time.monotonic()
     specs = [s for s in matrix_specs(args.quick) if args.only in s.name]
@@ -495,7 +505,8 @@ def main():
     info = machine_info()
     raw = os.path.join(TARGET, f"results-{'quick' if args.quick else 'full'}.json")
     with open(raw, "w") as f:
-        json.dump({"info": info, "matrix": matrix, "table1": t1}, f, indent=1)
+        json.dump({"info": info, "command": args.command, "started": started, "elapsed": elapsed,
+                   "matrix": matrix, "table1": t1}, f, indent=1)
     write_report(out, args, info, started, elapsed, matrix, t1)
     print(open(out).read())
     # A wrong count is a failure of the run, not just a number in the table.
