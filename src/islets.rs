@@ -638,21 +638,6 @@ impl Chain {
     }
 }
 
-/// Calls `f(half-edge, first, last)` for every mesh half-edge along the ring's edges, in
-/// ring order (see [`Chain`]).
-fn for_chain(
-    points: &[[f64; 2]],
-    mesh: &Mesh,
-    vinfo: &[u32],
-    raw: &[u32],
-    mut f: impl FnMut(u32, bool, bool),
-) {
-    let mut chain = Chain::new(raw, vinfo);
-    while let Some((h, first, last)) = chain.step(points, mesh, vinfo, raw) {
-        f(h, first, last);
-    }
-}
-
 fn clear_chain(
     points: &[[f64; 2]],
     mesh: &Mesh,
@@ -665,7 +650,10 @@ fn clear_chain(
         marks.clear(v);
     }
     if split {
-        for_chain(points, mesh, vinfo, raw, |h, _, _| marks.clear(mesh.dst(h)));
+        let mut chain = Chain::new(raw, vinfo);
+        while let Some((h, _, _)) = chain.step(points, mesh, vinfo, raw) {
+            marks.clear(mesh.dst(h));
+        }
     }
 }
 
@@ -770,46 +758,44 @@ fn check_ring_crossings(ctx: &mut Ctx) -> Result<(), Error> {
 /// The crossing check around the origin of ring half-edge `h0`.
 fn check_vertex(ctx: &Ctx, h0: u32) -> Result<(), Error> {
     let mesh = &ctx.mesh;
-    {
-        let v = mesh.org(h0);
-        let mut h = h0;
-        let mut ring_edges = 0;
-        loop {
-            if mesh.is_ring(h) {
-                ring_edges += 1;
-            }
-            h = mesh.rot_ccw(h);
-            if h == h0 {
-                break;
+    let v = mesh.org(h0);
+    let mut h = h0;
+    let mut ring_edges = 0;
+    loop {
+        if mesh.is_ring(h) {
+            ring_edges += 1;
+        }
+        h = mesh.rot_ccw(h);
+        if h == h0 {
+            break;
+        }
+    }
+    if ring_edges <= 2 {
+        return Ok(());
+    }
+    let mut stack: heapless::Vec<u32, 64> = heapless::Vec::new();
+    let mut h = h0;
+    loop {
+        if mesh.is_ring(h) {
+            let r = ring_of(ctx, h);
+            if stack.last() == Some(&r) {
+                stack.pop();
+            } else if stack.contains(&r) {
+                let other = *stack.last().unwrap_or(&r);
+                return Err(Error::RingsCross {
+                    first: other.min(r),
+                    second: other.max(r),
+                    point: v,
+                });
+            } else if stack.push(r).is_err() {
+                return Err(Error::CapacityExceeded {
+                    what: "more than 64 rings meet at one point",
+                });
             }
         }
-        if ring_edges <= 2 {
-            return Ok(());
-        }
-        let mut stack: heapless::Vec<u32, 64> = heapless::Vec::new();
-        let mut h = h0;
-        loop {
-            if mesh.is_ring(h) {
-                let r = ring_of(ctx, h);
-                if stack.last() == Some(&r) {
-                    stack.pop();
-                } else if stack.contains(&r) {
-                    let other = *stack.last().unwrap_or(&r);
-                    return Err(Error::RingsCross {
-                        first: other.min(r),
-                        second: other.max(r),
-                        point: v,
-                    });
-                } else if stack.push(r).is_err() {
-                    return Err(Error::CapacityExceeded {
-                        what: "more than 64 rings meet at one point",
-                    });
-                }
-            }
-            h = mesh.rot_ccw(h);
-            if h == h0 {
-                break;
-            }
+        h = mesh.rot_ccw(h);
+        if h == h0 {
+            break;
         }
     }
     Ok(())
