@@ -50,7 +50,7 @@ pub fn orient(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Orientation {
     let right = (a[1] - cc[1]) * (b[0] - cc[0]);
     let det = left - right;
     let sum = (left + right).abs();
-    let d = if det.abs() > CCW_BOUND * sum {
+    let d = if det.abs() > CCW_BOUND * sum || (sum < EXACT && small_integers(&[a, b, cc])) {
         det
     } else if let Some(sign) = orient_small_integers(a, b, cc) {
         sign
@@ -83,7 +83,7 @@ pub fn in_circle(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> bool {
     let permanent = (bc.abs() + cb.abs()) * alift
         + (ca.abs() + ac.abs()) * blift
         + (ab.abs() + ba.abs()) * clift;
-    if det.abs() > ICC_BOUND * permanent {
+    if det.abs() > ICC_BOUND * permanent || (permanent < EXACT && small_integers(&[a, b, cc, d])) {
         return det > 0.0;
     }
     if let Some(sign) = in_circle_small_integers(a, b, cc, d) {
@@ -91,6 +91,12 @@ pub fn in_circle(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> bool {
     }
     robust::incircle(c(a), c(b), c(cc), c(d)) > 0.0
 }
+
+/// Integers below this are exact in `f64`. With [`small_integers`] every difference,
+/// product and sum of a determinant is an integer no larger than its permanent, so a
+/// permanent below this makes the float determinant exact: the lattice's cocircular cells
+/// are decided without the `i128` path.
+const EXACT: f64 = (1u64 << 53) as f64;
 
 /// Below this magnitude an integral coordinate's differences are exact integers under
 /// 2^30, so the determinants below fit in `i128` without overflow.
@@ -229,6 +235,18 @@ mod tests {
             let ic = robust::incircle(c(p[0]), c(p[1]), c(p[2]), c(p[3]));
             if let Some(x) = in_circle_small_integers(p[0], p[1], p[2], p[3]) {
                 assert_eq!(x, ic.signum() * f64::from(ic != 0.0), "{p:?}");
+            }
+            // The public tests, whichever path decides (float, exact float, i128, robust).
+            let want = if o > 0.0 {
+                Orientation::Ccw
+            } else if o < 0.0 {
+                Orientation::Cw
+            } else {
+                Orientation::Collinear
+            };
+            assert_eq!(orient(p[0], p[1], p[2]), want, "{p:?}");
+            if want == Orientation::Ccw {
+                assert_eq!(in_circle(p[0], p[1], p[2], p[3]), ic > 0.0, "{p:?}");
             }
         }
         assert!(orient_small_integers([0.5, 0.0], [1.0, 1.0], [2.0, 2.0]).is_none());
