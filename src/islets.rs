@@ -253,7 +253,7 @@ pub fn run<const STACK: usize>(
     input: &Input<'_>,
     options: &Options,
     workspace: &mut [u32],
-    mut out: Output<'_>,
+    mut out: Sink<'_>,
     observer: &mut dyn Observer,
 ) -> Result<Summary, Error> {
     const {
@@ -1077,6 +1077,62 @@ fn flood<const STACK: usize>(
     }
 }
 
+/// Where the kept triangles go.
+pub enum Sink<'o> {
+    /// The caller's arrays.
+    Arrays(Output<'o>),
+    /// Packed at the front of the workspace, over the half-edge arena (which starts it),
+    /// by the last pass of delete mode: triangle `i` in words `3i .. 3i + 3`. Only for
+    /// delete mode without regions or depths, where the kept triangles are written in
+    /// arena order, so triangle `t` is read before its words are overwritten (see
+    /// [`Mesh::pack`]).
+    Packed,
+}
+
+impl<'o> Sink<'o> {
+    fn arrays(&mut self) -> Result<&mut Output<'o>, Error> {
+        match self {
+            Sink::Arrays(o) => Ok(o),
+            Sink::Packed => Err(Error::CapacityExceeded {
+                what: "packed output in keep mode (internal)",
+            }),
+        }
+    }
+
+    fn wants_faces(&self) -> bool {
+        matches!(self, Sink::Arrays(o) if o.depths.is_some() || o.regions.is_some())
+    }
+}
+
+/// The last pass of delete mode: every unmarked triangle, as land, in arena order from
+/// output number `written`. Returns the new count.
+fn write_land(mesh: &mut Mesh, marks: &Bits, out: &mut Sink, mut written: usize) -> usize {
+    let land = Face {
+        depth: 0,
+        region: 0,
+    };
+    match out {
+        Sink::Arrays(o) => {
+            for t in 0..mesh.triangles {
+                if !marks.get(t) {
+                    emit(mesh, o, written, t, land);
+                    written += 1;
+                }
+            }
+        }
+        Sink::Packed => {
+            debug_assert_eq!(written, 0);
+            for t in 0..mesh.triangles {
+                if !marks.get(t) {
+                    mesh.pack(written, t);
+                    written += 1;
+                }
+            }
+        }
+    }
+    written
+}
+
 /// Writes triangle `t` as output number `i`.
 fn emit(mesh: &Mesh, out: &mut Output, i: usize, t: u32, face: Face) {
     let b = 3 * t;
@@ -1089,7 +1145,11 @@ fn emit(mesh: &Mesh, out: &mut Output, i: usize, t: u32, face: Face) {
     }
 }
 
-fn check_room(out: &Output, needed: usize) -> Result<(), Error> {
+fn check_room(out: &Sink, needed: usize) -> Result<(), Error> {
+    // Packed: the arena holds 12 words per point, the output at most 6.
+    let Sink::Arrays(out) = out else {
+        return Ok(());
+    };
     let mut got = out.triangles.len();
     if let Some(r) = out.regions.as_deref() {
         got = got.min(r.len());
@@ -1144,7 +1204,7 @@ fn search<const STACK: usize>(
     spill: &mut Bits,
     rings: Depths,
     options: &Options,
-    out: &mut Output,
+    out: &mut Sink,
     observer: &mut dyn Observer,
 ) -> Result<(usize, usize, usize), Error> {
     let Depths {
@@ -1203,8 +1263,8 @@ fn search<const STACK: usize>(
     check_room(out, kept)?;
     observer.phase(Phase::Output);
     let mut written = 0usize;
-    let full = keep || out.depths.is_some();
-    if full {
+    if keep || out.wants_faces() {
+        let out = out.arrays()?;
         seeds.for_each(mesh, |seed, face| {
             if !face.removed(keep) {
                 let c = flood::<STACK>(mesh, marks, spill, seed, stop, |m, t| {
@@ -1217,16 +1277,7 @@ fn search<const STACK: usize>(
             }
         });
     } else {
-        let land = Face {
-            depth: 0,
-            region: 0,
-        };
-        for t in 0..mesh.triangles {
-            if !marks.get(t) {
-                emit(mesh, out, written, t, land);
-                written += 1;
-            }
-        }
+        written = write_land(mesh, marks, out, written);
     }
     if written != kept {
         return Err(Error::CapacityExceeded {
@@ -1304,7 +1355,7 @@ fn hole_seeds<const STACK: usize>(
     spill: &mut Bits,
     options: &Options,
     any_constraint: bool,
-    out: &mut Output,
+    out: &mut Sink,
     observer: &mut dyn Observer,
 ) -> Result<(usize, usize, usize), Error> {
     let keep = options.keep_islets;
@@ -1346,6 +1397,7 @@ fn hole_seeds<const STACK: usize>(
     observer.phase(Phase::Output);
     let mut written = 0;
     if keep {
+        let out = out.arrays()?;
         for (k, s) in seeds.iter().enumerate() {
             let e = delaunay::locate_point(points, mesh, start, *s);
             let face = Face {
@@ -1358,17 +1410,7 @@ fn hole_seeds<const STACK: usize>(
             });
         }
     }
-    let land = Face {
-        depth: 0,
-        region: 0,
-    };
-    for t in 0..mesh.triangles {
-        if !marks.get(t) {
-            emit(mesh, out, written, t, land);
-            written += 1;
-        }
-    }
-    let _ = NONE;
+    written = write_land(mesh, marks, out, written);
     Ok((removed, islets, written))
 }
 

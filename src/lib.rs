@@ -272,7 +272,13 @@ pub fn triangulate_into(
     out: Output<'_>,
     observer: &mut dyn Observer,
 ) -> Result<Summary, Error> {
-    islets::run::<{ islets::DEFAULT_STACK }>(input, options, workspace, out, observer)
+    islets::run::<{ islets::DEFAULT_STACK }>(
+        input,
+        options,
+        workspace,
+        islets::Sink::Arrays(out),
+        observer,
+    )
 }
 
 /// As [`triangulate_into`], with an islet search stack of `STACK` entries. The result is
@@ -284,7 +290,13 @@ pub fn triangulate_into_with_stack<const STACK: usize>(
     out: Output<'_>,
     observer: &mut dyn Observer,
 ) -> Result<Summary, Error> {
-    islets::run::<STACK>(input, options, workspace, out, observer)
+    islets::run::<STACK>(
+        input,
+        options,
+        workspace,
+        islets::Sink::Arrays(out),
+        observer,
+    )
 }
 
 /// A triangulation owned in `Vec`s.
@@ -353,17 +365,43 @@ fn triangulate_vec<const STACK: usize>(
         });
     }
     let words = workspace_words(n, input.segment_entries())?;
+    if !with_regions {
+        // The triangles are packed over the half-edge arena at the front of the
+        // workspace, which then becomes the result: no second buffer.
+        let mut workspace = vec![[0u32; 3]; words.div_ceil(3)];
+        let summary = islets::run::<STACK>(
+            input,
+            options,
+            &mut workspace.as_flattened_mut()[..words],
+            islets::Sink::Packed,
+            observer,
+        )?;
+        workspace.truncate(summary.triangles);
+        workspace.shrink_to_fit();
+        return Ok(Mesh {
+            triangles: workspace,
+            regions: vec![],
+            depths: vec![],
+            summary,
+        });
+    }
     let mut workspace = vec![0u32; words];
     let cap = max_triangles(n);
     let mut triangles = vec![[0u32; 3]; cap];
-    let mut regions = vec![0u32; if with_regions { cap } else { 0 }];
-    let mut depths = vec![0u32; if with_regions { cap } else { 0 }];
+    let mut regions = vec![0u32; cap];
+    let mut depths = vec![0u32; cap];
     let out = Output {
         triangles: &mut triangles,
-        regions: with_regions.then_some(&mut regions[..]),
-        depths: with_regions.then_some(&mut depths[..]),
+        regions: Some(&mut regions[..]),
+        depths: Some(&mut depths[..]),
     };
-    let summary = islets::run::<STACK>(input, options, &mut workspace, out, observer)?;
+    let summary = islets::run::<STACK>(
+        input,
+        options,
+        &mut workspace,
+        islets::Sink::Arrays(out),
+        observer,
+    )?;
     triangles.truncate(summary.triangles);
     regions.truncate(summary.triangles);
     depths.truncate(summary.triangles);

@@ -75,6 +75,18 @@ impl<'w> Mesh<'w> {
         self.he[w / 2][w % 2]
     }
 
+    /// Writes triangle `t`'s vertices as output triangle `i <= t` into words
+    /// `3i .. 3i + 3` of the arena. Triangle `t` lives in words `6t .. 6t + 6` and is read
+    /// first; the words written lie below `6t` when `t >= 1`, so a pass in arena order
+    /// overwrites only triangles it has read.
+    pub fn pack(&mut self, i: usize, t: u32) {
+        let b = 3 * t;
+        let tri = [self.org(b), self.org(b + 1), self.org(b + 2)];
+        debug_assert!(i <= t as usize);
+        let words = self.he.as_flattened_mut();
+        words[3 * i..3 * i + 3].copy_from_slice(&tri);
+    }
+
     /// Origin vertex of `e`.
     #[inline(always)]
     pub fn org(&self, e: u32) -> u32 {
