@@ -44,18 +44,16 @@ const ICC_BOUND: f64 = (10.0 + 96.0 * EPSILON) * EPSILON;
 ///
 /// The float determinant decides when it is farther from zero than its error bound (the
 /// first, inlined stage of Shewchuk's adaptive test); otherwise `robust` decides exactly.
-#[inline]
+#[inline(always)]
 pub fn orient(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Orientation {
     let left = (a[0] - cc[0]) * (b[1] - cc[1]);
     let right = (a[1] - cc[1]) * (b[0] - cc[0]);
     let det = left - right;
     let sum = (left + right).abs();
-    let d = if det.abs() > CCW_BOUND * sum || (sum < EXACT && small_integers(&[a, b, cc])) {
+    let d = if det.abs() > CCW_BOUND * sum {
         det
-    } else if let Some(sign) = orient_small_integers(a, b, cc) {
-        sign
     } else {
-        robust::orient2d(c(a), c(b), c(cc))
+        orient_slow(a, b, cc, det, sum)
     };
     if d > 0.0 {
         Orientation::Ccw
@@ -66,9 +64,22 @@ pub fn orient(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Orientation {
     }
 }
 
+/// [`orient`] when the float filter cannot decide: exact in floats for small integers
+/// with a small permanent, else in `i128`, else by `robust`.
+#[inline(never)]
+fn orient_slow(a: [f64; 2], b: [f64; 2], cc: [f64; 2], det: f64, sum: f64) -> f64 {
+    if sum < EXACT && small_integers(&[a, b, cc]) {
+        det
+    } else if let Some(sign) = orient_small_integers(a, b, cc) {
+        sign
+    } else {
+        robust::orient2d(c(a), c(b), c(cc))
+    }
+}
+
 /// True when `d` is strictly inside the circumcircle of the counter-clockwise triangle
 /// `a, b, c` (exact; cocircular points are not inside).
-#[inline]
+#[inline(always)]
 pub fn in_circle(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> bool {
     let (adx, ady) = (a[0] - d[0], a[1] - d[1]);
     let (bdx, bdy) = (b[0] - d[0], b[1] - d[1]);
@@ -83,7 +94,23 @@ pub fn in_circle(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> bool {
     let permanent = (bc.abs() + cb.abs()) * alift
         + (ca.abs() + ac.abs()) * blift
         + (ab.abs() + ba.abs()) * clift;
-    if det.abs() > ICC_BOUND * permanent || (permanent < EXACT && small_integers(&[a, b, cc, d])) {
+    if det.abs() > ICC_BOUND * permanent {
+        return det > 0.0;
+    }
+    in_circle_slow(a, b, cc, d, det, permanent)
+}
+
+/// [`in_circle`] when the float filter cannot decide (see [`orient_slow`]).
+#[inline(never)]
+fn in_circle_slow(
+    a: [f64; 2],
+    b: [f64; 2],
+    cc: [f64; 2],
+    d: [f64; 2],
+    det: f64,
+    permanent: f64,
+) -> bool {
+    if permanent < EXACT && small_integers(&[a, b, cc, d]) {
         return det > 0.0;
     }
     if let Some(sign) = in_circle_small_integers(a, b, cc, d) {
