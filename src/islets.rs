@@ -739,18 +739,22 @@ fn find_segment(
 /// Rings may touch at a vertex but not cross there: around every vertex where ring
 /// edges of two or more rings meet, the rings' edge pairs must nest like parentheses.
 fn check_ring_crossings(ctx: &mut Ctx) -> Result<(), Error> {
-    // Rings meet only at a vertex of one of them (two segments passing straight through
-    // the same point cross or overlap), and every ring vertex is the origin of a table
-    // entry. The vertex marks keep each vertex to one check.
+    // A vertex has more than two ring edges only where two rings pass it: a vertex of two
+    // rings is the origin of two table entries (one per ring), and a vertex inside a
+    // segment is a point that split it. Every other ring vertex has exactly two. The
+    // vertex marks count the origins.
     ctx.marks.clear_all();
     for entry in ctx.table {
         let h0 = entry[0];
         let v = ctx.mesh.org(h0);
         if ctx.marks.get(v) {
-            continue;
+            check_vertex(ctx, h0)?;
+        } else {
+            ctx.marks.set(v);
         }
-        ctx.marks.set(v);
-        check_vertex(ctx, h0)?;
+        for q in Pieces::after(ctx.points, &ctx.mesh, ctx.table, *entry) {
+            check_vertex(ctx, q)?;
+        }
     }
     Ok(())
 }
@@ -1303,19 +1307,10 @@ impl Seeds<'_> {
         for entry in self.table {
             let ring = entry[1] & !SPLIT;
             let (inside, outside) = ((self.face_of)(ring, true), (self.face_of)(ring, false));
-            let mut h = entry[0];
-            let mut guard = 0;
-            loop {
+            let pieces = Pieces::after(self.points, mesh, self.table, *entry);
+            for h in core::iter::once(entry[0]).chain(pieces) {
                 f(tri(h), inside);
                 f(tri(mesh.twin(h)), outside);
-                if entry[1] & SPLIT == 0 || guard > mesh.triangles {
-                    break;
-                }
-                guard += 1;
-                match next_piece(self.points, mesh, h) {
-                    Some(q) if self.table.binary_search_by_key(&q, |p| p[0]).is_err() => h = q,
-                    _ => break,
-                }
             }
         }
         for_each_hull_edge(mesh, |e| {
@@ -1323,6 +1318,53 @@ impl Seeds<'_> {
                 f(tri(mesh.twin(e)), self.exterior);
             }
         });
+    }
+}
+
+/// The pieces of a ring table entry's segment after the first (the entry's half-edge), in
+/// the inner halves' direction: through the points that split it, up to the next table
+/// entry or a turn. None unless the entry is flagged [`SPLIT`].
+struct Pieces<'a, 'w> {
+    points: &'a [[f64; 2]],
+    mesh: &'a Mesh<'w>,
+    table: &'a [[u32; 2]],
+    at: u32,
+    left: u32,
+}
+
+impl<'a, 'w> Pieces<'a, 'w> {
+    fn after(
+        points: &'a [[f64; 2]],
+        mesh: &'a Mesh<'w>,
+        table: &'a [[u32; 2]],
+        entry: [u32; 2],
+    ) -> Self {
+        let left = if entry[1] & SPLIT != 0 {
+            mesh.triangles
+        } else {
+            0
+        };
+        Pieces {
+            points,
+            mesh,
+            table,
+            at: entry[0],
+            left,
+        }
+    }
+}
+
+impl Iterator for Pieces<'_, '_> {
+    type Item = u32;
+    fn next(&mut self) -> Option<u32> {
+        self.left = self.left.checked_sub(1)?;
+        let q = next_piece(self.points, self.mesh, self.at)?;
+        if self.table.binary_search_by_key(&q, |p| p[0]).is_ok() {
+            self.left = 0;
+            return None;
+        }
+        self.at = q;
+        Some(q)
     }
 }
 

@@ -483,6 +483,24 @@ fn rings_crossing_at_shared_vertices_are_refused() {
 }
 
 #[test]
+fn rings_crossing_at_points_on_both_segments_are_refused() {
+    // Two overlapping squares whose edges cross exactly at two scattered points, vertices
+    // of neither ring: both segments are split there, and no edge crosses another.
+    let mut c = Case::default();
+    let outer = square(&mut c, -20.0, -20.0, 30.0, 30.0);
+    let p = c.add([10.0, 5.0]);
+    let q = c.add([5.0, 0.0]);
+    let a = square(&mut c, 0.0, 0.0, 10.0, 10.0);
+    let b = square(&mut c, 5.0, -5.0, 15.0, 5.0);
+    c.rings = vec![outer, a, b];
+    let e = err(&c);
+    assert!(
+        matches!(e, Error::RingsCross { point, .. } if point == p || point == q),
+        "{e:?}"
+    );
+}
+
+#[test]
 fn polyline_arrays_are_checked() {
     let pts = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
     let idx = [0u32, 1, 2];
