@@ -936,16 +936,19 @@ fn nesting(ctx: &Ctx, depth: &mut [u32], parent: &mut [u32]) -> Result<(), Error
         let mut steps = 0usize;
         loop {
             let link = parent[u as usize];
-            let j = link & !INSIDE;
-            if link == NONE || depth[j as usize] & NOT_DONE == 0 {
+            if link == NONE {
                 break;
             }
+            let j = (link & !INSIDE) as usize;
             steps += 1;
-            if steps > n_rings || j as usize >= n_rings {
+            if j >= n_rings || steps > n_rings {
                 return Err(cycle);
             }
+            if depth[j] & NOT_DONE == 0 {
+                break;
+            }
             parent[u as usize] = back | (link & INSIDE);
-            (back, u) = (u, j);
+            (back, u) = (u, j as u32);
         }
         let mut link = parent[u as usize];
         loop {
