@@ -105,6 +105,117 @@ fn nested_case(seed: u64) -> Case {
     c
 }
 
+/// Lakes touching one another: squares on a checkerboard sharing corners (by index or by
+/// equal coordinates), triangles whose apex touches a lake's edge from outside and islands
+/// whose apex touches it from inside (T-junctions: the lake's segment is split there),
+/// random orientations, and scattered points, some exactly on the lakes' edges.
+fn touching_case(seed: u64) -> Case {
+    let mut rng = Rng(seed);
+    let mut c = Case::default();
+    let cells = 3 + rng.below(4) as usize;
+    let (cell, margin) = (100.0, 50.0);
+    let side = cells as f64 * cell + 2.0 * margin;
+    c.ring(&[[0.0, 0.0], [side, 0.0], [side, side], [0.0, side]]);
+    let mut corner = std::collections::HashMap::new();
+    let mut lakes = std::collections::HashSet::new();
+    let ring = |c: &mut Case, rng: &mut common::Rng, mut r: Vec<u32>| {
+        if rng.below(2) == 0 {
+            r.reverse();
+        }
+        c.rings.push(r);
+    };
+    for i in 0..cells {
+        for j in 0..cells {
+            let (x0, y0) = (margin + i as f64 * cell, margin + j as f64 * cell);
+            if (i + j) % 2 == 0 && rng.below(4) != 0 {
+                lakes.insert((i, j));
+                let mut r = Vec::new();
+                for (di, dj) in [(0, 0), (1, 0), (1, 1), (0, 1)] {
+                    let key = (i + di, j + dj);
+                    let p = [x0 + di as f64 * cell, y0 + dj as f64 * cell];
+                    let v = match corner.get(&key) {
+                        Some(&v) if rng.below(2) == 0 => v,
+                        _ => {
+                            let v = c.add(p);
+                            corner.insert(key, v);
+                            v
+                        }
+                    };
+                    r.push(v);
+                }
+                ring(&mut c, &mut rng, r);
+                if rng.below(2) == 0 {
+                    // An island touching the lake's bottom edge from inside.
+                    let r = vec![
+                        c.add([x0 + 50.0, y0]),
+                        c.add([x0 + 70.0, y0 + 60.0]),
+                        c.add([x0 + 30.0, y0 + 60.0]),
+                    ];
+                    ring(&mut c, &mut rng, r);
+                }
+            } else if (i + j) % 2 == 1 && i > 0 && lakes.contains(&(i - 1, j)) && rng.below(2) == 0
+            {
+                // A lake touching its left neighbour's right edge from outside.
+                let r = vec![
+                    c.add([x0, y0 + 50.0]),
+                    c.add([x0 + 60.0, y0 + 20.0]),
+                    c.add([x0 + 60.0, y0 + 80.0]),
+                ];
+                ring(&mut c, &mut rng, r);
+            }
+        }
+    }
+    let m = 20 + rng.below(300) as usize;
+    for _ in 0..m {
+        let p = match rng.below(3) {
+            0 => [(rng.f() * side).round(), (rng.f() * side).round()],
+            1 => {
+                // On a lake's vertical edge.
+                let i = rng.below(cells as u64 + 1) as f64;
+                [
+                    margin + i * cell,
+                    (margin + rng.f() * cells as f64 * cell).round(),
+                ]
+            }
+            _ => [rng.f() * side, rng.f() * side],
+        };
+        c.add(p);
+    }
+    c
+}
+
+/// Checks the depth and region of every triangle in keep mode, and that delete mode keeps
+/// exactly the even-depth ones, against the centroid oracle (no area check: a ring's first
+/// vertex may lie on another ring here).
+fn verify_regions(c: &Case) -> Result<(), TestCaseError> {
+    let sets = c.sets();
+    let inp = input(c, &sets);
+    let del = Options::default();
+    let keep = Options {
+        domain: Domain::Nesting,
+        keep_islets: true,
+    };
+    let md = triangulate(&inp, &del).map_err(|e| TestCaseError::fail(format!("{e}")))?;
+    check(&inp, &del, &md.triangles).map_err(|v| TestCaseError::fail(format!("{v:?}")))?;
+    let mk = triangulate(&inp, &keep).map_err(|e| TestCaseError::fail(format!("{e}")))?;
+    check(&inp, &keep, &mk.triangles).map_err(|v| TestCaseError::fail(format!("{v:?}")))?;
+    let mut even = 0;
+    for (i, t) in mk.triangles.iter().enumerate() {
+        let (count, inner) = containment(c, centroid(&c.points, t));
+        let depth = count as i64 - 1;
+        prop_assert_eq!(mk.depths[i] as i64, depth, "depth of {:?}", t);
+        let region = if depth % 2 == 1 {
+            inner.map_or(0, |r| r as u32 + 1)
+        } else {
+            0
+        };
+        prop_assert_eq!(mk.regions[i], region, "region of {:?}", t);
+        even += usize::from(depth % 2 == 0);
+    }
+    prop_assert_eq!(md.triangles.len(), even);
+    Ok(())
+}
+
 /// Checks a delete-mode and a keep-mode run of `c` against the centroid oracle.
 fn verify(c: &Case, domain: Domain) -> Result<(), TestCaseError> {
     let sets = c.sets();
@@ -178,6 +289,30 @@ fn verify(c: &Case, domain: Domain) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// The touching generator does make T-junctions, shared corners and corners given twice.
+#[test]
+fn touching_case_has_splits_shared_and_equal_corners() {
+    let (mut splits, mut duplicates, mut shared) = (0, 0, 0);
+    for seed in 0..40 {
+        let c = touching_case(seed);
+        let sets = c.sets();
+        let m = triangulate(&input(&c, &sets), &Options::default()).unwrap();
+        splits += m.summary.splits;
+        duplicates += m.summary.duplicates;
+        let mut seen = std::collections::HashMap::new();
+        for r in &c.rings {
+            for &v in r {
+                *seen.entry(v).or_insert(0) += 1;
+            }
+        }
+        shared += seen.values().filter(|&&k| k > 1).count();
+    }
+    assert!(
+        splits > 40 && duplicates > 10 && shared > 10,
+        "{splits} {duplicates} {shared}"
+    );
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(96))]
 
@@ -185,6 +320,12 @@ proptest! {
     fn nested_rings_match_the_centroid_oracle(seed in any::<u64>()) {
         let c = nested_case(seed);
         verify(&c, Domain::Nesting)?;
+    }
+
+    #[test]
+    fn touching_rings_match_the_centroid_oracle(seed in any::<u64>()) {
+        let c = touching_case(seed);
+        verify_regions(&c)?;
     }
 
     #[test]
