@@ -24,7 +24,6 @@ INPUTS = os.path.join(TARGET, "inputs")
 BIN = os.path.join(TARGET, "release", "islets-bench")
 CGAL = os.path.join(TARGET, "cgal_cdt")
 VENV_PY = os.path.join(HERE, "venv", "bin", "python")
-GSHHG = "/work/shared/data/gshhg_basemap"
 GSHHG_FILES = ["baltic_islands_l", "australia_l", "africa_l", "world_c", "north_america_l"]
 SEED = 1
 # Bump when a generator changes, so cached inputs are rebuilt.
@@ -45,10 +44,10 @@ def log(*a):
     print(*a, file=sys.stderr, flush=True)
 
 
-def shared_dir():
-    """shared/ sits beside the repository; fall back to /work/shared."""
-    cand = os.path.join(os.path.dirname(ROOT), "shared", "data", "gshhg_basemap")
-    return cand if os.path.isdir(cand) else GSHHG
+def gshhg_dir():
+    """The corpus' GSHHG folder: $ISLETS_DATA/gshhg_basemap, else tests/data/gshhg_basemap."""
+    data = os.environ.get("ISLETS_DATA") or os.path.join(ROOT, "tests", "data")
+    return os.path.join(data, "gshhg_basemap")
 
 
 class Spec:
@@ -70,7 +69,7 @@ def random_spec(n, k, group="matrix"):
 def matrix_specs(quick):
     sizes = [10_000, 100_000] if quick else [10_000, 100_000, 1_000_000, 4_000_000]
     specs = [random_spec(n, k) for n in sizes for k in (10, 1_000, 10_000)]
-    g = shared_dir()
+    g = gshhg_dir()
     for f in GSHHG_FILES:
         p = os.path.join(g, f + ".poly")
         if os.path.exists(p):
@@ -327,7 +326,7 @@ def table1_table(rows):
 def run_notes(rows, peers):
     notes = []
     try:
-        manifest = json.load(open(os.path.join(shared_dir(), "manifest.json")))
+        manifest = json.load(open(os.path.join(gshhg_dir(), "manifest.json")))
     except (OSError, ValueError):
         manifest = {}
     checked = []
@@ -401,7 +400,7 @@ def write_report(path, args, info, started, elapsed, matrix, t1):
              "1e4 points and 10 000 islets the islet vertices (~120 000) outnumber the scattered points; the islets "
              "shrink with the grid, so the cell stays valid and is not skipped. Scattered points fall inside islets "
              "too (they are triangulated and then removed with the islet).")
-    L.append("- `gshhg_*`: `shared/data/gshhg_basemap/*.poly` (land, lakes, islands in lakes), rings rebuilt from "
+    L.append("- `gshhg_*`: `tests/data/gshhg_basemap/*.poly` (land, lakes, islands in lakes), rings rebuilt from "
              "the segment chains; Triangle also gets the file's hole seeds.")
     L.append("- `lake_nN`: N scattered points in the same square with one big lake (a wobbly circle of radius "
              "0.35 side, 1 024 vertices) holding an island (radius 0.12 side, 256 vertices): the lake's face is "

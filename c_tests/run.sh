@@ -4,11 +4,11 @@
 # out-of-memory test, the README example (checked against README.md), and the CGAL
 # cross-check.
 # Needs: cargo, gcc, g++, valgrind, CGAL 5.5 headers (see c_tests/apt-packages.txt).
-# Usage: c_tests/run.sh [DATA_DIR]   (default /work/shared/data)
+# Usage: c_tests/run.sh [DATA_DIR]   (default $ISLETS_DATA, else tests/data)
 # Exits non-zero if anything fails; every step runs even after an earlier failure.
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-data="${1:-${ISLETS_DATA:-/work/shared/data}}"
+data="${1:-${ISLETS_DATA:-$root/tests/data}}"
 build="$root/c_tests/build"
 mkdir -p "$build"
 cd "$root"

@@ -138,7 +138,7 @@ pub fn lattice(m: usize) -> BenchInput {
 }
 
 /// Reads a Triangle `.poly` file whose segments are listed ring by ring (marker = ring
-/// id), as in `shared/data/*/poly`. Each ring is rebuilt from its chain of segments.
+/// id), as in `tests/data/*/poly`. Each ring is rebuilt from its chain of segments.
 pub fn from_poly(text: &str) -> Result<BenchInput, String> {
     let mut lines = text
         .lines()

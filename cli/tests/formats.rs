@@ -1,4 +1,4 @@
-//! Part B: every input format (shared/data files converted here to GeoJSON, WKT and XYZ)
+//! Part B: every input format (corpus files converted here to GeoJSON, WKT and XYZ)
 //! gives the same mesh as the original; every output format read back agrees with the
 //! triangle count; bad files give one `error: FILE:LINE:` line.
 

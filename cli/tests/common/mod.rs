@@ -6,12 +6,16 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// `shared/data`, next to the repository. Its absence fails the test.
+/// The test corpus: `$ISLETS_DATA` when set, else the repository's `tests/data`. Its
+/// absence fails the test.
 pub fn data_dir() -> PathBuf {
-    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data"));
+    let dir = match std::env::var_os("ISLETS_DATA") {
+        Some(d) if !d.is_empty() => PathBuf::from(d),
+        _ => Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data"),
+    };
     assert!(
-        dir.is_dir(),
-        "the shared data folder {} is missing: these tests need it",
+        dir.join("README.md").is_file(),
+        "the test corpus {} is missing (tests/data, or $ISLETS_DATA): these tests need it",
         dir.display()
     );
     dir.canonicalize().expect("data dir")
