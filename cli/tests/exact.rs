@@ -60,7 +60,7 @@ fn point_sets() -> Vec<(&'static str, Vec<[f64; 3]>)> {
 
 /// How a number is written: 17 significant digits, or Rust's shortest round-trip form.
 fn num(x: f64, i: usize) -> String {
-    if i % 2 == 0 {
+    if i.is_multiple_of(2) {
         format!("{x:.16e}")
     } else {
         format!("{x}")
