@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Builds libislets in release, checks the header is fresh, then builds and runs every C
-# test: the API tests under ASan/UBSan and under valgrind, the no-malloc test, the
-# out-of-memory test, the README example (checked against README.md), and the CGAL
-# cross-check.
-# Needs: cargo, gcc, g++, valgrind, CGAL 5.5 headers (see c_tests/apt-packages.txt).
+# Builds libislets in release, checks the header is fresh and the ABI matches its
+# snapshot, then builds and runs every C test: the API tests under ASan/UBSan and under
+# valgrind, the no-malloc test, the out-of-memory test, the README example (checked
+# against README.md), the CGAL cross-check, and the install test (cargo-c into a
+# temporary prefix, a downstream program through pkg-config and CMake).
+# Needs: cargo, cargo-c, gcc, g++, valgrind, cmake, pkg-config, python3, CGAL 5.5 headers
+# (see c_tests/apt-packages.txt; .ci/run installs all of them).
 # Usage: c_tests/run.sh [DATA_DIR]   (default $ISLETS_DATA, else tests/data)
 # Exits non-zero if anything fails; every step runs even after an earlier failure.
 set -uo pipefail
@@ -27,6 +29,23 @@ native="-lgcc_s -lutil -lrt -lpthread -lm -ldl -lc"
 
 step "header is fresh"
 "$root/c_tests/check_header.sh"; record header $?
+
+step "ABI matches c_tests/abi.txt"
+python3 "$root/c_tests/abi_check.py"; record abi $?
+
+step "ABI check catches a break (a status renumbered, a field added, under one SONAME)"
+rc=0
+for edit in 's/ISLETS_PANIC = 900/ISLETS_PANIC = 905/' \
+    's/^    uint32_t keep_islets;/    uint32_t keep_islets;\n    uint32_t fill;/'; do
+    sed "$edit" "$root/include/islets.h" > "$build/abi_broken.h"
+    if ISLETS_ABI_HEADER="$build/abi_broken.h" python3 "$root/c_tests/abi_check.py" |
+        grep -q "broke under the same SONAME"; then
+        echo "caught: $edit"
+    else
+        echo "not caught: $edit"; rc=1
+    fi
+done
+record abi_break_caught $rc
 
 CFLAGS="-std=c99 -Wall -Wextra -Werror -pedantic -I$root/include"
 
@@ -95,6 +114,9 @@ g++ -std=c++17 -O2 -Wall -Wextra -Werror -I"$root/include" "$root/c_tests/cgal_c
     "$lib/libislets.a" -lgmp -lmpfr $native -o "$build/cgal_check" &&
     "$build/cgal_check" $data
 record cgal_check $?
+
+step "install: cargo cinstall, then pkg-config (shared, --static) and CMake downstream builds"
+bash "$root/c_tests/install.sh"; record install $?
 
 echo
 if [ ${#failures[@]} -eq 0 ]; then
