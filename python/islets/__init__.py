@@ -1,0 +1,394 @@
+"""Constrained Delaunay triangulation of terrain points with islets.
+
+An outer boundary, lakes (holes), islands in lakes, nested to any depth, and open
+breaklines; exact predicates; the Rust core ``islets`` does the work with the GIL
+released.
+
+>>> import islets
+>>> mesh = islets.triangulate([[0, 0], [4, 0], [4, 4], [0, 4],
+...                            [1, 1], [3, 1], [3, 3], [1, 3]],
+...                           rings=[[0, 1, 2, 3], [4, 5, 6, 7]])
+>>> mesh.triangles.shape
+(8, 3)
+
+Entry points: :func:`triangulate` (numpy arrays and index lists), :func:`from_shapely`
+(shapely geometries, a GeoSeries or a GeoDataFrame). Both return a :class:`Mesh`. Every
+bad input raises :class:`IsletsError`, a ``ValueError`` that carries the C status name
+(``.status``) and the item at fault (``.detail``).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import _native
+from ._error import IsletsError
+
+__all__ = ["IsletsError", "Mesh", "from_shapely", "triangulate", "DOMAINS", "FILLS"]
+__version__ = "0.1.0"
+
+#: The accepted values of ``domain`` (see the README's "Islet semantics").
+DOMAINS = ("nesting", "convex-hull", "hole-seeds")
+#: The accepted values of ``fill``. The core has one fill rule today, nesting parity
+#: (even-odd); other rules (non-zero, ...) are not implemented and raise IsletsError.
+FILLS = ("even-odd",)
+
+_U32 = 2**32
+
+
+class Mesh:
+    """A triangulation.
+
+    Attributes:
+        triangles: ``(m, 3)`` ``uint32``, counter-clockwise, by point index (an equal
+            later point is replaced by its first occurrence).
+        points: ``(n, 2)`` ``float64``, the input points in input order (the core adds
+            no points). When the input was already a C-contiguous ``float64`` ``(n, 2)``
+            array this is that very array, not a copy.
+        z: ``(n,)`` ``float64`` heights (the third input column), or ``None``.
+        regions: ``(m,)`` ``uint32``: 0 for land, ``k + 1`` for a kept triangle inside
+            islet ring ``k`` (``keep_islets=True``; hole seed ``k`` with
+            ``domain="hole-seeds"``).
+        depths: ``(m,)`` ``uint32`` nesting depth of each triangle's region: 0 outer land,
+            1 islet, 2 island in an islet, ... (odd depths are islets).
+        crs: the coordinate reference system of the input GeoSeries / GeoDataFrame
+            (``from_shapely``), else ``None``; used by ``to_geopandas``.
+    """
+
+    __slots__ = ("triangles", "points", "z", "regions", "depths", "crs", "_summary")
+
+    def __init__(
+        self,
+        triangles: np.ndarray,
+        points: np.ndarray,
+        z: Optional[np.ndarray],
+        regions: np.ndarray,
+        depths: np.ndarray,
+        summary: Dict[str, Any],
+        crs: Any = None,
+    ) -> None:
+        self.triangles = triangles
+        self.points = points
+        self.z = z
+        self.regions = regions
+        self.depths = depths
+        self.crs = crs
+        self._summary = summary
+
+    @property
+    def summary(self) -> Dict[str, Any]:
+        """Counts, milliseconds per phase and workspace bytes, with the keys and meaning
+        of the command line's ``--stats`` where they apply: ``points``, ``vertices``,
+        ``duplicates``, ``rings``, ``breaklines``, ``hole_seeds``, ``triangles``,
+        ``removed``, ``islet_triangles``, ``islet_triangles_removed``,
+        ``constraint_edges``, ``splits``, ``workspace_bytes``, ``validate_ms``,
+        ``delaunay_ms``, ``constrain_ms``, ``islets_ms``, ``output_ms``, ``total_ms``
+        (the core call, timed as the CLI times it) and ``min_angle_deg`` (computed when
+        first asked for)."""
+        if "min_angle_deg" not in self._summary:
+            self._summary["min_angle_deg"] = _native.min_angle_deg(
+                self.points, self.triangles
+            )
+        return self._summary
+
+    def __len__(self) -> int:
+        return int(self.triangles.shape[0])
+
+    def __repr__(self) -> str:
+        return (
+            f"<islets.Mesh: {len(self)} triangles on {self.points.shape[0]} points"
+            f"{', with z' if self.z is not None else ''}>"
+        )
+
+    def _corners(self) -> np.ndarray:
+        xy = self.points[self.triangles]
+        if self.z is None:
+            return xy
+        return np.concatenate([xy, self.z[self.triangles][..., None]], axis=2)
+
+    def to_shapely(self) -> np.ndarray:
+        """The triangles as a numpy array of shapely Polygons (3-D when there is z)."""
+        import shapely
+
+        return shapely.polygons(self._corners())
+
+    def to_geopandas(self, crs: Any = None) -> Any:
+        """A GeoDataFrame with one row per triangle: columns ``region``, ``depth`` and
+        the triangle as ``geometry``. ``crs`` defaults to the input's (``self.crs``)."""
+        import geopandas
+
+        return geopandas.GeoDataFrame(
+            {"region": self.regions, "depth": self.depths},
+            geometry=self.to_shapely(),
+            crs=crs if crs is not None else self.crs,
+        )
+
+    def _z(self) -> np.ndarray:
+        if self.z is None:
+            raise IsletsError(
+                "this mesh has no z: triangulate (n, 3) points to interpolate or contour",
+                _native.BAD_ARGUMENT,
+            )
+        return self.z
+
+    def interpolate(self, x: Any, y: Any) -> Any:
+        """z at the points ``(x, y)`` (broadcast together) by linear interpolation in
+        the containing triangle; NaN outside every triangle and inside a kept islet
+        triangle. A scalar query gives a float."""
+        z = self._z()
+        try:
+            xb, yb = np.broadcast_arrays(
+                np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+            )
+        except (TypeError, ValueError) as e:
+            raise IsletsError(
+                f"x and y must be numbers or arrays of one shape: {e}",
+                _native.BAD_ARGUMENT,
+            ) from e
+        shape = xb.shape
+        out = _native.interpolate(
+            self.points,
+            np.ascontiguousarray(z, dtype=np.float64),
+            np.ascontiguousarray(self.triangles, dtype=np.uint32),
+            np.ascontiguousarray(self.depths, dtype=np.uint32),
+            np.ascontiguousarray(xb.ravel()),
+            np.ascontiguousarray(yb.ravel()),
+        )
+        if shape == ():
+            return float(out[0])
+        return out.reshape(shape)
+
+    def contours(
+        self, interval: float, base: float = 0.0
+    ) -> List[Tuple[float, np.ndarray]]:
+        """Contour lines at the levels ``base + k * interval``, joined across
+        triangles: a list of ``(level, points)`` with ``points`` a ``(k, 2)``
+        ``float64`` array; a closed line repeats its first point at the end."""
+        z = self._z()
+        try:
+            interval, base = float(interval), float(base)
+        except (TypeError, ValueError) as e:
+            raise IsletsError(
+                f"interval and base must be numbers: {e}", _native.BAD_ARGUMENT
+            ) from e
+        return _native.contours(
+            self.points,
+            np.ascontiguousarray(z, dtype=np.float64),
+            np.ascontiguousarray(self.triangles, dtype=np.uint32),
+            interval,
+            base,
+        )
+
+
+def _bad(message: str, status: str = _native.BAD_ARGUMENT, **detail: Any) -> IsletsError:
+    return IsletsError(message, status, detail)
+
+
+def _points(points: Any, name: str = "points") -> Tuple[np.ndarray, Optional[np.ndarray]]:
+    """``(n, 2)`` C-contiguous float64 xy (the input itself when it already is one) and
+    the z column or None."""
+    if isinstance(points, np.ndarray):
+        arr = points
+    else:
+        try:
+            arr = np.asarray(points)
+        except (TypeError, ValueError) as e:
+            raise _bad(f"{name} must be an (n, 2) or (n, 3) array of numbers: {e}") from e
+    if arr.ndim == 1 and arr.size == 0:
+        arr = np.zeros((0, 2), dtype=np.float64)
+    if arr.ndim != 2 or arr.shape[1] not in (2, 3):
+        raise _bad(
+            f"{name} must have shape (n, 2) or (n, 3), got shape {arr.shape}",
+            shape=tuple(arr.shape),
+        )
+    if arr.dtype.kind not in "fiu":
+        raise _bad(
+            f"{name} must be numbers (float or int), got dtype {arr.dtype}",
+            dtype=str(arr.dtype),
+        )
+    if arr.shape[1] == 2:
+        xy = np.ascontiguousarray(arr, dtype=np.float64)
+        return xy, None
+    xy = np.ascontiguousarray(arr[:, :2], dtype=np.float64)
+    z = np.array(arr[:, 2], dtype=np.float64)
+    return xy, z
+
+
+def _indices(a: Any, what: str, k: Optional[int]) -> np.ndarray:
+    """A 1-D integer index array as int64 (range checked later)."""
+    name = what if k is None else f"{what} {k}"
+    try:
+        arr = np.asarray(a)
+    except (TypeError, ValueError) as e:
+        raise _bad(f"{name} must be an array of point indices: {e}") from e
+    if arr.ndim != 1:
+        raise _bad(
+            f"{name} must be a 1-D array of point indices, got shape {arr.shape}",
+            shape=tuple(arr.shape),
+        )
+    if arr.size == 0:
+        return np.zeros(0, dtype=np.int64)
+    if arr.dtype.kind not in "iu":
+        raise _bad(
+            f"{name} must hold integer point indices, got dtype {arr.dtype}",
+            dtype=str(arr.dtype),
+        )
+    return arr
+
+
+def _polylines(
+    lines: Any, starts: Any, kind: str
+) -> Tuple[np.ndarray, np.ndarray]:
+    """(indices, starts) as C-contiguous uint32, from a sequence of index arrays or one
+    flat index array with its starts. ``kind`` is "ring" or "breakline"."""
+    if lines is None:
+        if starts is not None:
+            raise _bad(f"{kind}_starts given without {kind}s")
+        return np.zeros(0, dtype=np.uint32), np.zeros(0, dtype=np.uint32)
+    if starts is not None:
+        flat = _indices(lines, f"{kind}s", None)
+        st = _indices(starts, f"{kind}_starts", None)
+        lengths = None
+    else:
+        if isinstance(lines, np.ndarray) and lines.ndim == 2:
+            parts: Sequence[Any] = list(lines)
+        elif isinstance(lines, np.ndarray) and lines.ndim == 1 and lines.dtype.kind in "iu":
+            raise _bad(
+                f"{kind}s is one flat index array: pass its {kind}_starts too, or a "
+                f"sequence of index arrays, one per {kind}"
+            )
+        else:
+            try:
+                parts = list(lines)
+            except TypeError as e:
+                raise _bad(f"{kind}s must be a sequence of index arrays: {e}") from e
+            if parts and all(isinstance(p, (int, np.integer)) for p in parts):
+                raise _bad(
+                    f"{kind}s is one flat list of indices: pass a sequence of index "
+                    f"lists, one per {kind} (or the flat list with {kind}_starts)"
+                )
+        arrays = [_indices(p, kind, k) for k, p in enumerate(parts)]
+        lengths = np.array([a.size for a in arrays], dtype=np.int64)
+        flat = np.concatenate(arrays) if arrays else np.zeros(0, dtype=np.int64)
+        st = np.zeros(len(arrays) + 1, dtype=np.int64)
+        np.cumsum(lengths, out=st[1:])
+        if not arrays:
+            st = np.zeros(0, dtype=np.int64)
+    flat = _checked_u32(flat, kind, st, lengths)
+    if st.size and (st.min() < 0 or st.max() >= _U32):
+        bad = int(np.flatnonzero((st < 0) | (st >= _U32))[0])
+        raise _bad(
+            f"{kind} starts array is invalid at position {bad}",
+            _native.BAD_POLYLINE_STARTS,
+            breaklines=kind == "breakline",
+            position=bad,
+        )
+    return flat, np.ascontiguousarray(st, dtype=np.uint32)
+
+
+def _checked_u32(
+    flat: np.ndarray, kind: str, starts: np.ndarray, lengths: Optional[np.ndarray]
+) -> np.ndarray:
+    """``flat`` as uint32, or the core's PointIndexOutOfRange wording for an index no
+    uint32 can hold (a negative one); indices past the points are the core's to find."""
+    if flat.size and flat.dtype != np.uint32 and (flat.min() < 0 or flat.max() >= _U32):
+        at = int(np.flatnonzero((flat < 0) | (flat >= _U32))[0])
+        # Which polyline holds entry `at`: the last start at or before it.
+        s = starts.astype(np.int64)
+        k = max(int(np.searchsorted(s, at, side="right")) - 1, 0)
+        pos = at - int(s[k]) if s.size else at
+        index = int(flat[at])
+        raise _bad(
+            f"{kind} {k} vertex {pos} refers to point {index}, which does not exist",
+            _native.POINT_INDEX_OUT_OF_RANGE,
+            **{kind: k, "position": pos, "index": index},
+        )
+    return np.ascontiguousarray(flat, dtype=np.uint32)
+
+
+def triangulate(
+    points: Any,
+    rings: Any = None,
+    breaklines: Any = None,
+    *,
+    domain: str = "nesting",
+    holes: Any = None,
+    keep_islets: bool = False,
+    fill: str = "even-odd",
+    ring_starts: Any = None,
+    breakline_starts: Any = None,
+) -> Mesh:
+    """Constrained Delaunay triangulation of ``points`` with rings and breaklines.
+
+    Args:
+        points: ``(n, 2)`` or ``(n, 3)`` array-like (the third column is z). A
+            C-contiguous ``float64`` ``(n, 2)`` array is used in place, without a copy.
+        rings: closed rings (outer boundaries, lakes, islands, ...), any orientation, a
+            repeated closing point allowed: a sequence of point index arrays, one per
+            ring, or one flat index array with ``ring_starts`` (ring ``k`` is
+            ``rings[ring_starts[k]:ring_starts[k + 1]]``; ``ring_starts`` ends with
+            ``len(rings)``). Their roles come from nesting (see ``domain``).
+        breaklines: open constraint polylines, in the same forms (``breakline_starts``).
+        domain: ``"nesting"`` (default: outside every ring is out, then land and islets
+            alternate with depth), ``"convex-hull"`` (the hull is the boundary, every
+            outermost ring an islet) or ``"hole-seeds"`` (Triangle's rule with
+            ``holes``).
+        holes: ``(k, 2)`` hole seed points, only with ``domain="hole-seeds"``.
+        keep_islets: keep the triangles inside islets (with their region id) instead of
+            removing them.
+        fill: the fill rule; only ``"even-odd"`` (nesting parity, what the core does)
+            exists today, anything else raises IsletsError.
+        ring_starts, breakline_starts: see ``rings`` and ``breaklines``.
+
+    Returns:
+        A :class:`Mesh`.
+
+    Raises:
+        IsletsError: for every bad input (NaN or infinite coordinates, a wrong shape or
+            dtype, an index out of range, crossing or overlapping constraints, ...),
+            naming the item at fault. The arrays passed in must not be changed by
+            another thread during the call.
+    """
+    if fill not in FILLS:
+        raise _bad(
+            f"fill {fill!r} is not supported: the core has only the even-odd rule "
+            "(nesting parity), fill='even-odd'",
+            _native.INVALID_OPTION,
+            option="fill",
+        )
+    if not isinstance(domain, str):
+        raise _bad(
+            f"domain {domain!r} is not one of {', '.join(map(repr, DOMAINS))}",
+            _native.INVALID_OPTION,
+            option="domain",
+        )
+    if not isinstance(keep_islets, (bool, np.bool_)):
+        raise _bad(
+            f"keep_islets must be True or False, got {keep_islets!r}",
+            _native.INVALID_OPTION,
+            option="keep_islets",
+        )
+    xy, z = _points(points)
+    ring_idx, ring_st = _polylines(rings, ring_starts, "ring")
+    line_idx, line_st = _polylines(breaklines, breakline_starts, "breakline")
+    if holes is None:
+        seeds = np.zeros((0, 2), dtype=np.float64)
+    else:
+        if domain != "hole-seeds":
+            raise _bad(
+                f"holes are only used with domain='hole-seeds', not {domain!r}",
+                _native.INVALID_OPTION,
+                option="holes",
+            )
+        seeds, seed_z = _points(holes, "holes")
+        if seed_z is not None:
+            raise _bad(f"holes must have shape (k, 2), got shape {np.shape(holes)}")
+    triangles, regions, depths, summary = _native.triangulate(
+        xy, ring_idx, ring_st, line_idx, line_st, seeds, domain, bool(keep_islets)
+    )
+    return Mesh(triangles, xy, z, regions, depths, summary)
+
+
+from ._shapely import from_shapely  # noqa: E402  (it needs triangulate)
