@@ -120,6 +120,7 @@ def test_crossing_polygons_name_the_geometries():
     assert sorted(e.detail["geometries"].values()) == [1, 2]
 
 
+@pytest.mark.filterwarnings("ignore:invalid value encountered:RuntimeWarning")
 def test_bad_geometry_input():
     with pytest.raises(IsletsError, match="geometry 1 is a str"):
         islets.from_shapely([Point(0, 0), "POINT (1 1)"])

@@ -1,0 +1,61 @@
+"""Type stubs of the Rust extension ``islets._native`` (python/src/lib.rs).
+
+Its functions take exactly typed arrays (``islets.triangulate`` prepares them) and raise
+``islets.IsletsError``.
+"""
+
+from typing import Any, Dict, List, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+BAD_ARGUMENT: str
+INVALID_OPTION: str
+POINT_INDEX_OUT_OF_RANGE: str
+BAD_POLYLINE_STARTS: str
+MAX_POINTS: int
+
+def triangulate(
+    points: npt.NDArray[np.float64],
+    ring_indices: npt.NDArray[np.uint32],
+    ring_starts: npt.NDArray[np.uint32],
+    breakline_indices: npt.NDArray[np.uint32],
+    breakline_starts: npt.NDArray[np.uint32],
+    hole_seeds: npt.NDArray[np.float64],
+    domain: str,
+    keep_islets: bool,
+) -> Tuple[
+    npt.NDArray[np.uint32],
+    npt.NDArray[np.uint32],
+    npt.NDArray[np.uint32],
+    Dict[str, Any],
+]:
+    """Triangulates (GIL released): ``(triangles (m, 3), regions (m,), depths (m,),
+    summary)``."""
+
+def interpolate(
+    points: npt.NDArray[np.float64],
+    z: npt.NDArray[np.float64],
+    triangles: npt.NDArray[np.uint32],
+    depths: npt.NDArray[np.uint32],
+    x: npt.NDArray[np.float64],
+    y: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
+    """z at ``(x[i], y[i])``; NaN outside and in kept islet triangles."""
+
+def contours(
+    points: npt.NDArray[np.float64],
+    z: npt.NDArray[np.float64],
+    triangles: npt.NDArray[np.uint32],
+    interval: float,
+    base: float,
+) -> List[Tuple[float, npt.NDArray[np.float64]]]:
+    """Contour lines ``(level, (k, 2) points)`` at ``base + k * interval``."""
+
+def min_angle_deg(
+    points: npt.NDArray[np.float64], triangles: npt.NDArray[np.uint32]
+) -> float:
+    """The smallest triangle angle in degrees."""
+
+def _panic_for_test() -> None:
+    """Panics inside Rust; raises IsletsError (status ISLETS_PANIC)."""
