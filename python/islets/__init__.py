@@ -208,6 +208,7 @@ def _points(points: Any, name: str = "points") -> Tuple[np.ndarray, Optional[np.
             f"{name} must be numbers (float or int), got dtype {arr.dtype}",
             dtype=str(arr.dtype),
         )
+    _native.check_point_count(arr.shape[0])
     if arr.shape[1] == 2:
         xy = np.ascontiguousarray(arr, dtype=np.float64)
         return xy, None

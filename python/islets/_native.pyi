@@ -57,5 +57,8 @@ def min_angle_deg(
 ) -> float:
     """The smallest triangle angle in degrees."""
 
+def check_point_count(n: int) -> None:
+    """Raises IsletsError (ISLETS_TOO_MANY_POINTS) above MAX_POINTS."""
+
 def _panic_for_test() -> None:
     """Panics inside Rust; raises IsletsError (status ISLETS_PANIC)."""

@@ -531,6 +531,20 @@ fn min_angle_deg<'py>(
     detached(py, || Ok(islets::metrics::min_angle_deg(pts, tris)))
 }
 
+/// Raises the core's `TooManyPoints` error when `n` points are more than it supports:
+/// checked before a huge array is copied into the layout the core needs.
+#[pyfunction]
+fn check_point_count(py: Python<'_>, n: usize) -> PyResult<()> {
+    if n > islets::MAX_POINTS {
+        let e = Error::TooManyPoints {
+            count: n,
+            max: islets::MAX_POINTS,
+        };
+        return Err(Failure::from_error(&e).into_py(py));
+    }
+    Ok(())
+}
+
 /// Raises the `IsletsError` of a caught panic (for the test that no panic crosses).
 #[pyfunction]
 fn _panic_for_test(py: Python<'_>) -> PyResult<()> {
@@ -546,6 +560,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(interpolate, m)?)?;
     m.add_function(wrap_pyfunction!(contours, m)?)?;
     m.add_function(wrap_pyfunction!(min_angle_deg, m)?)?;
+    m.add_function(wrap_pyfunction!(check_point_count, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add("BAD_ARGUMENT", status::BAD_ARGUMENT)?;
     m.add("INVALID_OPTION", status::INVALID_OPTION)?;

@@ -128,6 +128,12 @@ def test_too_few_and_collinear_points():
     raises("ISLETS_ALL_COLLINEAR", "collinear", [[0, 0], [1, 1], [2, 2], [3, 3]])
 
 
+def test_too_many_points_before_any_copy():
+    huge = np.broadcast_to(np.zeros(2), (islets._native.MAX_POINTS + 1, 2))  # no memory
+    e = raises("ISLETS_TOO_MANY_POINTS", "178956970 points given, at most 178956969", huge)
+    assert e.detail == {"count": 178956970, "max": 178956969}
+
+
 def test_bad_hole_seed():
     raises(
         "ISLETS_BAD_HOLE_SEED",
