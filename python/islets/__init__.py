@@ -186,7 +186,9 @@ def _bad(message: str, status: str = _native.BAD_ARGUMENT, **detail: Any) -> Isl
     return IsletsError(message, status, detail)
 
 
-def _points(points: Any, name: str = "points") -> Tuple[np.ndarray, Optional[np.ndarray]]:
+def _points(
+    points: Any, name: str = "points", allow_z: bool = True
+) -> Tuple[np.ndarray, Optional[np.ndarray]]:
     """``(n, 2)`` C-contiguous float64 xy (the input itself when it already is one) and
     the z column or None."""
     if isinstance(points, np.ndarray):
@@ -198,9 +200,10 @@ def _points(points: Any, name: str = "points") -> Tuple[np.ndarray, Optional[np.
             raise _bad(f"{name} must be an (n, 2) or (n, 3) array of numbers: {e}") from e
     if arr.ndim == 1 and arr.size == 0:
         arr = np.zeros((0, 2), dtype=np.float64)
-    if arr.ndim != 2 or arr.shape[1] not in (2, 3):
+    if arr.ndim != 2 or arr.shape[1] not in ((2, 3) if allow_z else (2,)):
+        shapes = "(n, 2) or (n, 3)" if allow_z else "(n, 2)"
         raise _bad(
-            f"{name} must have shape (n, 2) or (n, 3), got shape {arr.shape}",
+            f"{name} must have shape {shapes}, got shape {arr.shape}",
             shape=tuple(arr.shape),
         )
     if arr.dtype.kind not in "fiu":
@@ -383,9 +386,7 @@ def triangulate(
                 _native.INVALID_OPTION,
                 option="holes",
             )
-        seeds, seed_z = _points(holes, "holes")
-        if seed_z is not None:
-            raise _bad(f"holes must have shape (k, 2), got shape {np.shape(holes)}")
+        seeds, _ = _points(holes, "holes", allow_z=False)
     triangles, regions, depths, summary = _native.triangulate(
         xy, ring_idx, ring_st, line_idx, line_st, seeds, domain, bool(keep_islets)
     )

@@ -143,7 +143,8 @@ def test_bad_hole_seed():
         domain="hole-seeds",
         holes=[[2, 2], [np.nan, 0]],
     )
-    raises("ISLETS_BAD_ARGUMENT", r"holes must have shape \(n, 2\)", SQ, domain="hole-seeds", holes=[1, 2, 3])
+    raises("ISLETS_BAD_ARGUMENT", r"holes must have shape \(n, 2\), got shape \(3,\)", SQ, domain="hole-seeds", holes=[1, 2, 3])
+    raises("ISLETS_BAD_ARGUMENT", r"holes must have shape \(n, 2\), got shape \(1, 3\)", SQ, domain="hole-seeds", holes=[[1, 2, 3]])
 
 
 def test_bad_options():
