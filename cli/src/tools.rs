@@ -168,14 +168,18 @@ pub fn contours(
     if tris.is_empty() {
         return Ok(Vec::new());
     }
-    let k0 = ((zmin - base) / interval).ceil() as i64;
-    let k1 = ((zmax - base) / interval).floor() as i64;
-    if k1 - k0 > 100_000 {
+    let (k0, k1) = (
+        ((zmin - base) / interval).ceil(),
+        ((zmax - base) / interval).floor(),
+    );
+    // Counted in f64: a tiny interval gives level numbers no integer type holds.
+    let levels = k1 - k0 + 1.0;
+    if levels > 100_000.0 {
         return Err(format!(
-            "interval {interval} gives {} levels (more than 100000)",
-            k1 - k0 + 1
+            "interval {interval} gives {levels:e} levels (at most 100000)"
         ));
     }
+    let (k0, k1) = (k0 as i64, k1 as i64);
     let mut out = Vec::new();
     for k in k0..=k1 {
         let level = base + k as f64 * interval;

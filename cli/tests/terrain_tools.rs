@@ -313,3 +313,23 @@ fn demo_writes_a_picture_that_renders() {
     }
     let _ = std::fs::remove_dir_all(&tmp);
 }
+
+/// A tiny interval asks for more levels than any integer holds: the error counts them
+/// (it once subtracted saturated i64 level numbers, which overflowed).
+#[test]
+fn too_many_contour_levels_is_an_error_that_counts_them() {
+    let pts = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+    let (z, tris) = ([-1.0, 0.0, 1.0], [[0, 1, 2]]);
+    for (interval, at_least) in [(1e-300, 1e300), (1e-5, 1.5e5)] {
+        let err = islets_cli::tools::contours(&pts, &z, &tris, interval, 0.0).unwrap_err();
+        let count: f64 = err
+            .split("gives ")
+            .nth(1)
+            .and_then(|r| r.split(' ').next())
+            .and_then(|n| n.parse().ok())
+            .unwrap_or_else(|| panic!("no level count in {err:?}"));
+        assert!(count >= at_least, "{err}");
+    }
+    let ok = islets_cli::tools::contours(&pts, &z, &tris, 2e-5, 0.0).expect("100001 levels");
+    assert!(!ok.is_empty());
+}
