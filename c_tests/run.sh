@@ -38,8 +38,8 @@ rc=0
 for edit in 's/ISLETS_PANIC = 900/ISLETS_PANIC = 905/' \
     's/^    uint32_t keep_islets;/    uint32_t keep_islets;\n    uint32_t fill;/'; do
     sed "$edit" "$root/include/islets.h" > "$build/abi_broken.h"
-    if ISLETS_ABI_HEADER="$build/abi_broken.h" python3 "$root/c_tests/abi_check.py" |
-        grep -q "broke under the same SONAME"; then
+    out="$(ISLETS_ABI_HEADER="$build/abi_broken.h" python3 "$root/c_tests/abi_check.py")"
+    if [ $? -ne 0 ] && grep -q "broke under the same SONAME" <<< "$out"; then
         echo "caught: $edit"
     else
         echo "not caught: $edit"; rc=1
