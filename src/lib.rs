@@ -34,18 +34,26 @@ extern crate alloc;
 #[cfg(test)]
 extern crate std;
 
+mod bits;
 #[cfg(feature = "alloc")]
 pub mod check;
 mod constrain;
 mod delaunay;
+mod embed;
 pub mod error;
-mod islets;
 mod mesh;
 pub mod metrics;
+mod nesting;
+mod output;
+mod pipeline;
+mod polyline;
 pub mod predicates;
 mod prefetch;
+mod rings;
+mod search;
 mod sort;
 pub mod storage;
+mod validate;
 
 pub use error::{Error, Polyline, Segment};
 pub use storage::{max_triangles, workspace_size, workspace_words, MAX_POINTS};
@@ -272,11 +280,11 @@ pub fn triangulate_into(
     out: Output<'_>,
     observer: &mut dyn Observer,
 ) -> Result<Summary, Error> {
-    islets::run::<{ islets::DEFAULT_STACK }>(
+    pipeline::run::<{ pipeline::DEFAULT_STACK }>(
         input,
         options,
         workspace,
-        islets::Sink::Arrays(out),
+        output::Sink::Arrays(out),
         observer,
     )
 }
@@ -290,11 +298,11 @@ pub fn triangulate_into_with_stack<const STACK: usize>(
     out: Output<'_>,
     observer: &mut dyn Observer,
 ) -> Result<Summary, Error> {
-    islets::run::<STACK>(
+    pipeline::run::<STACK>(
         input,
         options,
         workspace,
-        islets::Sink::Arrays(out),
+        output::Sink::Arrays(out),
         observer,
     )
 }
@@ -326,7 +334,7 @@ pub fn triangulate_observed(
     options: &Options,
     observer: &mut dyn Observer,
 ) -> Result<Mesh, Error> {
-    triangulate_vec::<{ islets::DEFAULT_STACK }>(input, options, observer, options.keep_islets)
+    triangulate_vec::<{ pipeline::DEFAULT_STACK }>(input, options, observer, options.keep_islets)
 }
 
 /// As [`triangulate`], with an islet search stack of `STACK` entries.
@@ -346,7 +354,7 @@ pub fn triangulate_with_regions(
     options: &Options,
     observer: &mut dyn Observer,
 ) -> Result<Mesh, Error> {
-    triangulate_vec::<{ islets::DEFAULT_STACK }>(input, options, observer, true)
+    triangulate_vec::<{ pipeline::DEFAULT_STACK }>(input, options, observer, true)
 }
 
 #[cfg(feature = "alloc")]
@@ -369,11 +377,11 @@ fn triangulate_vec<const STACK: usize>(
         // The triangles are packed over the half-edge arena at the front of the
         // workspace, which then becomes the result: no second buffer.
         let mut workspace = vec![[0u32; 3]; words.div_ceil(3)];
-        let summary = islets::run::<STACK>(
+        let summary = pipeline::run::<STACK>(
             input,
             options,
             &mut workspace.as_flattened_mut()[..words],
-            islets::Sink::Packed,
+            output::Sink::Packed,
             observer,
         )?;
         workspace.truncate(summary.triangles);
@@ -395,11 +403,11 @@ fn triangulate_vec<const STACK: usize>(
         regions: Some(&mut regions[..]),
         depths: Some(&mut depths[..]),
     };
-    let summary = islets::run::<STACK>(
+    let summary = pipeline::run::<STACK>(
         input,
         options,
         &mut workspace,
-        islets::Sink::Arrays(out),
+        output::Sink::Arrays(out),
         observer,
     )?;
     triangles.truncate(summary.triangles);

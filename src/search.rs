@@ -1,0 +1,309 @@
+//! Phase 6: the islet search of the paper. Seed from both sides of every ring edge (every
+//! piece of every segment) whose side is to be removed (or, in keep mode, from every
+//! side), pop a triangle, record it, push its neighbours across non-ring edges. The stack
+//! is a fixed `heapless::Vec`; when it is full the neighbour goes into a spill set (one bit
+//! per triangle, beside the marks) and, once the stack drains, a scan of the spill set
+//! refills it, so the result does not depend on the capacity and a face of any size costs
+//! time in proportion to its triangles (plus a few scans of `2n` bits).
+//!
+//! Regions: a face (a set of triangles connected across non-ring edges) just inside ring
+//! `k` has depth `d(k) + o`, where `d(k)` counts the rings containing `k` and `o` is 0 for
+//! [`Domain::Nesting`] and 1 for [`Domain::ConvexHull`]; just outside `k` it has one less.
+//! Depth < 0 is outside (always removed), even depth is land (region 0), odd depth is an
+//! islet (region `r + 1` for its innermost ring `r`).
+//!
+//! [`Domain::Nesting`]: crate::Domain::Nesting
+//! [`Domain::ConvexHull`]: crate::Domain::ConvexHull
+
+use crate::bits::Bits;
+use crate::delaunay;
+use crate::mesh::{next, tri, Mesh, GHOST};
+use crate::output::{check_room, emit, write_land, Sink};
+use crate::pipeline::Ctx;
+use crate::rings::{Pieces, SPLIT};
+use crate::{Error, Observer, Options, Phase};
+
+/// What to do with a face.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Face {
+    /// Depth of the face (`-1` outside).
+    pub(crate) depth: i64,
+    /// Region id (0 land, `r + 1` islet ring `r`).
+    pub(crate) region: u32,
+}
+
+impl Face {
+    pub(crate) fn removed(&self, keep: bool) -> bool {
+        self.depth < 0 || (!keep && self.depth % 2 == 1)
+    }
+}
+
+/// Floods the face of triangle `seed` across edges for which `stop` is false, calling
+/// `visit` on each triangle once. Returns the number of triangles visited.
+///
+/// A triangle is marked when it is pushed. When the stack is full, a neighbour is marked
+/// and put in `spill` instead; once the stack drains, a scan of `spill` (from where the
+/// last one stopped, wrapping around) moves spilled triangles back onto the stack. Every
+/// triangle is spilled at most once, and `spill` is empty again on return.
+fn flood<const STACK: usize>(
+    mesh: &Mesh,
+    marks: &mut Bits,
+    spill: &mut Bits,
+    seed: u32,
+    stop: impl Fn(&Mesh, u32) -> bool,
+    mut visit: impl FnMut(&Mesh, u32),
+) -> usize {
+    // Ghost triangles are marked before any flood.
+    if marks.get(seed) {
+        return 0;
+    }
+    let mut stack: heapless::Vec<u32, STACK> = heapless::Vec::new();
+    marks.set(seed);
+    let _ = stack.push(seed);
+    let mut spilled = 0usize;
+    let mut cursor = 0usize;
+    let mut count = 0;
+    loop {
+        while let Some(t) = stack.pop() {
+            visit(mesh, t);
+            count += 1;
+            for e in 3 * t..3 * t + 3 {
+                if stop(mesh, e) {
+                    continue;
+                }
+                let u = tri(mesh.twin(e));
+                if marks.get(u) {
+                    continue;
+                }
+                marks.set(u);
+                if stack.push(u).is_err() {
+                    spill.set(u);
+                    spilled += 1;
+                }
+            }
+        }
+        if spilled == 0 {
+            return count;
+        }
+        spilled -= spill.take_into(&mut cursor, &mut stack);
+    }
+}
+
+/// Calls `f` with the hull half-edge (both ends real, in the ghost triangle) of every
+/// ghost triangle, walking around the vertex at infinity: `O(hull)`, not `O(mesh)`.
+/// Returns the number of ghost triangles.
+fn for_each_hull_edge(mesh: &Mesh, mut f: impl FnMut(u32)) -> usize {
+    // The first ghost triangle in the arena is found within the first few triangles.
+    let Some(t) = (0..mesh.triangles).find(|&t| mesh.is_ghost(t)) else {
+        return 0;
+    };
+    let g0 = (3 * t..3 * t + 3)
+        .find(|&e| mesh.org(e) == GHOST)
+        .unwrap_or(3 * t);
+    let mut g = g0;
+    let mut count = 0;
+    loop {
+        f(next(g)); // g: GHOST -> b, next(g): b -> a, the hull edge seen from outside
+        count += 1;
+        g = mesh.rot_ccw(g);
+        if g == g0 || count > mesh.triangles as usize {
+            return count;
+        }
+    }
+}
+
+/// Marks every ghost triangle, so that no flood enters one; returns how many there are.
+fn mark_ghosts(mesh: &Mesh, marks: &mut Bits) -> usize {
+    for_each_hull_edge(mesh, |e| marks.set(tri(e)))
+}
+
+/// What phase 5 found: each ring's depth and parent, and whether the hull is the domain.
+pub(crate) struct Depths<'a> {
+    pub(crate) depth: &'a [u32],
+    pub(crate) parent: &'a [u32],
+    pub(crate) hull_is_domain: bool,
+}
+
+/// Phase 6 for the ring domains. Returns (removed, islet triangles, written).
+pub(crate) fn search<const STACK: usize>(
+    ctx: &mut Ctx,
+    spill: &mut Bits,
+    rings: Depths,
+    options: &Options,
+    out: &mut Sink,
+    observer: &mut dyn Observer,
+) -> Result<(usize, usize, usize), Error> {
+    let Depths {
+        depth,
+        parent,
+        hull_is_domain,
+    } = rings;
+    let keep = options.keep_islets;
+    let o: i64 = i64::from(hull_is_domain);
+    let face_of = |ring: u32, inner: bool| -> Face {
+        let d = depth[ring as usize] as i64 + o - i64::from(!inner);
+        let region = if d % 2 == 1 {
+            if inner {
+                ring + 1
+            } else {
+                parent[ring as usize].wrapping_add(1)
+            }
+        } else {
+            0
+        };
+        Face { depth: d, region }
+    };
+    let exterior = Face {
+        depth: o - 1,
+        region: 0,
+    };
+    let stop = |m: &Mesh, e: u32| m.is_ring(e);
+    let mut removed = 0usize;
+    let mut islets = 0usize;
+    let Ctx {
+        points,
+        mesh,
+        marks,
+        table,
+        ..
+    } = ctx;
+    let seeds = Seeds {
+        points,
+        table,
+        face_of: &face_of,
+        exterior,
+    };
+    marks.clear_all();
+    let ghosts = mark_ghosts(mesh, marks);
+    // Pass 1: the removed faces.
+    seeds.for_each(mesh, |seed, face| {
+        if face.removed(keep) {
+            let c = flood::<STACK>(mesh, marks, spill, seed, stop, |_, _| {});
+            removed += c;
+            if face.depth >= 0 {
+                islets += c;
+            }
+        }
+    });
+    let kept = mesh.triangles as usize - ghosts - removed;
+    check_room(out, kept)?;
+    observer.phase(Phase::Output);
+    let mut written = 0usize;
+    if keep || out.wants_faces() {
+        let out = out.arrays()?;
+        seeds.for_each(mesh, |seed, face| {
+            if !face.removed(keep) {
+                let c = flood::<STACK>(mesh, marks, spill, seed, stop, |m, t| {
+                    emit(m, out, written, t, face);
+                    written += 1;
+                });
+                if face.depth % 2 == 1 {
+                    islets += c;
+                }
+            }
+        });
+    } else {
+        written = write_land(mesh, marks, out, written);
+    }
+    if written != kept {
+        return Err(Error::CapacityExceeded {
+            what: "face count mismatch (internal)",
+        });
+    }
+    Ok((removed, islets, written))
+}
+
+/// Where the islet search starts: both sides of every ring edge, then the exterior.
+struct Seeds<'a> {
+    points: &'a [[f64; 2]],
+    table: &'a [[u32; 2]],
+    face_of: &'a dyn Fn(u32, bool) -> Face,
+    exterior: Face,
+}
+
+impl Seeds<'_> {
+    /// Calls `f(seed triangle, face)` for both sides of every piece of every ring segment
+    /// (a face may touch its rings only at pieces between split points), then for every
+    /// real triangle on the hull behind a non-ring edge (the exterior face).
+    fn for_each(&self, mesh: &Mesh, mut f: impl FnMut(u32, Face)) {
+        for entry in self.table {
+            let ring = entry[1] & !SPLIT;
+            let (inside, outside) = ((self.face_of)(ring, true), (self.face_of)(ring, false));
+            let pieces = Pieces::after(self.points, mesh, self.table, *entry);
+            for h in core::iter::once(entry[0]).chain(pieces) {
+                f(tri(h), inside);
+                f(tri(mesh.twin(h)), outside);
+            }
+        }
+        for_each_hull_edge(mesh, |e| {
+            if !mesh.is_ring(e) {
+                f(tri(mesh.twin(e)), self.exterior);
+            }
+        });
+    }
+}
+
+/// Phase 6 for [`Domain::HoleSeeds`](crate::Domain::HoleSeeds).
+pub(crate) fn hole_seeds<const STACK: usize>(
+    ctx: &mut Ctx,
+    spill: &mut Bits,
+    options: &Options,
+    any_constraint: bool,
+    out: &mut Sink,
+    observer: &mut dyn Observer,
+) -> Result<(usize, usize, usize), Error> {
+    let keep = options.keep_islets;
+    let (points, input) = (ctx.points, ctx.input);
+    let Ctx { mesh, marks, .. } = ctx;
+    marks.clear_all();
+    let ghosts = mark_ghosts(mesh, marks);
+    let stop = |m: &Mesh, e: u32| m.is_constraint(e);
+    let mut removed = 0;
+    if any_constraint {
+        for_each_hull_edge(mesh, |e| {
+            if !mesh.is_constraint(e) {
+                removed += flood::<STACK>(mesh, marks, spill, tri(mesh.twin(e)), stop, |_, _| {});
+            }
+        });
+    }
+    // Locate the seeds (a seed outside the hull lies in no triangle and is ignored).
+    let start = (0..mesh.triangles)
+        .find(|&t| !mesh.is_ghost(t))
+        .unwrap_or(0)
+        * 3;
+    let mut islets = 0;
+    // Without a constraint nothing stops a seed: nothing is removed (README).
+    let seeds = if any_constraint {
+        input.hole_seeds
+    } else {
+        &[]
+    };
+    if !keep {
+        for s in seeds {
+            let e = delaunay::locate_point(points, mesh, start, *s);
+            let c = flood::<STACK>(mesh, marks, spill, tri(e), stop, |_, _| {});
+            removed += c;
+            islets += c;
+        }
+    }
+    let kept = mesh.triangles as usize - ghosts - removed;
+    check_room(out, kept)?;
+    observer.phase(Phase::Output);
+    let mut written = 0;
+    if keep {
+        let out = out.arrays()?;
+        for (k, s) in seeds.iter().enumerate() {
+            let e = delaunay::locate_point(points, mesh, start, *s);
+            let face = Face {
+                depth: 1,
+                region: k as u32 + 1,
+            };
+            islets += flood::<STACK>(mesh, marks, spill, tri(e), stop, |m, t| {
+                emit(m, out, written, t, face);
+                written += 1;
+            });
+        }
+    }
+    written = write_land(mesh, marks, out, written);
+    Ok((removed, islets, written))
+}
