@@ -13,10 +13,10 @@ trap 'rm -rf "$prefix" "$build"' EXIT
 cd "$root"
 
 fail() { echo "install: $*" >&2; exit 1; }
+version="$(cargo metadata --no-deps --format-version 1 |
+    python3 -c 'import json,sys; print(next(p["version"] for p in json.load(sys.stdin)["packages"] if p["name"] == "islets-ffi"))')"
 expect_output() { # expect_output PROGRAM
-    local out version
-    version="$(cargo metadata --no-deps --format-version 1 |
-        python3 -c 'import json,sys; print(next(p["version"] for p in json.load(sys.stdin)["packages"] if p["name"] == "islets-ffi"))')"
+    local out
     out="$("$1")" || fail "$1 failed"
     [ "$out" = "islets $version: 8 triangles" ] || fail "$1 printed '$out'"
     echo "$1: $out"
