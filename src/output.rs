@@ -4,7 +4,7 @@
 
 use crate::bits::Bits;
 use crate::mesh::Mesh;
-use crate::search::Face;
+use crate::search::{Face, LAND};
 use crate::{Error, Output};
 
 /// Where the kept triangles go.
@@ -34,7 +34,7 @@ impl<'o> Sink<'o> {
     }
 }
 
-/// The last pass of delete mode: every unmarked triangle, as land, in arena order from
+/// The last pass: every triangle no flood has marked, as land, in arena order from
 /// output number `written`. Returns the new count.
 pub(crate) fn write_land(
     mesh: &mut Mesh,
@@ -42,15 +42,11 @@ pub(crate) fn write_land(
     out: &mut Sink,
     mut written: usize,
 ) -> usize {
-    let land = Face {
-        depth: 0,
-        region: 0,
-    };
     match out {
         Sink::Arrays(o) => {
             for t in 0..mesh.triangles {
                 if !marks.get(t) {
-                    emit(mesh, o, written, t, land);
+                    emit(mesh, o, written, t, LAND);
                     written += 1;
                 }
             }

@@ -32,6 +32,12 @@ pub(crate) struct Face {
     pub(crate) region: u32,
 }
 
+/// Land outside every islet: depth 0, region 0.
+pub(crate) const LAND: Face = Face {
+    depth: 0,
+    region: 0,
+};
+
 impl Face {
     pub(crate) fn removed(&self, keep: bool) -> bool {
         self.depth < 0 || (!keep && self.depth % 2 == 1)
@@ -189,12 +195,15 @@ pub(crate) fn search<const STACK: usize>(
     check_room(out, kept)?;
     observer.phase(Phase::Output);
     let mut written = 0usize;
+    // Pass 2, only where a kept face is not plain land (islands, kept islets): flooded, to
+    // give each triangle its face's region and depth. Land, usually most of the mesh, is
+    // then every unmarked triangle: one pass in arena order, no flood.
     if keep || out.wants_faces() {
-        let out = out.arrays()?;
+        let arrays = out.arrays()?;
         seeds.for_each(mesh, |seed, face| {
-            if !face.removed(keep) {
+            if !face.removed(keep) && face != LAND {
                 let c = flood::<STACK>(mesh, marks, spill, seed, stop, |m, t| {
-                    emit(m, out, written, t, face);
+                    emit(m, arrays, written, t, face);
                     written += 1;
                 });
                 if face.depth % 2 == 1 {
@@ -202,9 +211,8 @@ pub(crate) fn search<const STACK: usize>(
                 }
             }
         });
-    } else {
-        written = write_land(mesh, marks, out, written);
     }
+    written = write_land(mesh, marks, out, written);
     if written != kept {
         return Err(Error::CapacityExceeded {
             what: "face count mismatch (internal)",
