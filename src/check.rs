@@ -373,6 +373,7 @@ mod tests {
         let hull = Options {
             domain: Domain::ConvexHull,
             keep_islets: false,
+            ..Options::DEFAULT
         };
         assert_eq!(check(&input, &hull, &[]), Ok(()));
         // Malformed input is reported, not a panic.
@@ -415,6 +416,7 @@ mod tests {
         let o = Options {
             domain: Domain::ConvexHull,
             keep_islets: true,
+            ..Options::DEFAULT
         };
         assert_eq!(check(&input, &o, &fan()), Ok(()));
         assert!(matches!(

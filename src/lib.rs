@@ -56,7 +56,10 @@ pub mod storage;
 mod validate;
 
 pub use error::{Error, Polyline, Segment};
-pub use storage::{max_triangles, workspace_size, workspace_words, MAX_POINTS};
+pub use storage::{
+    max_triangles, workspace_size, workspace_size_for, workspace_words, workspace_words_for,
+    MAX_POINTS,
+};
 
 /// Smallest non-zero coordinate magnitude accepted: below it the exact predicates could
 /// underflow (2^-190).
@@ -155,6 +158,9 @@ pub struct Input<'a> {
     pub breaklines: Polylines<'a>,
     /// Hole seed points, used only by [`Domain::HoleSeeds`].
     pub hole_seeds: &'a [[f64; 2]],
+    /// Heights, one per point, or empty. Only used to give added (Steiner) points a
+    /// height, interpolated along the constraint they lie on ([`Steiner::z`]).
+    pub z: &'a [f64],
 }
 
 impl<'a> Input<'a> {
@@ -170,6 +176,35 @@ impl<'a> Input<'a> {
     /// `n_segments` argument of [`workspace_size`] for this input.
     pub fn segment_entries(&self) -> usize {
         self.rings.indices.len() + self.breaklines.indices.len()
+    }
+
+    /// The segment with global number `id` ([`Steiner::segments`]): edge `i` of the ring
+    /// or breakline whose entry `id` is.
+    pub fn segment(&self, id: u32) -> Option<Segment> {
+        let id = id as usize;
+        let r = self.rings.indices.len();
+        let (set, local, ring) = if id < r {
+            (&self.rings, id, true)
+        } else {
+            (&self.breaklines, id - r, false)
+        };
+        let k = set
+            .starts
+            .partition_point(|&s| s as usize <= local)
+            .checked_sub(1)?;
+        let start = *set.starts.get(k)? as usize;
+        if local >= *set.starts.get(k + 1)? as usize {
+            return None;
+        }
+        let edge = (local - start) as u32;
+        Some(Segment {
+            polyline: if ring {
+                Polyline::Ring(k as u32)
+            } else {
+                Polyline::Breakline(k as u32)
+            },
+            edge,
+        })
     }
 }
 
@@ -191,6 +226,32 @@ pub enum Domain {
     HoleSeeds,
 }
 
+/// Which points are inside the rings: the fill rule (README, "Islet semantics").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Fill {
+    /// Land where a point lies inside an odd number of rings (the sum of the rings'
+    /// winding numbers is odd). Where rings nest without sharing edges this is the nesting
+    /// parity; ring edges that overlap cancel in pairs. Ring orientation does not matter.
+    #[default]
+    EvenOdd,
+    /// Land where the sum of the rings' winding numbers is positive, orientation as given
+    /// (exteriors counter-clockwise, holes clockwise, as OGC and RFC 7946): overlapping
+    /// polygons unite, polygons sharing edges merge.
+    Winding,
+}
+
+/// What to do where constraint segments cross.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Crossings {
+    /// Split both segments at one added (Steiner) point at the intersection; merge
+    /// overlapping pieces; accept rings that pass a point twice or cross themselves.
+    #[default]
+    Resolve,
+    /// Refuse crossings, overlaps and self-touching rings with a named error, and add no
+    /// point (the behaviour of islets 0.1).
+    Refuse,
+}
+
 /// How to triangulate.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Options {
@@ -198,6 +259,42 @@ pub struct Options {
     pub domain: Domain,
     /// Keep islet triangles (with their region id) instead of removing them.
     pub keep_islets: bool,
+    /// The fill rule for regions.
+    pub fill: Fill,
+    /// Crossing constraints: resolved with added points, or refused.
+    pub crossings: Crossings,
+    /// Most points [`triangulate_into`] may add (with [`Crossings::Resolve`]); the
+    /// workspace ([`workspace_words_for`]) and [`Output::steiner`] are sized for it.
+    /// Running out is [`Error::SteinerCapacity`]. [`triangulate`] sizes it itself.
+    pub steiner_capacity: usize,
+}
+
+impl Options {
+    /// The defaults, usable in `const` items: nesting domain, delete mode, even-odd fill,
+    /// crossings resolved, no added points.
+    pub const DEFAULT: Options = Options {
+        domain: Domain::Nesting,
+        keep_islets: false,
+        fill: Fill::EvenOdd,
+        crossings: Crossings::Resolve,
+        steiner_capacity: 0,
+    };
+}
+
+/// A point added where constraints cross. Added points are numbered after the input
+/// points: added point `k` is vertex `n + k` of the output triangles.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Steiner {
+    /// Its coordinates: the exact intersection, rounded once (README, "Crossings").
+    pub point: [f64; 2],
+    /// Its height, interpolated along `segments[0]`'s piece, or NaN without input z.
+    pub z: f64,
+    /// The two input segments it lies on, by global segment number: the entry index in
+    /// `rings.indices` of the segment's first vertex, or `rings.indices.len()` plus the
+    /// entry index in `breaklines.indices` (see [`Input::segment`]). `segments[0]` was
+    /// embedded first.
+    pub segments: [u32; 2],
 }
 
 /// Where [`triangulate_into`] writes its result. Triangle `i` is `triangles[i]`,
@@ -213,6 +310,20 @@ pub struct Output<'o> {
     pub regions: Option<&'o mut [u32]>,
     /// Nesting depth per triangle (optional).
     pub depths: Option<&'o mut [u32]>,
+    /// Added points, at least [`Options::steiner_capacity`] entries when that is not 0.
+    pub steiner: Option<&'o mut [Steiner]>,
+}
+
+impl<'o> Output<'o> {
+    /// Triangles only.
+    pub fn triangles(triangles: &'o mut [[u32; 3]]) -> Self {
+        Output {
+            triangles,
+            regions: None,
+            depths: None,
+            steiner: None,
+        }
+    }
 }
 
 /// Counts from one triangulation.
@@ -238,6 +349,16 @@ pub struct Summary {
     pub rings: usize,
     /// Workspace bytes used.
     pub workspace_bytes: usize,
+    /// Points added where constraints cross (numbered from `points` on).
+    pub steiner: usize,
+    /// Crossings resolved: pairs of constraint pieces that crossed (several through one
+    /// added point count once each).
+    pub crossings: usize,
+    /// Constraint pieces laid over an existing constraint edge (overlaps merged).
+    pub overlaps: usize,
+    /// Added points where two constraints with different heights cross: the earlier
+    /// constraint's height is kept (README, "Crossings").
+    pub z_conflicts: usize,
 }
 
 /// The phases of a triangulation, reported to an [`Observer`] as each starts.
@@ -317,6 +438,8 @@ pub struct Mesh {
     pub regions: alloc::vec::Vec<u32>,
     /// Nesting depth per triangle.
     pub depths: alloc::vec::Vec<u32>,
+    /// Added points: vertex `points.len() + k` is `steiner[k]`.
+    pub steiner: alloc::vec::Vec<Steiner>,
     /// Counts.
     pub summary: Summary,
 }
@@ -372,7 +495,7 @@ fn triangulate_vec<const STACK: usize>(
             max: MAX_POINTS,
         });
     }
-    let words = workspace_words(n, input.segment_entries())?;
+    let words = workspace_words_for(input, options)?;
     if !with_regions {
         // The triangles are packed over the half-edge arena at the front of the
         // workspace, which then becomes the result: no second buffer.
@@ -390,6 +513,7 @@ fn triangulate_vec<const STACK: usize>(
             triangles: workspace,
             regions: vec![],
             depths: vec![],
+            steiner: vec![],
             summary,
         });
     }
@@ -402,6 +526,7 @@ fn triangulate_vec<const STACK: usize>(
         triangles: &mut triangles,
         regions: Some(&mut regions[..]),
         depths: Some(&mut depths[..]),
+        steiner: None,
     };
     let summary = pipeline::run::<STACK>(
         input,
@@ -417,6 +542,7 @@ fn triangulate_vec<const STACK: usize>(
         triangles,
         regions,
         depths,
+        steiner: vec![],
         summary,
     })
 }

@@ -57,7 +57,7 @@ pub(crate) fn run<const STACK: usize>(
     observer.phase(Phase::Validate);
     let points = input.points;
     let n = points.len();
-    let layout = Layout::new(n, input.segment_entries())?;
+    let layout = Layout::for_input(input, options)?;
     let arenas = layout.split(workspace)?;
     validate::input(input, options, &layout)?;
     let n_rings = input.rings.len();
@@ -71,7 +71,9 @@ pub(crate) fn run<const STACK: usize>(
     let (pairs, _) = arenas.scratch.as_chunks_mut::<2>();
 
     observer.phase(Phase::Constrain);
-    let (mark_words, spill_words) = arenas.marks.split_at_mut(arenas.marks.len() / 2);
+    let bitset = (2 * layout.half_edges / 6).div_ceil(32);
+    let (mark_words, rest) = arenas.marks.split_at_mut(bitset);
+    let (spill_words, _kept_words) = rest.split_at_mut(bitset);
     let mut marks = Bits(mark_words);
     marks.clear_all();
     let mut embed = Embed {
@@ -142,5 +144,9 @@ pub(crate) fn run<const STACK: usize>(
         splits,
         rings: n_rings,
         workspace_bytes: layout.total * 4,
+        steiner: 0,
+        crossings: 0,
+        overlaps: 0,
+        z_conflicts: 0,
     })
 }

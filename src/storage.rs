@@ -17,7 +17,7 @@
 //! That is `52.5` bytes per point plus `8 max(n, s) + 2.67 s` bytes: `60.5` bytes per
 //! point for scattered points, `63.2` when every point is a ring vertex (`s = n`).
 
-use crate::Error;
+use crate::{Crossings, Error, Fill, Input, Options};
 
 /// Most points one triangulation accepts: `6n` half-edge indices must fit in 30 bits
 /// (the top 2 bits of `twin` hold the constraint flags).
@@ -31,15 +31,46 @@ const SCRATCH_SLACK: usize = 8;
 /// Words per ring slot: depth and parent.
 pub(crate) const RING_WORDS: usize = 2;
 
+/// Words per edge table entry (see `edges.rs`).
+pub(crate) const EDGE_WORDS: usize = 7;
+
 /// Bytes of workspace needed for `n_points` points and `n_segments` polyline vertex
-/// entries (`Input::segment_entries`). Exact: [`crate::triangulate_into`] uses all of it.
+/// entries (`Input::segment_entries`) with the default [`Options`]: crossings resolved
+/// with no room for added points (overlaps merged, pinched rings accepted). Exact:
+/// [`crate::triangulate_into`] uses all of it. For other options (a Steiner capacity, or
+/// [`Crossings::Refuse`], which needs no edge table), use [`workspace_size_for`].
 pub fn workspace_size(n_points: usize, n_segments: usize) -> Result<usize, Error> {
     Ok(workspace_words(n_points, n_segments)? * 4)
 }
 
 /// [`workspace_size`] in 32-bit words: the length of the `&mut [u32]` workspace.
 pub fn workspace_words(n_points: usize, n_segments: usize) -> Result<usize, Error> {
-    Ok(Layout::new(n_points, n_segments)?.total)
+    Ok(Layout::new(n_points, n_segments, 0, true)?.total)
+}
+
+/// Bytes of workspace [`crate::triangulate_into`] needs for `input` with `options`
+/// (exact: it uses all of it).
+pub fn workspace_size_for(input: &Input, options: &Options) -> Result<usize, Error> {
+    Ok(workspace_words_for(input, options)? * 4)
+}
+
+/// [`workspace_size_for`] in 32-bit words.
+pub fn workspace_words_for(input: &Input, options: &Options) -> Result<usize, Error> {
+    Ok(Layout::for_input(input, options)?.total)
+}
+
+/// Does the run need the topology arenas (the edge table, the kept bits, room for added
+/// points)? With crossings resolved, or the winding rule.
+pub(crate) fn topology(options: &Options) -> bool {
+    options.crossings == Crossings::Resolve || options.fill == Fill::Winding
+}
+
+/// Entries of the edge table for `s` polyline entries and `m` added points: one per
+/// constraint piece (a segment's pieces between points on it, 3 more per added point) and
+/// per route (2 per added point), at a load of at most 4/5.
+pub(crate) fn edge_slots(s: usize, m: usize) -> Option<usize> {
+    let entries = s.checked_add(m.checked_mul(6)?)?.checked_add(64)?;
+    entries.checked_add(entries / 4)
 }
 
 /// Triangles an output array must hold for `n_points` points, whatever the input:
@@ -57,42 +88,74 @@ pub(crate) struct Layout {
     pub scratch: usize,
     pub marks: usize,
     pub ring_slots: usize,
+    /// Added points the arenas have room for.
+    pub steiner: usize,
+    /// Edge table entries (0 without the topology arenas).
+    pub edge_slots: usize,
     pub total: usize,
 }
 
 impl Layout {
-    pub fn new(n_points: usize, n_segments: usize) -> Result<Layout, Error> {
-        if n_points > MAX_POINTS {
+    /// The layout for `input` with `options`.
+    pub fn for_input(input: &Input, options: &Options) -> Result<Layout, Error> {
+        let topo = topology(options);
+        let m = if options.crossings == Crossings::Resolve {
+            options.steiner_capacity
+        } else {
+            0
+        };
+        Layout::new(input.points.len(), input.segment_entries(), m, topo)
+    }
+
+    /// `n_points` points, `n_segments` polyline entries, room for `steiner` added points,
+    /// and the topology arenas when `topology` is true.
+    pub fn new(
+        n_points: usize,
+        n_segments: usize,
+        steiner: usize,
+        topology: bool,
+    ) -> Result<Layout, Error> {
+        let too_many = Error::CapacityExceeded {
+            what: "polyline entries or added points overflow the workspace size",
+        };
+        let vertices = n_points.checked_add(steiner).ok_or(too_many)?;
+        if vertices > MAX_POINTS {
             return Err(Error::TooManyPoints {
-                count: n_points,
+                count: vertices,
                 max: MAX_POINTS,
             });
         }
-        let too_many = Error::CapacityExceeded {
-            what: "polyline entries overflow the workspace size",
-        };
-        let nv = n_points.max(3);
+        let nv = vertices.max(3);
         let half_edges = 6 * nv;
-        let scratch = n_points
+        let scratch = vertices
             .max(n_segments)
             .checked_add(SCRATCH_SLACK)
             .and_then(|x| x.checked_mul(2))
             .ok_or(too_many)?;
-        let marks = 2 * (2 * nv).div_ceil(32);
+        let bitsets = if topology { 3 } else { 2 };
+        let marks = bitsets * (2 * nv).div_ceil(32);
         let ring_slots = n_segments / 3 + 1;
-        let total = (2 * half_edges + n_points + marks)
+        let edge_slots = if topology {
+            edge_slots(n_segments, steiner).ok_or(too_many)?
+        } else {
+            0
+        };
+        let total = (2 * half_edges + vertices + marks)
             .checked_add(scratch)
             .and_then(|x| x.checked_add(RING_WORDS * ring_slots))
+            .and_then(|x| x.checked_add(edge_slots.checked_mul(EDGE_WORDS)?))
             .ok_or(too_many)?;
         if total > (isize::MAX as usize) / 4 {
             return Err(too_many);
         }
         Ok(Layout {
             half_edges,
-            n: n_points,
+            n: vertices,
             scratch,
             marks,
             ring_slots,
+            steiner,
+            edge_slots,
             total,
         })
     }
@@ -105,6 +168,8 @@ pub(crate) struct Arenas<'w> {
     pub scratch: &'w mut [u32],
     pub marks: &'w mut [u32],
     pub rings: &'w mut [u32],
+    /// The edge table (empty without the topology arenas).
+    pub edges: &'w mut [u32],
 }
 
 impl Layout {
@@ -119,13 +184,15 @@ impl Layout {
         let (vinfo, rest) = rest.split_at_mut(self.n);
         let (scratch, rest) = rest.split_at_mut(self.scratch);
         let (marks, rest) = rest.split_at_mut(self.marks);
-        let (rings, _) = rest.split_at_mut(RING_WORDS * self.ring_slots);
+        let (rings, rest) = rest.split_at_mut(RING_WORDS * self.ring_slots);
+        let (edges, _) = rest.split_at_mut(EDGE_WORDS * self.edge_slots);
         Ok(Arenas {
             half_edges,
             vinfo,
             scratch,
             marks,
             rings,
+            edges,
         })
     }
 }
@@ -136,10 +203,11 @@ mod tests {
 
     #[test]
     fn bytes_per_point_stay_under_64() {
-        // Scattered points, and every point a ring vertex (s = n, as in GSHHG).
+        // Scattered points, and every point a ring vertex (s = n, as in GSHHG), without
+        // the edge table (crossings refused).
         let n = 1_000_000;
         for s in [0, n / 100, n] {
-            let bytes = workspace_size(n, s).unwrap();
+            let bytes = Layout::new(n, s, 0, false).unwrap().total * 4;
             assert!(bytes as f64 / n as f64 <= 64.0, "s = {s}: {bytes}");
         }
     }

@@ -15,26 +15,32 @@ use islets::{
 const NESTING: Options = Options {
     domain: Domain::Nesting,
     keep_islets: false,
+    ..Options::DEFAULT
 };
 const KEEP: Options = Options {
     domain: Domain::Nesting,
     keep_islets: true,
+    ..Options::DEFAULT
 };
 const HULL: Options = Options {
     domain: Domain::ConvexHull,
     keep_islets: false,
+    ..Options::DEFAULT
 };
 const HULL_KEEP: Options = Options {
     domain: Domain::ConvexHull,
     keep_islets: true,
+    ..Options::DEFAULT
 };
 const SEEDS: Options = Options {
     domain: Domain::HoleSeeds,
     keep_islets: false,
+    ..Options::DEFAULT
 };
 const SEEDS_KEEP: Options = Options {
     domain: Domain::HoleSeeds,
     keep_islets: true,
+    ..Options::DEFAULT
 };
 const ALL: [Options; 6] = [NESTING, KEEP, HULL, HULL_KEEP, SEEDS, SEEDS_KEEP];
 
@@ -55,6 +61,7 @@ fn with<'a>(points: &'a [[f64; 2]], rings: &'a PolylineSet, lines: &'a PolylineS
         rings: rings.as_polylines(),
         breaklines: lines.as_polylines(),
         hole_seeds: &[],
+        z: &[],
     }
 }
 
@@ -686,6 +693,7 @@ fn workspace_one_word_too_small() {
             triangles: &mut tris,
             regions: None,
             depths: None,
+            steiner: None,
         };
         let r = triangulate_into(&input, &NESTING, &mut ws, out, &mut Quiet);
         if ok {
@@ -717,6 +725,7 @@ fn output_arrays_too_small() {
                 triangles: &mut tris,
                 regions: None,
                 depths: None,
+                steiner: None,
             };
             let r = triangulate_into(&input, &o, &mut ws, out, &mut Quiet);
             if cap == needed {
@@ -734,6 +743,7 @@ fn output_arrays_too_small() {
             triangles: &mut tris,
             regions: Some(&mut regions),
             depths: Some(&mut depths),
+            steiner: None,
         };
         assert_eq!(
             triangulate_into(&input, &o, &mut ws, out, &mut Quiet).unwrap_err(),

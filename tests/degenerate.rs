@@ -19,6 +19,7 @@ fn keep() -> Options {
     Options {
         domain: Domain::Nesting,
         keep_islets: true,
+        ..Options::DEFAULT
     }
 }
 
@@ -293,6 +294,7 @@ fn convex_hull_mode_and_hole_seeds() {
     let hull = Options {
         domain: Domain::ConvexHull,
         keep_islets: false,
+        ..Options::DEFAULT
     };
     let m = run(&c, hull).unwrap();
     assert_eq!(m.triangles.len(), 8);
@@ -309,6 +311,7 @@ fn convex_hull_mode_and_hole_seeds() {
     let seeded = Options {
         domain: Domain::HoleSeeds,
         keep_islets: false,
+        ..Options::DEFAULT
     };
     let m = triangulate(&inp, &seeded).unwrap();
     check(&inp, &seeded, &m.triangles).unwrap();
@@ -323,6 +326,7 @@ fn convex_hull_mode_and_hole_seeds() {
     let o = Options {
         domain: Domain::HoleSeeds,
         keep_islets: false,
+        ..Options::DEFAULT
     };
     let m = triangulate(&inp, &o).unwrap();
     check(&inp, &o, &m.triangles).unwrap();

@@ -89,6 +89,7 @@ fn triangulate_into_allocates_nothing() {
         rings: Polylines::new(&rings, &starts),
         breaklines: Polylines::new(&lines, &line_starts),
         hole_seeds: &[],
+        z: &[],
     };
     let words = workspace_words(pts.len(), input.segment_entries()).unwrap();
     let mut workspace = vec![0u32; words];
@@ -100,12 +101,14 @@ fn triangulate_into_allocates_nothing() {
         let options = Options {
             domain: Domain::Nesting,
             keep_islets,
+            ..Options::DEFAULT
         };
         let before = allocations();
         let out = Output {
             triangles: &mut tris,
             regions: Some(&mut regions),
             depths: Some(&mut depths),
+            steiner: None,
         };
         let summary = triangulate_into(&input, &options, &mut workspace, out, &mut Quiet).unwrap();
         let after = allocations();
@@ -115,6 +118,7 @@ fn triangulate_into_allocates_nothing() {
         let options = Options {
             domain: Domain::Nesting,
             keep_islets,
+            ..Options::DEFAULT
         };
         check::check(&input, &options, &tris[..summary.triangles]).unwrap();
     }
@@ -125,6 +129,7 @@ fn triangulate_into_allocates_nothing() {
         triangles: &mut tris,
         regions: None,
         depths: None,
+        steiner: None,
     };
     let err = triangulate_into(&input, &Options::default(), small, out, &mut Quiet).unwrap_err();
     assert_eq!(allocations() - before, 0);

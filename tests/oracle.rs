@@ -194,6 +194,7 @@ fn verify_regions(c: &Case) -> Result<(), TestCaseError> {
     let keep = Options {
         domain: Domain::Nesting,
         keep_islets: true,
+        ..Options::DEFAULT
     };
     let md = triangulate(&inp, &del).map_err(|e| TestCaseError::fail(format!("{e}")))?;
     check(&inp, &del, &md.triangles).map_err(|v| TestCaseError::fail(format!("{v:?}")))?;
@@ -224,10 +225,12 @@ fn verify(c: &Case, domain: Domain) -> Result<(), TestCaseError> {
     let del = Options {
         domain,
         keep_islets: false,
+        ..Options::DEFAULT
     };
     let keep = Options {
         domain,
         keep_islets: true,
+        ..Options::DEFAULT
     };
     let md = triangulate(&inp, &del).map_err(|e| TestCaseError::fail(format!("{e}")))?;
     check(&inp, &del, &md.triangles).map_err(|v| TestCaseError::fail(format!("{v:?}")))?;
@@ -342,7 +345,7 @@ proptest! {
         let sets = c.sets();
         let inp = input(&c, &sets);
         for keep_islets in [false, true] {
-            let o = Options { domain: Domain::Nesting, keep_islets };
+            let o = Options { domain: Domain::Nesting, keep_islets, ..Options::DEFAULT };
             let big = triangulate(&inp, &o).unwrap();
             let one = triangulate_with_stack::<1>(&inp, &o).unwrap();
             let mut a: Vec<_> = big.triangles.iter().zip(big.regions.iter().chain(std::iter::repeat(&0))).map(|(t, r)| (canonical(&[*t])[0], *r)).collect();
@@ -358,7 +361,7 @@ proptest! {
         let c = nested_case(seed);
         let sets = c.sets();
         let inp = input(&c, &sets);
-        let o = Options { domain: Domain::ConvexHull, keep_islets: true };
+        let o = Options { domain: Domain::ConvexHull, keep_islets: true, ..Options::DEFAULT };
         let m = triangulate(&inp, &o).unwrap();
         // Constraint segments (input pieces).
         let mut segs: Vec<([f64; 2], [f64; 2])> = Vec::new();

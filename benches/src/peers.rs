@@ -91,6 +91,7 @@ pub fn run_islets_into(inp: &IsletsInput, buf: &mut IntoBuffers) -> Result<Run, 
         triangles: &mut buf.out,
         regions: None,
         depths: None,
+        steiner: None,
     };
     let s = islets::triangulate_into(&input, &opts, &mut buf.workspace, out, &mut islets::Quiet)
         .map_err(|e| format!("{e:?}"))?;

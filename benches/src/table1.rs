@@ -118,6 +118,7 @@ pub fn run(b: &BenchInput) -> Result<Table1Row, String> {
     let full_opts = islets::Options {
         domain: islets::Domain::ConvexHull,
         keep_islets: true,
+        ..islets::Options::DEFAULT
     };
     let t = Instant::now();
     let full = islets::triangulate(&input, &full_opts).map_err(|e| format!("{e:?}"))?;

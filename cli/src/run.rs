@@ -126,6 +126,7 @@ pub fn options(convex_hull: bool, hole_seeds: bool, keep_islets: bool) -> Option
             Domain::Nesting
         },
         keep_islets,
+        ..Options::DEFAULT
     }
 }
 

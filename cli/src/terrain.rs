@@ -98,6 +98,7 @@ impl Terrain {
             rings: rings.as_polylines(),
             breaklines: breaklines.as_polylines(),
             hole_seeds: &self.hole_seeds,
+            z: &self.z,
         }
     }
 

@@ -200,6 +200,7 @@ pub unsafe extern "C" fn islets_triangulate_into(
             triangles: tri,
             regions: (!regions.is_null() || regions_cap > 0).then_some(reg),
             depths: (!depths.is_null() || depths_cap > 0).then_some(dep),
+            steiner: None,
         };
         let summary = islets::triangulate_into(&borrowed.input, &opts, ws, out, &mut Quiet)
             .map_err(|e| Failure::from_error(&e))?;

@@ -251,9 +251,12 @@ pub(crate) fn options_in(opts: Option<&islets_options>) -> Result<Options, Failu
             return Err(f);
         }
     };
+    // ABI 0 has no option for crossings: it keeps refusing them (no added points).
     Ok(Options {
         domain,
         keep_islets,
+        crossings: islets::Crossings::Refuse,
+        ..Options::DEFAULT
     })
 }
 
@@ -348,6 +351,7 @@ pub(crate) unsafe fn input<'a>(c: &islets_input) -> Result<Borrowed<'a>, Failure
             rings: Polylines::new(ring_indices, ring_starts),
             breaklines: Polylines::new(bl_indices, bl_starts),
             hole_seeds: seeds,
+            z: &[],
         },
         spans,
     })

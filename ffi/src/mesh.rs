@@ -76,6 +76,7 @@ pub unsafe extern "C" fn islets_triangulate(
             triangles: &mut triangles,
             regions: Some(&mut regions),
             depths: Some(&mut depths),
+            steiner: None,
         };
         let summary =
             islets::triangulate_into(&borrowed.input, &opts, &mut workspace, out, &mut Quiet)

@@ -174,6 +174,7 @@ fuzz_target!(|data: &[u8]| {
         rings: islets::Polylines::new(&f.rings.0, &f.rings.1),
         breaklines: islets::Polylines::new(&f.breaklines.0, &f.breaklines.1),
         hole_seeds: &core_seeds,
+        z: &[],
     };
     let core_options = if f.null_options || bad_option {
         islets::Options::default()
@@ -185,6 +186,8 @@ fuzz_target!(|data: &[u8]| {
                 _ => islets::Domain::HoleSeeds,
             },
             keep_islets: f.options.keep_islets == 1,
+            crossings: islets::Crossings::Refuse,
+            ..islets::Options::DEFAULT
         }
     };
     let core = islets::triangulate(&core_input, &core_options);

@@ -62,6 +62,7 @@ impl Case {
             rings: Polylines::new(&self.rings.0, &self.rings.1),
             breaklines: Polylines::new(&self.breaklines.0, &self.breaklines.1),
             hole_seeds: &self.seeds,
+            z: &[],
         }
     }
 }
@@ -218,6 +219,7 @@ pub fn decode(u: &mut Unstructured) -> Result<Case> {
         options: Options {
             domain,
             keep_islets,
+            ..Options::DEFAULT
         },
     })
 }
@@ -329,6 +331,7 @@ fn into(
         triangles: &mut tri,
         regions: None,
         depths: None,
+        steiner: None,
     };
     let s = triangulate_into(input, options, &mut ws, out, &mut Quiet)?;
     tri.truncate(s.triangles);

@@ -278,6 +278,7 @@ fn run(input: &Input<'_>, options: &Options) -> Result<Result3, Failure> {
         triangles: &mut triangles,
         regions: Some(&mut regions),
         depths: Some(&mut depths),
+        steiner: None,
     };
     let summary = islets::triangulate_into(input, options, &mut workspace, out, &mut watch)
         .map_err(|e| Failure::from_error(&e))?;
@@ -340,10 +341,12 @@ fn triangulate<'py>(
                 contiguous(&breakline_starts, "breakline starts")?,
             ),
             hole_seeds: xy(&hole_seeds, "holes")?,
+            z: &[],
         };
         let options = Options {
             domain: domain_of(domain)?,
             keep_islets,
+            ..Options::DEFAULT
         };
         Ok((input, options))
     };

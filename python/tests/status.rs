@@ -49,6 +49,7 @@ impl Case {
                 Domain::Nesting
             },
             keep_islets: false,
+            ..Options::DEFAULT
         }
     }
 
@@ -62,6 +63,7 @@ impl Case {
             rings: islets::Polylines::new(&rings.indices, &ring_starts),
             breaklines: lines.as_polylines(),
             hole_seeds: &self.seeds,
+            z: &[],
         };
         let core = islets::triangulate(&input, &self.options()).unwrap_err();
         let c_in = islets_input {
@@ -234,6 +236,7 @@ fn every_core_error_has_the_c_abi_status_name() {
             triangles: &mut tris,
             regions: None,
             depths: None,
+            steiner: None,
         };
         let core = islets::triangulate_into(&input, &opts, &mut ws, out, &mut Quiet).unwrap_err();
         let mut summary = MaybeUninit::<islets_summary>::uninit();

@@ -53,6 +53,7 @@ pub fn input<'a>(c: &'a Case, sets: &'a (PolylineSet, PolylineSet)) -> Input<'a>
         rings: sets.0.as_polylines(),
         breaklines: sets.1.as_polylines(),
         hole_seeds: &[],
+        z: &[],
     }
 }
 
