@@ -22,6 +22,7 @@
 
 use crate::mesh::{next, prev, tri, Mesh, CONSTRAINT, GHOST, NONE};
 use crate::predicates::{in_circle, orient, strictly_between, Orientation};
+use crate::verts::Verts;
 
 /// Why a segment could not be inserted.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,8 +40,8 @@ pub enum Hit {
 }
 
 #[inline(always)]
-fn pt(points: &[[f64; 2]], v: u32) -> [f64; 2] {
-    points[v as usize]
+fn pt<P: Verts + ?Sized>(points: &P, v: u32) -> [f64; 2] {
+    points.at(v)
 }
 
 /// The first step from `a` toward `b` around `a`: either the half-edge leading along the
@@ -51,7 +52,13 @@ enum Step {
     Enter(u32),
 }
 
-fn first_step(points: &[[f64; 2]], mesh: &Mesh, vinfo: &[u32], a: u32, b: u32) -> Option<Step> {
+fn first_step<P: Verts + ?Sized>(
+    points: &P,
+    mesh: &Mesh,
+    vinfo: &[u32],
+    a: u32,
+    b: u32,
+) -> Option<Step> {
     let start = vinfo[a as usize];
     // Most segments are an edge already (ring vertices are close): find it by its end
     // before any geometry.
@@ -90,7 +97,13 @@ fn first_step(points: &[[f64; 2]], mesh: &Mesh, vinfo: &[u32], a: u32, b: u32) -
 
 /// The half-edge out of `a` that runs along segment `a -> b` (to `b` or to a vertex lying
 /// on it), if the segment is an edge chain of the mesh.
-pub fn along(points: &[[f64; 2]], mesh: &Mesh, vinfo: &[u32], a: u32, b: u32) -> Option<u32> {
+pub fn along<P: Verts + ?Sized>(
+    points: &P,
+    mesh: &Mesh,
+    vinfo: &[u32],
+    a: u32,
+    b: u32,
+) -> Option<u32> {
     match first_step(points, mesh, vinfo, a, b)? {
         Step::Along(h) => Some(h),
         Step::Enter(_) => None,
@@ -100,8 +113,8 @@ pub fn along(points: &[[f64; 2]], mesh: &Mesh, vinfo: &[u32], a: u32, b: u32) ->
 /// Inserts segment `a -> b` (distinct vertices) as a constraint. `on_vertex` is called for
 /// every vertex found lying on the segment, before it splits it. Returns the number of
 /// splits and the number of constraint edges created.
-pub fn insert(
-    points: &[[f64; 2]],
+pub fn insert<P: Verts + ?Sized>(
+    points: &P,
     mesh: &mut Mesh,
     vinfo: &mut [u32],
     scratch: &mut [[u32; 2]],
@@ -112,21 +125,13 @@ pub fn insert(
     let mut splits = 0;
     let mut edges = 0;
     while a != b {
-        let step = first_step(points, mesh, vinfo, a, b).ok_or(Hit::Capacity)?;
-        let end = match step {
-            Step::Along(h) => {
-                if mesh.is_constraint(h) {
-                    return Err(Hit::Overlap(h));
-                }
-                mesh.constrain(h);
-                edges += 1;
-                mesh.dst(h)
-            }
-            Step::Enter(h) => {
-                edges += 1;
-                cavity(points, mesh, vinfo, scratch, a, b, h)?
-            }
-        };
+        let (end, existed) = step(points, mesh, vinfo, scratch, a, b)?;
+        if existed {
+            return Err(Hit::Overlap(
+                along(points, mesh, vinfo, a, end).unwrap_or(NONE),
+            ));
+        }
+        edges += 1;
         if end != b {
             if !on_vertex(end) {
                 return Err(Hit::Refused);
@@ -136,6 +141,30 @@ pub fn insert(
         a = end;
     }
     Ok((splits, edges))
+}
+
+/// Makes the first piece of segment `a -> b` a constraint edge: from `a` to `b`, or to the
+/// first vertex lying on the segment, which it returns, with `true` when that edge was a
+/// constraint already (nothing changed). A crossed constraint is `Hit::Cross`, and then
+/// the mesh is unchanged.
+pub fn step<P: Verts + ?Sized>(
+    points: &P,
+    mesh: &mut Mesh,
+    vinfo: &mut [u32],
+    scratch: &mut [[u32; 2]],
+    a: u32,
+    b: u32,
+) -> Result<(u32, bool), Hit> {
+    match first_step(points, mesh, vinfo, a, b).ok_or(Hit::Capacity)? {
+        Step::Along(h) => {
+            if mesh.is_constraint(h) {
+                return Ok((mesh.dst(h), true));
+            }
+            mesh.constrain(h);
+            Ok((mesh.dst(h), false))
+        }
+        Step::Enter(h) => Ok((cavity(points, mesh, vinfo, scratch, a, b, h)?, false)),
+    }
 }
 
 /// Which side of the segment a cavity boundary edge lies on.
@@ -151,8 +180,8 @@ enum Side {
 /// with every cavity boundary edge: its side, its half-edge inside the cavity, the crossed
 /// triangle it belongs to (`NONE` when that triangle was reported already) and whether it
 /// touches the end of the walk.
-fn walk(
-    points: &[[f64; 2]],
+fn walk<P: Verts + ?Sized>(
+    points: &P,
     mesh: &Mesh,
     a: u32,
     b: u32,
@@ -205,8 +234,8 @@ const ON_CHAIN: u32 = 1 << 30;
 /// first vertex on it, then retriangulates the cavity. Returns the vertex reached. When
 /// the cavity's boundary passes a vertex twice (a dangling edge or a pinch, possible with
 /// long thin triangles), it falls back to [`flip_insert`].
-fn cavity(
-    points: &[[f64; 2]],
+fn cavity<P: Verts + ?Sized>(
+    points: &P,
     mesh: &mut Mesh,
     vinfo: &mut [u32],
     scratch: &mut [[u32; 2]],
@@ -315,8 +344,8 @@ impl Pool {
 /// (edge `i` runs from vertex `i` to vertex `i + 1`; vertex 0 is `y`, the last is `x`).
 /// Returns the base half-edge `x -> y` of the new triangles.
 #[allow(clippy::too_many_arguments)]
-fn solve(
-    points: &[[f64; 2]],
+fn solve<P: Verts + ?Sized>(
+    points: &P,
     mesh: &mut Mesh,
     vinfo: &mut [u32],
     chain: &[[u32; 2]],
@@ -408,7 +437,7 @@ fn solve(
 }
 
 /// The half-edge `u -> v`, if that edge exists.
-fn find_edge(mesh: &Mesh, vinfo: &[u32], u: u32, v: u32) -> Option<u32> {
+pub(crate) fn find_edge(mesh: &Mesh, vinfo: &[u32], u: u32, v: u32) -> Option<u32> {
     let start = vinfo[u as usize];
     let mut h = start;
     loop {
@@ -454,8 +483,8 @@ fn proper_cross(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2]) -> bool {
 /// segment, then restore the Delaunay property on the new edges by flips. Crossed edges
 /// are kept as vertex pairs (flips move half-edges between slots), one scratch entry per
 /// crossed edge, updated in place. Returns the vertex reached.
-fn flip_insert(
-    points: &[[f64; 2]],
+fn flip_insert<P: Verts + ?Sized>(
+    points: &P,
     mesh: &mut Mesh,
     vinfo: &mut [u32],
     scratch: &mut [[u32; 2]],
@@ -590,19 +619,19 @@ mod tests {
     fn insert_across_a_fan() {
         let pts = fan();
         with_mesh(&pts, |mesh, vinfo, scratch| {
-            assert!(along(&pts, mesh, vinfo, 0, 1).is_none());
-            let r = insert(&pts, mesh, vinfo, scratch, 0, 1, &mut |_| true);
+            assert!(along(&pts[..], mesh, vinfo, 0, 1).is_none());
+            let r = insert(&pts[..], mesh, vinfo, scratch, 0, 1, &mut |_| true);
             assert_eq!(r, Ok((0, 1)));
-            let h = along(&pts, mesh, vinfo, 0, 1).unwrap();
+            let h = along(&pts[..], mesh, vinfo, 0, 1).unwrap();
             assert_eq!(mesh.dst(h), 1);
             assert!(mesh.is_constraint(h) && mesh.is_constraint(mesh.twin(h)));
             // Inserting it again is an overlap; a crossing segment is named by its hit.
             assert!(matches!(
-                insert(&pts, mesh, vinfo, scratch, 1, 0, &mut |_| true),
+                insert(&pts[..], mesh, vinfo, scratch, 1, 0, &mut |_| true),
                 Err(Hit::Overlap(_))
             ));
             assert!(matches!(
-                insert(&pts, mesh, vinfo, scratch, 2, 3, &mut |_| true),
+                insert(&pts[..], mesh, vinfo, scratch, 2, 3, &mut |_| true),
                 Err(Hit::Cross(_))
             ));
         });
@@ -622,16 +651,16 @@ mod tests {
         pts[6] = [4.0, 0.0];
         with_mesh(&pts, |mesh, vinfo, scratch| {
             let mut seen = [false; 7];
-            let r = insert(&pts, mesh, vinfo, scratch, 0, 1, &mut |v| {
+            let r = insert(&pts[..], mesh, vinfo, scratch, 0, 1, &mut |v| {
                 seen[v as usize] = true;
                 true
             });
             assert_eq!(r, Ok((1, 2)));
             assert!(seen[6]);
-            let h = along(&pts, mesh, vinfo, 0, 1).unwrap();
+            let h = along(&pts[..], mesh, vinfo, 0, 1).unwrap();
             assert_eq!(mesh.dst(h), 6);
             // The callback may refuse the point (a ring passing it twice).
-            let r = insert(&pts, mesh, vinfo, scratch, 2, 3, &mut |_| false);
+            let r = insert(&pts[..], mesh, vinfo, scratch, 2, 3, &mut |_| false);
             assert_eq!(r, Err(Hit::Refused));
         });
     }

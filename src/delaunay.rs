@@ -21,6 +21,7 @@
 use crate::mesh::{next, prev, tri, Mesh, GHOST, NONE};
 use crate::predicates::{in_circle, orient, Orientation};
 use crate::sort::hilbert_sort;
+use crate::verts::Verts;
 use crate::{prefetch, Error, Observer};
 
 /// `vinfo` flag: the point is a duplicate of the point in the low 31 bits.
@@ -35,8 +36,8 @@ pub struct Built {
 }
 
 #[inline(always)]
-fn pt(points: &[[f64; 2]], v: u32) -> [f64; 2] {
-    points[v as usize]
+fn pt<P: Verts + ?Sized>(points: &P, v: u32) -> [f64; 2] {
+    points.at(v)
 }
 
 /// Sorts the points along the Hilbert curve inside `arena`, the still empty half-edge
@@ -158,7 +159,7 @@ pub fn build(
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
-enum Loc {
+pub(crate) enum Loc {
     /// Strictly inside the triangle of the returned half-edge (or in a ghost triangle).
     Inside,
     /// On the returned half-edge.
@@ -168,7 +169,13 @@ enum Loc {
 }
 
 /// Visibility walk from the triangle of `start` to the triangle containing `p`.
-fn locate(points: &[[f64; 2]], mesh: &Mesh, start: u32, p: [f64; 2], step: &mut u32) -> (u32, Loc) {
+pub(crate) fn locate<P: Verts + ?Sized>(
+    points: &P,
+    mesh: &Mesh,
+    start: u32,
+    p: [f64; 2],
+    step: &mut u32,
+) -> (u32, Loc) {
     let mut t = tri(start);
     let mut came = NONE; // the half-edge we entered by: p is strictly left of it
     let mut steps = 0u32;
@@ -227,7 +234,7 @@ fn classify(base: u32, on: [bool; 3]) -> (u32, Loc) {
 }
 
 /// Locates `p` by testing every real triangle: the walk's fallback.
-fn scan(points: &[[f64; 2]], mesh: &Mesh, p: [f64; 2]) -> (u32, Loc) {
+fn scan<P: Verts + ?Sized>(points: &P, mesh: &Mesh, p: [f64; 2]) -> (u32, Loc) {
     let mut outside = NONE;
     for t in 0..mesh.triangles {
         let base = 3 * t;
@@ -258,7 +265,12 @@ fn scan(points: &[[f64; 2]], mesh: &Mesh, p: [f64; 2]) -> (u32, Loc) {
 
 /// Does the link edge `l` of the new vertex `v` (its triangle is `x y v`) need a flip?
 #[inline]
-fn needs_flip(points: &[[f64; 2]], mesh: &Mesh, l: u32, v: u32) -> bool {
+fn needs_flip<P: Verts + ?Sized>(points: &P, mesh: &Mesh, l: u32, v: u32) -> bool {
+    // A constraint edge is never flipped (added points go into a constrained mesh); during
+    // the construction there is none, and the flag shares the twin's word.
+    if mesh.is_constraint(l) {
+        return false;
+    }
     let (x, y) = (mesh.org(l), mesh.dst(l));
     let f = mesh.twin(l);
     let z = mesh.apex(f);
@@ -281,7 +293,13 @@ fn needs_flip(points: &[[f64; 2]], mesh: &Mesh, l: u32, v: u32) -> bool {
 /// flip replaces one link edge by two, always in the two triangles it rewrites, so waiting
 /// slots never move); if it overflows, [`circulate`] finishes the job. Returns a half-edge
 /// of a real triangle next to `v`, as the next walk's start.
-fn legalize(points: &[[f64; 2]], mesh: &mut Mesh, h: u32, v: u32, degree: u32) -> u32 {
+pub(crate) fn legalize<P: Verts + ?Sized>(
+    points: &P,
+    mesh: &mut Mesh,
+    h: u32,
+    v: u32,
+    degree: u32,
+) -> u32 {
     let mut stack: heapless::Vec<u32, 64> = heapless::Vec::new();
     let mut x = h;
     for _ in 0..degree {
@@ -306,7 +324,13 @@ fn legalize(points: &[[f64; 2]], mesh: &mut Mesh, h: u32, v: u32, degree: u32) -
 
 /// The stack-free form: circulate around `v`, flipping where needed, until a full turn
 /// passes without a flip.
-fn circulate(points: &[[f64; 2]], mesh: &mut Mesh, mut h: u32, v: u32, mut degree: u32) -> u32 {
+fn circulate<P: Verts + ?Sized>(
+    points: &P,
+    mesh: &mut Mesh,
+    mut h: u32,
+    v: u32,
+    mut degree: u32,
+) -> u32 {
     let mut clean = 0;
     loop {
         let l = next(h);
@@ -339,7 +363,7 @@ fn real_start(mesh: &Mesh, mut h: u32, degree: u32) -> u32 {
 }
 
 /// Walks from `e`'s triangle; exported for hole-seed location.
-pub fn locate_point(points: &[[f64; 2]], mesh: &Mesh, start: u32, p: [f64; 2]) -> u32 {
+pub fn locate_point<P: Verts + ?Sized>(points: &P, mesh: &Mesh, start: u32, p: [f64; 2]) -> u32 {
     let mut step = 0;
     let (e, _) = locate(points, mesh, start, p, &mut step);
     let _ = prev(e);

@@ -228,7 +228,7 @@ fn clear_chain(
 }
 
 /// Names the segments of a failed insertion.
-fn hit_error(
+pub(crate) fn hit_error(
     input: &Input,
     points: &[[f64; 2]],
     mesh: &Mesh,

@@ -70,6 +70,13 @@ pub enum Error {
     OutputTooSmall { needed: usize, got: usize },
     /// A fixed internal capacity was exhausted (documented in the README's limits).
     CapacityExceeded { what: &'static str },
+    /// Resolving crossings needs more added points than `Options::steiner_capacity`
+    /// allows: at least `needed_at_least` (the embedding stops at the first point that
+    /// does not fit, so the total may be higher).
+    SteinerCapacity {
+        capacity: usize,
+        needed_at_least: usize,
+    },
 }
 
 impl fmt::Display for Polyline {
@@ -162,6 +169,13 @@ impl fmt::Display for Error {
                 "output has room for {got} triangles, {needed} are needed"
             ),
             CapacityExceeded { what } => write!(f, "capacity exceeded: {what}"),
+            SteinerCapacity {
+                capacity,
+                needed_at_least,
+            } => write!(
+                f,
+                "resolving crossings needs at least {needed_at_least} added points; the capacity is {capacity}"
+            ),
         }
     }
 }

@@ -39,8 +39,10 @@ mod bits;
 pub mod check;
 mod constrain;
 mod delaunay;
+mod edges;
 mod embed;
 pub mod error;
+mod intersect;
 mod mesh;
 pub mod metrics;
 mod nesting;
@@ -49,11 +51,15 @@ mod pipeline;
 mod polyline;
 pub mod predicates;
 mod prefetch;
+mod resolve;
 mod rings;
 mod search;
 mod sort;
+mod steiner;
 pub mod storage;
 mod validate;
+mod verts;
+mod winding;
 
 pub use error::{Error, Polyline, Segment};
 pub use storage::{
@@ -487,7 +493,6 @@ fn triangulate_vec<const STACK: usize>(
     observer: &mut dyn Observer,
     with_regions: bool,
 ) -> Result<Mesh, Error> {
-    use alloc::vec;
     let n = input.points.len();
     if n > MAX_POINTS {
         return Err(Error::TooManyPoints {
@@ -495,7 +500,45 @@ fn triangulate_vec<const STACK: usize>(
             max: MAX_POINTS,
         });
     }
+    // Room for added points: a guess from the polylines, four times more each time it
+    // runs out (the run stops at the first point that does not fit).
+    let mut options = *options;
+    if options.crossings == Crossings::Resolve {
+        options.steiner_capacity = 256 + input.segment_entries() / 16;
+    }
+    loop {
+        match triangulate_sized::<STACK>(input, &options, observer, with_regions) {
+            Err(Error::SteinerCapacity { capacity, .. }) => {
+                let grown = capacity.saturating_mul(4).min(MAX_POINTS - n);
+                if grown <= capacity {
+                    return Err(Error::SteinerCapacity {
+                        capacity,
+                        needed_at_least: capacity + 1,
+                    });
+                }
+                options.steiner_capacity = grown;
+            }
+            r => return r,
+        }
+    }
+}
+
+/// One run of [`triangulate_vec`] with the Steiner capacity of `options`.
+#[cfg(feature = "alloc")]
+fn triangulate_sized<const STACK: usize>(
+    input: &Input<'_>,
+    options: &Options,
+    observer: &mut dyn Observer,
+    with_regions: bool,
+) -> Result<Mesh, Error> {
+    use alloc::vec;
     let words = workspace_words_for(input, options)?;
+    let m = if options.crossings == Crossings::Resolve {
+        options.steiner_capacity
+    } else {
+        0
+    };
+    let mut steiner = vec![Steiner::default(); m];
     if !with_regions {
         // The triangles are packed over the half-edge arena at the front of the
         // workspace, which then becomes the result: no second buffer.
@@ -504,21 +547,22 @@ fn triangulate_vec<const STACK: usize>(
             input,
             options,
             &mut workspace.as_flattened_mut()[..words],
-            output::Sink::Packed,
+            output::Sink::Packed(&mut steiner),
             observer,
         )?;
         workspace.truncate(summary.triangles);
         workspace.shrink_to_fit();
+        steiner.truncate(summary.steiner);
         return Ok(Mesh {
             triangles: workspace,
             regions: vec![],
             depths: vec![],
-            steiner: vec![],
+            steiner,
             summary,
         });
     }
     let mut workspace = vec![0u32; words];
-    let cap = max_triangles(n);
+    let cap = max_triangles(input.points.len() + m);
     let mut triangles = vec![[0u32; 3]; cap];
     let mut regions = vec![0u32; cap];
     let mut depths = vec![0u32; cap];
@@ -526,7 +570,7 @@ fn triangulate_vec<const STACK: usize>(
         triangles: &mut triangles,
         regions: Some(&mut regions[..]),
         depths: Some(&mut depths[..]),
-        steiner: None,
+        steiner: Some(&mut steiner),
     };
     let summary = pipeline::run::<STACK>(
         input,
@@ -538,11 +582,12 @@ fn triangulate_vec<const STACK: usize>(
     triangles.truncate(summary.triangles);
     regions.truncate(summary.triangles);
     depths.truncate(summary.triangles);
+    steiner.truncate(summary.steiner);
     Ok(Mesh {
         triangles,
         regions,
         depths,
-        steiner: vec![],
+        steiner,
         summary,
     })
 }

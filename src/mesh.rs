@@ -147,6 +147,22 @@ impl<'w> Mesh<'w> {
         self.set_flags(t, CONSTRAINT);
     }
 
+    /// Clears the constraint and inner flags of both halves of the edge of `e`.
+    pub fn unconstrain(&mut self, e: u32) {
+        let t = self.twin(e);
+        for h in [e, t] {
+            self.he[h as usize][1] &= INDEX;
+        }
+    }
+
+    /// Clears every constraint and inner flag.
+    pub fn clear_flags(&mut self) {
+        let used = 3 * self.triangles as usize;
+        for w in &mut self.he[..used] {
+            w[1] &= INDEX;
+        }
+    }
+
     /// True when triangle `t` has the ghost vertex.
     #[inline(always)]
     pub fn is_ghost(&self, t: u32) -> bool {

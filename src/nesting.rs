@@ -48,11 +48,10 @@ pub(crate) fn nesting(ctx: &Ctx, depth: &mut [u32], parent: &mut [u32]) -> Resul
         } else {
             a
         };
-        let h0 = constrain::along(points, &ctx.mesh, ctx.vinfo, v, w).ok_or(
-            Error::CapacityExceeded {
+        let h0 =
+            constrain::along(points, ctx.mesh, ctx.vinfo, v, w).ok_or(Error::CapacityExceeded {
                 what: "ring chain lost",
-            },
-        )?;
+            })?;
         parent[k] = match walk_left(ctx, v, h0) {
             Reach::Outside => NONE,
             Reach::Ring(NONE, _) => {

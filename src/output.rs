@@ -16,14 +16,22 @@ pub(crate) enum Sink<'o> {
     /// delete mode without regions or depths, where the kept triangles are written in
     /// arena order, so triangle `t` is read before its words are overwritten (see
     /// [`Mesh::pack`]).
-    Packed,
+    Packed(&'o mut [crate::Steiner]),
 }
 
 impl<'o> Sink<'o> {
+    /// Takes the array for added points out of the sink (empty when there is none).
+    pub(crate) fn take_added(&mut self) -> &'o mut [crate::Steiner] {
+        match self {
+            Sink::Arrays(o) => o.steiner.take().unwrap_or(&mut []),
+            Sink::Packed(s) => core::mem::take(s),
+        }
+    }
+
     pub(crate) fn arrays(&mut self) -> Result<&mut Output<'o>, Error> {
         match self {
             Sink::Arrays(o) => Ok(o),
-            Sink::Packed => Err(Error::CapacityExceeded {
+            Sink::Packed(_) => Err(Error::CapacityExceeded {
                 what: "packed output in keep mode (internal)",
             }),
         }
@@ -51,7 +59,7 @@ pub(crate) fn write_land(
                 }
             }
         }
-        Sink::Packed => {
+        Sink::Packed(_) => {
             debug_assert_eq!(written, 0);
             for t in 0..mesh.triangles {
                 if !marks.get(t) {

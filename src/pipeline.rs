@@ -18,13 +18,16 @@
 
 use crate::bits::Bits;
 use crate::delaunay;
+use crate::edges::Edges;
 use crate::embed::Embed;
 use crate::mesh::Mesh;
 use crate::output::Sink;
+use crate::resolve::{Counts, Resolve};
 use crate::search::{hole_seeds, search, Depths};
-use crate::storage::{Layout, RING_WORDS};
-use crate::{nesting, rings, validate};
-use crate::{Domain, Error, Input, Observer, Options, Phase, Summary};
+use crate::storage::{self, Layout, RING_WORDS};
+use crate::verts::WithAdded;
+use crate::{nesting, rings, validate, winding};
+use crate::{Crossings, Domain, Error, Fill, Input, Observer, Options, Phase, Summary};
 
 /// Default capacity of the islet search stack (entries of 4 bytes).
 pub const DEFAULT_STACK: usize = 1024;
@@ -34,8 +37,8 @@ pub(crate) struct Ctx<'a, 'w> {
     pub(crate) points: &'a [[f64; 2]],
     pub(crate) input: &'a Input<'a>,
     pub(crate) vinfo: &'a [u32],
-    pub(crate) mesh: Mesh<'w>,
-    pub(crate) marks: Bits<'w>,
+    pub(crate) mesh: &'a mut Mesh<'w>,
+    pub(crate) marks: &'a mut Bits<'w>,
     /// The ring table (see [`ring_of`](crate::rings::ring_of)).
     pub(crate) table: &'a [[u32; 2]],
 }
@@ -58,6 +61,14 @@ pub(crate) fn run<const STACK: usize>(
     let points = input.points;
     let n = points.len();
     let layout = Layout::for_input(input, options)?;
+    let added = out.take_added();
+    if added.len() < layout.steiner {
+        return Err(Error::OutputTooSmall {
+            needed: layout.steiner,
+            got: added.len(),
+        });
+    }
+    let added = &mut added[..layout.steiner];
     let arenas = layout.split(workspace)?;
     validate::input(input, options, &layout)?;
     let n_rings = input.rings.len();
@@ -73,80 +84,183 @@ pub(crate) fn run<const STACK: usize>(
     observer.phase(Phase::Constrain);
     let bitset = (2 * layout.half_edges / 6).div_ceil(32);
     let (mark_words, rest) = arenas.marks.split_at_mut(bitset);
-    let (spill_words, _kept_words) = rest.split_at_mut(bitset);
+    let (spill_words, kept_words) = rest.split_at_mut(bitset);
     let mut marks = Bits(mark_words);
+    let mut spill = Bits(spill_words);
     marks.clear_all();
-    let mut embed = Embed {
+    let resolving = storage::topology(options) && options.crossings == Crossings::Resolve;
+    let summary = |(removed, islet_triangles, written), counts: Counts, steiner| Summary {
+        points: n,
+        vertices: built.vertices + steiner,
+        duplicates: built.duplicates,
+        triangles: written,
+        removed,
+        islet_triangles,
+        constraint_edges: counts.constraint_edges,
+        splits: counts.splits,
+        rings: n_rings,
+        workspace_bytes: layout.total * 4,
+        steiner,
+        crossings: counts.crossings,
+        overlaps: counts.overlaps,
+        z_conflicts: counts.z_conflicts,
+    };
+
+    // The fast path, without the edge table, while nothing needs it.
+    if options.fill == Fill::EvenOdd {
+        let arenas = CleanArenas {
+            mesh: &mut mesh,
+            vinfo: &mut *vinfo,
+            pairs: &mut *pairs,
+            marks: &mut marks,
+            spill: &mut spill,
+            rings: arenas.rings,
+        };
+        match clean::<STACK>(input, options, arenas, &mut out, observer) {
+            Ok((found, counts)) => {
+                observer.phase(Phase::Done);
+                return Ok(summary(found, counts, 0));
+            }
+            Err(e) if !resolving || !messy(&e) => return Err(e),
+            // Start again with the edge table, from the same Delaunay triangulation.
+            Err(_) => mesh.clear_flags(),
+        }
+    }
+    marks.clear_all();
+
+    let mut edges = Edges::new(arenas.edges);
+    let segments = input.segment_entries();
+    let mut resolve = Resolve {
         input,
-        points,
         mesh: &mut mesh,
         vinfo,
         pairs,
-        marks: &mut marks,
+        edges: &mut edges,
+        added: &mut *added,
+        n_added: 0,
+        refuse: !resolving,
+        counts: Counts::default(),
+        budget: 64 * (segments + layout.steiner) + 4096,
+    };
+    resolve.rings(observer)?;
+    resolve.breaklines()?;
+    let (counts, steiner) = (resolve.counts, resolve.n_added);
+    let verts = WithAdded {
+        input: points,
+        added: &added[..steiner],
+    };
+
+    observer.phase(Phase::Islets);
+    let vinfo: &[u32] = vinfo;
+    spill.clear_all();
+    let found = if options.domain == Domain::HoleSeeds {
+        let mut ctx = Ctx {
+            points,
+            input,
+            vinfo,
+            mesh: &mut mesh,
+            marks: &mut marks,
+            table: &[],
+        };
+        let any = counts.constraint_edges > 0;
+        hole_seeds::<STACK, _>(
+            &verts, &mut ctx, &mut spill, options, any, &mut out, observer,
+        )?
+    } else {
+        let mut kept = Bits(kept_words);
+        let mut arenas = winding::Arenas {
+            mesh: &mut mesh,
+            vinfo,
+            edges: &mut edges,
+            marks: &mut marks,
+            spill: &mut spill,
+            kept: &mut kept,
+        };
+        let hull_is_domain = options.domain == Domain::ConvexHull || n_rings == 0;
+        winding::regions::<STACK>(&mut arenas, options, hull_is_domain, &mut out, observer)?
+    };
+    observer.phase(Phase::Done);
+    Ok(summary(found, counts, steiner))
+}
+
+/// Errors the edge table resolves: the fast path stops at them and the run starts again.
+fn messy(e: &Error) -> bool {
+    matches!(
+        e,
+        Error::ConstraintsCross { .. }
+            | Error::ConstraintsOverlap { .. }
+            | Error::RingSelfTouching { .. }
+            | Error::RingsCross { .. }
+            | Error::RingDegenerate { .. }
+    )
+}
+
+/// The arenas of the fast path.
+struct CleanArenas<'a, 'w> {
+    mesh: &'a mut Mesh<'w>,
+    vinfo: &'a mut [u32],
+    pairs: &'a mut [[u32; 2]],
+    marks: &'a mut Bits<'w>,
+    spill: &'a mut Bits<'w>,
+    rings: &'a mut [u32],
+}
+
+/// Phases 3 to 7 without the edge table (clean topology, even-odd): the embedding of
+/// [`embed`](crate::embed), the ring table, nesting and the paper's search. Returns
+/// `((removed, islet triangles, written), counts)`.
+fn clean<const STACK: usize>(
+    input: &Input,
+    options: &Options,
+    a: CleanArenas,
+    out: &mut Sink,
+    observer: &mut dyn Observer,
+) -> Result<((usize, usize, usize), Counts), Error> {
+    let points = input.points;
+    let n_rings = input.rings.len();
+    let mut embed = Embed {
+        input,
+        points,
+        mesh: &mut *a.mesh,
+        vinfo: &mut *a.vinfo,
+        pairs: &mut *a.pairs,
+        marks: &mut *a.marks,
         splits: 0,
         constraint_edges: 0,
     };
     embed.rings(observer)?;
     embed.breaklines()?;
-    let (splits, constraint_edges) = (embed.splits, embed.constraint_edges);
+    let counts = Counts {
+        splits: embed.splits,
+        constraint_edges: embed.constraint_edges,
+        ..Counts::default()
+    };
 
     observer.phase(Phase::Islets);
-    let vinfo: &[u32] = vinfo;
-    let mut spill = Bits(spill_words);
-    spill.clear_all();
+    a.spill.clear_all();
     let mut ctx = Ctx {
         points,
         input,
-        vinfo,
-        mesh,
-        marks,
+        vinfo: a.vinfo,
+        mesh: a.mesh,
+        marks: a.marks,
         table: &[],
     };
-    let (removed, islet_triangles, written) = if options.domain == Domain::HoleSeeds {
-        hole_seeds::<STACK>(
-            &mut ctx,
-            &mut spill,
-            options,
-            constraint_edges > 0,
-            &mut out,
-            observer,
-        )?
+    let found = if options.domain == Domain::HoleSeeds {
+        let any = counts.constraint_edges > 0;
+        hole_seeds::<STACK, _>(points, &mut ctx, a.spill, options, any, out, observer)?
     } else {
-        ctx.table = rings::table(input, points, vinfo, &mut ctx.mesh, pairs)?;
+        ctx.table = rings::table(input, points, ctx.vinfo, ctx.mesh, a.pairs)?;
         rings::check_crossings(&mut ctx)?;
-        let (ring_words, _) = arenas.rings.split_at_mut(RING_WORDS * n_rings);
+        let (ring_words, _) = a.rings.split_at_mut(RING_WORDS * n_rings);
         let (depth, parent) = ring_words.split_at_mut(n_rings);
         nesting::nesting(&ctx, depth, parent)?;
         let hull_is_domain = options.domain == Domain::ConvexHull || n_rings == 0;
-        search::<STACK>(
-            &mut ctx,
-            &mut spill,
-            Depths {
-                depth,
-                parent,
-                hull_is_domain,
-            },
-            options,
-            &mut out,
-            observer,
-        )?
+        let depths = Depths {
+            depth,
+            parent,
+            hull_is_domain,
+        };
+        search::<STACK>(&mut ctx, a.spill, depths, options, out, observer)?
     };
-
-    observer.phase(Phase::Done);
-    Ok(Summary {
-        points: n,
-        vertices: built.vertices,
-        duplicates: built.duplicates,
-        triangles: written,
-        removed,
-        islet_triangles,
-        constraint_edges,
-        splits,
-        rings: n_rings,
-        workspace_bytes: layout.total * 4,
-        steiner: 0,
-        crossings: 0,
-        overlaps: 0,
-        z_conflicts: 0,
-    })
+    Ok((found, counts))
 }

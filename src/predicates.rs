@@ -64,6 +64,14 @@ pub fn orient(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Orientation {
     }
 }
 
+/// Twice the signed area of `a, b, c` (positive counter-clockwise), from `robust`'s
+/// adaptive evaluation: the sign is exact, and the magnitude is accurate to a few units in
+/// the last place except when the float evaluation nearly cancels (the adaptive stages
+/// then return a closer value). For intersection points, not for decisions.
+pub fn orient_value(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> f64 {
+    robust::orient2d(c(a), c(b), c(cc))
+}
+
 /// [`orient`] when the float filter cannot decide: exact in floats for small integers
 /// with a small permanent, else in `i128`, else by `robust`.
 #[inline(never)]

@@ -158,7 +158,7 @@ pub(crate) fn check_crossings(ctx: &mut Ctx) -> Result<(), Error> {
         } else {
             ctx.marks.set(v);
         }
-        for q in Pieces::after(ctx.points, &ctx.mesh, ctx.table, *entry) {
+        for q in Pieces::after(ctx.points, ctx.mesh, ctx.table, *entry) {
             check_vertex(ctx, q)?;
         }
     }

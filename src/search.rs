@@ -21,6 +21,7 @@ use crate::mesh::{next, tri, Mesh, GHOST};
 use crate::output::{check_room, emit, write_land, Sink};
 use crate::pipeline::Ctx;
 use crate::rings::{Pieces, SPLIT};
+use crate::verts::Verts;
 use crate::{Error, Observer, Options, Phase};
 
 /// What to do with a face.
@@ -51,7 +52,7 @@ impl Face {
 /// and put in `spill` instead; once the stack drains, a scan of `spill` (from where the
 /// last one stopped, wrapping around) moves spilled triangles back onto the stack. Every
 /// triangle is spilled at most once, and `spill` is empty again on return.
-fn flood<const STACK: usize>(
+pub(crate) fn flood<const STACK: usize>(
     mesh: &Mesh,
     marks: &mut Bits,
     spill: &mut Bits,
@@ -98,7 +99,7 @@ fn flood<const STACK: usize>(
 /// Calls `f` with the hull half-edge (both ends real, in the ghost triangle) of every
 /// ghost triangle, walking around the vertex at infinity: `O(hull)`, not `O(mesh)`.
 /// Returns the number of ghost triangles.
-fn for_each_hull_edge(mesh: &Mesh, mut f: impl FnMut(u32)) -> usize {
+pub(crate) fn for_each_hull_edge(mesh: &Mesh, mut f: impl FnMut(u32)) -> usize {
     // The first ghost triangle in the arena is found within the first few triangles.
     let Some(t) = (0..mesh.triangles).find(|&t| mesh.is_ghost(t)) else {
         return 0;
@@ -119,7 +120,7 @@ fn for_each_hull_edge(mesh: &Mesh, mut f: impl FnMut(u32)) -> usize {
 }
 
 /// Marks every ghost triangle, so that no flood enters one; returns how many there are.
-fn mark_ghosts(mesh: &Mesh, marks: &mut Bits) -> usize {
+pub(crate) fn mark_ghosts(mesh: &Mesh, marks: &mut Bits) -> usize {
     for_each_hull_edge(mesh, |e| marks.set(tri(e)))
 }
 
@@ -252,7 +253,8 @@ impl Seeds<'_> {
 }
 
 /// Phase 6 for [`Domain::HoleSeeds`](crate::Domain::HoleSeeds).
-pub(crate) fn hole_seeds<const STACK: usize>(
+pub(crate) fn hole_seeds<const STACK: usize, P: Verts + ?Sized>(
+    points: &P,
     ctx: &mut Ctx,
     spill: &mut Bits,
     options: &Options,
@@ -261,7 +263,7 @@ pub(crate) fn hole_seeds<const STACK: usize>(
     observer: &mut dyn Observer,
 ) -> Result<(usize, usize, usize), Error> {
     let keep = options.keep_islets;
-    let (points, input) = (ctx.points, ctx.input);
+    let input = ctx.input;
     let Ctx { mesh, marks, .. } = ctx;
     marks.clear_all();
     let ghosts = mark_ghosts(mesh, marks);

@@ -7,9 +7,9 @@
 
 use islets::predicates::{orient, Orientation};
 use islets::{
-    check::check, max_triangles, triangulate, triangulate_into, workspace_size, workspace_words,
-    Domain, Error, Input, Mesh, Options, Output, Polyline, PolylineSet, Polylines, Quiet, Segment,
-    MAX_COORDINATE, MAX_POINTS, MIN_COORDINATE,
+    check::check, max_triangles, triangulate, triangulate_into, workspace_size, workspace_size_for,
+    workspace_words, Crossings, Domain, Error, Input, Mesh, Options, Output, Polyline, PolylineSet,
+    Polylines, Quiet, Segment, MAX_COORDINATE, MAX_POINTS, MIN_COORDINATE,
 };
 
 const NESTING: Options = Options {
@@ -42,7 +42,34 @@ const SEEDS_KEEP: Options = Options {
     keep_islets: true,
     ..Options::DEFAULT
 };
+/// Crossings refused: no edge table, the workspace of `workspace_size`'s plain layout.
+const PLAIN: Options = Options {
+    crossings: Crossings::Refuse,
+    ..Options::DEFAULT
+};
 const ALL: [Options; 6] = [NESTING, KEEP, HULL, HULL_KEEP, SEEDS, SEEDS_KEEP];
+
+/// With crossings refused: the named error of a messy input (islets 0.1's behaviour).
+/// The same input must triangulate when crossings are resolved (the default).
+fn refused(input: &Input, options: &Options) -> Result<Mesh, Error> {
+    let resolved = triangulate(input, options);
+    match &resolved {
+        // Until the checker knows added points and merged overlaps (both sides of a
+        // shared edge may be removed), it checks the resolved meshes that have neither.
+        Ok(m) if m.steiner.is_empty() && m.summary.overlaps == 0 => {
+            if let Err(v) = check(input, options, &m.triangles) {
+                panic!("checker (resolved): {v:?} for {options:?}");
+            }
+        }
+        Ok(_) => {}
+        Err(e) => panic!("resolving failed: {e:?} for {options:?}"),
+    }
+    let o = Options {
+        crossings: Crossings::Refuse,
+        ..*options
+    };
+    tri(input, &o)
+}
 
 /// Triangulates and, on success, runs the checker (a violation fails the test).
 fn tri(input: &Input, options: &Options) -> Result<Mesh, Error> {
@@ -371,10 +398,13 @@ fn lattice_1000_by_1000() {
         }
     }
     let input = Input::points(&p);
-    let m = tri(&input, &NESTING).unwrap();
+    let m = tri(&input, &PLAIN).unwrap();
     assert_eq!(m.triangles.len(), 2 * (k - 1) * (k - 1));
     assert_eq!(m.summary.vertices, k * k);
-    assert_eq!(m.summary.workspace_bytes, workspace_size(k * k, 0).unwrap());
+    assert_eq!(
+        m.summary.workspace_bytes,
+        workspace_size_for(&input, &PLAIN).unwrap()
+    );
 }
 
 // ---------------------------------------------------------------------------------------
@@ -446,7 +476,7 @@ fn self_intersecting_ring_names_its_crossing_edges() {
     let p = [[0.0, 0.0], [2.0, 2.0], [2.0, 0.0], [0.0, 2.0]];
     let rs = rings(&[&[0, 1, 2, 3]]);
     for o in ALL {
-        let e = tri(&with(&p, &rs, none()), &o).unwrap_err();
+        let e = refused(&with(&p, &rs, none()), &o).unwrap_err();
         assert!(matches!(e, Error::ConstraintsCross { .. }), "{e:?}");
         names(&e, seg(0, 0), seg(0, 2));
     }
@@ -466,7 +496,7 @@ fn self_touching_ring_names_the_point() {
     ];
     let rs = rings(&[&[0, 1, 2, 3, 4, 5, 2, 6]]);
     assert_eq!(
-        tri(&with(&p, &rs, none()), &NESTING).unwrap_err(),
+        refused(&with(&p, &rs, none()), &NESTING).unwrap_err(),
         Error::RingSelfTouching { ring: 0, point: 2 }
     );
     // Through a duplicate of point 2: the same point.
@@ -474,7 +504,7 @@ fn self_touching_ring_names_the_point() {
     q.push([2.0, 2.0]);
     let rs = rings(&[&[0, 1, 2, 3, 4, 5, 7, 6]]);
     assert_eq!(
-        tri(&with(&q, &rs, none()), &NESTING).unwrap_err(),
+        refused(&with(&q, &rs, none()), &NESTING).unwrap_err(),
         Error::RingSelfTouching { ring: 0, point: 2 }
     );
 }
@@ -485,7 +515,7 @@ fn crossing_rings_name_both() {
     p.extend(square(2.0, 1.0, 4.0)); // overlaps the first square's right side
     let rs = rings(&[&[0, 1, 2, 3], &[4, 5, 6, 7]]);
     for o in ALL {
-        let e = tri(&with(&p, &rs, none()), &o).unwrap_err();
+        let e = refused(&with(&p, &rs, none()), &o).unwrap_err();
         assert!(matches!(e, Error::ConstraintsCross { .. }), "{e:?}");
         let (a, b) = ring_edges(&e).unwrap();
         let mut rings_named = [a.polyline, b.polyline];
@@ -573,7 +603,7 @@ fn rings_sharing_an_edge_overlap() {
     ]);
     let rs = rings(&[&[0, 1, 2, 3], &[4, 5, 6, 7], &[5, 8, 9, 6]]);
     for o in ALL {
-        let e = tri(&with(&p, &rs, none()), &o).unwrap_err();
+        let e = refused(&with(&p, &rs, none()), &o).unwrap_err();
         assert!(matches!(e, Error::ConstraintsOverlap { .. }), "{e:?}");
         names(&e, seg(1, 1), seg(2, 3));
     }
@@ -581,7 +611,7 @@ fn rings_sharing_an_edge_overlap() {
     let mut q = square(0.0, 0.0, 10.0).to_vec();
     q.extend([[0.0, 2.0], [4.0, 2.0], [4.0, 6.0], [0.0, 6.0]]);
     let rs = rings(&[&[0, 1, 2, 3], &[4, 5, 6, 7]]);
-    let e = tri(&with(&q, &rs, none()), &NESTING).unwrap_err();
+    let e = refused(&with(&q, &rs, none()), &NESTING).unwrap_err();
     assert!(matches!(e, Error::ConstraintsOverlap { .. }), "{e:?}");
     names(&e, seg(0, 3), seg(1, 3));
 }
@@ -593,7 +623,7 @@ fn the_same_ring_twice_overlaps() {
     for second in [&[4u32, 5, 6, 7][..], &[7, 6, 5, 4], &[5, 6, 7, 4]] {
         let rs = rings(&[&[0, 1, 2, 3], &[4, 5, 6, 7], second]);
         for o in ALL {
-            let e = tri(&with(&p, &rs, none()), &o).unwrap_err();
+            let e = refused(&with(&p, &rs, none()), &o).unwrap_err();
             assert!(matches!(e, Error::ConstraintsOverlap { .. }), "{e:?}");
             let (a, b) = ring_edges(&e).unwrap();
             let mut named = [a.polyline, b.polyline];
@@ -604,7 +634,7 @@ fn the_same_ring_twice_overlaps() {
     // A breakline along a ring edge overlaps it.
     let rs = rings(&[&[0, 1, 2, 3]]);
     let bl = rings(&[&[1, 2]]);
-    let e = tri(&with(&p, &rs, &bl), &NESTING).unwrap_err();
+    let e = refused(&with(&p, &rs, &bl), &NESTING).unwrap_err();
     names(
         &e,
         seg(0, 1),
@@ -822,14 +852,17 @@ fn ten_million_scattered_points() {
     let n = p.len();
     assert!(n > 9_999_000);
     let input = Input::points(&p);
-    let m = triangulate(&input, &NESTING).unwrap();
+    let m = triangulate(&input, &PLAIN).unwrap();
     let s = m.summary;
     assert_eq!(s.points, n);
     assert_eq!(s.vertices, n);
     assert_eq!(s.duplicates, 0);
     let h = hull_points(&p);
     assert_eq!(s.triangles, 2 * n - 2 - h);
-    assert_eq!(s.workspace_bytes, workspace_size(n, 0).unwrap());
+    assert_eq!(
+        s.workspace_bytes,
+        workspace_size_for(&input, &PLAIN).unwrap()
+    );
     assert!(s.workspace_bytes <= 61 * n + 64);
     assert!(m.triangles.iter().flatten().all(|&v| (v as usize) < n));
     // Every triangle counter-clockwise (the full checker's hash maps would need several

@@ -1,0 +1,161 @@
+//! Crossings, overlaps and pinched rings resolved by the core (issue #10): small cases
+//! whose answer is known by hand, each checked by the invariant checker too.
+
+use islets::{Crossings, Domain, Fill, Input, Options, PolylineSet};
+
+fn run(
+    points: &[[f64; 2]],
+    rings: &[&[u32]],
+    breaklines: &[&[u32]],
+    options: &Options,
+) -> Result<islets::Mesh, islets::Error> {
+    let r = PolylineSet::from_slices(rings);
+    let b = PolylineSet::from_slices(breaklines);
+    let input = Input {
+        rings: r.as_polylines(),
+        breaklines: b.as_polylines(),
+        ..Input::points(points)
+    };
+    islets::triangulate_with_regions(&input, options, &mut islets::Quiet)
+}
+
+fn area(points: &[[f64; 2]], mesh: &islets::Mesh, pick: impl Fn(usize) -> bool) -> f64 {
+    let p = |v: u32| -> [f64; 2] {
+        let v = v as usize;
+        if v < points.len() {
+            points[v]
+        } else {
+            mesh.steiner[v - points.len()].point
+        }
+    };
+    let mut sum = 0.0;
+    for (i, t) in mesh.triangles.iter().enumerate() {
+        if !pick(i) {
+            continue;
+        }
+        let (a, b, c) = (p(t[0]), p(t[1]), p(t[2]));
+        sum += ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])) / 2.0;
+    }
+    sum
+}
+
+const SQUARE: [[f64; 2]; 4] = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]];
+
+#[test]
+fn two_crossing_breaklines_get_one_point_at_the_intersection() {
+    let mut pts = SQUARE.to_vec();
+    pts.extend([[1.0, 1.0], [3.0, 3.0], [1.0, 3.0], [3.0, 1.0]]);
+    let m = run(&pts, &[], &[&[4, 5], &[6, 7]], &Options::default()).unwrap();
+    assert_eq!(m.summary.steiner, 1);
+    assert_eq!(m.steiner[0].point, [2.0, 2.0]);
+    assert_eq!(m.summary.crossings, 1);
+    // Four pieces through the added point 8.
+    for v in [4u32, 5, 6, 7] {
+        let has = m.triangles.iter().any(|t| {
+            (0..3).any(|k| (t[k] == v && t[(k + 1) % 3] == 8) || (t[k] == 8 && t[(k + 1) % 3] == v))
+        });
+        assert!(has, "no edge {v} - 8");
+    }
+    assert!((area(&pts, &m, |_| true) - 16.0).abs() < 1e-12);
+    let refused = Options {
+        crossings: Crossings::Refuse,
+        ..Options::default()
+    };
+    assert!(matches!(
+        run(&pts, &[], &[&[4, 5], &[6, 7]], &refused),
+        Err(islets::Error::ConstraintsCross { .. })
+    ));
+}
+
+#[test]
+fn overlapping_squares_unite_by_winding_and_cancel_by_even_odd() {
+    // Two 4x4 squares overlapping in a 2x4 strip, both counter-clockwise.
+    let pts = [
+        [0.0, 0.0],
+        [4.0, 0.0],
+        [4.0, 4.0],
+        [0.0, 4.0],
+        [2.0, 0.5],
+        [6.0, 0.5],
+        [6.0, 4.5],
+        [2.0, 4.5],
+    ];
+    let rings: [&[u32]; 2] = [&[0, 1, 2, 3], &[4, 5, 6, 7]];
+    let winding = Options {
+        fill: Fill::Winding,
+        ..Options::default()
+    };
+    let w = run(&pts, &rings, &[], &winding).unwrap();
+    assert_eq!(w.summary.steiner, 2);
+    let union = 16.0 + 16.0 - 2.0 * 3.5;
+    assert!(
+        (area(&pts, &w, |_| true) - union).abs() < 1e-9,
+        "{}",
+        area(&pts, &w, |_| true)
+    );
+    let e = run(&pts, &rings, &[], &Options::default()).unwrap();
+    let xor = union - 2.0 * 3.5;
+    assert!(
+        (area(&pts, &e, |_| true) - xor).abs() < 1e-9,
+        "{}",
+        area(&pts, &e, |_| true)
+    );
+    // In keep mode the overlap is an islet of depth 1 (inside two rings).
+    let keep = Options {
+        keep_islets: true,
+        ..Options::default()
+    };
+    let k = run(&pts, &rings, &[], &keep).unwrap();
+    let islet = area(&pts, &k, |i| k.regions[i] != 0);
+    assert!((islet - 7.0).abs() < 1e-9, "{islet}");
+    assert!(k
+        .depths
+        .iter()
+        .zip(&k.regions)
+        .all(|(&d, &r)| (r == 0) == (d == 0)));
+}
+
+#[test]
+fn a_lake_sharing_an_edge_with_the_shore_is_removed_up_to_it() {
+    // Shore 0..4 x 0..4; lake 0..2 x 1..3 shares x = 0 from y = 1 to 3.
+    let pts = [
+        [0.0, 0.0],
+        [4.0, 0.0],
+        [4.0, 4.0],
+        [0.0, 4.0],
+        [0.0, 1.0],
+        [2.0, 1.0],
+        [2.0, 3.0],
+        [0.0, 3.0],
+    ];
+    let rings: [&[u32]; 2] = [&[0, 1, 2, 3], &[4, 5, 6, 7]];
+    let m = run(&pts, &rings, &[], &Options::default()).unwrap();
+    assert_eq!(m.summary.steiner, 0);
+    assert!(m.summary.overlaps >= 1);
+    assert!((area(&pts, &m, |_| true) - 12.0).abs() < 1e-12);
+    let keep = Options {
+        keep_islets: true,
+        ..Options::default()
+    };
+    let k = run(&pts, &rings, &[], &keep).unwrap();
+    let lake = area(&pts, &k, |i| k.regions[i] == 2);
+    assert!((lake - 4.0).abs() < 1e-12, "{lake}");
+}
+
+#[test]
+fn the_same_ring_twice_cancels_under_even_odd() {
+    let rings: [&[u32]; 2] = [&[0, 1, 2, 3], &[3, 2, 1, 0]];
+    let e = run(&SQUARE, &rings, &[], &Options::default()).unwrap();
+    assert_eq!(e.triangles.len(), 0);
+    let winding = Options {
+        fill: Fill::Winding,
+        domain: Domain::Nesting,
+        ..Options::default()
+    };
+    // Given orientations: one counter-clockwise, one clockwise: W = 0, nothing is land.
+    let w = run(&SQUARE, &rings, &[], &winding).unwrap();
+    assert_eq!(w.triangles.len(), 0);
+    let same: [&[u32]; 2] = [&[0, 1, 2, 3], &[0, 1, 2, 3]];
+    let w2 = run(&SQUARE, &same, &[], &winding).unwrap();
+    assert!((area(&SQUARE, &w2, |_| true) - 16.0).abs() < 1e-12);
+}
