@@ -2,9 +2,10 @@
 //!
 //! Every ring piece laid on an edge added its winding delta to the edge's entry
 //! ([`edges`](crate::edges)): `W(left) - W(right)` normalised (each ring counter-clockwise
-//! at its extreme vertex) and as given. An edge whose deltas are not both zero is a *ring
-//! edge* here (its `INNER` flag is set); pieces that cancel (a ring given twice in opposite
-//! orientations, parcels sharing an edge) leave a plain constraint.
+//! at its extreme vertex) and as given. An edge with a ring piece is a *ring edge* (its
+//! `INNER` flag is set), even where the pieces cancel (a ring given twice in opposite
+//! orientations, lakes or parcels sharing an edge): `W` is then the same on both sides,
+//! but each side stays its own face, so adjacent islets keep their own region ids.
 //!
 //! A face (triangles connected across non-ring edges) has one pair of winding numbers
 //! `W`. The faces on the hull, outside every ring, have `W = 0` (plus one for the hull
@@ -16,8 +17,9 @@
 //! - outside: normalised `W = 0`: removed;
 //! - land: even-odd, normalised `W` odd; winding, given `W > 0`: kept, region 0;
 //! - otherwise an islet: removed, or kept with region `r + 1`, where `r` is the innermost
-//!   ring on the face's border: among ring edges with the face on their side of larger
-//!   normalised `W`, the one with the largest `W` beyond it, then the smallest ring index;
+//!   ring on the face's border: among its ring edges, those with the face on their side of
+//!   larger normalised `|W|` first, then the largest `|W|` beyond the edge, then the
+//!   smallest ring index;
 //! - depth: `|W| - 1`, normalised.
 //!
 //! Where rings nest without touching, `W` counts the rings around a face and this is
@@ -50,7 +52,7 @@ fn wind_error(_: Full) -> Error {
     }
 }
 
-/// Flags the ring edges: entries with a piece, not split, and a non-zero delta.
+/// Flags the ring edges: entries with a ring piece that were not split.
 fn flag_ring_edges(a: &mut Arenas) -> Result<(), Error> {
     for s in 0..a.edges.slots() {
         let Some((u, v)) = a.edges.ends(s) else {
@@ -59,7 +61,7 @@ fn flag_ring_edges(a: &mut Arenas) -> Result<(), Error> {
         if !a.edges.has_piece(s) || a.edges.route(s).is_some() {
             continue;
         }
-        if a.edges.wind(s, u).is_zero() {
+        if a.edges.tag(s, u).ring == NONE {
             continue;
         }
         let h = find_edge(a.mesh, a.vinfo, u, v).ok_or(Error::CapacityExceeded {
@@ -289,7 +291,7 @@ fn face<const STACK: usize>(
     let islet = face.depth >= 0 && !land;
     let start = state.written;
     // The innermost ring on the border: (W beyond it, ring), largest W then smallest ring.
-    let mut inner: Option<(i32, u32)> = None;
+    let mut inner: Option<(bool, i32, core::cmp::Reverse<u32>)> = None;
     let mut error = None;
     let edges = &mut *a.edges;
     let kept_bits = &mut *a.kept;
@@ -325,10 +327,13 @@ fn face<const STACK: usize>(
                     }
                 }
                 let ring = edges.tag(s, from).ring;
-                if w.norm > beyond.norm && ring != NONE {
-                    let cand = (beyond.norm, ring);
+                if ring != NONE {
+                    // Rank: rings the face is inside of (|W| larger here) first, by the
+                    // largest |W| beyond; then the smallest ring index.
+                    let (here, there) = (w.norm.abs(), beyond.norm.abs());
+                    let cand = (here > there, there, core::cmp::Reverse(ring));
                     inner = Some(match inner {
-                        Some(b) if b.0 > cand.0 || (b.0 == cand.0 && b.1 <= cand.1) => b,
+                        Some(b) if b >= cand => b,
                         _ => cand,
                     });
                 }
@@ -363,7 +368,7 @@ fn face<const STACK: usize>(
     if islet {
         state.islets += count;
         if !removed {
-            face.region = inner.map_or(0, |(_, r)| r + 1);
+            face.region = inner.map_or(0, |(_, _, r)| r.0 + 1);
             if let Sink::Arrays(o) = out {
                 if let Some(r) = o.regions.as_deref_mut() {
                     let end = state.written.min(r.len());
