@@ -68,10 +68,6 @@ impl Wind {
     pub(crate) fn neg(self) -> Wind {
         Wind::ZERO.minus(self)
     }
-
-    pub(crate) fn is_zero(self) -> bool {
-        self == Wind::ZERO
-    }
 }
 
 /// What a constraint piece lays on its edge, for the direction it runs in.
