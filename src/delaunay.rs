@@ -143,7 +143,7 @@ pub fn build(
             Loc::OnEdge => mesh.split_edge(e, v).ok_or_else(cap)?,
         };
         let degree = if loc == Loc::OnEdge { 4 } else { 3 };
-        hint = legalize(points, mesh, out, v, degree);
+        hint = legalize::<_, false>(points, mesh, out, v, degree);
     }
     // One outgoing half-edge per vertex.
     for e in 0..3 * mesh.triangles {
@@ -169,6 +169,7 @@ pub(crate) enum Loc {
 }
 
 /// Visibility walk from the triangle of `start` to the triangle containing `p`.
+#[inline(always)]
 pub(crate) fn locate<P: Verts + ?Sized>(
     points: &P,
     mesh: &Mesh,
@@ -265,10 +266,9 @@ fn scan<P: Verts + ?Sized>(points: &P, mesh: &Mesh, p: [f64; 2]) -> (u32, Loc) {
 
 /// Does the link edge `l` of the new vertex `v` (its triangle is `x y v`) need a flip?
 #[inline]
-fn needs_flip<P: Verts + ?Sized>(points: &P, mesh: &Mesh, l: u32, v: u32) -> bool {
-    // A constraint edge is never flipped (added points go into a constrained mesh); during
-    // the construction there is none, and the flag shares the twin's word.
-    if mesh.is_constraint(l) {
+fn needs_flip<P: Verts + ?Sized, const CDT: bool>(points: &P, mesh: &Mesh, l: u32, v: u32) -> bool {
+    // In a constrained mesh (`CDT`: an added point), a constraint edge is never flipped.
+    if CDT && mesh.is_constraint(l) {
         return false;
     }
     let (x, y) = (mesh.org(l), mesh.dst(l));
@@ -293,7 +293,7 @@ fn needs_flip<P: Verts + ?Sized>(points: &P, mesh: &Mesh, l: u32, v: u32) -> boo
 /// flip replaces one link edge by two, always in the two triangles it rewrites, so waiting
 /// slots never move); if it overflows, [`circulate`] finishes the job. Returns a half-edge
 /// of a real triangle next to `v`, as the next walk's start.
-pub(crate) fn legalize<P: Verts + ?Sized>(
+pub(crate) fn legalize<P: Verts + ?Sized, const CDT: bool>(
     points: &P,
     mesh: &mut Mesh,
     h: u32,
@@ -309,13 +309,13 @@ pub(crate) fn legalize<P: Verts + ?Sized>(
     let mut out = h;
     let mut flips = 0;
     while let Some(l) = stack.pop() {
-        if needs_flip(points, mesh, l, v) {
+        if needs_flip::<P, CDT>(points, mesh, l, v) {
             let f = mesh.twin(l);
             mesh.flip(l);
             flips += 1;
             out = l; // now v -> z
             if stack.push(next(l)).is_err() || stack.push(prev(f)).is_err() {
-                return circulate(points, mesh, out, v, degree + flips);
+                return circulate::<P, CDT>(points, mesh, out, v, degree + flips);
             }
         }
     }
@@ -324,7 +324,7 @@ pub(crate) fn legalize<P: Verts + ?Sized>(
 
 /// The stack-free form: circulate around `v`, flipping where needed, until a full turn
 /// passes without a flip.
-fn circulate<P: Verts + ?Sized>(
+fn circulate<P: Verts + ?Sized, const CDT: bool>(
     points: &P,
     mesh: &mut Mesh,
     mut h: u32,
@@ -334,7 +334,7 @@ fn circulate<P: Verts + ?Sized>(
     let mut clean = 0;
     loop {
         let l = next(h);
-        if needs_flip(points, mesh, l, v) {
+        if needs_flip::<P, CDT>(points, mesh, l, v) {
             let f = mesh.twin(l);
             mesh.flip(l);
             h = next(f);

@@ -231,6 +231,7 @@ impl<'w> Mesh<'w> {
     ///       /   \      =>      / p \
     ///      a --- b            a --- b
     /// ```
+    #[inline]
     pub fn split_triangle(&mut self, e0: u32, p: u32) -> Option<u32> {
         let e1 = next(e0);
         let e2 = next(e1);
@@ -264,6 +265,7 @@ impl<'w> Mesh<'w> {
     ///       \ /              \|/
     ///        d                d
     /// ```
+    #[inline]
     pub fn split_edge(&mut self, e: u32, p: u32) -> Option<u32> {
         let f = self.twin(e);
         let fl_e = self.flags(e);

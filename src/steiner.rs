@@ -47,7 +47,7 @@ pub(crate) fn insert<P: Verts + ?Sized>(
             (mesh.split_edge(e, v).ok_or_else(cap)?, 4, placed)
         }
     };
-    let start = legalize(points, mesh, h, v, degree);
+    let start = legalize::<_, true>(points, mesh, h, v, degree);
     // Flips and splits move half-edges between slots only inside the new star: point every
     // vertex of it at its edge to `v`.
     vinfo[v as usize] = start;
