@@ -334,9 +334,25 @@ fn convex_hull_mode_and_hole_seeds() {
     assert_eq!(m.summary.islet_triangles, 2);
 }
 
+/// The named error with crossings refused (islets 0.1's behaviour); the default must
+/// triangulate every input whose only fault is its topology.
 fn err(c: &Case) -> Error {
     let sets = c.sets();
-    triangulate(&input(c, &sets), &Options::default()).unwrap_err()
+    let refuse = Options {
+        crossings: islets::Crossings::Refuse,
+        ..Options::default()
+    };
+    let e = triangulate(&input(c, &sets), &refuse).unwrap_err();
+    let topology = matches!(
+        e,
+        Error::ConstraintsCross { .. }
+            | Error::ConstraintsOverlap { .. }
+            | Error::RingSelfTouching { .. }
+            | Error::RingsCross { .. }
+    );
+    let resolved = triangulate(&input(c, &sets), &Options::default());
+    assert_eq!(resolved.is_ok(), topology, "{e:?} -> {resolved:?}");
+    e
 }
 
 #[test]
