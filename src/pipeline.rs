@@ -6,7 +6,10 @@
 //!    that mapping ([`polyline`](crate::polyline)).
 //! 3. [`embed`](crate::embed): ring edges, then breakline edges, as constraints
 //!    ([`constrain`](crate::constrain)), naming the segments at fault on a crossing or an
-//!    overlap; a ring that passes a point twice is refused.
+//!    overlap; a ring that passes a point twice is refused. Unless crossings are refused,
+//!    such an input (and every input under the winding rule) is embedded again by
+//!    [`resolve`](crate::resolve) with the edge table, and phases 4 to 6 are
+//!    [`winding`](crate::winding)'s.
 //! 4. [`rings`]: the ring table (inner halves flagged, one entry per
 //!    segment), and the check at every vertex where rings meet.
 //! 5. [`nesting`]: each ring's depth and parent, by a short walk to the

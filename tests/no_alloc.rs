@@ -141,3 +141,94 @@ fn triangulate_into_allocates_nothing() {
         }
     );
 }
+
+/// Crossings resolved inside the caller's memory: a ring crossed by another ring and by
+/// breaklines, both fill rules, delete and keep mode, and the capacity error.
+#[test]
+fn resolving_crossings_allocates_nothing() {
+    use islets::*;
+    let pts = [
+        [0.0, 0.0],
+        [10.0, 0.0],
+        [10.0, 10.0],
+        [0.0, 10.0],
+        [5.0, -2.0],
+        [12.0, 5.0],
+        [5.0, 12.0],
+        [-2.0, 5.0],
+        [1.0, 3.0],
+        [9.0, 7.0],
+        [1.0, 7.0],
+        [9.0, 3.0],
+    ];
+    let rings = [0u32, 1, 2, 3, 4, 5, 6, 7];
+    let starts = [0u32, 4, 8];
+    let lines = [8u32, 9, 10, 11];
+    let line_starts = [0u32, 2, 4];
+    let input = Input {
+        points: &pts,
+        rings: Polylines::new(&rings, &starts),
+        breaklines: Polylines::new(&lines, &line_starts),
+        hole_seeds: &[],
+        z: &[],
+    };
+    let m = 64;
+    let cap = max_triangles(pts.len() + m);
+    let mut tris = vec![[0u32; 3]; cap];
+    let mut regions = vec![0u32; cap];
+    let mut depths = vec![0u32; cap];
+    let mut steiner = vec![islets::Steiner::default(); m];
+    for fill in [islets::Fill::EvenOdd, islets::Fill::Winding] {
+        for keep_islets in [false, true] {
+            let options = Options {
+                keep_islets,
+                fill,
+                steiner_capacity: m,
+                ..Options::DEFAULT
+            };
+            let words = islets::workspace_words_for(&input, &options).unwrap();
+            let mut workspace = vec![0u32; words];
+            let before = allocations();
+            let out = Output {
+                triangles: &mut tris,
+                regions: Some(&mut regions),
+                depths: Some(&mut depths),
+                steiner: Some(&mut steiner),
+            };
+            let summary =
+                triangulate_into(&input, &options, &mut workspace, out, &mut Quiet).unwrap();
+            assert_eq!(
+                allocations() - before,
+                0,
+                "allocations during triangulate_into"
+            );
+            // The square and the diamond cross 8 times; the breaklines, inside both,
+            // cross each other once.
+            assert_eq!(summary.steiner, 8 + 1, "{summary:?}");
+            assert_eq!(summary.workspace_bytes, words * 4);
+            assert!(summary.triangles > 0);
+        }
+    }
+    // Too little room for added points is a named error, and allocates nothing.
+    let options = Options {
+        steiner_capacity: 4,
+        ..Options::DEFAULT
+    };
+    let mut workspace = vec![0u32; islets::workspace_words_for(&input, &options).unwrap()];
+    let before = allocations();
+    let out = Output {
+        triangles: &mut tris,
+        regions: None,
+        depths: None,
+        steiner: Some(&mut steiner[..4]),
+    };
+    let err = triangulate_into(&input, &options, &mut workspace, out, &mut Quiet).unwrap_err();
+    assert_eq!(allocations() - before, 0);
+    assert_eq!(
+        err,
+        Error::SteinerCapacity {
+            capacity: 4,
+            needed_at_least: 5
+        }
+    );
+}
