@@ -14,7 +14,7 @@
 //! every ring edge on its border passes `W` across to the neighbouring face through the
 //! edge's entry, whose slot waits on a second fixed stack (or, when that is full, is found
 //! again by a scan of the table). Then:
-//! - outside: normalised `W = 0`: removed;
+//! - outside: normalised `W = 0` (never with the hull as the boundary): removed;
 //! - land: even-odd, normalised `W` odd; winding, given `W > 0`: kept, region 0;
 //! - otherwise an islet: removed, or kept with region `r + 1`, where `r` is the innermost
 //!   ring on the face's border: among its ring edges, those with the face on their side of
@@ -77,7 +77,8 @@ fn classify(w: Wind, options: &Options, offset: i32) -> (Face, bool) {
     let norm = w.norm + offset;
     let given = w.given + offset;
     let depth = i64::from(norm.unsigned_abs()) - 1;
-    if norm == 0 {
+    // Outside every ring; with the hull as the boundary, nothing inside it is outside.
+    if norm == 0 && offset == 0 {
         return (
             Face {
                 depth: -1,
