@@ -482,6 +482,7 @@ fn cli_checks(t: &islets_cli::Terrain, input: &Input, options: &Options) -> Chec
                 triangles: tin.triangles,
                 regions: tin.regions,
                 depths: tin.depths,
+                steiner: Vec::new(),
                 summary: tin.summary,
             };
             check_mesh(input, options, &mesh)
