@@ -157,7 +157,12 @@ struct IsletsResult {
 
 static IsletsResult run_islets(const Case& c, bool keep, uint32_t domain = ISLETS_DOMAIN_NESTING) {
     CInput ci(c);
-    islets_options opt = {domain, keep ? 1u : 0u};
+    // Crossings refused, as CGAL's plain CDT here: crossing or overlapping constraints
+    // stay an error on both sides.
+    islets_options opt = islets_options();
+    opt.domain = domain;
+    opt.keep_islets = keep ? 1u : 0u;
+    opt.crossings = ISLETS_CROSSINGS_REFUSE;
     islets_mesh* mesh = nullptr;
     islets_error_detail d;
     IsletsResult r;
@@ -193,7 +198,7 @@ static bool run_firmware(const Case& c, std::vector<Tri>& out, std::string& why)
     islets_error_detail d;
     islets_status s = islets_triangulate_into(&ci.in, nullptr, ws.data(), bytes,
                                               reinterpret_cast<uint32_t(*)[3]>(tris.data()), cap,
-                                              nullptr, 0, nullptr, 0, &sum, &d);
+                                              nullptr, 0, nullptr, 0, nullptr, 0, &sum, &d);
     if (s != ISLETS_OK) {
         why = std::string("islets_triangulate_into: ") + d.message;
         return false;
@@ -533,7 +538,9 @@ static void check_case(const Case& c) {
     IsletsResult hr = run_islets(c, false, ISLETS_DOMAIN_HOLE_SEEDS);
     if (hr.status != ISLETS_OK) return fail(c, "hole seeds: islets error " + hr.message);
     {
-        islets_options hopt = {ISLETS_DOMAIN_HOLE_SEEDS, 0};
+        islets_options hopt = islets_options();
+        hopt.domain = ISLETS_DOMAIN_HOLE_SEEDS;
+        hopt.crossings = ISLETS_CROSSINGS_REFUSE;
         if (islets_validate(&ci.in, &hopt, reinterpret_cast<const uint32_t(*)[3]>(hr.tris.data()),
                             hr.tris.size(), &d) != ISLETS_OK)
             return fail(c, std::string("hole seeds: islets_validate rejects: ") + d.message);

@@ -33,10 +33,10 @@ step "header is fresh"
 step "ABI matches c_tests/abi.txt"
 python3 "$root/c_tests/abi_check.py"; record abi $?
 
-step "ABI check catches a break (a status renumbered, a field added, under one SONAME)"
+step "ABI check catches a break (a status renumbered, a field appended, under one SONAME)"
 rc=0
 for edit in 's/ISLETS_PANIC = 900/ISLETS_PANIC = 905/' \
-    's/^    uint32_t keep_islets;/    uint32_t keep_islets;\n    uint32_t fill;/'; do
+    's/^    size_t steiner_capacity;/    size_t steiner_capacity;\n    uint32_t extra;/'; do
     sed "$edit" "$root/include/islets.h" > "$build/abi_broken.h"
     out="$(ISLETS_ABI_HEADER="$build/abi_broken.h" python3 "$root/c_tests/abi_check.py")"
     if [ $? -ne 0 ] && grep -q "broke under the same SONAME" <<< "$out"; then

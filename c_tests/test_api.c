@@ -54,12 +54,48 @@ static islets_input square_input(void) {
     return in;
 }
 
+/* Two breaklines crossing at (1, 1): (0,0)-(2,2) is breakline 0 (global segment 0),
+ * (0,2)-(2,0) breakline 1 (global segment 2, after breakline 0's two entries). */
+static const double CROSS_XY[] = {0, 0, 2, 2, 0, 2, 2, 0};
+static const double CROSS_Z[] = {0, 2, 4, 6}; /* 1 along breakline 0 at (1, 1), 5 along 1 */
+static const uint32_t CROSS_BL[] = {0, 1, 2, 3};
+static const uint32_t CROSS_BL_STARTS[] = {0, 2, 4};
+
+static islets_input cross_input(void) {
+    islets_input in;
+    memset(&in, 0, sizeof in);
+    in.points_xy = CROSS_XY;
+    in.n_points = 4;
+    in.breakline_indices = CROSS_BL;
+    in.n_breakline_indices = 4;
+    in.breakline_starts = CROSS_BL_STARTS;
+    in.n_breakline_starts = 3;
+    return in;
+}
+
 static islets_input points_input(const double *xy, size_t n) {
     islets_input in;
     memset(&in, 0, sizeof in);
     in.points_xy = xy;
     in.n_points = n;
     return in;
+}
+
+/* Options with every other field 0 (the defaults: even-odd fill, crossings resolved, no
+ * room for added points). A brace initialiser would have to name every field. */
+static islets_options options(uint32_t domain, uint32_t keep_islets) {
+    islets_options o;
+    memset(&o, 0, sizeof o);
+    o.domain = domain;
+    o.keep_islets = keep_islets;
+    return o;
+}
+
+/* The defaults, but crossings refused: today's errors for crossing constraints. */
+static islets_options refusing(void) {
+    islets_options o = options(ISLETS_DOMAIN_NESTING, 0);
+    o.crossings = ISLETS_CROSSINGS_REFUSE;
+    return o;
 }
 
 static void fill_detail(islets_error_detail *d) { memset(d, 0xAB, sizeof *d); }
@@ -138,7 +174,8 @@ static void test_version_and_status_strings(void) {
         ISLETS_RING_TOO_SHORT, ISLETS_BREAKLINE_TOO_SHORT, ISLETS_RING_DEGENERATE,
         ISLETS_RING_SELF_TOUCHING, ISLETS_CONSTRAINTS_CROSS, ISLETS_CONSTRAINTS_OVERLAP,
         ISLETS_RINGS_CROSS, ISLETS_WORKSPACE_TOO_SMALL, ISLETS_OUTPUT_TOO_SMALL,
-        ISLETS_CAPACITY_EXCEEDED, ISLETS_INVALID_VERTEX, ISLETS_INVALID_ORIENTATION,
+        ISLETS_CAPACITY_EXCEEDED, ISLETS_STEINER_CAPACITY, ISLETS_INVALID_VERTEX,
+        ISLETS_INVALID_ORIENTATION,
         ISLETS_INVALID_EDGE_USED_TWICE, ISLETS_INVALID_NOT_DELAUNAY,
         ISLETS_INVALID_MISSING_RING_EDGE, ISLETS_INVALID_MISSING_BREAKLINE,
         ISLETS_INVALID_STRAY_BOUNDARY, ISLETS_INVALID_HULL_NOT_COVERED, ISLETS_PANIC,
@@ -155,6 +192,9 @@ static void test_version_and_status_strings(void) {
     /* Never renumbered: a few spot checks of the ABI numbers. */
     CHECK(ISLETS_OK == 0 && ISLETS_NULL_ARGUMENT == 100 && ISLETS_TOO_MANY_POINTS == 200);
     CHECK(ISLETS_WORKSPACE_TOO_SMALL == 300 && ISLETS_INVALID_VERTEX == 400);
+    CHECK(ISLETS_STEINER_CAPACITY == 303);
+    CHECK(ISLETS_FILL_EVEN_ODD == 0 && ISLETS_FILL_WINDING == 1);
+    CHECK(ISLETS_CROSSINGS_RESOLVE == 0 && ISLETS_CROSSINGS_REFUSE == 1);
     CHECK(ISLETS_PANIC == 900 && ISLETS_UNKNOWN_ERROR == 999);
     for (i = 0; i < n; i++) {
         const char *s = islets_status_str(all[i]);
@@ -202,7 +242,7 @@ static uint32_t g_regions[64], g_depths[64];
 
 static void test_firmware_path(void) {
     islets_input in = square_input();
-    islets_options opt = {ISLETS_DOMAIN_NESTING, 0};
+    islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
     islets_summary sum, untouched;
     islets_error_detail d;
     size_t ws_bytes = 0, i;
@@ -217,7 +257,7 @@ static void test_firmware_path(void) {
 
     fill_detail(&d);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 64,
-                                         g_depths, 64, &sum, &d),
+                                         g_depths, 64, NULL, 0, &sum, &d),
                  ISLETS_OK);
     CHECK(detail_untouched(&d)); /* the detail is written only on failure */
     CHECK(sum.triangles == 8 && sum.removed == 2 && sum.points == 8 && sum.vertices == 8);
@@ -233,14 +273,14 @@ static void test_firmware_path(void) {
 
     /* NULL options mean the defaults; regions and depths are optional. */
     CHECK_STATUS(islets_triangulate_into(&in, NULL, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         &sum, NULL),
+                                         NULL, 0, &sum, NULL),
                  ISLETS_OK);
     CHECK(sum.triangles == 8);
 
     /* keep_islets: the lake's 2 triangles come back with region 2 (ring 1) and depth 1. */
     opt.keep_islets = 1;
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 64,
-                                         g_depths, 64, &sum, NULL),
+                                         g_depths, 64, NULL, 0, &sum, NULL),
                  ISLETS_OK);
     CHECK(sum.triangles == 10 && sum.islet_triangles == 2);
     {
@@ -261,54 +301,54 @@ static void test_firmware_path(void) {
     fill_detail(&d);
     memset(&untouched, 0x5A, sizeof untouched);
     sum = untouched;
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, NULL, 0, g_tris, 64, NULL, 0, NULL, 0, &sum,
-                                         &d),
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, NULL, 0, g_tris, 64, NULL, 0, NULL, 0, NULL, 0,
+                                         &sum, &d),
                  ISLETS_WORKSPACE_TOO_SMALL);
     CHECK(d.status == ISLETS_WORKSPACE_TOO_SMALL && d.needed == ws_bytes && d.got == 0);
     CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes - 4, g_tris, 64, NULL, 0, NULL,
-                                         0, &sum, &d),
+                                         0, NULL, 0, &sum, &d),
                  ISLETS_WORKSPACE_TOO_SMALL);
     CHECK(d.needed == ws_bytes && d.got == ws_bytes - 4);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, NULL, 0, NULL, 0, NULL, 0,
-                                         &sum, &d),
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, NULL, 0, NULL, 0, NULL, 0, NULL,
+                                         0, &sum, &d),
                  ISLETS_OUTPUT_TOO_SMALL);
     CHECK(d.needed == 8 && d.got == 0);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 7, NULL, 0, NULL, 0,
-                                         &sum, &d),
-                 ISLETS_OUTPUT_TOO_SMALL);
-    CHECK(d.needed == 8 && d.got == 7);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 3,
                                          NULL, 0, &sum, &d),
                  ISLETS_OUTPUT_TOO_SMALL);
+    CHECK(d.needed == 8 && d.got == 7);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 3, NULL,
+                                         0, NULL, 0, &sum, &d),
+                 ISLETS_OUTPUT_TOO_SMALL);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, g_depths,
-                                         5, &sum, &d),
+                                         5, NULL, 0, &sum, &d),
                  ISLETS_OUTPUT_TOO_SMALL);
     CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
 
     /* NULL arguments. */
     CHECK_STATUS(islets_triangulate_into(NULL, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         &sum, &d),
+                                         NULL, 0, &sum, &d),
                  ISLETS_NULL_ARGUMENT);
     CHECK(d.argument != NULL && strcmp(d.argument, "input") == 0);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, &d),
+                                         NULL, 0, NULL, &d),
                  ISLETS_NULL_ARGUMENT);
     CHECK(strcmp(d.argument, "out_summary") == 0);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, NULL, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         &sum, &d),
+                                         NULL, 0, &sum, &d),
                  ISLETS_NULL_ARGUMENT);
     CHECK(strcmp(d.argument, "workspace") == 0);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, NULL, 64, NULL, 0, NULL, 0,
-                                         &sum, &d),
+                                         NULL, 0, &sum, &d),
                  ISLETS_NULL_ARGUMENT);
     CHECK(strcmp(d.argument, "triangles") == 0);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 64, NULL, 0,
-                                         &sum, &d),
+                                         NULL, 0, &sum, &d),
                  ISLETS_NULL_ARGUMENT);
     CHECK(strcmp(d.argument, "regions") == 0);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 64,
-                                         &sum, &d),
+                                         NULL, 0, &sum, &d),
                  ISLETS_NULL_ARGUMENT);
     CHECK(strcmp(d.argument, "depths") == 0);
     {
@@ -327,7 +367,7 @@ static void test_firmware_path(void) {
             default: bad.n_hole_seeds = 1; break;
             }
             CHECK_STATUS(islets_triangulate_into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0,
-                                                 NULL, 0, &sum, &d),
+                                                 NULL, 0, NULL, 0, &sum, &d),
                          ISLETS_NULL_ARGUMENT);
             CHECK(d.argument != NULL && strcmp(d.argument, names[k]) == 0);
             CHECK(expect_failure(&bad, NULL, ISLETS_NULL_ARGUMENT, __LINE__).argument != NULL);
@@ -341,34 +381,34 @@ static void test_firmware_path(void) {
     bad = square_input();
     bad.points_xy = (const double *)(void *)(mis.c + 1);
     CHECK_STATUS(islets_triangulate_into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         &sum, &d),
+                                         NULL, 0, &sum, &d),
                  ISLETS_MISALIGNED);
     CHECK(strcmp(d.argument, "input->points_xy") == 0);
     bad = square_input();
     bad.ring_indices = (const uint32_t *)(const void *)((const char *)SQUARE_RING_INDICES + 2);
     bad.n_ring_indices = 4;
     CHECK_STATUS(islets_triangulate_into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         &sum, &d),
+                                         NULL, 0, &sum, &d),
                  ISLETS_MISALIGNED);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, (char *)g_ws + 1, ws_bytes, g_tris, 64, NULL,
-                                         0, NULL, 0, &sum, &d),
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, (char *)g_ws + 1, ws_bytes, g_tris, 64, NULL, 0,
+                                         NULL, 0, NULL, 0, &sum, &d),
                  ISLETS_MISALIGNED);
     CHECK(strcmp(d.argument, "workspace") == 0);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes,
-                                         (uint32_t(*)[3])(void *)((char *)g_tris + 2), 60, NULL,
-                                         0, NULL, 0, &sum, &d),
+                                         (uint32_t(*)[3])(void *)((char *)g_tris + 2), 60, NULL, 0,
+                                         NULL, 0, NULL, 0, &sum, &d),
                  ISLETS_MISALIGNED);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         (islets_summary *)(void *)((char *)&mis + 4), &d),
+                                         NULL, 0, (islets_summary *)(void *)((char *)&mis + 4), &d),
                  ISLETS_MISALIGNED);
 
     /* Overlapping buffers. */
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, (uint32_t(*)[3])g_ws, 16,
-                                         NULL, 0, NULL, 0, &sum, &d),
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, (uint32_t(*)[3])g_ws, 16, NULL,
+                                         0, NULL, 0, NULL, 0, &sum, &d),
                  ISLETS_BAD_ARGUMENT);
     CHECK(strstr(d.message, "overlaps") != NULL);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_tris[0], 64,
-                                         NULL, 0, &sum, &d),
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_tris[0], 64, NULL,
+                                         0, NULL, 0, &sum, &d),
                  ISLETS_BAD_ARGUMENT);
     {
         /* An output on top of the input points. */
@@ -377,7 +417,7 @@ static void test_firmware_path(void) {
         memcpy(pts, SQUARE_XY, sizeof SQUARE_XY);
         alias.points_xy = pts;
         CHECK_STATUS(islets_triangulate_into(&alias, &opt, g_ws, ws_bytes, g_tris, 64,
-                                             (uint32_t *)(void *)pts, 8, NULL, 0, &sum, &d),
+                                             (uint32_t *)(void *)pts, 8, NULL, 0, NULL, 0, &sum, &d),
                      ISLETS_BAD_ARGUMENT);
         CHECK(memcmp(pts, SQUARE_XY, sizeof SQUARE_XY) == 0); /* nothing was zeroed */
     }
@@ -385,22 +425,22 @@ static void test_firmware_path(void) {
     bad = square_input();
     bad.n_ring_indices = SIZE_MAX / 2;
     CHECK_STATUS(islets_triangulate_into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         &sum, &d),
+                                         NULL, 0, &sum, &d),
                  ISLETS_BAD_ARGUMENT);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, SIZE_MAX / 4, NULL, 0,
-                                         NULL, 0, &sum, &d),
+                                         NULL, 0, NULL, 0, &sum, &d),
                  ISLETS_BAD_ARGUMENT);
 
     /* Invalid option values. */
     opt.domain = 3;
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         &sum, &d),
+                                         NULL, 0, &sum, &d),
                  ISLETS_INVALID_OPTION);
     CHECK(strcmp(d.argument, "options->domain") == 0);
     opt.domain = ISLETS_DOMAIN_NESTING;
     opt.keep_islets = 2;
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         &sum, &d),
+                                         NULL, 0, &sum, &d),
                  ISLETS_INVALID_OPTION);
     CHECK(strcmp(d.argument, "options->keep_islets") == 0);
     CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
@@ -408,14 +448,14 @@ static void test_firmware_path(void) {
     /* Too many points: the count is checked before any pointer is used. */
     bad = points_input(SQUARE_XY, (size_t)ISLETS_MAX_POINTS + 1);
     CHECK_STATUS(islets_triangulate_into(&bad, NULL, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         &sum, &d),
+                                         NULL, 0, &sum, &d),
                  ISLETS_TOO_MANY_POINTS);
     CHECK(d.needed == ISLETS_MAX_POINTS && d.got == (size_t)ISLETS_MAX_POINTS + 1);
 }
 
 static void test_handle_path(void) {
     islets_input in = square_input();
-    islets_options opt = {ISLETS_DOMAIN_NESTING, 0};
+    islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
     islets_mesh *mesh = NULL;
     islets_summary sum;
     islets_error_detail d;
@@ -444,7 +484,7 @@ static void test_handle_path(void) {
     /* The same triangles as the firmware path. */
     CHECK_STATUS(islets_workspace_size(8, 8, &ws_bytes), ISLETS_OK);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         &sum, NULL),
+                                         NULL, 0, &sum, NULL),
                  ISLETS_OK);
     CHECK(sum.triangles == n);
     if (sum.triangles == n) {
@@ -510,7 +550,7 @@ static void test_nesting_and_domains(void) {
     static const uint32_t starts[] = {0, 4, 8, 12};
     static const double seed[] = {3, 5};
     islets_input in = points_input(xy, 12);
-    islets_options opt = {ISLETS_DOMAIN_NESTING, 1};
+    islets_options opt = options(ISLETS_DOMAIN_NESTING, 1);
     islets_mesh *mesh = NULL;
     size_t n, i, by_depth[3] = {0, 0, 0};
     in.ring_indices = idx;
@@ -565,7 +605,9 @@ static void test_input_errors(void) {
     double pts[8];
     islets_input in;
     islets_error_detail d;
-    islets_options seeds = {ISLETS_DOMAIN_HOLE_SEEDS, 0};
+    islets_options seeds = options(ISLETS_DOMAIN_HOLE_SEEDS, 0);
+    /* The constraint errors below are what ISLETS_CROSSINGS_REFUSE reports. */
+    islets_options refuse = refusing();
 
     in = points_input(two, 2);
     d = expect_failure(&in, NULL, ISLETS_TOO_FEW_POINTS, __LINE__);
@@ -681,7 +723,7 @@ static void test_input_errors(void) {
         in.n_ring_indices = 3;
         in.ring_starts = starts;
         in.n_ring_starts = 2;
-        d = expect_failure(&in, NULL, ISLETS_CONSTRAINTS_OVERLAP, __LINE__);
+        d = expect_failure(&in, &refuse, ISLETS_CONSTRAINTS_OVERLAP, __LINE__);
         CHECK(d.first.kind == ISLETS_POLYLINE_RING && d.first.index == 0);
         CHECK(d.second.kind == ISLETS_POLYLINE_RING && d.second.index == 0);
         CHECK(d.first.edge != d.second.edge && d.first.edge <= 2 && d.second.edge <= 2);
@@ -696,7 +738,7 @@ static void test_input_errors(void) {
         in.n_ring_indices = 6;
         in.ring_starts = starts;
         in.n_ring_starts = 2;
-        d = expect_failure(&in, NULL, ISLETS_RING_SELF_TOUCHING, __LINE__);
+        d = expect_failure(&in, &refuse, ISLETS_RING_SELF_TOUCHING, __LINE__);
         CHECK(d.first.index == 0 && d.point == 4);
     }
     {
@@ -709,11 +751,11 @@ static void test_input_errors(void) {
         in.n_breakline_indices = 4;
         in.breakline_starts = starts;
         in.n_breakline_starts = 3;
-        d = expect_failure(&in, NULL, ISLETS_CONSTRAINTS_CROSS, __LINE__);
+        d = expect_failure(&in, &refuse, ISLETS_CONSTRAINTS_CROSS, __LINE__);
         CHECK(d.first.kind == ISLETS_POLYLINE_BREAKLINE && d.second.kind == ISLETS_POLYLINE_BREAKLINE);
         CHECK(d.first.index + d.second.index == 1 && d.first.edge == 0 && d.second.edge == 0);
         in.breakline_indices = twice;
-        d = expect_failure(&in, NULL, ISLETS_CONSTRAINTS_OVERLAP, __LINE__);
+        d = expect_failure(&in, &refuse, ISLETS_CONSTRAINTS_OVERLAP, __LINE__);
         CHECK(d.first.index + d.second.index == 1);
     }
     {
@@ -726,7 +768,7 @@ static void test_input_errors(void) {
         in.n_ring_indices = 10;
         in.ring_starts = starts;
         in.n_ring_starts = 3;
-        d = expect_failure(&in, NULL, ISLETS_RINGS_CROSS, __LINE__);
+        d = expect_failure(&in, &refuse, ISLETS_RINGS_CROSS, __LINE__);
         CHECK(d.first.kind == ISLETS_POLYLINE_RING && d.second.kind == ISLETS_POLYLINE_RING);
         CHECK(d.first.index + d.second.index == 1 && (d.point == 0 || d.point == 2));
     }
@@ -738,7 +780,7 @@ static void test_input_errors(void) {
 
 static void test_validate(void) {
     islets_input in = square_input();
-    islets_options opt = {ISLETS_DOMAIN_NESTING, 0};
+    islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
     islets_error_detail d;
     islets_mesh *mesh = NULL;
     uint32_t t[16][3];
@@ -828,7 +870,7 @@ static void test_validate(void) {
     }
     {
         /* Convex hull domain in keep mode: dropping the lake is not covering the hull. */
-        islets_options keep = {ISLETS_DOMAIN_CONVEX_HULL, 1};
+        islets_options keep = options(ISLETS_DOMAIN_CONVEX_HULL, 1);
         static const uint32_t lake_ring_idx[] = {4, 5, 6, 7};
         static const uint32_t lake_starts[] = {0, 4};
         islets_input lake = square_input();
@@ -842,6 +884,320 @@ static void test_validate(void) {
     }
 }
 
+static void test_workspace_size_for(void) {
+    islets_input in = square_input(), bad;
+    islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
+    size_t plain = 0, bytes = 0, room = 0, refused = 0;
+    union {
+        size_t s[3];
+        char c[3 * sizeof(size_t)];
+    } buf;
+
+    CHECK_STATUS(islets_workspace_size(8, 8, &plain), ISLETS_OK);
+    /* NULL options and zeroed options are the defaults: the same as the plain size. */
+    CHECK_STATUS(islets_workspace_size_for(&in, NULL, &bytes), ISLETS_OK);
+    CHECK(bytes == plain);
+    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &bytes), ISLETS_OK);
+    CHECK(bytes == plain);
+    /* Room for added points takes more; refusing crossings needs no more. */
+    opt.steiner_capacity = 4;
+    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &room), ISLETS_OK);
+    CHECK(room > plain && room % 4 == 0);
+    opt.crossings = ISLETS_CROSSINGS_REFUSE;
+    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &refused), ISLETS_OK);
+    CHECK(refused <= plain);
+    opt = options(ISLETS_DOMAIN_NESTING, 0);
+
+    /* Failures leave *out_bytes alone. */
+    bytes = 777;
+    CHECK_STATUS(islets_workspace_size_for(NULL, &opt, &bytes), ISLETS_NULL_ARGUMENT);
+    CHECK_STATUS(islets_workspace_size_for(&in, &opt, NULL), ISLETS_NULL_ARGUMENT);
+    CHECK_STATUS(islets_workspace_size_for(&in, &opt, (size_t *)(void *)(buf.c + 1)),
+                 ISLETS_MISALIGNED);
+    opt.fill = 5;
+    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &bytes), ISLETS_INVALID_OPTION);
+    opt = options(ISLETS_DOMAIN_NESTING, 0);
+    bad = square_input();
+    bad.ring_indices = NULL;
+    CHECK_STATUS(islets_workspace_size_for(&bad, &opt, &bytes), ISLETS_NULL_ARGUMENT);
+    bad = points_input(SQUARE_XY, (size_t)ISLETS_MAX_POINTS + 1);
+    CHECK_STATUS(islets_workspace_size_for(&bad, NULL, &bytes), ISLETS_TOO_MANY_POINTS);
+    CHECK(bytes == 777);
+    /* The most room the point limit leaves is still a size (nothing is allocated). */
+    opt.steiner_capacity = (size_t)ISLETS_MAX_POINTS - 8;
+    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &bytes), ISLETS_OK);
+    CHECK(bytes > (size_t)ISLETS_MAX_POINTS * 60);
+}
+
+/* Each new option field is checked and named, on every entry point that takes options. */
+static void test_options(void) {
+    static const char *fields[] = {"options->fill", "options->fill", "options->crossings",
+                                   "options->crossings", "options->steiner_capacity",
+                                   "options->steiner_capacity"};
+    islets_input in = square_input();
+    islets_summary sum, untouched;
+    islets_error_detail d;
+    size_t ws_bytes = 0, bytes = 777;
+    int k;
+
+    CHECK_STATUS(islets_workspace_size(8, 8, &ws_bytes), ISLETS_OK);
+    memset(&untouched, 0x5A, sizeof untouched);
+    for (k = 0; k < 6; k++) {
+        islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
+        switch (k) {
+        case 0: opt.fill = 2; break;
+        case 1: opt.fill = UINT32_MAX; break;
+        case 2: opt.crossings = 2; break;
+        case 3: opt.crossings = UINT32_MAX; break;
+        case 4: opt.steiner_capacity = (size_t)ISLETS_MAX_POINTS - 7; break; /* 8 points */
+        default: opt.steiner_capacity = SIZE_MAX; break;
+        }
+        d = expect_failure(&in, &opt, ISLETS_INVALID_OPTION, __LINE__);
+        CHECK(d.argument != NULL && strcmp(d.argument, fields[k]) == 0);
+        CHECK(strncmp(d.message, fields[k], strlen(fields[k])) == 0);
+        sum = untouched;
+        CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL,
+                                             0, NULL, 0, &sum, &d),
+                     ISLETS_INVALID_OPTION);
+        CHECK(d.argument != NULL && strcmp(d.argument, fields[k]) == 0);
+        CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
+        CHECK_STATUS(islets_validate(&in, &opt, NULL, 0, &d), ISLETS_INVALID_OPTION);
+        CHECK(d.argument != NULL && strcmp(d.argument, fields[k]) == 0);
+        CHECK_STATUS(islets_workspace_size_for(&in, &opt, &bytes), ISLETS_INVALID_OPTION);
+        CHECK(bytes == 777);
+    }
+    {
+        /* Valid values of every field are accepted on a square without crossings. */
+        islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
+        opt.crossings = ISLETS_CROSSINGS_REFUSE;
+        opt.steiner_capacity = 3; /* ignored when crossings are refused */
+        CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL,
+                                             0, NULL, 0, &sum, &d),
+                     ISLETS_OK);
+        CHECK(sum.triangles == 8 && sum.steiner == 0 && sum.crossings == 0);
+        CHECK(sum.overlaps == 0 && sum.z_conflicts == 0);
+        opt.fill = ISLETS_FILL_WINDING;
+        opt.crossings = ISLETS_CROSSINGS_RESOLVE;
+        opt.steiner_capacity = 0;
+        CHECK_STATUS(islets_validate(&in, &opt, NULL, 0, &d), ISLETS_INVALID_MISSING_RING_EDGE);
+    }
+}
+
+/* The winding rule: the lake ring, given counter-clockwise like the land ring, adds to
+ * it (winding number 2: land, at depth 1); given clockwise it cancels it (a lake). */
+static void test_winding_fill(void) {
+    static const uint32_t cw_lake[] = {0, 1, 2, 3, 7, 6, 5, 4};
+    islets_input in = square_input();
+    islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
+    islets_mesh *mesh = NULL;
+    size_t i, n;
+
+    opt.fill = ISLETS_FILL_WINDING;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, NULL), ISLETS_OK);
+    n = islets_mesh_triangle_count(mesh);
+    CHECK(n == 10);
+    for (i = 0; i < n && islets_mesh_depths(mesh) != NULL; i++) {
+        const uint32_t *t = islets_mesh_triangles(mesh) + 3 * i;
+        int in_lake = t[0] >= 4 && t[1] >= 4 && t[2] >= 4;
+        CHECK(islets_mesh_regions(mesh)[i] == 0);
+        CHECK(islets_mesh_depths(mesh)[i] == (in_lake ? 1u : 0u));
+    }
+    islets_mesh_free(mesh);
+
+    in.ring_indices = cw_lake;
+    mesh = NULL;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, NULL), ISLETS_OK);
+    CHECK(islets_mesh_triangle_count(mesh) == 8);
+    islets_mesh_free(mesh);
+    /* Even-odd does not look at the orientation. */
+    opt.fill = ISLETS_FILL_EVEN_ODD;
+    mesh = NULL;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, NULL), ISLETS_OK);
+    CHECK(islets_mesh_triangle_count(mesh) == 8);
+    islets_mesh_free(mesh);
+}
+
+/* input->z: checked like every array; without crossings it changes nothing. */
+static void test_z(void) {
+    static const double z[8] = {10, 10, 10, 10, 0, 0, 0, 0};
+    islets_input in = square_input();
+    islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
+    islets_mesh *mesh = NULL;
+    islets_summary sum;
+    islets_error_detail d;
+    size_t ws_bytes = 0;
+    union {
+        double d[9];
+        char c[9 * sizeof(double)];
+    } mis;
+
+    in.z = z;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
+    CHECK(islets_mesh_triangle_count(mesh) == 8 && islets_mesh_steiner_count(mesh) == 0);
+    CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
+    CHECK(sum.z_conflicts == 0 && sum.steiner == 0);
+    islets_mesh_free(mesh);
+
+    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         NULL, 0, &sum, &d),
+                 ISLETS_OK);
+    CHECK(sum.triangles == 8);
+
+    /* Misaligned, and overlapped by an output. */
+    memcpy(mis.c + 1, z, sizeof z);
+    in.z = (const double *)(void *)(mis.c + 1);
+    d = expect_failure(&in, &opt, ISLETS_MISALIGNED, __LINE__);
+    CHECK(d.argument != NULL && strcmp(d.argument, "input->z") == 0);
+    {
+        double zz[8];
+        memcpy(zz, z, sizeof z);
+        in.z = zz;
+        CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64,
+                                             (uint32_t *)(void *)zz, 8, NULL, 0, NULL, 0, &sum,
+                                             &d),
+                     ISLETS_BAD_ARGUMENT);
+        CHECK(strstr(d.message, "input->z") != NULL);
+        CHECK(memcmp(zz, z, sizeof z) == 0); /* nothing was zeroed */
+    }
+    /* Without points, z is not read. */
+    in = points_input(NULL, 0);
+    in.z = (const double *)(void *)(mis.c + 1);
+    expect_failure(&in, NULL, ISLETS_TOO_FEW_POINTS, __LINE__);
+}
+
+static void test_steiner_accessors(void) {
+    islets_input in = square_input();
+    islets_mesh *mesh = NULL;
+
+    CHECK(islets_mesh_steiner_count(NULL) == 0);
+    CHECK(islets_mesh_steiner(NULL) == NULL);
+    CHECK_STATUS(islets_triangulate(&in, NULL, &mesh, NULL), ISLETS_OK);
+    CHECK(islets_mesh_steiner_count(mesh) == 0);
+    CHECK(islets_mesh_steiner(mesh) == NULL);
+    islets_mesh_free(mesh);
+    CHECK(sizeof(islets_steiner) == 32);
+}
+
+/* Checks the mesh of CROSS_XY: 4 triangles around the added vertex 4 at (1, 1). */
+static void check_cross_triangles(const uint32_t *t, size_t n) {
+    size_t i;
+    CHECK(n == 4);
+    for (i = 0; i < n; i++) {
+        CHECK(t[3 * i] < 5 && t[3 * i + 1] < 5 && t[3 * i + 2] < 5);
+        CHECK(t[3 * i] == 4 || t[3 * i + 1] == 4 || t[3 * i + 2] == 4);
+    }
+}
+
+/* Crossing breaklines resolved through the handle API (the default). */
+static void test_crossings_handle(void) {
+    islets_input in = cross_input();
+    islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
+    islets_mesh *mesh = NULL;
+    islets_summary sum;
+    islets_error_detail d;
+    const islets_steiner *p;
+
+    memset(&sum, 0, sizeof sum);
+    CHECK_STATUS(islets_triangulate(&in, NULL, &mesh, &d), ISLETS_OK);
+    CHECK(islets_mesh_steiner_count(mesh) == 1);
+    p = islets_mesh_steiner(mesh);
+    CHECK(p != NULL);
+    if (p != NULL) {
+        CHECK(p->x == 1 && p->y == 1 && isnan(p->z));
+        CHECK(p->segment0 == 0 && p->segment1 == 2);
+    }
+    check_cross_triangles(islets_mesh_triangles(mesh), islets_mesh_triangle_count(mesh));
+    CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
+    CHECK(sum.points == 4 && sum.steiner == 1 && sum.crossings == 1 && sum.z_conflicts == 0);
+    islets_mesh_free(mesh);
+
+    /* With heights: breakline 0 (embedded first) gives z = 1; breakline 1 would give 5. */
+    in.z = CROSS_Z;
+    mesh = NULL;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
+    p = islets_mesh_steiner(mesh);
+    CHECK(p != NULL && p->z == 1);
+    CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
+    CHECK(sum.steiner == 1 && sum.z_conflicts == 1);
+    islets_mesh_free(mesh);
+
+    /* Refused: today's error, naming both breaklines. */
+    opt.crossings = ISLETS_CROSSINGS_REFUSE;
+    d = expect_failure(&in, &opt, ISLETS_CONSTRAINTS_CROSS, __LINE__);
+    CHECK(d.first.kind == ISLETS_POLYLINE_BREAKLINE && d.second.kind == ISLETS_POLYLINE_BREAKLINE);
+}
+
+/* Crossing breaklines on the firmware path: the caller's steiner array, its capacity. */
+static void test_crossings_firmware(void) {
+    islets_input in = cross_input();
+    islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
+    islets_summary sum;
+    islets_error_detail d;
+    islets_steiner pts[3];
+    size_t ws_bytes = 0, ws0 = 0, cap = 0;
+    union {
+        islets_steiner s[2];
+        char c[2 * sizeof(islets_steiner)];
+    } mis;
+
+    opt.steiner_capacity = 1;
+    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
+    CHECK(ws_bytes <= sizeof g_ws);
+    CHECK_STATUS(islets_max_triangles(4 + opt.steiner_capacity, &cap), ISLETS_OK);
+    CHECK(cap == 5);
+
+    /* Argument checks of the steiner array (no crossing needs resolving for these). */
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, cap, NULL, 0, NULL, 0,
+                                         NULL, 1, &sum, &d),
+                 ISLETS_NULL_ARGUMENT);
+    CHECK(d.argument != NULL && strcmp(d.argument, "steiner") == 0);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, cap, NULL, 0, NULL, 0,
+                                         (islets_steiner *)(void *)(mis.c + 4), 1, &sum, &d),
+                 ISLETS_MISALIGNED);
+    CHECK(d.argument != NULL && strcmp(d.argument, "steiner") == 0);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, cap, NULL, 0, NULL, 0,
+                                         (islets_steiner *)(void *)g_ws, 1, &sum, &d),
+                 ISLETS_BAD_ARGUMENT);
+    CHECK(strstr(d.message, "overlaps") != NULL);
+    /* Shorter than the capacity. */
+    opt.steiner_capacity = 3;
+    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         pts, 2, &sum, &d),
+                 ISLETS_OUTPUT_TOO_SMALL);
+    CHECK(d.needed == 3 && d.got == 2 && strstr(d.message, "steiner") != NULL);
+    /* Refused crossings ignore the capacity and report the crossing. */
+    opt.crossings = ISLETS_CROSSINGS_REFUSE;
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                                         NULL, 0, &sum, &d),
+                 ISLETS_CONSTRAINTS_CROSS);
+
+    /* Resolved: one added point, written into the caller's array. */
+    opt = options(ISLETS_DOMAIN_NESTING, 0);
+    opt.steiner_capacity = 1;
+    in.z = CROSS_Z;
+    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
+    memset(pts, 0xAB, sizeof pts);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, cap, g_regions, cap,
+                                         NULL, 0, pts, 1, &sum, &d),
+                 ISLETS_OK);
+    CHECK(sum.steiner == 1 && sum.crossings == 1 && sum.z_conflicts == 1 && sum.points == 4);
+    CHECK(pts[0].x == 1 && pts[0].y == 1 && pts[0].z == 1);
+    CHECK(pts[0].segment0 == 0 && pts[0].segment1 == 2);
+    check_cross_triangles(&g_tris[0][0], sum.triangles);
+
+    /* No room: ISLETS_STEINER_CAPACITY with what was needed and what was given. */
+    opt.steiner_capacity = 0;
+    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws0), ISLETS_OK);
+    CHECK(ws0 < ws_bytes);
+    fill_detail(&d);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws0, g_tris, cap, NULL, 0, NULL, 0, NULL,
+                                         0, &sum, &d),
+                 ISLETS_STEINER_CAPACITY);
+    CHECK(d.status == ISLETS_STEINER_CAPACITY && d.needed >= 1 && d.got == 0);
+}
+
 int main(void) {
     test_version_and_status_strings();
     test_sizes();
@@ -850,6 +1206,14 @@ int main(void) {
     test_nesting_and_domains();
     test_input_errors();
     test_validate();
+    test_workspace_size_for();
+    test_options();
+    test_z();
+    test_steiner_accessors();
+    /* These need the core to resolve crossings and apply the winding rule (issue #10). */
+    test_winding_fill();
+    test_crossings_handle();
+    test_crossings_firmware();
     printf("%d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;
 }

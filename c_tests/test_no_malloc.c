@@ -1,7 +1,8 @@
 /*
  * test_no_malloc.c: proves that the firmware path (islets_workspace_size,
- * islets_max_triangles, islets_triangulate_into) never calls the allocator, on success
- * and on failure. Linked with -Wl,--wrap=malloc,--wrap=calloc,... so that every
+ * islets_workspace_size_for, islets_max_triangles, islets_triangulate_into) never calls
+ * the allocator, on success and on failure, with crossings refused and resolved (added
+ * points written into the caller's islets_steiner array). Linked with -Wl,--wrap=malloc,--wrap=calloc,... so that every
  * allocator call made by libislets.a goes through the counting wrappers below. As a
  * control, the handle API (islets_triangulate) must be seen allocating.
  */
@@ -51,16 +52,19 @@ void *__wrap_memalign(size_t align, size_t size) {
 #define NP 3000
 #define GRID 10                   /* islets: GRID x GRID small squares */
 #define NRING (4 + 4 * GRID * GRID)
+#define NSTEINER 32               /* room for added points: the breakline below needs 20 */
 
 static double g_xy[2 * NP];
 static uint32_t g_ring_idx[NRING];
 static uint32_t g_ring_starts[2 + GRID * GRID];
 static uint32_t g_bl_idx[2];
 static uint32_t g_bl_starts[2];
-/* The budget is fixed at compile time, as on a device: 64 bytes a point is plenty. */
-static uint32_t g_ws[(64 * NP + 16 * NRING) / 4];
-static uint32_t g_tris[2 * NP][3];
-static uint32_t g_regions[2 * NP], g_depths[2 * NP];
+/* The budget is fixed at compile time, as on a device: 64 bytes a point is plenty, and
+ * 512 bytes per added point. */
+static uint32_t g_ws[(64 * NP + 16 * NRING + 512 * NSTEINER) / 4];
+static uint32_t g_tris[2 * (NP + NSTEINER)][3];
+static uint32_t g_regions[2 * (NP + NSTEINER)], g_depths[2 * (NP + NSTEINER)];
+static islets_steiner g_steiner[NSTEINER];
 
 static uint64_t lcg(uint64_t *s) {
     *s = *s * 6364136223846793005ull + 1442695040888963407ull;
@@ -78,15 +82,19 @@ static int failures;
 
 int main(void) {
     uint64_t seed = 42;
-    size_t n = 0, r = 0, nr = 0, i, j, ws_bytes = 0, ws_bytes2 = 0, cap = 0;
+    size_t n = 0, r = 0, nr = 0, i, j, ws_bytes = 0, ws_bytes2 = 0, ws_bytes3 = 0, cap = 0;
+    size_t cap3 = 0;
     long seen;
     islets_input in;
-    islets_options opt = {ISLETS_DOMAIN_NESTING, 1};
-    islets_summary sum, sum2;
-    islets_error_detail detail;
-    islets_status st[8];
+    islets_options opt;
+    islets_summary sum, sum2, sum3;
+    islets_error_detail detail, detail3, detail4;
+    islets_status st[11];
     islets_mesh *mesh = NULL;
 
+    memset(&opt, 0, sizeof opt);
+    opt.domain = ISLETS_DOMAIN_NESTING;
+    opt.keep_islets = 1;
     /* Outer square 0..100, GRID x GRID islets of side 4, random points elsewhere. */
     g_ring_starts[nr++] = 0;
     {
@@ -132,15 +140,16 @@ int main(void) {
     st[0] = islets_workspace_size(n, r, &ws_bytes);
     st[1] = islets_max_triangles(n, &cap);
     st[2] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, cap, g_regions, cap,
-                                    g_depths, cap, &sum, &detail);
+                                    g_depths, cap, NULL, 0, &sum, &detail);
     /* Failure paths must not allocate either. */
     st[3] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes / 2, g_tris, cap, NULL, 0, NULL, 0,
-                                    &sum, &detail);
-    st[4] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 10, NULL, 0, NULL, 0, &sum,
-                                    &detail);
-    st[5] = islets_triangulate_into(NULL, &opt, g_ws, ws_bytes, g_tris, cap, NULL, 0, NULL, 0,
-                                    &sum, &detail);
-    /* A breakline crossing an islet edge: an input error found deep in the run. */
+                                    NULL, 0, &sum, &detail);
+    st[4] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 10, NULL, 0, NULL, 0, NULL,
+                                    0, &sum, &detail);
+    st[5] = islets_triangulate_into(NULL, &opt, g_ws, ws_bytes, g_tris, cap, NULL, 0, NULL, 0, NULL,
+                                    0, &sum, &detail);
+    /* A breakline crossing 10 islets, 2 edges each: refused, an input error found deep in
+     * the run; resolved, 20 added points. */
     g_bl_idx[0] = 3; /* outer corner (0, 100) */
     g_bl_idx[1] = 1; /* outer corner (100, 0): x + y = 100 cuts the islets with i + j = 9 */
     g_bl_starts[0] = 0;
@@ -149,11 +158,28 @@ int main(void) {
     in.n_breakline_indices = 2;
     in.breakline_starts = g_bl_starts;
     in.n_breakline_starts = 2;
-    st[6] = islets_workspace_size(n, r + 2, &ws_bytes2);
+    opt.crossings = ISLETS_CROSSINGS_REFUSE;
+    st[6] = islets_workspace_size_for(&in, &opt, &ws_bytes2);
     if (st[6] == ISLETS_OK) {
         st[6] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes2, g_tris, cap, NULL, 0, NULL, 0,
-                                        &sum2, &detail);
+                                        NULL, 0, &sum2, &detail);
     }
+    opt.crossings = ISLETS_CROSSINGS_RESOLVE;
+    opt.steiner_capacity = NSTEINER;
+    st[8] = islets_workspace_size_for(&in, &opt, &ws_bytes3);
+    st[9] = islets_max_triangles(n + NSTEINER, &cap3);
+    if (st[8] == ISLETS_OK && st[9] == ISLETS_OK && ws_bytes3 <= sizeof g_ws) {
+        st[8] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes3, g_tris, cap3, g_regions, cap3,
+                                        g_depths, cap3, g_steiner, NSTEINER, &sum3, &detail3);
+    }
+    /* Too little room: a failure found deep in the run. */
+    opt.steiner_capacity = 10;
+    st[10] = islets_workspace_size_for(&in, &opt, &ws_bytes2);
+    if (st[10] == ISLETS_OK) {
+        st[10] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes2, g_tris, cap3, NULL, 0, NULL,
+                                         0, g_steiner, 10, &sum2, &detail4);
+    }
+    opt.steiner_capacity = 0;
     seen = calls;
     in.breakline_indices = NULL;
     in.n_breakline_indices = 0;
@@ -170,6 +196,24 @@ int main(void) {
     CHECK(st[6] == ISLETS_CONSTRAINTS_CROSS);
     if (st[6] != ISLETS_CONSTRAINTS_CROSS) {
         printf("  crossing breakline: status %u (%s)\n", (unsigned)st[6], detail.message);
+    }
+    CHECK(ws_bytes3 <= sizeof g_ws && cap3 <= sizeof g_tris / sizeof g_tris[0]);
+    CHECK(st[8] == ISLETS_OK);
+    if (st[8] != ISLETS_OK) {
+        printf("  resolved crossings: status %u (%s)\n", (unsigned)st[8], detail3.message);
+    } else {
+        CHECK(sum3.steiner == 20 && sum3.crossings == 20);
+        for (i = 0; i < sum3.steiner; i++) {
+            /* on the breakline x + y = 100, to a few ulps */
+            double d = g_steiner[i].x + g_steiner[i].y - 100;
+            CHECK(d < 1e-12 && d > -1e-12);
+        }
+    }
+    CHECK(st[10] == ISLETS_STEINER_CAPACITY);
+    if (st[10] != ISLETS_STEINER_CAPACITY) {
+        printf("  steiner capacity 10: status %u (%s)\n", (unsigned)st[10], detail4.message);
+    } else {
+        CHECK(detail4.needed > 10 && detail4.got == 10);
     }
 
     /* Control: the handle API allocates, and the wrappers see it. */

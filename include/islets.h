@@ -91,6 +91,31 @@
 #define ISLETS_DOMAIN_HOLE_SEEDS 2
 
 /**
+ * `islets_options.fill`: land where a point lies inside an odd number of rings (the
+ * default; ring orientation does not matter).
+ */
+#define ISLETS_FILL_EVEN_ODD 0
+
+/**
+ * `islets_options.fill`: land where the sum of the rings' winding numbers, orientation
+ * as given, is positive (exteriors counter-clockwise, holes clockwise).
+ */
+#define ISLETS_FILL_WINDING 1
+
+/**
+ * `islets_options.crossings`: crossing constraint segments are split at an added
+ * (Steiner) point, overlapping pieces merged, rings passing a point twice accepted (the
+ * default).
+ */
+#define ISLETS_CROSSINGS_RESOLVE 0
+
+/**
+ * `islets_options.crossings`: crossings, overlaps and self-touching rings are errors
+ * naming the segments (`ISLETS_CONSTRAINTS_CROSS`, ...); no point is added.
+ */
+#define ISLETS_CROSSINGS_REFUSE 1
+
+/**
  * The result of every fallible `islets_*` call. `ISLETS_OK` is 0; every other value is
  * an error. The numbers are part of the ABI and never change:
  *
@@ -128,7 +153,9 @@ enum islets_status
     ISLETS_BAD_ARGUMENT = 102,
     /**
      * An `islets_options` field has an invalid value (`domain` not one of
-     * `ISLETS_DOMAIN_*`, `keep_islets` neither 0 nor 1).
+     * `ISLETS_DOMAIN_*`, `keep_islets` neither 0 nor 1, `fill` not one of
+     * `ISLETS_FILL_*`, `crossings` not one of `ISLETS_CROSSINGS_*`, `steiner_capacity`
+     * above `ISLETS_MAX_POINTS - n_points`); `argument` names the field.
      */
     ISLETS_INVALID_OPTION = 103,
     /**
@@ -199,13 +226,20 @@ enum islets_status
      */
     ISLETS_WORKSPACE_TOO_SMALL = 300,
     /**
-     * An output array is too short (`needed`, `got` in triangles).
+     * An output array is too short (`needed`, `got` in triangles; for the `steiner`
+     * array, in added points).
      */
     ISLETS_OUTPUT_TOO_SMALL = 301,
     /**
      * A fixed internal capacity was exhausted (`message` says which).
      */
     ISLETS_CAPACITY_EXCEEDED = 302,
+    /**
+     * Resolving the crossings needs more added points than
+     * `islets_options.steiner_capacity` (`needed`: at least that many, `got`: the
+     * capacity given).
+     */
+    ISLETS_STEINER_CAPACITY = 303,
     /**
      * `islets_validate`: a triangle refers to a missing, repeated or duplicate point
      * (`triangle`).
@@ -263,9 +297,10 @@ typedef uint32_t islets_status;
 #endif // __cplusplus
 
 /**
- * A triangulation owned by the library: triangles, region ids, depths and counts.
- * Opaque: created by `islets_triangulate`, read through the `islets_mesh_*` accessors,
- * released by `islets_mesh_free`. It keeps no pointer into the caller's input.
+ * A triangulation owned by the library: triangles, region ids, depths, added points
+ * and counts. Opaque: created by `islets_triangulate`, read through the `islets_mesh_*`
+ * accessors, released by `islets_mesh_free`. It keeps no pointer into the caller's
+ * input.
  */
 typedef struct islets_mesh islets_mesh;
 
@@ -334,12 +369,20 @@ typedef struct islets_input {
      * Input: the number of hole seeds (not of doubles).
      */
     size_t n_hole_seeds;
+    /**
+     * Input: heights, one per point (`n_points` doubles, 8-byte aligned), or NULL for
+     * none. Only used to give added (Steiner) points a height, interpolated along the
+     * constraint they lie on; without it their `z` is NaN.
+     */
+    const double *z;
 } islets_input;
 
 /**
  * How to triangulate. Input only, owned by the caller. Every field is an integer and is
- * checked: a value out of range gives `ISLETS_INVALID_OPTION`. A zero-initialised struct
- * (or a NULL pointer) means the defaults: nesting domain, islets removed.
+ * checked: a value out of range gives `ISLETS_INVALID_OPTION`, naming the field in
+ * `islets_error_detail.argument`. A zero-initialised struct (or a NULL pointer) means
+ * the defaults: nesting domain, islets removed, even-odd fill, crossings resolved, no
+ * room for added points on the firmware path.
  */
 typedef struct islets_options {
     /**
@@ -351,7 +394,55 @@ typedef struct islets_options {
      * Input: 1 keeps islet triangles (each with its region id), 0 removes them.
      */
     uint32_t keep_islets;
+    /**
+     * Input: the fill rule: `ISLETS_FILL_EVEN_ODD` (0) or `ISLETS_FILL_WINDING` (1).
+     */
+    uint32_t fill;
+    /**
+     * Input: what to do where constraint segments cross: `ISLETS_CROSSINGS_RESOLVE` (0)
+     * or `ISLETS_CROSSINGS_REFUSE` (1).
+     */
+    uint32_t crossings;
+    /**
+     * Input: the most points `islets_triangulate_into` may add where constraints cross
+     * (with `ISLETS_CROSSINGS_RESOLVE`); the workspace (`islets_workspace_size_for`), the
+     * `steiner` array and the triangle arrays (`islets_max_triangles(n_points +
+     * steiner_capacity)`) are sized for it, and running out is
+     * `ISLETS_STEINER_CAPACITY`. At most `ISLETS_MAX_POINTS - n_points`. Ignored by
+     * `islets_triangulate`, which sizes it itself, and by `islets_validate`.
+     */
+    size_t steiner_capacity;
 } islets_options;
+
+/**
+ * A point the library added where two constraint segments cross. Output only. Added
+ * point `k` is vertex `n_points + k` of the output triangles.
+ */
+typedef struct islets_steiner {
+    /**
+     * x of the exact intersection, rounded once to a double.
+     */
+    double x;
+    /**
+     * y of the exact intersection, rounded once to a double.
+     */
+    double y;
+    /**
+     * The height, interpolated along `segment0` (the constraint embedded first), or NaN
+     * when `islets_input.z` is NULL.
+     */
+    double z;
+    /**
+     * The first input segment the point lies on, by global segment number: the entry
+     * index in `ring_indices` of the segment's first vertex, or `n_ring_indices` plus
+     * the entry index in `breakline_indices`.
+     */
+    uint32_t segment0;
+    /**
+     * The second input segment the point lies on (numbered as `segment0`).
+     */
+    uint32_t segment1;
+} islets_steiner;
 
 /**
  * Counts from one triangulation. Output only, owned by the caller.
@@ -397,6 +488,23 @@ typedef struct islets_summary {
      * Workspace bytes used.
      */
     size_t workspace_bytes;
+    /**
+     * Points added where constraints cross (vertices `points` and up).
+     */
+    size_t steiner;
+    /**
+     * Crossings resolved: pairs of constraint pieces that crossed.
+     */
+    size_t crossings;
+    /**
+     * Constraint pieces laid over an existing constraint edge (overlaps merged).
+     */
+    size_t overlaps;
+    /**
+     * Added points where two constraints of different heights cross (the height of the
+     * one embedded first is kept).
+     */
+    size_t z_conflicts;
 } islets_summary;
 
 /**
@@ -509,7 +617,9 @@ const char *islets_version(void);
 /**
  * Computes the exact workspace size in bytes for `n_points` points and
  * `n_segment_entries` polyline vertex entries (`n_ring_indices + n_breakline_indices`
- * of the input).
+ * of the input) with the default options (crossings resolved, `steiner_capacity` 0);
+ * enough for `ISLETS_CROSSINGS_REFUSE` too. With a `steiner_capacity`, use
+ * `islets_workspace_size_for`.
  *
  * # Returns
  * `ISLETS_OK` and `*out_bytes` set; `ISLETS_NULL_ARGUMENT` or `ISLETS_MISALIGNED` for a
@@ -523,8 +633,31 @@ const char *islets_version(void);
 islets_status islets_workspace_size(size_t n_points, size_t n_segment_entries, size_t *out_bytes);
 
 /**
- * Computes a triangle capacity that always suffices for `n_points` points (`2n - 5`
- * for `n >= 3`, at least 1), for the output arrays of `islets_triangulate_into`.
+ * Computes the exact workspace size in bytes that `islets_triangulate_into` needs for
+ * `input` with `options` (its `crossings` and `steiner_capacity` included). Only the
+ * sizes of `input` matter (`n_points`, `n_ring_indices + n_breakline_indices`); its
+ * arrays are checked as by `islets_triangulate_into` but their contents are not read.
+ *
+ * # Returns
+ * `ISLETS_OK` and `*out_bytes` set; `ISLETS_NULL_ARGUMENT`, `ISLETS_MISALIGNED` or
+ * `ISLETS_BAD_ARGUMENT` for a bad pointer or length; `ISLETS_INVALID_OPTION` for a bad
+ * option value; `ISLETS_TOO_MANY_POINTS` above `ISLETS_MAX_POINTS`;
+ * `ISLETS_CAPACITY_EXCEEDED` when the size overflows. `*out_bytes` is written only on
+ * success.
+ *
+ * # Safety
+ * `input` must be NULL or point to an `islets_input` whose arrays are valid for their
+ * lengths; `options` NULL or valid for reading; `out_bytes` NULL or valid for writing
+ * one `size_t`.
+ */
+islets_status islets_workspace_size_for(const struct islets_input *input,
+                                        const struct islets_options *options,
+                                        size_t *out_bytes);
+
+/**
+ * Computes a triangle capacity that always suffices for `n_points` vertices (`2n - 5`
+ * for `n >= 3`, at least 1), for the output arrays of `islets_triangulate_into`: pass
+ * `n_points + options->steiner_capacity`, the input points and the room for added ones.
  *
  * # Returns
  * `ISLETS_OK` and `*out_triangles` set; `ISLETS_NULL_ARGUMENT` or `ISLETS_MISALIGNED`
@@ -542,27 +675,34 @@ islets_status islets_max_triangles(size_t n_points, size_t *out_triangles);
  * and the output arrays; run the core's `triangulate_into`; write `*out_summary`.
  *
  * * `workspace`, `workspace_bytes`: scratch memory of at least
- *   `islets_workspace_size(n_points, n_ring_indices + n_breakline_indices)` bytes,
- *   4-byte aligned, owned by the caller; its content after the call is meaningless.
- *   NULL/0 is allowed and fails with `ISLETS_WORKSPACE_TOO_SMALL`, `detail->needed`
- *   giving the size.
- * * `triangles`, `triangles_cap`: the output triangles, counter-clockwise, by input
- *   point index (a duplicate point is replaced by its first occurrence). An array of
- *   `islets_max_triangles(n_points)` always suffices; with NULL/0 the call fails with
- *   `ISLETS_OUTPUT_TOO_SMALL` and `detail->needed` is the exact count.
+ *   `islets_workspace_size_for(input, options)` bytes, 4-byte aligned, owned by the
+ *   caller; its content after the call is meaningless. NULL/0 is allowed and fails with
+ *   `ISLETS_WORKSPACE_TOO_SMALL`, `detail->needed` giving the size.
+ * * `triangles`, `triangles_cap`: the output triangles, counter-clockwise, by vertex:
+ *   input point index (a duplicate point is replaced by its first occurrence), or
+ *   `n_points + k` for added point `k`. An array of
+ *   `islets_max_triangles(n_points + options->steiner_capacity)` always suffices; with
+ *   NULL/0 the call fails with `ISLETS_OUTPUT_TOO_SMALL` and `detail->needed` is the
+ *   exact count.
  * * `regions`, `regions_cap` (optional, NULL/0 for none): per triangle, 0 for land and
  *   `k + 1` inside islet ring `k` (hole seed `k` with `ISLETS_DOMAIN_HOLE_SEEDS`).
  * * `depths`, `depths_cap` (optional, NULL/0 for none): per triangle, the nesting depth
  *   of its region (0 for the outermost land, 1 for an islet, 2 for an island in it...).
+ * * `steiner`, `steiner_cap`: the added points (`out_summary->steiner` of them are
+ *   written), at least `options->steiner_capacity` entries (else
+ *   `ISLETS_OUTPUT_TOO_SMALL`, `detail->needed` that capacity); NULL/0 when it is 0.
+ *   With crossings resolved and more crossings than the capacity allows, the call fails
+ *   with `ISLETS_STEINER_CAPACITY` (`detail->needed`: at least that many).
  * * `out_summary`: required, receives the counts (`out_summary->triangles` is the number
  *   of triangles written).
  * * `out_detail`: optional, filled on failure.
  *
  * # Returns
  * `ISLETS_OK`, or a 1xx status for a bad argument, a 2xx status for an invalid input,
- * `ISLETS_WORKSPACE_TOO_SMALL` / `ISLETS_OUTPUT_TOO_SMALL` / `ISLETS_CAPACITY_EXCEEDED`,
- * or `ISLETS_PANIC`. On failure `*out_summary` is untouched but the output arrays and
- * the workspace may have been written (their content is then unspecified).
+ * `ISLETS_WORKSPACE_TOO_SMALL` / `ISLETS_OUTPUT_TOO_SMALL` / `ISLETS_CAPACITY_EXCEEDED`
+ * / `ISLETS_STEINER_CAPACITY`, or `ISLETS_PANIC`. On failure `*out_summary` is
+ * untouched but the output arrays and the workspace may have been written (their
+ * content is then unspecified).
  *
  * # Safety
  * `input` must be NULL or point to an `islets_input` whose arrays are valid for their
@@ -582,6 +722,8 @@ islets_status islets_triangulate_into(const struct islets_input *input,
                                       size_t regions_cap,
                                       uint32_t *depths,
                                       size_t depths_cap,
+                                      struct islets_steiner *steiner,
+                                      size_t steiner_cap,
                                       struct islets_summary *out_summary,
                                       struct islets_error_detail *out_detail);
 
@@ -589,6 +731,8 @@ islets_status islets_triangulate_into(const struct islets_input *input,
  * Triangulates `input` into a new mesh owned by the library (the desktop path: it
  * allocates the workspace and the arrays itself and frees the workspace before
  * returning). Region ids and depths are always computed: see `islets_mesh_regions`.
+ * The room for added points is sized here (`options->steiner_capacity` is ignored): a
+ * first guess, and another run with more room when the crossings need it.
  *
  * * `input`: required; `options`: NULL for the defaults;
  * * `out_mesh`: required; on success `*out_mesh` receives the new mesh, which the
@@ -623,7 +767,8 @@ size_t islets_mesh_triangle_count(const struct islets_mesh *mesh);
 
 /**
  * Returns the triangles of `mesh`: `3 * islets_mesh_triangle_count(mesh)` vertex
- * indices, three per triangle, counter-clockwise, by input point index.
+ * indices, three per triangle, counter-clockwise: an input point index, or
+ * `n_points + k` for added point `k` (`islets_mesh_steiner`).
  *
  * # Returns
  * A pointer owned by the mesh, valid until `islets_mesh_free(mesh)`; NULL when `mesh`
@@ -660,6 +805,31 @@ const uint32_t *islets_mesh_regions(const struct islets_mesh *mesh);
  * `mesh` must be NULL or a live mesh from `islets_triangulate`.
  */
 const uint32_t *islets_mesh_depths(const struct islets_mesh *mesh);
+
+/**
+ * Returns the number of points the library added to `mesh` where constraints cross
+ * (`islets_summary.steiner`).
+ *
+ * # Returns
+ * The count, or 0 when `mesh` is NULL.
+ *
+ * # Safety
+ * `mesh` must be NULL or a live mesh from `islets_triangulate`.
+ */
+size_t islets_mesh_steiner_count(const struct islets_mesh *mesh);
+
+/**
+ * Returns the points the library added to `mesh` where constraints cross: added point
+ * `k` is vertex `n_points + k` of `islets_mesh_triangles`.
+ *
+ * # Returns
+ * `islets_mesh_steiner_count(mesh)` points owned by the mesh, valid until
+ * `islets_mesh_free(mesh)`; NULL when `mesh` is NULL or has no added point.
+ *
+ * # Safety
+ * `mesh` must be NULL or a live mesh from `islets_triangulate`.
+ */
+const struct islets_steiner *islets_mesh_steiner(const struct islets_mesh *mesh);
 
 /**
  * Copies the counts of `mesh` into `*out_summary`.
@@ -709,7 +879,8 @@ const char *islets_status_str(uint32_t status);
  * edge is used once; non-constraint edges are locally Delaunay (exact incircle); every
  * ring edge and breakline is present; every boundary edge lies on a ring or the convex
  * hull; in keep mode (`ISLETS_DOMAIN_CONVEX_HULL` or `ISLETS_DOMAIN_HOLE_SEEDS`) the
- * triangles cover the convex hull.
+ * triangles cover the convex hull. It knows only the input points: a triangle using an
+ * added point (vertex `n_points` or above) is `ISLETS_INVALID_VERTEX`.
  *
  * * `input`: required; `options`: NULL for the defaults;
  * * `triangles`, `n_triangles`: the triangles to check (NULL allowed when 0), owned by

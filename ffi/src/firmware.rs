@@ -3,11 +3,12 @@
 
 use core::ffi::c_void;
 
-use islets::{Output, Quiet, Summary};
+use islets::{Crossings, Output, Quiet, Summary};
 
 use crate::detail::{islets_error_detail, Failure};
 use crate::input::{self, islets_input, islets_options, no_overlap, out_ptr, Span};
 use crate::status::islets_status::{self, *};
+use crate::steiner::{self, islets_steiner};
 
 /// Most points one triangulation accepts (`islets_workspace_size` and the triangulate
 /// calls fail with `ISLETS_TOO_MANY_POINTS` above it).
@@ -40,6 +41,15 @@ pub struct islets_summary {
     pub rings: usize,
     /// Workspace bytes used.
     pub workspace_bytes: usize,
+    /// Points added where constraints cross (vertices `points` and up).
+    pub steiner: usize,
+    /// Crossings resolved: pairs of constraint pieces that crossed.
+    pub crossings: usize,
+    /// Constraint pieces laid over an existing constraint edge (overlaps merged).
+    pub overlaps: usize,
+    /// Added points where two constraints of different heights cross (the height of the
+    /// one embedded first is kept).
+    pub z_conflicts: usize,
 }
 
 impl From<Summary> for islets_summary {
@@ -55,13 +65,19 @@ impl From<Summary> for islets_summary {
             splits: s.splits,
             rings: s.rings,
             workspace_bytes: s.workspace_bytes,
+            steiner: s.steiner,
+            crossings: s.crossings,
+            overlaps: s.overlaps,
+            z_conflicts: s.z_conflicts,
         }
     }
 }
 
 /// Computes the exact workspace size in bytes for `n_points` points and
 /// `n_segment_entries` polyline vertex entries (`n_ring_indices + n_breakline_indices`
-/// of the input).
+/// of the input) with the default options (crossings resolved, `steiner_capacity` 0);
+/// enough for `ISLETS_CROSSINGS_REFUSE` too. With a `steiner_capacity`, use
+/// `islets_workspace_size_for`.
 ///
 /// # Returns
 /// `ISLETS_OK` and `*out_bytes` set; `ISLETS_NULL_ARGUMENT` or `ISLETS_MISALIGNED` for a
@@ -87,8 +103,43 @@ pub unsafe extern "C" fn islets_workspace_size(
     }))
 }
 
-/// Computes a triangle capacity that always suffices for `n_points` points (`2n - 5`
-/// for `n >= 3`, at least 1), for the output arrays of `islets_triangulate_into`.
+/// Computes the exact workspace size in bytes that `islets_triangulate_into` needs for
+/// `input` with `options` (its `crossings` and `steiner_capacity` included). Only the
+/// sizes of `input` matter (`n_points`, `n_ring_indices + n_breakline_indices`); its
+/// arrays are checked as by `islets_triangulate_into` but their contents are not read.
+///
+/// # Returns
+/// `ISLETS_OK` and `*out_bytes` set; `ISLETS_NULL_ARGUMENT`, `ISLETS_MISALIGNED` or
+/// `ISLETS_BAD_ARGUMENT` for a bad pointer or length; `ISLETS_INVALID_OPTION` for a bad
+/// option value; `ISLETS_TOO_MANY_POINTS` above `ISLETS_MAX_POINTS`;
+/// `ISLETS_CAPACITY_EXCEEDED` when the size overflows. `*out_bytes` is written only on
+/// success.
+///
+/// # Safety
+/// `input` must be NULL or point to an `islets_input` whose arrays are valid for their
+/// lengths; `options` NULL or valid for reading; `out_bytes` NULL or valid for writing
+/// one `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn islets_workspace_size_for(
+    input: *const islets_input,
+    options: *const islets_options,
+    out_bytes: *mut usize,
+) -> islets_status {
+    crate::status_of(crate::run(|| {
+        // SAFETY: `input` and `options` are NULL or valid (caller contract).
+        let (borrowed, opts) = unsafe { input::arguments(input, options)? };
+        out_ptr(out_bytes, c"out_bytes")?;
+        let bytes = islets::workspace_size_for(&borrowed.input, &opts)
+            .map_err(|e| Failure::from_error(&e))?;
+        // SAFETY: checked non-NULL and aligned; the caller guarantees it is writable.
+        unsafe { out_bytes.write(bytes) };
+        Ok(())
+    }))
+}
+
+/// Computes a triangle capacity that always suffices for `n_points` vertices (`2n - 5`
+/// for `n >= 3`, at least 1), for the output arrays of `islets_triangulate_into`: pass
+/// `n_points + options->steiner_capacity`, the input points and the room for added ones.
 ///
 /// # Returns
 /// `ISLETS_OK` and `*out_triangles` set; `ISLETS_NULL_ARGUMENT` or `ISLETS_MISALIGNED`
@@ -121,27 +172,34 @@ pub unsafe extern "C" fn islets_max_triangles(
 /// and the output arrays; run the core's `triangulate_into`; write `*out_summary`.
 ///
 /// * `workspace`, `workspace_bytes`: scratch memory of at least
-///   `islets_workspace_size(n_points, n_ring_indices + n_breakline_indices)` bytes,
-///   4-byte aligned, owned by the caller; its content after the call is meaningless.
-///   NULL/0 is allowed and fails with `ISLETS_WORKSPACE_TOO_SMALL`, `detail->needed`
-///   giving the size.
-/// * `triangles`, `triangles_cap`: the output triangles, counter-clockwise, by input
-///   point index (a duplicate point is replaced by its first occurrence). An array of
-///   `islets_max_triangles(n_points)` always suffices; with NULL/0 the call fails with
-///   `ISLETS_OUTPUT_TOO_SMALL` and `detail->needed` is the exact count.
+///   `islets_workspace_size_for(input, options)` bytes, 4-byte aligned, owned by the
+///   caller; its content after the call is meaningless. NULL/0 is allowed and fails with
+///   `ISLETS_WORKSPACE_TOO_SMALL`, `detail->needed` giving the size.
+/// * `triangles`, `triangles_cap`: the output triangles, counter-clockwise, by vertex:
+///   input point index (a duplicate point is replaced by its first occurrence), or
+///   `n_points + k` for added point `k`. An array of
+///   `islets_max_triangles(n_points + options->steiner_capacity)` always suffices; with
+///   NULL/0 the call fails with `ISLETS_OUTPUT_TOO_SMALL` and `detail->needed` is the
+///   exact count.
 /// * `regions`, `regions_cap` (optional, NULL/0 for none): per triangle, 0 for land and
 ///   `k + 1` inside islet ring `k` (hole seed `k` with `ISLETS_DOMAIN_HOLE_SEEDS`).
 /// * `depths`, `depths_cap` (optional, NULL/0 for none): per triangle, the nesting depth
 ///   of its region (0 for the outermost land, 1 for an islet, 2 for an island in it...).
+/// * `steiner`, `steiner_cap`: the added points (`out_summary->steiner` of them are
+///   written), at least `options->steiner_capacity` entries (else
+///   `ISLETS_OUTPUT_TOO_SMALL`, `detail->needed` that capacity); NULL/0 when it is 0.
+///   With crossings resolved and more crossings than the capacity allows, the call fails
+///   with `ISLETS_STEINER_CAPACITY` (`detail->needed`: at least that many).
 /// * `out_summary`: required, receives the counts (`out_summary->triangles` is the number
 ///   of triangles written).
 /// * `out_detail`: optional, filled on failure.
 ///
 /// # Returns
 /// `ISLETS_OK`, or a 1xx status for a bad argument, a 2xx status for an invalid input,
-/// `ISLETS_WORKSPACE_TOO_SMALL` / `ISLETS_OUTPUT_TOO_SMALL` / `ISLETS_CAPACITY_EXCEEDED`,
-/// or `ISLETS_PANIC`. On failure `*out_summary` is untouched but the output arrays and
-/// the workspace may have been written (their content is then unspecified).
+/// `ISLETS_WORKSPACE_TOO_SMALL` / `ISLETS_OUTPUT_TOO_SMALL` / `ISLETS_CAPACITY_EXCEEDED`
+/// / `ISLETS_STEINER_CAPACITY`, or `ISLETS_PANIC`. On failure `*out_summary` is
+/// untouched but the output arrays and the workspace may have been written (their
+/// content is then unspecified).
 ///
 /// # Safety
 /// `input` must be NULL or point to an `islets_input` whose arrays are valid for their
@@ -162,6 +220,8 @@ pub unsafe extern "C" fn islets_triangulate_into(
     regions_cap: usize,
     depths: *mut u32,
     depths_cap: usize,
+    steiner: *mut islets_steiner,
+    steiner_cap: usize,
     out_summary: *mut islets_summary,
     out_detail: *mut islets_error_detail,
 ) -> islets_status {
@@ -183,27 +243,47 @@ pub unsafe extern "C" fn islets_triangulate_into(
             span_of(triangles, triangles_cap, c"triangles"),
             span_of(regions, regions_cap, c"regions"),
             span_of(depths, depths_cap, c"depths"),
+            span_of(steiner, steiner_cap, c"steiner"),
         ];
         no_overlap(&plan, &borrowed.spans)?;
+        if opts.crossings == Crossings::Resolve && steiner_cap < opts.steiner_capacity {
+            let mut f = Failure::new(ISLETS_OUTPUT_TOO_SMALL);
+            f.detail.needed = opts.steiner_capacity;
+            f.detail.got = steiner_cap;
+            f.message(format_args!(
+                "steiner has room for {steiner_cap} added points, options->steiner_capacity \
+                 is {}",
+                opts.steiner_capacity
+            ));
+            return Err(f);
+        }
         // SAFETY: the caller guarantees each buffer is writable for its capacity;
-        // `u32` and `[u32; 3]` are valid when zeroed; the buffers do not overlap each
-        // other or the inputs (checked above), so the `&mut` slices are exclusive.
-        let (ws, tri, reg, dep) = unsafe {
+        // `u32`, `[u32; 3]` and `islets_steiner` (doubles and `u32`s) are valid when
+        // zeroed; the buffers do not overlap each other or the inputs (checked above),
+        // so the `&mut` slices are exclusive.
+        let (ws, tri, reg, dep, stn) = unsafe {
             (
                 input::slice_out(workspace.cast::<u32>(), ws_words, c"workspace")?,
                 input::slice_out(triangles, triangles_cap, c"triangles")?,
                 input::slice_out(regions, regions_cap, c"regions")?,
                 input::slice_out(depths, depths_cap, c"depths")?,
+                input::slice_out(steiner, steiner_cap, c"steiner")?,
             )
         };
         let out = Output {
             triangles: tri,
             regions: (!regions.is_null() || regions_cap > 0).then_some(reg),
             depths: (!depths.is_null() || depths_cap > 0).then_some(dep),
-            steiner: None,
+            steiner: (!steiner.is_null() || steiner_cap > 0).then(|| steiner::as_core(stn)),
         };
         let summary = islets::triangulate_into(&borrowed.input, &opts, ws, out, &mut Quiet)
-            .map_err(|e| Failure::from_error(&e))?;
+            .map_err(|e| {
+                let mut f = Failure::from_error(&e);
+                if f.status == ISLETS_STEINER_CAPACITY {
+                    f.detail.got = opts.steiner_capacity;
+                }
+                f
+            })?;
         // SAFETY: checked non-NULL and aligned; the caller guarantees it is writable.
         unsafe { out_summary.write(summary.into()) };
         Ok(())

@@ -10,7 +10,7 @@
 use core::ffi::CStr;
 use core::mem::{align_of, size_of};
 
-use islets::{Domain, Input, Options, Polylines};
+use islets::{Crossings, Domain, Fill, Input, Options, Polylines};
 
 use crate::detail::Failure;
 use crate::status::islets_status::*;
@@ -23,6 +23,19 @@ pub const ISLETS_DOMAIN_CONVEX_HULL: u32 = 1;
 /// `islets_options.domain`: Triangle-style hole seeds; every ring and breakline is a
 /// plain constraint.
 pub const ISLETS_DOMAIN_HOLE_SEEDS: u32 = 2;
+/// `islets_options.fill`: land where a point lies inside an odd number of rings (the
+/// default; ring orientation does not matter).
+pub const ISLETS_FILL_EVEN_ODD: u32 = 0;
+/// `islets_options.fill`: land where the sum of the rings' winding numbers, orientation
+/// as given, is positive (exteriors counter-clockwise, holes clockwise).
+pub const ISLETS_FILL_WINDING: u32 = 1;
+/// `islets_options.crossings`: crossing constraint segments are split at an added
+/// (Steiner) point, overlapping pieces merged, rings passing a point twice accepted (the
+/// default).
+pub const ISLETS_CROSSINGS_RESOLVE: u32 = 0;
+/// `islets_options.crossings`: crossings, overlaps and self-touching rings are errors
+/// naming the segments (`ISLETS_CONSTRAINTS_CROSS`, ...); no point is added.
+pub const ISLETS_CROSSINGS_REFUSE: u32 = 1;
 
 /// What to triangulate. Input only: the caller owns every array, which must stay valid
 /// and unchanged during the call; the library reads them and keeps no pointer after the
@@ -66,11 +79,17 @@ pub struct islets_input {
     pub hole_seeds_xy: *const f64,
     /// Input: the number of hole seeds (not of doubles).
     pub n_hole_seeds: usize,
+    /// Input: heights, one per point (`n_points` doubles, 8-byte aligned), or NULL for
+    /// none. Only used to give added (Steiner) points a height, interpolated along the
+    /// constraint they lie on; without it their `z` is NaN.
+    pub z: *const f64,
 }
 
 /// How to triangulate. Input only, owned by the caller. Every field is an integer and is
-/// checked: a value out of range gives `ISLETS_INVALID_OPTION`. A zero-initialised struct
-/// (or a NULL pointer) means the defaults: nesting domain, islets removed.
+/// checked: a value out of range gives `ISLETS_INVALID_OPTION`, naming the field in
+/// `islets_error_detail.argument`. A zero-initialised struct (or a NULL pointer) means
+/// the defaults: nesting domain, islets removed, even-odd fill, crossings resolved, no
+/// room for added points on the firmware path.
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
@@ -80,6 +99,18 @@ pub struct islets_options {
     pub domain: u32,
     /// Input: 1 keeps islet triangles (each with its region id), 0 removes them.
     pub keep_islets: u32,
+    /// Input: the fill rule: `ISLETS_FILL_EVEN_ODD` (0) or `ISLETS_FILL_WINDING` (1).
+    pub fill: u32,
+    /// Input: what to do where constraint segments cross: `ISLETS_CROSSINGS_RESOLVE` (0)
+    /// or `ISLETS_CROSSINGS_REFUSE` (1).
+    pub crossings: u32,
+    /// Input: the most points `islets_triangulate_into` may add where constraints cross
+    /// (with `ISLETS_CROSSINGS_RESOLVE`); the workspace (`islets_workspace_size_for`), the
+    /// `steiner` array and the triangle arrays (`islets_max_triangles(n_points +
+    /// steiner_capacity)`) are sized for it, and running out is
+    /// `ISLETS_STEINER_CAPACITY`. At most `ISLETS_MAX_POINTS - n_points`. Ignored by
+    /// `islets_triangulate`, which sizes it itself, and by `islets_validate`.
+    pub steiner_capacity: usize,
 }
 
 /// A byte range of a buffer, for the overlap check.
@@ -180,8 +211,8 @@ pub(crate) unsafe fn slice_in<'a, T>(
 /// # Safety
 /// When `len > 0` and `ptr` is non-NULL, `ptr` must be valid for writes of `len`
 /// elements of `T` (initialised or not), and not accessed by anything else during `'a`;
-/// `T` must be a plain integer type (or an array of them) for which all-zero bytes are
-/// a valid value.
+/// `T` must be plain data (integers, doubles, arrays and `repr(C)` structs of them) for
+/// which all-zero bytes are a valid value.
 pub(crate) unsafe fn slice_out<'a, T>(
     ptr: *mut T,
     len: usize,
@@ -225,8 +256,21 @@ pub(crate) fn out_ptr<T>(ptr: *mut T, name: &'static CStr) -> Result<(), Failure
     check_ptr(ptr.cast_const(), 1, name)
 }
 
-/// Converts C options (NULL means the defaults).
-pub(crate) fn options_in(opts: Option<&islets_options>) -> Result<Options, Failure> {
+/// An `ISLETS_INVALID_OPTION` failure naming `field`.
+fn invalid_option(field: &'static CStr, why: core::fmt::Arguments<'_>) -> Failure {
+    let mut f = Failure::argument(ISLETS_INVALID_OPTION, field, "");
+    f.message(format_args!(
+        "{}: {why}",
+        field.to_str().unwrap_or("option")
+    ));
+    f
+}
+
+/// Converts C options (NULL means the defaults) for an input of `n_points` points.
+pub(crate) fn options_in(
+    opts: Option<&islets_options>,
+    n_points: usize,
+) -> Result<Options, Failure> {
     let Some(o) = opts else {
         return Ok(Options::default());
     };
@@ -235,28 +279,60 @@ pub(crate) fn options_in(opts: Option<&islets_options>) -> Result<Options, Failu
         ISLETS_DOMAIN_CONVEX_HULL => Domain::ConvexHull,
         ISLETS_DOMAIN_HOLE_SEEDS => Domain::HoleSeeds,
         other => {
-            let mut f = Failure::argument(ISLETS_INVALID_OPTION, c"options->domain", "");
-            f.message(format_args!(
-                "options->domain: {other} is not 0 (nesting), 1 (convex hull) or 2 (hole seeds)"
-            ));
-            return Err(f);
+            return Err(invalid_option(
+                c"options->domain",
+                format_args!("{other} is not 0 (nesting), 1 (convex hull) or 2 (hole seeds)"),
+            ))
         }
     };
     let keep_islets = match o.keep_islets {
         0 => false,
         1 => true,
         other => {
-            let mut f = Failure::argument(ISLETS_INVALID_OPTION, c"options->keep_islets", "");
-            f.message(format_args!("options->keep_islets: {other} is not 0 or 1"));
-            return Err(f);
+            return Err(invalid_option(
+                c"options->keep_islets",
+                format_args!("{other} is not 0 or 1"),
+            ))
         }
     };
-    // ABI 0 has no option for crossings: it keeps refusing them (no added points).
+    let fill = match o.fill {
+        ISLETS_FILL_EVEN_ODD => Fill::EvenOdd,
+        ISLETS_FILL_WINDING => Fill::Winding,
+        other => {
+            return Err(invalid_option(
+                c"options->fill",
+                format_args!("{other} is not 0 (even-odd) or 1 (winding)"),
+            ))
+        }
+    };
+    let crossings = match o.crossings {
+        ISLETS_CROSSINGS_RESOLVE => Crossings::Resolve,
+        ISLETS_CROSSINGS_REFUSE => Crossings::Refuse,
+        other => {
+            return Err(invalid_option(
+                c"options->crossings",
+                format_args!("{other} is not 0 (resolve) or 1 (refuse)"),
+            ))
+        }
+    };
+    // Too many input points on their own is the input's error (ISLETS_TOO_MANY_POINTS).
+    let room = islets::MAX_POINTS.saturating_sub(n_points);
+    if n_points <= islets::MAX_POINTS && o.steiner_capacity > room {
+        return Err(invalid_option(
+            c"options->steiner_capacity",
+            format_args!(
+                "{} added points with {n_points} input points exceed ISLETS_MAX_POINTS ({})",
+                o.steiner_capacity,
+                islets::MAX_POINTS
+            ),
+        ));
+    }
     Ok(Options {
         domain,
         keep_islets,
-        crossings: islets::Crossings::Refuse,
-        ..Options::DEFAULT
+        fill,
+        crossings,
+        steiner_capacity: o.steiner_capacity,
     })
 }
 
@@ -275,7 +351,7 @@ pub(crate) unsafe fn arguments<'a>(
         return Err(Failure::argument(ISLETS_NULL_ARGUMENT, c"input", "is NULL"));
     };
     // SAFETY: `options` is NULL or valid (caller contract).
-    let opts = options_in(unsafe { struct_in(options, c"options")? })?;
+    let opts = options_in(unsafe { struct_in(options, c"options")? }, c_input.n_points)?;
     // SAFETY: the arrays of `c_input` are valid for their lengths (caller contract).
     let borrowed = unsafe { self::input(c_input)? };
     Ok((borrowed, opts))
@@ -284,7 +360,7 @@ pub(crate) unsafe fn arguments<'a>(
 /// An input converted to the core's types, with the byte spans it reads.
 pub(crate) struct Borrowed<'a> {
     pub input: Input<'a>,
-    pub spans: [Span; 6],
+    pub spans: [Span; 7],
 }
 
 /// Converts a C input.
@@ -337,6 +413,10 @@ pub(crate) unsafe fn input<'a>(c: &islets_input) -> Result<Borrowed<'a>, Failure
             c"input->hole_seeds_xy",
         )?
     };
+    // `z` has no length of its own: NULL means none, else one height per point.
+    let z_len = if c.z.is_null() { 0 } else { c.n_points };
+    // SAFETY: see above.
+    let z = unsafe { slice_in(c.z, z_len, c"input->z")? };
     let spans = [
         Span::of(points, c"input->points_xy"),
         Span::of(ring_indices, c"input->ring_indices"),
@@ -344,6 +424,7 @@ pub(crate) unsafe fn input<'a>(c: &islets_input) -> Result<Borrowed<'a>, Failure
         Span::of(bl_indices, c"input->breakline_indices"),
         Span::of(bl_starts, c"input->breakline_starts"),
         Span::of(seeds, c"input->hole_seeds_xy"),
+        Span::of(z, c"input->z"),
     ];
     Ok(Borrowed {
         input: Input {
@@ -351,8 +432,119 @@ pub(crate) unsafe fn input<'a>(c: &islets_input) -> Result<Borrowed<'a>, Failure
             rings: Polylines::new(ring_indices, ring_starts),
             breaklines: Polylines::new(bl_indices, bl_starts),
             hole_seeds: seeds,
-            z: &[],
+            z,
         },
         spans,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn refused(o: islets_options, n: usize) -> (crate::islets_status, String, String) {
+        let f = options_in(Some(&o), n).unwrap_err();
+        // SAFETY: `argument` is a static NUL-terminated name for option failures.
+        let arg = unsafe { CStr::from_ptr(f.detail.argument) };
+        let text: Vec<u8> = f
+            .detail
+            .message
+            .iter()
+            .take_while(|&&c| c != 0)
+            .map(|&c| c as u8)
+            .collect();
+        (
+            f.status,
+            arg.to_str().unwrap().to_owned(),
+            String::from_utf8(text).unwrap(),
+        )
+    }
+
+    #[test]
+    fn zeroed_options_are_the_defaults() {
+        assert_eq!(
+            options_in(Some(&islets_options::default()), 10).unwrap(),
+            Options::DEFAULT
+        );
+        assert_eq!(options_in(None, 10).unwrap(), Options::DEFAULT);
+    }
+
+    #[test]
+    fn every_option_value_is_converted() {
+        let o = islets_options {
+            domain: ISLETS_DOMAIN_HOLE_SEEDS,
+            keep_islets: 1,
+            fill: ISLETS_FILL_WINDING,
+            crossings: ISLETS_CROSSINGS_REFUSE,
+            steiner_capacity: 7,
+        };
+        let want = Options {
+            domain: Domain::HoleSeeds,
+            keep_islets: true,
+            fill: Fill::Winding,
+            crossings: Crossings::Refuse,
+            steiner_capacity: 7,
+        };
+        assert_eq!(options_in(Some(&o), 10).unwrap(), want);
+    }
+
+    #[test]
+    fn a_bad_option_names_its_field() {
+        let base = islets_options::default();
+        let (s, arg, msg) = refused(islets_options { fill: 2, ..base }, 10);
+        assert_eq!((s, arg.as_str()), (ISLETS_INVALID_OPTION, "options->fill"));
+        assert_eq!(msg, "options->fill: 2 is not 0 (even-odd) or 1 (winding)");
+        let (s, arg, msg) = refused(
+            islets_options {
+                crossings: 9,
+                ..base
+            },
+            10,
+        );
+        assert_eq!(
+            (s, arg.as_str()),
+            (ISLETS_INVALID_OPTION, "options->crossings")
+        );
+        assert_eq!(
+            msg,
+            "options->crossings: 9 is not 0 (resolve) or 1 (refuse)"
+        );
+        let (_, arg, _) = refused(islets_options { domain: 3, ..base }, 10);
+        assert_eq!(arg, "options->domain");
+        let (_, arg, _) = refused(
+            islets_options {
+                keep_islets: 2,
+                ..base
+            },
+            10,
+        );
+        assert_eq!(arg, "options->keep_islets");
+    }
+
+    #[test]
+    fn the_steiner_capacity_must_leave_room_under_the_point_limit() {
+        let room = islets::MAX_POINTS - 10;
+        let at = islets_options {
+            steiner_capacity: room,
+            ..islets_options::default()
+        };
+        assert_eq!(options_in(Some(&at), 10).unwrap().steiner_capacity, room);
+        let over = islets_options {
+            steiner_capacity: room + 1,
+            ..at
+        };
+        let (s, arg, msg) = refused(over, 10);
+        assert_eq!(
+            (s, arg.as_str()),
+            (ISLETS_INVALID_OPTION, "options->steiner_capacity")
+        );
+        assert!(msg.contains("exceed ISLETS_MAX_POINTS"), "{msg}");
+        let huge = islets_options {
+            steiner_capacity: usize::MAX,
+            ..at
+        };
+        assert_eq!(refused(huge, 0).0, ISLETS_INVALID_OPTION);
+        // Too many input points is the input's error, reported after the options.
+        assert!(options_in(Some(&islets_options::default()), usize::MAX).is_ok());
+    }
 }

@@ -18,7 +18,8 @@
 //!
 //! Two ways to triangulate:
 //! * the firmware path, [`islets_triangulate_into`]: everything in caller memory (a
-//!   workspace of [`islets_workspace_size`] bytes and output arrays), no allocator call;
+//!   workspace of [`islets_workspace_size_for`] bytes, output arrays and room for added
+//!   points), no allocator call;
 //! * the desktop path, [`islets_triangulate`]: an opaque `islets_mesh` handle owning its
 //!   arrays, read through accessors and released with [`islets_mesh_free`].
 #![deny(unsafe_op_in_unsafe_fn)]
@@ -33,6 +34,7 @@ mod firmware;
 mod input;
 mod mesh;
 mod status;
+mod steiner;
 mod validate;
 
 use core::ffi::c_char;
@@ -44,17 +46,20 @@ pub use detail::{
 };
 pub use firmware::{
     islets_max_triangles, islets_summary, islets_triangulate_into, islets_workspace_size,
-    ISLETS_MAX_POINTS,
+    islets_workspace_size_for, ISLETS_MAX_POINTS,
 };
 pub use input::{
-    islets_input, islets_options, ISLETS_DOMAIN_CONVEX_HULL, ISLETS_DOMAIN_HOLE_SEEDS,
-    ISLETS_DOMAIN_NESTING,
+    islets_input, islets_options, ISLETS_CROSSINGS_REFUSE, ISLETS_CROSSINGS_RESOLVE,
+    ISLETS_DOMAIN_CONVEX_HULL, ISLETS_DOMAIN_HOLE_SEEDS, ISLETS_DOMAIN_NESTING,
+    ISLETS_FILL_EVEN_ODD, ISLETS_FILL_WINDING,
 };
 pub use mesh::{
-    islets_mesh, islets_mesh_depths, islets_mesh_free, islets_mesh_regions, islets_mesh_summary,
-    islets_mesh_triangle_count, islets_mesh_triangles, islets_triangulate,
+    islets_mesh, islets_mesh_depths, islets_mesh_free, islets_mesh_regions, islets_mesh_steiner,
+    islets_mesh_steiner_count, islets_mesh_summary, islets_mesh_triangle_count,
+    islets_mesh_triangles, islets_triangulate,
 };
 pub use status::{islets_status, islets_status_str};
+pub use steiner::islets_steiner;
 pub use validate::islets_validate;
 
 use detail::Failure;

@@ -2,22 +2,29 @@
 //!
 //! Memory is reserved with `try_reserve_exact`, so running out of memory is
 //! `ISLETS_OUT_OF_MEMORY`, never an abort; every error path drops what it reserved.
+//! For that reason the handle path runs the core's `triangulate_into` on `Vec`s of its
+//! own rather than the core's `triangulate` (whose `Vec`s abort when memory runs out),
+//! and sizes the room for added points the same way: a first guess, then a retry with
+//! more room whenever the core reports `ISLETS_STEINER_CAPACITY`.
 
-use islets::{Output, Quiet};
+use islets::{Crossings, Input, Options, Output, Quiet, Steiner};
 
 use crate::detail::{islets_error_detail, Failure};
 use crate::firmware::islets_summary;
 use crate::input::{self, islets_input, islets_options, out_ptr};
 use crate::status::islets_status::{self, *};
+use crate::steiner::{self, islets_steiner};
 
-/// A triangulation owned by the library: triangles, region ids, depths and counts.
-/// Opaque: created by `islets_triangulate`, read through the `islets_mesh_*` accessors,
-/// released by `islets_mesh_free`. It keeps no pointer into the caller's input.
+/// A triangulation owned by the library: triangles, region ids, depths, added points
+/// and counts. Opaque: created by `islets_triangulate`, read through the `islets_mesh_*`
+/// accessors, released by `islets_mesh_free`. It keeps no pointer into the caller's
+/// input.
 #[allow(non_camel_case_types)]
 pub struct islets_mesh {
     triangles: Vec<[u32; 3]>,
     regions: Vec<u32>,
     depths: Vec<u32>,
+    steiner: Vec<Steiner>,
     summary: islets_summary,
 }
 
@@ -35,9 +42,67 @@ fn zeroed<T: Copy + Default>(len: usize) -> Result<Vec<T>, Failure> {
     Ok(v)
 }
 
+/// The room for added points of the first attempt: none when no point can be added
+/// (crossings refused, or fewer polyline entries than two segments need), else a
+/// little per polyline entry, so that inputs without crossings pay little for it.
+fn first_steiner_capacity(input: &Input<'_>, options: &Options) -> usize {
+    let s = input.segment_entries();
+    if options.crossings == Crossings::Refuse || s < 4 {
+        return 0;
+    }
+    s / 64 + 16
+}
+
+/// The room for the next attempt after `tried` was too little and the core needs at
+/// least `needed`: at least four times as much (so the attempts are few), at most what
+/// the point limit leaves; `None` when `tried` was already that most.
+fn next_steiner_capacity(tried: usize, needed: usize, n_points: usize) -> Option<usize> {
+    let most = islets::MAX_POINTS.saturating_sub(n_points);
+    (tried < most).then(|| needed.max(tried.saturating_mul(4)).clamp(tried + 1, most))
+}
+
+/// One run of the core with room for `options.steiner_capacity` added points.
+fn attempt(input: &Input<'_>, options: &Options) -> Result<islets_mesh, Failure> {
+    let n = input.points.len();
+    let words = islets::workspace_words_for(input, options).map_err(|e| Failure::from_error(&e))?;
+    let cap = islets::max_triangles(n.saturating_add(options.steiner_capacity));
+    let mut workspace = zeroed::<u32>(words)?;
+    let mut triangles = zeroed::<[u32; 3]>(cap)?;
+    let mut regions = zeroed::<u32>(cap)?;
+    let mut depths = zeroed::<u32>(cap)?;
+    let mut added = zeroed::<Steiner>(options.steiner_capacity)?;
+    let out = Output {
+        triangles: &mut triangles,
+        regions: Some(&mut regions),
+        depths: Some(&mut depths),
+        steiner: Some(&mut added),
+    };
+    let summary = islets::triangulate_into(input, options, &mut workspace, out, &mut Quiet)
+        .map_err(|e| Failure::from_error(&e))?;
+    drop(workspace);
+    let t = summary.triangles;
+    triangles.truncate(t);
+    regions.truncate(t);
+    depths.truncate(t);
+    added.truncate(summary.steiner);
+    triangles.shrink_to_fit();
+    regions.shrink_to_fit();
+    depths.shrink_to_fit();
+    added.shrink_to_fit();
+    Ok(islets_mesh {
+        triangles,
+        regions,
+        depths,
+        steiner: added,
+        summary: summary.into(),
+    })
+}
+
 /// Triangulates `input` into a new mesh owned by the library (the desktop path: it
 /// allocates the workspace and the arrays itself and frees the workspace before
 /// returning). Region ids and depths are always computed: see `islets_mesh_regions`.
+/// The room for added points is sized here (`options->steiner_capacity` is ignored): a
+/// first guess, and another run with more room when the crossings need it.
 ///
 /// * `input`: required; `options`: NULL for the defaults;
 /// * `out_mesh`: required; on success `*out_mesh` receives the new mesh, which the
@@ -64,39 +129,31 @@ pub unsafe extern "C" fn islets_triangulate(
         // SAFETY: `input` and `options` are NULL or valid (caller contract).
         let (borrowed, opts) = unsafe { input::arguments(input, options)? };
         out_ptr(out_mesh, c"out_mesh")?;
-        let n = borrowed.input.points.len();
-        let words = islets::workspace_words(n, borrowed.input.segment_entries())
-            .map_err(|e| Failure::from_error(&e))?;
-        let cap = islets::max_triangles(n);
-        let mut workspace = zeroed::<u32>(words)?;
-        let mut triangles = zeroed::<[u32; 3]>(cap)?;
-        let mut regions = zeroed::<u32>(cap)?;
-        let mut depths = zeroed::<u32>(cap)?;
-        let out = Output {
-            triangles: &mut triangles,
-            regions: Some(&mut regions),
-            depths: Some(&mut depths),
-            steiner: None,
+        let input = &borrowed.input;
+        // At most `MAX_POINTS` (checked with the input).
+        let n = input.points.len();
+        let mut opts = Options {
+            steiner_capacity: first_steiner_capacity(input, &opts)
+                .min(islets::MAX_POINTS.saturating_sub(n)),
+            ..opts
         };
-        let summary =
-            islets::triangulate_into(&borrowed.input, &opts, &mut workspace, out, &mut Quiet)
-                .map_err(|e| Failure::from_error(&e))?;
-        drop(workspace);
-        let t = summary.triangles;
-        triangles.truncate(t);
-        regions.truncate(t);
-        depths.truncate(t);
-        triangles.shrink_to_fit();
-        regions.shrink_to_fit();
-        depths.shrink_to_fit();
-        let mesh = Box::new(islets_mesh {
-            triangles,
-            regions,
-            depths,
-            summary: summary.into(),
-        });
+        let mesh = loop {
+            match attempt(input, &opts) {
+                Err(f) if f.status == ISLETS_STEINER_CAPACITY => {
+                    let Some(next) =
+                        next_steiner_capacity(opts.steiner_capacity, f.detail.needed, n)
+                    else {
+                        let mut f = f;
+                        f.detail.got = opts.steiner_capacity;
+                        return Err(f);
+                    };
+                    opts.steiner_capacity = next;
+                }
+                other => break other?,
+            }
+        };
         // SAFETY: checked non-NULL and aligned; the caller guarantees it is writable.
-        unsafe { out_mesh.write(Box::into_raw(mesh)) };
+        unsafe { out_mesh.write(Box::into_raw(Box::new(mesh))) };
         Ok(())
     });
     // SAFETY: `out_detail` is NULL or writable (caller contract).
@@ -133,7 +190,8 @@ pub unsafe extern "C" fn islets_mesh_triangle_count(mesh: *const islets_mesh) ->
 }
 
 /// Returns the triangles of `mesh`: `3 * islets_mesh_triangle_count(mesh)` vertex
-/// indices, three per triangle, counter-clockwise, by input point index.
+/// indices, three per triangle, counter-clockwise: an input point index, or
+/// `n_points + k` for added point `k` (`islets_mesh_steiner`).
 ///
 /// # Returns
 /// A pointer owned by the mesh, valid until `islets_mesh_free(mesh)`; NULL when `mesh`
@@ -190,6 +248,44 @@ pub unsafe extern "C" fn islets_mesh_depths(mesh: *const islets_mesh) -> *const 
     })
 }
 
+/// Returns the number of points the library added to `mesh` where constraints cross
+/// (`islets_summary.steiner`).
+///
+/// # Returns
+/// The count, or 0 when `mesh` is NULL.
+///
+/// # Safety
+/// `mesh` must be NULL or a live mesh from `islets_triangulate`.
+#[no_mangle]
+pub unsafe extern "C" fn islets_mesh_steiner_count(mesh: *const islets_mesh) -> usize {
+    crate::quiet(0, || {
+        // SAFETY: caller contract.
+        let m = unsafe { borrow(mesh) };
+        m.map_or(0, |m| m.steiner.len())
+    })
+}
+
+/// Returns the points the library added to `mesh` where constraints cross: added point
+/// `k` is vertex `n_points + k` of `islets_mesh_triangles`.
+///
+/// # Returns
+/// `islets_mesh_steiner_count(mesh)` points owned by the mesh, valid until
+/// `islets_mesh_free(mesh)`; NULL when `mesh` is NULL or has no added point.
+///
+/// # Safety
+/// `mesh` must be NULL or a live mesh from `islets_triangulate`.
+#[no_mangle]
+pub unsafe extern "C" fn islets_mesh_steiner(mesh: *const islets_mesh) -> *const islets_steiner {
+    crate::quiet(core::ptr::null(), || {
+        // SAFETY: caller contract.
+        let m = unsafe { borrow(mesh) };
+        m.filter(|m| !m.steiner.is_empty())
+            .map_or(core::ptr::null(), |m| {
+                steiner::from_core(&m.steiner).as_ptr()
+            })
+    })
+}
+
 /// Copies the counts of `mesh` into `*out_summary`.
 ///
 /// # Returns
@@ -236,4 +332,40 @@ pub unsafe extern "C" fn islets_mesh_free(mesh: *mut islets_mesh) {
         // `islets_triangulate` and is freed only once.
         drop(unsafe { Box::from_raw(mesh) });
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_room_for_added_points_grows_fast_and_stops_at_the_point_limit() {
+        let most = islets::MAX_POINTS - 100;
+        assert_eq!(next_steiner_capacity(0, 1, 100), Some(1));
+        assert_eq!(next_steiner_capacity(16, 17, 100), Some(64));
+        assert_eq!(next_steiner_capacity(16, 1000, 100), Some(1000));
+        assert_eq!(next_steiner_capacity(most - 1, most + 5, 100), Some(most));
+        assert_eq!(next_steiner_capacity(most, most + 1, 100), None);
+    }
+
+    #[test]
+    fn no_room_when_no_point_can_be_added() {
+        let pts = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
+        let idx = [0, 3, 1, 2];
+        let starts = [0, 2, 4];
+        let crossing = Input {
+            breaklines: islets::Polylines::new(&idx, &starts),
+            ..Input::points(&pts)
+        };
+        assert_eq!(
+            first_steiner_capacity(&Input::points(&pts), &Options::DEFAULT),
+            0
+        );
+        assert!(first_steiner_capacity(&crossing, &Options::DEFAULT) > 0);
+        let refuse = Options {
+            crossings: Crossings::Refuse,
+            ..Options::DEFAULT
+        };
+        assert_eq!(first_steiner_capacity(&crossing, &refuse), 0);
+    }
 }

@@ -33,7 +33,9 @@ pub enum islets_status {
     /// overlap (an output buffer or the workspace overlapping any other buffer).
     ISLETS_BAD_ARGUMENT = 102,
     /// An `islets_options` field has an invalid value (`domain` not one of
-    /// `ISLETS_DOMAIN_*`, `keep_islets` neither 0 nor 1).
+    /// `ISLETS_DOMAIN_*`, `keep_islets` neither 0 nor 1, `fill` not one of
+    /// `ISLETS_FILL_*`, `crossings` not one of `ISLETS_CROSSINGS_*`, `steiner_capacity`
+    /// above `ISLETS_MAX_POINTS - n_points`); `argument` names the field.
     ISLETS_INVALID_OPTION = 103,
 
     /// More points than `ISLETS_MAX_POINTS`.
@@ -72,10 +74,15 @@ pub enum islets_status {
     /// The workspace is smaller than `islets_workspace_size` asks for (`needed`, `got`
     /// in bytes).
     ISLETS_WORKSPACE_TOO_SMALL = 300,
-    /// An output array is too short (`needed`, `got` in triangles).
+    /// An output array is too short (`needed`, `got` in triangles; for the `steiner`
+    /// array, in added points).
     ISLETS_OUTPUT_TOO_SMALL = 301,
     /// A fixed internal capacity was exhausted (`message` says which).
     ISLETS_CAPACITY_EXCEEDED = 302,
+    /// Resolving the crossings needs more added points than
+    /// `islets_options.steiner_capacity` (`needed`: at least that many, `got`: the
+    /// capacity given).
+    ISLETS_STEINER_CAPACITY = 303,
 
     /// `islets_validate`: a triangle refers to a missing, repeated or duplicate point
     /// (`triangle`).
@@ -107,7 +114,7 @@ pub enum islets_status {
 
 /// Every status, in numeric order (for tests).
 #[cfg(test)]
-pub const ALL: [islets_status; 34] = {
+pub const ALL: [islets_status; 35] = {
     use islets_status::*;
     [
         ISLETS_OK,
@@ -133,6 +140,7 @@ pub const ALL: [islets_status; 34] = {
         ISLETS_WORKSPACE_TOO_SMALL,
         ISLETS_OUTPUT_TOO_SMALL,
         ISLETS_CAPACITY_EXCEEDED,
+        ISLETS_STEINER_CAPACITY,
         ISLETS_INVALID_VERTEX,
         ISLETS_INVALID_ORIENTATION,
         ISLETS_INVALID_EDGE_USED_TWICE,
@@ -173,6 +181,7 @@ pub(crate) fn describe(status: u32) -> &'static CStr {
         300 => c"the workspace is too small",
         301 => c"an output array is too small",
         302 => c"an internal capacity was exceeded",
+        303 => c"more added points are needed than the Steiner capacity",
         400 => c"invalid mesh: bad triangle vertex",
         401 => c"invalid mesh: triangle not counter-clockwise",
         402 => c"invalid mesh: directed edge used twice",

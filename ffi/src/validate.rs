@@ -56,7 +56,8 @@ fn polylines_in_range(set: &Polylines, breaklines: bool, n: usize) -> Result<(),
 /// edge is used once; non-constraint edges are locally Delaunay (exact incircle); every
 /// ring edge and breakline is present; every boundary edge lies on a ring or the convex
 /// hull; in keep mode (`ISLETS_DOMAIN_CONVEX_HULL` or `ISLETS_DOMAIN_HOLE_SEEDS`) the
-/// triangles cover the convex hull.
+/// triangles cover the convex hull. It knows only the input points: a triangle using an
+/// added point (vertex `n_points` or above) is `ISLETS_INVALID_VERTEX`.
 ///
 /// * `input`: required; `options`: NULL for the defaults;
 /// * `triangles`, `n_triangles`: the triangles to check (NULL allowed when 0), owned by
