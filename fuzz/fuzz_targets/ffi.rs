@@ -1,8 +1,9 @@
 //! The C ABI through its Rust entry points, with valid pointers built from fuzz data
 //! (some NULL with a non-zero length, some misaligned, some overlapping, bad option
 //! values): no panic, the documented status for each misuse, the desktop and firmware
-//! paths agree with each other and with the core, and every mesh passes
-//! `islets_validate`.
+//! paths agree with each other and with the core (the firmware path with a small room
+//! for added points may run out of it: `ISLETS_STEINER_CAPACITY`), and every mesh
+//! without added points passes `islets_validate`.
 #![no_main]
 
 use std::ptr;
@@ -11,9 +12,10 @@ use arbitrary::{Result, Unstructured};
 use islets_ffi::islets_status::{self, *};
 use islets_ffi::{
     islets_error_detail, islets_input, islets_max_triangles, islets_mesh, islets_mesh_depths,
-    islets_mesh_free, islets_mesh_regions, islets_mesh_summary, islets_mesh_triangle_count,
-    islets_mesh_triangles, islets_options, islets_status_str, islets_summary, islets_triangulate,
-    islets_triangulate_into, islets_validate, islets_workspace_size,
+    islets_mesh_free, islets_mesh_regions, islets_mesh_steiner, islets_mesh_steiner_count,
+    islets_mesh_summary, islets_mesh_triangle_count, islets_mesh_triangles, islets_options,
+    islets_status_str, islets_steiner, islets_summary, islets_triangulate, islets_triangulate_into,
+    islets_validate, islets_workspace_size_for,
 };
 use libfuzzer_sys::fuzz_target;
 
@@ -34,6 +36,8 @@ struct Ffi {
     rings: (Vec<u32>, Vec<u32>),
     breaklines: (Vec<u32>, Vec<u32>),
     seeds: Vec<f64>,
+    /// Heights, one per point, or empty (NULL).
+    z: Vec<f64>,
     options: islets_options,
     null_options: bool,
     misuse: Misuse,
@@ -53,6 +57,21 @@ fn decode(u: &mut Unstructured) -> Result<Ffi> {
         0 => u.arbitrary()?,
         _ => u32::from(case.options.keep_islets),
     };
+    // Mostly valid values of the new options, sometimes any value.
+    let fill = match u.int_in_range(0u8..=15)? {
+        0 => u.arbitrary()?,
+        k => u32::from(k % 2),
+    };
+    let crossings = match u.int_in_range(0u8..=15)? {
+        0 => u.arbitrary()?,
+        k => u32::from(k % 2),
+    };
+    let steiner_capacity = usize::from(u.int_in_range(0u8..=8)?);
+    let z = if u.arbitrary()? {
+        (0..case.points.len()).map(|i| i as f64 * 0.5).collect()
+    } else {
+        Vec::new()
+    };
     let misuse = match u.int_in_range(0u8..=15)? {
         0 => Misuse::NullPoints,
         1 => Misuse::MisalignedPoints,
@@ -64,9 +83,13 @@ fn decode(u: &mut Unstructured) -> Result<Ffi> {
         rings: case.rings,
         breaklines: case.breaklines,
         seeds: flat(&case.seeds),
+        z,
         options: islets_options {
             domain,
             keep_islets,
+            fill,
+            crossings,
+            steiner_capacity,
         },
         null_options: u.int_in_range(0u8..=15)? == 0,
         misuse,
@@ -132,13 +155,16 @@ fuzz_target!(|data: &[u8]| {
         n_breakline_starts: f.breaklines.1.len(),
         hole_seeds_xy: ptr_or_null(&f.seeds),
         n_hole_seeds: f.seeds.len() / 2,
+        z: ptr_or_null(&f.z),
     };
     let opts: *const islets_options = if f.null_options {
         ptr::null()
     } else {
         &f.options
     };
-    let bad_option = !f.null_options && (f.options.domain > 2 || f.options.keep_islets > 1);
+    let o = &f.options;
+    let bad_option =
+        !f.null_options && (o.domain > 2 || o.keep_islets > 1 || o.fill > 1 || o.crossings > 1);
 
     // The desktop path.
     let mut mesh: *mut islets_mesh = ptr::null_mut();
@@ -174,7 +200,7 @@ fuzz_target!(|data: &[u8]| {
         rings: islets::Polylines::new(&f.rings.0, &f.rings.1),
         breaklines: islets::Polylines::new(&f.breaklines.0, &f.breaklines.1),
         hole_seeds: &core_seeds,
-        z: &[],
+        z: &f.z,
     };
     let core_options = if f.null_options || bad_option {
         islets::Options::default()
@@ -186,8 +212,17 @@ fuzz_target!(|data: &[u8]| {
                 _ => islets::Domain::HoleSeeds,
             },
             keep_islets: f.options.keep_islets == 1,
-            crossings: islets::Crossings::Refuse,
-            ..islets::Options::DEFAULT
+            fill: if f.options.fill == 1 {
+                islets::Fill::Winding
+            } else {
+                islets::Fill::EvenOdd
+            },
+            crossings: if f.options.crossings == 1 {
+                islets::Crossings::Refuse
+            } else {
+                islets::Crossings::Resolve
+            },
+            steiner_capacity: f.options.steiner_capacity,
         }
     };
     let core = islets::triangulate(&core_input, &core_options);
@@ -200,6 +235,7 @@ fuzz_target!(|data: &[u8]| {
         );
     }
     let mut desktop_tris: Vec<[u32; 3]> = Vec::new();
+    let mut desktop_steiner: Vec<islets_steiner> = Vec::new();
     if desktop == ISLETS_OK {
         // SAFETY: `mesh` is a live mesh from `islets_triangulate`.
         let count = unsafe { islets_mesh_triangle_count(mesh) };
@@ -218,11 +254,31 @@ fuzz_target!(|data: &[u8]| {
             let flat = unsafe { std::slice::from_raw_parts(tris, 3 * count) };
             desktop_tris = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
         }
+        // SAFETY: `mesh` is live; the accessor returns `added` points or NULL when 0.
+        let (added, points) =
+            unsafe { (islets_mesh_steiner_count(mesh), islets_mesh_steiner(mesh)) };
+        assert_eq!(
+            added == 0,
+            points.is_null(),
+            "steiner pointer and count disagree"
+        );
+        if added > 0 {
+            // SAFETY: the mesh owns `added` points at `points`.
+            desktop_steiner = unsafe { std::slice::from_raw_parts(points, added) }.to_vec();
+        }
         let mut summary = islets_summary::default();
         // SAFETY: `mesh` is live, `summary` writable.
         let s = unsafe { islets_mesh_summary(mesh, &mut summary) };
         assert_eq!(s, ISLETS_OK);
         assert_eq!(summary.triangles, count);
+        assert_eq!(summary.steiner, added);
+        assert!(
+            desktop_tris
+                .iter()
+                .flatten()
+                .all(|&v| (v as usize) < n + added),
+            "a triangle refers to a vertex that does not exist"
+        );
         if let Ok(m) = &core {
             // Same triangles; the order may differ (regions and depths are asked for).
             assert_eq!(
@@ -230,38 +286,55 @@ fuzz_target!(|data: &[u8]| {
                 islets_fuzz::sorted(desktop_tris.iter().copied()),
                 "desktop triangles differ from core"
             );
+            assert_eq!(
+                m.steiner.len(),
+                added,
+                "desktop and core add different points"
+            );
         }
-        let mut vd = empty_detail();
-        // SAFETY: `input` as above; `desktop_tris` holds `count` triangles.
-        let v = unsafe {
-            islets_validate(
-                &input,
-                opts,
-                ptr_or_null(&desktop_tris),
-                desktop_tris.len(),
-                &mut vd,
-            )
-        };
-        assert_eq!(
-            v,
-            ISLETS_OK,
-            "islets_validate refused the library's own mesh\ninput: {core_input:?}\noptions: {core_options:?}"
-        );
+        // The checker knows only the input points: a mesh with added points is not its.
+        if added == 0 {
+            let mut vd = empty_detail();
+            // SAFETY: `input` as above; `desktop_tris` holds `count` triangles.
+            let v = unsafe {
+                islets_validate(
+                    &input,
+                    opts,
+                    ptr_or_null(&desktop_tris),
+                    desktop_tris.len(),
+                    &mut vd,
+                )
+            };
+            assert_eq!(
+                v,
+                ISLETS_OK,
+                "islets_validate refused the library's own mesh\ninput: {core_input:?}\noptions: {core_options:?}"
+            );
+        }
         // SAFETY: `mesh` is live and freed once.
         unsafe { islets_mesh_free(mesh) };
     }
     // SAFETY: freeing NULL is a no-op.
     unsafe { islets_mesh_free(ptr::null_mut()) };
 
-    // The firmware path.
-    let entries = f.rings.0.len() + f.breaklines.0.len();
+    // The firmware path, with room for `steiner_capacity` added points.
+    let room = if f.null_options {
+        0
+    } else {
+        f.options.steiner_capacity
+    };
     let mut ws_bytes = 0usize;
-    // SAFETY: `ws_bytes` is writable.
-    let s = unsafe { islets_workspace_size(n, entries, &mut ws_bytes) };
-    assert_eq!(s, ISLETS_OK, "workspace size of a small input");
+    // SAFETY: `input` as above, `opts` NULL or valid, `ws_bytes` writable.
+    let s = unsafe { islets_workspace_size_for(&input, opts, &mut ws_bytes) };
+    status_ok(s, "islets_workspace_size_for");
+    if s != ISLETS_OK {
+        // Only a misused argument or option fails here, and the desktop path saw it too.
+        assert_eq!(s, desktop, "workspace size and desktop statuses differ");
+        return;
+    }
     let mut cap = 0usize;
     // SAFETY: `cap` is writable.
-    let s = unsafe { islets_max_triangles(n, &mut cap) };
+    let s = unsafe { islets_max_triangles(n + room, &mut cap) };
     assert_eq!(s, ISLETS_OK);
     for short in [0usize, 1] {
         let words = (ws_bytes / 4).saturating_sub(short);
@@ -269,6 +342,7 @@ fuzz_target!(|data: &[u8]| {
         let mut tris = vec![[0u32; 3]; cap];
         let mut regions = vec![0u32; cap];
         let mut depths = vec![0u32; cap];
+        let mut added = vec![islets_steiner::default(); room];
         let overlap = f.misuse == Misuse::Overlap && words >= 3 && cap > 0;
         let (tri_ptr, tri_cap) = if overlap {
             (ws.as_mut_ptr().cast::<[u32; 3]>(), 1)
@@ -292,6 +366,8 @@ fuzz_target!(|data: &[u8]| {
                 cap,
                 depths.as_mut_ptr(),
                 cap,
+                added.as_mut_ptr(),
+                room,
                 &mut summary,
                 &mut detail,
             )
@@ -301,11 +377,32 @@ fuzz_target!(|data: &[u8]| {
             assert_eq!(fw, ISLETS_BAD_ARGUMENT, "overlapping buffers accepted");
             continue;
         }
-        if short == 0 {
+        if short == 0 && fw == ISLETS_STEINER_CAPACITY {
+            // The desktop path makes room as it needs; the firmware path had `room`.
+            assert_eq!(
+                desktop, ISLETS_OK,
+                "out of added points, but the desktop path failed"
+            );
+            assert!(
+                detail.needed > room && detail.got == room,
+                "steiner capacity detail"
+            );
+            assert!(
+                desktop_steiner.len() > room,
+                "out of room the desktop path did not need"
+            );
+        } else if short == 0 {
             assert_eq!(fw, desktop, "firmware and desktop statuses differ");
             if fw == ISLETS_OK {
                 tris.truncate(summary.triangles);
                 assert_eq!(tris, desktop_tris, "firmware and desktop triangles differ");
+                added.truncate(summary.steiner);
+                let bits = |s: &[islets_steiner]| -> Vec<[u64; 3]> {
+                    s.iter()
+                        .map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
+                        .collect()
+                };
+                assert_eq!(bits(&added), bits(&desktop_steiner), "added points differ");
             }
         } else if desktop == ISLETS_OK && ws_bytes >= 4 {
             assert_eq!(fw, ISLETS_WORKSPACE_TOO_SMALL, "one word short");
