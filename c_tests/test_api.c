@@ -1083,7 +1083,7 @@ static void test_steiner_accessors(void) {
 static void check_cross_triangles(const uint32_t *t, size_t n) {
     size_t i;
     CHECK(n == 4);
-    for (i = 0; i < n; i++) {
+    for (i = 0; i < n && n == 4; i++) {
         CHECK(t[3 * i] < 5 && t[3 * i + 1] < 5 && t[3 * i + 2] < 5);
         CHECK(t[3 * i] == 4 || t[3 * i + 1] == 4 || t[3 * i + 2] == 4);
     }
@@ -1179,6 +1179,7 @@ static void test_crossings_firmware(void) {
     in.z = CROSS_Z;
     CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
     memset(pts, 0xAB, sizeof pts);
+    memset(&sum, 0, sizeof sum);
     CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, cap, g_regions, cap,
                                          NULL, 0, pts, 1, &sum, &d),
                  ISLETS_OK);
