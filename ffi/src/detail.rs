@@ -202,6 +202,7 @@ impl Failure {
             Error::WorkspaceTooSmall { .. } => ISLETS_WORKSPACE_TOO_SMALL,
             Error::OutputTooSmall { .. } => ISLETS_OUTPUT_TOO_SMALL,
             Error::CapacityExceeded { .. } => ISLETS_CAPACITY_EXCEEDED,
+            Error::SteinerCapacity { .. } => ISLETS_STEINER_CAPACITY,
             _ => ISLETS_UNKNOWN_ERROR,
         };
         let mut f = Failure::new(status);
@@ -272,6 +273,13 @@ impl Failure {
             Error::WorkspaceTooSmall { needed, got } | Error::OutputTooSmall { needed, got } => {
                 d.needed = needed;
                 d.got = got;
+            }
+            Error::SteinerCapacity {
+                capacity,
+                needed_at_least,
+            } => {
+                d.needed = needed_at_least;
+                d.got = capacity;
             }
             _ => {}
         }
@@ -426,6 +434,17 @@ mod tests {
         );
         assert_eq!(f.detail.second.kind, ISLETS_POLYLINE_BREAKLINE);
         assert_eq!(text(&f), "ring 2 edge 5 crosses breakline 0 edge 1");
+    }
+
+    #[test]
+    fn steiner_capacity_gives_what_was_needed_and_given() {
+        let f = Failure::from_error(&Error::SteinerCapacity {
+            capacity: 4,
+            needed_at_least: 5,
+        });
+        assert_eq!(f.status(), ISLETS_STEINER_CAPACITY);
+        assert_eq!((f.detail.needed, f.detail.got), (5, 4));
+        assert!(text(&f).contains("at least 5 added points"), "{}", text(&f));
     }
 
     #[test]

@@ -277,13 +277,7 @@ pub unsafe extern "C" fn islets_triangulate_into(
             steiner: (!steiner.is_null() || steiner_cap > 0).then(|| steiner::as_core(stn)),
         };
         let summary = islets::triangulate_into(&borrowed.input, &opts, ws, out, &mut Quiet)
-            .map_err(|e| {
-                let mut f = Failure::from_error(&e);
-                if f.status == ISLETS_STEINER_CAPACITY {
-                    f.detail.got = opts.steiner_capacity;
-                }
-                f
-            })?;
+            .map_err(|e| Failure::from_error(&e))?;
         // SAFETY: checked non-NULL and aligned; the caller guarantees it is writable.
         unsafe { out_summary.write(summary.into()) };
         Ok(())

@@ -4,8 +4,8 @@
 //! `ISLETS_OUT_OF_MEMORY`, never an abort; every error path drops what it reserved.
 //! For that reason the handle path runs the core's `triangulate_into` on `Vec`s of its
 //! own rather than the core's `triangulate` (whose `Vec`s abort when memory runs out),
-//! and sizes the room for added points the same way: a first guess, then a retry with
-//! more room whenever the core reports `ISLETS_STEINER_CAPACITY`.
+//! and sizes the room for added points as the core does there: a first guess, then a
+//! retry with four times more whenever the core reports `ISLETS_STEINER_CAPACITY`.
 
 use islets::{Crossings, Input, Options, Output, Quiet, Steiner};
 
@@ -42,23 +42,23 @@ fn zeroed<T: Copy + Default>(len: usize) -> Result<Vec<T>, Failure> {
     Ok(v)
 }
 
-/// The room for added points of the first attempt: none when no point can be added
-/// (crossings refused, or fewer polyline entries than two segments need), else a
-/// little per polyline entry, so that inputs without crossings pay little for it.
+/// The room for added points of the first attempt, as the core's `triangulate` guesses
+/// it: none when crossings are refused, else 256 plus one per 16 polyline entries.
 fn first_steiner_capacity(input: &Input<'_>, options: &Options) -> usize {
-    let s = input.segment_entries();
-    if options.crossings == Crossings::Refuse || s < 4 {
-        return 0;
+    match options.crossings {
+        Crossings::Refuse => 0,
+        _ => 256 + input.segment_entries() / 16,
     }
-    s / 64 + 16
 }
 
-/// The room for the next attempt after `tried` was too little and the core needs at
-/// least `needed`: at least four times as much (so the attempts are few), at most what
-/// the point limit leaves; `None` when `tried` was already that most.
-fn next_steiner_capacity(tried: usize, needed: usize, n_points: usize) -> Option<usize> {
+/// The room for the next attempt after `tried` was too little, as the core's
+/// `triangulate` grows it: four times more (the core stops at the first point that does
+/// not fit, so what it needs is not known), at most what the point limit leaves; `None`
+/// when `tried` was already that most.
+fn next_steiner_capacity(tried: usize, n_points: usize) -> Option<usize> {
     let most = islets::MAX_POINTS.saturating_sub(n_points);
-    (tried < most).then(|| needed.max(tried.saturating_mul(4)).clamp(tried + 1, most))
+    let grown = tried.saturating_mul(4).max(1).min(most);
+    (grown > tried).then_some(grown)
 }
 
 /// One run of the core with room for `options.steiner_capacity` added points.
@@ -140,11 +140,7 @@ pub unsafe extern "C" fn islets_triangulate(
         let mesh = loop {
             match attempt(input, &opts) {
                 Err(f) if f.status == ISLETS_STEINER_CAPACITY => {
-                    let Some(next) =
-                        next_steiner_capacity(opts.steiner_capacity, f.detail.needed, n)
-                    else {
-                        let mut f = f;
-                        f.detail.got = opts.steiner_capacity;
+                    let Some(next) = next_steiner_capacity(opts.steiner_capacity, n) else {
                         return Err(f);
                     };
                     opts.steiner_capacity = next;
@@ -341,15 +337,14 @@ mod tests {
     #[test]
     fn the_room_for_added_points_grows_fast_and_stops_at_the_point_limit() {
         let most = islets::MAX_POINTS - 100;
-        assert_eq!(next_steiner_capacity(0, 1, 100), Some(1));
-        assert_eq!(next_steiner_capacity(16, 17, 100), Some(64));
-        assert_eq!(next_steiner_capacity(16, 1000, 100), Some(1000));
-        assert_eq!(next_steiner_capacity(most - 1, most + 5, 100), Some(most));
-        assert_eq!(next_steiner_capacity(most, most + 1, 100), None);
+        assert_eq!(next_steiner_capacity(0, 100), Some(1));
+        assert_eq!(next_steiner_capacity(256, 100), Some(1024));
+        assert_eq!(next_steiner_capacity(most - 1, 100), Some(most));
+        assert_eq!(next_steiner_capacity(most, 100), None);
     }
 
     #[test]
-    fn no_room_when_no_point_can_be_added() {
+    fn no_room_when_crossings_are_refused() {
         let pts = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
         let idx = [0, 3, 1, 2];
         let starts = [0, 2, 4];
@@ -357,11 +352,7 @@ mod tests {
             breaklines: islets::Polylines::new(&idx, &starts),
             ..Input::points(&pts)
         };
-        assert_eq!(
-            first_steiner_capacity(&Input::points(&pts), &Options::DEFAULT),
-            0
-        );
-        assert!(first_steiner_capacity(&crossing, &Options::DEFAULT) > 0);
+        assert_eq!(first_steiner_capacity(&crossing, &Options::DEFAULT), 256);
         let refuse = Options {
             crossings: Crossings::Refuse,
             ..Options::DEFAULT
