@@ -292,8 +292,12 @@ fuzz_target!(|data: &[u8]| {
                 "desktop and core add different points"
             );
         }
-        // The checker knows only the input points: a mesh with added points is not its.
-        if added == 0 {
+        // The checker knows only the input points, and (on main today) neither the
+        // constraint pieces merged where segments overlap nor the winding rule (which may
+        // drop a ring's edges with the faces on both sides): it checks the meshes that
+        // even-odd fill with crossings refused would also give.
+        let even_odd = f.null_options || f.options.fill == 0;
+        if even_odd && added == 0 && summary.overlaps == 0 && summary.crossings == 0 {
             let mut vd = empty_detail();
             // SAFETY: `input` as above; `desktop_tris` holds `count` triangles.
             let v = unsafe {
@@ -378,17 +382,19 @@ fuzz_target!(|data: &[u8]| {
             continue;
         }
         if short == 0 && fw == ISLETS_STEINER_CAPACITY {
-            // The desktop path makes room as it needs; the firmware path had `room`.
-            assert_eq!(
-                desktop, ISLETS_OK,
-                "out of added points, but the desktop path failed"
+            // The desktop path makes room as it needs; the firmware path had `room` and
+            // stopped at the first point that did not fit. With more room the run goes on,
+            // to the end or to an input error found later in the embedding.
+            assert!(
+                desktop == ISLETS_OK || (200..300).contains(&(desktop as u32)),
+                "out of added points, but the desktop path failed with {desktop:?}"
             );
             assert!(
                 detail.needed > room && detail.got == room,
                 "steiner capacity detail"
             );
             assert!(
-                desktop_steiner.len() > room,
+                desktop != ISLETS_OK || desktop_steiner.len() > room,
                 "out of room the desktop path did not need"
             );
         } else if short == 0 {
