@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 use islets_cli::formats::{self, poly, xyz, InFormat};
-use islets_cli::run::{self, Tin, Watch};
+use islets_cli::run::{self, CrossingRule, FillRule, Tin, Watch};
 use islets_cli::tools::{self, Sample};
 use islets_cli::write::{self, OutFormat};
 use islets_cli::{CliError, Result, Terrain};
@@ -36,6 +36,8 @@ enum Command {
     #[command(
         after_help = "Examples:\n  islets triangulate lake.poly --out lake.ele\n  \
         islets triangulate lake.poly --keep-islets --out lake.ele --out lake.node --stats\n  \
+        islets triangulate parcels.geojson --fill winding --out parcels.svg\n  \
+        islets triangulate roads.poly --crossings refuse --out roads.ele\n  \
         islets triangulate points.xyz --rings lakes.geojson --out tin.obj --out tin.svg\n  \
         islets triangulate shore.wkt --to geojson > tin.geojson"
     )]
@@ -79,6 +81,31 @@ struct InputArgs {
     /// triangles reachable from each hole seed of the .poly (and from the hull) go.
     #[arg(long)]
     hole_seeds: bool,
+    /// Fill rule: `even-odd` (land inside an odd number of rings, orientation ignored) or
+    /// `winding` (land where the rings' winding numbers sum to more than 0: overlapping
+    /// polygons unite; GeoJSON and WKT rings are oriented by role, exterior
+    /// counter-clockwise and holes clockwise; .poly rings count as given)
+    /// (e.g. `--fill winding`).
+    #[arg(long, value_enum, value_name = "RULE", default_value_t = FillRule::EvenOdd)]
+    fill: FillRule,
+    /// Crossing or overlapping constraints: `resolve` adds a point where two cross
+    /// (written after the input's points in every output) and merges overlaps; `refuse`
+    /// stops with an error naming both instead, adding no point (e.g. `--crossings refuse`).
+    #[arg(long, value_enum, value_name = "RULE", default_value_t = CrossingRule::Resolve)]
+    crossings: CrossingRule,
+}
+
+impl InputArgs {
+    /// The core's options for these arguments.
+    fn options(&self, keep_islets: bool) -> islets::Options {
+        run::options_for(
+            self.convex_hull,
+            self.hole_seeds,
+            keep_islets,
+            self.fill,
+            self.crossings,
+        )
+    }
 }
 
 #[derive(Args)]
@@ -97,7 +124,8 @@ struct TriangulateArgs {
     /// goes to stdout (e.g. `--to obj`).
     #[arg(long, value_enum, value_name = "FORMAT")]
     to: Option<OutFormat>,
-    /// Print one JSON object on stderr: counts, ms per phase, workspace bytes, smallest angle.
+    /// Print one JSON object on stderr: counts (with `steiner` points added, `crossings`,
+    /// `overlaps` merged and `z_conflicts`), ms per phase, workspace bytes, smallest angle.
     #[arg(long)]
     stats: bool,
     /// No progress bar and no notes on stderr.
@@ -201,7 +229,7 @@ fn read_tin(a: &InputArgs, keep: bool, quiet: bool) -> Result<(Terrain, Tin)> {
         return Ok((t, tin));
     }
     let t = read_input(a)?;
-    let options = run::options(a.convex_hull, a.hole_seeds, keep);
+    let options = a.options(keep);
     let tin = run::triangulate(&t, &options, &mut bar(quiet))?;
     Ok((t, tin))
 }
@@ -234,7 +262,7 @@ fn triangulate(a: TriangulateArgs) -> Result<()> {
         }
     }
     let t = read_input(&a.input)?;
-    let options = run::options(a.input.convex_hull, a.input.hole_seeds, a.keep_islets);
+    let options = a.input.options(a.keep_islets);
     let tin = run::triangulate(&t, &options, &mut bar(a.quiet))?;
     for (path, format) in targets {
         let mut buf: Vec<u8> = Vec::new();
@@ -273,7 +301,7 @@ fn interpolate(a: InterpolateArgs) -> Result<()> {
     let csv = a.at.to_ascii_lowercase().ends_with(".csv");
     let rows = xyz::read_rows(&a.at, &formats::read_text(&a.at)?, csv)?;
     let queries: Vec<[f64; 2]> = rows.iter().map(|r| r.xy).collect();
-    let samples = tools::interpolate(&t.points, &z, &tin, &queries);
+    let samples = tools::interpolate(&tin.points(&t), &z, &tin, &queries);
     let mut out = String::from("x,y,z,status\n");
     let (mut outside, mut islet) = (0, 0);
     for (q, s) in queries.iter().zip(&samples) {
@@ -309,7 +337,7 @@ fn contours(a: ContoursArgs) -> Result<()> {
         ));
     }
     let z = write::filled_z(&t, &tin);
-    let lines = tools::contours(&t.points, &z, &tin.triangles, a.interval, a.base)
+    let lines = tools::contours(&tin.points(&t), &z, &tin.triangles, a.interval, a.base)
         .map_err(CliError::new)?;
     write_file(a.out.as_deref(), tools::contours_geojson(&lines).as_bytes())?;
     if !a.quiet {

@@ -4,7 +4,9 @@
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use islets::{Domain, Error, Observer, Options, Phase, Polyline, Segment, Summary};
+use islets::{
+    Crossings, Domain, Error, Fill, Observer, Options, Phase, Polyline, Segment, Steiner, Summary,
+};
 
 use crate::error::CliError;
 use crate::terrain::Terrain;
@@ -18,6 +20,9 @@ pub struct Tin {
     pub regions: Vec<u32>,
     /// Nesting depth per triangle.
     pub depths: Vec<u32>,
+    /// Points the core added where constraints cross: vertex `n + k` of the triangles is
+    /// `steiner[k]` (`n` input points).
+    pub steiner: Vec<Steiner>,
     /// The core's counts.
     pub summary: Summary,
     /// Time in each phase.
@@ -115,8 +120,86 @@ impl Observer for Watch {
     }
 }
 
-/// The domain chosen on the command line.
+impl Tin {
+    /// Whether triangle `i` is a kept islet triangle: a region other than land (0); with
+    /// no regions (a TIN read from an `.ele`), an odd depth.
+    pub fn is_islet(&self, i: usize) -> bool {
+        if self.regions.is_empty() {
+            self.depths.get(i).is_some_and(|d| d % 2 == 1)
+        } else {
+            self.regions.get(i).is_some_and(|&r| r != 0)
+        }
+    }
+
+    /// Every vertex the triangles refer to: `t`'s points, then the added points.
+    pub fn points(&self, t: &Terrain) -> Vec<[f64; 2]> {
+        let mut p = Vec::with_capacity(t.points.len() + self.steiner.len());
+        p.extend_from_slice(&t.points);
+        p.extend(self.steiner.iter().map(|s| s.point));
+        p
+    }
+}
+
+/// `--fill`: which points are inside the rings (README, "Islet semantics").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum FillRule {
+    /// Land inside an odd number of rings; ring orientation does not matter.
+    #[default]
+    EvenOdd,
+    /// Land where the rings' winding numbers sum to more than 0, orientation as given
+    /// (GeoJSON and WKT rings are oriented by their role: exteriors counter-clockwise,
+    /// holes clockwise): overlapping polygons unite.
+    Winding,
+}
+
+/// `--crossings`: what to do where constraints cross or overlap.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum CrossingRule {
+    /// Add a point at each crossing, merge overlaps, accept pinched rings.
+    #[default]
+    Resolve,
+    /// Stop with the named error instead (no point is added).
+    Refuse,
+}
+
+impl From<FillRule> for Fill {
+    fn from(f: FillRule) -> Fill {
+        match f {
+            FillRule::EvenOdd => Fill::EvenOdd,
+            FillRule::Winding => Fill::Winding,
+        }
+    }
+}
+
+impl From<CrossingRule> for Crossings {
+    fn from(c: CrossingRule) -> Crossings {
+        match c {
+            CrossingRule::Resolve => Crossings::Resolve,
+            CrossingRule::Refuse => Crossings::Refuse,
+        }
+    }
+}
+
+/// The domain chosen on the command line, with the default fill rule (even-odd) and
+/// crossings resolved.
 pub fn options(convex_hull: bool, hole_seeds: bool, keep_islets: bool) -> Options {
+    options_for(
+        convex_hull,
+        hole_seeds,
+        keep_islets,
+        FillRule::default(),
+        CrossingRule::default(),
+    )
+}
+
+/// The options of the command line: domain, keep mode, `--fill` and `--crossings`.
+pub fn options_for(
+    convex_hull: bool,
+    hole_seeds: bool,
+    keep_islets: bool,
+    fill: FillRule,
+    crossings: CrossingRule,
+) -> Options {
     Options {
         domain: if hole_seeds {
             Domain::HoleSeeds
@@ -126,6 +209,8 @@ pub fn options(convex_hull: bool, hole_seeds: bool, keep_islets: bool) -> Option
             Domain::Nesting
         },
         keep_islets,
+        fill: fill.into(),
+        crossings: crossings.into(),
         ..Options::DEFAULT
     }
 }
@@ -138,6 +223,7 @@ pub fn triangulate(t: &Terrain, options: &Options, watch: &mut Watch) -> Result<
         triangles: m.triangles,
         regions: m.regions,
         depths: m.depths,
+        steiner: m.steiner,
         summary: m.summary,
         timings: Timings::default(),
     });
@@ -277,6 +363,10 @@ pub fn stats_json(t: &Terrain, options: &Options, tin: &Tin) -> serde_json::Valu
         "islet_triangles_removed": if options.keep_islets { 0 } else { s.islet_triangles },
         "constraint_edges": s.constraint_edges,
         "splits": s.splits,
+        "steiner": s.steiner,
+        "crossings": s.crossings,
+        "overlaps": s.overlaps,
+        "z_conflicts": s.z_conflicts,
         "workspace_bytes": s.workspace_bytes,
         "validate_ms": round(t_ms.validate_ms),
         "delaunay_ms": round(t_ms.delaunay_ms),
@@ -284,6 +374,6 @@ pub fn stats_json(t: &Terrain, options: &Options, tin: &Tin) -> serde_json::Valu
         "islets_ms": round(t_ms.islets_ms),
         "output_ms": round(t_ms.output_ms),
         "total_ms": round(t_ms.total_ms),
-        "min_angle_deg": islets::metrics::min_angle_deg(&t.points, &tin.triangles),
+        "min_angle_deg": islets::metrics::min_angle_deg(&tin.points(t), &tin.triangles),
     })
 }

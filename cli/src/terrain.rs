@@ -98,7 +98,8 @@ impl Terrain {
             rings: rings.as_polylines(),
             breaklines: breaklines.as_polylines(),
             hole_seeds: &self.hole_seeds,
-            z: &self.z,
+            // Heights for the added points; none when the file has none.
+            z: if self.has_z { &self.z } else { &[] },
         }
     }
 

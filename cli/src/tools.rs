@@ -118,14 +118,14 @@ pub enum Sample {
 }
 
 /// z at each query point by linear interpolation on `tin` (whose islet triangles, if
-/// kept, have odd depth), with `z` per point.
+/// kept, have a region other than 0, see [`Tin::is_islet`]), with `z` per point.
 pub fn interpolate(pts: &[[f64; 2]], z: &[f64], tin: &Tin, queries: &[[f64; 2]]) -> Vec<Sample> {
     let loc = Locator::new(pts, &tin.triangles);
     queries
         .iter()
         .map(|&q| match loc.locate(q) {
             None => Sample::Outside,
-            Some((i, _)) if tin.depths.get(i).is_some_and(|d| d % 2 == 1) => Sample::Islet,
+            Some((i, _)) if tin.is_islet(i) => Sample::Islet,
             Some((i, l)) => {
                 let t = tin.triangles[i];
                 Sample::Z(
