@@ -25,11 +25,15 @@ pub fn ele(w: &mut dyn Write, t: &Terrain, tin: &Tin, regions: bool) -> io::Resu
     Ok(())
 }
 
-/// Writes Triangle's `.node`: every input point with its own number, z as the attribute.
+/// Writes Triangle's `.node`: every input point with its own number, then the points
+/// the core added where constraints cross, numbered on after the input's (as Triangle
+/// numbers the vertices it inserts); z as the attribute when the input has z (an added
+/// point's z is interpolated along the constraint it lies on, see [`filled_z`]).
 pub fn node(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
     let z = filled_z(t, tin);
-    writeln!(w, "{} 2 {} 0", t.points.len(), u8::from(t.has_z))?;
-    for (i, p) in t.points.iter().enumerate() {
+    let pts = tin.points(t);
+    writeln!(w, "{} 2 {} 0", pts.len(), u8::from(t.has_z))?;
+    for (i, p) in pts.iter().enumerate() {
         let id = t.id(i as u32);
         if t.has_z {
             writeln!(w, "{id} {} {} {}", p[0], p[1], z[i])?;
@@ -40,15 +44,18 @@ pub fn node(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
     Ok(())
 }
 
-/// z of every point for the 3-D outputs: the file's z where given; a point without z
-/// takes the mean z of its mesh neighbours that have one (repeated until nothing changes,
-/// so unknown z spread inwards from known ones); 0 where nothing is known (or when the
-/// input has no z at all).
+/// z of every vertex for the 3-D outputs, the added points after the input's: the
+/// file's z where given, and for an added point the core's ([`islets::Steiner::z`],
+/// interpolated along the constraint it lies on); a vertex without z takes the mean z of
+/// its mesh neighbours that have one (repeated until nothing changes, so unknown z
+/// spread inwards from known ones); 0 where nothing is known (or when the input has no
+/// z at all).
 pub fn filled_z(t: &Terrain, tin: &Tin) -> Vec<f64> {
-    let mut z = t.z.clone();
     if !t.has_z {
-        return vec![0.0; t.points.len()];
+        return vec![0.0; t.points.len() + tin.steiner.len()];
     }
+    let mut z = t.z.clone();
+    z.extend(tin.steiner.iter().map(|s| s.z));
     let unknown: Vec<usize> = (0..z.len()).filter(|&i| z[i].is_nan()).collect();
     if !unknown.is_empty() {
         let mut nbrs: Vec<Vec<u32>> = vec![Vec::new(); z.len()];
@@ -89,17 +96,20 @@ pub fn filled_z(t: &Terrain, tin: &Tin) -> Vec<f64> {
         .collect()
 }
 
-/// Wavefront OBJ: every input point as `v x y z`, then `f a b c` (1-based).
+/// Wavefront OBJ: every input point as `v x y z`, then the added points, then
+/// `f a b c` (1-based).
 pub fn obj(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
     let z = filled_z(t, tin);
+    let pts = tin.points(t);
     writeln!(
         w,
-        "# islets TIN of {}: {} vertices, {} triangles",
+        "# islets TIN of {}: {} vertices ({} added where constraints cross), {} triangles",
         t.name,
-        t.points.len(),
+        pts.len(),
+        tin.steiner.len(),
         tin.triangles.len()
     )?;
-    for (p, z) in t.points.iter().zip(&z) {
+    for (p, z) in pts.iter().zip(&z) {
         writeln!(w, "v {} {} {}", p[0], p[1], z)?;
     }
     for tri in &tin.triangles {
@@ -108,21 +118,31 @@ pub fn obj(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
     Ok(())
 }
 
-/// ASCII PLY: vertices `x y z`, faces with their region id and depth.
+/// ASCII PLY: vertices `x y z` (the input points, then the added points), faces with
+/// their region id and depth.
 pub fn ply(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
     let z = filled_z(t, tin);
+    let pts = tin.points(t);
     writeln!(w, "ply\nformat ascii 1.0\ncomment islets TIN of {}", t.name)?;
+    if !tin.steiner.is_empty() {
+        writeln!(
+            w,
+            "comment vertices {} to {} were added where constraints cross",
+            t.points.len(),
+            pts.len() - 1
+        )?;
+    }
     writeln!(
         w,
         "element vertex {}\nproperty double x\nproperty double y\nproperty double z",
-        t.points.len()
+        pts.len()
     )?;
     writeln!(
         w,
         "element face {}\nproperty list uchar uint vertex_indices\nproperty uint region\nproperty uint depth\nend_header",
         tin.triangles.len()
     )?;
-    for (p, z) in t.points.iter().zip(&z) {
+    for (p, z) in pts.iter().zip(&z) {
         writeln!(w, "{} {} {}", p[0], p[1], z)?;
     }
     for (i, tri) in tin.triangles.iter().enumerate() {
@@ -143,11 +163,13 @@ fn jnum(x: f64) -> String {
 }
 
 /// GeoJSON: one Polygon feature per triangle (3-D positions when the input has z), with
-/// properties `region`, `depth` and the three vertex numbers.
+/// properties `region`, `depth` and the three vertex numbers (an added point is numbered
+/// after the input's, as in the `.node`).
 pub fn geojson(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
     let z = filled_z(t, tin);
+    let pts = tin.points(t);
     let pos = |v: u32| {
-        let p = t.points[v as usize];
+        let p = pts[v as usize];
         if t.has_z {
             format!("[{},{},{}]", jnum(p[0]), jnum(p[1]), jnum(z[v as usize]))
         } else {
@@ -177,14 +199,12 @@ pub fn geojson(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
 }
 
 /// An SVG picture: the domain's rings filled as water below, the triangles (land by
-/// height when there is z, islets shaded blue), the constraint edges, the points.
+/// height when there is z, islets shaded blue), the constraint edges, the points (the
+/// points added where constraints cross as `class="steiner"` circles, in red).
 pub fn svg(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
+    let pts = tin.points(t);
     let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-    for p in t
-        .points
-        .iter()
-        .filter(|p| p[0].is_finite() && p[1].is_finite())
-    {
+    for p in pts.iter().filter(|p| p[0].is_finite() && p[1].is_finite()) {
         x0 = x0.min(p[0]);
         y0 = y0.min(p[1]);
         x1 = x1.max(p[0]);
@@ -201,7 +221,7 @@ pub fn svg(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
         ((y1 - y0) * s).max(1.0) + 20.0,
     );
     let xy = |v: u32| {
-        let p = t.points[v as usize];
+        let p = pts[v as usize];
         (10.0 + (p[0] - x0) * s, 10.0 + (y1 - p[1]) * s)
     };
     let z = filled_z(t, tin);
@@ -240,7 +260,7 @@ pub fn svg(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
         "<g id=\"triangles\" stroke=\"#33691e\" stroke-width=\"0.3\" stroke-linejoin=\"round\">"
     )?;
     for (i, tri) in tin.triangles.iter().enumerate() {
-        let islet = tin.depths.get(i).copied().unwrap_or(0) % 2 == 1;
+        let islet = tin.is_islet(i);
         let fill = if islet {
             "#1f78b4".to_string()
         } else if t.has_z && zmax > zmin {
@@ -292,6 +312,17 @@ pub fn svg(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
         }
         writeln!(w, "</g>")?;
     }
+    if !tin.steiner.is_empty() && tin.steiner.len() <= 20_000 {
+        writeln!(w, "<g id=\"added-points\" fill=\"#e31a1c\">")?;
+        for v in t.points.len()..pts.len() {
+            let (x, y) = xy(v as u32);
+            writeln!(
+                w,
+                "<circle class=\"steiner\" cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"1.2\"/>"
+            )?;
+        }
+        writeln!(w, "</g>")?;
+    }
     writeln!(w, "</svg>")
 }
 
@@ -332,7 +363,8 @@ pub enum OutFormat {
     /// Triangle `.ele` (triangles by the input's vertex numbers; region attribute with
     /// --keep-islets).
     Ele,
-    /// Triangle `.node` (the input's points with their numbers, z as attribute).
+    /// Triangle `.node` (the input's points with their numbers, then the added points;
+    /// z as attribute).
     Node,
     /// Wavefront OBJ, a 3-D TIN.
     Obj,
