@@ -1,11 +1,19 @@
 //! GeoJSON and WKT: polygon rings (exterior and interiors) become rings, line strings
 //! breaklines, points survey points; a third coordinate is z. Vertices are taken in
 //! document order and equal `(x, y)` are one point. A repeated closing point is dropped.
+//!
+//! Each ring is oriented by its role, whatever its orientation in the file (as RFC 7946
+//! and OGC want it): a polygon's exterior counter-clockwise, its interiors (holes)
+//! clockwise, so that `--fill winding` unites overlapping polygons and keeps their holes.
+//! A ring's orientation is its turn at its lexicographically smallest vertex (exact), the
+//! rule the core uses; a reversed ring keeps its first vertex.
 
 use std::collections::HashMap;
 use std::str::FromStr;
 
 use geojson::{GeoJson, Geometry, GeometryValue};
+
+use islets::predicates::{lex_less, orient, Orientation};
 
 use crate::error::{CliError, Result};
 use crate::terrain::{key, Origin, Terrain};
@@ -55,7 +63,15 @@ impl Builder {
         }
     }
 
-    fn ring(&mut self, coords: &[Vec<f64>], line: usize, label: String) -> Result<()> {
+    /// A polygon ring; `exterior` says which way it must turn (counter-clockwise for an
+    /// exterior, clockwise for a hole).
+    fn ring(
+        &mut self,
+        coords: &[Vec<f64>],
+        line: usize,
+        label: String,
+        exterior: bool,
+    ) -> Result<()> {
         let mut v = Vec::with_capacity(coords.len());
         for c in coords {
             v.push(self.vertex(c, line, &label)?);
@@ -63,6 +79,7 @@ impl Builder {
         if v.len() > 1 && v.first() == v.last() {
             v.pop();
         }
+        orient_ring(&mut v, &self.t.points, exterior);
         self.t.rings.push(v);
         self.t.ring_origin.push(Origin {
             label,
@@ -84,6 +101,57 @@ impl Builder {
             line,
         });
         Ok(())
+    }
+}
+
+/// The turn of ring `v` at its lexicographically smallest vertex (its first occurrence,
+/// with the nearest different vertices on either side); when that turn is flat (a spike),
+/// the sign of the shoelace area. `None` for a ring with no turn at all.
+pub fn ring_orientation(v: &[u32], points: &[[f64; 2]]) -> Option<Orientation> {
+    let p = |k: usize| points[v[k % v.len()] as usize];
+    let lo = (0..v.len()).min_by(|&a, &b| {
+        if lex_less(p(a), p(b)) {
+            std::cmp::Ordering::Less
+        } else if lex_less(p(b), p(a)) {
+            std::cmp::Ordering::Greater
+        } else {
+            a.cmp(&b)
+        }
+    })?;
+    let m = v.len();
+    let next = (1..m).map(|d| p(lo + d)).find(|&q| q != p(lo))?;
+    let prev = (1..m).map(|d| p(lo + m - d)).find(|&q| q != p(lo))?;
+    match orient(prev, p(lo), next) {
+        Orientation::Collinear => {
+            let area: f64 = (0..m)
+                .map(|k| {
+                    let (a, b) = (p(k), p(k + 1));
+                    (a[0] - b[0]) * (a[1] + b[1])
+                })
+                .sum();
+            if area > 0.0 {
+                Some(Orientation::Ccw)
+            } else if area < 0.0 {
+                Some(Orientation::Cw)
+            } else {
+                None
+            }
+        }
+        o => Some(o),
+    }
+}
+
+/// Reverses ring `v` (keeping its first vertex) unless it already turns the way its role
+/// asks: counter-clockwise for an exterior, clockwise for a hole.
+pub fn orient_ring(v: &mut [u32], points: &[[f64; 2]], exterior: bool) {
+    let want = if exterior {
+        Orientation::Ccw
+    } else {
+        Orientation::Cw
+    };
+    match ring_orientation(v, points) {
+        Some(o) if o != want && v.len() > 2 => v[1..].reverse(),
+        _ => {}
     }
 }
 
@@ -110,13 +178,13 @@ fn geojson_geometry(b: &mut Builder, g: &Geometry, what: &str) -> Result<()> {
         }
         GeometryValue::Polygon { coordinates } => {
             for (r, ring) in coordinates.iter().enumerate() {
-                b.ring(&s(ring), 0, format!("{what} ring {r}"))?;
+                b.ring(&s(ring), 0, format!("{what} ring {r}"), r == 0)?;
             }
         }
         GeometryValue::MultiPolygon { coordinates } => {
             for (p, poly) in coordinates.iter().enumerate() {
                 for (r, ring) in poly.iter().enumerate() {
-                    b.ring(&s(ring), 0, format!("{what} polygon {p} ring {r}"))?;
+                    b.ring(&s(ring), 0, format!("{what} polygon {p} ring {r}"), r == 0)?;
                 }
             }
         }
@@ -189,13 +257,18 @@ fn wkt_geometry(b: &mut Builder, g: &wkt::Wkt<f64>, line: usize, what: &str) -> 
         }
         Wkt::Polygon(p) => {
             for (r, ring) in p.rings().iter().enumerate() {
-                b.ring(&coords(ring), line, format!("{what} ring {r}"))?;
+                b.ring(&coords(ring), line, format!("{what} ring {r}"), r == 0)?;
             }
         }
         Wkt::MultiPolygon(m) => {
             for (i, p) in m.polygons().iter().enumerate() {
                 for (r, ring) in p.rings().iter().enumerate() {
-                    b.ring(&coords(ring), line, format!("{what} polygon {i} ring {r}"))?;
+                    b.ring(
+                        &coords(ring),
+                        line,
+                        format!("{what} polygon {i} ring {r}"),
+                        r == 0,
+                    )?;
                 }
             }
         }
