@@ -418,12 +418,13 @@ fn bad_files_give_one_error_line() {
     let f = w("huge.poly", "583312558 2 0 0\n1 0 0\n2 1 0\n");
     assert!(error_of(&["triangulate", &f])
         .starts_with(&format!("error: {f}:3: unexpected end of file")));
-    // A bow tie: the core names the ring and edges, the CLI the segments and lines.
+    // A bow tie, crossings refused: the core names the ring and edges, the CLI the
+    // segments and lines.
     let f = w(
         "bowtie.poly",
         "4 2 0 0\n1 0 0\n2 2 2\n3 2 0\n4 0 2\n4 1\n1 1 2 7\n2 2 3 7\n3 3 4 7\n4 4 1 7\n0\n",
     );
-    let e = error_of(&["triangulate", &f]);
+    let e = error_of(&["triangulate", &f, "--crossings", "refuse"]);
     assert!(e.starts_with(&format!("error: {f}:")), "{e}");
     assert!(
         e.contains("ring 0 edge")
@@ -441,7 +442,7 @@ fn bad_files_give_one_error_line() {
         "cross.geojson",
         r#"{"type":"Polygon","coordinates":[[[0,0],[2,2],[2,0],[0,2],[0,0]]]}"#,
     );
-    let e = error_of(&["triangulate", &f]);
+    let e = error_of(&["triangulate", &f, "--crossings", "refuse"]);
     assert!(e.contains("ring 0") && e.contains("geometry ring 0"), "{e}");
     let f = w("bad.wkt", "POINT (1 2)\nPOLYGON ((0 0, 1 0, 1 x, 0 0))\n");
     assert!(error_of(&["triangulate", &f]).starts_with(&format!("error: {f}:2: invalid WKT")));
@@ -471,6 +472,8 @@ fn help_explains_every_option_with_examples() {
                 "--convex-hull",
                 "--hole-seeds",
                 "--keep-islets",
+                "--fill",
+                "--crossings",
                 "--out",
                 "--to",
                 "--stats",
