@@ -1,7 +1,11 @@
-//! Part A: the binary on every `.poly` and `.node` file of the corpus (`tests/data`). Each one either
-//! triangulates, passes the core's checker and matches the expected triangle count where
-//! the data gives one, or fails with exactly one `error:` line. Nothing may crash or hang.
-//! Writes the table `cli/DATA_RESULTS.md`.
+//! Part A: the binary on every `.poly` and `.node` file of the corpus (`tests/data`). Every
+//! one triangulates (crossings resolved, the default), passes the core's checker and
+//! matches the expected triangle count where the data gives one. Nothing may crash or
+//! hang. Each file is run again with `--crossings refuse` (islets 0.1's behaviour): where
+//! that fails, the file was rejected before issue #10, and the table says what it needed
+//! (`--stats`: points added, crossings split, overlaps merged); where it succeeds, the
+//! default run must have added no point and give the same triangle count. Writes
+//! `cli/DATA_RESULTS.md`.
 //!
 //! Expected counts (from the data folder, never from this code):
 //! - `gshhg_basemap/manifest.json`: `expected_triangles`.
@@ -24,7 +28,10 @@ use std::path::Path;
 use std::time::Duration;
 
 use common::{data_dir, files_with, islets, temp_dir};
+use islets::Options;
 use islets_cli::formats::{self, poly};
+use islets_cli::run::{CrossingRule, FillRule};
+use islets_cli::Terrain;
 use serde_json::Value;
 
 /// Triangle's reference: file (relative to the data dir) → (T, V, Vout).
@@ -141,80 +148,183 @@ fn known_bugs() -> Vec<String> {
         .collect()
 }
 
-/// Runs one file in one domain; returns the table cell and a failure, if any.
+/// What one run of one file gave.
+struct Outcome {
+    /// The table cell.
+    cell: String,
+    /// Why the run fails the test, if it does.
+    fail: Option<String>,
+    /// `--stats` of a successful run.
+    stats: Option<Value>,
+    /// The `error:` line of a run that stopped with one (file name made relative).
+    error: Option<String>,
+}
+
+impl Outcome {
+    fn failed(cell: impl Into<String>, why: impl Into<String>) -> Self {
+        Outcome {
+            cell: cell.into(),
+            fail: Some(why.into()),
+            stats: None,
+            error: None,
+        }
+    }
+}
+
+/// The checker on a mesh read back from the `.ele` and `.node` the binary wrote: `nodes`
+/// holds the input's points and then the added ones.
+fn check_mesh(
+    t: &Terrain,
+    options: &Options,
+    tris: &[[u32; 3]],
+    nodes: &Terrain,
+) -> Result<(), String> {
+    let (rings, breaklines) = t.polyline_sets();
+    let input = t.input(&rings, &breaklines);
+    if nodes.points[..t.points.len()] != t.points[..] {
+        return Err("the .node does not start with the input points".into());
+    }
+    let added = &nodes.points[t.points.len()..];
+    if !added.is_empty() {
+        return Err(format!(
+            "{} added points: the checker takes no added points yet",
+            added.len()
+        ));
+    }
+    islets::check::check(&input, options, tris).map_err(|v| format!("checker: {v:?}"))
+}
+
+/// Runs one file in one domain (`--crossings` as `crossings`).
+#[allow(clippy::too_many_arguments)]
 fn run_one(
     dir: &Path,
     file: &Path,
     rel: &str,
     hole_seeds: bool,
+    crossings: CrossingRule,
     tmp: &Path,
     expect: Option<(usize, &str)>,
-) -> (String, Option<String>) {
-    let ele = tmp.join(format!("{}.ele", rel.replace('/', "_")));
+) -> Outcome {
+    let stem = tmp.join(rel.replace('/', "_"));
+    let (ele, node) = (stem.with_extension("ele"), stem.with_extension("node"));
     let file_s = file.to_str().expect("utf-8 path");
     let ele_s = ele.to_str().expect("utf-8 path");
-    let mut args = vec!["triangulate", file_s, "--out", ele_s, "--stats", "--quiet"];
+    let node_s = node.to_str().expect("utf-8 path");
+    let mut args = vec![
+        "triangulate",
+        file_s,
+        "--out",
+        ele_s,
+        "--out",
+        node_s,
+        "--stats",
+        "--quiet",
+    ];
     if hole_seeds {
         args.push("--hole-seeds");
     }
+    if crossings == CrossingRule::Refuse {
+        args.extend(["--crossings", "refuse"]);
+    }
     let run = islets(&args, Some(dir), Duration::from_secs(120));
-    if run.code == Some(0) {
-        let stats: Value = match serde_json::from_str(run.stderr.trim()) {
-            Ok(v) => v,
-            Err(e) => {
-                return (
-                    "bad stats".into(),
-                    Some(format!("--stats is not JSON ({e}): {}", run.stderr)),
-                )
-            }
-        };
-        let t = formats::read(file_s, None).expect("the library reads what the binary read");
-        let ele_text = std::fs::read_to_string(&ele).expect("ele written");
-        let tris = match poly::read_ele(ele_s, &ele_text, &t) {
-            Ok(x) => x,
-            Err(e) => {
-                return (
-                    "bad .ele".into(),
-                    Some(format!("written .ele unreadable: {e}")),
-                )
-            }
-        };
-        let (rings, breaklines) = t.polyline_sets();
-        let input = t.input(&rings, &breaklines);
-        let options = islets_cli::run::options(false, hole_seeds, false);
-        let n = tris.len();
-        if stats["triangles"].as_u64() != Some(n as u64) {
-            return (
-                format!("ok ({n})"),
-                Some(format!(
-                    "stats say {} triangles, .ele has {n}",
-                    stats["triangles"]
-                )),
-            );
-        }
-        if let Err(v) = islets::check::check(&input, &options, &tris) {
-            return (
-                format!("ok ({n}) but check fails"),
-                Some(format!("checker: {v:?}")),
-            );
-        }
-        match expect {
-            Some((e, _)) if e != n => (
-                format!("ok ({n}), expected {e}"),
-                Some(format!("{n} triangles, expected {e}")),
-            ),
-            Some((e, src)) => (format!("ok ({n}) = {src} {e}"), None),
-            None => (format!("ok ({n})"), None),
-        }
-    } else {
-        match run.error_line() {
+    if run.code != Some(0) {
+        return match run.error_line() {
             Ok(line) => {
                 let short = line.replace(file_s, rel).replace('|', "\\|");
-                (format!("`{short}`"), None)
+                Outcome {
+                    cell: format!("`{short}`"),
+                    fail: Some(format!("rejected: {line}")),
+                    stats: None,
+                    error: Some(short),
+                }
             }
-            Err(why) => (format!("FAILED: {why}").replace('\n', " "), Some(why)),
-        }
+            Err(why) => Outcome::failed(format!("FAILED: {why}").replace('\n', " "), why),
+        };
     }
+    let stats: Value = match serde_json::from_str(run.stderr.trim()) {
+        Ok(v) => v,
+        Err(e) => {
+            return Outcome::failed(
+                "bad stats",
+                format!("--stats is not JSON ({e}): {}", run.stderr),
+            )
+        }
+    };
+    let t = formats::read(file_s, None).expect("the library reads what the binary read");
+    let nodes = match poly::read_node(node_s, &std::fs::read_to_string(&node).expect("node")) {
+        Ok(x) => x,
+        Err(e) => return Outcome::failed("bad .node", format!("written .node unreadable: {e}")),
+    };
+    let ele_text = std::fs::read_to_string(&ele).expect("ele written");
+    let tris = match poly::read_ele(ele_s, &ele_text, &nodes) {
+        Ok(x) => x,
+        Err(e) => return Outcome::failed("bad .ele", format!("written .ele unreadable: {e}")),
+    };
+    let options =
+        islets_cli::run::options_for(false, hole_seeds, false, FillRule::EvenOdd, crossings);
+    let n = tris.len();
+    let added = nodes.points.len() - t.points.len().min(nodes.points.len());
+    let mut out = Outcome {
+        cell: format!("ok ({n})"),
+        fail: None,
+        stats: Some(stats.clone()),
+        error: None,
+    };
+    if stats["triangles"].as_u64() != Some(n as u64) {
+        out.fail = Some(format!(
+            "stats say {} triangles, .ele has {n}",
+            stats["triangles"]
+        ));
+        return out;
+    }
+    if stats["steiner"].as_u64() != Some(added as u64) {
+        out.fail = Some(format!(
+            "stats say {} added points, the .node has {added}",
+            stats["steiner"]
+        ));
+        return out;
+    }
+    if let Err(v) = check_mesh(&t, &options, &tris, &nodes) {
+        out.cell = format!("ok ({n}) but check fails");
+        out.fail = Some(v);
+        return out;
+    }
+    match expect {
+        Some((e, _)) if e != n => {
+            out.cell = format!("ok ({n}), expected {e}");
+            out.fail = Some(format!("{n} triangles, expected {e}"));
+        }
+        Some((e, src)) => out.cell = format!("ok ({n}) = {src} {e}"),
+        None => {}
+    }
+    out
+}
+
+/// What a formerly rejected file needed, from its `--crossings refuse` error and the
+/// default run's `--stats`.
+fn needed(error: &str, stats: &Value) -> String {
+    let count = |k: &str| stats[k].as_u64().unwrap_or(0);
+    let mut what: Vec<String> = Vec::new();
+    if count("crossings") > 0 {
+        what.push(format!(
+            "{} crossings split at {} added points",
+            count("crossings"),
+            count("steiner")
+        ));
+    }
+    if count("overlaps") > 0 {
+        what.push(format!("{} overlaps merged", count("overlaps")));
+    }
+    if error.contains("passes through point") {
+        what.push("a ring through one point twice accepted".into());
+    }
+    if error.contains("cross each other") || error.contains("rings cross") {
+        what.push("rings crossing at a shared vertex accepted".into());
+    }
+    if what.is_empty() {
+        what.push("(no count: see the error)".into());
+    }
+    what.join("; ")
 }
 
 #[test]
@@ -237,15 +347,27 @@ fn every_data_file() {
 
     let mut table = String::from(
         "# islets on the test corpus (tests/data)\n\n\
-         Generated by `cargo test -p islets-cli --test data` (do not edit). Each file is run as\n\
-         `islets triangulate FILE --out OUT.ele` (the nesting domain) and, where Shewchuk's\n\
-         Triangle gave a count without inserting vertices, also with `--hole-seeds` (Triangle's\n\
-         own domain). `ok (T)` means the mesh passed `islets::check::check`; `= SOURCE N` names\n\
-         the independent count it matched exactly. Otherwise the cell is the one `error:` line.\n\n\
-         | file | islets (nesting) | islets --hole-seeds | Triangle (pQ) |\n|---|---|---|---|\n",
+         Generated by `cargo test --release -p islets-cli --test data` (do not edit; rerun it\n\
+         to regenerate). Each file is run as `islets triangulate FILE --out OUT.ele --out\n\
+         OUT.node` (the nesting domain, crossings resolved) and, where Shewchuk's Triangle gave\n\
+         a count without inserting vertices, also with `--hole-seeds` (Triangle's own domain).\n\
+         `ok (T)` means the mesh, read back from the .ele and .node, passed the checker\n\
+         (`islets::check`); `= SOURCE N` names the independent count it matched exactly.\n\
+         Otherwise the cell is the one `error:` line. `added` is `--stats`' `steiner` (points\n\
+         added where constraints cross) / `crossings` / `overlaps` of the first run.\n\n\
+         | file | islets (nesting) | added | islets --hole-seeds | Triangle (pQ) |\n\
+         |---|---|---|---|---|\n",
+    );
+    let mut before = String::from(
+        "\n## Formerly rejected\n\n\
+         The files that `--crossings refuse` (islets 0.1's behaviour, the named error and no\n\
+         added point) rejects, with that error and what the default run needed (from its\n\
+         `--stats`: `steiner` points added, `crossings` split, `overlaps` merged, `z_conflicts`).\n\n\
+         | file | `--crossings refuse` | needed | steiner | crossings | overlaps | z_conflicts | triangles |\n\
+         |---|---|---|---|---|---|---|---|\n",
     );
     let mut failures: Vec<String> = Vec::new();
-    let (mut ok, mut rejected, mut known_hit) = (0, 0, 0);
+    let (mut ok, mut rejected, mut known_hit, mut refused) = (0, 0, 0, 0);
     for file in &files {
         let rel = file
             .strip_prefix(&dir)
@@ -257,18 +379,72 @@ fn every_data_file() {
             .map(|t| !t.rings.is_empty())
             .unwrap_or(false);
         let exp = expected(&rel, stem, has_rings, &manifests, &reference);
-        let (cell, fail) = run_one(&dir, file, &rel, false, &tmp, exp);
-        if cell.starts_with("ok") {
+        let main = run_one(&dir, file, &rel, false, CrossingRule::Resolve, &tmp, exp);
+        if main.cell.starts_with("ok") {
             ok += 1;
-        } else if fail.is_none() {
+        } else if main.error.is_some() {
             rejected += 1;
         }
-        let tri_ref = reference.get(&rel).copied();
-        let (seed_cell, seed_fail) = match tri_ref {
-            Some((t, v, vout)) if v == vout && rel.ends_with(".poly") => {
-                run_one(&dir, file, &rel, true, &tmp, Some((t, "Triangle")))
+        let counts = |st: &Value| {
+            format!(
+                "{} / {} / {}",
+                st["steiner"], st["crossings"], st["overlaps"]
+            )
+        };
+        let added = main.stats.as_ref().map(counts).unwrap_or_default();
+        // The same run with crossings refused.
+        let old = run_one(&dir, file, &rel, false, CrossingRule::Refuse, &tmp, None);
+        let mut row_fail: Vec<String> = Vec::new();
+        row_fail.extend(main.fail.iter().map(|f| format!("{rel}: {f}")));
+        match (&old.error, &old.stats, &main.stats) {
+            (Some(e), _, Some(st)) => {
+                refused += 1;
+                let c = |k: &str| st[k].as_u64().unwrap_or(0);
+                let _ = writeln!(
+                    before,
+                    "| `{rel}` | {e} | {} | {} | {} | {} | {} | {} |",
+                    needed(e, st),
+                    c("steiner"),
+                    c("crossings"),
+                    c("overlaps"),
+                    c("z_conflicts"),
+                    c("triangles")
+                );
             }
-            _ => ("".into(), None),
+            (Some(e), _, None) => {
+                refused += 1;
+                let _ = writeln!(
+                    before,
+                    "| `{rel}` | {e} | still rejected by default (above) | | | | | |"
+                );
+            }
+            (None, Some(old_st), Some(st)) => {
+                if st["steiner"] != 0 || st["triangles"] != old_st["triangles"] {
+                    row_fail.push(format!(
+                        "{rel}: accepted with crossings refused, yet the default run differs \
+                         ({} added points, {} triangles against {})",
+                        st["steiner"], st["triangles"], old_st["triangles"]
+                    ));
+                }
+            }
+            (None, _, _) => row_fail.extend(
+                old.fail
+                    .iter()
+                    .map(|f| format!("{rel} --crossings refuse: {f}")),
+            ),
+        }
+        let tri_ref = reference.get(&rel).copied();
+        let seed = match tri_ref {
+            Some((t, v, vout)) if v == vout && rel.ends_with(".poly") => Some(run_one(
+                &dir,
+                file,
+                &rel,
+                true,
+                CrossingRule::Resolve,
+                &tmp,
+                Some((t, "Triangle")),
+            )),
+            _ => None,
         };
         let tri_cell = match tri_ref {
             Some((t, v, vout)) if v == vout => format!("{t}"),
@@ -276,9 +452,9 @@ fn every_data_file() {
             None => reference_status(&dir, &rel),
         };
         let is_known = known.iter().any(|k| k == &rel);
-        let mut row_fail = Vec::new();
-        row_fail.extend(fail.map(|f| format!("{rel}: {f}")));
-        row_fail.extend(seed_fail.map(|f| format!("{rel} --hole-seeds: {f}")));
+        if let Some(f) = seed.as_ref().and_then(|o| o.fail.as_ref()) {
+            row_fail.push(format!("{rel} --hole-seeds: {f}"));
+        }
         let mark = if is_known && !row_fail.is_empty() {
             known_hit += 1;
             " (known core bug, see KNOWN_CORE_BUGS.md)"
@@ -293,14 +469,18 @@ fn every_data_file() {
         }
         let _ = writeln!(
             table,
-            "| `{rel}` | {cell}{mark} | {seed_cell} | {tri_cell} |"
+            "| `{rel}` | {}{mark} | {added} | {} | {tri_cell} |",
+            main.cell,
+            seed.map(|o| o.cell).unwrap_or_default()
         );
     }
     let _ = write!(
         table,
-        "\n{} files: {ok} triangulated, {rejected} rejected with an error line, {known_hit} hit a known core bug.\n",
+        "\n{} files: {ok} triangulated, {rejected} rejected with an error line, {known_hit} hit a \
+         known core bug; {refused} are rejected with `--crossings refuse`.\n",
         files.len()
     );
+    table.push_str(&before);
     std::fs::write(
         concat!(env!("CARGO_MANIFEST_DIR"), "/DATA_RESULTS.md"),
         &table,
