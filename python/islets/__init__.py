@@ -26,16 +26,73 @@ import numpy as np
 from . import _native
 from ._error import IsletsError
 
-__all__ = ["IsletsError", "Mesh", "from_shapely", "triangulate", "DOMAINS", "FILLS"]
+__all__ = [
+    "IsletsError",
+    "Mesh",
+    "Steiner",
+    "from_shapely",
+    "triangulate",
+    "DOMAINS",
+    "FILLS",
+    "CROSSINGS",
+]
 __version__ = "0.1.0"
 
 #: The accepted values of ``domain`` (see the README's "Islet semantics").
 DOMAINS = ("nesting", "convex-hull", "hole-seeds")
-#: The accepted values of ``fill``. The core has one fill rule today, nesting parity
-#: (even-odd); other rules (non-zero, ...) are not implemented and raise IsletsError.
-FILLS = ("even-odd",)
+#: The accepted values of ``fill`` (see the README's "Islet semantics"): ``"even-odd"``
+#: (land inside an odd number of rings, orientation ignored) and ``"winding"`` (land where
+#: the rings' winding numbers sum to more than 0, orientation as given).
+FILLS = ("even-odd", "winding")
+#: The accepted values of ``crossings``: ``"resolve"`` (a point is added where
+#: constraints cross, overlaps are merged) and ``"refuse"`` (the named error instead).
+CROSSINGS = ("resolve", "refuse")
 
 _U32 = 2**32
+
+
+class Steiner:
+    """The points the core added where constraints cross (``crossings="resolve"``).
+
+    Added point ``i`` is vertex ``n + i`` of :attr:`Mesh.triangles` (``n`` input points)
+    and row ``n + i`` of :attr:`Mesh.points` and :attr:`Mesh.z`.
+
+    Attributes:
+        points: ``(k, 2)`` ``float64`` coordinates: the exact intersection, rounded once.
+        z: ``(k,)`` ``float64`` heights, interpolated along the first of the two segments
+            (the one embedded first: rings before breaklines, then input order); NaN when
+            the input has no z.
+        segments: ``(k, 2)`` ``uint32`` global segment ids of the two input segments the
+            point lies on: the position in the flat ring index array (``rings``
+            concatenated, or ``rings`` with ``ring_starts``) of the segment's first vertex,
+            or the number of ring indices plus the position in the flat breakline index
+            array.
+        sources: ``segments`` decoded, one pair per point of ``(kind, polyline, edge)``
+            tuples: ``kind`` is ``"ring"`` or ``"breakline"``, ``polyline`` its number and
+            ``edge`` the edge in it (edge ``j`` joins vertices ``j`` and ``j + 1``, a
+            ring's last edge closes it), e.g. ``(("breakline", 1, 0), ("breakline", 0,
+            0))``.
+    """
+
+    __slots__ = ("points", "z", "segments", "sources")
+
+    def __init__(
+        self,
+        points: Optional[np.ndarray] = None,
+        z: Optional[np.ndarray] = None,
+        segments: Optional[np.ndarray] = None,
+        sources: Optional[List[Tuple[Tuple[str, int, int], Tuple[str, int, int]]]] = None,
+    ) -> None:
+        self.points = np.zeros((0, 2)) if points is None else points
+        self.z = np.zeros(0) if z is None else z
+        self.segments = np.zeros((0, 2), dtype=np.uint32) if segments is None else segments
+        self.sources = [] if sources is None else sources
+
+    def __len__(self) -> int:
+        return int(self.points.shape[0])
+
+    def __repr__(self) -> str:
+        return f"<islets.Steiner: {len(self)} added points>"
 
 
 class Mesh:
@@ -44,20 +101,33 @@ class Mesh:
     Attributes:
         triangles: ``(m, 3)`` ``uint32``, counter-clockwise, by point index (an equal
             later point is replaced by its first occurrence).
-        points: ``(n, 2)`` ``float64``, the input points in input order (the core adds
-            no points). When the input was already a C-contiguous ``float64`` ``(n, 2)``
-            array this is that very array, not a copy.
-        z: ``(n,)`` ``float64`` heights (the third input column), or ``None``.
+        points: ``(n + k, 2)`` ``float64``: the input points in input order, then the
+            ``k`` points the core added where constraints cross (:attr:`steiner`). With
+            no added point and a C-contiguous ``float64`` ``(n, 2)`` input, this is that
+            very array, not a copy.
+        z: ``(n + k,)`` ``float64`` heights (the third input column, then the added
+            points' ``steiner.z``), or ``None``.
+        steiner: the added points (:class:`Steiner`; empty when none was added).
         regions: ``(m,)`` ``uint32``: 0 for land, ``k + 1`` for a kept triangle inside
             islet ring ``k`` (``keep_islets=True``; hole seed ``k`` with
             ``domain="hole-seeds"``).
         depths: ``(m,)`` ``uint32`` nesting depth of each triangle's region: 0 outer land,
-            1 islet, 2 island in an islet, ... (odd depths are islets).
+            1 islet, 2 island in an islet, ... (with ``fill="even-odd"`` odd depths are
+            islets; in general the number of rings around it, less one).
         crs: the coordinate reference system of the input GeoSeries / GeoDataFrame
             (``from_shapely``), else ``None``; used by ``to_geopandas``.
     """
 
-    __slots__ = ("triangles", "points", "z", "regions", "depths", "crs", "_summary")
+    __slots__ = (
+        "triangles",
+        "points",
+        "z",
+        "regions",
+        "depths",
+        "crs",
+        "steiner",
+        "_summary",
+    )
 
     def __init__(
         self,
@@ -68,6 +138,7 @@ class Mesh:
         depths: np.ndarray,
         summary: Dict[str, Any],
         crs: Any = None,
+        steiner: Optional[Steiner] = None,
     ) -> None:
         self.triangles = triangles
         self.points = points
@@ -75,6 +146,7 @@ class Mesh:
         self.regions = regions
         self.depths = depths
         self.crs = crs
+        self.steiner = Steiner() if steiner is None else steiner
         self._summary = summary
 
     @property
@@ -83,7 +155,10 @@ class Mesh:
         of the command line's ``--stats`` where they apply: ``points``, ``vertices``,
         ``duplicates``, ``rings``, ``breaklines``, ``hole_seeds``, ``triangles``,
         ``removed``, ``islet_triangles``, ``islet_triangles_removed``,
-        ``constraint_edges``, ``splits``, ``workspace_bytes``, ``validate_ms``,
+        ``constraint_edges``, ``splits``, ``steiner`` (points added), ``crossings``
+        (crossings split), ``overlaps`` (overlapping pieces merged), ``z_conflicts``
+        (added points where two constraints' heights differ), ``workspace_bytes``,
+        ``validate_ms``,
         ``delaunay_ms``, ``constrain_ms``, ``islets_ms``, ``output_ms``, ``total_ms``
         (the core call, timed as the CLI times it) and ``min_angle_deg`` (computed when
         first asked for)."""
@@ -136,7 +211,7 @@ class Mesh:
     def interpolate(self, x: Any, y: Any) -> Any:
         """z at the points ``(x, y)`` (broadcast together) by linear interpolation in
         the containing triangle; NaN outside every triangle and inside a kept islet
-        triangle. A scalar query gives a float."""
+        triangle (a region other than 0). A scalar query gives a float."""
         z = self._z()
         try:
             xb, yb = np.broadcast_arrays(
@@ -152,7 +227,7 @@ class Mesh:
             self.points,
             np.ascontiguousarray(z, dtype=np.float64),
             np.ascontiguousarray(self.triangles, dtype=np.uint32),
-            np.ascontiguousarray(self.depths, dtype=np.uint32),
+            np.ascontiguousarray(self.regions, dtype=np.uint32),
             np.ascontiguousarray(xb.ravel()),
             np.ascontiguousarray(yb.ravel()),
         )
@@ -321,6 +396,7 @@ def triangulate(
     holes: Any = None,
     keep_islets: bool = False,
     fill: str = "even-odd",
+    crossings: str = "resolve",
     ring_starts: Any = None,
     breakline_starts: Any = None,
 ) -> Mesh:
@@ -329,11 +405,13 @@ def triangulate(
     Args:
         points: ``(n, 2)`` or ``(n, 3)`` array-like (the third column is z). A
             C-contiguous ``float64`` ``(n, 2)`` array is used in place, without a copy.
-        rings: closed rings (outer boundaries, lakes, islands, ...), any orientation, a
-            repeated closing point allowed: a sequence of point index arrays, one per
-            ring, or one flat index array with ``ring_starts`` (ring ``k`` is
+        rings: closed rings (outer boundaries, lakes, islands, ...), a repeated closing
+            point allowed: a sequence of point index arrays, one per ring, or one flat
+            index array with ``ring_starts`` (ring ``k`` is
             ``rings[ring_starts[k]:ring_starts[k + 1]]``; ``ring_starts`` ends with
-            ``len(rings)``). Their roles come from nesting (see ``domain``).
+            ``len(rings)``). Their roles come from the fill rule (see ``fill`` and
+            ``domain``); orientation matters only with ``fill="winding"``. Rings may
+            cross, overlap, touch and pass a point twice (see ``crossings``).
         breaklines: open constraint polylines, in the same forms (``breakline_starts``).
         domain: ``"nesting"`` (default: outside every ring is out, then land and islets
             alternate with depth), ``"convex-hull"`` (the hull is the boundary, every
@@ -342,8 +420,16 @@ def triangulate(
         holes: ``(k, 2)`` hole seed points, only with ``domain="hole-seeds"``.
         keep_islets: keep the triangles inside islets (with their region id) instead of
             removing them.
-        fill: the fill rule; only ``"even-odd"`` (nesting parity, what the core does)
-            exists today, anything else raises IsletsError.
+        fill: the fill rule: ``"even-odd"`` (default: land inside an odd number of
+            rings, orientation ignored; where rings nest this is nesting parity) or
+            ``"winding"`` (land where the rings' winding numbers, orientation as given,
+            sum to more than 0: counter-clockwise exteriors with clockwise holes unite
+            where they overlap, as GIS polygons do; :func:`from_shapely` orients rings by
+            their role).
+        crossings: ``"resolve"`` (default: a point is added where two constraints cross,
+            see :attr:`Mesh.steiner`; overlapping pieces are merged) or ``"refuse"``
+            (crossing or overlapping constraints and rings through one point twice raise
+            IsletsError, and no point is added).
         ring_starts, breakline_starts: see ``rings`` and ``breaklines``.
 
     Returns:
@@ -351,16 +437,21 @@ def triangulate(
 
     Raises:
         IsletsError: for every bad input (NaN or infinite coordinates, a wrong shape or
-            dtype, an index out of range, crossing or overlapping constraints, ...),
-            naming the item at fault. The arrays passed in must not be changed by
+            dtype, an index out of range, crossing or overlapping constraints with
+            ``crossings="refuse"``, ...), naming the item at fault. The arrays passed in must not be changed by
             another thread during the call.
     """
-    if fill not in FILLS:
+    if not isinstance(fill, str) or fill not in FILLS:
         raise _bad(
-            f"fill {fill!r} is not supported: the core has only the even-odd rule "
-            "(nesting parity), fill='even-odd'",
+            f"fill {fill!r} is not one of {', '.join(map(repr, FILLS))}",
             _native.INVALID_OPTION,
             option="fill",
+        )
+    if not isinstance(crossings, str) or crossings not in CROSSINGS:
+        raise _bad(
+            f"crossings {crossings!r} is not one of {', '.join(map(repr, CROSSINGS))}",
+            _native.INVALID_OPTION,
+            option="crossings",
         )
     if not isinstance(domain, str):
         raise _bad(
@@ -387,10 +478,26 @@ def triangulate(
                 option="holes",
             )
         seeds, _ = _points(holes, "holes", allow_z=False)
-    triangles, regions, depths, summary = _native.triangulate(
-        xy, ring_idx, ring_st, line_idx, line_st, seeds, domain, bool(keep_islets)
+    zin = np.zeros(0) if z is None else np.ascontiguousarray(z, dtype=np.float64)
+    triangles, regions, depths, summary, added = _native.triangulate(
+        xy,
+        zin,
+        ring_idx,
+        ring_st,
+        line_idx,
+        line_st,
+        seeds,
+        domain,
+        bool(keep_islets),
+        fill,
+        crossings,
     )
-    return Mesh(triangles, xy, z, regions, depths, summary)
+    steiner = Steiner(*added)
+    if len(steiner):
+        xy = np.concatenate([xy, steiner.points])
+        if z is not None:
+            z = np.concatenate([z, steiner.z])
+    return Mesh(triangles, xy, z, regions, depths, summary, steiner=steiner)
 
 
 from ._shapely import from_shapely  # noqa: E402  (it needs triangulate)

@@ -10,8 +10,25 @@ from ._error import IsletsError as IsletsError
 __version__: str
 DOMAINS: Tuple[str, ...]
 FILLS: Tuple[str, ...]
+CROSSINGS: Tuple[str, ...]
 
 _Indices = Union[npt.ArrayLike, Sequence[npt.ArrayLike]]
+
+_Source = Tuple[str, int, int]
+
+class Steiner:
+    points: npt.NDArray[np.float64]
+    z: npt.NDArray[np.float64]
+    segments: npt.NDArray[np.uint32]
+    sources: List[Tuple[_Source, _Source]]
+    def __init__(
+        self,
+        points: Optional[npt.NDArray[np.float64]] = ...,
+        z: Optional[npt.NDArray[np.float64]] = ...,
+        segments: Optional[npt.NDArray[np.uint32]] = ...,
+        sources: Optional[List[Tuple[_Source, _Source]]] = ...,
+    ) -> None: ...
+    def __len__(self) -> int: ...
 
 class Mesh:
     triangles: npt.NDArray[np.uint32]
@@ -20,6 +37,7 @@ class Mesh:
     regions: npt.NDArray[np.uint32]
     depths: npt.NDArray[np.uint32]
     crs: Any
+    steiner: Steiner
     def __init__(
         self,
         triangles: npt.NDArray[np.uint32],
@@ -29,6 +47,7 @@ class Mesh:
         depths: npt.NDArray[np.uint32],
         summary: Dict[str, Any],
         crs: Any = ...,
+        steiner: Optional[Steiner] = ...,
     ) -> None: ...
     @property
     def summary(self) -> Dict[str, Any]: ...
@@ -47,6 +66,7 @@ def triangulate(
     holes: Optional[npt.ArrayLike] = ...,
     keep_islets: bool = ...,
     fill: str = ...,
+    crossings: str = ...,
     ring_starts: Optional[npt.ArrayLike] = ...,
     breakline_starts: Optional[npt.ArrayLike] = ...,
 ) -> Mesh: ...

@@ -17,6 +17,7 @@ MAX_POINTS: int
 
 def triangulate(
     points: npt.NDArray[np.float64],
+    z: npt.NDArray[np.float64],
     ring_indices: npt.NDArray[np.uint32],
     ring_starts: npt.NDArray[np.uint32],
     breakline_indices: npt.NDArray[np.uint32],
@@ -24,24 +25,33 @@ def triangulate(
     hole_seeds: npt.NDArray[np.float64],
     domain: str,
     keep_islets: bool,
+    fill: str,
+    crossings: str,
 ) -> Tuple[
     npt.NDArray[np.uint32],
     npt.NDArray[np.uint32],
     npt.NDArray[np.uint32],
     Dict[str, Any],
+    Tuple[
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.uint32],
+        List[Tuple[Tuple[str, int, int], Tuple[str, int, int]]],
+    ],
 ]:
     """Triangulates (GIL released): ``(triangles (m, 3), regions (m,), depths (m,),
-    summary)``."""
+    summary, (steiner points (k, 2), steiner z (k,), steiner segments (k, 2),
+    sources))``. ``z`` is empty or one per point."""
 
 def interpolate(
     points: npt.NDArray[np.float64],
     z: npt.NDArray[np.float64],
     triangles: npt.NDArray[np.uint32],
-    depths: npt.NDArray[np.uint32],
+    regions: npt.NDArray[np.uint32],
     x: npt.NDArray[np.float64],
     y: npt.NDArray[np.float64],
 ) -> npt.NDArray[np.float64]:
-    """z at ``(x[i], y[i])``; NaN outside and in kept islet triangles."""
+    """z at ``(x[i], y[i])``; NaN outside and in kept islet triangles (region > 0)."""
 
 def contours(
     points: npt.NDArray[np.float64],

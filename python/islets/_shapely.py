@@ -45,8 +45,11 @@ def _geometries(geometries: Any) -> Tuple[np.ndarray, Any]:
 def from_shapely(geometries: Any, points: Any = None, **options: Any) -> Any:
     """Triangulates shapely geometries.
 
-    Polygons and MultiPolygons give rings (every exterior and every hole; their roles
-    come from nesting, so an island is a Polygon inside another Polygon's hole),
+    Polygons and MultiPolygons give rings (every exterior and every hole; with the
+    default ``fill="even-odd"`` their roles come from nesting, so an island is a Polygon
+    inside another Polygon's hole; every exterior is turned counter-clockwise and every
+    hole clockwise, so that ``fill="winding"`` unites overlapping polygons as GIS
+    software does),
     LineStrings and MultiLineStrings give breaklines, LinearRings give rings, Points
     and MultiPoints give scattered points; GeometryCollections are opened. A GeoSeries
     or GeoDataFrame (its geometry column) works too, and its CRS is kept in
@@ -59,7 +62,7 @@ def from_shapely(geometries: Any, points: Any = None, **options: Any) -> Any:
             GeoDataFrame. None and empty geometries are skipped.
         points: optional extra ``(n, 2)`` or ``(n, 3)`` points, placed first.
         **options: passed on to :func:`islets.triangulate` (``domain``, ``holes``,
-            ``keep_islets``, ``fill``).
+            ``keep_islets``, ``fill``, ``crossings``).
 
     Returns:
         A :class:`islets.Mesh`; ``Mesh.points`` holds the distinct vertices in order of
@@ -105,8 +108,20 @@ def from_shapely(geometries: Any, points: Any = None, **options: Any) -> Any:
     ring_source = np.repeat(source[types == _POLYGON], shapely.get_num_interior_rings(polys) + 1) \
         if polys.size else np.zeros(0, dtype=int)
     lone = types == _LINEARRING
+    exterior = np.zeros(rings.size + int(lone.sum()), dtype=bool)
+    if polys.size:
+        counts = shapely.get_num_interior_rings(polys) + 1
+        exterior[np.cumsum(counts) - counts] = True  # the first ring of each polygon
+    exterior[rings.size :] = True  # a LinearRing of its own bounds what it encloses
     rings = np.concatenate([rings, arr[lone]])
     ring_source = np.concatenate([ring_source, source[lone]])
+    if rings.size:
+        # Every ring oriented by its role, exterior counter-clockwise and holes clockwise
+        # (as the command line's GeoJSON and WKT readers do): fill="winding" counts it.
+        flip = shapely.is_ccw(rings) != exterior
+        if flip.any():
+            rings = rings.copy()
+            rings[flip] = shapely.reverse(rings[flip])
     lines = arr[types == _LINESTRING]
     line_source = source[types == _LINESTRING]
 

@@ -16,7 +16,10 @@ mod status;
 use std::alloc::{alloc_zeroed, Layout};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use islets::{Domain, Error, Input, Options, Output, Polyline, Polylines, Segment, Summary};
+use islets::{
+    Crossings, Domain, Error, Fill, Input, Options, Output, Polyline, Polylines, Segment, Steiner,
+    Summary,
+};
 use islets_cli::run::{Timings, Tin, Watch};
 use islets_cli::tools::{self, Sample};
 use numpy::{
@@ -178,6 +181,8 @@ fn detached<T: Send>(
 trait Zeroable: Copy {}
 impl Zeroable for u32 {}
 impl Zeroable for [u32; 3] {}
+// Two f64 and two u32 (`#[repr(C)]`): all zeros is the point (0, 0) at height 0.
+impl Zeroable for Steiner {}
 
 /// A zeroed `Vec` of `len` elements from the allocator's zeroed pages (as fast as
 /// `vec![0; len]`), or `None` when the memory is not there: a huge input is an
@@ -247,41 +252,115 @@ fn domain_of(name: &str) -> Result<Domain, Failure> {
     }
 }
 
+fn fill_of(name: &str) -> Result<Fill, Failure> {
+    match name {
+        "even-odd" => Ok(Fill::EvenOdd),
+        "winding" => Ok(Fill::Winding),
+        other => Err(Failure::new(
+            status::INVALID_OPTION,
+            format!("fill '{other}' is not one of 'even-odd', 'winding'"),
+        )
+        .with("option", Item::Text("fill"))),
+    }
+}
+
+fn crossings_of(name: &str) -> Result<Crossings, Failure> {
+    match name {
+        "resolve" => Ok(Crossings::Resolve),
+        "refuse" => Ok(Crossings::Refuse),
+        other => Err(Failure::new(
+            status::INVALID_OPTION,
+            format!("crossings '{other}' is not one of 'resolve', 'refuse'"),
+        )
+        .with("option", Item::Text("crossings"))),
+    }
+}
+
 /// What one triangulation gives back, before it becomes numpy arrays.
 struct Result3 {
     triangles: Vec<[u32; 3]>,
     regions: Vec<u32>,
     depths: Vec<u32>,
+    steiner: Vec<Steiner>,
     summary: Summary,
     timings: Timings,
 }
 
+/// Room for added points on the first try: none when crossings are refused, else 64 plus
+/// one per 16 polyline entries (a few bytes per point of input; a run that needs more
+/// is repeated with the room it asks for, see [`run`]).
+fn first_steiner_capacity(input: &Input<'_>, options: &Options) -> usize {
+    match options.crossings {
+        Crossings::Refuse => 0,
+        Crossings::Resolve => 64 + input.segment_entries() / 16,
+    }
+}
+
+/// The added points a run that ran out of room for them needs at least, or `None` for
+/// any other error.
+fn steiner_needed(_e: &Error) -> Option<usize> {
+    None
+}
+
 /// The same work as `islets::triangulate_with_regions` (what the CLI runs), timed by the
 /// CLI's own phase watch, with fallible allocation of the workspace and the outputs.
+/// Room for added points starts at [`first_steiner_capacity`]; a run that runs out is
+/// repeated with at least twice the room (more when the error says so).
 fn run(input: &Input<'_>, options: &Options) -> Result<Result3, Failure> {
+    let mut capacity = first_steiner_capacity(input, options);
+    loop {
+        let opts = Options {
+            steiner_capacity: capacity,
+            ..*options
+        };
+        match run_once(input, &opts) {
+            Err(RunError::Core(e)) => match steiner_needed(&e) {
+                Some(needed) => capacity = needed.max(capacity.saturating_mul(2)).max(1),
+                None => return Err(Failure::from_error(&e)),
+            },
+            Err(RunError::Other(f)) => return Err(f),
+            Ok(r) => return Ok(r),
+        }
+    }
+}
+
+/// Why one run failed: the core's error (which may ask for more room), or anything else.
+enum RunError {
+    Core(Error),
+    Other(Failure),
+}
+
+impl From<Failure> for RunError {
+    fn from(f: Failure) -> Self {
+        RunError::Other(f)
+    }
+}
+
+/// One run with `options.steiner_capacity` room for added points.
+fn run_once(input: &Input<'_>, options: &Options) -> Result<Result3, RunError> {
     let mut watch = Watch::new(false);
     let n = input.points.len();
     if n > islets::MAX_POINTS {
-        return Err(Failure::from_error(&Error::TooManyPoints {
+        return Err(RunError::Core(Error::TooManyPoints {
             count: n,
             max: islets::MAX_POINTS,
         }));
     }
-    let words =
-        islets::workspace_words(n, input.segment_entries()).map_err(|e| Failure::from_error(&e))?;
-    let cap = islets::max_triangles(n);
+    let words = islets::workspace_words_for(input, options).map_err(RunError::Core)?;
+    let cap = islets::max_triangles(n.saturating_add(options.steiner_capacity));
     let mut workspace = zeroed::<u32>(words)?;
     let mut triangles = zeroed::<[u32; 3]>(cap)?;
     let mut regions = zeroed::<u32>(cap)?;
     let mut depths = zeroed::<u32>(cap)?;
+    let mut steiner = zeroed::<Steiner>(options.steiner_capacity)?;
     let out = Output {
         triangles: &mut triangles,
         regions: Some(&mut regions),
         depths: Some(&mut depths),
-        steiner: None,
+        steiner: (options.steiner_capacity > 0).then_some(&mut steiner[..]),
     };
     let summary = islets::triangulate_into(input, options, &mut workspace, out, &mut watch)
-        .map_err(|e| Failure::from_error(&e))?;
+        .map_err(RunError::Core)?;
     drop(workspace);
     let m = summary.triangles;
     for v in [&mut regions, &mut depths] {
@@ -290,11 +369,14 @@ fn run(input: &Input<'_>, options: &Options) -> Result<Result3, Failure> {
     }
     triangles.truncate(m);
     triangles.shrink_to_fit();
+    steiner.truncate(summary.steiner);
+    steiner.shrink_to_fit();
     watch.finish();
     Ok(Result3 {
         triangles,
         regions,
         depths,
+        steiner,
         summary,
         timings: watch.timings(),
     })
@@ -306,16 +388,61 @@ fn triangles_array(py: Python<'_>, t: Vec<[u32; 3]>) -> PyResult<Bound<'_, PyArr
     PyArray1::from_vec(py, t.into_flattened()).reshape([m, 3])
 }
 
+/// The added points as numpy arrays and Python tuples: `(points (k, 2) float64, z (k,)
+/// float64, segments (k, 2) uint32, sources)`, `sources[i]` the pair of
+/// `(kind, polyline, edge)` tuples (`kind` "ring" or "breakline") that `segments[i]`
+/// decode to.
+type SteinerArrays<'py> = (
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray2<u32>>,
+    Bound<'py, PyList>,
+);
+
+fn steiner_arrays<'py>(
+    py: Python<'py>,
+    steiner: &[Steiner],
+    input: &Input<'_>,
+) -> PyResult<SteinerArrays<'py>> {
+    let k = steiner.len();
+    let points: Vec<f64> = steiner.iter().flat_map(|s| s.point).collect();
+    let z: Vec<f64> = steiner.iter().map(|s| s.z).collect();
+    let segments: Vec<u32> = steiner.iter().flat_map(|s| s.segments).collect();
+    let sources = PyList::empty(py);
+    for s in steiner {
+        let decode = |id: u32| match input.segment(id) {
+            Some(Segment {
+                polyline: Polyline::Ring(r),
+                edge,
+            }) => ("ring", r, edge),
+            Some(Segment {
+                polyline: Polyline::Breakline(b),
+                edge,
+            }) => ("breakline", b, edge),
+            None => ("unknown", id, 0),
+        };
+        sources.append((decode(s.segments[0]), decode(s.segments[1])))?;
+    }
+    Ok((
+        PyArray1::from_vec(py, points).reshape([k, 2])?,
+        PyArray1::from_vec(py, z),
+        PyArray1::from_vec(py, segments).reshape([k, 2])?,
+        sources,
+    ))
+}
+
 /// Triangulates; the arguments are exactly typed by `islets.triangulate`.
 ///
 /// Returns `(triangles (m, 3) uint32, regions (m,) uint32, depths (m,) uint32,
-/// summary dict)`. Raises `islets.IsletsError`.
+/// summary dict, steiner)`, `steiner` as [`steiner_arrays`] gives it. Raises
+/// `islets.IsletsError`.
 #[pyfunction]
-#[pyo3(signature = (points, ring_indices, ring_starts, breakline_indices, breakline_starts, hole_seeds, domain, keep_islets))]
+#[pyo3(signature = (points, z, ring_indices, ring_starts, breakline_indices, breakline_starts, hole_seeds, domain, keep_islets, fill, crossings))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn triangulate<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
+    z: PyReadonlyArray1<'py, f64>,
     ring_indices: PyReadonlyArray1<'py, u32>,
     ring_starts: PyReadonlyArray1<'py, u32>,
     breakline_indices: PyReadonlyArray1<'py, u32>,
@@ -323,15 +450,26 @@ fn triangulate<'py>(
     hole_seeds: PyReadonlyArray2<'py, f64>,
     domain: &str,
     keep_islets: bool,
+    fill: &str,
+    crossings: &str,
 ) -> PyResult<(
     Bound<'py, PyArray2<u32>>,
     Bound<'py, PyArray1<u32>>,
     Bound<'py, PyArray1<u32>>,
     Bound<'py, PyDict>,
+    SteinerArrays<'py>,
 )> {
     let borrowed = || -> Result<(Input<'_>, Options), Failure> {
+        let points = xy(&points, "points")?;
+        let z = contiguous(&z, "z")?;
+        if !z.is_empty() && z.len() != points.len() {
+            return Err(Failure::new(
+                status::BAD_ARGUMENT,
+                format!("z has {} values for {} points", z.len(), points.len()),
+            ));
+        }
         let input = Input {
-            points: xy(&points, "points")?,
+            points,
             rings: Polylines::new(
                 contiguous(&ring_indices, "ring indices")?,
                 contiguous(&ring_starts, "ring starts")?,
@@ -341,11 +479,13 @@ fn triangulate<'py>(
                 contiguous(&breakline_starts, "breakline starts")?,
             ),
             hole_seeds: xy(&hole_seeds, "holes")?,
-            z: &[],
+            z,
         };
         let options = Options {
             domain: domain_of(domain)?,
             keep_islets,
+            fill: fill_of(fill)?,
+            crossings: crossings_of(crossings)?,
             ..Options::DEFAULT
         };
         Ok((input, options))
@@ -353,11 +493,13 @@ fn triangulate<'py>(
     let (input, options) = borrowed().map_err(|f| f.into_py(py))?;
     let r = detached(py, || run(&input, &options))?;
     let summary = summary_dict(py, &r.summary, &r.timings, &input, &options)?;
+    let steiner = steiner_arrays(py, &r.steiner, &input)?;
     Ok((
         triangles_array(py, r.triangles)?,
         PyArray1::from_vec(py, r.regions),
         PyArray1::from_vec(py, r.depths),
         summary,
+        steiner,
     ))
 }
 
@@ -390,6 +532,10 @@ fn summary_dict<'py>(
     d.set_item("islet_triangles_removed", removed)?;
     d.set_item("constraint_edges", s.constraint_edges)?;
     d.set_item("splits", s.splits)?;
+    d.set_item("steiner", s.steiner)?;
+    d.set_item("crossings", s.crossings)?;
+    d.set_item("overlaps", s.overlaps)?;
+    d.set_item("z_conflicts", s.z_conflicts)?;
     d.set_item("workspace_bytes", s.workspace_bytes)?;
     d.set_item("validate_ms", round(t.validate_ms))?;
     d.set_item("delaunay_ms", round(t.delaunay_ms))?;
@@ -445,7 +591,7 @@ fn z_of<'a>(z: &'a PyReadonlyArray1<'_, f64>, n: usize) -> Result<&'a [f64], Fai
 }
 
 /// Linear interpolation of `z` at `(x[i], y[i])`: NaN outside every triangle and inside
-/// a kept islet triangle (odd depth).
+/// a kept islet triangle (a region other than 0).
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
 fn interpolate<'py>(
@@ -453,14 +599,14 @@ fn interpolate<'py>(
     points: PyReadonlyArray2<'py, f64>,
     z: PyReadonlyArray1<'py, f64>,
     triangles: PyReadonlyArray2<'py, u32>,
-    depths: PyReadonlyArray1<'py, u32>,
+    regions: PyReadonlyArray1<'py, u32>,
     x: PyReadonlyArray1<'py, f64>,
     y: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let args = || -> Result<_, Failure> {
         let (pts, tris) = mesh_arrays(&points, &triangles)?;
         let z = z_of(&z, pts.len())?;
-        let depths = contiguous(&depths, "depths")?;
+        let regions = contiguous(&regions, "regions")?;
         let (x, y) = (contiguous(&x, "x")?, contiguous(&y, "y")?);
         if x.len() != y.len() {
             return Err(Failure::new(
@@ -468,14 +614,14 @@ fn interpolate<'py>(
                 format!("x has {} values and y {}", x.len(), y.len()),
             ));
         }
-        Ok((pts, tris, z, depths, x, y))
+        Ok((pts, tris, z, regions, x, y))
     };
-    let (pts, tris, z, depths, x, y) = args().map_err(|f| f.into_py(py))?;
+    let (pts, tris, z, regions, x, y) = args().map_err(|f| f.into_py(py))?;
     let values = detached(py, || {
         let tin = Tin {
             triangles: tris.to_vec(),
-            depths: if depths.len() == tris.len() {
-                depths.to_vec()
+            regions: if regions.len() == tris.len() {
+                regions.to_vec()
             } else {
                 Vec::new()
             },

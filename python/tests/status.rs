@@ -9,7 +9,7 @@ mod status;
 use std::ffi::CStr;
 use std::mem::MaybeUninit;
 
-use islets::{Domain, Error, Input, Options, Output, PolylineSet, Quiet};
+use islets::{Crossings, Domain, Error, Input, Options, Output, PolylineSet, Quiet};
 use islets_ffi::{
     islets_error_detail, islets_input, islets_mesh, islets_mesh_free, islets_options,
     islets_status, islets_status_str, islets_summary,
@@ -49,6 +49,8 @@ impl Case {
                 Domain::Nesting
             },
             keep_islets: false,
+            // The C ABI refuses crossings: the same errors from the core.
+            crossings: Crossings::Refuse,
             ..Options::DEFAULT
         }
     }

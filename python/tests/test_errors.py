@@ -110,13 +110,25 @@ def test_bad_starts():
 
 def test_crossing_rings_name_both_edges():
     pts = [[0, 0], [10, 0], [10, 10], [0, 10], [5, 5], [15, 5], [15, 15], [5, 15]]
-    e = raises("ISLETS_CONSTRAINTS_CROSS", r"ring \d edge \d crosses ring \d edge \d", pts, rings=[[0, 1, 2, 3], [4, 5, 6, 7]])
+    e = raises(
+        "ISLETS_CONSTRAINTS_CROSS",
+        r"ring \d edge \d crosses ring \d edge \d",
+        pts,
+        rings=[[0, 1, 2, 3], [4, 5, 6, 7]],
+        crossings="refuse",
+    )
     assert {e.detail["first"]["ring"], e.detail["second"]["ring"]} == {0, 1}
     assert set(e.detail["first"]) == {"ring", "edge"}
 
 
 def test_overlapping_and_short_rings_and_breaklines():
-    raises("ISLETS_CONSTRAINTS_OVERLAP", "ring 1 edge 0 overlaps ring 0 edge 0", SQ, rings=[[0, 1, 2, 3], [0, 1, 2, 3]])
+    raises(
+        "ISLETS_CONSTRAINTS_OVERLAP",
+        "ring 1 edge 0 overlaps ring 0 edge 0",
+        SQ,
+        rings=[[0, 1, 2, 3], [0, 1, 2, 3]],
+        crossings="refuse",
+    )
     raises("ISLETS_RING_TOO_SHORT", "ring 0 has 2 distinct vertices", SQ, rings=[[0, 1, 0]])
     raises("ISLETS_BREAKLINE_TOO_SHORT", "breakline 0 has fewer than 2", SQ, breaklines=[[2, 2]])
 
@@ -150,8 +162,11 @@ def test_bad_hole_seed():
 def test_bad_options():
     raises("ISLETS_INVALID_OPTION", "domain 'inside' is not one of", SQ, domain="inside")
     raises("ISLETS_INVALID_OPTION", "domain 3 is not one of", SQ, domain=3)
-    e = raises("ISLETS_INVALID_OPTION", "fill 'non-zero' is not supported", SQ, fill="non-zero")
+    e = raises("ISLETS_INVALID_OPTION", "fill 'non-zero' is not one of 'even-odd', 'winding'", SQ, fill="non-zero")
     assert e.detail == {"option": "fill"}
+    raises("ISLETS_INVALID_OPTION", "fill 1 is not one of", SQ, fill=1)
+    e = raises("ISLETS_INVALID_OPTION", "crossings 'ignore' is not one of 'resolve', 'refuse'", SQ, crossings="ignore")
+    assert e.detail == {"option": "crossings"}
     raises("ISLETS_INVALID_OPTION", "holes are only used with domain='hole-seeds'", SQ, holes=[[1, 1]])
     raises("ISLETS_INVALID_OPTION", "keep_islets must be True or False", SQ, keep_islets="yes")
 

@@ -90,9 +90,9 @@ def test_lines_and_points():
 
 def test_equal_coordinates_are_one_vertex():
     a = Polygon([(0, 0), (4, 0), (4, 4), (0, 4)])
-    b = Polygon([(4, 0), (8, 0), (8, 4), (4, 4)])  # shares an edge with a: refused
+    b = Polygon([(4, 0), (8, 0), (8, 4), (4, 4)])  # shares an edge with a
     with pytest.raises(IsletsError) as info:
-        islets.from_shapely([a, b])
+        islets.from_shapely([a, b], crossings="refuse")
     assert info.value.status == "ISLETS_CONSTRAINTS_OVERLAP"
     assert "geometry 1" in str(info.value) and "geometry 0" in str(info.value)
     c = Polygon([(4, 4), (8, 4), (8, 8), (4, 8)])  # touches a at one corner: fine
@@ -114,7 +114,7 @@ def test_crossing_polygons_name_the_geometries():
     a = Polygon([(0, 0), (10, 0), (10, 10), (0, 10)])
     b = Polygon([(5, 5), (15, 5), (15, 15), (5, 15)])
     with pytest.raises(IsletsError, match=r"crosses .*geometry 0.*|crosses .*geometry 1") as info:
-        islets.from_shapely([Point(50, 50), a, b])
+        islets.from_shapely([Point(50, 50), a, b], crossings="refuse")
     e = info.value
     assert e.status == "ISLETS_CONSTRAINTS_CROSS"
     assert sorted(e.detail["geometries"].values()) == [1, 2]

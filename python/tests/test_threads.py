@@ -34,7 +34,9 @@ def test_another_thread_runs_python_during_the_call(rng):
         while counter[0] == 0:
             time.sleep(1e-3)
         before = counter[0]
-        tri, _, _, summary = _native.triangulate(pts, empty, empty, empty, empty, seeds, "nesting", False)
+        tri, _, _, summary, _ = _native.triangulate(
+            pts, np.zeros(0), empty, empty, empty, empty, seeds, "nesting", False, "even-odd", "resolve"
+        )
         during = counter[0] - before
     finally:
         stop.set()
