@@ -114,6 +114,12 @@ impl Failure {
                 f.with("needed", z(needed)).with("got", z(got))
             }
             Error::CapacityExceeded { what } => f.with("what", Text(what)),
+            Error::SteinerCapacity {
+                capacity,
+                needed_at_least,
+            } => f
+                .with("capacity", z(capacity))
+                .with("needed_at_least", z(needed_at_least)),
             _ => f,
         }
     }
@@ -286,27 +292,23 @@ struct Result3 {
     timings: Timings,
 }
 
-/// Room for added points on the first try: none when crossings are refused, else 64 plus
-/// one per 16 polyline entries (a few bytes per point of input; a run that needs more
-/// is repeated with the room it asks for, see [`run`]).
+/// Room for added points on the first try, as `islets::triangulate` sizes it: none when
+/// crossings are refused, else 256 plus one per 16 polyline entries.
 fn first_steiner_capacity(input: &Input<'_>, options: &Options) -> usize {
     match options.crossings {
         Crossings::Refuse => 0,
-        Crossings::Resolve => 64 + input.segment_entries() / 16,
+        Crossings::Resolve => 256 + input.segment_entries() / 16,
     }
-}
-
-/// The added points a run that ran out of room for them needs at least, or `None` for
-/// any other error.
-fn steiner_needed(_e: &Error) -> Option<usize> {
-    None
 }
 
 /// The same work as `islets::triangulate_with_regions` (what the CLI runs), timed by the
 /// CLI's own phase watch, with fallible allocation of the workspace and the outputs.
-/// Room for added points starts at [`first_steiner_capacity`]; a run that runs out is
-/// repeated with at least twice the room (more when the error says so).
+/// Room for added points starts at [`first_steiner_capacity`]; a run that runs out
+/// (`Error::SteinerCapacity`) is repeated with four times the room (at least what the
+/// error asks for), as `islets::triangulate` does, until the points would not fit in
+/// `MAX_POINTS`.
 fn run(input: &Input<'_>, options: &Options) -> Result<Result3, Failure> {
+    let n = input.points.len();
     let mut capacity = first_steiner_capacity(input, options);
     loop {
         let opts = Options {
@@ -314,10 +316,23 @@ fn run(input: &Input<'_>, options: &Options) -> Result<Result3, Failure> {
             ..*options
         };
         match run_once(input, &opts) {
-            Err(RunError::Core(e)) => match steiner_needed(&e) {
-                Some(needed) => capacity = needed.max(capacity.saturating_mul(2)).max(1),
-                None => return Err(Failure::from_error(&e)),
-            },
+            Err(RunError::Core(Error::SteinerCapacity {
+                capacity: had,
+                needed_at_least,
+            })) => {
+                let grown = had
+                    .saturating_mul(4)
+                    .max(needed_at_least)
+                    .min(islets::MAX_POINTS.saturating_sub(n));
+                if grown <= had {
+                    return Err(Failure::from_error(&Error::SteinerCapacity {
+                        capacity: had,
+                        needed_at_least: needed_at_least.max(had + 1),
+                    }));
+                }
+                capacity = grown;
+            }
+            Err(RunError::Core(e)) => return Err(Failure::from_error(&e)),
             Err(RunError::Other(f)) => return Err(f),
             Ok(r) => return Ok(r),
         }

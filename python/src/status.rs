@@ -41,6 +41,7 @@ pub fn name(e: &Error) -> &'static str {
         Error::WorkspaceTooSmall { .. } => "ISLETS_WORKSPACE_TOO_SMALL",
         Error::OutputTooSmall { .. } => "ISLETS_OUTPUT_TOO_SMALL",
         Error::CapacityExceeded { .. } => "ISLETS_CAPACITY_EXCEEDED",
+        Error::SteinerCapacity { .. } => "ISLETS_STEINER_CAPACITY",
         _ => UNKNOWN_ERROR,
     }
 }
