@@ -31,6 +31,7 @@ use common::{data_dir, files_with, islets, temp_dir};
 use islets::Options;
 use islets_cli::formats::{self, poly};
 use islets_cli::run::{CrossingRule, FillRule};
+use islets_cli::terrain::key;
 use islets_cli::Terrain;
 use serde_json::Value;
 
@@ -172,7 +173,9 @@ impl Outcome {
 }
 
 /// The checker on a mesh read back from the `.ele` and `.node` the binary wrote: `nodes`
-/// holds the input's points and then the added ones.
+/// holds the input's points and then the added ones, which must be, bit for bit, the
+/// points the library adds for the same input (whose list, with the segments each lies
+/// on, the checker takes).
 fn check_mesh(
     t: &Terrain,
     options: &Options,
@@ -181,14 +184,29 @@ fn check_mesh(
 ) -> Result<(), String> {
     let (rings, breaklines) = t.polyline_sets();
     let input = t.input(&rings, &breaklines);
-    if nodes.points[..t.points.len()] != t.points[..] {
+    if nodes.points.len() < t.points.len() || nodes.points[..t.points.len()] != t.points[..] {
         return Err("the .node does not start with the input points".into());
     }
+    let tin = islets_cli::run::triangulate(t, options, &mut islets_cli::run::Watch::new(false))
+        .map_err(|e| format!("the library fails where the binary did not: {e}"))?;
     let added = &nodes.points[t.points.len()..];
-    if !added.is_empty() {
+    let same = added.len() == tin.steiner.len()
+        && added
+            .iter()
+            .zip(&tin.steiner)
+            .all(|(p, s)| key(*p) == key(s.point));
+    if !same {
         return Err(format!(
-            "{} added points: the checker takes no added points yet",
-            added.len()
+            "the .node's {} added points are not the library's {}",
+            added.len(),
+            tin.steiner.len()
+        ));
+    }
+    if !tin.steiner.is_empty() {
+        // `check::check` takes no added points (topo-check's `check_mesh` does).
+        return Err(format!(
+            "{} added points: the checker on main takes none yet",
+            tin.steiner.len()
         ));
     }
     islets::check::check(&input, options, tris).map_err(|v| format!("checker: {v:?}"))
@@ -307,7 +325,7 @@ fn needed(error: &str, stats: &Value) -> String {
     let mut what: Vec<String> = Vec::new();
     if count("crossings") > 0 {
         what.push(format!(
-            "{} crossings split at {} added points",
+            "{} crossings split, {} points added",
             count("crossings"),
             count("steiner")
         ));
@@ -367,7 +385,7 @@ fn every_data_file() {
          |---|---|---|---|---|---|---|---|\n",
     );
     let mut failures: Vec<String> = Vec::new();
-    let (mut ok, mut rejected, mut known_hit, mut refused) = (0, 0, 0, 0);
+    let (mut ok, mut checked, mut rejected, mut known_hit, mut refused) = (0, 0, 0, 0, 0);
     for file in &files {
         let rel = file
             .strip_prefix(&dir)
@@ -382,6 +400,7 @@ fn every_data_file() {
         let main = run_one(&dir, file, &rel, false, CrossingRule::Resolve, &tmp, exp);
         if main.cell.starts_with("ok") {
             ok += 1;
+            checked += usize::from(main.fail.is_none());
         } else if main.error.is_some() {
             rejected += 1;
         }
@@ -476,8 +495,9 @@ fn every_data_file() {
     }
     let _ = write!(
         table,
-        "\n{} files: {ok} triangulated, {rejected} rejected with an error line, {known_hit} hit a \
-         known core bug; {refused} are rejected with `--crossings refuse`.\n",
+        "\n{} files: {ok} triangulated ({checked} passed the checker), {rejected} rejected with an \
+         error line, {known_hit} hit a known core bug; {refused} are rejected with `--crossings \
+         refuse`.\n",
         files.len()
     );
     table.push_str(&before);
