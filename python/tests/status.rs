@@ -81,10 +81,14 @@ impl Case {
             n_breakline_starts: lines.starts.len(),
             hole_seeds_xy: self.seeds.as_ptr().cast(),
             n_hole_seeds: self.seeds.len(),
+            z: std::ptr::null(),
         };
         let c_opts = islets_options {
             domain: u32::from(self.hole_seeds) * islets_ffi::ISLETS_DOMAIN_HOLE_SEEDS,
             keep_islets: 0,
+            fill: islets_ffi::ISLETS_FILL_EVEN_ODD,
+            crossings: islets_ffi::ISLETS_CROSSINGS_REFUSE,
+            steiner_capacity: 0,
         };
         let mut mesh: *mut islets_mesh = std::ptr::null_mut();
         let mut detail = MaybeUninit::<islets_error_detail>::uninit();
@@ -97,6 +101,68 @@ impl Case {
         unsafe { islets_mesh_free(mesh) };
         (core, s)
     }
+}
+
+/// The core's error and the C ABI's status for two crossing breaklines on the firmware
+/// path with a Steiner capacity of 0.
+fn steiner_capacity_both() -> (Error, islets_status) {
+    let pts = [[0.0, 0.0], [2.0, 2.0], [0.0, 2.0], [2.0, 0.0]];
+    let lines = [0u32, 1, 2, 3];
+    let starts = [0u32, 2, 4];
+    let input = Input {
+        breaklines: islets::Polylines::new(&lines, &starts),
+        ..Input::points(&pts)
+    };
+    let opts = Options::default();
+    let words = islets::workspace_words_for(&input, &opts).unwrap();
+    let mut ws = vec![0u32; words];
+    let mut tris = vec![[0u32; 3]; 8];
+    let core = islets::triangulate_into(
+        &input,
+        &opts,
+        &mut ws,
+        Output::triangles(&mut tris),
+        &mut Quiet,
+    )
+    .unwrap_err();
+    let c_in = islets_input {
+        points_xy: pts.as_ptr().cast(),
+        n_points: pts.len(),
+        ring_indices: std::ptr::null(),
+        n_ring_indices: 0,
+        ring_starts: std::ptr::null(),
+        n_ring_starts: 0,
+        breakline_indices: lines.as_ptr(),
+        n_breakline_indices: lines.len(),
+        breakline_starts: starts.as_ptr(),
+        n_breakline_starts: starts.len(),
+        hole_seeds_xy: std::ptr::null(),
+        n_hole_seeds: 0,
+        z: std::ptr::null(),
+    };
+    let mut summary = MaybeUninit::<islets_summary>::uninit();
+    let mut detail = MaybeUninit::<islets_error_detail>::uninit();
+    // SAFETY: the input borrows `pts`, `lines` and `starts`; `ws` and `tris` are valid for
+    // writes of their lengths and do not overlap; the out-pointers are valid for one write.
+    let s = unsafe {
+        islets_ffi::islets_triangulate_into(
+            &c_in,
+            std::ptr::null(),
+            ws.as_mut_ptr().cast(),
+            ws.len() * 4,
+            tris.as_mut_ptr(),
+            tris.len(),
+            std::ptr::null_mut(),
+            0,
+            std::ptr::null_mut(),
+            0,
+            std::ptr::null_mut(),
+            0,
+            summary.as_mut_ptr(),
+            detail.as_mut_ptr(),
+        )
+    };
+    (core, s)
 }
 
 fn name(s: islets_status) -> String {
@@ -230,6 +296,7 @@ fn every_core_error_has_the_c_abi_status_name() {
         n_breakline_starts: 0,
         hole_seeds_xy: std::ptr::null(),
         n_hole_seeds: 0,
+        z: std::ptr::null(),
     };
     let into = |ws_words: usize, cap: usize| {
         let mut ws = vec![0u32; ws_words];
@@ -257,6 +324,8 @@ fn every_core_error_has_the_c_abi_status_name() {
                 0,
                 std::ptr::null_mut(),
                 0,
+                std::ptr::null_mut(),
+                0,
                 summary.as_mut_ptr(),
                 detail.as_mut_ptr(),
             )
@@ -268,6 +337,11 @@ fn every_core_error_has_the_c_abi_status_name() {
     check(e, s);
     let (e, s) = into(words, 1);
     assert!(matches!(e, Error::OutputTooSmall { .. }), "{e:?}");
+    check(e, s);
+
+    // Two crossing breaklines with no room for the added point.
+    let (e, s) = steiner_capacity_both();
+    assert!(matches!(e, Error::SteinerCapacity { .. }), "{e:?}");
     check(e, s);
 
     let mut bytes = 0usize;
