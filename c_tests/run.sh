@@ -114,6 +114,7 @@ g++ -std=c++17 -O2 -Wall -Wextra -Werror -I"$root/include" "$root/c_tests/cgal_c
     "$lib/libislets.a" -lgmp -lmpfr $native -o "$build/cgal_check" &&
     "$build/cgal_check" $data
 record cgal_check $?
+step "CGAL cross-check, crossing constraints (#10)"; python3 "$root/c_tests/cgal_crossings.py"; record cgal_crossings $?
 
 step "install: cargo cinstall, then pkg-config (shared, --static) and CMake downstream builds"
 bash "$root/c_tests/install.sh"; record install $?
