@@ -14,11 +14,25 @@
 //!                             1 islet, 2 island in an islet, ...), u32::MAX if unknown
 //! f64     sx, sy              n_seeds times: one point strictly inside each hole
 //! ```
+//! An input with breaklines (open polylines: constraints that bound nothing) is an
+//! `ISLB0002` file: the same with two more header fields after `n_seeds` and two more
+//! arrays at the end:
+//! ```text
+//! magic   8 bytes  "ISLB0002"
+//! u64     n_points, n_rings, n_ring_indices, n_seeds   (as above)
+//! u64     n_breaklines
+//! u64     n_breakline_indices (sum of breakline lengths)
+//! ...                         points, rings, depths and seeds as above, then
+//! u32     breakline_starts    n_breaklines + 1 entries
+//! u32     breakline_indices   0-based point indices
+//! ```
+//! Inputs without breaklines are still written as `ISLB0001`, byte for byte as before.
 //! The readers are `read` here, `peer_triangle.py` and `cgal_cdt.cpp`.
 
 use std::io::{self, Read, Write};
 
 pub const MAGIC: &[u8; 8] = b"ISLB0001";
+pub const MAGIC_BREAKLINES: &[u8; 8] = b"ISLB0002";
 pub const UNKNOWN_DEPTH: u32 = u32::MAX;
 
 #[derive(Clone, Debug, Default)]
@@ -28,6 +42,9 @@ pub struct BenchInput {
     pub ring_indices: Vec<u32>,
     pub ring_depth: Vec<u32>,
     pub seeds: Vec<[f64; 2]>,
+    /// Breakline starts (empty, or one more than the number of breaklines).
+    pub breakline_starts: Vec<u32>,
+    pub breakline_indices: Vec<u32>,
 }
 
 impl BenchInput {
@@ -54,6 +71,23 @@ impl BenchInput {
         *self.ring_starts.last_mut().unwrap() = self.ring_indices.len() as u32;
     }
 
+    pub fn n_breaklines(&self) -> usize {
+        self.breakline_starts.len().saturating_sub(1)
+    }
+
+    /// Adds a breakline through new points `pts`.
+    pub fn push_breakline(&mut self, pts: &[[f64; 2]]) {
+        if self.breakline_starts.is_empty() {
+            self.breakline_starts.push(0);
+        }
+        for p in pts {
+            self.breakline_indices.push(self.points.len() as u32);
+            self.points.push(*p);
+        }
+        self.breakline_starts
+            .push(self.breakline_indices.len() as u32);
+    }
+
     /// Constraint segments (a, b), one per ring edge, closing each ring.
     pub fn segments(&self) -> Vec<[usize; 2]> {
         let mut segs = Vec::with_capacity(self.ring_indices.len());
@@ -67,13 +101,18 @@ impl BenchInput {
     }
 
     pub fn write(&self, w: &mut impl Write) -> io::Result<()> {
-        w.write_all(MAGIC)?;
-        for n in [
+        let breaklines = self.n_breaklines() > 0;
+        w.write_all(if breaklines { MAGIC_BREAKLINES } else { MAGIC })?;
+        let mut header = vec![
             self.points.len(),
             self.n_rings(),
             self.ring_indices.len(),
             self.seeds.len(),
-        ] {
+        ];
+        if breaklines {
+            header.extend([self.n_breaklines(), self.breakline_indices.len()]);
+        }
+        for n in header {
             w.write_all(&(n as u64).to_le_bytes())?;
         }
         let mut buf = Vec::with_capacity(self.points.len() * 16 + self.ring_indices.len() * 4 + 64);
@@ -97,6 +136,11 @@ impl BenchInput {
             buf.extend_from_slice(&p[0].to_le_bytes());
             buf.extend_from_slice(&p[1].to_le_bytes());
         }
+        if breaklines {
+            for v in self.breakline_starts.iter().chain(&self.breakline_indices) {
+                buf.extend_from_slice(&v.to_le_bytes());
+            }
+        }
         w.write_all(&buf)
     }
 
@@ -104,16 +148,23 @@ impl BenchInput {
         let mut bytes = Vec::new();
         r.read_to_end(&mut bytes)?;
         let bad = |m: &str| io::Error::new(io::ErrorKind::InvalidData, m.to_string());
-        if bytes.len() < 40 || &bytes[..8] != MAGIC {
-            return Err(bad("not an ISLB0001 file"));
+        let breaklines = bytes.len() >= 56 && &bytes[..8] == MAGIC_BREAKLINES;
+        if !breaklines && (bytes.len() < 40 || &bytes[..8] != MAGIC) {
+            return Err(bad("not an ISLB0001 or ISLB0002 file"));
         }
         let u64_at = |o: usize| u64::from_le_bytes(bytes[o..o + 8].try_into().unwrap()) as usize;
         let (np, nr, ni, ns) = (u64_at(8), u64_at(16), u64_at(24), u64_at(32));
-        let need = 40 + 16 * np + 4 * (nr + 1 + ni + nr) + 16 * ns;
+        let (nb, nbi) = if breaklines {
+            (u64_at(40), u64_at(48))
+        } else {
+            (0, 0)
+        };
+        let mut o = if breaklines { 56 } else { 40 };
+        let tail = if breaklines { 4 * (nb + 1 + nbi) } else { 0 };
+        let need = o + 16 * np + 4 * (nr + 1 + ni + nr) + 16 * ns + tail;
         if bytes.len() != need {
-            return Err(bad("ISLB0001 file has the wrong length"));
+            return Err(bad("ISLB file has the wrong length"));
         }
-        let mut o = 40;
         let f64s = |count: usize, o: &mut usize| -> Vec<[f64; 2]> {
             let v = (0..count)
                 .map(|i| {
@@ -142,12 +193,19 @@ impl BenchInput {
         if nr == 0 {
             ring_starts.clear();
         }
+        let (breakline_starts, breakline_indices) = if breaklines {
+            (u32s(nb + 1, &mut o), u32s(nbi, &mut o))
+        } else {
+            (Vec::new(), Vec::new())
+        };
         Ok(BenchInput {
             points,
             ring_starts,
             ring_indices,
             ring_depth,
             seeds,
+            breakline_starts,
+            breakline_indices,
         })
     }
 }

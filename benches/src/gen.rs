@@ -125,6 +125,34 @@ pub fn random(n: usize, islets: usize, seed: u64) -> BenchInput {
     inp
 }
 
+/// `n` scattered points in the square of [`random`] (same boundary ring, no islets) and
+/// `k` breaklines: straight segments through two new points, of random direction and of
+/// length uniform in [0.5, 1.5] x `L`, `L = SIDE * sqrt(2 pi / k)` (at most `SIDE / 4`), each strictly inside
+/// the square. Two random segments of length `L` in an area `A` cross with probability
+/// about `2 L^2 / (pi A)`, so each breakline crosses about 4 others whatever `k` (a little
+/// more: the lengths vary), some 2 `k` crossings in all: roads and ditches over a
+/// survey, as issue #10's benchmark asks. The breakline points come after the boundary
+/// ring and before the scattered points.
+pub fn crossings(n: usize, k: usize, seed: u64) -> BenchInput {
+    let mut rng = Rng::new(seed);
+    let mut inp = BenchInput::default();
+    boundary(&mut inp, n);
+    let l = (SIDE * (TAU / k.max(1) as f64).sqrt()).min(SIDE / 4.0);
+    let margin = 0.76 * l; // more than half the longest segment
+    for _ in 0..k {
+        let c = [
+            rng.range(margin, SIDE - margin),
+            rng.range(margin, SIDE - margin),
+        ];
+        let half = 0.5 * l * rng.range(0.5, 1.5);
+        let a = rng.range(0.0, TAU);
+        let (dx, dy) = (half * a.cos(), half * a.sin());
+        inp.push_breakline(&[[c[0] - dx, c[1] - dy], [c[0] + dx, c[1] + dy]]);
+    }
+    scatter(&mut inp, &mut rng, n);
+    inp
+}
+
 /// An `m x m` lattice of integer points and no rings: every cell is four cocircular
 /// points, rows and columns are collinear runs.
 pub fn lattice(m: usize) -> BenchInput {

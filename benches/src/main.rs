@@ -3,6 +3,7 @@
 //! ```text
 //! islets-bench gen random N ISLETS SEED OUT     scattered points + islets in a square
 //! islets-bench gen lake N SEED OUT              scattered points, one big lake with an island
+//! islets-bench gen crossings N K SEED OUT       scattered points, K crossing breaklines
 //! islets-bench gen lattice M OUT                an M x M integer lattice, no rings
 //! islets-bench gen poly IN.poly OUT             convert a ring-by-ring .poly file
 //! islets-bench run PEER INPUT REPS              PEER = islets | islets_into | spade | cdt
@@ -36,10 +37,11 @@ fn save(inp: &BenchInput, path: &str) -> Result<(), String> {
     }
     std::fs::rename(&tmp, path).map_err(|e| format!("{path}: {e}"))?;
     eprintln!(
-        "wrote {path}: {} points, {} rings, {} ring vertices",
+        "wrote {path}: {} points, {} rings, {} ring vertices, {} breaklines",
         inp.points.len(),
         inp.n_rings(),
-        inp.ring_indices.len()
+        inp.ring_indices.len(),
+        inp.n_breaklines()
     );
     Ok(())
 }
@@ -103,7 +105,7 @@ fn run_peer(peer: &str, path: &str, reps: usize) -> Result<String, String> {
         json_str(peer),
         json_str(path),
         b.points.len(),
-        b.ring_indices.len(),
+        b.ring_indices.len() + b.breakline_indices.len() - b.n_breaklines(),
         times.iter().map(|t| json_f(*t)).collect::<Vec<_>>().join(","),
         r.triangles,
         rss_base,
@@ -161,12 +163,17 @@ fn real_main(args: &[String]) -> Result<(), String> {
                 ),
                 Some("lattice") => gen::lattice(num(args.get(2), "M")?),
                 Some("lake") => gen::lake(num(args.get(2), "N")?, num(args.get(3), "SEED")?),
+                Some("crossings") => gen::crossings(
+                    num(args.get(2), "N")?,
+                    num(args.get(3), "K")?,
+                    num(args.get(4), "SEED")?,
+                ),
                 Some("poly") => {
                     let p = args.get(2).ok_or("missing IN.poly")?;
                     gen::from_poly(&std::fs::read_to_string(p).map_err(|e| format!("{p}: {e}"))?)
                         .map_err(|e| format!("{p}: {e}"))?
                 }
-                _ => return Err("gen random|lake|lattice|poly ...".into()),
+                _ => return Err("gen random|lake|crossings|lattice|poly ...".into()),
             };
             let out = args
                 .last()
