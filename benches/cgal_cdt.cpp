@@ -5,6 +5,14 @@
 // sorted by CGAL), insert every ring edge as a constraint, mark domains, count the
 // in-domain faces. Prints one JSON object.
 //
+// An ISLB0002 file also has breaklines, which may cross: then the triangulation is
+// CGAL's with intersections (Exact_predicates_tag: exact predicates, and each crossing
+// point constructed in doubles and inserted), the breakline segments are inserted after
+// the ring edges, and the ring edges are looked up and marked (inside the timing) so that
+// mark_domains changes the nesting level only across a ring edge, never across a
+// breakline. A ring edge that is no longer one edge (split by a crossing or a point on
+// it) is an error: this peer does not follow ring pieces.
+//
 //   cgal_cdt INPUT REPS
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -25,6 +33,13 @@ struct FaceInfo {
   bool in_domain() const { return nesting_level % 2 == 1; }
 };
 
+// With breaklines: which of the face's edges are ring edges (bit i: edge i).
+struct FaceInfoRings {
+  int nesting_level = -1;
+  unsigned char ring = 0;
+  bool in_domain() const { return nesting_level % 2 == 1; }
+};
+
 typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
 typedef CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, K> Vb;
 typedef CGAL::Triangulation_face_base_with_info_2<FaceInfo, K> Fbb;
@@ -34,7 +49,19 @@ typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds> CDT;
 typedef CDT::Point Point;
 typedef CDT::Face_handle Face_handle;
 
-static void mark_domains(CDT& ct, Face_handle start, int index, std::list<CDT::Edge>& border) {
+typedef CGAL::Triangulation_face_base_with_info_2<FaceInfoRings, K> FbbX;
+typedef CGAL::Constrained_triangulation_face_base_2<K, FbbX> FbX;
+typedef CGAL::Triangulation_data_structure_2<Vb, FbX> TdsX;
+typedef CGAL::Constrained_Delaunay_triangulation_2<K, TdsX, CGAL::Exact_predicates_tag> CDTX;
+
+// Where a region changes: at every constraint edge (rings only), or at ring edges only.
+static bool boundary(const CDT& ct, const CDT::Edge& e) { return ct.is_constrained(e); }
+static bool boundary(const CDTX&, const CDTX::Edge& e) { return (e.first->info().ring >> e.second) & 1; }
+
+template <class CDT>
+static void mark_domains(CDT& ct, typename CDT::Face_handle start, int index,
+                         std::list<typename CDT::Edge>& border) {
+  typedef typename CDT::Face_handle Face_handle;
   if (start->info().nesting_level != -1) return;
   std::list<Face_handle> queue;
   queue.push_back(start);
@@ -44,10 +71,10 @@ static void mark_domains(CDT& ct, Face_handle start, int index, std::list<CDT::E
     if (fh->info().nesting_level == -1) {
       fh->info().nesting_level = index;
       for (int i = 0; i < 3; i++) {
-        CDT::Edge e(fh, i);
+        typename CDT::Edge e(fh, i);
         Face_handle n = fh->neighbor(i);
         if (n->info().nesting_level == -1) {
-          if (ct.is_constrained(e)) border.push_back(e);
+          if (boundary(ct, e)) border.push_back(e);
           else queue.push_back(n);
         }
       }
@@ -55,14 +82,15 @@ static void mark_domains(CDT& ct, Face_handle start, int index, std::list<CDT::E
   }
 }
 
+template <class CDT>
 static void mark_domains(CDT& cdt) {
-  for (CDT::Face_handle f : cdt.all_face_handles()) f->info().nesting_level = -1;
-  std::list<CDT::Edge> border;
+  for (typename CDT::Face_handle f : cdt.all_face_handles()) f->info().nesting_level = -1;
+  std::list<typename CDT::Edge> border;
   mark_domains(cdt, cdt.infinite_face(), 0, border);
   while (!border.empty()) {
-    CDT::Edge e = border.front();
+    typename CDT::Edge e = border.front();
     border.pop_front();
-    Face_handle n = e.first->neighbor(e.second);
+    typename CDT::Face_handle n = e.first->neighbor(e.second);
     if (n->info().nesting_level == -1) mark_domains(cdt, n, e.first->info().nesting_level + 1, border);
   }
 }
@@ -76,46 +104,41 @@ static long status_kb(const char* key) {
   return 0;
 }
 
-int main(int argc, char** argv) {
-  if (argc < 3) { std::fprintf(stderr, "usage: cgal_cdt INPUT REPS\n"); return 2; }
-  std::FILE* f = std::fopen(argv[1], "rb");
-  if (!f) { std::fprintf(stderr, "error: cannot open %s\n", argv[1]); return 1; }
-  char magic[8];
-  std::uint64_t hdr[4];
-  if (std::fread(magic, 1, 8, f) != 8 || std::memcmp(magic, "ISLB0001", 8) != 0 || std::fread(hdr, 8, 4, f) != 4) {
-    std::fprintf(stderr, "error: not an ISLB0001 file\n"); return 1;
+typedef std::vector<std::pair<std::uint32_t, std::uint32_t>> Segments;
+
+// Marks the ring edges of a triangulation with breaklines; false if one is not an edge.
+static bool mark_rings(CDT&, const std::vector<CDT::Vertex_handle>&, const Segments&) { return true; }
+static bool mark_rings(CDTX& cdt, const std::vector<CDTX::Vertex_handle>& vh, const Segments& rings) {
+  for (auto& s : rings) {
+    CDTX::Face_handle fh;
+    int i;
+    if (!cdt.is_edge(vh[s.first], vh[s.second], fh, i)) return false;
+    fh->info().ring |= (unsigned char)(1 << i);
+    CDTX::Face_handle n = fh->neighbor(i);
+    n->info().ring |= (unsigned char)(1 << cdt.mirror_index(fh, i));
   }
-  const std::size_t np = hdr[0], nr = hdr[1], ni = hdr[2];
-  std::vector<double> xy(2 * np);
-  std::vector<std::uint32_t> starts(nr + 1), idx(ni);
-  bool ok = std::fread(xy.data(), 8, 2 * np, f) == 2 * np && std::fread(starts.data(), 4, nr + 1, f) == nr + 1 &&
-            std::fread(idx.data(), 4, ni, f) == ni;
-  std::fclose(f);
-  if (!ok) { std::fprintf(stderr, "error: short file\n"); return 1; }
+  return true;
+}
 
-  std::vector<std::pair<Point, std::uint32_t>> pts;
-  pts.reserve(np);
-  for (std::size_t i = 0; i < np; i++) pts.emplace_back(Point(xy[2 * i], xy[2 * i + 1]), std::uint32_t(i));
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> segs;
-  segs.reserve(ni);
-  for (std::size_t k = 0; k < nr; k++)
-    for (std::uint32_t i = starts[k]; i < starts[k + 1]; i++) {
-      std::uint32_t j = (i + 1 < starts[k + 1]) ? i + 1 : starts[k];
-      segs.emplace_back(idx[i], idx[j]);
-    }
-
+template <class CDT>
+static int run(const char* path, const std::vector<std::pair<Point, std::uint32_t>>& pts, const Segments& segs,
+               const Segments& breaklines, int reps) {
+  const std::size_t np = pts.size();
   long rss_base = status_kb("VmRSS:");
-  int reps = std::atoi(argv[2]);
-  if (reps < 1) reps = 1;
   std::vector<double> times;
   std::size_t triangles = 0, vertices = 0;
   for (int r = 0; r < reps; r++) {
     auto* cdt = new CDT();
     auto t0 = std::chrono::steady_clock::now();
     cdt->insert(pts.begin(), pts.end());
-    std::vector<CDT::Vertex_handle> vh(np);
+    std::vector<typename CDT::Vertex_handle> vh(np);
     for (auto v : cdt->finite_vertex_handles()) vh[v->info()] = v;
     for (auto& s : segs) cdt->insert_constraint(vh[s.first], vh[s.second]);
+    for (auto& s : breaklines) cdt->insert_constraint(vh[s.first], vh[s.second]);
+    if (!mark_rings(*cdt, vh, segs)) {
+      std::fprintf(stderr, "error: a ring edge was split (this peer does not follow ring pieces)\n");
+      return 1;
+    }
     std::size_t count = 0;
     if (segs.empty()) {
       count = cdt->number_of_faces();
@@ -130,9 +153,52 @@ int main(int argc, char** argv) {
     vertices = cdt->number_of_vertices();
     delete cdt;  // not timed
   }
-  std::printf("{\"peer\":\"cgal\",\"input\":\"%s\",\"points\":%zu,\"segments\":%zu,\"times_ms\":[", argv[1], np, segs.size());
+  std::printf("{\"peer\":\"cgal\",\"input\":\"%s\",\"points\":%zu,\"segments\":%zu,\"times_ms\":[", path, np,
+              segs.size() + breaklines.size());
   for (std::size_t i = 0; i < times.size(); i++) std::printf("%s%.6f", i ? "," : "", times[i]);
-  std::printf("],\"triangles\":%zu,\"vertices\":%zu,\"rss_base_kb\":%ld,\"rss_peak_kb\":%ld}\n", triangles, vertices, rss_base,
-              status_kb("VmHWM:"));
+  std::printf("],\"triangles\":%zu,\"vertices\":%zu,\"rss_base_kb\":%ld,\"rss_peak_kb\":%ld}\n", triangles, vertices,
+              rss_base, status_kb("VmHWM:"));
   return 0;
+}
+
+int main(int argc, char** argv) {
+  if (argc < 3) { std::fprintf(stderr, "usage: cgal_cdt INPUT REPS\n"); return 2; }
+  std::FILE* f = std::fopen(argv[1], "rb");
+  if (!f) { std::fprintf(stderr, "error: cannot open %s\n", argv[1]); return 1; }
+  char magic[8];
+  std::uint64_t hdr[6] = {0, 0, 0, 0, 0, 0};
+  bool v2 = false;
+  if (std::fread(magic, 1, 8, f) != 8 || (std::memcmp(magic, "ISLB0001", 8) != 0 &&
+                                          !(v2 = std::memcmp(magic, "ISLB0002", 8) == 0)) ||
+      std::fread(hdr, 8, v2 ? 6 : 4, f) != (v2 ? 6u : 4u)) {
+    std::fprintf(stderr, "error: not an ISLB0001 or ISLB0002 file\n"); return 1;
+  }
+  const std::size_t np = hdr[0], nr = hdr[1], ni = hdr[2], ns = hdr[3], nb = hdr[4], nbi = hdr[5];
+  std::vector<double> xy(2 * np), seeds(2 * ns);
+  std::vector<std::uint32_t> starts(nr + 1), idx(ni), depth(nr), bstarts(v2 ? nb + 1 : 0), bidx(nbi);
+  bool ok = std::fread(xy.data(), 8, 2 * np, f) == 2 * np && std::fread(starts.data(), 4, nr + 1, f) == nr + 1 &&
+            std::fread(idx.data(), 4, ni, f) == ni;
+  if (v2)  // the rest of the file: depths and seeds (not used here), then the breaklines
+    ok = ok && std::fread(depth.data(), 4, nr, f) == nr && std::fread(seeds.data(), 8, 2 * ns, f) == 2 * ns &&
+         std::fread(bstarts.data(), 4, nb + 1, f) == nb + 1 && std::fread(bidx.data(), 4, nbi, f) == nbi;
+  std::fclose(f);
+  if (!ok) { std::fprintf(stderr, "error: short file\n"); return 1; }
+
+  std::vector<std::pair<Point, std::uint32_t>> pts;
+  pts.reserve(np);
+  for (std::size_t i = 0; i < np; i++) pts.emplace_back(Point(xy[2 * i], xy[2 * i + 1]), std::uint32_t(i));
+  Segments segs, breaklines;
+  segs.reserve(ni);
+  for (std::size_t k = 0; k < nr; k++)
+    for (std::uint32_t i = starts[k]; i < starts[k + 1]; i++) {
+      std::uint32_t j = (i + 1 < starts[k + 1]) ? i + 1 : starts[k];
+      segs.emplace_back(idx[i], idx[j]);
+    }
+  for (std::size_t k = 0; k < nb; k++)
+    for (std::uint32_t i = bstarts[k]; i + 1 < bstarts[k + 1]; i++) breaklines.emplace_back(bidx[i], bidx[i + 1]);
+
+  int reps = std::atoi(argv[2]);
+  if (reps < 1) reps = 1;
+  return breaklines.empty() ? run<CDT>(argv[1], pts, segs, breaklines, reps)
+                            : run<CDTX>(argv[1], pts, segs, breaklines, reps);
 }

@@ -20,6 +20,7 @@ fn ms_since(t: Instant) -> f64 {
 pub struct IsletsInput {
     pub points: Vec<[f64; 2]>,
     pub rings: islets::PolylineSet,
+    pub breaklines: islets::PolylineSet,
 }
 
 impl IsletsInput {
@@ -28,14 +29,20 @@ impl IsletsInput {
             indices: b.ring_indices.clone(),
             starts: b.ring_starts.clone(),
         };
+        let breaklines = islets::PolylineSet {
+            indices: b.breakline_indices.clone(),
+            starts: b.breakline_starts.clone(),
+        };
         IsletsInput {
             points: b.points.clone(),
             rings,
+            breaklines,
         }
     }
     pub fn input(&self) -> islets::Input<'_> {
         islets::Input {
             rings: self.rings.as_polylines(),
+            breaklines: self.breaklines.as_polylines(),
             ..islets::Input::points(&self.points)
         }
     }
@@ -59,25 +66,41 @@ pub fn run_islets(inp: &IsletsInput) -> Result<Run, String> {
             ("duplicates", s.duplicates as f64),
             ("islet_triangles", s.islet_triangles as f64),
             ("removed", s.removed as f64),
+            ("steiner", mesh.steiner.len() as f64),
+            ("crossings", s.crossings as f64),
         ],
     })
 }
 
 /// Buffers for the no-alloc path, allocated (and touched) once, outside the timing.
 pub struct IntoBuffers {
+    pub options: islets::Options,
     pub workspace: Vec<u32>,
     pub out: Vec<[u32; 3]>,
+    pub steiner: Vec<islets::Steiner>,
 }
 
 impl IntoBuffers {
     pub fn new(inp: &IsletsInput) -> Result<Self, String> {
         let input = inp.input();
-        let words = islets::workspace_words(input.points.len(), input.segment_entries())
-            .map_err(|e| format!("{e:?}"))?;
+        let mut options = islets::Options::default();
+        let words = if input.breaklines.is_empty() {
+            islets::workspace_words(input.points.len(), input.segment_entries())
+        } else {
+            // Room for exactly the points this input needs, found by one untimed run
+            // (a firmware caller would size it from its own bound on the crossings).
+            let mesh = islets::triangulate(&input, &options).map_err(|e| format!("{e:?}"))?;
+            options.steiner_capacity = mesh.steiner.len();
+            islets::workspace_words_for(&input, &options)
+        }
+        .map_err(|e| format!("{e:?}"))?;
+        let cap = options.steiner_capacity;
         // vec![1; n] writes every page, so no page fault is left for the timed region.
         Ok(IntoBuffers {
+            options,
             workspace: vec![1u32; words],
-            out: vec![[1u32; 3]; islets::max_triangles(input.points.len())],
+            out: vec![[1u32; 3]; islets::max_triangles(input.points.len() + cap)],
+            steiner: vec![islets::Steiner::default(); cap],
         })
     }
 }
@@ -85,13 +108,13 @@ impl IntoBuffers {
 /// `islets::triangulate_into` in a preallocated workspace: no allocation at all.
 pub fn run_islets_into(inp: &IsletsInput, buf: &mut IntoBuffers) -> Result<Run, String> {
     let input = inp.input();
-    let opts = islets::Options::default();
+    let opts = buf.options;
     let t = Instant::now();
     let out = islets::Output {
         triangles: &mut buf.out,
         regions: None,
         depths: None,
-        steiner: None,
+        steiner: (opts.steiner_capacity > 0).then_some(&mut buf.steiner[..]),
     };
     let s = islets::triangulate_into(&input, &opts, &mut buf.workspace, out, &mut islets::Quiet)
         .map_err(|e| format!("{e:?}"))?;
@@ -99,8 +122,20 @@ pub fn run_islets_into(inp: &IsletsInput, buf: &mut IntoBuffers) -> Result<Run, 
     Ok(Run {
         ms,
         triangles: s.triangles,
-        extra: vec![("workspace_bytes", s.workspace_bytes as f64)],
+        extra: vec![
+            ("workspace_bytes", s.workspace_bytes as f64),
+            ("steiner", s.steiner as f64),
+        ],
     })
+}
+
+/// The spade and cdt peers here take ring edges only (their floods count every
+/// constraint edge as a region boundary).
+fn no_breaklines(b: &BenchInput) -> Result<(), String> {
+    if b.n_breaklines() > 0 {
+        return Err("breaklines: not run".into());
+    }
+    Ok(())
 }
 
 /// spade's `ConstrainedDelaunayTriangulation::bulk_load_cdt`, then a nesting-parity flood
@@ -109,6 +144,7 @@ pub fn run_islets_into(inp: &IsletsInput, buf: &mut IntoBuffers) -> Result<Run, 
 pub fn run_spade(b: &BenchInput) -> Result<Run, String> {
     use spade::handles::{FixedFaceHandle, InnerTag};
     use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
+    no_breaklines(b)?;
     let verts: Vec<Point2<f64>> = b.points.iter().map(|p| Point2::new(p[0], p[1])).collect();
     let edges = b.segments();
     let t = Instant::now();
@@ -157,6 +193,7 @@ pub fn run_spade(b: &BenchInput) -> Result<Run, String> {
 /// The `cdt` crate (Formlabs): `triangulate_with_edges`, which removes the triangles
 /// outside the rings and inside holes by its own odd-even flood.
 pub fn run_cdt(b: &BenchInput) -> Result<Run, String> {
+    no_breaklines(b)?;
     let pts: Vec<(f64, f64)> = b.points.iter().map(|p| (p[0], p[1])).collect();
     let edges: Vec<(usize, usize)> = b.segments().iter().map(|s| (s[0], s[1])).collect();
     let t = Instant::now();
