@@ -76,6 +76,8 @@ def matrix_specs(quick):
             specs.append(Spec(f"gshhg_{f}", ["poly", p], "gshhg", poly=f))
     n = 100_000 if quick else 1_000_000
     specs.append(Spec(f"lake_n{n}", ["lake", str(n), str(SEED)], "lake", n=n))
+    k = 1_000 if quick else 10_000
+    specs.append(Spec(f"crossings_n{n}_k{k}", ["crossings", str(n), str(k), str(SEED)], "crossings", n=n, k=k))
     m = 300 if quick else 1000
     specs.append(Spec(f"lattice_{m}x{m}", ["lattice", str(m)], "lattice", m=m))
     return specs
@@ -126,9 +128,15 @@ def reps_for(points, args):
     return 3 if args.quick or points > 300_000 else 5
 
 
+# Peers run here on rings only: their domain floods take every constraint for a boundary.
+NO_BREAKLINES = {"spade", "cdt"}
+
+
 def skip_reason(peer, row, args):
     if peer in args.skip_peers:
         return "skipped"
+    if row["group"] == "crossings" and peer in NO_BREAKLINES:
+        return "not run"
     # The no-alloc path runs the same code: after a hang, do not wait for it twice.
     if peer == "islets_into" and str(row["peers"].get("islets", {}).get("error", "")).startswith("timeout"):
         return "skipped (islets timed out)"
@@ -275,7 +283,25 @@ def matrix_tables(rows, peers):
 def rings_count(r):
     if r["group"] == "matrix":
         return f"1+{r['meta']['k']}"
+    if r["group"] == "crossings":
+        return f"1, {r['meta']['k']} breaklines"
     return str(r["rings"])
+
+
+def added_points(r):
+    """Points each peer added at crossings: (title, count) where the peer reports it."""
+    out = []
+    pts = r.get("points", 0)
+    for p, v in r["peers"].items():
+        if "triangles" not in v:
+            continue
+        if "steiner" in v:
+            out.append((PEER_TITLE[p], int(v["steiner"])))
+        elif "vertices" in v:
+            out.append((PEER_TITLE[p], v["vertices"] - pts))
+        elif "vertices_out" in v:
+            out.append((PEER_TITLE[p], v["vertices_out"] - pts))
+    return out
 
 
 def memory_table(rows, peers):
@@ -347,8 +373,20 @@ def run_notes(rows, peers):
         notes.append("The `cdt` crate removes holes with its own odd-even flood from one hull edge; on the GSHHG "
                      "inputs with islands in lakes its count differs from CGAL's and from the manifest's "
                      "expected count, so its times there are for a different (wrong) domain.")
+    for r in rows:
+        if r["group"] == "crossings":
+            added = ", ".join(f"{t} {c}" for t, c in added_points(r))
+            notes.append(f"{r['spec']}: points added where breaklines cross: {added or '—'}. CGAL here is "
+                         "`Constrained_Delaunay_triangulation_2<Epick, Tds, Exact_predicates_tag>` (exact predicates, "
+                         "each crossing point constructed in doubles), with the breaklines inserted after the ring "
+                         "edges and the ring edges marked so that `mark_domains` changes the level only across "
+                         "them; Triangle gets every breakline segment with `-p`, which inserts a vertex at each "
+                         "crossing; islets resolves crossings by default (`Crossings::Resolve`), and its no-alloc "
+                         "path gets a Steiner capacity of exactly what this input needs (found by one untimed "
+                         "run). spade and cdt are not run here: the floods written for them take every constraint "
+                         "edge for a region boundary.")
     errors = [f"{r['spec']} / {PEER_TITLE[p]}: {v['error']}" for r in rows for p, v in r["peers"].items()
-              if "error" in v]
+              if "error" in v and v["error"] != "not run"]
     if errors:
         notes.append("Runs that did not finish (timeouts are per process; islets runs last, with a timeout of "
                      "10x the slowest peer's wall time on that input): " + "; ".join(errors) + ".")
@@ -406,6 +444,11 @@ def write_report(path, args, info, started, elapsed, matrix, t1):
              "0.35 side, 1 024 vertices) holding an island (radius 0.12 side, 256 vertices): the lake's face is "
              "about a third of the mesh, far larger than islets' search stack.")
     L.append("- `lattice_MxM`: an integer lattice with no rings: every cell cocircular, a pure Delaunay test.")
+    L.append("- `crossings_nN_kK`: N scattered points in the same square and boundary ring, and K breaklines: "
+             "straight segments of random direction, each strictly inside the square, of length 0.5 to 1.5 x "
+             "L with L = side x sqrt(2 pi / K) (250 for K = 10 000), so that each crosses about 4 others "
+             "(issue #10's row: roads and ditches over a survey). `points` counts the 2K breakline ends; the "
+             "points added at crossings are in the notes.")
     L.append("")
     L.append("## Time (ms)")
     L.append("")
