@@ -9,9 +9,9 @@ seeded cases as Triangle .poly files, and runs both on every file:
     cgal_crossings CASE.poly
 
 Per case it checks
-  * CGAL's number of added points against an exact oracle computed here (fractions):
-    the distinct points where two segments' interiors cross, minus the input points
-    (a check of the CGAL side itself);
+  * CGAL's added points against an exact oracle computed here (fractions): the
+    distinct points where two segments' interiors cross, minus the input points, each
+    rounded to the nearest double (a check of the CGAL side itself);
   * islets succeeds, writes CCW triangles, and adds as many points as CGAL (`.node`
     entries after the input's, and `steiner` in --stats when it is there), with as many
     triangles, over the same area (relative 1e-9);
@@ -363,11 +363,11 @@ def check(c, totals):
         return f"CGAL failed: {err}"
     if len(cg["points"]) != len(want):
         return f"CGAL added {len(cg['points'])} points, the exact oracle counts {len(want)}"
-    if c.exact:
-        if cg["inexact"]:
-            return f"a lattice case with {cg['inexact']} crossing points that are not doubles"
-        if sorted(cg["points"]) != sorted((float(x), float(y)) for x, y in want):
-            return "CGAL's added points are not the oracle's"
+    # Both sides round the exact crossings to the nearest doubles.
+    if sorted(cg["points"]) != sorted((float(x), float(y)) for x, y in want):
+        return "CGAL's added points, rounded, are not the oracle's"
+    if c.exact and cg["inexact"]:
+        return f"a lattice case with {cg['inexact']} crossing points that are not doubles"
     isl, err = run_islets(poly)
     if err:
         return f"islets failed: {err}"
