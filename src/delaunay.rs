@@ -21,6 +21,7 @@
 use crate::mesh::{next, prev, tri, Mesh, GHOST, NONE};
 use crate::predicates::{in_circle, orient, Orientation};
 use crate::sort::hilbert_sort;
+use crate::verts::Verts;
 use crate::{prefetch, Error, Observer};
 
 /// `vinfo` flag: the point is a duplicate of the point in the low 31 bits.
@@ -35,8 +36,8 @@ pub struct Built {
 }
 
 #[inline(always)]
-fn pt(points: &[[f64; 2]], v: u32) -> [f64; 2] {
-    points[v as usize]
+fn pt<P: Verts + ?Sized>(points: &P, v: u32) -> [f64; 2] {
+    points.at(v)
 }
 
 /// Sorts the points along the Hilbert curve inside `arena`, the still empty half-edge
@@ -142,7 +143,7 @@ pub fn build(
             Loc::OnEdge => mesh.split_edge(e, v).ok_or_else(cap)?,
         };
         let degree = if loc == Loc::OnEdge { 4 } else { 3 };
-        hint = legalize(points, mesh, out, v, degree);
+        hint = legalize::<_, false>(points, mesh, out, v, degree);
     }
     // One outgoing half-edge per vertex.
     for e in 0..3 * mesh.triangles {
@@ -158,7 +159,7 @@ pub fn build(
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
-enum Loc {
+pub(crate) enum Loc {
     /// Strictly inside the triangle of the returned half-edge (or in a ghost triangle).
     Inside,
     /// On the returned half-edge.
@@ -168,7 +169,14 @@ enum Loc {
 }
 
 /// Visibility walk from the triangle of `start` to the triangle containing `p`.
-fn locate(points: &[[f64; 2]], mesh: &Mesh, start: u32, p: [f64; 2], step: &mut u32) -> (u32, Loc) {
+#[inline(always)]
+pub(crate) fn locate<P: Verts + ?Sized>(
+    points: &P,
+    mesh: &Mesh,
+    start: u32,
+    p: [f64; 2],
+    step: &mut u32,
+) -> (u32, Loc) {
     let mut t = tri(start);
     let mut came = NONE; // the half-edge we entered by: p is strictly left of it
     let mut steps = 0u32;
@@ -227,7 +235,7 @@ fn classify(base: u32, on: [bool; 3]) -> (u32, Loc) {
 }
 
 /// Locates `p` by testing every real triangle: the walk's fallback.
-fn scan(points: &[[f64; 2]], mesh: &Mesh, p: [f64; 2]) -> (u32, Loc) {
+fn scan<P: Verts + ?Sized>(points: &P, mesh: &Mesh, p: [f64; 2]) -> (u32, Loc) {
     let mut outside = NONE;
     for t in 0..mesh.triangles {
         let base = 3 * t;
@@ -258,7 +266,11 @@ fn scan(points: &[[f64; 2]], mesh: &Mesh, p: [f64; 2]) -> (u32, Loc) {
 
 /// Does the link edge `l` of the new vertex `v` (its triangle is `x y v`) need a flip?
 #[inline]
-fn needs_flip(points: &[[f64; 2]], mesh: &Mesh, l: u32, v: u32) -> bool {
+fn needs_flip<P: Verts + ?Sized, const CDT: bool>(points: &P, mesh: &Mesh, l: u32, v: u32) -> bool {
+    // In a constrained mesh (`CDT`: an added point), a constraint edge is never flipped.
+    if CDT && mesh.is_constraint(l) {
+        return false;
+    }
     let (x, y) = (mesh.org(l), mesh.dst(l));
     let f = mesh.twin(l);
     let z = mesh.apex(f);
@@ -281,7 +293,13 @@ fn needs_flip(points: &[[f64; 2]], mesh: &Mesh, l: u32, v: u32) -> bool {
 /// flip replaces one link edge by two, always in the two triangles it rewrites, so waiting
 /// slots never move); if it overflows, [`circulate`] finishes the job. Returns a half-edge
 /// of a real triangle next to `v`, as the next walk's start.
-fn legalize(points: &[[f64; 2]], mesh: &mut Mesh, h: u32, v: u32, degree: u32) -> u32 {
+pub(crate) fn legalize<P: Verts + ?Sized, const CDT: bool>(
+    points: &P,
+    mesh: &mut Mesh,
+    h: u32,
+    v: u32,
+    degree: u32,
+) -> u32 {
     let mut stack: heapless::Vec<u32, 64> = heapless::Vec::new();
     let mut x = h;
     for _ in 0..degree {
@@ -291,13 +309,13 @@ fn legalize(points: &[[f64; 2]], mesh: &mut Mesh, h: u32, v: u32, degree: u32) -
     let mut out = h;
     let mut flips = 0;
     while let Some(l) = stack.pop() {
-        if needs_flip(points, mesh, l, v) {
+        if needs_flip::<P, CDT>(points, mesh, l, v) {
             let f = mesh.twin(l);
             mesh.flip(l);
             flips += 1;
             out = l; // now v -> z
             if stack.push(next(l)).is_err() || stack.push(prev(f)).is_err() {
-                return circulate(points, mesh, out, v, degree + flips);
+                return circulate::<P, CDT>(points, mesh, out, v, degree + flips);
             }
         }
     }
@@ -306,11 +324,17 @@ fn legalize(points: &[[f64; 2]], mesh: &mut Mesh, h: u32, v: u32, degree: u32) -
 
 /// The stack-free form: circulate around `v`, flipping where needed, until a full turn
 /// passes without a flip.
-fn circulate(points: &[[f64; 2]], mesh: &mut Mesh, mut h: u32, v: u32, mut degree: u32) -> u32 {
+fn circulate<P: Verts + ?Sized, const CDT: bool>(
+    points: &P,
+    mesh: &mut Mesh,
+    mut h: u32,
+    v: u32,
+    mut degree: u32,
+) -> u32 {
     let mut clean = 0;
     loop {
         let l = next(h);
-        if needs_flip(points, mesh, l, v) {
+        if needs_flip::<P, CDT>(points, mesh, l, v) {
             let f = mesh.twin(l);
             mesh.flip(l);
             h = next(f);
@@ -339,7 +363,7 @@ fn real_start(mesh: &Mesh, mut h: u32, degree: u32) -> u32 {
 }
 
 /// Walks from `e`'s triangle; exported for hole-seed location.
-pub fn locate_point(points: &[[f64; 2]], mesh: &Mesh, start: u32, p: [f64; 2]) -> u32 {
+pub fn locate_point<P: Verts + ?Sized>(points: &P, mesh: &Mesh, start: u32, p: [f64; 2]) -> u32 {
     let mut step = 0;
     let (e, _) = locate(points, mesh, start, p, &mut step);
     let _ = prev(e);
