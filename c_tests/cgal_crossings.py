@@ -15,8 +15,9 @@ Per case it checks
   * islets succeeds, writes CCW triangles, and adds as many points as CGAL (`.node`
     entries after the input's, and `steiner` in --stats when it is there), with as many
     triangles, over the same area (relative 1e-9);
-  * every point islets added lies within 2^-48 x the longest segment (plus an ulp of its
-    coordinates) of a point CGAL added (the #10 spec's bound);
+  * every point islets added lies within 2^-48 x the longer segment (plus an ulp of its
+    coordinates) of both segments whose exact crossing is the nearest point CGAL added
+    (the #10 spec's bound, exactly evaluated);
   * `lattice` cases (integer endpoints, segments axis-parallel or of slope +-1, so every
     crossing is an integer or half-integer point and exactly a double): the added points
     are the same doubles, and the triangles, as coordinate triples, are the same set.
@@ -30,6 +31,7 @@ Output: one line per case, then totals and "N passed, N failed"; exit 1 on any f
 Failed cases stay in c_tests/build/crossings/ as .poly reproducers.
 
     python3 c_tests/cgal_crossings.py [--rounds K] [--only SUBSTRING] [--max-added M]
+    ISLETS_CLI=/path/to/islets python3 c_tests/cgal_crossings.py     (another build)
 
 (--max-added M keeps only the cases whose oracle count is at most M: with 0, the cases
 without crossings, which islets accepted before #10.)
@@ -47,7 +49,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BUILD = os.path.join(ROOT, "c_tests", "build")
 CASES = os.path.join(BUILD, "crossings")
 CGAL_BIN = os.path.join(BUILD, "cgal_crossings")
-ISLETS_BIN = os.path.join(ROOT, "target", "release", "islets")
+# ISLETS_CLI=PATH runs another build of the command line (then nothing is built for it).
+ISLETS_BIN = os.environ.get("ISLETS_CLI") or os.path.join(ROOT, "target", "release", "islets")
 
 
 # ---------------------------------------------------------------------------------------
@@ -248,11 +251,12 @@ def cases(rounds):
 # oracle, runs, comparison
 
 def oracle_added(c):
-    """Distinct points where two segments' interiors cross, that are not input points."""
+    """Distinct points where two segments' interiors cross, that are not input points:
+    {exact point: the indices (in c.segments()) of the segments crossing there}."""
     segs = [(fr(c.points[a]), fr(c.points[b])) for a, b in c.segments()]
     boxes = [(min(a[0], b[0]), max(a[0], b[0]), min(a[1], b[1]), max(a[1], b[1])) for a, b in segs]
     inputs = {fr(p) for p in c.points}
-    found = set()
+    found = {}
     order = sorted(range(len(segs)), key=lambda i: boxes[i][0])
     for ii, i in enumerate(order):
         for j in order[ii + 1:]:
@@ -262,7 +266,7 @@ def oracle_added(c):
                 continue
             p = crossing(*segs[i], *segs[j])
             if p is not None and p not in inputs:
-                found.add(p)
+                found.setdefault(p, set()).update((i, j))
     return found
 
 
@@ -384,14 +388,21 @@ def check(c, totals):
     ai, ac = math.fsum(map(area2, isl["tris"])), math.fsum(map(area2, cg["tris"]))
     if abs(ai - ac) > 1e-9 * abs(ac):
         return f"areas differ: islets {ai / 2}, CGAL {ac / 2}"
-    # The bound of the spec, against the nearest point CGAL added.
-    longest = max(math.dist(c.points[a], c.points[b]) for a, b in c.segments())
+    # The bound of the spec: the distance to each segment through the exact crossing that
+    # is nearest (CGAL's point), within 2^-48 x the longer of them plus an ulp.
+    segs = c.segments()
+    through = {(float(x), float(y)): ids for (x, y), ids in want.items()}
     same_points = 0
     for p in steiner:
         q = min(cg["points"], key=lambda q: math.dist(p, q))
-        tol = 2.0 ** -48 * longest + max(ulp(p[0]), ulp(p[1]))
-        if math.dist(p, q) > tol:
-            return f"islets added {p}, {math.dist(p, q):.3g} from CGAL's nearest {q} (bound {tol:.3g})"
+        ends = [segs[i] for i in through[q]]
+        longest = max(math.dist(c.points[a], c.points[b]) for a, b in ends)
+        tol = Fraction(2.0 ** -48 * longest + max(ulp(p[0]), ulp(p[1])))
+        for a, b in ((fr(c.points[a]), fr(c.points[b])) for a, b in ends):
+            d2 = orient(a, b, fr(p)) ** 2 / ((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2)
+            if d2 > tol * tol:
+                return f"islets added {p}, {math.sqrt(d2):.3g} from the segment {a}-{b} (bound {float(tol):.3g}; " \
+                    f"CGAL's nearest point {q} is {math.dist(p, q):.3g} away)"
         same_points += p == q
     a = sorted(map(canon, isl["tris"]))
     b = sorted(map(canon, cg["tris"]))
@@ -406,7 +417,14 @@ def check(c, totals):
         return None, f"{how}; {same_points}/{len(steiner)} added points and " \
             f"{len(a) - len(only_a)}/{len(a)} triangles are CGAL's doubles"
     if sorted(steiner) != sorted(cg["points"]):
-        return f"the added points are not CGAL's exact crossings ({same_points} of {len(steiner)} are)"
+        # Tell a rounding from a different mesh: the triangles with each added point
+        # moved to CGAL's nearest.
+        to = {p: min(cg["points"], key=lambda q: math.dist(p, q)) for p in steiner}
+        moved = set(canon(tuple(to.get(v, v) for v in t)) for t in isl["tris"])
+        off = [p for p in steiner if to[p] != p]
+        return f"the added points are not CGAL's exact crossings ({same_points} of {len(steiner)} are; " \
+            f"e.g. {off[0]} for {to[off[0]]}); with them moved there, " + \
+            ("the triangles are CGAL's" if moved == sb else f"{len(moved - sb)} triangles are not CGAL's")
     if not only_a and not only_b:
         totals["identical"] += 1
         return None, f"{how}: identical to CGAL" + (f" ({cg['ties']} cocircular ties)" if cg["ties"] else "")
@@ -428,6 +446,8 @@ def build():
         print("building cgal_crossings", flush=True)
         subprocess.run(["g++", "-std=c++17", "-O2", "-Wall", "-Wextra", "-Werror", "-DCGAL_NDEBUG", src,
                         "-lgmp", "-lmpfr", "-o", CGAL_BIN], check=True)
+    if os.environ.get("ISLETS_CLI"):
+        return
     p = subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "islets-cli"], cwd=ROOT,
                        capture_output=True, text=True)
     if p.returncode != 0:
