@@ -376,6 +376,11 @@ def run_notes(rows, peers):
     for r in rows:
         if r["group"] == "crossings":
             added = ", ".join(f"{t} {c}" for t, c in added_points(r))
+            att = r["peers"].get("islets", {}).get("attempts")
+            if att and att > 1:
+                added += (f"; `islets::triangulate` ran its pipeline {att:.0f} times in each call (counted in one "
+                          "more, untimed call: its first room for added points, 256 + polyline entries / 16, ran "
+                          "out, and each run out starts again with four times more), the no-alloc path once")
             notes.append(f"{r['spec']}: points added where breaklines cross: {added or '—'}. CGAL here is "
                          "`Constrained_Delaunay_triangulation_2<Epick, Tds, Exact_predicates_tag>` (exact predicates, "
                          "each crossing point constructed in doubles), with the breaklines inserted after the ring "

@@ -99,7 +99,11 @@ fn run_peer(peer: &str, path: &str, reps: usize) -> Result<String, String> {
         times.push(r.ms);
         last = Some(r);
     }
-    let r = last.unwrap();
+    let mut r = last.unwrap();
+    if peer == "islets" && b.n_breaklines() > 0 {
+        r.extra
+            .push(("attempts", peers::islets_attempts(&islets_inp)? as f64));
+    }
     let mut o = format!(
         "{{\"peer\":{},\"input\":{},\"points\":{},\"segments\":{},\"times_ms\":[{}],\"triangles\":{},\"rss_base_kb\":{},\"rss_peak_kb\":{}",
         json_str(peer),

@@ -72,6 +72,22 @@ pub fn run_islets(inp: &IsletsInput) -> Result<Run, String> {
     })
 }
 
+/// How many times one `islets::triangulate` call runs the pipeline (it counts the starts
+/// of `Phase::Delaunay`): more than once when its first guess of room for added points
+/// is too small and it starts again with four times more. Not timed.
+pub fn islets_attempts(inp: &IsletsInput) -> Result<usize, String> {
+    struct Count(usize);
+    impl islets::Observer for Count {
+        fn phase(&mut self, phase: islets::Phase) {
+            self.0 += (phase == islets::Phase::Delaunay) as usize;
+        }
+    }
+    let mut count = Count(0);
+    islets::triangulate_observed(&inp.input(), &islets::Options::default(), &mut count)
+        .map_err(|e| format!("{e:?}"))?;
+    Ok(count.0)
+}
+
 /// Buffers for the no-alloc path, allocated (and touched) once, outside the timing.
 pub struct IntoBuffers {
     pub options: islets::Options,
