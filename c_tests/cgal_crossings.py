@@ -295,7 +295,12 @@ def run_islets(poly):
     p = subprocess.run([ISLETS_BIN, "triangulate", poly, "--out", stem + ".node", "--out", stem + ".ele",
                         "--stats", "-q"], capture_output=True, text=True, timeout=600)
     if p.returncode != 0:
-        return None, (p.stderr.strip().splitlines() or [f"exit {p.returncode}"])[-1]
+        lines = p.stderr.strip().splitlines()
+        # The error, or a panic's location and message, rather than a backtrace's tail.
+        at = [i for i, l in enumerate(lines) if l.startswith("error") or "panicked at" in l]
+        if not at:
+            return None, (lines or [f"exit {p.returncode}"])[-1]
+        return None, " ".join(lines[at[0]:at[0] + (2 if "panicked at" in lines[at[0]] else 1)])
     stats = {}
     for line in p.stderr.splitlines():
         if line.startswith("{"):
