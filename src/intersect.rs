@@ -1,36 +1,46 @@
 //! Where two crossing segments meet, as one rounded point.
 //!
 //! For segments `p q` and `r s` whose interiors cross, the intersection is
-//! `p + t (q - p)` with `t = A(r, s, p) / (A(r, s, p) - A(r, s, q))`, `A` the signed area
-//! ([`orient_value`]: exact sign, accurate magnitude). It is evaluated from the nearer end
-//! (`t <= 1/2` from `p`, else from `q`) and clamped, coordinate by coordinate, into the
-//! box both segments share, so the point never leaves either segment's box.
+//! `p + t (q - p)` with `t = A(r, s, p) / (A(r, s, p) - A(r, s, q))`, `A` the signed area.
+//! Everything is evaluated in double-double arithmetic ([`dd`](crate::dd), about 106
+//! bits), from the nearer end (`t <= 1/2` from `p`, else from `q` with its own fraction),
+//! and rounded once to doubles; then clamped, coordinate by coordinate, into the box both
+//! segments share, so the point never leaves either segment's box. When a double within
+//! two ulps lies exactly on both lines (exact `orient`), that double is the exact
+//! intersection and is taken: crossings that are representable come out exact.
 //!
-//! Error: with the areas accurate to a relative `k eps`, the point is within about
-//! `(k + 2) eps |q - p|` of the exact intersection, plus the final rounding of each
-//! coordinate (`eps = 2^-52`). The test below measures under `4 eps (|q - p| + |x|)`
-//! against exact rational arithmetic on 20,000 random integer crossings.
+//! Error: the double-double value is within about `2^-100 |q - p|` of the exact
+//! intersection (less where the lines are nearly parallel and the areas cancel), so the
+//! result is the correctly rounded intersection except in near-ties. The tests measure it
+//! against exact rational arithmetic.
 
-use crate::predicates::orient_value;
+use crate::dd::{area, Dd};
+use crate::predicates::{orient, Orientation};
 
 /// The intersection of `p q` and `r s`, which cross at a point inside both.
 pub(crate) fn crossing(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2]) -> [f64; 2] {
-    let a = orient_value(r, s, p);
-    let b = orient_value(r, s, q);
-    let t = a / (a - b);
-    let at = |from: [f64; 2], to: [f64; 2], t: f64| {
-        [
-            from[0] + t * (to[0] - from[0]),
-            from[1] + t * (to[1] - from[1]),
-        ]
+    let a = area(r, s, p);
+    let b = area(r, s, q);
+    let at = |from: [f64; 2], to: [f64; 2], t: Dd| {
+        let c = |i: usize| {
+            Dd::from(from[i])
+                .add(t.mul(Dd::diff(to[i], from[i])))
+                .round()
+        };
+        [c(0), c(1)]
     };
-    let x = if t.is_finite() && t <= 0.5 {
-        at(p, q, t.max(0.0))
-    } else if t.is_finite() {
-        at(q, p, (1.0 - t).max(0.0))
+    // From the nearer end, each fraction computed from the areas directly.
+    let t = a.div(a.sub(b));
+    let x = if t.hi.is_finite() && t.hi <= 0.5 {
+        at(p, q, t)
     } else {
-        // The areas cannot both vanish for a proper crossing; keep a point on `p q`.
-        at(p, q, 0.5)
+        let u = b.div(b.sub(a));
+        if u.hi.is_finite() {
+            at(q, p, u)
+        } else {
+            // The areas cannot both vanish for a proper crossing; keep a point on `p q`.
+            at(p, q, Dd::from(0.5))
+        }
     };
     let mut out = [0.0; 2];
     for i in 0..2 {
@@ -38,7 +48,46 @@ pub(crate) fn crossing(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2]) -> [f
         let hi = p[i].max(q[i]).min(r[i].max(s[i]));
         out[i] = if lo <= hi { x[i].clamp(lo, hi) } else { x[i] };
     }
-    out
+    exact_nearby(p, q, r, s, out)
+}
+
+/// When a double within two ulps of `x` (in each coordinate) lies exactly on both lines,
+/// it is the exact intersection: return it. Two crossing lines meet in one point, so
+/// crossings that are exactly representable come out exact.
+fn exact_nearby(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2], x: [f64; 2]) -> [f64; 2] {
+    let on = |c: [f64; 2]| {
+        orient(p, q, c) == Orientation::Collinear && orient(r, s, c) == Orientation::Collinear
+    };
+    if on(x) {
+        return x;
+    }
+    let steps = |v: f64| {
+        let (d, u) = (next_down(v), next_up(v));
+        [v, d, u, next_down(d), next_up(u)]
+    };
+    for cx in steps(x[0]) {
+        for cy in steps(x[1]) {
+            if on([cx, cy]) {
+                return [cx, cy];
+            }
+        }
+    }
+    x
+}
+
+fn next_up(v: f64) -> f64 {
+    if v.is_nan() || v == f64::INFINITY {
+        return v;
+    }
+    if v == 0.0 {
+        return f64::from_bits(1);
+    }
+    let b = v.to_bits();
+    f64::from_bits(if v > 0.0 { b + 1 } else { b - 1 })
+}
+
+fn next_down(v: f64) -> f64 {
+    -next_up(-v)
 }
 
 /// Where `x` lies along `p -> q`, as a fraction in `[0, 1]` (by the longer coordinate).
@@ -119,6 +168,33 @@ mod tests {
             worst = worst.max(err);
         }
         assert!(worst < 4.0, "worst error {worst} eps (|q - p| + |x|)");
+    }
+
+    #[test]
+    fn representable_crossings_are_exact_in_either_order() {
+        // (1, 9)-(1, 1) and (5, 6)-(0, 1) meet at (1, 2).
+        let (p, q, r, s) = ([1.0, 9.0], [1.0, 1.0], [5.0, 6.0], [0.0, 1.0]);
+        assert_eq!(crossing(p, q, r, s), [1.0, 2.0]);
+        assert_eq!(crossing(r, s, p, q), [1.0, 2.0]);
+        assert_eq!(crossing(q, p, s, r), [1.0, 2.0]);
+        // Lattice crossings of slopes 0, 1 and -1 at half-integers.
+        let mut seed = 7u64;
+        for _ in 0..10_000 {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let k = |sh: u32| ((seed >> sh) % 64) as f64;
+            let (cx, cy, a, b) = (k(1), k(9), k(17) + 1.0, k(25) + 1.0);
+            let (c, d) = (k(33) + 1.0, k(41) + 1.0);
+            // Through (cx + 0.5, cy + 0.5): a slope-1 segment and a slope -1 one.
+            let m = [cx + 0.5, cy + 0.5];
+            let p = [m[0] - a, m[1] - a];
+            let q = [m[0] + b, m[1] + b];
+            let r = [m[0] - c, m[1] + c];
+            let s = [m[0] + d, m[1] - d];
+            assert_eq!(crossing(p, q, r, s), m);
+            assert_eq!(crossing(s, r, q, p), m);
+        }
     }
 
     #[test]

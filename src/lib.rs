@@ -38,6 +38,7 @@ mod bits;
 #[cfg(feature = "alloc")]
 pub mod check;
 mod constrain;
+mod dd;
 mod delaunay;
 mod edges;
 mod embed;

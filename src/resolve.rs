@@ -25,12 +25,12 @@ use crate::edges::{Edges, Full, Tag, Wind, NONE};
 use crate::embed::hit_error;
 use crate::intersect::{crossing, dist2, fraction};
 use crate::mesh::Mesh;
-use crate::polyline::{Cursor, Effective};
+use crate::polyline::{rep, Cursor, Effective};
 use crate::predicates::{orient, strictly_between, Orientation};
 use crate::rings::ring_ccw;
 use crate::steiner::{self, Placed};
 use crate::verts::{Verts, WithAdded};
-use crate::{Error, Input, Observer, Steiner};
+use crate::{Error, Input, Observer, Polyline, Steiner};
 
 /// Snapping distance, relative to the longer of the two crossing pieces: `2^-42`.
 pub(crate) const SNAP: f64 = 1.0 / (1u64 << 42) as f64;
@@ -308,6 +308,24 @@ impl Resolve<'_, '_> {
         }
     }
 
+    /// The end points of input segment `id` (see [`Steiner::segments`]).
+    fn ends(&self, id: u32) -> Option<([f64; 2], [f64; 2])> {
+        let seg = self.input.segment(id)?;
+        let (raw, ring) = match seg.polyline {
+            Polyline::Ring(k) => (self.input.rings.get(k as usize)?, true),
+            Polyline::Breakline(k) => (self.input.breaklines.get(k as usize)?, false),
+        };
+        let i = seg.edge as usize;
+        let a = rep(self.vinfo, *raw.get(i)?);
+        let len = raw.len();
+        let steps = if ring { len } else { len - i };
+        let b = (1..steps)
+            .map(|k| rep(self.vinfo, raw[(i + k) % len]))
+            .find(|&v| v != a)?;
+        let pts = self.input.points;
+        Some((pts[a as usize], pts[b as usize]))
+    }
+
     /// The named error of refused crossings and overlaps (no point was added).
     fn refused(&self, it: Item, hit: Hit) -> Error {
         match self.input.segment(it.tag.segment) {
@@ -343,7 +361,12 @@ impl Resolve<'_, '_> {
         let sc = self.edges.find(c, d).ok_or(internal())?;
         let ctag = self.edges.tag(sc, c);
         let (px, py, pc, pd) = (self.at(x), self.at(y), self.at(c), self.at(d));
-        let meet = crossing(px, py, pc, pd);
+        // From the input segments where they cross (the pieces may start at rounded added
+        // points), else from the pieces.
+        let meet = match (self.ends(it.tag.segment), self.ends(ctag.segment)) {
+            (Some((a, b)), Some((e, f))) if proper(a, b, e, f) => crossing(a, b, e, f),
+            _ => crossing(px, py, pc, pd),
+        };
         self.counts.crossings += 1;
         let tol = dist2(px, py).max(dist2(pc, pd)) * SNAP * SNAP;
         let near = [c, d, x, y]
@@ -493,6 +516,14 @@ impl Resolve<'_, '_> {
             }
         }
     }
+}
+
+/// Do `a b` and `e f` cross at a point inside both?
+fn proper(a: [f64; 2], b: [f64; 2], e: [f64; 2], f: [f64; 2]) -> bool {
+    let (o1, o2) = (orient(a, b, e), orient(a, b, f));
+    let (o3, o4) = (orient(e, f, a), orient(e, f, b));
+    let c = Orientation::Collinear;
+    o1 != c && o2 != c && o3 != c && o4 != c && o1 != o2 && o3 != o4
 }
 
 fn internal() -> Error {
