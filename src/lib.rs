@@ -43,6 +43,8 @@ mod delaunay;
 mod edges;
 mod embed;
 pub mod error;
+#[cfg(feature = "alloc")]
+mod estimate;
 mod intersect;
 mod mesh;
 pub mod metrics;
@@ -501,11 +503,15 @@ fn triangulate_vec<const STACK: usize>(
             max: MAX_POINTS,
         });
     }
-    // Room for added points: a guess from the polylines, four times more each time it
-    // runs out (the run stops at the first point that does not fit).
+    // Room for added points: the crossing pairs counted up front (or a guess when that
+    // would cost too much), with a margin; four times more each time it runs out (the
+    // run stops at the first point that does not fit).
     let mut options = *options;
     if options.crossings == Crossings::Resolve {
-        options.steiner_capacity = 256 + input.segment_entries() / 16;
+        options.steiner_capacity = match estimate::crossings(input) {
+            Some(c) => c + c / 8 + 64,
+            None => 256 + input.segment_entries() / 16,
+        };
     }
     loop {
         match triangulate_sized::<STACK>(input, &options, observer, with_regions) {

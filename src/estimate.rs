@@ -1,0 +1,164 @@
+//! How many points crossings will add, counted before the run (the `Vec` API sizes its
+//! room with it): the pairs of polyline segments whose interiors cross, found with a
+//! uniform grid (each segment walked through the cells it passes, Amanatides and Woo
+//! 1987), each pair tested with exact `orient` and counted once. Rounding can add a few
+//! points more and shared crossing points fewer, so the caller leaves a margin and still
+//! grows the room when a run runs out. `None` when counting would cost too much (many
+//! segments through one cell).
+
+use alloc::vec::Vec;
+use hashbrown::HashSet;
+
+use crate::predicates::{orient, Orientation};
+use crate::Input;
+
+/// Most cell entries per segment, and most pair tests per segment, before giving up.
+const ENTRIES_PER_SEGMENT: usize = 64;
+const TESTS_PER_SEGMENT: usize = 256;
+
+/// The polyline segments of `input`, as point pairs (consecutive repeats dropped).
+fn segments(input: &Input) -> Vec<([f64; 2], [f64; 2])> {
+    let pts = input.points;
+    let mut out = Vec::new();
+    for (set, ring) in [(&input.rings, true), (&input.breaklines, false)] {
+        for k in 0..set.len() {
+            let Some(raw) = set.get(k) else { continue };
+            let n = raw.len();
+            let m = if ring { n } else { n.saturating_sub(1) };
+            for i in 0..m {
+                let (a, b) = (raw[i] as usize, raw[(i + 1) % n] as usize);
+                if let (Some(&p), Some(&q)) = (pts.get(a), pts.get(b)) {
+                    if p != q {
+                        out.push((p, q));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Do `a b` and `c d` cross at a point inside both?
+fn cross(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
+    let (o1, o2) = (orient(a, b, c), orient(a, b, d));
+    let (o3, o4) = (orient(c, d, a), orient(c, d, b));
+    let z = Orientation::Collinear;
+    o1 != z && o2 != z && o3 != z && o4 != z && o1 != o2 && o3 != o4
+}
+
+/// The number of crossing segment pairs, or `None` when it would cost too much.
+pub(crate) fn crossings(input: &Input) -> Option<usize> {
+    let segs = segments(input);
+    let s = segs.len();
+    if s < 2 {
+        return Some(0);
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for (p, q) in &segs {
+        for v in [p, q] {
+            for i in 0..2 {
+                lo[i] = lo[i].min(v[i]);
+                hi[i] = hi[i].max(v[i]);
+            }
+        }
+    }
+    let g = (libm::sqrt(s as f64) as usize).clamp(1, 4096);
+    let size = [(hi[0] - lo[0]) / g as f64, (hi[1] - lo[1]) / g as f64];
+    if !(size[0] > 0.0 && size[1] > 0.0 && size[0].is_finite() && size[1].is_finite()) {
+        return None;
+    }
+    let cell = |v: f64, i: usize| (((v - lo[i]) / size[i]) as usize).min(g - 1);
+    let mut entries: Vec<(u32, u32)> = Vec::new();
+    let budget = ENTRIES_PER_SEGMENT * s + 1024;
+    for (k, (p, q)) in segs.iter().enumerate() {
+        let (mut i, mut j) = (cell(p[0], 0), cell(p[1], 1));
+        let (i1, j1) = (cell(q[0], 0), cell(q[1], 1));
+        let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+        let next = |c: usize, d: f64, axis: usize, from: f64| -> (f64, f64) {
+            if d == 0.0 {
+                return (f64::INFINITY, f64::INFINITY);
+            }
+            let edge = lo[axis] + (c + usize::from(d > 0.0)) as f64 * size[axis];
+            ((edge - from) / d, size[axis] / d.abs())
+        };
+        let (mut tx, step_x) = next(i, dx, 0, p[0]);
+        let (mut ty, step_y) = next(j, dy, 1, p[1]);
+        let steps = i.abs_diff(i1) + j.abs_diff(j1) + 1;
+        for _ in 0..steps {
+            entries.push(((i * g + j) as u32, k as u32));
+            if (i, j) == (i1, j1) {
+                break;
+            }
+            if tx < ty {
+                tx += step_x;
+                i = if dx > 0.0 {
+                    (i + 1).min(g - 1)
+                } else {
+                    i.saturating_sub(1)
+                };
+            } else {
+                ty += step_y;
+                j = if dy > 0.0 {
+                    (j + 1).min(g - 1)
+                } else {
+                    j.saturating_sub(1)
+                };
+            }
+        }
+        if entries.len() > budget {
+            return None;
+        }
+    }
+    entries.sort_unstable();
+    let mut pairs: HashSet<(u32, u32)> = HashSet::new();
+    let mut tests = 0usize;
+    let mut start = 0;
+    while start < entries.len() {
+        let c = entries[start].0;
+        let end = start + entries[start..].partition_point(|e| e.0 == c);
+        let cellsegs = &entries[start..end];
+        tests += cellsegs.len() * cellsegs.len() / 2;
+        if tests > TESTS_PER_SEGMENT * s + 100_000 {
+            return None;
+        }
+        for (x, &(_, a)) in cellsegs.iter().enumerate() {
+            for &(_, b) in &cellsegs[x + 1..] {
+                let (sa, sb) = (segs[a as usize], segs[b as usize]);
+                if a != b && cross(sa.0, sa.1, sb.0, sb.1) {
+                    pairs.insert((a.min(b), a.max(b)));
+                }
+            }
+        }
+        start = end;
+    }
+    Some(pairs.len())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::PolylineSet;
+
+    #[test]
+    fn a_grid_of_lines_crosses_rows_times_columns() {
+        let mut pts = Vec::new();
+        let mut lines = Vec::new();
+        for k in 0..10u32 {
+            let x = k as f64 + 0.5;
+            pts.extend([
+                [x, -1.0],
+                [x, 20.0],
+                [-1.0, 2.0 * x],
+                [20.0, 2.0 * x + 0.25],
+            ]);
+            lines.push(alloc::vec![4 * k, 4 * k + 1]);
+            lines.push(alloc::vec![4 * k + 2, 4 * k + 3]);
+        }
+        let set = PolylineSet::from_slices(&lines);
+        let input = Input {
+            breaklines: set.as_polylines(),
+            ..Input::points(&pts)
+        };
+        assert_eq!(crossings(&input), Some(100));
+    }
+}
