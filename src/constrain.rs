@@ -452,7 +452,7 @@ pub(crate) fn find_edge(mesh: &Mesh, vinfo: &[u32], u: u32, v: u32) -> Option<u3
 }
 
 /// [`Mesh::flip`], keeping `vinfo` pointing at half-edges out of each vertex.
-fn flip_tracked(mesh: &mut Mesh, vinfo: &mut [u32], e: u32) {
+pub(crate) fn flip_tracked(mesh: &mut Mesh, vinfo: &mut [u32], e: u32) {
     let f = mesh.twin(e);
     let (a, b) = (mesh.org(e), mesh.dst(e));
     mesh.flip(e);

@@ -308,6 +308,21 @@ impl Resolve<'_, '_> {
         }
     }
 
+    /// Unflags constraint edge `c - d`, if it is still an edge, and restores the
+    /// constrained Delaunay property around it (it was forced in).
+    fn unconstrain(&mut self, c: u32, d: u32) {
+        if let Some(e) = find_edge(self.mesh, self.vinfo, c, d) {
+            if self.mesh.is_constraint(e) {
+                self.mesh.unconstrain(e);
+                let verts = WithAdded {
+                    input: self.input.points,
+                    added: &self.added[..self.n_added],
+                };
+                steiner::legalize_edge(&verts, self.mesh, self.vinfo, e);
+            }
+        }
+    }
+
     /// The end points of input segment `id` (see [`Steiner::segments`]).
     fn ends(&self, id: u32) -> Option<([f64; 2], [f64; 2])> {
         let seg = self.input.segment(id)?;
@@ -420,9 +435,7 @@ impl Resolve<'_, '_> {
         ctag: Tag,
         work: &mut heapless::Vec<Item, ITEMS>,
     ) -> Result<(), Error> {
-        if let Some(e) = find_edge(self.mesh, self.vinfo, c, d) {
-            self.mesh.unconstrain(e);
-        }
+        self.unconstrain(c, d);
         self.edges.set_route(sc, w);
         let full = || Error::CapacityExceeded {
             what: "crossing work stack (64 items per segment)",
@@ -485,9 +498,7 @@ impl Resolve<'_, '_> {
             segments: [segment0, it.tag.segment],
         };
         self.n_added += 1;
-        if let Some(e) = find_edge(self.mesh, self.vinfo, c, d) {
-            self.mesh.unconstrain(e);
-        }
+        self.unconstrain(c, d);
         let hint = self.vinfo[c as usize];
         let verts = WithAdded {
             input: self.input.points,
@@ -496,10 +507,8 @@ impl Resolve<'_, '_> {
         match steiner::insert(&verts, self.mesh, self.vinfo, v, hint)? {
             Placed::New => Ok(v),
             Placed::Existing(w) => {
+                // Exactly an existing vertex: the caller routes both through it.
                 self.n_added -= 1;
-                if let Some(e) = find_edge(self.mesh, self.vinfo, c, d) {
-                    self.mesh.constrain(e);
-                }
                 Ok(w)
             }
             Placed::OnConstraint(a, b) => {

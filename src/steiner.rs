@@ -3,7 +3,9 @@
 //! property by Lawson flips that never flip a constraint edge (`delaunay::legalize`).
 //! The mesh is a constrained Delaunay triangulation before and after.
 
+use crate::constrain::{find_edge, flip_tracked};
 use crate::delaunay::{legalize, locate, Loc};
+use crate::predicates::in_circle;
 use crate::mesh::{Mesh, GHOST};
 use crate::verts::Verts;
 use crate::Error;
@@ -63,4 +65,64 @@ pub(crate) fn insert<P: Verts + ?Sized>(
         }
     }
     Ok(placed)
+}
+
+/// Restores the constrained Delaunay property around edge `e` (just unflagged: it was
+/// forced in as a constraint and may not be locally Delaunay): Lawson flips from it,
+/// never of a constraint edge, keeping `vinfo` valid. Edges to check wait on a small
+/// fixed stack; if it ever overflows, passes over the whole mesh finish the job (until
+/// one flips nothing).
+pub(crate) fn legalize_edge<P: Verts + ?Sized>(
+    points: &P,
+    mesh: &mut Mesh,
+    vinfo: &mut [u32],
+    e: u32,
+) {
+    let mut stack: heapless::Vec<(u32, u32), 64> = heapless::Vec::new();
+    let mut overflow = false;
+    let _ = stack.push((mesh.org(e), mesh.dst(e)));
+    loop {
+        while let Some((u, v)) = stack.pop() {
+            if let Some(h) = find_edge(mesh, vinfo, u, v) {
+                if let Some([c, d]) = flip_if_illegal(points, mesh, vinfo, h) {
+                    for pair in [(u, c), (c, v), (v, d), (d, u)] {
+                        overflow |= stack.push(pair).is_err();
+                    }
+                }
+            }
+        }
+        if !overflow {
+            return;
+        }
+        overflow = false;
+        for h in 0..3 * mesh.triangles {
+            if let Some([c, d]) = flip_if_illegal(points, mesh, vinfo, h) {
+                let _ = (c, d);
+                overflow = true;
+            }
+        }
+    }
+}
+
+/// Flips `h` when it is not a constraint and not locally Delaunay (then its quadrilateral
+/// is strictly convex); returns the two apexes, the ends of the new edge.
+fn flip_if_illegal<P: Verts + ?Sized>(
+    points: &P,
+    mesh: &mut Mesh,
+    vinfo: &mut [u32],
+    h: u32,
+) -> Option<[u32; 2]> {
+    if mesh.is_constraint(h) {
+        return None;
+    }
+    let (u, v) = (mesh.org(h), mesh.dst(h));
+    let (c, d) = (mesh.apex(h), mesh.apex(mesh.twin(h)));
+    if [u, v, c, d].contains(&GHOST) {
+        return None;
+    }
+    if !in_circle(points.at(u), points.at(v), points.at(c), points.at(d)) {
+        return None;
+    }
+    flip_tracked(mesh, vinfo, h);
+    Some([c, d])
 }
