@@ -1,26 +1,48 @@
 //! The invariant checker: one function that tests, fuzz targets and the C `validate` call
-//! all use. It looks only at the input and the output triangles, never at internal state,
-//! so it checks the library from outside.
+//! all use. It looks only at the input and the output (triangles and added points), never
+//! at internal state, so it checks the library from outside.
 //!
-//! Checked, all with exact predicates:
-//! 1. every triangle refers to existing, distinct, non-duplicate points and is
+//! Vertex `v` of the output is input point `v` when `v < n` (`n = input.points.len()`) and
+//! added point `steiner[v - n]` otherwise ([`check_mesh`]; [`check`] is the case of no
+//! added points). Checked, all with exact predicates unless said otherwise:
+//! 1. every added point is finite, in the predicates' exact range, distinct from every
+//!    other point, and lies within [`STEINER_TOLERANCE`] of both its segments;
+//! 2. every triangle refers to existing, distinct, non-duplicate points and is
 //!    counter-clockwise;
-//! 2. every directed edge is used once at most (a consistently oriented manifold);
-//! 3. every edge shared by two triangles that is not on a constraint is locally Delaunay
-//!    (the opposite vertex is not strictly inside the circle);
-//! 4. every piece of a ring (split at points lying on it) is an output edge; every piece
-//!    of a breakline, and with the convex hull or hole seeds as domain of a ring, is an
-//!    output edge or runs through no output triangle (both its sides were removed);
-//! 5. every boundary edge of the output (used by one triangle) lies on a ring or on the
-//!    convex hull;
-//! 6. in `keep_islets` mode with the convex hull as domain, every triangle of the hull is
-//!    present.
+//! 3. every directed edge is used once at most (a consistently oriented manifold);
+//! 4. every input segment is covered: a chain of pieces from one end to the other, each
+//!    an output edge, whose inner vertices are input points exactly on the segment or
+//!    added points within [`STEINER_TOLERANCE`] of it. A piece that is not an output edge
+//!    must run through no output triangle (both its sides were removed), and for a ring
+//!    piece that is allowed only where the fill rule removes both sides: with nesting or
+//!    the convex hull as domain, a ring piece over which the rings' multiplicity (the
+//!    signed count of ring pieces running over it) is odd under even-odd, or non-zero in
+//!    keep mode, must be an output edge;
+//! 5. every edge shared by two triangles that is not a constraint piece is locally
+//!    Delaunay (the opposite vertex is not strictly inside the circle);
+//! 6. no output edge properly crosses a constraint piece;
+//! 7. every boundary edge of the output (used by one triangle) lies on a ring piece (any
+//!    constraint piece with hole seeds) or on the convex hull;
+//! 8. in `keep_islets` mode with the convex hull as domain, the output covers the hull
+//!    except where the winding number (rings oriented counter-clockwise at their
+//!    lexicographically smallest vertex, plus one for the hull) is 0: it has the full
+//!    hull's triangle count, or else every hull edge it lacks and every boundary edge
+//!    inside the hull has winding number 0 beyond it.
+//!
+//! The tolerance tests of 1 and 4 are in floating point (with a margin for its rounding);
+//! everything else is exact.
 
 use alloc::vec::Vec;
 use hashbrown::{HashMap, HashSet};
 
-use crate::predicates::{circle_sign, lex_less, orient, strictly_between, Orientation};
-use crate::{Domain, Input, Options};
+use crate::predicates::{circle_sign, coordinate_ok, lex_less, orient, Orientation};
+use crate::{Domain, Fill, Input, Options, Polyline, Polylines, Segment, Steiner};
+
+/// How far an added point may lie from a segment it is on, relative to the longest of
+/// that segment and the added point's own two segments (the core's bound is 2^-48, about
+/// 3.6e-15; this leaves room for the float distance test). Four ulps of the largest
+/// coordinate involved are allowed on top.
+pub const STEINER_TOLERANCE: f64 = 1e-12;
 
 /// The first invariant found broken.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,57 +57,61 @@ pub enum Violation {
     EdgeUsedTwice { from: u32, to: u32 },
     /// A non-constraint edge is not locally Delaunay.
     NotDelaunay { from: u32, to: u32 },
-    /// A ring piece runs through an output triangle without being an edge.
+    /// A ring piece runs through an output triangle without being an edge, or is missing
+    /// where the fill rule keeps one of its sides.
     MissingRingEdge { ring: usize, edge: usize },
     /// A breakline piece passes through an output triangle without being an edge.
     MissingBreakline { breakline: usize, edge: usize },
-    /// A boundary edge of the output lies neither on a ring nor on the convex hull.
+    /// A boundary edge of the output lies neither on a ring nor on the convex hull (or, in
+    /// keep mode with the convex hull as domain, has a non-zero winding number beyond it).
     StrayBoundary { from: u32, to: u32 },
-    /// Keep mode lost triangles: the output does not cover the convex hull.
+    /// Keep mode lost triangles: the output does not cover the convex hull (where the
+    /// winding number is not 0).
     HullNotCovered { expected: usize, got: usize },
     /// The input itself is malformed (a polyline's `starts` or a point index out of
     /// range), so there is nothing to check against.
     BadInput { rings: bool, polyline: usize },
+    /// Output edge `from - to` properly crosses a piece of constraint segment `segment`.
+    CrossesConstraint {
+        from: u32,
+        to: u32,
+        segment: Segment,
+    },
+    /// Added point `steiner` (vertex `n + steiner`) is not finite, out of the exact range,
+    /// equal to another point, or names a segment that does not exist.
+    BadSteiner { steiner: usize },
+    /// Added point `steiner` lies farther than [`STEINER_TOLERANCE`] from `segment`, one of
+    /// its two segments (by global number, [`Input::segment`]).
+    SteinerOffSegment { steiner: usize, segment: u32 },
 }
 
-/// Checks `triangles` as the output of triangulating `input` with `options`.
+/// Checks `triangles` as the output of triangulating `input` with `options`, with no added
+/// points: [`check_mesh`] with an empty `steiner`.
 pub fn check(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result<(), Violation> {
-    let pts = input.points;
-    let n = pts.len();
-    // Representative of each point: its first occurrence.
-    let mut first: HashMap<(u64, u64), u32> = HashMap::with_capacity(n);
-    let mut rep = Vec::with_capacity(n);
-    for (i, p) in pts.iter().enumerate() {
-        // -0.0 and 0.0 are one point.
-        let key = ((p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits());
-        rep.push(*first.entry(key).or_insert(i as u32));
-    }
-    let p = |v: u32| pts[v as usize];
-    for (set, rings) in [(&input.rings, true), (&input.breaklines, false)] {
-        let bad_starts = set.starts.windows(2).any(|w| w[0] > w[1])
-            || set
-                .starts
-                .last()
-                .is_some_and(|&e| e as usize > set.indices.len());
-        if bad_starts {
-            return Err(Violation::BadInput { rings, polyline: 0 });
-        }
-        for k in 0..set.len() {
-            if set
-                .get(k)
-                .is_some_and(|r| r.iter().any(|&v| v as usize >= n))
-            {
-                return Err(Violation::BadInput { rings, polyline: k });
-            }
-        }
-    }
+    check_mesh(input, options, triangles, &[])
+}
 
-    // 1, 2.
+/// Checks `triangles` and the added points `steiner` (vertex `n + k` is `steiner[k]`) as
+/// the output of triangulating `input` with `options` (the module documentation lists
+/// what is checked).
+pub fn check_mesh(
+    input: &Input,
+    options: &Options,
+    triangles: &[[u32; 3]],
+    steiner: &[Steiner],
+) -> Result<(), Violation> {
+    check_input(input)?;
+    let v = Vertices::new(input, steiner)?;
+    let total = v.pos.len();
+    let p = |x: u32| v.pos[x as usize];
+
+    // 2, 3.
     let mut edges: HashMap<(u32, u32), u32> = HashMap::with_capacity(3 * triangles.len());
     let mut out_of: HashMap<u32, Vec<u32>> = HashMap::new();
     let mut around: HashMap<u32, Vec<u32>> = HashMap::new();
     for (i, t) in triangles.iter().enumerate() {
-        if t.iter().any(|&v| v as usize >= n || rep[v as usize] != v)
+        if t.iter()
+            .any(|&x| x as usize >= total || v.rep[x as usize] != x)
             || t[0] == t[1]
             || t[1] == t[2]
             || t[0] == t[2]
@@ -106,75 +132,136 @@ pub fn check(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result
         }
     }
 
-    // The constraint pieces, walked along output edges.
+    // 4: every segment walked along output edges, through the vertices lying on it.
     let mut constraint: HashSet<(u32, u32)> = HashSet::new();
     let mut ring_pieces: HashSet<(u32, u32)> = HashSet::new();
-    let polylines = [(&input.rings, true), (&input.breaklines, false)];
-    for (set, ring) in polylines {
+    // Per ring piece (low, high): the signed counts of ring pieces over it from low to
+    // high, with rings as given and (first) oriented counter-clockwise at their extreme
+    // vertex.
+    let mut mult: HashMap<(u32, u32), (i64, i64)> = HashMap::new();
+    let mut pieces: Vec<(u32, u32, Segment)> = Vec::new();
+    let mut seen_pieces: HashSet<(u32, u32)> = HashSet::new();
+    // Ring pieces that are not output edges: (from, to, ring, edge).
+    let mut missing: Vec<(u32, u32, usize, usize)> = Vec::new();
+    let mut ring_loops: Vec<(Vec<u32>, i64)> = Vec::new();
+    for (set, ring) in [(&input.rings, true), (&input.breaklines, false)] {
         for k in 0..set.len() {
-            let raw = set.get(k).unwrap_or(&[]);
-            let mut verts: Vec<(usize, u32)> = Vec::new();
-            for (pos, &v) in raw.iter().enumerate() {
-                let r = rep[v as usize];
-                if verts.last().map(|x| x.1) != Some(r) {
-                    verts.push((pos, r));
-                }
-            }
-            if ring {
-                while verts.len() > 1 && verts.last().map(|x| x.1) == Some(verts[0].1) {
-                    verts.pop();
-                }
-                if let Some(&f) = verts.first() {
-                    verts.push(f);
-                }
-            }
+            let verts = effective(set.get(k).unwrap_or(&[]), &v.rep, ring);
+            let sign = if ring {
+                let loop_: Vec<u32> = verts[..verts.len().saturating_sub(1)]
+                    .iter()
+                    .map(|x| x.1)
+                    .collect();
+                let s = ring_sign(&v.pos, &loop_);
+                ring_loops.push((loop_, s));
+                s
+            } else {
+                0
+            };
             for w in verts.windows(2) {
                 let ((pos, a), (_, b)) = (w[0], w[1]);
-                // Walk from a to b along collinear output edges. A piece that is not an
-                // output edge must run through no output triangle (both its sides were
-                // removed); the walk then steps to the next point on the segment.
+                let segment = Segment {
+                    polyline: if ring {
+                        Polyline::Ring(k as u32)
+                    } else {
+                        Polyline::Breakline(k as u32)
+                    },
+                    edge: pos as u32,
+                };
+                let line = Line::new(&v, a, b);
+                // From `a` to `b`: step along the output edge to the nearest vertex on the
+                // segment; where there is none, the piece to the next vertex on the segment
+                // must run through no output triangle (both its sides were removed).
                 let mut u = a;
                 while u != b {
                     let next = around.get(&u).and_then(|outs| {
-                        outs.iter().copied().find(|&x| {
-                            x == b
-                                || (orient(p(a), p(b), p(x)) == Orientation::Collinear
-                                    && strictly_between(p(u), p(b), p(x)))
-                        })
+                        outs.iter()
+                            .copied()
+                            .filter(|&x| line.ahead(&v, u, x))
+                            .min_by(|&x, &y| line.along(&v, x).total_cmp(&line.along(&v, y)))
                     });
-                    if let Some(x) = next {
-                        constraint.insert((u.min(x), u.max(x)));
-                        if ring {
-                            ring_pieces.insert((u.min(x), u.max(x)));
-                        }
-                        u = x;
-                        continue;
-                    }
-                    let x = next_on_segment(pts, &rep, a, b, u);
-                    // With nesting every ring piece has land on one side, so it must be
-                    // there; in the other domains both sides may be gone (an islet edge on
-                    // the hull, a ring eaten from a seed).
-                    let strict = ring && options.domain == Domain::Nesting;
-                    if strict
-                        || runs_through(&out_of, &edges, pts, u, x)
-                        || runs_through(&out_of, &edges, pts, x, u)
-                    {
-                        return Err(if ring {
-                            Violation::MissingRingEdge { ring: k, edge: pos }
-                        } else {
-                            Violation::MissingBreakline {
-                                breakline: k,
-                                edge: pos,
+                    let x = match next {
+                        Some(x) => {
+                            constraint.insert(key(u, x));
+                            if ring {
+                                ring_pieces.insert(key(u, x));
                             }
-                        });
+                            x
+                        }
+                        None => {
+                            let x = line.next_vertex(&v, u);
+                            if runs_through(&out_of, &edges, &v.pos, u, x)
+                                || runs_through(&out_of, &edges, &v.pos, x, u)
+                            {
+                                return Err(missing_piece(segment));
+                            }
+                            if ring {
+                                missing.push((u, x, k, pos));
+                            }
+                            x
+                        }
+                    };
+                    if ring {
+                        let d = if u < x { 1 } else { -1 };
+                        let m = mult.entry(key(u, x)).or_insert((0, 0));
+                        m.0 += sign * d;
+                        m.1 += d;
+                    }
+                    if seen_pieces.insert(key(u, x)) {
+                        pieces.push((u, x, segment));
                     }
                     u = x;
                 }
             }
         }
     }
+    // The signed multiplicities over the piece `u -> x` (normalised, as given): by how
+    // much the winding numbers drop from its left side to its right.
+    let mult_along = |u: u32, x: u32| {
+        let m = mult.get(&key(u, x)).copied().unwrap_or((0, 0));
+        if u < x {
+            m
+        } else {
+            (-m.0, -m.1)
+        }
+    };
+    let hull = hull_edges(&v.pos, &v.rep);
+    let bonus = i64::from(options.domain == Domain::ConvexHull);
+    // Whether a face of winding numbers `(normalised, given)` is kept.
+    let kept = |(w, given): (i64, i64)| {
+        w != 0
+            && (options.keep_islets
+                || match options.fill {
+                    Fill::EvenOdd => w % 2 != 0,
+                    Fill::Winding => given > 0,
+                })
+    };
+    if options.domain != Domain::HoleSeeds {
+        for &(u, x, ring, edge) in &missing {
+            let bad = if hull.contains(&(u, x)) || hull.contains(&(x, u)) {
+                // Outside the hull nothing is kept; inside, the winding number next to
+                // the hull is the hull's and that of the ring pieces along it.
+                let (m, given) = if hull.contains(&(u, x)) {
+                    mult_along(u, x)
+                } else {
+                    mult_along(x, u)
+                };
+                kept((bonus + m, bonus + given))
+            } else {
+                let m = mult_along(u, x).0;
+                if options.keep_islets {
+                    m != 0
+                } else {
+                    options.fill == Fill::EvenOdd && m % 2 != 0
+                }
+            };
+            if bad {
+                return Err(Violation::MissingRingEdge { ring, edge });
+            }
+        }
+    }
 
-    // 3.
+    // 5.
     for (&(a, b), &c) in &edges {
         if a < b {
             if let Some(&d) = edges.get(&(b, a)) {
@@ -185,15 +272,23 @@ pub fn check(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result
         }
     }
 
-    // 5.
-    let hull = hull_edges(pts, &rep);
+    // 6.
+    let undirected: Vec<(u32, u32)> = edges
+        .keys()
+        .copied()
+        .filter(|&(a, b)| a < b || !edges.contains_key(&(b, a)))
+        .collect();
+    if let Some((from, to, segment)) = crossing(&v.pos, &undirected, &pieces) {
+        return Err(Violation::CrossesConstraint { from, to, segment });
+    }
+
+    // 7.
     for &(a, b) in edges.keys() {
         if !edges.contains_key(&(b, a)) {
-            let key = (a.min(b), a.max(b));
             let on_constraint = if options.domain == Domain::HoleSeeds {
-                constraint.contains(&key)
+                constraint.contains(&key(a, b))
             } else {
-                ring_pieces.contains(&key)
+                ring_pieces.contains(&key(a, b))
             };
             if !on_constraint && !hull.contains(&(a, b)) {
                 return Err(Violation::StrayBoundary { from: a, to: b });
@@ -201,48 +296,338 @@ pub fn check(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result
         }
     }
 
-    // 6.
+    // 8.
     if options.keep_islets && options.domain == Domain::ConvexHull {
-        let distinct = first.len();
         let h = hull.len();
-        let expected = (2 * distinct).saturating_sub(2 + h);
+        let expected = (2 * v.distinct).saturating_sub(2 + h);
         if triangles.len() != expected {
-            return Err(Violation::HullNotCovered {
+            let lost = Violation::HullNotCovered {
                 expected,
                 got: triangles.len(),
-            });
+            };
+            // Each hull edge missing from the output must have winding number 0 inside.
+            for &(a, b) in &hull {
+                if !edges.contains_key(&(a, b)) && bonus + mult_along(a, b).0 != 0 {
+                    return Err(lost);
+                }
+            }
+            // And so must the far side of each boundary edge inside the hull.
+            for (&(a, b), &c) in &edges {
+                if edges.contains_key(&(b, a)) || hull.contains(&(a, b)) {
+                    continue;
+                }
+                let (pa, pb, pc) = (p(a), p(b), p(c));
+                let g = [(pa[0] + pb[0] + pc[0]) / 3.0, (pa[1] + pb[1] + pc[1]) / 3.0];
+                let inside: i64 = ring_loops
+                    .iter()
+                    .map(|(l, s)| s * winding_number(&v.pos, l, g))
+                    .sum();
+                if bonus + inside - mult_along(a, b).0 != 0 {
+                    return Err(Violation::StrayBoundary { from: a, to: b });
+                }
+            }
         }
     }
     Ok(())
 }
 
-/// The point nearest to `u` lying on segment `a b` strictly between `u` and `b`, or `b`.
-fn next_on_segment(pts: &[[f64; 2]], rep: &[u32], a: u32, b: u32, u: u32) -> u32 {
-    let p = |v: u32| pts[v as usize];
-    let mut best = b;
-    for (i, &r) in rep.iter().enumerate() {
-        let x = i as u32;
-        if r != x || x == u || x == b {
-            continue;
+/// The input's own consistency: `starts` and point indices in range.
+fn check_input(input: &Input) -> Result<(), Violation> {
+    let n = input.points.len();
+    for (set, rings) in [(&input.rings, true), (&input.breaklines, false)] {
+        let bad_starts = set.starts.windows(2).any(|w| w[0] > w[1])
+            || set
+                .starts
+                .last()
+                .is_some_and(|&e| e as usize > set.indices.len());
+        if bad_starts {
+            return Err(Violation::BadInput { rings, polyline: 0 });
         }
-        if orient(p(a), p(b), p(x)) == Orientation::Collinear
-            && strictly_between(p(u), p(best), p(x))
-        {
-            best = x;
+        for k in 0..set.len() {
+            if set
+                .get(k)
+                .is_some_and(|r| r.iter().any(|&v| v as usize >= n))
+            {
+                return Err(Violation::BadInput { rings, polyline: k });
+            }
         }
     }
-    best
+    Ok(())
+}
+
+/// The exact key of a point: -0.0 and 0.0 are one point.
+fn point_key(p: [f64; 2]) -> (u64, u64) {
+    ((p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits())
+}
+
+/// Undirected edge key.
+fn key(a: u32, b: u32) -> (u32, u32) {
+    (a.min(b), a.max(b))
+}
+
+/// Every vertex of the output: input points, then added points.
+struct Vertices {
+    /// Coordinates by vertex id.
+    pos: Vec<[f64; 2]>,
+    /// The vertex each id stands for: the first of equal input points; itself for an
+    /// added point.
+    rep: Vec<u32>,
+    /// Per vertex: 0 for an input point, the length of its longer segment for an added
+    /// point (the scale of its error bound).
+    scale: Vec<f64>,
+    /// Number of input points.
+    n: usize,
+    /// Number of distinct vertices.
+    distinct: usize,
+}
+
+impl Vertices {
+    /// Collects the vertices, checking every added point (invariant 1).
+    fn new(input: &Input, steiner: &[Steiner]) -> Result<Self, Violation> {
+        let pts = input.points;
+        let n = pts.len();
+        let mut first: HashMap<(u64, u64), u32> = HashMap::with_capacity(n + steiner.len());
+        let mut rep = Vec::with_capacity(n + steiner.len());
+        for (i, &p) in pts.iter().enumerate() {
+            rep.push(*first.entry(point_key(p)).or_insert(i as u32));
+        }
+        let mut pos = pts.to_vec();
+        let mut scale = alloc::vec![0.0; n];
+        for (k, s) in steiner.iter().enumerate() {
+            let bad = Violation::BadSteiner { steiner: k };
+            let q = s.point;
+            if !q.iter().all(|&c| c.is_finite() && coordinate_ok(c)) {
+                return Err(bad);
+            }
+            let id = (n + k) as u32;
+            if first.insert(point_key(q), id).is_some() {
+                return Err(bad);
+            }
+            let mut ends = [(0, 0); 2];
+            for (j, &segment) in s.segments.iter().enumerate() {
+                ends[j] = segment_ends(input, &rep[..n], segment).ok_or(bad.clone())?;
+            }
+            let length = |(a, b): (u32, u32)| distance(pts[a as usize], pts[b as usize]);
+            let sc = length(ends[0]).max(length(ends[1]));
+            for (j, &(a, b)) in ends.iter().enumerate() {
+                if !near_segment(pts[a as usize], pts[b as usize], q, sc) {
+                    return Err(Violation::SteinerOffSegment {
+                        steiner: k,
+                        segment: s.segments[j],
+                    });
+                }
+            }
+            pos.push(q);
+            rep.push(id);
+            scale.push(sc);
+        }
+        Ok(Vertices {
+            pos,
+            rep,
+            scale,
+            n,
+            distinct: first.len(),
+        })
+    }
+}
+
+/// The end points (representatives) of segment `id` ([`Input::segment`]): the vertex at
+/// its entry and the next different one along the polyline.
+fn segment_ends(input: &Input, rep: &[u32], id: u32) -> Option<(u32, u32)> {
+    let seg = input.segment(id)?;
+    let (set, ring, k): (&Polylines, bool, u32) = match seg.polyline {
+        Polyline::Ring(k) => (&input.rings, true, k),
+        Polyline::Breakline(k) => (&input.breaklines, false, k),
+    };
+    let raw = set.get(k as usize)?;
+    let e = seg.edge as usize;
+    let a = rep[*raw.get(e)? as usize];
+    for step in 1..raw.len() {
+        let i = if ring {
+            (e + step) % raw.len()
+        } else {
+            e + step
+        };
+        let b = rep[*raw.get(i)? as usize];
+        if b != a {
+            return Some((a, b));
+        }
+    }
+    None
+}
+
+fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
+    libm::hypot(b[0] - a[0], b[1] - a[1])
+}
+
+/// Is `q` within the added points' bound of the segment `a b` (floating point, with
+/// room for its rounding)? `scale` is the length the bound is relative to.
+fn near_segment(a: [f64; 2], b: [f64; 2], q: [f64; 2], scale: f64) -> bool {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let w = [q[0] - a[0], q[1] - a[1]];
+    let l2 = d[0] * d[0] + d[1] * d[1];
+    let t = if l2 > 0.0 {
+        ((w[0] * d[0] + w[1] * d[1]) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let foot = [a[0] + t * d[0], a[1] + t * d[1]];
+    let m = [a, b, q]
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, &c| m.max(c.abs()));
+    distance(foot, q) <= STEINER_TOLERANCE * scale.max(libm::sqrt(l2)) + 4.0 * f64::EPSILON * m
+}
+
+/// The effective vertices of a polyline as `(input position, representative)`:
+/// consecutive repeats dropped; a ring closed by repeating its first vertex at the end.
+fn effective(raw: &[u32], rep: &[u32], ring: bool) -> Vec<(usize, u32)> {
+    let mut verts: Vec<(usize, u32)> = Vec::new();
+    for (pos, &v) in raw.iter().enumerate() {
+        let r = rep[v as usize];
+        if verts.last().map(|x| x.1) != Some(r) {
+            verts.push((pos, r));
+        }
+    }
+    if ring {
+        while verts.len() > 1 && verts.last().map(|x| x.1) == Some(verts[0].1) {
+            verts.pop();
+        }
+        if let Some(&f) = verts.first() {
+            verts.push(f);
+        }
+    }
+    verts
+}
+
+/// +1 when the ring (its effective vertices, not closed) turns counter-clockwise at its
+/// lexicographically smallest vertex (its first visit there), -1 when clockwise.
+fn ring_sign(pos: &[[f64; 2]], ring: &[u32]) -> i64 {
+    let k = ring.len();
+    if k < 3 {
+        return 1;
+    }
+    let p = |i: usize| pos[ring[i] as usize];
+    let mut m = 0;
+    for i in 1..k {
+        if lex_less(p(i), p(m)) {
+            m = i;
+        }
+    }
+    match orient(p((m + k - 1) % k), p(m), p((m + 1) % k)) {
+        Orientation::Cw => -1,
+        _ => 1,
+    }
+}
+
+/// The winding number of the closed ring (effective vertices) around `q`, exact for a
+/// point not on the ring.
+fn winding_number(pos: &[[f64; 2]], ring: &[u32], q: [f64; 2]) -> i64 {
+    let k = ring.len();
+    let mut w = 0;
+    for i in 0..k {
+        let (a, b) = (pos[ring[i] as usize], pos[ring[(i + 1) % k] as usize]);
+        if a[1] <= q[1] {
+            if b[1] > q[1] && orient(a, b, q) == Orientation::Ccw {
+                w += 1;
+            }
+        } else if b[1] <= q[1] && orient(a, b, q) == Orientation::Cw {
+            w -= 1;
+        }
+    }
+    w
+}
+
+/// The violation for a piece of `segment` that runs through an output triangle.
+fn missing_piece(segment: Segment) -> Violation {
+    let edge = segment.edge as usize;
+    match segment.polyline {
+        Polyline::Ring(k) => Violation::MissingRingEdge {
+            ring: k as usize,
+            edge,
+        },
+        Polyline::Breakline(k) => Violation::MissingBreakline {
+            breakline: k as usize,
+            edge,
+        },
+    }
+}
+
+/// One input segment `a -> b`, for walking it through the vertices on it.
+struct Line {
+    a: [f64; 2],
+    b: [f64; 2],
+    end: u32,
+    /// The coordinate that orders points along the segment, and its direction.
+    axis: usize,
+    sign: f64,
+    length: f64,
+}
+
+impl Line {
+    fn new(v: &Vertices, a: u32, b: u32) -> Self {
+        let (pa, pb) = (v.pos[a as usize], v.pos[b as usize]);
+        let d = [pb[0] - pa[0], pb[1] - pa[1]];
+        let axis = usize::from(d[1].abs() > d[0].abs());
+        Line {
+            a: pa,
+            b: pb,
+            end: b,
+            axis,
+            sign: if d[axis] > 0.0 { 1.0 } else { -1.0 },
+            length: distance(pa, pb),
+        }
+    }
+
+    /// Position of vertex `x` along the segment (exact order of the points on it).
+    fn along(&self, v: &Vertices, x: u32) -> f64 {
+        v.pos[x as usize][self.axis] * self.sign
+    }
+
+    /// Is `x` the end, or a vertex on the segment strictly between `u` and the end: an
+    /// input point exactly on it, or an added point within the bound?
+    fn ahead(&self, v: &Vertices, u: u32, x: u32) -> bool {
+        if x == self.end {
+            return true;
+        }
+        let t = self.along(v, x);
+        if !(self.along(v, u) < t && t < self.along(v, self.end)) {
+            return false;
+        }
+        let q = v.pos[x as usize];
+        if (x as usize) < v.n {
+            orient(self.a, self.b, q) == Orientation::Collinear
+        } else {
+            near_segment(self.a, self.b, q, self.length.max(v.scale[x as usize]))
+        }
+    }
+
+    /// The vertex on the segment nearest to `u` beyond it, or the end.
+    fn next_vertex(&self, v: &Vertices, u: u32) -> u32 {
+        let mut best = self.end;
+        for x in 0..v.pos.len() as u32 {
+            if v.rep[x as usize] == x
+                && x != u
+                && x != self.end
+                && self.along(v, x) < self.along(v, best)
+                && self.ahead(v, u, x)
+            {
+                best = x;
+            }
+        }
+        best
+    }
 }
 
 /// Does the segment from `u` toward `b` start inside an output triangle at `u`?
 fn runs_through(
     out_of: &HashMap<u32, Vec<u32>>,
     edges: &HashMap<(u32, u32), u32>,
-    pts: &[[f64; 2]],
+    pos: &[[f64; 2]],
     u: u32,
     b: u32,
 ) -> bool {
-    let p = |v: u32| pts[v as usize];
+    let p = |v: u32| pos[v as usize];
     let Some(outs) = out_of.get(&u) else {
         return false;
     };
@@ -253,6 +638,126 @@ fn runs_through(
         // Triangle u, x, y (counter-clockwise): is b's direction strictly inside the angle at u?
         orient(p(u), p(x), p(b)) == Orientation::Ccw && orient(p(u), p(y), p(b)) == Orientation::Cw
     })
+}
+
+/// Do the segments `p q` and `u x` cross at a point inside both (exact)?
+fn properly_cross(p: [f64; 2], q: [f64; 2], u: [f64; 2], x: [f64; 2]) -> bool {
+    use Orientation::Collinear;
+    let (o1, o2) = (orient(u, x, p), orient(u, x, q));
+    if o1 == Collinear || o2 == Collinear || o1 == o2 {
+        return false;
+    }
+    let (o3, o4) = (orient(p, q, u), orient(p, q, x));
+    o3 != Collinear && o4 != Collinear && o3 != o4
+}
+
+/// A uniform grid of `cells` by `cells` over a bounding box, for finding the output edges
+/// near a segment.
+struct Grid {
+    lo: [f64; 2],
+    span: [f64; 2],
+    cells: usize,
+}
+
+impl Grid {
+    fn cell(&self, c: f64, i: usize) -> usize {
+        if self.span[i].is_nan() || self.span[i] <= 0.0 {
+            return 0;
+        }
+        let f = (c - self.lo[i]) / self.span[i] * self.cells as f64;
+        (f.max(0.0) as usize).min(self.cells - 1)
+    }
+
+    /// Calls `f` with every cell the segment `p q` may pass through (a cell of margin
+    /// around the float estimate of its rows in each column).
+    fn cover(&self, p: [f64; 2], q: [f64; 2], mut f: impl FnMut(usize)) {
+        let g = self.cells;
+        let (x0, x1) = (p[0].min(q[0]), p[0].max(q[0]));
+        let (y0, y1) = (p[1].min(q[1]), p[1].max(q[1]));
+        let (cx0, cx1) = (self.cell(x0, 0), self.cell(x1, 0));
+        let (cy0, cy1) = (self.cell(y0, 1), self.cell(y1, 1));
+        let w = self.span[0] / g as f64;
+        for cx in cx0..=cx1 {
+            let (mut r0, mut r1) = (cy0, cy1);
+            if q[0] != p[0] && w > 0.0 {
+                let xa = (self.lo[0] + cx as f64 * w).max(x0);
+                let xb = (self.lo[0] + (cx + 1) as f64 * w).min(x1);
+                let slope = (q[1] - p[1]) / (q[0] - p[0]);
+                let (ya, yb) = (p[1] + (xa - p[0]) * slope, p[1] + (xb - p[0]) * slope);
+                if ya.is_finite() && yb.is_finite() {
+                    r0 = self.cell(ya.min(yb), 1).saturating_sub(1).max(cy0);
+                    r1 = (self.cell(ya.max(yb), 1) + 1).min(cy1);
+                }
+            }
+            for cy in r0..=r1 {
+                f(cx * g + cy);
+            }
+        }
+    }
+}
+
+/// An output edge that properly crosses a constraint piece, with the piece's segment.
+fn crossing(
+    pos: &[[f64; 2]],
+    edges: &[(u32, u32)],
+    pieces: &[(u32, u32, Segment)],
+) -> Option<(u32, u32, Segment)> {
+    if edges.is_empty() || pieces.is_empty() {
+        return None;
+    }
+    let p = |v: u32| pos[v as usize];
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for &(a, b) in edges {
+        for q in [p(a), p(b)] {
+            for i in 0..2 {
+                lo[i] = lo[i].min(q[i]);
+                hi[i] = hi[i].max(q[i]);
+            }
+        }
+    }
+    let cells = (libm::sqrt(edges.len() as f64) as usize).clamp(1, 2048);
+    let grid = Grid {
+        lo,
+        span: [hi[0] - lo[0], hi[1] - lo[1]],
+        cells,
+    };
+    // The edges by cell, compressed: cell `c` holds `items[start[c]..start[c + 1]]`.
+    let mut start = alloc::vec![0u32; cells * cells + 1];
+    for &(a, b) in edges {
+        grid.cover(p(a), p(b), |c| start[c + 1] += 1);
+    }
+    for c in 0..cells * cells {
+        start[c + 1] += start[c];
+    }
+    let mut fill = start.clone();
+    let mut items = alloc::vec![0u32; start[cells * cells] as usize];
+    for (i, &(a, b)) in edges.iter().enumerate() {
+        grid.cover(p(a), p(b), |c| {
+            items[fill[c] as usize] = i as u32;
+            fill[c] += 1;
+        });
+    }
+    let mut stamp = alloc::vec![0u32; edges.len()];
+    for (k, &(u, x, segment)) in pieces.iter().enumerate() {
+        let mark = k as u32 + 1;
+        let mut found = None;
+        grid.cover(p(u), p(x), |c| {
+            for &e in &items[start[c] as usize..start[c + 1] as usize] {
+                if found.is_some() || stamp[e as usize] == mark {
+                    continue;
+                }
+                stamp[e as usize] = mark;
+                let (a, b) = edges[e as usize];
+                if a != u && a != x && b != u && b != x && properly_cross(p(a), p(b), p(u), p(x)) {
+                    found = Some((a, b, segment));
+                }
+            }
+        });
+        if found.is_some() {
+            return found;
+        }
+    }
+    None
 }
 
 /// Directed convex hull edges (counter-clockwise), with collinear boundary points kept.
@@ -423,5 +928,204 @@ mod tests {
             check(&input, &o, &fan()[..3]),
             Err(Violation::StrayBoundary { .. }) | Err(Violation::HullNotCovered { .. })
         ));
+    }
+
+    const KEEP_HULL: Options = Options {
+        domain: Domain::ConvexHull,
+        keep_islets: true,
+        ..Options::DEFAULT
+    };
+
+    /// Two crossing diagonals of a 2x2 square: one added point at (1, 1).
+    fn crossing_diagonals() -> (Vec<[u32; 3]>, Steiner) {
+        let s = Steiner {
+            point: [1.0, 1.0],
+            z: f64::NAN,
+            segments: [0, 2],
+        };
+        (fan(), s)
+    }
+
+    #[test]
+    fn added_points_are_vertices_on_their_segments() {
+        let lines = PolylineSet::from_slices(&[&[0u32, 2][..], &[1, 3][..]]);
+        let input = Input {
+            breaklines: lines.as_polylines(),
+            ..Input::points(&SQUARE[..4])
+        };
+        let o = Options::default();
+        let (tris, s) = crossing_diagonals();
+        assert_eq!(check_mesh(&input, &o, &tris, &[s]), Ok(()));
+        assert_eq!(check_mesh(&input, &KEEP_HULL, &tris, &[s]), Ok(()));
+        // Without the added point vertex 4 does not exist.
+        assert_eq!(
+            check(&input, &o, &tris),
+            Err(Violation::BadVertex { triangle: 0 })
+        );
+        // Within the tolerance (an ulp off) is fine, farther is not.
+        let ulp = Steiner {
+            point: [1.0 + f64::EPSILON, 1.0],
+            ..s
+        };
+        assert_eq!(check_mesh(&input, &o, &tris, &[ulp]), Ok(()));
+        let off = Steiner {
+            point: [1.0, 1.0 + 1e-9],
+            ..s
+        };
+        assert_eq!(
+            check_mesh(&input, &o, &tris, &[off]),
+            Err(Violation::SteinerOffSegment {
+                steiner: 0,
+                segment: 0
+            })
+        );
+        for bad in [
+            Steiner {
+                point: [f64::NAN, 1.0],
+                ..s
+            },
+            Steiner {
+                point: [2.0, 2.0],
+                ..s
+            },
+            Steiner {
+                segments: [0, 7],
+                ..s
+            },
+            // Entry 1 is the last vertex of breakline 0: no segment starts there.
+            Steiner {
+                segments: [1, 2],
+                ..s
+            },
+        ] {
+            assert_eq!(
+                check_mesh(&input, &o, &tris, &[bad]),
+                Err(Violation::BadSteiner { steiner: 0 })
+            );
+        }
+        // A mesh that ignores the added point misses the other diagonal.
+        let tris = [[0, 1, 2], [0, 2, 3]];
+        assert_eq!(
+            check_mesh(&input, &o, &tris, &[s]),
+            Err(Violation::MissingBreakline {
+                breakline: 1,
+                edge: 0
+            })
+        );
+    }
+
+    #[test]
+    fn an_edge_crossing_a_removed_piece_is_caught() {
+        // The breakline runs through no triangle at its ends, but one triangle straddles
+        // its middle.
+        let p = [
+            [0.0, 0.0],
+            [10.0, 0.0],
+            [4.0, -1.0],
+            [6.0, -1.0],
+            [5.0, 1.0],
+        ];
+        let line = PolylineSet::from_slices(&[&[0u32, 1][..]]);
+        let input = Input {
+            breaklines: line.as_polylines(),
+            ..Input::points(&p)
+        };
+        let o = Options {
+            domain: Domain::HoleSeeds,
+            ..Options::DEFAULT
+        };
+        let segment = Segment {
+            polyline: Polyline::Breakline(0),
+            edge: 0,
+        };
+        assert!(matches!(
+            check(&input, &o, &[[2, 3, 4]]),
+            Err(Violation::CrossesConstraint { segment: s, .. }) if s == segment
+        ));
+        assert!(properly_cross([4.0, -1.0], [5.0, 1.0], p[0], p[1]));
+        assert!(!properly_cross([4.0, -1.0], [5.0, 0.0], p[0], p[1]));
+    }
+
+    #[test]
+    fn a_shared_ring_edge_may_be_missing_where_both_sides_go() {
+        // A 4x4 shore and a 2x2 lake in its corner sharing two edges with it: the
+        // L-shaped land. Even-odd: the lake (inside both) is removed up to the shore.
+        let p = [
+            [0.0, 0.0],
+            [4.0, 0.0],
+            [4.0, 4.0],
+            [0.0, 4.0],
+            [2.0, 0.0],
+            [2.0, 2.0],
+            [0.0, 2.0],
+        ];
+        let rings = PolylineSet::from_slices(&[&[0u32, 1, 2, 3][..], &[0, 4, 5, 6][..]]);
+        let input = Input {
+            rings: rings.as_polylines(),
+            ..Input::points(&p)
+        };
+        let land = [[4, 1, 5], [1, 2, 5], [5, 2, 3], [5, 3, 6]];
+        assert_eq!(check(&input, &Options::default(), &land), Ok(()));
+        // In keep mode the lake is kept, and under winding it is land (the union).
+        for o in [
+            Options {
+                keep_islets: true,
+                ..Options::DEFAULT
+            },
+            Options {
+                fill: Fill::Winding,
+                ..Options::DEFAULT
+            },
+        ] {
+            assert!(matches!(
+                check(&input, &o, &land),
+                Err(Violation::MissingRingEdge { .. })
+            ));
+        }
+        // The lake given clockwise: winding number 0 in the lake under winding.
+        let rings = PolylineSet::from_slices(&[&[0u32, 1, 2, 3][..], &[6, 5, 4, 0][..]]);
+        let input = Input {
+            rings: rings.as_polylines(),
+            ..Input::points(&p)
+        };
+        let winding = Options {
+            fill: Fill::Winding,
+            ..Options::DEFAULT
+        };
+        assert_eq!(check(&input, &winding, &land), Ok(()));
+    }
+
+    #[test]
+    fn keep_mode_may_lack_the_hull_only_where_the_winding_number_is_0() {
+        // A ring pinched at (2, 1): its left lobe counter-clockwise once normalised, its
+        // right lobe clockwise, so with the hull the right lobe has winding number 0.
+        let p = [
+            [2.0, 1.0],
+            [3.0, 0.0],
+            [4.0, 1.0],
+            [3.0, 2.0],
+            [1.0, 0.0],
+            [0.0, 1.0],
+            [1.0, 2.0],
+        ];
+        let ring = PolylineSet::from_slices(&[&[0u32, 1, 2, 3, 0, 4, 5, 6][..]]);
+        let input = Input {
+            rings: ring.as_polylines(),
+            ..Input::points(&p)
+        };
+        let all = [[4, 1, 0], [0, 3, 6], [4, 0, 5], [5, 0, 6]];
+        assert_eq!(check(&input, &KEEP_HULL, &all), Ok(()));
+        // Without the bottom triangle ring edge 0 has a kept side and no triangle.
+        assert_eq!(
+            check(&input, &KEEP_HULL, &all[1..]),
+            Err(Violation::MissingRingEdge { ring: 0, edge: 0 })
+        );
+        // The same with the lobes' roles swapped is wrong: the left lobe is kept.
+        let ring = PolylineSet::from_slices(&[&[0u32, 1, 2, 3, 0, 6, 5, 4][..]]);
+        let input = Input {
+            rings: ring.as_polylines(),
+            ..Input::points(&p)
+        };
+        assert!(check(&input, &KEEP_HULL, &all).is_err());
     }
 }
