@@ -292,6 +292,16 @@ impl Failure {
             Violation::HullNotCovered { .. } => ISLETS_INVALID_HULL_NOT_COVERED,
             // The input checks before `check` rule this out; kept for completeness.
             Violation::BadInput { .. } => ISLETS_POINT_INDEX_OUT_OF_RANGE,
+            // No new status (the ABI only grows under a SONAME bump): a crossed piece is
+            // a constraint the mesh does not respect.
+            Violation::CrossesConstraint { segment, .. } => match segment.polyline {
+                Polyline::Ring(_) => ISLETS_INVALID_MISSING_RING_EDGE,
+                Polyline::Breakline(_) => ISLETS_INVALID_MISSING_BREAKLINE,
+            },
+            // `islets_validate` passes no added points, so these cannot occur yet.
+            Violation::BadSteiner { .. } | Violation::SteinerOffSegment { .. } => {
+                ISLETS_INVALID_VERTEX
+            }
         };
         let mut f = Failure::new(status);
         let d = &mut f.detail;
@@ -357,6 +367,20 @@ impl Failure {
                     islets_segment_ref::breakline(small(polyline))
                 };
                 f.message(format_args!("{kind} {polyline} is malformed"));
+            }
+            Violation::CrossesConstraint { from, to, segment } => {
+                d.from = from;
+                d.to = to;
+                d.first = islets_segment_ref::segment(segment);
+                f.message(format_args!("edge {from} - {to} crosses {segment}"));
+            }
+            Violation::BadSteiner { steiner } => {
+                f.message(format_args!("added point {steiner} is invalid"));
+            }
+            Violation::SteinerOffSegment { steiner, segment } => {
+                f.message(format_args!(
+                    "added point {steiner} is off its segment {segment}"
+                ));
             }
         }
         f
