@@ -146,3 +146,180 @@ pub fn containment(c: &Case, p: [f64; 2]) -> (usize, Option<usize>) {
     });
     (containing.len(), innermost)
 }
+
+/// Land with lakes, islands in lakes, lakes in those islands, scattered points (some on a
+/// lattice, some exactly on ring edges) and a few breaklines in empty cells.
+pub fn nested_case(seed: u64) -> Case {
+    let mut rng = Rng(seed);
+    let mut c = Case::default();
+    let s = 1000.0;
+    let concave = rng.below(2) == 0;
+    let outer = if concave {
+        {
+            let ccw = rng.below(2) == 0;
+            star(
+                &mut rng,
+                [s / 2.0, s / 2.0],
+                24,
+                0.8 * s / 2.0,
+                0.98 * s / 2.0,
+                ccw,
+            )
+        }
+    } else {
+        vec![[0.0, 0.0], [s, 0.0], [s, s], [0.0, s]]
+    };
+    c.ring(&outer);
+    let cells = 2 + rng.below(5) as usize; // cells per side
+    let cell = 0.6 * s / cells as f64;
+    let base = 0.2 * s;
+    for i in 0..cells {
+        for j in 0..cells {
+            let center = [
+                base + (i as f64 + 0.5) * cell,
+                base + (j as f64 + 0.5) * cell,
+            ];
+            match rng.below(4) {
+                0 => {
+                    // A breakline in an empty cell.
+                    let a = c.add([center[0] - cell * 0.3, center[1]]);
+                    let b = c.add([center[0], center[1] + cell * 0.2]);
+                    let d = c.add([center[0] + cell * 0.3, center[1] - cell * 0.1]);
+                    c.breaklines.push(vec![a, b, d]);
+                }
+                _ => {
+                    let r1 = 0.45 * cell;
+                    let r0 = 0.3 * cell;
+                    let k = 6 + rng.below(6) as usize;
+                    let ccw = rng.below(2) == 0;
+                    let lake = star(&mut rng, center, k, r0, r1, ccw);
+                    if lake.len() >= 3 {
+                        c.ring(&lake);
+                    }
+                    if rng.below(2) == 0 {
+                        let ccw = rng.below(2) == 0;
+                        let island = star(&mut rng, center, 6, 0.25 * r0, 0.38 * r0, ccw);
+                        if island.len() >= 3 {
+                            c.ring(&island);
+                            if rng.below(2) == 0 {
+                                let pond = {
+                                    let ccw = rng.below(2) == 0;
+                                    star(&mut rng, center, 6, 0.06 * r0, 0.12 * r0, ccw)
+                                };
+                                if pond.len() >= 3 {
+                                    c.ring(&pond);
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    // Points exactly on ring edges (integer midpoints).
+    let rings = c.rings.clone();
+    for r in &rings {
+        for w in 0..r.len() {
+            let (a, b) = (
+                c.points[r[w] as usize],
+                c.points[r[(w + 1) % r.len()] as usize],
+            );
+            if ((a[0] - b[0]) as i64) % 2 == 0
+                && ((a[1] - b[1]) as i64) % 2 == 0
+                && rng.below(3) == 0
+            {
+                c.add([(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0]);
+            }
+        }
+    }
+    // Scattered points, half on a lattice (cocircular cells, duplicates of ring vertices).
+    let m = 50 + rng.below(400) as usize;
+    for _ in 0..m {
+        let p = if rng.below(2) == 0 {
+            [(rng.f() * s).round(), (rng.f() * s).round()]
+        } else {
+            [rng.f() * s * 1.1 - 0.05 * s, rng.f() * s * 1.1 - 0.05 * s]
+        };
+        c.add(p);
+    }
+    c
+}
+
+/// Lakes touching one another: squares on a checkerboard sharing corners (by index or by
+/// equal coordinates), triangles whose apex touches a lake's edge from outside and islands
+/// whose apex touches it from inside (T-junctions: the lake's segment is split there),
+/// random orientations, and scattered points, some exactly on the lakes' edges.
+pub fn touching_case(seed: u64) -> Case {
+    let mut rng = Rng(seed);
+    let mut c = Case::default();
+    let cells = 3 + rng.below(4) as usize;
+    let (cell, margin) = (100.0, 50.0);
+    let side = cells as f64 * cell + 2.0 * margin;
+    c.ring(&[[0.0, 0.0], [side, 0.0], [side, side], [0.0, side]]);
+    let mut corner = std::collections::HashMap::new();
+    let mut lakes = std::collections::HashSet::new();
+    let ring = |c: &mut Case, rng: &mut Rng, mut r: Vec<u32>| {
+        if rng.below(2) == 0 {
+            r.reverse();
+        }
+        c.rings.push(r);
+    };
+    for i in 0..cells {
+        for j in 0..cells {
+            let (x0, y0) = (margin + i as f64 * cell, margin + j as f64 * cell);
+            if (i + j) % 2 == 0 && rng.below(4) != 0 {
+                lakes.insert((i, j));
+                let mut r = Vec::new();
+                for (di, dj) in [(0, 0), (1, 0), (1, 1), (0, 1)] {
+                    let key = (i + di, j + dj);
+                    let p = [x0 + di as f64 * cell, y0 + dj as f64 * cell];
+                    let v = match corner.get(&key) {
+                        Some(&v) if rng.below(2) == 0 => v,
+                        _ => {
+                            let v = c.add(p);
+                            corner.insert(key, v);
+                            v
+                        }
+                    };
+                    r.push(v);
+                }
+                ring(&mut c, &mut rng, r);
+                if rng.below(2) == 0 {
+                    // An island touching the lake's bottom edge from inside.
+                    let r = vec![
+                        c.add([x0 + 50.0, y0]),
+                        c.add([x0 + 70.0, y0 + 60.0]),
+                        c.add([x0 + 30.0, y0 + 60.0]),
+                    ];
+                    ring(&mut c, &mut rng, r);
+                }
+            } else if (i + j) % 2 == 1 && i > 0 && lakes.contains(&(i - 1, j)) && rng.below(2) == 0
+            {
+                // A lake touching its left neighbour's right edge from outside.
+                let r = vec![
+                    c.add([x0, y0 + 50.0]),
+                    c.add([x0 + 60.0, y0 + 20.0]),
+                    c.add([x0 + 60.0, y0 + 80.0]),
+                ];
+                ring(&mut c, &mut rng, r);
+            }
+        }
+    }
+    let m = 20 + rng.below(300) as usize;
+    for _ in 0..m {
+        let p = match rng.below(3) {
+            0 => [(rng.f() * side).round(), (rng.f() * side).round()],
+            1 => {
+                // On a lake's vertical edge.
+                let i = rng.below(cells as u64 + 1) as f64;
+                [
+                    margin + i * cell,
+                    (margin + rng.f() * cells as f64 * cell).round(),
+                ]
+            }
+            _ => [rng.f() * side, rng.f() * side],
+        };
+        c.add(p);
+    }
+    c
+}
