@@ -1,0 +1,789 @@
+//! Topology (#10): crossing, overlapping, pinched, self-crossing and inverted constraints.
+//! Property tests on messy lattice inputs against an oracle that sums the input rings'
+//! winding numbers at each triangle's centroid (README, "Islet semantics"), against the
+//! areas of the domain, and the invariant checker with the added points; then the named
+//! examples one by one.
+
+mod common;
+use common::*;
+use islets::check::check_mesh;
+use islets::predicates::{lex_less, orient, Orientation};
+use islets::{
+    triangulate, triangulate_with_regions, Crossings, Domain, Error, Fill, Input, Mesh, Options,
+    PolylineSet, Quiet,
+};
+use proptest::prelude::*;
+
+// ---------------------------------------------------------------------------------------
+// The oracle.
+
+/// A ring's effective vertices (consecutive repeats and closing repeats dropped) and its
+/// sign: +1 when it turns counter-clockwise at its lexicographically smallest vertex.
+struct Ring {
+    pts: Vec<[f64; 2]>,
+    sign: i64,
+}
+
+fn rings_of(c: &Case) -> Vec<Ring> {
+    c.rings
+        .iter()
+        .map(|r| {
+            let mut pts: Vec<[f64; 2]> = Vec::new();
+            for &i in r {
+                let p = c.points[i as usize];
+                if pts.last() != Some(&p) {
+                    pts.push(p);
+                }
+            }
+            while pts.len() > 1 && pts.last() == pts.first() {
+                pts.pop();
+            }
+            let k = pts.len();
+            let m = (0..k).fold(0, |m, i| if lex_less(pts[i], pts[m]) { i } else { m });
+            let turn = orient(pts[(m + k - 1) % k], pts[m], pts[(m + 1) % k]);
+            let sign = if turn == Orientation::Cw { -1 } else { 1 };
+            Ring { pts, sign }
+        })
+        .collect()
+}
+
+/// Winding number of the closed polygon `r` around `q` (exact; `q` not on it).
+fn winding(r: &[[f64; 2]], q: [f64; 2]) -> i64 {
+    let k = r.len();
+    let mut w = 0;
+    for i in 0..k {
+        let (a, b) = (r[i], r[(i + 1) % k]);
+        if a[1] <= q[1] {
+            if b[1] > q[1] && orient(a, b, q) == Orientation::Ccw {
+                w += 1;
+            }
+        } else if b[1] <= q[1] && orient(a, b, q) == Orientation::Cw {
+            w -= 1;
+        }
+    }
+    w
+}
+
+/// The winding numbers at a point: normalised (`norm`), as given (`given`), both with the
+/// hull's 1 when it is the domain, and the rings winding around it.
+#[derive(Debug)]
+struct Winding {
+    norm: i64,
+    given: i64,
+    rings: Vec<usize>,
+}
+
+fn winding_at(rings: &[Ring], hull: bool, q: [f64; 2]) -> Winding {
+    let mut w = Winding {
+        norm: i64::from(hull),
+        given: i64::from(hull),
+        rings: Vec::new(),
+    };
+    for (k, r) in rings.iter().enumerate() {
+        let n = winding(&r.pts, q);
+        if n != 0 {
+            w.norm += r.sign * n;
+            w.given += n;
+            w.rings.push(k);
+        }
+    }
+    w
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Class {
+    Outside,
+    Land,
+    Islet,
+}
+
+fn class(w: &Winding, fill: Fill) -> Class {
+    let land = match fill {
+        Fill::EvenOdd => w.norm % 2 != 0,
+        Fill::Winding => w.given > 0,
+    };
+    if w.norm == 0 {
+        Class::Outside
+    } else if land {
+        Class::Land
+    } else {
+        Class::Islet
+    }
+}
+
+/// Is `q` so close to a ring edge that its side is in doubt (a sliver along a piece
+/// through a rounded added point)?
+fn doubtful(rings: &[Ring], q: [f64; 2]) -> bool {
+    rings.iter().any(|r| {
+        (0..r.pts.len()).any(|i| {
+            let (a, b) = (r.pts[i], r.pts[(i + 1) % r.pts.len()]);
+            let d = [b[0] - a[0], b[1] - a[1]];
+            let l2 = d[0] * d[0] + d[1] * d[1];
+            let t = (((q[0] - a[0]) * d[0] + (q[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0);
+            let f = [a[0] + t * d[0] - q[0], a[1] + t * d[1] - q[1]];
+            f[0].hypot(f[1]) <= 1e-9 * l2.sqrt()
+        })
+    })
+}
+
+/// The mesh's vertex coordinates: the input points, then the added points.
+fn positions(points: &[[f64; 2]], m: &Mesh) -> Vec<[f64; 2]> {
+    let mut p = points.to_vec();
+    p.extend(m.steiner.iter().map(|s| s.point));
+    p
+}
+
+/// Area of the convex hull of the points.
+fn hull_area(points: &[[f64; 2]]) -> f64 {
+    let mut p = points.to_vec();
+    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    p.dedup();
+    let chain = |it: &mut dyn Iterator<Item = [f64; 2]>| {
+        let mut h: Vec<[f64; 2]> = Vec::new();
+        for q in it {
+            while h.len() >= 2 && orient(h[h.len() - 2], h[h.len() - 1], q) != Orientation::Ccw {
+                h.pop();
+            }
+            h.push(q);
+        }
+        h.pop();
+        h
+    };
+    let mut h = chain(&mut p.iter().copied());
+    h.extend(chain(&mut p.iter().rev().copied()));
+    let k = h.len();
+    0.5 * (0..k)
+        .map(|i| h[i][0] * h[(i + 1) % k][1] - h[i][1] * h[(i + 1) % k][0])
+        .sum::<f64>()
+}
+
+fn fail<E: std::fmt::Debug>(what: &str, c: &Case, o: &Options, e: E) -> TestCaseError {
+    TestCaseError::fail(format!("{what}: {e:?}\noptions: {o:?}\ncase: {c:?}"))
+}
+
+/// Triangulates `c` with regions (delete mode too), checks it with the added points, and
+/// checks that plain `triangulate` gives the same triangles.
+fn run(c: &Case, o: &Options) -> Result<Mesh, TestCaseError> {
+    let sets = c.sets();
+    let inp = input(c, &sets);
+    let m = triangulate_with_regions(&inp, o, &mut Quiet).map_err(|e| fail("error", c, o, e))?;
+    check_mesh(&inp, o, &m.triangles, &m.steiner).map_err(|v| fail("checker", c, o, v))?;
+    let plain = triangulate(&inp, o).map_err(|e| fail("plain error", c, o, e))?;
+    prop_assert_eq!(canonical(&plain.triangles), canonical(&m.triangles));
+    prop_assert_eq!(&plain.steiner, &m.steiner);
+    let s = &m.summary;
+    prop_assert_eq!(s.steiner, m.steiner.len());
+    prop_assert_eq!(s.triangles, m.triangles.len());
+    Ok(m)
+}
+
+/// What one domain and fill rule gave, for the area checks across domains.
+struct Areas {
+    /// Keep mode: all triangles.
+    keep: f64,
+    /// Keep mode: the triangles where the rings' normalised winding number is -1.
+    minus_one: f64,
+}
+
+/// Runs `c` in keep and delete mode and checks every triangle against the oracle, and the
+/// land area of both.
+fn verify(c: &Case, domain: Domain, fill: Fill) -> Result<Areas, TestCaseError> {
+    let rings = rings_of(c);
+    let hull = domain == Domain::ConvexHull;
+    let mut land = [0.0; 2];
+    let mut unsure = 0.0;
+    let mut areas = Areas {
+        keep: 0.0,
+        minus_one: 0.0,
+    };
+    for keep_islets in [true, false] {
+        let o = Options {
+            domain,
+            fill,
+            keep_islets,
+            ..Options::DEFAULT
+        };
+        let m = run(c, &o)?;
+        let pos = positions(&c.points, &m);
+        for (i, t) in m.triangles.iter().enumerate() {
+            let a = area(&pos, t);
+            let q = centroid(&pos, t);
+            if keep_islets {
+                areas.keep += a;
+            }
+            if doubtful(&rings, q) {
+                unsure += a;
+                continue;
+            }
+            let w = winding_at(&rings, hull, q);
+            let k = class(&w, fill);
+            let why = || format!("triangle {t:?} at {q:?}: {w:?}\noptions: {o:?}\ncase: {c:?}");
+            prop_assert!(k != Class::Outside, "kept outside: {}", why());
+            prop_assert!(keep_islets || k == Class::Land, "kept islet: {}", why());
+            prop_assert_eq!(m.depths[i] as i64, w.norm.abs() - 1, "depth: {}", why());
+            if k == Class::Land {
+                prop_assert_eq!(m.regions[i], 0, "land region: {}", why());
+                land[usize::from(keep_islets)] += a;
+            } else {
+                let r = m.regions[i] as usize;
+                prop_assert!(
+                    r >= 1 && w.rings.contains(&(r - 1)),
+                    "islet region {}: {}",
+                    r,
+                    why()
+                );
+            }
+            if keep_islets && w.norm - i64::from(hull) == -1 {
+                areas.minus_one += a;
+            }
+        }
+    }
+    let scale = areas.keep.max(1.0);
+    prop_assert!(
+        (land[0] - land[1]).abs() <= 1e-9 * scale + unsure,
+        "land area: delete mode {} vs keep mode {} ({domain:?}, {fill:?})\ncase: {c:?}",
+        land[0],
+        land[1]
+    );
+    Ok(areas)
+}
+
+/// Every check for one case: both fill rules, both domains (with the hull's area), and the
+/// hole-seed domain through the checker.
+fn verify_all(c: &Case) -> Result<(), TestCaseError> {
+    let hull = hull_area(&c.points);
+    for fill in [Fill::EvenOdd, Fill::Winding] {
+        let nesting = verify(c, Domain::Nesting, fill)?;
+        let convex = verify(c, Domain::ConvexHull, fill)?;
+        // Keep mode with the hull keeps everything but where the winding number with the
+        // hull is 0: where the rings' own is -1, which nesting's keep mode keeps.
+        prop_assert!(
+            (convex.keep + nesting.minus_one - hull).abs() <= 1e-9 * hull,
+            "hull area {hull}: kept {} plus {} at -1 ({fill:?})\ncase: {c:?}",
+            convex.keep,
+            nesting.minus_one
+        );
+    }
+    for keep_islets in [false, true] {
+        let o = Options {
+            domain: Domain::HoleSeeds,
+            keep_islets,
+            ..Options::DEFAULT
+        };
+        run(c, &o)?;
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// Messy inputs, on a lattice so that shared edges and many crossings are exact.
+
+/// Adds the ring through `pts`, reversed half the time.
+fn ring(c: &mut Case, rng: &mut common::Rng, pts: &[[f64; 2]]) -> Vec<u32> {
+    let mut idx: Vec<u32> = pts.iter().map(|&p| c.add(p)).collect();
+    if rng.below(2) == 0 {
+        idx.reverse();
+    }
+    c.rings.push(idx.clone());
+    idx
+}
+
+fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> [[f64; 2]; 4] {
+    [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
+}
+
+/// Which kinds of rings a messy case holds, to check the generator reaches them.
+#[derive(Default, Debug)]
+struct Kinds {
+    shared: usize,
+    pinched: usize,
+    bowtie: usize,
+    twice: usize,
+    on_hull: usize,
+}
+
+/// Overlapping rectangles and polygons, lakes sharing part of an edge with a rectangle,
+/// pinched rings (one point twice, lobes either way round), bowties, rings given twice,
+/// a shore along the convex hull, breaklines crossing all of it and running along ring
+/// edges, and scattered points (some on ring edges); every ring in a random orientation.
+fn messy_case(seed: u64) -> (Case, Kinds) {
+    let mut rng = Rng(seed);
+    let mut c = Case::default();
+    let mut kinds = Kinds::default();
+    let l = [8.0, 16.0, 24.0, 40.0][rng.below(4) as usize];
+    // Half the coordinates on a coarse grid, so that edges line up often.
+    let coord = |rng: &mut common::Rng| {
+        if rng.below(2) == 0 {
+            (rng.below(5) as f64) * l / 4.0
+        } else {
+            rng.below(l as u64 + 1) as f64
+        }
+    };
+    let mut rects: Vec<[f64; 4]> = Vec::new();
+    if rng.below(2) == 0 {
+        ring(&mut c, &mut rng, &rect(0.0, 0.0, l, l));
+        rects.push([0.0, 0.0, l, l]);
+        kinds.on_hull += 1;
+    }
+    let parts = 1 + rng.below(6);
+    for _ in 0..parts {
+        match rng.below(8) {
+            0 | 1 => {
+                let (a, b, d, e) = (
+                    coord(&mut rng),
+                    coord(&mut rng),
+                    coord(&mut rng),
+                    coord(&mut rng),
+                );
+                if a != b && d != e {
+                    let r = [a.min(b), d.min(e), a.max(b), d.max(e)];
+                    ring(&mut c, &mut rng, &rect(r[0], r[1], r[2], r[3]));
+                    rects.push(r);
+                }
+            }
+            2 => {
+                let center = [l / 4.0 + rng.f() * l / 2.0, l / 4.0 + rng.f() * l / 2.0];
+                let k = 3 + rng.below(6) as usize;
+                let ccw = rng.below(2) == 0;
+                let s = star(&mut rng, center, k, (l / 8.0).max(3.0), l / 2.5, ccw);
+                if s.len() >= 3 {
+                    c.ring(&s);
+                }
+            }
+            3 => {
+                // Pinched at v: a lobe on each side, each either way round; the extreme
+                // vertex is in the left lobe, visited once.
+                let vx = 1 + rng.below(l as u64 - 1);
+                let v = [vx as f64, coord(&mut rng)];
+                let dl = (1 + rng.below(vx)) as f64;
+                let dr = (1 + rng.below(l as u64 - vx)) as f64;
+                let h = |rng: &mut common::Rng| 1.0 + rng.below(l as u64 / 2) as f64;
+                let mut left = [
+                    [v[0] - dl, v[1] - h(&mut rng)],
+                    [v[0] - dl, v[1] + h(&mut rng)],
+                ];
+                let mut right = [
+                    [v[0] + dr, v[1] - h(&mut rng)],
+                    [v[0] + dr, v[1] + h(&mut rng)],
+                ];
+                if rng.below(2) == 0 {
+                    left.reverse();
+                }
+                if rng.below(2) == 0 {
+                    right.reverse();
+                }
+                let p: Vec<u32> = [v, left[0], left[1], v, right[0], right[1]]
+                    .iter()
+                    .map(|&p| c.add(p))
+                    .collect();
+                // The pinch: the same index twice, or an equal point.
+                let mut r = p.clone();
+                if rng.below(2) == 0 {
+                    r[3] = r[0];
+                }
+                c.rings.push(r);
+                kinds.pinched += 1;
+            }
+            4 => {
+                let (a, b, d, e) = (
+                    coord(&mut rng),
+                    coord(&mut rng),
+                    coord(&mut rng),
+                    coord(&mut rng),
+                );
+                if a != b && d != e {
+                    // Two crossing diagonals and two sides.
+                    ring(&mut c, &mut rng, &[[a, d], [b, e], [b, d], [a, e]]);
+                    kinds.bowtie += 1;
+                }
+            }
+            5 if !c.rings.is_empty() => {
+                let k = rng.below(c.rings.len() as u64) as usize;
+                let mut r = c.rings[k].clone();
+                if rng.below(2) == 0 {
+                    // Equal points, not the same indices.
+                    let pts: Vec<[f64; 2]> = r.iter().map(|&i| c.points[i as usize]).collect();
+                    r = pts.iter().map(|&p| c.add(p)).collect();
+                }
+                if rng.below(2) == 0 {
+                    r.reverse();
+                }
+                c.rings.push(r);
+                kinds.twice += 1;
+            }
+            _ if !rects.is_empty() => {
+                // A lake sharing part of a side of a rectangle, inside or outside it.
+                let r = rects[rng.below(rects.len() as u64) as usize];
+                let vertical = rng.below(2) == 0;
+                let (lo, hi) = if vertical { (r[1], r[3]) } else { (r[0], r[2]) };
+                let s0 = lo + (rng.below((hi - lo) as u64) as f64);
+                let s1 = s0 + 1.0 + rng.below((hi - s0) as u64) as f64;
+                let s1 = s1.min(hi);
+                let depth = 1.0 + rng.below(l as u64 / 2) as f64;
+                let side = rng.below(2) == 0;
+                let at = if vertical {
+                    if side {
+                        r[0]
+                    } else {
+                        r[2]
+                    }
+                } else if side {
+                    r[1]
+                } else {
+                    r[3]
+                };
+                let out = if rng.below(2) == 0 { depth } else { -depth };
+                let lake = if vertical {
+                    rect(at.min(at + out), s0, at.max(at + out), s1)
+                } else {
+                    rect(s0, at.min(at + out), s1, at.max(at + out))
+                };
+                ring(&mut c, &mut rng, &lake);
+                kinds.shared += 1;
+            }
+            _ => {}
+        }
+    }
+    // Breaklines: random lattice polylines, and now and then one along a rectangle side.
+    for _ in 0..rng.below(5) {
+        let mut b: Vec<u32> = Vec::new();
+        if !rects.is_empty() && rng.below(3) == 0 {
+            let r = rects[rng.below(rects.len() as u64) as usize];
+            b.push(c.add([r[0] - 1.0, r[1]]));
+            b.push(c.add([r[2] + rng.below(2) as f64, r[1]]));
+        } else {
+            for _ in 0..2 + rng.below(3) {
+                let p = [coord(&mut rng), coord(&mut rng)];
+                if b.last().map(|&i| c.points[i as usize]) != Some(p) {
+                    b.push(c.add(p));
+                }
+            }
+        }
+        if b.len() >= 2 {
+            c.breaklines.push(b);
+        }
+    }
+    // Points: on the lattice, and at integer midpoints of ring edges.
+    for _ in 0..5 + rng.below(40) {
+        c.add([coord(&mut rng), coord(&mut rng)]);
+    }
+    for r in c.rings.clone() {
+        for i in 0..r.len() {
+            let (a, b) = (
+                c.points[r[i] as usize],
+                c.points[r[(i + 1) % r.len()] as usize],
+            );
+            let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
+            if mid[0].fract() == 0.0 && mid[1].fract() == 0.0 && rng.below(4) == 0 {
+                c.add(mid);
+            }
+        }
+    }
+    // Never all on one line.
+    c.add([-1.0, -1.0]);
+    c.add([l + 1.0, -1.0]);
+    c.add([l / 2.0, l + 1.0]);
+    (c, kinds)
+}
+
+/// The generator reaches every kind of messy ring, and the core adds points and merges
+/// overlaps on them.
+#[test]
+fn messy_cases_have_every_kind_and_need_added_points() {
+    let mut total = Kinds::default();
+    let (mut steiner, mut overlaps) = (0, 0);
+    for seed in 0..60 {
+        let (c, k) = messy_case(seed);
+        total.shared += k.shared;
+        total.pinched += k.pinched;
+        total.bowtie += k.bowtie;
+        total.twice += k.twice;
+        total.on_hull += k.on_hull;
+        let sets = c.sets();
+        let m = triangulate(&input(&c, &sets), &Options::default())
+            .unwrap_or_else(|e| panic!("{e}: {c:?}"));
+        steiner += m.summary.steiner;
+        overlaps += m.summary.overlaps;
+    }
+    assert!(
+        total.shared > 5
+            && total.pinched > 5
+            && total.bowtie > 5
+            && total.twice > 5
+            && total.on_hull > 5,
+        "{total:?}"
+    );
+    assert!(steiner > 100 && overlaps > 20, "{steiner} {overlaps}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn messy_rings_match_the_winding_oracle(seed in any::<u64>()) {
+        let (c, _) = messy_case(seed);
+        verify_all(&c)?;
+    }
+
+    /// Where rings nest cleanly nothing crosses: resolving and refusing give one result.
+    #[test]
+    fn clean_inputs_are_the_same_with_crossings_resolved_or_refused(seed in any::<u64>()) {
+        for c in [nested_case(seed), touching_case(seed)] {
+            let sets = c.sets();
+            let inp = input(&c, &sets);
+            for (domain, keep_islets) in [
+                (Domain::Nesting, false),
+                (Domain::Nesting, true),
+                (Domain::ConvexHull, true),
+                (Domain::HoleSeeds, false),
+            ] {
+                let o = Options { domain, keep_islets, ..Options::DEFAULT };
+                let refuse = Options { crossings: Crossings::Refuse, ..o };
+                let a = triangulate_with_regions(&inp, &o, &mut Quiet).map_err(|e| fail("resolve", &c, &o, e))?;
+                let b = triangulate_with_regions(&inp, &refuse, &mut Quiet).map_err(|e| fail("refuse", &c, &refuse, e))?;
+                prop_assert_eq!(&a.triangles, &b.triangles);
+                prop_assert_eq!(&a.regions, &b.regions);
+                prop_assert_eq!(&a.depths, &b.depths);
+                prop_assert!(a.steiner.is_empty() && b.steiner.is_empty());
+                let (mut sa, mut sb) = (a.summary, b.summary);
+                (sa.workspace_bytes, sb.workspace_bytes) = (0, 0);
+                prop_assert_eq!(sa, sb);
+            }
+        }
+    }
+
+    /// With heights on a plane every constraint agrees on an added point's height.
+    #[test]
+    fn added_points_get_the_height_of_the_plane(seed in any::<u64>()) {
+        let (c, _) = messy_case(seed);
+        let plane = |p: [f64; 2]| 0.5 * p[0] - 0.25 * p[1] + 3.0;
+        let z: Vec<f64> = c.points.iter().map(|&p| plane(p)).collect();
+        let sets = c.sets();
+        let inp = Input { z: &z, ..input(&c, &sets) };
+        let o = Options::default();
+        let m = triangulate(&inp, &o).map_err(|e| fail("error", &c, &o, e))?;
+        check_mesh(&inp, &o, &m.triangles, &m.steiner).map_err(|v| fail("checker", &c, &o, v))?;
+        prop_assert_eq!(m.summary.z_conflicts, 0);
+        for s in &m.steiner {
+            let want = plane(s.point);
+            prop_assert!((s.z - want).abs() <= 1e-9 * want.abs().max(1.0), "{:?}: {}", s, want);
+        }
+        // Without heights an added point's height is NaN.
+        let m = triangulate(&input(&c, &sets), &o).map_err(|e| fail("error", &c, &o, e))?;
+        prop_assert!(m.steiner.iter().all(|s| s.z.is_nan()));
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The named examples.
+
+/// Triangulates and checks; panics with the input on an error or a violation.
+fn mesh(points: &[[f64; 2]], rings: &[&[u32]], lines: &[&[u32]], o: &Options) -> Mesh {
+    let (r, b) = (
+        PolylineSet::from_slices(rings),
+        PolylineSet::from_slices(lines),
+    );
+    let inp = Input {
+        rings: r.as_polylines(),
+        breaklines: b.as_polylines(),
+        ..Input::points(points)
+    };
+    let m = triangulate_with_regions(&inp, o, &mut Quiet)
+        .unwrap_or_else(|e| panic!("{e} for {points:?} {rings:?} {lines:?} {o:?}"));
+    if let Err(v) = check_mesh(&inp, o, &m.triangles, &m.steiner) {
+        panic!("checker: {v:?} for {points:?} {rings:?} {lines:?} {o:?}");
+    }
+    m
+}
+
+fn total_area(points: &[[f64; 2]], m: &Mesh) -> f64 {
+    let pos = positions(points, m);
+    m.triangles.iter().map(|t| area(&pos, t)).sum()
+}
+
+const DELETE: Options = Options::DEFAULT;
+const KEEP: Options = Options {
+    keep_islets: true,
+    ..Options::DEFAULT
+};
+const WINDING: Options = Options {
+    fill: Fill::Winding,
+    ..Options::DEFAULT
+};
+const WINDING_KEEP: Options = Options {
+    fill: Fill::Winding,
+    keep_islets: true,
+    ..Options::DEFAULT
+};
+
+/// Does the mesh have the undirected edge `a - b`?
+fn has_edge(m: &Mesh, a: u32, b: u32) -> bool {
+    m.triangles.iter().any(|t| {
+        (0..3).any(|i| (t[i], t[(i + 1) % 3]) == (a, b) || (t[i], t[(i + 1) % 3]) == (b, a))
+    })
+}
+
+const SQUARE: [[f64; 2]; 4] = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]];
+
+#[test]
+fn two_crossing_breaklines_get_one_point_at_the_exact_intersection() {
+    let mut p = SQUARE.to_vec();
+    p.extend([[1.0, 1.0], [3.0, 3.0], [3.0, 1.0], [1.0, 3.0]]);
+    let lines: [&[u32]; 2] = [&[4, 5], &[6, 7]];
+    let m = mesh(&p, &[&[0, 1, 2, 3]], &lines, &DELETE);
+    assert_eq!(m.steiner.len(), 1);
+    let s = m.steiner[0];
+    assert_eq!(s.point, [2.0, 2.0]);
+    // Breakline entries 0 and 2, after the ring's 4 entries; the first embedded first.
+    assert_eq!(s.segments, [4, 6]);
+    assert_eq!((m.summary.steiner, m.summary.crossings), (1, 1));
+    for v in 4..8 {
+        assert!(has_edge(&m, v, 8), "piece {v} - 8");
+    }
+    assert_eq!(total_area(&p, &m), 16.0);
+    // Heights: the earlier breakline's wins (1 from 0 to 2), the other's (10) conflicts.
+    let z = [0.0, 0.0, 0.0, 0.0, 0.0, 2.0, 10.0, 10.0];
+    let (r, b) = (
+        PolylineSet::from_slices(&[&[0u32, 1, 2, 3][..]]),
+        PolylineSet::from_slices(&lines),
+    );
+    let inp = Input {
+        rings: r.as_polylines(),
+        breaklines: b.as_polylines(),
+        z: &z,
+        ..Input::points(&p)
+    };
+    let mz = triangulate(&inp, &DELETE).unwrap();
+    assert_eq!(mz.steiner[0].z, 1.0);
+    assert_eq!(mz.summary.z_conflicts, 1);
+    // Refused: today's error, naming both segments.
+    let refuse = Options {
+        crossings: Crossings::Refuse,
+        ..DELETE
+    };
+    assert!(matches!(
+        triangulate(&inp, &refuse),
+        Err(Error::ConstraintsCross { .. })
+    ));
+}
+
+#[test]
+fn three_segments_through_one_point_share_one_added_point() {
+    let mut p = SQUARE.to_vec();
+    p.extend([
+        [1.0, 1.0],
+        [3.0, 3.0],
+        [3.0, 1.0],
+        [1.0, 3.0],
+        [2.0, 0.5],
+        [2.0, 3.5],
+    ]);
+    let m = mesh(&p, &[&[0, 1, 2, 3]], &[&[4, 5], &[6, 7], &[8, 9]], &DELETE);
+    assert_eq!(m.steiner.len(), 1, "{:?}", m.steiner);
+    assert_eq!(m.steiner[0].point, [2.0, 2.0]);
+    for v in 4..10 {
+        assert!(has_edge(&m, v, 10), "piece {v} - 10");
+    }
+}
+
+#[test]
+fn a_lake_sharing_an_edge_with_the_shore() {
+    // The lake's left side lies on the shore's left side, from y = 1 to 3.
+    let mut p = SQUARE.to_vec();
+    p.extend([[0.0, 1.0], [2.0, 1.0], [2.0, 3.0], [0.0, 3.0]]);
+    let rings: [&[u32]; 2] = [&[0, 1, 2, 3], &[4, 5, 6, 7]];
+    // Even-odd: removed right up to the shared edge.
+    let m = mesh(&p, &rings, &[], &DELETE);
+    assert_eq!(total_area(&p, &m), 12.0);
+    assert!(m.summary.overlaps >= 1, "{:?}", m.summary);
+    let pos = positions(&p, &m);
+    for t in &m.triangles {
+        let q = centroid(&pos, t);
+        assert!(
+            !(q[0] < 2.0 && q[1] > 1.0 && q[1] < 3.0),
+            "{t:?} in the lake"
+        );
+    }
+    let k = mesh(&p, &rings, &[], &KEEP);
+    assert_eq!(total_area(&p, &k), 16.0);
+    let lake: f64 = k
+        .triangles
+        .iter()
+        .zip(&k.regions)
+        .filter(|(_, &r)| r == 2)
+        .map(|(t, _)| area(&positions(&p, &k), t))
+        .sum();
+    assert_eq!(lake, 4.0);
+    assert!(k
+        .depths
+        .iter()
+        .zip(&k.regions)
+        .all(|(&d, &r)| d == u32::from(r == 2)));
+    // Winding, both counter-clockwise: the lake is inside twice, land.
+    let w = mesh(&p, &rings, &[], &WINDING);
+    assert_eq!(total_area(&p, &w), 16.0);
+    // Winding with the lake clockwise (a hole, as OGC): removed again.
+    let w = mesh(&p, &[&[0, 1, 2, 3], &[7, 6, 5, 4]], &[], &WINDING);
+    assert_eq!(total_area(&p, &w), 12.0);
+}
+
+#[test]
+fn two_overlapping_squares() {
+    // [0, 4]^2 and [2, 6]^2: their sides cross at (4, 2) and (2, 4).
+    let mut p = SQUARE.to_vec();
+    p.extend([[2.0, 2.0], [6.0, 2.0], [6.0, 6.0], [2.0, 6.0]]);
+    let rings: [&[u32]; 2] = [&[0, 1, 2, 3], &[4, 5, 6, 7]];
+    // Winding: the union.
+    let w = mesh(&p, &rings, &[], &WINDING);
+    assert_eq!(total_area(&p, &w), 28.0);
+    assert!(w.regions.iter().all(|&r| r == 0));
+    let mut added: Vec<[f64; 2]> = w.steiner.iter().map(|s| s.point).collect();
+    added.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    assert_eq!(added, [[2.0, 4.0], [4.0, 2.0]]);
+    // Even-odd: the overlap is a hole.
+    let e = mesh(&p, &rings, &[], &DELETE);
+    assert_eq!(total_area(&p, &e), 24.0);
+    let k = mesh(&p, &rings, &[], &KEEP);
+    assert_eq!(total_area(&p, &k), 28.0);
+    let pos = positions(&p, &k);
+    for (i, t) in k.triangles.iter().enumerate() {
+        let q = centroid(&pos, t);
+        let overlap = q[0] > 2.0 && q[0] < 4.0 && q[1] > 2.0 && q[1] < 4.0;
+        assert_eq!(k.regions[i] != 0, overlap, "{t:?}");
+        assert_eq!(k.depths[i], u32::from(overlap), "{t:?}");
+    }
+}
+
+#[test]
+fn the_same_ring_given_twice() {
+    // By the same indices, and by equal points.
+    let mut p = SQUARE.to_vec();
+    p.extend(SQUARE);
+    for second in [&[0u32, 1, 2, 3][..], &[4, 5, 6, 7][..], &[3, 2, 1, 0][..]] {
+        let rings = [&[0u32, 1, 2, 3][..], second];
+        // Even-odd: the two cancel, nothing is land.
+        let e = mesh(&p, &rings, &[], &DELETE);
+        assert!(e.triangles.is_empty(), "{second:?}");
+        let k = mesh(&p, &rings, &[], &KEEP);
+        assert_eq!(total_area(&p, &k), 16.0);
+        assert!(k.depths.iter().all(|&d| d == 1) && k.regions.iter().all(|&r| r != 0));
+        // Winding: W = 2 as given, land; reversed, W = 0, nothing.
+        let w = mesh(&p, &rings, &[], &WINDING);
+        let want = if second[0] == 3 { 0.0 } else { 16.0 };
+        assert_eq!(total_area(&p, &w), want, "{second:?}");
+    }
+}
+
+#[test]
+fn an_inverted_ring_under_winding_is_not_land() {
+    let cw: [&[u32]; 1] = [&[3, 2, 1, 0]];
+    let w = mesh(&SQUARE, &cw, &[], &WINDING);
+    assert!(w.triangles.is_empty());
+    // Kept, it is an islet at depth 0 (W = -1 as given, 1 normalised).
+    let k = mesh(&SQUARE, &cw, &[], &WINDING_KEEP);
+    assert_eq!(total_area(&SQUARE, &k), 16.0);
+    assert!(k.regions.iter().all(|&r| r == 1) && k.depths.iter().all(|&d| d == 0));
+    // Even-odd ignores orientation.
+    let e = mesh(&SQUARE, &cw, &[], &DELETE);
+    assert_eq!(total_area(&SQUARE, &e), 16.0);
+}
