@@ -18,8 +18,9 @@
 //!    the convex hull as domain, a ring piece over which the rings' multiplicity (the
 //!    signed count of ring pieces running over it) is odd under even-odd, or non-zero in
 //!    keep mode, must be an output edge;
-//! 5. every edge shared by two triangles that is not a constraint piece is locally
-//!    Delaunay (the opposite vertex is not strictly inside the circle);
+//! 5. every edge shared by two triangles that is not a constraint piece (an output edge
+//!    between two vertices of a segment's chain) is locally Delaunay (the opposite vertex
+//!    is not strictly inside the circle);
 //! 6. no output edge properly crosses a constraint piece;
 //! 7. every boundary edge of the output (used by one triangle) lies on a ring piece (any
 //!    constraint piece with hole seeds) or on the convex hull;
@@ -169,43 +170,37 @@ pub fn check_mesh(
                     edge: pos as u32,
                 };
                 let line = Line::new(&v, a, b);
-                // From `a` to `b`: step along the output edge to the nearest vertex on the
-                // segment; where there is none, the piece to the next vertex on the segment
-                // must run through no output triangle (both its sides were removed).
+                let Some(chain) = walk(&line, &v, &around, &out_of, &edges, a) else {
+                    return Err(missing_piece(segment));
+                };
                 let mut u = a;
-                while u != b {
-                    let next = around.get(&u).and_then(|outs| {
-                        outs.iter()
-                            .copied()
-                            .filter(|&x| line.ahead(&v, u, x))
-                            .min_by(|&x, &y| line.along(&v, x).total_cmp(&line.along(&v, y)))
-                    });
-                    let x = match next {
-                        Some(x) => {
-                            constraint.insert(key(u, x));
-                            if ring {
-                                ring_pieces.insert(key(u, x));
-                            }
-                            x
-                        }
-                        None => {
-                            let x = line.next_vertex(&v, u);
-                            if runs_through(&out_of, &edges, &v.pos, u, x)
-                                || runs_through(&out_of, &edges, &v.pos, x, u)
-                            {
-                                return Err(missing_piece(segment));
-                            }
-                            if ring {
-                                missing.push((u, x, k, pos));
-                            }
-                            x
-                        }
-                    };
-                    if ring {
-                        let d = if u < x { 1 } else { -1 };
-                        let m = mult.entry(key(u, x)).or_insert((0, 0));
+                for &(x, gap) in &chain {
+                    // Every output edge from `u` to a vertex ahead on the segment lies along
+                    // it (within the bound): a constraint, even where it skips a vertex (a
+                    // piece between two added points may pass an input point on the
+                    // segment by an ulp, leaving a sliver).
+                    let mut count = |y: u32| {
+                        let d = if u < y { 1 } else { -1 };
+                        let m = mult.entry(key(u, y)).or_insert((0, 0));
                         m.0 += sign * d;
                         m.1 += d;
+                    };
+                    for &y in around.get(&u).map_or(&[][..], |o| &o[..]) {
+                        if line.ahead(&v, u, y) {
+                            constraint.insert(key(u, y));
+                            if ring {
+                                ring_pieces.insert(key(u, y));
+                                if y != x {
+                                    count(y);
+                                }
+                            }
+                        }
+                    }
+                    if ring {
+                        if gap {
+                            missing.push((u, x, k, pos));
+                        }
+                        count(x);
                     }
                     if seen_pieces.insert(key(u, x)) {
                         pieces.push((u, x, segment));
@@ -318,6 +313,17 @@ pub fn check_mesh(
                 }
                 let (pa, pb, pc) = (p(a), p(b), p(c));
                 let g = [(pa[0] + pb[0] + pc[0]) / 3.0, (pa[1] + pb[1] + pc[1]) / 3.0];
+                // A sliver along a ring (a piece through an added point passing a vertex
+                // by an ulp) has no certain side.
+                let doubtful = ring_loops.iter().any(|(l, _)| {
+                    (0..l.len()).any(|i| {
+                        let (s, t) = (p(l[i]), p(l[(i + 1) % l.len()]));
+                        near_segment(s, t, g, 0.0)
+                    })
+                });
+                if doubtful {
+                    continue;
+                }
                 let inside: i64 = ring_loops
                     .iter()
                     .map(|(l, s)| s * winding_number(&v.pos, l, g))
@@ -558,9 +564,10 @@ struct Line {
     a: [f64; 2],
     b: [f64; 2],
     end: u32,
-    /// The coordinate that orders points along the segment, and its direction.
+    /// The coordinate that orders points along the segment and its direction, then the
+    /// other coordinate's direction (ties between points an ulp apart).
     axis: usize,
-    sign: f64,
+    sign: [f64; 2],
     length: f64,
 }
 
@@ -574,14 +581,24 @@ impl Line {
             b: pb,
             end: b,
             axis,
-            sign: if d[axis] > 0.0 { 1.0 } else { -1.0 },
+            sign: [
+                if d[axis] > 0.0 { 1.0 } else { -1.0 },
+                if d[1 - axis] < 0.0 { -1.0 } else { 1.0 },
+            ],
             length: distance(pa, pb),
         }
     }
 
     /// Position of vertex `x` along the segment (exact order of the points on it).
-    fn along(&self, v: &Vertices, x: u32) -> f64 {
-        v.pos[x as usize][self.axis] * self.sign
+    fn along(&self, v: &Vertices, x: u32) -> [f64; 2] {
+        let q = v.pos[x as usize];
+        [q[self.axis] * self.sign[0], q[1 - self.axis] * self.sign[1]]
+    }
+
+    /// Is `x` before `y` along the segment?
+    fn before(&self, v: &Vertices, x: u32, y: u32) -> bool {
+        let (a, b) = (self.along(v, x), self.along(v, y));
+        a[0] < b[0] || (a[0] == b[0] && a[1] < b[1])
     }
 
     /// Is `x` the end, or a vertex on the segment strictly between `u` and the end: an
@@ -590,8 +607,7 @@ impl Line {
         if x == self.end {
             return true;
         }
-        let t = self.along(v, x);
-        if !(self.along(v, u) < t && t < self.along(v, self.end)) {
+        if !(self.before(v, u, x) && self.before(v, x, self.end)) {
             return false;
         }
         let q = v.pos[x as usize];
@@ -609,13 +625,92 @@ impl Line {
             if v.rep[x as usize] == x
                 && x != u
                 && x != self.end
-                && self.along(v, x) < self.along(v, best)
+                && self.before(v, x, best)
                 && self.ahead(v, u, x)
             {
                 best = x;
             }
         }
         best
+    }
+}
+
+/// Most dead ends [`walk`] backs out of for one segment before it gives up.
+const WALK_BUDGET: usize = 64;
+
+/// The chain of a segment from `a` to its end, as `(vertex, gap)` steps: each step an
+/// output edge to a vertex ahead on the segment (nearest first), or, where no such edge
+/// leads on, a gap to the next vertex on the segment that runs through no output
+/// triangle. Backs out of dead ends (two vertices an ulp apart, one of them off the
+/// chain); `None` when no chain is found.
+fn walk(
+    line: &Line,
+    v: &Vertices,
+    around: &HashMap<u32, Vec<u32>>,
+    out_of: &HashMap<u32, Vec<u32>>,
+    edges: &HashMap<(u32, u32), u32>,
+    a: u32,
+) -> Option<Vec<(u32, bool)>> {
+    // Per vertex of the path: its options still to try (nearest last), and whether the
+    // gap was tried.
+    struct Frame {
+        u: u32,
+        options: Vec<u32>,
+        gap_tried: bool,
+    }
+    let frame = |u: u32| {
+        let mut options: Vec<u32> = around
+            .get(&u)
+            .map_or(&[][..], |o| &o[..])
+            .iter()
+            .copied()
+            .filter(|&x| line.ahead(v, u, x))
+            .collect();
+        options.sort_by(|&x, &y| {
+            if line.before(v, y, x) {
+                core::cmp::Ordering::Less
+            } else if line.before(v, x, y) {
+                core::cmp::Ordering::Greater
+            } else {
+                core::cmp::Ordering::Equal
+            }
+        });
+        options.dedup();
+        Frame {
+            u,
+            options,
+            gap_tried: false,
+        }
+    };
+    let mut stack = alloc::vec![frame(a)];
+    let mut steps: Vec<(u32, bool)> = Vec::new();
+    let mut budget = WALK_BUDGET;
+    loop {
+        let top = stack.last_mut()?;
+        if top.u == line.end {
+            return Some(steps);
+        }
+        let u = top.u;
+        if let Some(x) = top.options.pop() {
+            steps.push((x, false));
+            stack.push(frame(x));
+            continue;
+        }
+        if !top.gap_tried {
+            top.gap_tried = true;
+            let x = line.next_vertex(v, u);
+            if !runs_through(out_of, edges, &v.pos, u, x)
+                && !runs_through(out_of, edges, &v.pos, x, u)
+            {
+                steps.push((x, true));
+                stack.push(frame(x));
+                continue;
+            }
+        }
+        // A dead end: back out of it.
+        stack.pop();
+        steps.pop();
+        budget = budget.checked_sub(1)?;
     }
 }
 
