@@ -10,7 +10,7 @@ use islets::check::check_mesh;
 use islets::predicates::{lex_less, orient, Orientation};
 use islets::{
     triangulate, triangulate_with_regions, Crossings, Domain, Error, Fill, Input, Mesh, Options,
-    PolylineSet, Quiet,
+    PolylineSet, Quiet, Steiner,
 };
 use proptest::prelude::*;
 
@@ -170,11 +170,40 @@ fn run(c: &Case, o: &Options) -> Result<Mesh, TestCaseError> {
     check_mesh(&inp, o, &m.triangles, &m.steiner).map_err(|v| fail("checker", c, o, v))?;
     let plain = triangulate(&inp, o).map_err(|e| fail("plain error", c, o, e))?;
     prop_assert_eq!(canonical(&plain.triangles), canonical(&m.triangles));
-    prop_assert_eq!(&plain.steiner, &m.steiner);
+    prop_assert_eq!(bits(&plain.steiner), bits(&m.steiner));
+    // On the lattice distinct crossings are far apart (rationals of small denominators):
+    // an added point next to another vertex should have been that vertex.
+    let pos = positions(&c.points, &m);
+    for (k, s) in m.steiner.iter().enumerate() {
+        for (i, q) in pos.iter().enumerate() {
+            let d = (q[0] - s.point[0]).hypot(q[1] - s.point[1]);
+            prop_assert!(
+                i == c.points.len() + k || d > 1e-9,
+                "added point {} {:?} is {:e} from vertex {} {:?}\noptions: {:?}\ncase: {:?}",
+                c.points.len() + k,
+                s.point,
+                d,
+                i,
+                q,
+                o,
+                c
+            );
+        }
+    }
     let s = &m.summary;
     prop_assert_eq!(s.steiner, m.steiner.len());
     prop_assert_eq!(s.triangles, m.triangles.len());
     Ok(m)
+}
+
+/// Added points bit for bit (a NaN height equals itself).
+fn bits(s: &[Steiner]) -> Vec<([u64; 3], [u32; 2])> {
+    s.iter()
+        .map(|s| {
+            let b = [s.point[0].to_bits(), s.point[1].to_bits(), s.z.to_bits()];
+            (b, s.segments)
+        })
+        .collect()
 }
 
 /// What one domain and fill rule gave, for the area checks across domains.
@@ -189,7 +218,8 @@ struct Areas {
 /// land area of both.
 fn verify(c: &Case, domain: Domain, fill: Fill) -> Result<Areas, TestCaseError> {
     let rings = rings_of(c);
-    let hull = domain == Domain::ConvexHull;
+    // With no rings at all, nesting's domain is the hull too.
+    let hull = domain == Domain::ConvexHull || c.rings.is_empty();
     let mut land = [0.0; 2];
     let mut unsure = 0.0;
     let mut areas = Areas {
@@ -786,4 +816,78 @@ fn an_inverted_ring_under_winding_is_not_land() {
     // Even-odd ignores orientation.
     let e = mesh(&SQUARE, &cw, &[], &DELETE);
     assert_eq!(total_area(&SQUARE, &e), 16.0);
+}
+
+// ---------------------------------------------------------------------------------------
+// Core bugs found by the property tests, minimised.
+
+/// Three triangles sharing the line y = 10: the face above it inside rings 1 and 2
+/// (W = 2, an islet under even-odd) must take the id of a ring winding around it, not of
+/// ring 0 below the line.
+#[test]
+fn regression_an_islet_takes_the_id_of_a_ring_around_it() {
+    let p = [
+        [0.0, 10.0],
+        [7.0, 10.0],
+        [7.0, 6.0],
+        [8.0, 10.0],
+        [8.0, 12.0],
+        [13.0, 10.0],
+        [0.0, 12.0],
+    ];
+    let rings: [&[u32]; 3] = [&[0, 1, 2], &[0, 3, 4], &[6, 5, 0]];
+    let m = mesh(&p, &rings, &[], &KEEP);
+    let c = Case {
+        points: p.to_vec(),
+        rings: rings.iter().map(|r| r.to_vec()).collect(),
+        breaklines: vec![],
+    };
+    let oracle = rings_of(&c);
+    let pos = positions(&p, &m);
+    for (i, t) in m.triangles.iter().enumerate() {
+        let w = winding_at(&oracle, false, centroid(&pos, t));
+        if m.regions[i] != 0 {
+            let r = m.regions[i] as usize - 1;
+            assert!(w.rings.contains(&r), "{t:?}: region {} for {w:?}", r + 1);
+        }
+    }
+}
+
+/// Three breaklines crossing pairwise, one split at a point on it: edge 4 - 7 lies on no
+/// constraint and is not locally Delaunay (point 8 is inside the circle of 7, 4, 0, and
+/// the quad is convex).
+#[test]
+fn regression_crossing_breaklines_stay_constrained_delaunay() {
+    let p = [
+        [10.0, 13.0],
+        [20.0, 40.0],
+        [12.0, 10.0],
+        [0.0, 30.0],
+        [0.0, 10.0],
+        [30.0, 40.0],
+        [6.0, 20.0],
+    ];
+    mesh(&p, &[], &[&[0, 1], &[2, 3], &[4, 5]], &DELETE);
+}
+
+/// The diagonals of ring 1 cross exactly at input point 7 = (10, 11), after ring 0 has
+/// split both: the crossing must be that point, not an added one an ulp away (10,
+/// 11.000000000000002), which leaves two vertices where the spec promises one.
+#[test]
+fn regression_a_crossing_at_an_input_point_is_that_point() {
+    let p = [
+        [8.0, 11.0],
+        [12.0, 14.0],
+        [12.0, 10.0],
+        [16.0, 16.0],
+        [4.0, 6.0],
+        [4.0, 16.0],
+        [16.0, 6.0],
+        [10.0, 11.0],
+    ];
+    let m = mesh(&p, &[&[0, 1, 2], &[3, 4, 5, 6]], &[], &DELETE);
+    for s in &m.steiner {
+        let d = (s.point[0] - 10.0).hypot(s.point[1] - 11.0);
+        assert!(d > 1e-9, "{s:?} is {d:e} from point 7");
+    }
 }
