@@ -12,7 +12,8 @@
 //! 3. every directed edge is used once at most (a consistently oriented manifold);
 //! 4. every input segment is covered: a chain of pieces from one end to the other, each
 //!    an output edge, whose inner vertices are input points exactly on the segment or
-//!    added points within [`STEINER_TOLERANCE`] of it. A piece that is not an output edge
+//!    vertices within [`STEINER_TOLERANCE`] of it (added points, and input points that
+//!    crossings next to them were snapped to). A piece that is not an output edge
 //!    must run through no output triangle (both its sides were removed), and for a ring
 //!    piece that is allowed only where the fill rule removes both sides: with nesting or
 //!    the convex hull as domain, a ring piece over which the rings' multiplicity (the
@@ -39,10 +40,10 @@ use hashbrown::{HashMap, HashSet};
 use crate::predicates::{circle_sign, coordinate_ok, lex_less, orient, Orientation};
 use crate::{Domain, Fill, Input, Options, Polyline, Polylines, Segment, Steiner};
 
-/// How far an added point may lie from a segment it is on, relative to the longest of
-/// that segment and the added point's own two segments (the core's bound is 2^-48, about
-/// 3.6e-15; this leaves room for the float distance test). Four ulps of the largest
-/// coordinate involved are allowed on top.
+/// How far an added point (or an input point a crossing was snapped to) may lie from a
+/// segment it is on, relative to the longest of that segment and the added point's own two
+/// segments (the core's bound is 2^-48, about 3.6e-15; this leaves room for the float
+/// distance test). Four ulps of the largest coordinate involved are allowed on top.
 pub const STEINER_TOLERANCE: f64 = 1e-12;
 
 /// The first invariant found broken.
@@ -381,8 +382,6 @@ struct Vertices {
     /// Per vertex: 0 for an input point, the length of its longer segment for an added
     /// point (the scale of its error bound).
     scale: Vec<f64>,
-    /// Number of input points.
-    n: usize,
     /// Number of distinct vertices.
     distinct: usize,
 }
@@ -431,7 +430,6 @@ impl Vertices {
             pos,
             rep,
             scale,
-            n,
             distinct: first.len(),
         })
     }
@@ -507,7 +505,8 @@ fn effective(raw: &[u32], rep: &[u32], ring: bool) -> Vec<(usize, u32)> {
 }
 
 /// +1 when the ring (its effective vertices, not closed) turns counter-clockwise at its
-/// lexicographically smallest vertex (its first visit there), -1 when clockwise.
+/// lexicographically smallest vertex (its first visit there), -1 when clockwise; by the
+/// sign of its area when that vertex is a spike.
 fn ring_sign(pos: &[[f64; 2]], ring: &[u32]) -> i64 {
     let k = ring.len();
     if k < 3 {
@@ -521,8 +520,24 @@ fn ring_sign(pos: &[[f64; 2]], ring: &[u32]) -> i64 {
         }
     }
     match orient(p((m + k - 1) % k), p(m), p((m + 1) % k)) {
+        Orientation::Ccw => 1,
         Orientation::Cw => -1,
-        _ => 1,
+        // A spike there: the sign of the area, as the core decides (0 counts as
+        // counter-clockwise).
+        Orientation::Collinear => {
+            let o = p(0);
+            let area: f64 = (0..k)
+                .map(|i| {
+                    let (a, b) = (p(i), p((i + 1) % k));
+                    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+                })
+                .sum();
+            if area >= 0.0 {
+                1
+            } else {
+                -1
+            }
+        }
     }
 }
 
@@ -601,8 +616,8 @@ impl Line {
         a[0] < b[0] || (a[0] == b[0] && a[1] < b[1])
     }
 
-    /// Is `x` the end, or a vertex on the segment strictly between `u` and the end: an
-    /// input point exactly on it, or an added point within the bound?
+    /// Is `x` the end, or a vertex on the segment strictly between `u` and the end: a
+    /// point exactly on it, or within the bound?
     fn ahead(&self, v: &Vertices, u: u32, x: u32) -> bool {
         if x == self.end {
             return true;
@@ -610,12 +625,11 @@ impl Line {
         if !(self.before(v, u, x) && self.before(v, x, self.end)) {
             return false;
         }
+        // An input point exactly on it, or any vertex within the bound (an input point
+        // may be where crossings within the bound of it were snapped to).
         let q = v.pos[x as usize];
-        if (x as usize) < v.n {
-            orient(self.a, self.b, q) == Orientation::Collinear
-        } else {
-            near_segment(self.a, self.b, q, self.length.max(v.scale[x as usize]))
-        }
+        orient(self.a, self.b, q) == Orientation::Collinear
+            || near_segment(self.a, self.b, q, self.length.max(v.scale[x as usize]))
     }
 
     /// The vertex on the segment nearest to `u` beyond it, or the end.
@@ -635,14 +649,15 @@ impl Line {
     }
 }
 
-/// Most dead ends [`walk`] backs out of for one segment before it gives up.
-const WALK_BUDGET: usize = 64;
+/// How many of the farthest vertices reached [`walk`] tries a gap from, per gap.
+const GAP_TRIES: usize = 8;
 
-/// The chain of a segment from `a` to its end, as `(vertex, gap)` steps: each step an
-/// output edge to a vertex ahead on the segment (nearest first), or, where no such edge
-/// leads on, a gap to the next vertex on the segment that runs through no output
-/// triangle. Backs out of dead ends (two vertices an ulp apart, one of them off the
-/// chain); `None` when no chain is found.
+/// The chain of a segment from `a` to its end with the fewest gaps, as `(vertex, gap)`
+/// steps: each step an output edge to a vertex ahead on the segment, or a gap to the next
+/// vertex on the segment that runs through no output triangle (both sides removed). A
+/// search in layers: every vertex reachable along output edges first, then gaps from the
+/// farthest of them (two vertices an ulp apart may both be on the segment, with the
+/// edges through either). `None` when no chain is found.
 fn walk(
     line: &Line,
     v: &Vertices,
@@ -651,22 +666,26 @@ fn walk(
     edges: &HashMap<(u32, u32), u32>,
     a: u32,
 ) -> Option<Vec<(u32, bool)>> {
-    // Per vertex of the path: its options still to try (nearest last), and whether the
-    // gap was tried.
-    struct Frame {
-        u: u32,
-        options: Vec<u32>,
-        gap_tried: bool,
-    }
-    let frame = |u: u32| {
-        let mut options: Vec<u32> = around
-            .get(&u)
-            .map_or(&[][..], |o| &o[..])
-            .iter()
-            .copied()
-            .filter(|&x| line.ahead(v, u, x))
-            .collect();
-        options.sort_by(|&x, &y| {
+    // Per vertex reached: where from, and whether by a gap.
+    let mut parent: HashMap<u32, (u32, bool)> = HashMap::new();
+    parent.insert(a, (a, false));
+    let mut layer = alloc::vec![a];
+    loop {
+        let mut reached = layer.clone();
+        let mut stack = layer;
+        while let Some(u) = stack.pop() {
+            for &x in around.get(&u).map_or(&[][..], |o| &o[..]) {
+                if !parent.contains_key(&x) && line.ahead(v, u, x) {
+                    parent.insert(x, (u, false));
+                    stack.push(x);
+                    reached.push(x);
+                }
+            }
+        }
+        if parent.contains_key(&line.end) {
+            break;
+        }
+        reached.sort_by(|&x, &y| {
             if line.before(v, y, x) {
                 core::cmp::Ordering::Less
             } else if line.before(v, x, y) {
@@ -675,43 +694,30 @@ fn walk(
                 core::cmp::Ordering::Equal
             }
         });
-        options.dedup();
-        Frame {
-            u,
-            options,
-            gap_tried: false,
-        }
-    };
-    let mut stack = alloc::vec![frame(a)];
-    let mut steps: Vec<(u32, bool)> = Vec::new();
-    let mut budget = WALK_BUDGET;
-    loop {
-        let top = stack.last_mut()?;
-        if top.u == line.end {
-            return Some(steps);
-        }
-        let u = top.u;
-        if let Some(x) = top.options.pop() {
-            steps.push((x, false));
-            stack.push(frame(x));
-            continue;
-        }
-        if !top.gap_tried {
-            top.gap_tried = true;
+        layer = Vec::new();
+        for &u in reached.iter().take(GAP_TRIES) {
             let x = line.next_vertex(v, u);
-            if !runs_through(out_of, edges, &v.pos, u, x)
+            if !parent.contains_key(&x)
+                && !runs_through(out_of, edges, &v.pos, u, x)
                 && !runs_through(out_of, edges, &v.pos, x, u)
             {
-                steps.push((x, true));
-                stack.push(frame(x));
-                continue;
+                parent.insert(x, (u, true));
+                layer.push(x);
             }
         }
-        // A dead end: back out of it.
-        stack.pop();
-        steps.pop();
-        budget = budget.checked_sub(1)?;
+        if layer.is_empty() {
+            return None;
+        }
     }
+    let mut steps = Vec::new();
+    let mut x = line.end;
+    while x != a {
+        let (u, gap) = parent[&x];
+        steps.push((x, gap));
+        x = u;
+    }
+    steps.reverse();
+    Some(steps)
 }
 
 /// Does the segment from `u` toward `b` start inside an output triangle at `u`?
