@@ -18,7 +18,8 @@ use proptest::prelude::*;
 // The oracle.
 
 /// A ring's effective vertices (consecutive repeats and closing repeats dropped) and its
-/// sign: +1 when it turns counter-clockwise at its lexicographically smallest vertex.
+/// sign: +1 when it turns counter-clockwise at its lexicographically smallest vertex (by
+/// its area's sign when that vertex is a spike).
 struct Ring {
     pts: Vec<[f64; 2]>,
     sign: i64,
@@ -40,8 +41,25 @@ fn rings_of(c: &Case) -> Vec<Ring> {
             }
             let k = pts.len();
             let m = (0..k).fold(0, |m, i| if lex_less(pts[i], pts[m]) { i } else { m });
-            let turn = orient(pts[(m + k - 1) % k], pts[m], pts[(m + 1) % k]);
-            let sign = if turn == Orientation::Cw { -1 } else { 1 };
+            let sign = match orient(pts[(m + k - 1) % k], pts[m], pts[(m + 1) % k]) {
+                Orientation::Ccw => 1,
+                Orientation::Cw => -1,
+                // A spike at the extreme vertex: the sign of the area (the core's rule).
+                Orientation::Collinear => {
+                    let a: f64 = (0..k)
+                        .map(|i| {
+                            let (p, q) = (pts[i], pts[(i + 1) % k]);
+                            (p[0] - pts[0][0]) * (q[1] - pts[0][1])
+                                - (p[1] - pts[0][1]) * (q[0] - pts[0][0])
+                        })
+                        .sum();
+                    if a >= 0.0 {
+                        1
+                    } else {
+                        -1
+                    }
+                }
+            };
             Ring { pts, sign }
         })
         .collect()
@@ -890,4 +908,29 @@ fn regression_a_crossing_at_an_input_point_is_that_point() {
         let d = (s.point[0] - 10.0).hypot(s.point[1] - 11.0);
         assert!(d > 1e-9, "{s:?} is {d:e} from point 7");
     }
+}
+
+/// Ring 1's diagonals cross exactly at (-1, 0), after ring 0 has split both: the added
+/// point must be that exact intersection, not (-1, -2.8e-17). Scaled by 2^-137 the error
+/// puts its y below `MIN_COORDINATE`, out of the predicates' exact range.
+#[test]
+fn regression_an_exactly_representable_crossing_is_exact() {
+    let p = [
+        [8.0, 4.0],
+        [-7.0, -2.0],
+        [3.0, 2.0],
+        [-5.0, -2.0],
+        [-5.0, 2.0],
+        [3.0, -2.0],
+        [-3.0, -1.0],
+    ];
+    let rings: [&[u32]; 2] = [&[1, 3, 0], &[2, 3, 4, 5]];
+    let m = mesh(&p, &rings, &[], &DELETE);
+    let added: Vec<[f64; 2]> = m.steiner.iter().map(|s| s.point).collect();
+    assert!(added.contains(&[-1.0, 0.0]), "{added:?}");
+    let tiny: Vec<[f64; 2]> = p
+        .iter()
+        .map(|q| [q[0] * 2f64.powi(-137), q[1] * 2f64.powi(-137)])
+        .collect();
+    mesh(&tiny, &rings, &[], &DELETE);
 }
