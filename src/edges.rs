@@ -12,9 +12,10 @@
 //! | 2 | routed: the added point the edge was split at |
 //! | 3 | partner: for a piece of a split edge, the far end of the edge it was split from |
 //! | 4 | winding deltas: `W(left) - W(right)` of `u -> v`, normalised (low 16 bits) and as given (high), two `i16` |
-//! | 5 | the smallest ring with a piece here, or [`NONE`] |
+//! | 5 | the smallest ring with a piece here whose inside (normalised) is on the left of `u -> v`, or [`NONE`] |
 //! | 6 | the first input segment laid here (`Steiner::segments`), or [`NONE`] |
 //! | 7 | once [`KNOWN`]: the winding numbers on the left of `u -> v`, packed as word 4 |
+//! | 8 | as word 5, for the right of `u -> v` |
 
 use crate::storage::EDGE_WORDS;
 
@@ -75,8 +76,9 @@ impl Wind {
 pub(crate) struct Tag {
     /// `W(left) - W(right)` of the piece's direction.
     pub(crate) wind: Wind,
-    /// Its ring, or [`NONE`] for a breakline.
-    pub(crate) ring: u32,
+    /// The smallest ring with its inside on the left of the piece's direction, and on its
+    /// right ([`NONE`]: none; both for a breakline).
+    pub(crate) rings: [u32; 2],
     /// Its input segment.
     pub(crate) segment: u32,
 }
@@ -170,7 +172,7 @@ impl<'w> Edges<'w> {
             s = if s + 1 == self.slots { 0 } else { s + 1 };
         }
         self.used += 1;
-        let words = [u, v, NONE, NONE, 0, NONE, NONE, 0];
+        let words = [u, v, NONE, NONE, 0, NONE, NONE, 0, NONE];
         self.words[s * EDGE_WORDS..(s + 1) * EDGE_WORDS].copy_from_slice(&words);
         Ok(s)
     }
@@ -221,8 +223,16 @@ impl<'w> Edges<'w> {
         };
         let sum = Wind::unpack(self.w(s, 4)).plus(wind);
         self.set(s, 4, sum.pack().ok_or(Full::Winding)?);
-        if tag.ring < self.w(s, 5) {
-            self.set(s, 5, tag.ring);
+        let forward = from == self.w(s, 0);
+        let [l, r] = if forward {
+            tag.rings
+        } else {
+            [tag.rings[1], tag.rings[0]]
+        };
+        for (word, ring) in [(5, l), (8, r)] {
+            if ring < self.w(s, word) {
+                self.set(s, word, ring);
+            }
         }
         if self.w(s, 6) == NONE {
             self.set(s, 6, tag.segment);
@@ -233,13 +243,11 @@ impl<'w> Edges<'w> {
     /// Everything laid on the edge, as a tag for the direction `from -> to`.
     pub(crate) fn tag(&self, s: usize, from: u32) -> Tag {
         let wind = Wind::unpack(self.w(s, 4));
+        let (l, r) = (self.w(s, 5), self.w(s, 8));
+        let forward = from == self.w(s, 0);
         Tag {
-            wind: if from == self.w(s, 0) {
-                wind
-            } else {
-                wind.neg()
-            },
-            ring: self.w(s, 5),
+            wind: if forward { wind } else { wind.neg() },
+            rings: if forward { [l, r] } else { [r, l] },
             segment: self.w(s, 6),
         }
     }
@@ -289,14 +297,23 @@ mod tests {
         assert_eq!(t.find(3, 7), Some(s));
         let up = Tag {
             wind: Wind { norm: 1, given: 1 },
-            ring: 4,
+            rings: [4, NONE],
             segment: 9,
         };
         t.lay(s, 3, up).unwrap();
-        t.lay(s, 7, Tag { ring: 2, ..up }).unwrap();
-        // Opposite directions cancel; the smallest ring and the first segment stay.
+        t.lay(
+            s,
+            7,
+            Tag {
+                rings: [2, NONE],
+                ..up
+            },
+        )
+        .unwrap();
+        // Opposite directions cancel; each side's ring and the first segment stay.
         assert_eq!(t.tag(s, 3).wind, Wind::ZERO);
-        assert_eq!(t.tag(s, 3).ring, 2);
+        // Ring 2 ran 7 -> 3 with its inside on its left: the right of 3 -> 7.
+        assert_eq!(t.tag(s, 3).rings, [4, 2]);
         assert_eq!(t.tag(s, 3).segment, 9);
         t.lay(s, 3, up).unwrap();
         assert_eq!(

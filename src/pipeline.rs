@@ -117,7 +117,7 @@ pub(crate) fn run<const STACK: usize>(
             pairs: &mut *pairs,
             marks: &mut marks,
             spill: &mut spill,
-            rings: arenas.rings,
+            rings: &mut *arenas.rings,
         };
         match clean::<STACK>(input, options, arenas, &mut out, observer) {
             Ok((found, counts)) => {
@@ -132,6 +132,10 @@ pub(crate) fn run<const STACK: usize>(
     marks.clear_all();
 
     let mut edges = Edges::new(arenas.edges);
+    // Per ring: 1 when it passes a point twice or crosses itself (its inside is then not
+    // one side of its edges; see `winding`).
+    let nonsimple = &mut arenas.rings[..n_rings];
+    nonsimple.fill(0);
     let segments = input.segment_entries();
     let mut resolve = Resolve {
         input,
@@ -142,6 +146,10 @@ pub(crate) fn run<const STACK: usize>(
         added: &mut *added,
         n_added: 0,
         refuse: !resolving,
+        marks: &mut marks,
+        nonsimple: &mut *nonsimple,
+        ring: crate::edges::NONE,
+        chain: heapless::Vec::new(),
         counts: Counts::default(),
         budget: 64 * (segments + layout.steiner) + 4096,
     };
@@ -178,6 +186,7 @@ pub(crate) fn run<const STACK: usize>(
             marks: &mut marks,
             spill: &mut spill,
             kept: &mut kept,
+            nonsimple,
         };
         let hull_is_domain = options.domain == Domain::ConvexHull || n_rings == 0;
         winding::regions::<STACK>(&mut arenas, options, hull_is_domain, &mut out, observer)?

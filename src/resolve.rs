@@ -20,6 +20,7 @@
 //! [`Error::SteinerCapacity`]) or replaces an item by pieces ending at existing vertices
 //! nearer along it; a global step budget turns any remaining loop into a named error.
 
+use crate::bits::Bits;
 use crate::constrain::{self, find_edge, Hit};
 use crate::edges::{Edges, Full, Tag, Wind, NONE};
 use crate::embed::hit_error;
@@ -70,6 +71,14 @@ pub(crate) struct Resolve<'a, 'w> {
     pub(crate) n_added: usize,
     /// Refuse crossings (the winding rule with `Crossings::Refuse`).
     pub(crate) refuse: bool,
+    /// Vertex marks: the vertices of the ring being embedded.
+    pub(crate) marks: &'a mut Bits<'w>,
+    /// Per ring: set to 1 when it passes a point twice or crosses itself.
+    pub(crate) nonsimple: &'a mut [u32],
+    /// The ring being embedded ([`NONE`] for breaklines), and the vertices its pieces
+    /// reached (to clear their marks; when full, all marks are cleared).
+    pub(crate) ring: u32,
+    pub(crate) chain: heapless::Vec<u32, 1024>,
     pub(crate) counts: Counts,
     /// Steps left before the embedding is declared stuck.
     pub(crate) budget: usize,
@@ -137,6 +146,7 @@ impl Resolve<'_, '_> {
             None => signed_area(input.points, raw, self.vinfo) >= 0.0,
         };
         let norm = if ccw { 1 } else { -1 };
+        self.ring = k as u32;
         let base = input.rings.starts[k];
         let mut cursor = Cursor::new(raw, self.vinfo, true);
         let mut first: Option<(u32, u32)> = None;
@@ -148,9 +158,16 @@ impl Resolve<'_, '_> {
                 break;
             };
             if let Some((lpos, u)) = last {
+                // The ring's inside is on the left of its edges when it turns
+                // counter-clockwise, else on their right.
+                let inside = if norm > 0 {
+                    [k as u32, NONE]
+                } else {
+                    [NONE, k as u32]
+                };
                 let tag = Tag {
                     wind: Wind { norm, given: 1 },
-                    ring: k as u32,
+                    rings: inside,
                     segment: base + lpos,
                 };
                 self.segment(u, v, tag)?;
@@ -161,6 +178,19 @@ impl Resolve<'_, '_> {
             first = first.or(Some((pos, v)));
             last = Some((pos, v));
         }
+        // Clear the marks of the ring's chain.
+        if self.chain.is_full() {
+            self.marks.clear_all();
+        } else {
+            for (_, v) in Effective::new(raw, self.vinfo, true) {
+                self.marks.clear(v);
+            }
+            for &v in &self.chain {
+                self.marks.clear(v);
+            }
+        }
+        self.chain.clear();
+        self.ring = NONE;
         Ok(())
     }
 
@@ -179,7 +209,7 @@ impl Resolve<'_, '_> {
                     any = true;
                     let tag = Tag {
                         wind: Wind::ZERO,
-                        ring: NONE,
+                        rings: [NONE, NONE],
                         segment: base + lpos,
                     };
                     self.segment(u, v, tag)?;
@@ -259,6 +289,7 @@ impl Resolve<'_, '_> {
                     self.counts.constraint_edges += 1;
                 }
                 self.edges.lay(s, x, it.tag).map_err(table_error)?;
+                self.visit(z, it.tag);
                 if z == y && it.partner != NONE {
                     self.edges.set_partner(s, it.partner);
                 }
@@ -323,6 +354,21 @@ impl Resolve<'_, '_> {
         }
     }
 
+    /// Marks `z`, the far end of a piece of the ring being embedded: a second visit means
+    /// the ring passes a point twice (or crosses itself there).
+    fn visit(&mut self, z: u32, tag: Tag) {
+        if self.ring == NONE || !tag.rings.contains(&self.ring) {
+            return;
+        }
+        if self.marks.get(z) {
+            self.nonsimple[self.ring as usize] = 1;
+        }
+        self.marks.set(z);
+        if (z as usize) >= self.input.points.len() || !self.chain.is_full() {
+            let _ = self.chain.push(z);
+        }
+    }
+
     /// The end points of input segment `id` (see [`Steiner::segments`]).
     fn ends(&self, id: u32) -> Option<([f64; 2], [f64; 2])> {
         let seg = self.input.segment(id)?;
@@ -375,6 +421,11 @@ impl Resolve<'_, '_> {
         }
         let sc = self.edges.find(c, d).ok_or(internal())?;
         let ctag = self.edges.tag(sc, c);
+        // A ring crossing one of its own pieces.
+        let ring = it.tag.rings[0].min(it.tag.rings[1]);
+        if ring != NONE && ctag.rings.contains(&ring) {
+            self.nonsimple[ring as usize] = 1;
+        }
         let (px, py, pc, pd) = (self.at(x), self.at(y), self.at(c), self.at(d));
         // From the input segments where they cross (the pieces may start at rounded added
         // points), else from the pieces.

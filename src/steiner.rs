@@ -5,8 +5,8 @@
 
 use crate::constrain::{find_edge, flip_tracked};
 use crate::delaunay::{legalize, locate, Loc};
-use crate::predicates::in_circle;
 use crate::mesh::{Mesh, GHOST};
+use crate::predicates::in_circle;
 use crate::verts::Verts;
 use crate::Error;
 

@@ -32,7 +32,7 @@ const SCRATCH_SLACK: usize = 8;
 pub(crate) const RING_WORDS: usize = 2;
 
 /// Words per edge table entry (see `edges.rs`).
-pub(crate) const EDGE_WORDS: usize = 8;
+pub(crate) const EDGE_WORDS: usize = 9;
 
 /// Bytes of workspace needed for `n_points` points and `n_segments` polyline vertex
 /// entries (`Input::segment_entries`) with the default [`Options`]: crossings resolved

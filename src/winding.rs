@@ -16,10 +16,14 @@
 //! again by a scan of the table). Then:
 //! - outside: normalised `W = 0` (never with the hull as the boundary): removed;
 //! - land: even-odd, normalised `W` odd; winding, given `W > 0`: kept, region 0;
-//! - otherwise an islet: removed, or kept with region `r + 1`, where `r` is the innermost
-//!   ring on the face's border: among its ring edges, those with the face on their side of
-//!   larger normalised `|W|` first, then the largest `|W|` beyond the edge, then the
-//!   smallest ring index;
+//! - otherwise an islet: removed, or kept with region `r + 1`, `r` its innermost ring: the
+//!   ring on the face's border with its inside towards the face (for rings that pass no
+//!   point twice and do not cross themselves, the inside is one side of every edge) and
+//!   larger normalised `|W|` in the face than beyond, the largest `|W|` beyond first, then
+//!   the smallest index. A face with none (walled in by other rings' insides, as between
+//!   overlapping lakes) takes it from the face it was entered from: that face's innermost
+//!   ring, or the ring around that one when the edge crossed leaves it. Faces reached only
+//!   by the table scan after the entry stack overflowed take a ring on their border;
 //! - depth: `|W| - 1`, normalised.
 //!
 //! Where rings nest without touching, `W` counts the rings around a face and this is
@@ -41,6 +45,8 @@ pub(crate) struct Arenas<'a, 'w> {
     pub(crate) marks: &'a mut Bits<'w>,
     pub(crate) spill: &'a mut Bits<'w>,
     pub(crate) kept: &'a mut Bits<'w>,
+    /// Per ring: non-zero when it passes a point twice or crosses itself.
+    pub(crate) nonsimple: &'a [u32],
 }
 
 /// Counts from the phase: (removed, islet triangles, written).
@@ -61,7 +67,7 @@ fn flag_ring_edges(a: &mut Arenas) -> Result<(), Error> {
         if !a.edges.has_piece(s) || a.edges.route(s).is_some() {
             continue;
         }
-        if a.edges.tag(s, u).ring == NONE {
+        if a.edges.tag(s, u).rings == [NONE, NONE] {
             continue;
         }
         let h = find_edge(a.mesh, a.vinfo, u, v).ok_or(Error::CapacityExceeded {
@@ -116,7 +122,7 @@ pub(crate) fn regions<const STACK: usize>(
     mark_ghosts(a.mesh, a.marks);
     observer.phase(Phase::Output);
 
-    let mut pending: heapless::Vec<u32, STACK> = heapless::Vec::new();
+    let mut pending: heapless::Vec<Seed, STACK> = heapless::Vec::new();
     let mut overflow = false;
     let mut state = State {
         removed: 0,
@@ -126,10 +132,11 @@ pub(crate) fn regions<const STACK: usize>(
     };
     let mut hull_cursor = 0usize;
     loop {
-        if let Some(s) = pending.pop() {
+        if let Some(seed) = pending.pop() {
             seed_from(
                 a,
-                s as usize,
+                seed.slot as usize,
+                Some(seed),
                 options,
                 offset,
                 keep,
@@ -146,6 +153,7 @@ pub(crate) fn regions<const STACK: usize>(
                 seed_from(
                     a,
                     s,
+                    None,
                     options,
                     offset,
                     keep,
@@ -191,6 +199,7 @@ pub(crate) fn regions<const STACK: usize>(
                 a,
                 r,
                 w,
+                OUTSIDE,
                 options,
                 offset,
                 keep,
@@ -226,6 +235,33 @@ pub(crate) fn regions<const STACK: usize>(
     Ok((state.removed, state.islets, written))
 }
 
+/// A ring edge whose far side waits to be flooded, with what the face that passed its
+/// winding numbers across knew: its innermost ring and the one around that.
+#[derive(Clone, Copy)]
+struct Seed {
+    slot: u32,
+    region: u32,
+    parent: u32,
+}
+
+/// Where a face was entered from: that face's innermost ring and the one around it, and
+/// the ring crossed (with its inside towards that face), or `NONE`s when not known.
+#[derive(Clone, Copy)]
+struct Origin {
+    region: u32,
+    parent: u32,
+    crossed: u32,
+    known: bool,
+}
+
+/// The faces on the hull are entered from outside every ring.
+const OUTSIDE: Origin = Origin {
+    region: NONE,
+    parent: NONE,
+    crossed: NONE,
+    known: true,
+};
+
 struct State {
     removed: usize,
     islets: usize,
@@ -238,12 +274,13 @@ struct State {
 fn seed_from<const STACK: usize>(
     a: &mut Arenas,
     s: usize,
+    from: Option<Seed>,
     options: &Options,
     offset: i32,
     keep: bool,
     out: &mut Sink,
     state: &mut State,
-    pending: &mut heapless::Vec<u32, STACK>,
+    pending: &mut heapless::Vec<Seed, STACK>,
     overflow: &mut bool,
 ) -> Result<(), Error> {
     let Some((u, v)) = a.edges.ends(s) else {
@@ -261,8 +298,24 @@ fn seed_from<const STACK: usize>(
             continue;
         }
         if let Some(w) = a.edges.left(s, a.mesh.org(side)) {
+            // The ring crossed into this side: inside towards the other side.
+            let crossed = a.edges.tag(s, a.mesh.org(side)).rings[1];
+            let origin = match from {
+                Some(seed) => Origin {
+                    region: seed.region,
+                    parent: seed.parent,
+                    crossed,
+                    known: true,
+                },
+                None => Origin {
+                    region: NONE,
+                    parent: NONE,
+                    crossed,
+                    known: false,
+                },
+            };
             face::<STACK>(
-                a, t, w, options, offset, keep, out, state, pending, overflow,
+                a, t, w, origin, options, offset, keep, out, state, pending, overflow,
             )?;
         }
     }
@@ -276,12 +329,13 @@ fn face<const STACK: usize>(
     a: &mut Arenas,
     seed: u32,
     w: Wind,
+    origin: Origin,
     options: &Options,
     offset: i32,
     keep: bool,
     out: &mut Sink,
     state: &mut State,
-    pending: &mut heapless::Vec<u32, STACK>,
+    pending: &mut heapless::Vec<Seed, STACK>,
     overflow: &mut bool,
 ) -> Result<(), Error> {
     if a.marks.get(seed) {
@@ -291,8 +345,12 @@ fn face<const STACK: usize>(
     let removed = face.depth < 0 || (!land && !keep);
     let islet = face.depth >= 0 && !land;
     let start = state.written;
+    let pushed_from = pending.len();
     // The innermost ring on the border: (W beyond it, ring), largest W then smallest ring.
     let mut inner: Option<(bool, i32, core::cmp::Reverse<u32>)> = None;
+    // Else a ring without an inside side on the border, else any ring on it.
+    let mut fallback = [NONE; 2];
+    let nonsimple = a.nonsimple;
     let mut error = None;
     let edges = &mut *a.edges;
     let kept_bits = &mut *a.kept;
@@ -323,12 +381,30 @@ fn face<const STACK: usize>(
                     if let Err(f) = edges.set_left(s, to, beyond) {
                         error = Some(f);
                     }
-                    if pending.push(s as u32).is_err() {
+                    let seed = Seed {
+                        slot: s as u32,
+                        region: NONE,
+                        parent: NONE,
+                    };
+                    if pending.push(seed).is_err() {
                         *overflow = true;
                     }
                 }
-                let ring = edges.tag(s, from).ring;
-                if ring != NONE {
+                // The face is on the left of `e`: the rings with their inside there (a
+                // ring that crosses itself or passes a point twice has no inside side;
+                // it only names a face bounded by no other ring).
+                let rings = edges.tag(s, from).rings;
+                for r in rings {
+                    if r == NONE {
+                        continue;
+                    }
+                    if nonsimple.get(r as usize) != Some(&0) {
+                        fallback[0] = fallback[0].min(r);
+                    }
+                    fallback[1] = fallback[1].min(r);
+                }
+                let ring = rings[0];
+                if ring != NONE && nonsimple.get(ring as usize) == Some(&0) {
                     // Rank: rings the face is inside of (|W| larger here) first, by the
                     // largest |W| beyond; then the smallest ring index.
                     let (here, there) = (w.norm.abs(), beyond.norm.abs());
@@ -366,10 +442,34 @@ fn face<const STACK: usize>(
     if removed {
         state.removed += count;
     }
+    // The face's innermost ring: a ring on its border it lies inside of; else, entered
+    // from a known face, that face's innermost ring (or, when the face left it, the one
+    // around it); else a ring on the border.
+    let simple = |r: u32| nonsimple.get(r as usize) == Some(&0);
+    let inherited = match origin {
+        o if !o.known || o.region == NONE => None,
+        // Left the origin's innermost ring: the one around it, when known.
+        o if o.region == o.crossed && simple(o.crossed) => {
+            (o.parent != NONE).then_some((o.parent, NONE))
+        }
+        o if o.crossed == NONE || simple(o.crossed) => Some((o.region, o.parent)),
+        _ => None,
+    };
+    let (innermost, parent) = match (inner, inherited) {
+        (Some((true, _, r)), _) => (r.0, origin.region),
+        (_, Some(x)) => x,
+        (Some((_, _, r)), _) => (r.0, NONE),
+        _ if fallback[0] != NONE => (fallback[0], NONE),
+        _ => (fallback[1], NONE),
+    };
+    for seed in &mut pending[pushed_from..] {
+        seed.region = innermost;
+        seed.parent = parent;
+    }
     if islet {
         state.islets += count;
         if !removed {
-            face.region = inner.map_or(0, |(_, _, r)| r.0 + 1);
+            face.region = innermost.wrapping_add(1);
             if let Sink::Arrays(o) = out {
                 if let Some(r) = o.regions.as_deref_mut() {
                     let end = state.written.min(r.len());

@@ -25,6 +25,49 @@ struct Ring {
     sign: i64,
 }
 
+/// Does the ring pass no point twice and no two of its edges meet but neighbours at
+/// their shared end?
+fn simple(r: &Ring) -> bool {
+    let p = &r.pts;
+    let k = p.len();
+    let mut seen = p.clone();
+    seen.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    seen.dedup();
+    if seen.len() != k {
+        return false;
+    }
+    let on = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
+        orient(a, b, c) == Orientation::Collinear
+            && c[0] >= a[0].min(b[0])
+            && c[0] <= a[0].max(b[0])
+            && c[1] >= a[1].min(b[1])
+            && c[1] <= a[1].max(b[1])
+    };
+    for i in 0..k {
+        for j in i + 1..k {
+            let (a, b) = (p[i], p[(i + 1) % k]);
+            let (c, d) = (p[j], p[(j + 1) % k]);
+            let neighbours = j == i + 1 || (i == 0 && j == k - 1);
+            let (o1, o2) = (orient(a, b, c), orient(a, b, d));
+            let (o3, o4) = (orient(c, d, a), orient(c, d, b));
+            let z = Orientation::Collinear;
+            let proper = o1 != z && o2 != z && o3 != z && o4 != z && o1 != o2 && o3 != o4;
+            let touch = if neighbours {
+                // Neighbours share one end; they may not overlap.
+                let shared = if j == i + 1 { b } else { a };
+                let (x, y) = if j == i + 1 { (a, d) } else { (b, c) };
+                (on(shared, x, y) && y != shared) || (on(shared, y, x) && x != shared)
+            } else {
+                on(a, b, c) || on(a, b, d) || on(c, d, a) || on(c, d, b)
+            };
+            if proper || touch {
+                return false;
+            }
+        }
+    }
+    true
+}
+
 fn rings_of(c: &Case) -> Vec<Ring> {
     c.rings
         .iter()
@@ -115,12 +158,13 @@ enum Class {
     Islet,
 }
 
-fn class(w: &Winding, fill: Fill) -> Class {
+/// With the hull as the boundary (`hull`), nothing inside it is outside.
+fn class(w: &Winding, fill: Fill, hull: bool) -> Class {
     let land = match fill {
         Fill::EvenOdd => w.norm % 2 != 0,
         Fill::Winding => w.given > 0,
     };
-    if w.norm == 0 {
+    if w.norm == 0 && !hull {
         Class::Outside
     } else if land {
         Class::Land
@@ -264,18 +308,27 @@ fn verify(c: &Case, domain: Domain, fill: Fill) -> Result<Areas, TestCaseError> 
                 continue;
             }
             let w = winding_at(&rings, hull, q);
-            let k = class(&w, fill);
+            let k = class(&w, fill, hull);
             let why = || format!("triangle {t:?} at {q:?}: {w:?}\noptions: {o:?}\ncase: {c:?}");
             prop_assert!(k != Class::Outside, "kept outside: {}", why());
             prop_assert!(keep_islets || k == Class::Land, "kept islet: {}", why());
-            prop_assert_eq!(m.depths[i] as i64, w.norm.abs() - 1, "depth: {}", why());
+            prop_assert_eq!(
+                m.depths[i] as i64,
+                (w.norm.abs() - 1).max(0),
+                "depth: {}",
+                why()
+            );
             if k == Class::Land {
                 prop_assert_eq!(m.regions[i], 0, "land region: {}", why());
                 land[usize::from(keep_islets)] += a;
             } else {
                 let r = m.regions[i] as usize;
+                // The ring around it, when no ring passes a point twice or crosses itself
+                // (such a ring has no inside side of its edges, and the region is then a
+                // ring near the face: README, "Fill rules").
+                let exact = rings.iter().all(simple);
                 prop_assert!(
-                    r >= 1 && w.rings.contains(&(r - 1)),
+                    r >= 1 && (w.rings.contains(&(r - 1)) || !exact),
                     "islet region {}: {}",
                     r,
                     why()
@@ -303,13 +356,13 @@ fn verify_all(c: &Case) -> Result<(), TestCaseError> {
     for fill in [Fill::EvenOdd, Fill::Winding] {
         let nesting = verify(c, Domain::Nesting, fill)?;
         let convex = verify(c, Domain::ConvexHull, fill)?;
-        // Keep mode with the hull keeps everything but where the winding number with the
-        // hull is 0: where the rings' own is -1, which nesting's keep mode keeps.
+        // Keep mode with the hull keeps the whole hull (where the rings' own winding
+        // number is -1 too).
+        let _ = nesting.minus_one;
         prop_assert!(
-            (convex.keep + nesting.minus_one - hull).abs() <= 1e-9 * hull,
-            "hull area {hull}: kept {} plus {} at -1 ({fill:?})\ncase: {c:?}",
-            convex.keep,
-            nesting.minus_one
+            (convex.keep - hull).abs() <= 1e-9 * hull,
+            "hull area {hull}: kept {} ({fill:?})\ncase: {c:?}",
+            convex.keep
         );
     }
     for keep_islets in [false, true] {
