@@ -202,14 +202,8 @@ fn check_mesh(
             tin.steiner.len()
         ));
     }
-    if !tin.steiner.is_empty() {
-        // `check::check` takes no added points (topo-check's `check_mesh` does).
-        return Err(format!(
-            "{} added points: the checker on main takes none yet",
-            tin.steiner.len()
-        ));
-    }
-    islets::check::check(&input, options, tris).map_err(|v| format!("checker: {v:?}"))
+    islets::check::check_mesh(&input, options, tris, &tin.steiner)
+        .map_err(|v| format!("checker: {v:?}"))
 }
 
 /// Runs one file in one domain (`--crossings` as `crossings`).
