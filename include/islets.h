@@ -35,7 +35,7 @@
 /**
  * Minor version of the library this header belongs to.
  */
-#define ISLETS_VERSION_MINOR 1
+#define ISLETS_VERSION_MINOR 2
 
 /**
  * Patch version of the library this header belongs to.

@@ -503,31 +503,41 @@ fn triangulate_vec<const STACK: usize>(
             max: MAX_POINTS,
         });
     }
-    // Room for added points: the crossing pairs counted up front (or a guess when that
-    // would cost too much), with a margin; four times more each time it runs out (the
-    // run stops at the first point that does not fit).
     let mut options = *options;
-    if options.crossings == Crossings::Resolve {
-        options.steiner_capacity = match estimate::crossings(input) {
-            Some(c) => c + c / 8 + 64,
-            None => 256 + input.segment_entries() / 16,
-        };
-    }
+    options.steiner_capacity = steiner_capacity_for(input, &options);
     loop {
         match triangulate_sized::<STACK>(input, &options, observer, with_regions) {
-            Err(Error::SteinerCapacity { capacity, .. }) => {
-                let grown = capacity.saturating_mul(4).min(MAX_POINTS - n);
-                if grown <= capacity {
-                    return Err(Error::SteinerCapacity {
-                        capacity,
-                        needed_at_least: capacity + 1,
-                    });
-                }
-                options.steiner_capacity = grown;
+            Err(e @ Error::SteinerCapacity { capacity, .. }) => {
+                options.steiner_capacity = next_steiner_capacity(capacity, n).ok_or(e)?;
             }
             r => return r,
         }
     }
+}
+
+/// The room for added points [`triangulate`] starts with: none when crossings are
+/// refused; else the pairs of polyline segments that cross, counted up front (a uniform
+/// grid and exact tests), plus an eighth and 64, or, when counting would cost too much,
+/// 256 plus one per 16 polyline entries. With [`next_steiner_capacity`], the rule for
+/// callers of [`triangulate_into`] who want `triangulate`'s sizing.
+#[cfg(feature = "alloc")]
+pub fn steiner_capacity_for(input: &Input<'_>, options: &Options) -> usize {
+    if options.crossings == Crossings::Refuse {
+        return 0;
+    }
+    match estimate::crossings(input) {
+        Some(c) => c + c / 8 + 64,
+        None => 256 + input.segment_entries() / 16,
+    }
+}
+
+/// The room to try after `tried` ran out ([`Error::SteinerCapacity`]; the run stops at the
+/// first point that does not fit, so the total is not known): four times more, at most
+/// what [`MAX_POINTS`] leaves beside `n_points`; `None` when `tried` was that already.
+pub fn next_steiner_capacity(tried: usize, n_points: usize) -> Option<usize> {
+    let most = MAX_POINTS.saturating_sub(n_points);
+    let grown = tried.saturating_mul(4).max(1).min(most);
+    (grown > tried).then_some(grown)
 }
 
 /// One run of [`triangulate_vec`] with the Steiner capacity of `options`.

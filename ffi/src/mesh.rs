@@ -7,7 +7,7 @@
 //! and sizes the room for added points as the core does there: a first guess, then a
 //! retry with four times more whenever the core reports `ISLETS_STEINER_CAPACITY`.
 
-use islets::{Crossings, Input, Options, Output, Quiet, Steiner};
+use islets::{Input, Options, Output, Quiet, Steiner};
 
 use crate::detail::{islets_error_detail, Failure};
 use crate::firmware::islets_summary;
@@ -40,25 +40,6 @@ fn zeroed<T: Copy + Default>(len: usize) -> Result<Vec<T>, Failure> {
     }
     v.resize(len, T::default());
     Ok(v)
-}
-
-/// The room for added points of the first attempt, as the core's `triangulate` guesses
-/// it: none when crossings are refused, else 256 plus one per 16 polyline entries.
-fn first_steiner_capacity(input: &Input<'_>, options: &Options) -> usize {
-    match options.crossings {
-        Crossings::Refuse => 0,
-        _ => 256 + input.segment_entries() / 16,
-    }
-}
-
-/// The room for the next attempt after `tried` was too little, as the core's
-/// `triangulate` grows it: four times more (the core stops at the first point that does
-/// not fit, so what it needs is not known), at most what the point limit leaves; `None`
-/// when `tried` was already that most.
-fn next_steiner_capacity(tried: usize, n_points: usize) -> Option<usize> {
-    let most = islets::MAX_POINTS.saturating_sub(n_points);
-    let grown = tried.saturating_mul(4).max(1).min(most);
-    (grown > tried).then_some(grown)
 }
 
 /// One run of the core with room for `options.steiner_capacity` added points.
@@ -133,14 +114,14 @@ pub unsafe extern "C" fn islets_triangulate(
         // At most `MAX_POINTS` (checked with the input).
         let n = input.points.len();
         let mut opts = Options {
-            steiner_capacity: first_steiner_capacity(input, &opts)
+            steiner_capacity: islets::steiner_capacity_for(input, &opts)
                 .min(islets::MAX_POINTS.saturating_sub(n)),
             ..opts
         };
         let mesh = loop {
             match attempt(input, &opts) {
                 Err(f) if f.status == ISLETS_STEINER_CAPACITY => {
-                    let Some(next) = next_steiner_capacity(opts.steiner_capacity, n) else {
+                    let Some(next) = islets::next_steiner_capacity(opts.steiner_capacity, n) else {
                         return Err(f);
                     };
                     opts.steiner_capacity = next;
@@ -333,14 +314,15 @@ pub unsafe extern "C" fn islets_mesh_free(mesh: *mut islets_mesh) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use islets::Crossings;
 
     #[test]
     fn the_room_for_added_points_grows_fast_and_stops_at_the_point_limit() {
         let most = islets::MAX_POINTS - 100;
-        assert_eq!(next_steiner_capacity(0, 100), Some(1));
-        assert_eq!(next_steiner_capacity(256, 100), Some(1024));
-        assert_eq!(next_steiner_capacity(most - 1, 100), Some(most));
-        assert_eq!(next_steiner_capacity(most, 100), None);
+        assert_eq!(islets::next_steiner_capacity(0, 100), Some(1));
+        assert_eq!(islets::next_steiner_capacity(256, 100), Some(1024));
+        assert_eq!(islets::next_steiner_capacity(most - 1, 100), Some(most));
+        assert_eq!(islets::next_steiner_capacity(most, 100), None);
     }
 
     #[test]
@@ -352,11 +334,14 @@ mod tests {
             breaklines: islets::Polylines::new(&idx, &starts),
             ..Input::points(&pts)
         };
-        assert_eq!(first_steiner_capacity(&crossing, &Options::DEFAULT), 256);
+        assert_eq!(
+            islets::steiner_capacity_for(&crossing, &Options::DEFAULT),
+            65
+        );
         let refuse = Options {
             crossings: Crossings::Refuse,
             ..Options::DEFAULT
         };
-        assert_eq!(first_steiner_capacity(&crossing, &refuse), 0);
+        assert_eq!(islets::steiner_capacity_for(&crossing, &refuse), 0);
     }
 }

@@ -292,45 +292,25 @@ struct Result3 {
     timings: Timings,
 }
 
-/// Room for added points on the first try, as `islets::triangulate` sizes it: none when
-/// crossings are refused, else 256 plus one per 16 polyline entries.
-fn first_steiner_capacity(input: &Input<'_>, options: &Options) -> usize {
-    match options.crossings {
-        Crossings::Refuse => 0,
-        Crossings::Resolve => 256 + input.segment_entries() / 16,
-    }
-}
-
 /// The same work as `islets::triangulate_with_regions` (what the CLI runs), timed by the
 /// CLI's own phase watch, with fallible allocation of the workspace and the outputs.
-/// Room for added points starts at [`first_steiner_capacity`]; a run that runs out
-/// (`Error::SteinerCapacity`) is repeated with four times the room (at least what the
-/// error asks for), as `islets::triangulate` does, until the points would not fit in
-/// `MAX_POINTS`.
+/// Room for added points starts at `islets::steiner_capacity_for`; a run that runs out
+/// (`Error::SteinerCapacity`) is repeated with `islets::next_steiner_capacity`, as
+/// `islets::triangulate` does.
 fn run(input: &Input<'_>, options: &Options) -> Result<Result3, Failure> {
     let n = input.points.len();
-    let mut capacity = first_steiner_capacity(input, options);
+    let mut capacity = islets::steiner_capacity_for(input, options);
     loop {
         let opts = Options {
             steiner_capacity: capacity,
             ..*options
         };
         match run_once(input, &opts) {
-            Err(RunError::Core(Error::SteinerCapacity {
-                capacity: had,
-                needed_at_least,
-            })) => {
-                let grown = had
-                    .saturating_mul(4)
-                    .max(needed_at_least)
-                    .min(islets::MAX_POINTS.saturating_sub(n));
-                if grown <= had {
-                    return Err(Failure::from_error(&Error::SteinerCapacity {
-                        capacity: had,
-                        needed_at_least: needed_at_least.max(had + 1),
-                    }));
+            Err(RunError::Core(e @ Error::SteinerCapacity { capacity: had, .. })) => {
+                match islets::next_steiner_capacity(had, n) {
+                    Some(grown) => capacity = grown,
+                    None => return Err(Failure::from_error(&e)),
                 }
-                capacity = grown;
             }
             Err(RunError::Core(e)) => return Err(Failure::from_error(&e)),
             Err(RunError::Other(f)) => return Err(f),
