@@ -3,7 +3,7 @@
 //! with linear probing in a fixed arena of the workspace (`storage::edge_slots`); nothing
 //! is ever removed: a constraint edge split at an added point stays as a *route* to it.
 //!
-//! Entry words (`EDGE_WORDS = 8`), for the edge `u -> v` with `u < v`:
+//! Entry words (`EDGE_WORDS = 9`), for the edge `u -> v` with `u < v`:
 //!
 //! | word | holds |
 //! | --- | --- |
