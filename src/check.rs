@@ -171,42 +171,46 @@ pub fn check_mesh(
                     edge: pos as u32,
                 };
                 let line = Line::new(&v, a, b);
-                let Some(chain) = walk(&line, &v, &around, &out_of, &edges, a) else {
+                let Some((chain, reached)) = walk(&line, &v, &around, &out_of, &edges, a) else {
                     return Err(missing_piece(segment));
                 };
+                let mut count = |u: u32, y: u32| {
+                    let d = if u < y { 1 } else { -1 };
+                    let m = mult.entry(key(u, y)).or_insert((0, 0));
+                    m.0 += sign * d;
+                    m.1 += d;
+                };
                 let mut u = a;
+                let mut on_chain: HashSet<(u32, u32)> = HashSet::new();
                 for &(x, gap) in &chain {
-                    // Every output edge from `u` to a vertex ahead on the segment lies along
-                    // it (within the bound): a constraint, even where it skips a vertex (a
-                    // piece between two added points may pass an input point on the
-                    // segment by an ulp, leaving a sliver).
-                    let mut count = |y: u32| {
-                        let d = if u < y { 1 } else { -1 };
-                        let m = mult.entry(key(u, y)).or_insert((0, 0));
-                        m.0 += sign * d;
-                        m.1 += d;
-                    };
+                    if ring {
+                        if gap {
+                            missing.push((u, x, k, pos));
+                        }
+                        count(u, x);
+                    }
+                    on_chain.insert((u, x));
+                    if seen_pieces.insert(key(u, x)) {
+                        pieces.push((u, x, segment));
+                    }
+                    u = x;
+                }
+                // Every output edge between two vertices on the segment lies along it
+                // (within the bound): a constraint, even where it skips a vertex (a piece
+                // through an added point may pass a vertex on the segment by an ulp,
+                // leaving a sliver), with the segment's multiplicity.
+                for &u in &reached {
                     for &y in around.get(&u).map_or(&[][..], |o| &o[..]) {
                         if line.ahead(&v, u, y) {
                             constraint.insert(key(u, y));
                             if ring {
                                 ring_pieces.insert(key(u, y));
-                                if y != x {
-                                    count(y);
+                                if !on_chain.contains(&(u, y)) {
+                                    count(u, y);
                                 }
                             }
                         }
                     }
-                    if ring {
-                        if gap {
-                            missing.push((u, x, k, pos));
-                        }
-                        count(x);
-                    }
-                    if seen_pieces.insert(key(u, x)) {
-                        pieces.push((u, x, segment));
-                    }
-                    u = x;
                 }
             }
         }
@@ -657,7 +661,8 @@ const GAP_TRIES: usize = 8;
 /// vertex on the segment that runs through no output triangle (both sides removed). A
 /// search in layers: every vertex reachable along output edges first, then gaps from the
 /// farthest of them (two vertices an ulp apart may both be on the segment, with the
-/// edges through either). `None` when no chain is found.
+/// edges through either). Also every vertex reached on the segment. `None` when no chain
+/// is found.
 fn walk(
     line: &Line,
     v: &Vertices,
@@ -665,7 +670,7 @@ fn walk(
     out_of: &HashMap<u32, Vec<u32>>,
     edges: &HashMap<(u32, u32), u32>,
     a: u32,
-) -> Option<Vec<(u32, bool)>> {
+) -> Option<(Vec<(u32, bool)>, Vec<u32>)> {
     // Per vertex reached: where from, and whether by a gap.
     let mut parent: HashMap<u32, (u32, bool)> = HashMap::new();
     parent.insert(a, (a, false));
@@ -717,7 +722,7 @@ fn walk(
         x = u;
     }
     steps.reverse();
-    Some(steps)
+    Some((steps, parent.into_keys().collect()))
 }
 
 /// Does the segment from `u` toward `b` start inside an output triangle at `u`?
