@@ -934,3 +934,80 @@ fn regression_an_exactly_representable_crossing_is_exact() {
         .collect();
     mesh(&tiny, &rings, &[], &DELETE);
 }
+
+/// `triangulate` adds 2 points here, yet `triangulate_into` with a capacity of 2 fails
+/// with `SteinerCapacity { capacity: 2, needed_at_least: 3 }`: the capacity a caller can
+/// read off a result must suffice to get that result on the firmware path.
+#[test]
+fn regression_the_points_added_are_the_capacity_needed() {
+    let p = [
+        [1.0, 2.0],
+        [1.0, 3.0],
+        [0.0, 2.0],
+        [1.0, 4.0],
+        [0.0, 3.0],
+        [3.0, 0.0],
+        [1.0, 3.0],
+        [1.0, 1.0],
+    ];
+    let lines = PolylineSet::from_slices(&[&[1u32, 2, 3, 4, 5][..], &[7, 6][..]]);
+    let inp = Input {
+        breaklines: lines.as_polylines(),
+        ..Input::points(&p)
+    };
+    let m = triangulate(&inp, &DELETE).unwrap();
+    let o = Options {
+        steiner_capacity: m.steiner.len(),
+        ..DELETE
+    };
+    let mut ws = vec![0u32; islets::workspace_words_for(&inp, &o).unwrap()];
+    let mut tri = vec![[0u32; 3]; islets::max_triangles(p.len() + m.steiner.len())];
+    let mut added = vec![Steiner::default(); m.steiner.len()];
+    let out = islets::Output {
+        triangles: &mut tri,
+        regions: None,
+        depths: None,
+        steiner: Some(&mut added[..]),
+    };
+    let s = islets::triangulate_into(&inp, &o, &mut ws, out, &mut Quiet).unwrap();
+    assert_eq!(s.steiner, m.steiner.len());
+    assert_eq!(bits(&added), bits(&m.steiner));
+}
+
+/// Ring 1 runs along (0, 4) - (4, 0) both ways; input point 0 = (1, 3) is on that line and
+/// added point 7 (ring 0's crossing, (4/3, 8/3) rounded) an ulp off it. Keep mode with the
+/// hull leaves a sliver hole 4, 0, 7 where the winding number is 1 (the two traversals
+/// got different chains): the output must cover the hull.
+#[test]
+fn regression_a_segment_given_both_ways_leaves_no_hole() {
+    let p = [
+        [1.0, 3.0],
+        [2.0, 4.0],
+        [1.0, 2.0],
+        [2.0, 4.0],
+        [0.0, 4.0],
+        [4.0, 0.0],
+        [1.0, 0.0],
+    ];
+    let hull_keep = Options {
+        domain: Domain::ConvexHull,
+        keep_islets: true,
+        ..Options::DEFAULT
+    };
+    mesh(&p, &[&[6, 1, 2], &[3, 4, 5, 4]], &[], &hull_keep);
+}
+
+/// The ring's edges 0 (length 3.6) and 2 (length 3.2e36) cross at (1, 5/3); the core adds
+/// no point and runs edge 0 through vertex 3 = (1, 1), 0.55 off its line: a snap within
+/// 2^-48 of the longer segment bends the shorter one. Each segment must stay within the
+/// bound relative to its own length.
+#[test]
+fn regression_a_crossing_snaps_within_the_bound_of_each_segment() {
+    let p = [
+        [0.0, 1.0],
+        [3.0, 3.0],
+        [1.0, 3.222222222222222e36],
+        [1.0, 1.0],
+    ];
+    mesh(&p, &[&[0, 1, 2, 3]], &[], &DELETE);
+}
