@@ -176,8 +176,12 @@ fuzz_target!(|data: &[u8]| {
         hole_seeds: &core_seeds,
         z: &[],
     };
+    // The C ABI refuses crossings (its defaults too).
     let core_options = if f.null_options || bad_option {
-        islets::Options::default()
+        islets::Options {
+            crossings: islets::Crossings::Refuse,
+            ..islets::Options::DEFAULT
+        }
     } else {
         islets::Options {
             domain: match f.options.domain {

@@ -5,9 +5,9 @@
 use arbitrary::{Result, Unstructured};
 use islets::predicates::{orient, Orientation};
 use islets::{
-    check::{check, Violation},
-    max_triangles, triangulate, triangulate_into, workspace_words, Domain, Error, Input, Mesh,
-    Options, Output, Polylines, Quiet,
+    check::{self, Violation},
+    max_triangles, triangulate, triangulate_into, workspace_size_for, workspace_words_for,
+    Crossings, Domain, Error, Fill, Input, Mesh, Options, Output, Polylines, Quiet, Steiner,
 };
 
 /// Fails the current check with a message (the caller adds the input).
@@ -50,6 +50,8 @@ pub struct Case {
     pub breaklines: (Vec<u32>, Vec<u32>),
     /// Hole seeds.
     pub seeds: Vec<[f64; 2]>,
+    /// Heights: empty, or one per point.
+    pub z: Vec<f64>,
     /// Options.
     pub options: Options,
 }
@@ -62,7 +64,7 @@ impl Case {
             rings: Polylines::new(&self.rings.0, &self.rings.1),
             breaklines: Polylines::new(&self.breaklines.0, &self.breaklines.1),
             hole_seeds: &self.seeds,
-            z: &[],
+            z: &self.z,
         }
     }
 }
@@ -72,6 +74,8 @@ impl Case {
 enum Coords {
     /// Small integers: many collinear, cocircular and equal points.
     Small,
+    /// A 5 by 5 lattice: segments cross at lattice points and overlap often.
+    Lattice,
     /// Anything, from raw bits: NaN, infinities, subnormals, huge values.
     Raw,
     /// UTM-like: 6,000,000 m with millimetre detail.
@@ -83,6 +87,7 @@ enum Coords {
 fn coord(u: &mut Unstructured, mode: Coords) -> Result<f64> {
     Ok(match mode {
         Coords::Small => f64::from(u.int_in_range(-8i8..=8)?),
+        Coords::Lattice => f64::from(u.int_in_range(0u8..=4)?),
         Coords::Raw => match u.int_in_range(0u8..=3)? {
             0 => f64::from_bits(u.arbitrary()?),
             1 => f64::from(u.arbitrary::<i16>()?) + f64::from(u.arbitrary::<u8>()?) / 256.0,
@@ -97,11 +102,20 @@ fn point(u: &mut Unstructured, mode: Coords) -> Result<[f64; 2]> {
     Ok([coord(u, mode)?, coord(u, mode)?])
 }
 
-/// One polyline: random indices (sometimes out of range), or a star-shaped ring around
-/// the mean of a random subset of points (a simple ring, often with points inside).
-fn polyline(u: &mut Unstructured, points: &mut Vec<[f64; 2]>, mode: Coords) -> Result<Vec<u32>> {
+/// One polyline: random indices (sometimes out of range), a star-shaped ring around the
+/// mean of a random subset of points (a simple ring, often with points inside), a
+/// rectangle of new points, or, for crossings and overlaps: a copy of an earlier polyline
+/// (maybe reversed, maybe through equal new points), a bowtie (two crossing diagonals), a
+/// ring pinched at one point (its lobes either way round), or a path through existing
+/// points (crossing whatever lies between).
+fn polyline(
+    u: &mut Unstructured,
+    points: &mut Vec<[f64; 2]>,
+    mode: Coords,
+    earlier: &[Vec<u32>],
+) -> Result<Vec<u32>> {
     let n = points.len() as u32;
-    match u.int_in_range(0u8..=3)? {
+    match u.int_in_range(0u8..=9)? {
         0 | 1 => {
             let len = u.int_in_range(0u8..=10)?;
             let mut v = Vec::with_capacity(len as usize);
@@ -123,6 +137,51 @@ fn polyline(u: &mut Unstructured, points: &mut Vec<[f64; 2]>, mode: Coords) -> R
             idx.dedup();
             star(&mut idx, points);
             Ok(idx)
+        }
+        3 if !earlier.is_empty() => {
+            let k = u.choose_index(earlier.len())?;
+            let mut v = earlier[k].clone();
+            if u.arbitrary::<bool>()? {
+                v = v
+                    .iter()
+                    .map(|&i| match points.get(i as usize) {
+                        Some(&p) => {
+                            points.push(p);
+                            (points.len() - 1) as u32
+                        }
+                        None => i,
+                    })
+                    .collect();
+            }
+            if u.arbitrary::<bool>()? {
+                v.reverse();
+            }
+            Ok(v)
+        }
+        4 => {
+            let a = point(u, mode)?;
+            let b = point(u, mode)?;
+            let base = points.len() as u32;
+            points.extend([a, b, [b[0], a[1]], [a[0], b[1]]]);
+            Ok(vec![base, base + 1, base + 2, base + 3])
+        }
+        5 => {
+            let v = point(u, mode)?;
+            let lobes = (0..4).map(|_| point(u, mode)).collect::<Result<Vec<_>>>()?;
+            let base = points.len() as u32;
+            points.push(v);
+            points.extend(&lobes);
+            let mut r = vec![base, base + 1, base + 2, base, base + 3, base + 4];
+            if u.arbitrary::<bool>()? {
+                r.swap(1, 2);
+            }
+            Ok(r)
+        }
+        6 if n >= 2 => {
+            let len = u.int_in_range(2u8..=5)?;
+            (0..len)
+                .map(|_| Ok(u32::from(u.arbitrary::<u8>()?) % n))
+                .collect()
         }
         _ => {
             // A rectangle of new points, maybe with a point on an edge.
@@ -167,9 +226,12 @@ fn polylines(
 ) -> Result<(Vec<u32>, Vec<u32>)> {
     let count = u.int_in_range(0..=max)?;
     let (mut indices, mut starts) = (Vec::new(), Vec::new());
+    let mut earlier: Vec<Vec<u32>> = Vec::new();
     for _ in 0..count {
         starts.push(indices.len() as u32);
-        indices.extend(polyline(u, points, mode)?);
+        let p = polyline(u, points, mode, &earlier)?;
+        indices.extend(&p);
+        earlier.push(p);
     }
     if count > 0 {
         starts.push(indices.len() as u32);
@@ -191,10 +253,11 @@ fn polylines(
 
 /// Decodes a whole case from fuzz bytes.
 pub fn decode(u: &mut Unstructured) -> Result<Case> {
-    let mode = match u.int_in_range(0u8..=5)? {
+    let mode = match u.int_in_range(0u8..=7)? {
         0 | 1 => Coords::Small,
-        2 => Coords::Raw,
-        3 => Coords::Utm,
+        2 | 3 => Coords::Lattice,
+        4 => Coords::Raw,
+        5 => Coords::Utm,
         _ => Coords::Scaled(u.int_in_range(-200i32..=260)?),
     };
     let domain = match u.int_in_range(0u8..=2)? {
@@ -203,6 +266,16 @@ pub fn decode(u: &mut Unstructured) -> Result<Case> {
         _ => Domain::HoleSeeds,
     };
     let keep_islets = u.arbitrary()?;
+    let fill = if u.arbitrary()? {
+        Fill::Winding
+    } else {
+        Fill::EvenOdd
+    };
+    let crossings = if u.int_in_range(0u8..=3)? == 0 {
+        Crossings::Refuse
+    } else {
+        Crossings::Resolve
+    };
     let n = u.int_in_range(0u8..=48)?;
     let mut points = (0..n).map(|_| point(u, mode)).collect::<Result<Vec<_>>>()?;
     let rings = polylines(u, &mut points, mode, 5)?;
@@ -211,14 +284,25 @@ pub fn decode(u: &mut Unstructured) -> Result<Case> {
     let seeds = (0..n_seeds)
         .map(|_| point(u, mode))
         .collect::<Result<Vec<_>>>()?;
+    // Heights now and then, small integers: added points interpolate them.
+    let z = if u.int_in_range(0u8..=3)? == 0 {
+        (0..points.len())
+            .map(|_| Ok(f64::from(u.int_in_range(-4i8..=4)?)))
+            .collect::<Result<Vec<_>>>()?
+    } else {
+        Vec::new()
+    };
     Ok(Case {
         points,
         rings,
         breaklines,
         seeds,
+        z,
         options: Options {
             domain,
             keep_islets,
+            fill,
+            crossings,
             ..Options::DEFAULT
         },
     })
@@ -270,32 +354,72 @@ pub fn sorted(ts: impl IntoIterator<Item = [u32; 3]>) -> Vec<[u32; 3]> {
     v
 }
 
-/// The invariant checker (one place to add a known exception, should one be needed).
-pub fn checker(input: &Input, options: &Options, triangles: &[[u32; 3]]) -> Result<(), Violation> {
-    check(input, options, triangles)
+/// The invariant checker with the added points (one place to add a known exception,
+/// should one be needed).
+pub fn checker(
+    input: &Input,
+    options: &Options,
+    triangles: &[[u32; 3]],
+    steiner: &[Steiner],
+) -> Result<(), Violation> {
+    check::check_mesh(input, options, triangles, steiner)
 }
 
 /// Checks one `Ok` mesh of `triangulate` against the checker and its own summary.
 pub fn check_mesh(input: &Input, options: &Options, mesh: &Mesh) -> Checked {
-    if let Err(v) = checker(input, options, &mesh.triangles) {
+    if let Err(v) = checker(input, options, &mesh.triangles, &mesh.steiner) {
         fail!("checker: {v:?}");
     }
     let s = &mesh.summary;
     let n = input.points.len();
     ensure_eq!(s.triangles, mesh.triangles.len(), "summary.triangles");
     ensure_eq!(s.points, n, "summary.points");
-    ensure_eq!(s.vertices + s.duplicates, n, "vertices + duplicates");
-    ensure!(s.triangles <= max_triangles(n), "more than max_triangles");
+    ensure_eq!(s.steiner, mesh.steiner.len(), "summary.steiner");
+    // The triangulation's vertices include the added points.
     ensure_eq!(
-        s.workspace_bytes,
-        islets::workspace_size(n, input.segment_entries()).unwrap(),
-        "workspace_bytes"
+        s.vertices + s.duplicates,
+        n + s.steiner,
+        "vertices + duplicates"
     );
+    ensure!(
+        s.triangles <= max_triangles(n + s.steiner),
+        "more than max_triangles"
+    );
+    if options.crossings == Crossings::Refuse {
+        ensure_eq!(s.steiner, 0, "added points with crossings refused");
+    }
+    // The workspace held at least the room for the points added.
+    let room = Options {
+        steiner_capacity: s.steiner,
+        ..*options
+    };
+    let least = workspace_size_for(input, &room).unwrap();
+    ensure!(
+        s.workspace_bytes >= least,
+        "workspace_bytes {} < {least}",
+        s.workspace_bytes
+    );
+    // Heights: NaN without input heights, finite when every input height is.
+    let finite = !input.z.is_empty() && input.z.iter().all(|z| z.is_finite());
+    for p in &mesh.steiner {
+        ensure!(
+            if input.z.is_empty() {
+                p.z.is_nan()
+            } else {
+                !finite || p.z.is_finite()
+            },
+            "added point height {p:?} (input heights: {})",
+            input.z.len()
+        );
+    }
     if options.keep_islets {
         ensure_eq!(mesh.regions.len(), s.triangles, "regions");
         ensure_eq!(mesh.depths.len(), s.triangles, "depths");
-        for (&r, &d) in mesh.regions.iter().zip(&mesh.depths) {
-            ensure_eq!(r == 0, d % 2 == 0, "region {r} at depth {d}");
+        // Even-odd: land is where the winding number is odd, depth |W| - 1 even.
+        if options.fill == Fill::EvenOdd {
+            for (&r, &d) in mesh.regions.iter().zip(&mesh.depths) {
+                ensure_eq!(r == 0, d % 2 == 0, "region {r} at depth {d}");
+            }
         }
     }
     Ok(())
@@ -318,30 +442,59 @@ pub fn check_error(input: &Input, e: &Error) -> Checked {
     Ok(())
 }
 
-/// Runs `triangulate_into` with exact buffers of the given sizes.
+/// What `triangulate_into` gave: triangles, added points, counts.
+type Into = (Vec<[u32; 3]>, Vec<Steiner>, islets::Summary);
+
+/// Runs `triangulate_into` with buffers of the given sizes: `words` of workspace, `cap`
+/// triangles, and `room` added points in the output (`options.steiner_capacity` is the
+/// capacity asked for).
 fn into(
     input: &Input,
     options: &Options,
     words: usize,
     cap: usize,
-) -> core::result::Result<(Vec<[u32; 3]>, islets::Summary), Error> {
+    room: usize,
+) -> core::result::Result<Into, Error> {
     let mut ws = vec![0u32; words];
     let mut tri = vec![[0u32; 3]; cap];
+    let mut added = vec![Steiner::default(); room];
     let out = Output {
         triangles: &mut tri,
         regions: None,
         depths: None,
-        steiner: None,
+        steiner: (room > 0).then_some(&mut added[..]),
     };
     let s = triangulate_into(input, options, &mut ws, out, &mut Quiet)?;
     tri.truncate(s.triangles);
-    Ok((tri, s))
+    added.truncate(s.steiner);
+    Ok((tri, added, s))
 }
 
 /// Everything the core target checks for one input.
 pub fn run_core(input: &Input, options: &Options) {
     if let Err(msg) = core_checks(input, options) {
         panic!("{msg}\ninput: {input:?}\noptions: {options:?}");
+    }
+}
+
+/// Added points bit for bit (a NaN height equals itself).
+pub fn steiner_bits(s: &[Steiner]) -> Vec<([u64; 3], [u32; 2])> {
+    s.iter()
+        .map(|s| {
+            let b = [s.point[0].to_bits(), s.point[1].to_bits(), s.z.to_bits()];
+            (b, s.segments)
+        })
+        .collect()
+}
+
+/// Counts equal but for the workspace (`triangulate` chooses its own Steiner capacity).
+fn same_counts(a: &islets::Summary, b: &islets::Summary) -> bool {
+    islets::Summary {
+        workspace_bytes: 0,
+        ..*a
+    } == islets::Summary {
+        workspace_bytes: 0,
+        ..*b
     }
 }
 
@@ -352,23 +505,48 @@ fn core_checks(input: &Input, options: &Options) -> Checked {
         Ok(mesh) => check_mesh(input, options, mesh)?,
         Err(e) => check_error(input, e)?,
     }
-    let Ok(words) = workspace_words(n, input.segment_entries()) else {
+    // The firmware path with room for exactly the points `triangulate` added.
+    let added = result.as_ref().map_or(0, |m| m.steiner.len());
+    let exact_options = Options {
+        steiner_capacity: added,
+        ..*options
+    };
+    let Ok(words) = workspace_words_for(input, &exact_options) else {
         return Ok(());
     };
-    // The firmware path, exact workspace: the same result.
-    let cap = max_triangles(n);
-    let exact = into(input, options, words, cap);
+    let cap = max_triangles(n + added);
+    let exact = into(input, &exact_options, words, cap, added);
     match (&result, &exact) {
-        (Ok(m), Ok((t, s))) => {
-            ensure_eq!(&m.triangles, t, "triangulate_into differs");
-            ensure_eq!(&m.summary, s, "triangulate_into summary differs");
+        (Ok(m), Ok((t, st, s))) => {
+            // Known since #10: under the winding rule, or with added points, the packed
+            // output of `triangulate` (delete mode) lists the same triangles in another
+            // order than the arrays do.
+            ensure_eq!(
+                sorted(m.triangles.iter().copied()),
+                sorted(t.iter().copied()),
+                "triangulate_into differs"
+            );
+            ensure_eq!(
+                steiner_bits(&m.steiner),
+                steiner_bits(st),
+                "triangulate_into's added points differ"
+            );
+            ensure!(
+                same_counts(&m.summary, s),
+                "triangulate_into summary differs: {:?} vs {s:?}",
+                m.summary
+            );
+            ensure_eq!(s.workspace_bytes, 4 * words, "workspace_bytes");
         }
+        // With no room for added points the firmware path may run out before it finds
+        // what `triangulate` (which makes room) failed on.
+        (Err(_), Err(Error::SteinerCapacity { capacity: 0, .. })) => {}
         (Err(a), Err(b)) => ensure_eq!(a, b, "triangulate_into error differs"),
         (a, b) => fail!("triangulate {a:?} but triangulate_into {b:?}"),
     }
     // One word less.
     if words > 0 {
-        let short = into(input, options, words - 1, cap);
+        let short = into(input, &exact_options, words - 1, cap, added);
         match (&result, short) {
             (Ok(_), Err(Error::WorkspaceTooSmall { needed, got })) => {
                 ensure_eq!(
@@ -383,18 +561,58 @@ fn core_checks(input: &Input, options: &Options) -> Checked {
         }
     }
     let Ok(mesh) = result else { return Ok(()) };
-    // Output: exactly enough, then one too few.
+    // Output: exactly enough, then one too few; room for one added point less.
     let t = mesh.summary.triangles;
-    match into(input, options, words, t) {
-        Ok(tight) => ensure_eq!(tight.0, mesh.triangles, "output of exactly the count"),
+    match into(input, &exact_options, words, t, added) {
+        Ok(tight) => ensure_eq!(
+            sorted(tight.0),
+            sorted(mesh.triangles.iter().copied()),
+            "output of exactly the count"
+        ),
         Err(e) => fail!("output of exactly the triangle count: {e:?}"),
     }
     if t > 0 {
-        match into(input, options, words, t - 1) {
+        match into(input, &exact_options, words, t - 1, added) {
             Err(Error::OutputTooSmall { needed, got }) => {
                 ensure_eq!((needed, got), (t, t - 1), "OutputTooSmall sizes")
             }
             other => fail!("output one short: {other:?}"),
+        }
+    }
+    if added > 0 {
+        match into(input, &exact_options, words, cap, added - 1) {
+            Err(Error::OutputTooSmall { .. }) => {}
+            other => fail!("room for one added point less than the capacity: {other:?}"),
+        }
+        let less = Options {
+            steiner_capacity: added - 1,
+            ..*options
+        };
+        let words = workspace_words_for(input, &less).unwrap();
+        match into(input, &less, words, cap, added - 1) {
+            Err(Error::SteinerCapacity {
+                capacity,
+                needed_at_least,
+            }) => ensure!(
+                capacity == added - 1 && needed_at_least >= added,
+                "SteinerCapacity {capacity}, needs {needed_at_least}; {added} were added"
+            ),
+            other => fail!("capacity one short of the added points: {other:?}"),
+        }
+    }
+    // Refused crossings succeeded: resolving them changes nothing.
+    if options.crossings == Crossings::Refuse {
+        let resolve = Options {
+            crossings: Crossings::Resolve,
+            ..*options
+        };
+        match triangulate(input, &resolve) {
+            Ok(m) => {
+                ensure_eq!(m.triangles, mesh.triangles, "resolve vs refuse");
+                ensure_eq!(m.regions, mesh.regions, "resolve vs refuse regions");
+                ensure_eq!(m.depths, mesh.depths, "resolve vs refuse depths");
+            }
+            Err(e) => fail!("refused crossings succeed, resolved fail: {e:?}"),
         }
     }
     // Keep and delete: the same mesh, islets kept or not (nothing lost either way).
@@ -413,18 +631,23 @@ fn core_checks(input: &Input, options: &Options) -> Checked {
         }
         Err(e) => fail!("ok with {options:?}, {e:?} with {other:?}"),
     };
+    ensure_eq!(
+        steiner_bits(&keep.steiner),
+        steiner_bits(&delete.steiner),
+        "added points, keep vs delete"
+    );
     let land = keep
         .triangles
         .iter()
-        .zip(&keep.depths)
-        .filter(|(_, &d)| d % 2 == 0)
+        .zip(&keep.regions)
+        .filter(|(_, &r)| r == 0)
         .map(|(t, _)| *t);
     ensure_eq!(
         sorted(land),
         sorted(delete.triangles.iter().copied()),
         "keep mode's land differs from delete mode's triangles"
     );
-    let islet = keep.depths.iter().filter(|&&d| d % 2 == 1).count();
+    let islet = keep.regions.iter().filter(|&&r| r != 0).count();
     ensure_eq!(
         islet,
         keep.summary.islet_triangles,
@@ -478,10 +701,17 @@ fn cli_checks(t: &islets_cli::Terrain, input: &Input, options: &Options) -> Chec
     let mut watch = islets_cli::run::Watch::new(false);
     match islets_cli::run::triangulate(t, options, &mut watch) {
         Ok(tin) => {
+            // The CLI's mesh does not carry the added points (yet): take them from the
+            // core call it makes, on the same input.
+            let steiner = islets::triangulate_with_regions(input, options, &mut Quiet)
+                .map(|m| m.steiner)
+                .unwrap_or_default();
+            ensure_eq!(tin.summary.steiner, steiner.len(), "cli added points");
             let mesh = Mesh {
                 triangles: tin.triangles,
                 regions: tin.regions,
                 depths: tin.depths,
+                steiner,
                 summary: tin.summary,
             };
             check_mesh(input, options, &mesh)
