@@ -1,6 +1,8 @@
 //! The core on arbitrary points, rings and breaklines (indices possibly out of range,
-//! starts possibly malformed), every domain, keep mode or not: every `Ok` mesh passes the
-//! checker and agrees with the firmware path, every error is a clean one.
+//! starts possibly malformed; crossing, overlapping, repeated and pinched constraints),
+//! every domain, both fill rules, keep mode or not, crossings resolved or refused: every
+//! `Ok` mesh passes the checker with its added points and agrees with the firmware path,
+//! every error is a clean one.
 #![no_main]
 
 use arbitrary::Unstructured;
