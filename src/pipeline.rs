@@ -6,7 +6,10 @@
 //!    that mapping ([`polyline`](crate::polyline)).
 //! 3. [`embed`](crate::embed): ring edges, then breakline edges, as constraints
 //!    ([`constrain`](crate::constrain)), naming the segments at fault on a crossing or an
-//!    overlap; a ring that passes a point twice is refused.
+//!    overlap; a ring that passes a point twice is refused. Unless crossings are refused,
+//!    such an input (and every input under the winding rule) is embedded again by
+//!    [`resolve`](crate::resolve) with the edge table, and phases 4 to 6 are
+//!    [`winding`](crate::winding)'s.
 //! 4. [`rings`]: the ring table (inner halves flagged, one entry per
 //!    segment), and the check at every vertex where rings meet.
 //! 5. [`nesting`]: each ring's depth and parent, by a short walk to the
@@ -114,7 +117,7 @@ pub(crate) fn run<const STACK: usize>(
             pairs: &mut *pairs,
             marks: &mut marks,
             spill: &mut spill,
-            rings: arenas.rings,
+            rings: &mut *arenas.rings,
         };
         match clean::<STACK>(input, options, arenas, &mut out, observer) {
             Ok((found, counts)) => {
@@ -129,6 +132,10 @@ pub(crate) fn run<const STACK: usize>(
     marks.clear_all();
 
     let mut edges = Edges::new(arenas.edges);
+    // Per ring: 1 when it passes a point twice or crosses itself (its inside is then not
+    // one side of its edges; see `winding`).
+    let nonsimple = &mut arenas.rings[..n_rings];
+    nonsimple.fill(0);
     let segments = input.segment_entries();
     let mut resolve = Resolve {
         input,
@@ -139,6 +146,10 @@ pub(crate) fn run<const STACK: usize>(
         added: &mut *added,
         n_added: 0,
         refuse: !resolving,
+        marks: &mut marks,
+        nonsimple: &mut *nonsimple,
+        ring: crate::edges::NONE,
+        chain: heapless::Vec::new(),
         counts: Counts::default(),
         budget: 64 * (segments + layout.steiner) + 4096,
     };
@@ -175,6 +186,7 @@ pub(crate) fn run<const STACK: usize>(
             marks: &mut marks,
             spill: &mut spill,
             kept: &mut kept,
+            nonsimple,
         };
         let hull_is_domain = options.domain == Domain::ConvexHull || n_rings == 0;
         winding::regions::<STACK>(&mut arenas, options, hull_is_domain, &mut out, observer)?

@@ -20,17 +20,18 @@
 //! [`Error::SteinerCapacity`]) or replaces an item by pieces ending at existing vertices
 //! nearer along it; a global step budget turns any remaining loop into a named error.
 
+use crate::bits::Bits;
 use crate::constrain::{self, find_edge, Hit};
 use crate::edges::{Edges, Full, Tag, Wind, NONE};
 use crate::embed::hit_error;
 use crate::intersect::{crossing, dist2, fraction};
 use crate::mesh::Mesh;
-use crate::polyline::{Cursor, Effective};
+use crate::polyline::{rep, Cursor, Effective};
 use crate::predicates::{orient, strictly_between, Orientation};
 use crate::rings::ring_ccw;
 use crate::steiner::{self, Placed};
 use crate::verts::{Verts, WithAdded};
-use crate::{Error, Input, Observer, Steiner};
+use crate::{Error, Input, Observer, Polyline, Steiner};
 
 /// Snapping distance, relative to the longer of the two crossing pieces: `2^-42`.
 pub(crate) const SNAP: f64 = 1.0 / (1u64 << 42) as f64;
@@ -70,6 +71,14 @@ pub(crate) struct Resolve<'a, 'w> {
     pub(crate) n_added: usize,
     /// Refuse crossings (the winding rule with `Crossings::Refuse`).
     pub(crate) refuse: bool,
+    /// Vertex marks: the vertices of the ring being embedded.
+    pub(crate) marks: &'a mut Bits<'w>,
+    /// Per ring: set to 1 when it passes a point twice or crosses itself.
+    pub(crate) nonsimple: &'a mut [u32],
+    /// The ring being embedded ([`NONE`] for breaklines), and the vertices its pieces
+    /// reached (to clear their marks; when full, all marks are cleared).
+    pub(crate) ring: u32,
+    pub(crate) chain: heapless::Vec<u32, 1024>,
     pub(crate) counts: Counts,
     /// Steps left before the embedding is declared stuck.
     pub(crate) budget: usize,
@@ -137,6 +146,7 @@ impl Resolve<'_, '_> {
             None => signed_area(input.points, raw, self.vinfo) >= 0.0,
         };
         let norm = if ccw { 1 } else { -1 };
+        self.ring = k as u32;
         let base = input.rings.starts[k];
         let mut cursor = Cursor::new(raw, self.vinfo, true);
         let mut first: Option<(u32, u32)> = None;
@@ -148,9 +158,16 @@ impl Resolve<'_, '_> {
                 break;
             };
             if let Some((lpos, u)) = last {
+                // The ring's inside is on the left of its edges when it turns
+                // counter-clockwise, else on their right.
+                let inside = if norm > 0 {
+                    [k as u32, NONE]
+                } else {
+                    [NONE, k as u32]
+                };
                 let tag = Tag {
                     wind: Wind { norm, given: 1 },
-                    ring: k as u32,
+                    rings: inside,
                     segment: base + lpos,
                 };
                 self.segment(u, v, tag)?;
@@ -161,6 +178,19 @@ impl Resolve<'_, '_> {
             first = first.or(Some((pos, v)));
             last = Some((pos, v));
         }
+        // Clear the marks of the ring's chain.
+        if self.chain.is_full() {
+            self.marks.clear_all();
+        } else {
+            for (_, v) in Effective::new(raw, self.vinfo, true) {
+                self.marks.clear(v);
+            }
+            for &v in &self.chain {
+                self.marks.clear(v);
+            }
+        }
+        self.chain.clear();
+        self.ring = NONE;
         Ok(())
     }
 
@@ -179,7 +209,7 @@ impl Resolve<'_, '_> {
                     any = true;
                     let tag = Tag {
                         wind: Wind::ZERO,
-                        ring: NONE,
+                        rings: [NONE, NONE],
                         segment: base + lpos,
                     };
                     self.segment(u, v, tag)?;
@@ -259,6 +289,7 @@ impl Resolve<'_, '_> {
                     self.counts.constraint_edges += 1;
                 }
                 self.edges.lay(s, x, it.tag).map_err(table_error)?;
+                self.visit(z, it.tag);
                 if z == y && it.partner != NONE {
                     self.edges.set_partner(s, it.partner);
                 }
@@ -308,6 +339,54 @@ impl Resolve<'_, '_> {
         }
     }
 
+    /// Unflags constraint edge `c - d`, if it is still an edge, and restores the
+    /// constrained Delaunay property around it (it was forced in).
+    fn unconstrain(&mut self, c: u32, d: u32) {
+        if let Some(e) = find_edge(self.mesh, self.vinfo, c, d) {
+            if self.mesh.is_constraint(e) {
+                self.mesh.unconstrain(e);
+                let verts = WithAdded {
+                    input: self.input.points,
+                    added: &self.added[..self.n_added],
+                };
+                steiner::legalize_edge(&verts, self.mesh, self.vinfo, e);
+            }
+        }
+    }
+
+    /// Marks `z`, the far end of a piece of the ring being embedded: a second visit means
+    /// the ring passes a point twice (or crosses itself there).
+    fn visit(&mut self, z: u32, tag: Tag) {
+        if self.ring == NONE || !tag.rings.contains(&self.ring) {
+            return;
+        }
+        if self.marks.get(z) {
+            self.nonsimple[self.ring as usize] = 1;
+        }
+        self.marks.set(z);
+        if (z as usize) >= self.input.points.len() || !self.chain.is_full() {
+            let _ = self.chain.push(z);
+        }
+    }
+
+    /// The end points of input segment `id` (see [`Steiner::segments`]).
+    fn ends(&self, id: u32) -> Option<([f64; 2], [f64; 2])> {
+        let seg = self.input.segment(id)?;
+        let (raw, ring) = match seg.polyline {
+            Polyline::Ring(k) => (self.input.rings.get(k as usize)?, true),
+            Polyline::Breakline(k) => (self.input.breaklines.get(k as usize)?, false),
+        };
+        let i = seg.edge as usize;
+        let a = rep(self.vinfo, *raw.get(i)?);
+        let len = raw.len();
+        let steps = if ring { len } else { len - i };
+        let b = (1..steps)
+            .map(|k| rep(self.vinfo, raw[(i + k) % len]))
+            .find(|&v| v != a)?;
+        let pts = self.input.points;
+        Some((pts[a as usize], pts[b as usize]))
+    }
+
     /// The named error of refused crossings and overlaps (no point was added).
     fn refused(&self, it: Item, hit: Hit) -> Error {
         match self.input.segment(it.tag.segment) {
@@ -342,8 +421,18 @@ impl Resolve<'_, '_> {
         }
         let sc = self.edges.find(c, d).ok_or(internal())?;
         let ctag = self.edges.tag(sc, c);
+        // A ring crossing one of its own pieces.
+        let ring = it.tag.rings[0].min(it.tag.rings[1]);
+        if ring != NONE && ctag.rings.contains(&ring) {
+            self.nonsimple[ring as usize] = 1;
+        }
         let (px, py, pc, pd) = (self.at(x), self.at(y), self.at(c), self.at(d));
-        let meet = crossing(px, py, pc, pd);
+        // From the input segments where they cross (the pieces may start at rounded added
+        // points), else from the pieces.
+        let meet = match (self.ends(it.tag.segment), self.ends(ctag.segment)) {
+            (Some((a, b)), Some((e, f))) if proper(a, b, e, f) => crossing(a, b, e, f),
+            _ => crossing(px, py, pc, pd),
+        };
         self.counts.crossings += 1;
         let tol = dist2(px, py).max(dist2(pc, pd)) * SNAP * SNAP;
         let near = [c, d, x, y]
@@ -397,9 +486,7 @@ impl Resolve<'_, '_> {
         ctag: Tag,
         work: &mut heapless::Vec<Item, ITEMS>,
     ) -> Result<(), Error> {
-        if let Some(e) = find_edge(self.mesh, self.vinfo, c, d) {
-            self.mesh.unconstrain(e);
-        }
+        self.unconstrain(c, d);
         self.edges.set_route(sc, w);
         let full = || Error::CapacityExceeded {
             what: "crossing work stack (64 items per segment)",
@@ -462,9 +549,7 @@ impl Resolve<'_, '_> {
             segments: [segment0, it.tag.segment],
         };
         self.n_added += 1;
-        if let Some(e) = find_edge(self.mesh, self.vinfo, c, d) {
-            self.mesh.unconstrain(e);
-        }
+        self.unconstrain(c, d);
         let hint = self.vinfo[c as usize];
         let verts = WithAdded {
             input: self.input.points,
@@ -473,10 +558,8 @@ impl Resolve<'_, '_> {
         match steiner::insert(&verts, self.mesh, self.vinfo, v, hint)? {
             Placed::New => Ok(v),
             Placed::Existing(w) => {
+                // Exactly an existing vertex: the caller routes both through it.
                 self.n_added -= 1;
-                if let Some(e) = find_edge(self.mesh, self.vinfo, c, d) {
-                    self.mesh.constrain(e);
-                }
                 Ok(w)
             }
             Placed::OnConstraint(a, b) => {
@@ -493,6 +576,14 @@ impl Resolve<'_, '_> {
             }
         }
     }
+}
+
+/// Do `a b` and `e f` cross at a point inside both?
+fn proper(a: [f64; 2], b: [f64; 2], e: [f64; 2], f: [f64; 2]) -> bool {
+    let (o1, o2) = (orient(a, b, e), orient(a, b, f));
+    let (o3, o4) = (orient(e, f, a), orient(e, f, b));
+    let c = Orientation::Collinear;
+    o1 != c && o2 != c && o3 != c && o4 != c && o1 != o2 && o3 != o4
 }
 
 fn internal() -> Error {

@@ -701,17 +701,11 @@ fn cli_checks(t: &islets_cli::Terrain, input: &Input, options: &Options) -> Chec
     let mut watch = islets_cli::run::Watch::new(false);
     match islets_cli::run::triangulate(t, options, &mut watch) {
         Ok(tin) => {
-            // The CLI's mesh does not carry the added points (yet): take them from the
-            // core call it makes, on the same input.
-            let steiner = islets::triangulate_with_regions(input, options, &mut Quiet)
-                .map(|m| m.steiner)
-                .unwrap_or_default();
-            ensure_eq!(tin.summary.steiner, steiner.len(), "cli added points");
             let mesh = Mesh {
                 triangles: tin.triangles,
                 regions: tin.regions,
                 depths: tin.depths,
-                steiner,
+                steiner: tin.steiner,
                 summary: tin.summary,
             };
             check_mesh(input, options, &mesh)
