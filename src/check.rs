@@ -18,18 +18,15 @@
 //!    piece that is allowed only where the fill rule removes both sides: with nesting or
 //!    the convex hull as domain, a ring piece over which the rings' multiplicity (the
 //!    signed count of ring pieces running over it) is odd under even-odd, or non-zero in
-//!    keep mode, must be an output edge;
+//!    keep mode (any, inside the hull as domain), must be an output edge;
 //! 5. every edge shared by two triangles that is not a constraint piece (an output edge
 //!    between two vertices of a segment's chain) is locally Delaunay (the opposite vertex
 //!    is not strictly inside the circle);
 //! 6. no output edge properly crosses a constraint piece;
 //! 7. every boundary edge of the output (used by one triangle) lies on a ring piece (any
 //!    constraint piece with hole seeds) or on the convex hull;
-//! 8. in `keep_islets` mode with the convex hull as domain, the output covers the hull
-//!    except where the winding number (rings oriented counter-clockwise at their
-//!    lexicographically smallest vertex, plus one for the hull) is 0: it has the full
-//!    hull's triangle count, or else every hull edge it lacks and every boundary edge
-//!    inside the hull has winding number 0 beyond it.
+//! 8. in `keep_islets` mode with the convex hull as domain, every triangle of the hull is
+//!    present (nothing inside the hull is outside).
 //!
 //! The tolerance tests of 1 and 4 are in floating point (with a margin for its rounding);
 //! everything else is exact.
@@ -64,11 +61,9 @@ pub enum Violation {
     MissingRingEdge { ring: usize, edge: usize },
     /// A breakline piece passes through an output triangle without being an edge.
     MissingBreakline { breakline: usize, edge: usize },
-    /// A boundary edge of the output lies neither on a ring nor on the convex hull (or, in
-    /// keep mode with the convex hull as domain, has a non-zero winding number beyond it).
+    /// A boundary edge of the output lies neither on a ring nor on the convex hull.
     StrayBoundary { from: u32, to: u32 },
-    /// Keep mode lost triangles: the output does not cover the convex hull (where the
-    /// winding number is not 0).
+    /// Keep mode lost triangles: the output does not cover the convex hull.
     HullNotCovered { expected: usize, got: usize },
     /// The input itself is malformed (a polyline's `starts` or a point index out of
     /// range), so there is nothing to check against.
@@ -145,7 +140,6 @@ pub fn check_mesh(
     let mut seen_pieces: HashSet<(u32, u32)> = HashSet::new();
     // Ring pieces that are not output edges: (from, to, ring, edge).
     let mut missing: Vec<(u32, u32, usize, usize)> = Vec::new();
-    let mut ring_loops: Vec<(Vec<u32>, i64)> = Vec::new();
     for (set, ring) in [(&input.rings, true), (&input.breaklines, false)] {
         for k in 0..set.len() {
             let verts = effective(set.get(k).unwrap_or(&[]), &v.rep, ring);
@@ -154,9 +148,7 @@ pub fn check_mesh(
                     .iter()
                     .map(|x| x.1)
                     .collect();
-                let s = ring_sign(&v.pos, &loop_);
-                ring_loops.push((loop_, s));
-                s
+                ring_sign(&v.pos, &loop_)
             } else {
                 0
             };
@@ -227,9 +219,11 @@ pub fn check_mesh(
     };
     let hull = hull_edges(&v.pos, &v.rep);
     let bonus = i64::from(options.domain == Domain::ConvexHull);
-    // Whether a face of winding numbers `(normalised, given)` is kept.
+    // Whether a face of winding numbers `(normalised, given)` is kept: inside the hull as
+    // the domain nothing is outside (README, "Fill rules").
+    let hull_domain = options.domain == Domain::ConvexHull;
     let kept = |(w, given): (i64, i64)| {
-        w != 0
+        (w != 0 || hull_domain)
             && (options.keep_islets
                 || match options.fill {
                     Fill::EvenOdd => w % 2 != 0,
@@ -248,9 +242,10 @@ pub fn check_mesh(
                 };
                 kept((bonus + m, bonus + given))
             } else {
+                // Both sides inside the hull: their winding numbers differ by `m`.
                 let m = mult_along(u, x).0;
                 if options.keep_islets {
-                    m != 0
+                    hull_domain || m != 0
                 } else {
                     options.fill == Fill::EvenOdd && m % 2 != 0
                 }
@@ -297,46 +292,14 @@ pub fn check_mesh(
     }
 
     // 8.
-    if options.keep_islets && options.domain == Domain::ConvexHull {
+    if options.keep_islets && hull_domain {
         let h = hull.len();
         let expected = (2 * v.distinct).saturating_sub(2 + h);
         if triangles.len() != expected {
-            let lost = Violation::HullNotCovered {
+            return Err(Violation::HullNotCovered {
                 expected,
                 got: triangles.len(),
-            };
-            // Each hull edge missing from the output must have winding number 0 inside.
-            for &(a, b) in &hull {
-                if !edges.contains_key(&(a, b)) && bonus + mult_along(a, b).0 != 0 {
-                    return Err(lost);
-                }
-            }
-            // And so must the far side of each boundary edge inside the hull.
-            for (&(a, b), &c) in &edges {
-                if edges.contains_key(&(b, a)) || hull.contains(&(a, b)) {
-                    continue;
-                }
-                let (pa, pb, pc) = (p(a), p(b), p(c));
-                let g = [(pa[0] + pb[0] + pc[0]) / 3.0, (pa[1] + pb[1] + pc[1]) / 3.0];
-                // A sliver along a ring (a piece through an added point passing a vertex
-                // by an ulp) has no certain side.
-                let doubtful = ring_loops.iter().any(|(l, _)| {
-                    (0..l.len()).any(|i| {
-                        let (s, t) = (p(l[i]), p(l[(i + 1) % l.len()]));
-                        near_segment(s, t, g, 0.0)
-                    })
-                });
-                if doubtful {
-                    continue;
-                }
-                let inside: i64 = ring_loops
-                    .iter()
-                    .map(|(l, s)| s * winding_number(&v.pos, l, g))
-                    .sum();
-                if bonus + inside - mult_along(a, b).0 != 0 {
-                    return Err(Violation::StrayBoundary { from: a, to: b });
-                }
-            }
+            });
         }
     }
     Ok(())
@@ -543,24 +506,6 @@ fn ring_sign(pos: &[[f64; 2]], ring: &[u32]) -> i64 {
             }
         }
     }
-}
-
-/// The winding number of the closed ring (effective vertices) around `q`, exact for a
-/// point not on the ring.
-fn winding_number(pos: &[[f64; 2]], ring: &[u32], q: [f64; 2]) -> i64 {
-    let k = ring.len();
-    let mut w = 0;
-    for i in 0..k {
-        let (a, b) = (pos[ring[i] as usize], pos[ring[(i + 1) % k] as usize]);
-        if a[1] <= q[1] {
-            if b[1] > q[1] && orient(a, b, q) == Orientation::Ccw {
-                w += 1;
-            }
-        } else if b[1] <= q[1] && orient(a, b, q) == Orientation::Cw {
-            w -= 1;
-        }
-    }
-    w
 }
 
 /// The violation for a piece of `segment` that runs through an output triangle.
@@ -1202,9 +1147,10 @@ mod tests {
     }
 
     #[test]
-    fn keep_mode_may_lack_the_hull_only_where_the_winding_number_is_0() {
+    fn keep_mode_covers_the_hull_even_where_the_winding_number_is_0() {
         // A ring pinched at (2, 1): its left lobe counter-clockwise once normalised, its
-        // right lobe clockwise, so with the hull the right lobe has winding number 0.
+        // right lobe clockwise, so with the hull the right lobe has winding number 0 (an
+        // islet, not outside: README, "Fill rules").
         let p = [
             [2.0, 1.0],
             [3.0, 0.0],
@@ -1219,19 +1165,25 @@ mod tests {
             rings: ring.as_polylines(),
             ..Input::points(&p)
         };
-        let all = [[4, 1, 0], [0, 3, 6], [4, 0, 5], [5, 0, 6]];
+        let all = [
+            [4, 1, 0],
+            [0, 3, 6],
+            [4, 0, 5],
+            [5, 0, 6],
+            [0, 1, 2],
+            [0, 2, 3],
+        ];
         assert_eq!(check(&input, &KEEP_HULL, &all), Ok(()));
-        // Without the bottom triangle ring edge 0 has a kept side and no triangle.
+        // Without the right lobe its outer ring edges have a kept side and no triangle.
         assert_eq!(
-            check(&input, &KEEP_HULL, &all[1..]),
-            Err(Violation::MissingRingEdge { ring: 0, edge: 0 })
+            check(&input, &KEEP_HULL, &all[..4]),
+            Err(Violation::MissingRingEdge { ring: 0, edge: 1 })
         );
-        // The same with the lobes' roles swapped is wrong: the left lobe is kept.
-        let ring = PolylineSet::from_slices(&[&[0u32, 1, 2, 3, 0, 6, 5, 4][..]]);
-        let input = Input {
-            rings: ring.as_polylines(),
-            ..Input::points(&p)
+        // In delete mode the lobe (W = 0, even) goes.
+        let hull = Options {
+            keep_islets: false,
+            ..KEEP_HULL
         };
-        assert!(check(&input, &KEEP_HULL, &all).is_err());
+        assert_eq!(check(&input, &hull, &all[..4]), Ok(()));
     }
 }

@@ -415,10 +415,16 @@ pub fn check_mesh(input: &Input, options: &Options, mesh: &Mesh) -> Checked {
     if options.keep_islets {
         ensure_eq!(mesh.regions.len(), s.triangles, "regions");
         ensure_eq!(mesh.depths.len(), s.triangles, "depths");
-        // Even-odd: land is where the winding number is odd, depth |W| - 1 even.
+        // Even-odd: land is where the winding number W is odd, at depth |W| - 1 (even);
+        // an islet at odd depth, or at depth 0 where W = 0 inside the hull as domain.
         if options.fill == Fill::EvenOdd {
+            let hull = options.domain == Domain::ConvexHull;
             for (&r, &d) in mesh.regions.iter().zip(&mesh.depths) {
-                ensure_eq!(r == 0, d % 2 == 0, "region {r} at depth {d}");
+                let islet_at_0 = hull && r != 0 && d == 0;
+                ensure!(
+                    (r == 0) == (d % 2 == 0) || islet_at_0,
+                    "region {r} at depth {d}"
+                );
             }
         }
     }
