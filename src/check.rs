@@ -598,6 +598,10 @@ impl Line {
     }
 }
 
+/// One step of a segment's chain: the vertex reached, and whether by a gap (no output
+/// edge, both sides removed).
+type Step = (u32, bool);
+
 /// How many of the farthest vertices reached [`walk`] tries a gap from, per gap.
 const GAP_TRIES: usize = 8;
 
@@ -615,7 +619,7 @@ fn walk(
     out_of: &HashMap<u32, Vec<u32>>,
     edges: &HashMap<(u32, u32), u32>,
     a: u32,
-) -> Option<(Vec<(u32, bool)>, Vec<u32>)> {
+) -> Option<(Vec<Step>, Vec<u32>)> {
     // Per vertex reached: where from, and whether by a gap.
     let mut parent: HashMap<u32, (u32, bool)> = HashMap::new();
     parent.insert(a, (a, false));
