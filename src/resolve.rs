@@ -9,9 +9,10 @@
 //! was split before (a *route*) is replaced by its two halves; otherwise one piece is made
 //! ([`constrain::step`]) up to `to` or to the first vertex on the way. When the piece
 //! crosses a constraint edge `c - d`:
-//! - the intersection `x` is computed once and snapped to `c`, `d`, `from` or `to` when
-//!   it lies within [`SNAP`] of the longer piece's length of one of them, so that several
-//!   segments through one point share one vertex;
+//! - the intersection `x` is computed once and snapped to `c` or `d` when it lies within
+//!   [`SNAP`] of the item's length of it (the item then bends through it), or to `from` or
+//!   `to` within `SNAP` of the crossed edge's length, so that several segments through one
+//!   point share one vertex;
 //! - otherwise `x` is a new vertex: `c - d` loses its constraint flag, `x` is inserted
 //!   ([`steiner::insert`]), `c - d` becomes a route to `x` and its halves `c - x`,
 //!   `x - d` are laid again with its tag, before the item goes on as `from - x`, `x - to`.
@@ -33,7 +34,7 @@ use crate::steiner::{self, Placed};
 use crate::verts::{Verts, WithAdded};
 use crate::{Error, Input, Observer, Polyline, Steiner};
 
-/// Snapping distance, relative to the longer of the two crossing pieces: `2^-42`.
+/// Snapping distance, relative to the length of the piece a snap bends: `2^-42`.
 pub(crate) const SNAP: f64 = 1.0 / (1u64 << 42) as f64;
 
 /// Work items one segment may have waiting.
@@ -434,11 +435,13 @@ impl Resolve<'_, '_> {
             _ => crossing(px, py, pc, pd),
         };
         self.counts.crossings += 1;
-        let tol = dist2(px, py).max(dist2(pc, pd)) * SNAP * SNAP;
-        let near = [c, d, x, y]
+        // Snapping to an end of one piece bends the other: within SNAP of its length.
+        let (item, crossed) = (dist2(px, py), dist2(pc, pd));
+        let near = [(c, item), (d, item), (x, crossed), (y, crossed)]
             .into_iter()
-            .map(|w| (dist2(meet, self.at(w)), w))
-            .filter(|&(d2, _)| d2 <= tol)
+            .map(|(w, len2)| (dist2(meet, self.at(w)), len2, w))
+            .filter(|&(d2, len2, _)| d2 <= len2 * SNAP * SNAP)
+            .map(|(d2, _, w)| (d2, w))
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .map(|(_, w)| w);
         let w = match near {

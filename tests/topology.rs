@@ -323,12 +323,15 @@ fn verify(c: &Case, domain: Domain, fill: Fill) -> Result<Areas, TestCaseError> 
                 land[usize::from(keep_islets)] += a;
             } else {
                 let r = m.regions[i] as usize;
-                // The ring around it, when no ring passes a point twice or crosses itself
-                // (such a ring has no inside side of its edges, and the region is then a
-                // ring near the face: README, "Fill rules").
-                let exact = rings.iter().all(simple);
+                // The ring around it where rings neither cross, overlap nor pass a point
+                // twice; elsewhere a ring of the input (README, "Fill rules": a best
+                // effort where rings cross or overlap).
+                let exact = rings.iter().all(simple)
+                    && m.summary.steiner == 0
+                    && m.summary.overlaps == 0
+                    && m.summary.crossings == 0;
                 prop_assert!(
-                    r >= 1 && (w.rings.contains(&(r - 1)) || !exact),
+                    r >= 1 && r <= rings.len() && (w.rings.contains(&(r - 1)) || !exact),
                     "islet region {}: {}",
                     r,
                     why()
