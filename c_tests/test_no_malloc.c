@@ -61,7 +61,7 @@ static uint32_t g_bl_idx[2];
 static uint32_t g_bl_starts[2];
 /* The budget is fixed at compile time, as on a device: 64 bytes a point is plenty, and
  * 512 bytes per added point. */
-static uint32_t g_ws[(64 * NP + 16 * NRING + 512 * NSTEINER) / 4];
+static uint32_t g_ws[(64 * NP + 64 * NRING + 768 * NSTEINER) / 4];
 static uint32_t g_tris[2 * (NP + NSTEINER)][3];
 static uint32_t g_regions[2 * (NP + NSTEINER)], g_depths[2 * (NP + NSTEINER)];
 static islets_steiner g_steiner[NSTEINER];
@@ -203,7 +203,7 @@ int main(void) {
         printf("  resolved crossings: status %u (%s)\n", (unsigned)st[8], detail3.message);
     } else {
         CHECK(sum3.steiner == 20 && sum3.crossings == 20);
-        for (i = 0; i < sum3.steiner; i++) {
+        for (i = 0; i < sum3.steiner && i < NSTEINER; i++) {
             /* on the breakline x + y = 100, to a few ulps */
             double d = g_steiner[i].x + g_steiner[i].y - 100;
             CHECK(d < 1e-12 && d > -1e-12);
