@@ -437,17 +437,25 @@ fn near_segment(a: [f64; 2], b: [f64; 2], q: [f64; 2], scale: f64) -> bool {
     let d = [b[0] - a[0], b[1] - a[1]];
     let w = [q[0] - a[0], q[1] - a[1]];
     let l2 = d[0] * d[0] + d[1] * d[1];
+    let len = libm::sqrt(l2);
+    // Within the segment's extent, and off its line by twice the area over the length
+    // (from the adaptive area: accurate where a float foot point would not be, for
+    // segments far longer than their distance to q).
     let t = if l2 > 0.0 {
-        ((w[0] * d[0] + w[1] * d[1]) / l2).clamp(0.0, 1.0)
+        (w[0] * d[0] + w[1] * d[1]) / l2
     } else {
         0.0
     };
-    let foot = [a[0] + t * d[0], a[1] + t * d[1]];
-    let m = [a, b, q]
-        .iter()
-        .flatten()
-        .fold(0.0f64, |m, &c| m.max(c.abs()));
-    distance(foot, q) <= STEINER_TOLERANCE * scale.max(libm::sqrt(l2)) + 4.0 * f64::EPSILON * m
+    let mq = q[0].abs().max(q[1].abs());
+    let off = if len > 0.0 && (-1e-9..=1.0 + 1e-9).contains(&t) {
+        crate::predicates::orient_value(a, b, q).abs() / len
+    } else {
+        distance(a, q).min(distance(b, q))
+    };
+    // The bound: relative to the segment, but never more than 2^-40 of q's coordinates
+    // (the core snaps within 2^-42 of a piece's length and 2^-46 of the coordinates).
+    let bound = (STEINER_TOLERANCE * scale.max(len)).min(mq * (1.0 / (1u64 << 40) as f64));
+    off <= bound + 4.0 * f64::EPSILON * mq
 }
 
 /// The effective vertices of a polyline as `(input position, representative)`:

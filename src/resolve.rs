@@ -36,6 +36,8 @@ use crate::{Error, Input, Observer, Polyline, Steiner};
 
 /// Snapping distance, relative to the length of the piece a snap bends: `2^-42`.
 pub(crate) const SNAP: f64 = 1.0 / (1u64 << 42) as f64;
+/// And relative to the crossing's coordinates: `2^-46` (64 ulps).
+const SNAP_ABS: f64 = 1.0 / (1u64 << 46) as f64;
 
 /// Work items one segment may have waiting.
 const ITEMS: usize = 64;
@@ -437,10 +439,13 @@ impl Resolve<'_, '_> {
         self.counts.crossings += 1;
         // Snapping to an end of one piece bends the other: within SNAP of its length.
         let (item, crossed) = (dist2(px, py), dist2(pc, pd));
+        // And within 2^-46 of the coordinates (64 ulps), so that a piece far longer than
+        // its neighbourhood is not bent through a vertex that is only relatively near.
+        let size = meet[0].abs().max(meet[1].abs()) * SNAP_ABS;
         let near = [(c, item), (d, item), (x, crossed), (y, crossed)]
             .into_iter()
             .map(|(w, len2)| (dist2(meet, self.at(w)), len2, w))
-            .filter(|&(d2, len2, _)| d2 <= len2 * SNAP * SNAP)
+            .filter(|&(d2, len2, _)| d2 <= (len2 * SNAP * SNAP).min(size * size))
             .map(|(d2, _, w)| (d2, w))
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .map(|(_, w)| w);

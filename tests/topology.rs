@@ -1067,3 +1067,23 @@ fn regression_a_crossing_snaps_within_the_bound_of_each_segment() {
     ];
     mesh(&p, &[&[0, 1, 2, 3]], &[], &DELETE);
 }
+
+/// A ring edge 1.1e36 long crosses another next to vertex (1, 3); (3, 3) is 2 units off
+/// the long edge, which is relatively near it (fuzz/regressions/wkt): the crossing snaps
+/// to (1, 3) and the checker must find the long edge's chain through it.
+#[test]
+fn regression_a_snap_near_a_very_long_edge() {
+    let p = [
+        [0.0, 0.0],
+        [4.0, 0.0],
+        [4.0, 4.0],
+        [1.0, 1.0],
+        [3.0, 1.1111111111111112e36],
+        [3.0, 3.0],
+        [1.0, 3.0],
+        [0.5, 0.5],
+        [2.0, 1.0],
+    ];
+    let m = mesh(&p, &[&[0, 1, 2, 0], &[3, 6, 5, 4]], &[&[7, 8]], &DELETE);
+    assert_eq!(m.summary.steiner, 0, "{:?}", m.steiner);
+}
