@@ -34,7 +34,9 @@
 use alloc::vec::Vec;
 use hashbrown::{HashMap, HashSet};
 
-use crate::predicates::{circle_sign, coordinate_ok, lex_less, orient, Orientation};
+use crate::predicates::{
+    circle_sign, coordinate_ok, lex_less, orient, segments_cross, Orientation,
+};
 use crate::{Domain, Fill, Input, Options, Polyline, Polylines, Segment, Steiner};
 
 /// How far an added point (or an input point a crossing was snapped to) may lie from a
@@ -703,17 +705,6 @@ fn runs_through(
     })
 }
 
-/// Do the segments `p q` and `u x` cross at a point inside both (exact)?
-fn properly_cross(p: [f64; 2], q: [f64; 2], u: [f64; 2], x: [f64; 2]) -> bool {
-    use Orientation::Collinear;
-    let (o1, o2) = (orient(u, x, p), orient(u, x, q));
-    if o1 == Collinear || o2 == Collinear || o1 == o2 {
-        return false;
-    }
-    let (o3, o4) = (orient(p, q, u), orient(p, q, x));
-    o3 != Collinear && o4 != Collinear && o3 != o4
-}
-
 /// A uniform grid of `cells` by `cells` over a bounding box, for finding the output edges
 /// near a segment.
 struct Grid {
@@ -811,7 +802,7 @@ fn crossing(
                 }
                 stamp[e as usize] = mark;
                 let (a, b) = edges[e as usize];
-                if a != u && a != x && b != u && b != x && properly_cross(p(a), p(b), p(u), p(x)) {
+                if a != u && a != x && b != u && b != x && segments_cross(p(a), p(b), p(u), p(x)) {
                     found = Some((a, b, segment));
                 }
             }
@@ -1105,8 +1096,8 @@ mod tests {
             check(&input, &o, &[[2, 3, 4]]),
             Err(Violation::CrossesConstraint { segment: s, .. }) if s == segment
         ));
-        assert!(properly_cross([4.0, -1.0], [5.0, 1.0], p[0], p[1]));
-        assert!(!properly_cross([4.0, -1.0], [5.0, 0.0], p[0], p[1]));
+        assert!(segments_cross([4.0, -1.0], [5.0, 1.0], p[0], p[1]));
+        assert!(!segments_cross([4.0, -1.0], [5.0, 0.0], p[0], p[1]));
     }
 
     #[test]

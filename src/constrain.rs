@@ -21,7 +21,7 @@
 //! pairs, the right chain from the bottom, the left chain from the top.
 
 use crate::mesh::{next, prev, tri, Mesh, CONSTRAINT, GHOST, NONE};
-use crate::predicates::{in_circle, orient, strictly_between, Orientation};
+use crate::predicates::{in_circle, orient, segments_cross, strictly_between, Orientation};
 use crate::verts::Verts;
 
 /// Why a segment could not be inserted.
@@ -464,20 +464,6 @@ pub(crate) fn flip_tracked(mesh: &mut Mesh, vinfo: &mut [u32], e: u32) {
     vinfo[a as usize] = prev(f);
 }
 
-/// Do segments `p q` and `r s` cross at a point interior to both?
-fn proper_cross(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2]) -> bool {
-    let o1 = orient(p, q, r);
-    let o2 = orient(p, q, s);
-    let o3 = orient(r, s, p);
-    let o4 = orient(r, s, q);
-    o1 != Orientation::Collinear
-        && o2 != Orientation::Collinear
-        && o1 != o2
-        && o3 != Orientation::Collinear
-        && o4 != Orientation::Collinear
-        && o3 != o4
-}
-
 /// Segment insertion by flips (Sloan 1993), for cavities whose boundary is not simple:
 /// flip crossed edges whose quadrilateral is strictly convex until none crosses the
 /// segment, then restore the Delaunay property on the new edges by flips. Crossed edges
@@ -532,7 +518,7 @@ fn flip_insert<P: Verts + ?Sized>(
             if oc != Orientation::Collinear && od != Orientation::Collinear && oc != od {
                 flip_tracked(mesh, vinfo, e);
                 progressed = true;
-                if proper_cross(pa, pe, p(c), p(d)) {
+                if segments_cross(pa, pe, p(c), p(d)) {
                     *entry = [c, d];
                     pending = true;
                 } else {

@@ -9,7 +9,7 @@
 use alloc::vec::Vec;
 use hashbrown::HashSet;
 
-use crate::predicates::{orient, Orientation};
+use crate::predicates::segments_cross;
 use crate::Input;
 
 /// Most cell entries per segment, and most pair tests per segment, before giving up.
@@ -36,14 +36,6 @@ fn segments(input: &Input) -> Vec<([f64; 2], [f64; 2])> {
         }
     }
     out
-}
-
-/// Do `a b` and `c d` cross at a point inside both?
-fn cross(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
-    let (o1, o2) = (orient(a, b, c), orient(a, b, d));
-    let (o3, o4) = (orient(c, d, a), orient(c, d, b));
-    let z = Orientation::Collinear;
-    o1 != z && o2 != z && o3 != z && o4 != z && o1 != o2 && o3 != o4
 }
 
 /// The number of crossing segment pairs, or `None` when it would cost too much.
@@ -124,7 +116,7 @@ pub(crate) fn crossings(input: &Input) -> Option<usize> {
         for (x, &(_, a)) in cellsegs.iter().enumerate() {
             for &(_, b) in &cellsegs[x + 1..] {
                 let (sa, sb) = (segs[a as usize], segs[b as usize]);
-                if a != b && cross(sa.0, sa.1, sb.0, sb.1) {
+                if a != b && segments_cross(sa.0, sa.1, sb.0, sb.1) {
                     pairs.insert((a.min(b), a.max(b)));
                 }
             }

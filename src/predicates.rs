@@ -64,6 +64,16 @@ pub fn orient(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Orientation {
     }
 }
 
+/// Do segments `p q` and `r s` cross at a point inside both (exact)?
+pub fn segments_cross(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2]) -> bool {
+    let (o1, o2) = (orient(r, s, p), orient(r, s, q));
+    if o1 == Orientation::Collinear || o2 == Orientation::Collinear || o1 == o2 {
+        return false;
+    }
+    let (o3, o4) = (orient(p, q, r), orient(p, q, s));
+    o3 != Orientation::Collinear && o4 != Orientation::Collinear && o3 != o4
+}
+
 /// Twice the signed area of `a, b, c` (positive counter-clockwise), from `robust`'s
 /// adaptive evaluation: the sign is exact, and the magnitude is accurate to a few units in
 /// the last place except when the float evaluation nearly cancels (the adaptive stages

@@ -28,7 +28,7 @@ use crate::embed::hit_error;
 use crate::intersect::{crossing, dist2, fraction};
 use crate::mesh::Mesh;
 use crate::polyline::{rep, Cursor, Effective};
-use crate::predicates::{orient, strictly_between, Orientation};
+use crate::predicates::{orient, segments_cross, strictly_between, Orientation};
 use crate::rings::ring_ccw;
 use crate::steiner::{self, Placed};
 use crate::verts::{Verts, WithAdded};
@@ -433,7 +433,7 @@ impl Resolve<'_, '_> {
         // From the input segments where they cross (the pieces may start at rounded added
         // points), else from the pieces.
         let meet = match (self.ends(it.tag.segment), self.ends(ctag.segment)) {
-            (Some((a, b)), Some((e, f))) if proper(a, b, e, f) => crossing(a, b, e, f),
+            (Some((a, b)), Some((e, f))) if segments_cross(a, b, e, f) => crossing(a, b, e, f),
             _ => crossing(px, py, pc, pd),
         };
         self.counts.crossings += 1;
@@ -584,14 +584,6 @@ impl Resolve<'_, '_> {
             }
         }
     }
-}
-
-/// Do `a b` and `e f` cross at a point inside both?
-fn proper(a: [f64; 2], b: [f64; 2], e: [f64; 2], f: [f64; 2]) -> bool {
-    let (o1, o2) = (orient(a, b, e), orient(a, b, f));
-    let (o3, o4) = (orient(e, f, a), orient(e, f, b));
-    let c = Orientation::Collinear;
-    o1 != c && o2 != c && o3 != c && o4 != c && o1 != o2 && o3 != o4
 }
 
 fn internal() -> Error {
