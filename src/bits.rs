@@ -46,24 +46,4 @@ impl Bits<'_> {
         }
         moved
     }
-
-    /// The first set bit in `from .. end`, if any.
-    pub(crate) fn next_set(&self, from: u32, end: u32) -> Option<u32> {
-        if from >= end {
-            return None;
-        }
-        let mut i = (from >> 5) as usize;
-        let mut w = self.0[i] & (u32::MAX << (from & 31));
-        loop {
-            if w != 0 {
-                let bit = (i as u32) << 5 | w.trailing_zeros();
-                return (bit < end).then_some(bit);
-            }
-            i += 1;
-            if (i as u32) << 5 >= end || i >= self.0.len() {
-                return None;
-            }
-            w = self.0[i];
-        }
-    }
 }

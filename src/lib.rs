@@ -54,6 +54,7 @@ mod pipeline;
 mod polyline;
 pub mod predicates;
 mod prefetch;
+mod queue;
 mod refine;
 mod resolve;
 mod rings;

@@ -25,6 +25,7 @@ use crate::edges::Edges;
 use crate::embed::Embed;
 use crate::mesh::Mesh;
 use crate::output::Sink;
+use crate::queue::Queue;
 use crate::refine::{Criteria, Refine, Report, Tin};
 use crate::resolve::{Counts, Resolve};
 use crate::search::{hole_seeds, search, Depths};
@@ -353,7 +354,8 @@ fn refine_mesh(
 ) -> Result<Report, Error> {
     let q = &options.quality;
     let m = room.layout.steiner;
-    let (tin_words, shell) = room.words.split_at_mut(room.layout.tin);
+    let (tin_words, rest) = room.words.split_at_mut(room.layout.tin);
+    let (shell, queue_words) = rest.split_at_mut(m);
     let tin = if tin_words.is_empty() {
         None
     } else {
@@ -381,7 +383,7 @@ fn refine_mesh(
         n_added: crossings,
         first: crossings,
         kept: &mut *a.kept,
-        dirty: &mut *a.marks,
+        queue: Queue::new(queue_words),
         seen: &mut *a.spill,
         shell,
         tin,
@@ -395,6 +397,7 @@ fn refine_mesh(
         encroached: heapless::Vec::new(),
         overflow: false,
         out_of_budget: false,
+        base_exponent: 0,
     };
     r.run()?;
     let report = r.report();

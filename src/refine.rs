@@ -35,14 +35,16 @@ use crate::delaunay::{classify, legalize, locate, Loc};
 use crate::edges::{Edges, NONE};
 use crate::intersect::dist2;
 use crate::mesh::{next, prev, tri, Mesh, GHOST};
+use crate::polyline::rep;
 use crate::predicates::{in_circle, orient, Orientation};
+use crate::queue::{Queue, BUCKETS};
 use crate::steiner::{self, Placed};
 use crate::verts::{Verts, WithAdded};
-use crate::{Error, Input, Quality, Steiner};
+use crate::{Error, Input, Polyline, Quality, Steiner};
 
 #[cfg(feature = "debugstd")]
-pub(crate) static WHY: [core::sync::atomic::AtomicUsize; 8] =
-    [const { core::sync::atomic::AtomicUsize::new(0) }; 8];
+pub(crate) static WHY: [core::sync::atomic::AtomicUsize; 12] =
+    [const { core::sync::atomic::AtomicUsize::new(0) }; 12];
 #[inline(always)]
 fn why(_k: usize) {
     #[cfg(feature = "debugstd")]
@@ -53,6 +55,9 @@ fn why(_k: usize) {
 const ENCROACHED: usize = 256;
 /// Triangles one cavity search visits at most.
 const CAVITY: usize = 128;
+/// Two points are on the same shell when their squared distances from its centre differ
+/// by at most this much, relatively (0.1% in distance, as Triangle).
+const SAME_SHELL: f64 = 0.002;
 /// Steps of one walk before it gives up.
 const WALK: u32 = 1 << 16;
 /// How far the off-center goes of the distance at which the new triangle would meet the
@@ -78,10 +83,10 @@ pub(crate) struct Report {
 }
 
 /// Why a triangle needs a point.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+#[derive(Clone, Copy, PartialEq, Debug)]
 enum Bad {
-    /// Its smallest angle is below the bound.
-    Angle,
+    /// Its smallest angle is below the bound (its `cos^2`).
+    Angle(f64),
     /// It is larger than the area bound.
     Area,
     /// Below the angle bound, but the input forces it.
@@ -145,8 +150,8 @@ pub(crate) struct Refine<'a, 'w> {
     pub(crate) first: usize,
     /// The domain's triangles.
     pub(crate) kept: &'a mut Bits<'w>,
-    /// Triangles to look at.
-    pub(crate) dirty: &'a mut Bits<'w>,
+    /// Triangles to look at, worst first.
+    pub(crate) queue: Queue<'a>,
     /// Marks of one cavity search (clear between searches).
     pub(crate) seen: &'a mut Bits<'w>,
     /// Per refinement point: the corner whose circles it was put on, or `NONE`.
@@ -162,6 +167,8 @@ pub(crate) struct Refine<'a, 'w> {
     pub(crate) overflow: bool,
     /// The budget (points or steps) ran out.
     pub(crate) out_of_budget: bool,
+    /// The binary exponent of the squared shortest edge that bucket 0 holds.
+    pub(crate) base_exponent: i64,
 }
 
 fn internal() -> Error {
@@ -267,48 +274,126 @@ impl Refine<'_, '_> {
                     Some(Bad::Input)
                 };
             }
-            return Some(Bad::Angle);
+            let cos2 = dot * dot / ((u[0] * u[0] + u[1] * u[1]) * (w[0] * w[0] + w[1] * w[1]));
+            return Some(Bad::Angle(cos2));
         }
         (area > self.criteria.max_area).then_some(Bad::Area)
     }
 
     /// Is the small angle opposite `e` (the shortest edge `p -> q` of its triangle, apex
-    /// `r`) forced by the input? Either both edges at `r` are segments, or `p` and `q`
-    /// were put on the same circle around one corner `a` on two segments that meet there
-    /// at less than 60 degrees.
+    /// `r`) forced by the input? Either both edges at `r` are segments, or `p` and `q` lie
+    /// on two segments with a common end `a`, at the same distance from it (within
+    /// [`SAME_SHELL`]): the concentric shells around `a` put them there, and splitting
+    /// the triangle would only start the next shell (Shewchuk's rule for small input
+    /// angles, as in Triangle).
     fn input_limited(&self, e: u32) -> bool {
         if self.is_segment(next(e)) && self.is_segment(prev(e)) {
             return true;
         }
         let (p, q) = (self.mesh.org(e), self.mesh.dst(e));
-        let (Some(i), Some(j)) = (self.refined(p), self.refined(q)) else {
-            return false;
-        };
-        let a = self.shell[i];
-        if a == NONE || self.shell[j] != a {
-            return false;
-        }
-        let (pa, pp, pq) = (self.at(a), self.at(p), self.at(q));
-        if orient(pa, pp, pq) == Orientation::Collinear {
-            return false;
-        }
-        let (dp, dq) = (dist2(pa, pp), dist2(pa, pq));
-        let same_circle = (dp - dq).abs() <= 1e-6 * dp.max(dq);
-        let (u, w) = (
-            [pp[0] - pa[0], pp[1] - pa[1]],
-            [pq[0] - pa[0], pq[1] - pa[1]],
-        );
-        let dot = u[0] * w[0] + u[1] * w[1];
-        same_circle && dot > 0.0 && 4.0 * dot * dot > dp * dq
+        let (ap, aq) = (self.joins(p), self.joins(q));
+        let (pp, pq) = (self.at(p), self.at(q));
+        ap.iter().filter(|a| aq.contains(a)).any(|&a| {
+            if a == p || a == q {
+                return false;
+            }
+            let pa = self.at(a);
+            let (dp, dq) = (dist2(pa, pp), dist2(pa, pq));
+            orient(pa, pp, pq) != Orientation::Collinear
+                && (dp - dq).abs() <= SAME_SHELL * dp.max(dq)
+        })
     }
 
-    /// Marks `t` dirty when it is in the domain and needs a point.
-    fn touch(&mut self, t: u32) {
-        if self.kept.get(t) && matches!(self.bad(t), Some(Bad::Angle | Bad::Area)) {
-            self.dirty.set(t);
-        } else {
-            self.dirty.clear(t);
+    /// The ends of the segments vertex `v` lies on (for a corner, of the segments out of
+    /// it), and the centre of the shells it was put on: where its segments may join
+    /// another's.
+    fn joins(&self, v: u32) -> heapless::Vec<u32, 8> {
+        let mut out = heapless::Vec::new();
+        let mut add = |x: u32| {
+            if x != NONE && !out.contains(&x) {
+                let _ = out.push(x);
+            }
+        };
+        if let Some(k) = self.refined(v) {
+            add(self.shell[k]);
+            if let Some([a, b]) = self.segment_ends(self.added[self.first + k].segments[0]) {
+                add(a);
+                add(b);
+            }
+            return out;
         }
+        let start = self.vinfo[v as usize];
+        let mut g = start;
+        loop {
+            let y = self.mesh.dst(g);
+            if y != GHOST && self.is_segment(g) {
+                match self.refined(y) {
+                    None => add(y),
+                    Some(k) => {
+                        add(self.shell[k]);
+                        if let Some([a, b]) =
+                            self.segment_ends(self.added[self.first + k].segments[0])
+                        {
+                            add(a);
+                            add(b);
+                        }
+                    }
+                }
+            }
+            g = self.mesh.rot_ccw(g);
+            if g == start {
+                return out;
+            }
+        }
+    }
+
+    /// The end vertices of input segment `id` (see [`Steiner::segments`]).
+    fn segment_ends(&self, id: u32) -> Option<[u32; 2]> {
+        let seg = self.input.segment(id)?;
+        let (raw, ring) = match seg.polyline {
+            Polyline::Ring(k) => (self.input.rings.get(k as usize)?, true),
+            Polyline::Breakline(k) => (self.input.breaklines.get(k as usize)?, false),
+        };
+        let i = seg.edge as usize;
+        let a = rep(self.vinfo, *raw.get(i)?);
+        let len = raw.len();
+        let steps = if ring { len } else { len - i };
+        let b = (1..steps)
+            .map(|k| rep(self.vinfo, raw[(i + k) % len]))
+            .find(|&v| v != a)?;
+        Some([a, b])
+    }
+
+    /// Queues `t` when it is in the domain and needs a point (by how bad it is), else
+    /// takes it out of the queue.
+    fn touch(&mut self, t: u32) {
+        match self.kept.get(t).then(|| self.bad(t)).flatten() {
+            Some(Bad::Angle(_) | Bad::Area) => {
+                let b = self.bucket(t);
+                self.queue.put(t, b);
+            }
+            _ => self.queue.remove(t),
+        }
+    }
+
+    /// The queue bucket of bad triangle `t`: by its shortest edge, shortest first (two
+    /// buckets per factor of two in its square). Splitting the triangles with the shortest
+    /// edges first lets the small features' refinement grade outwards before the large
+    /// triangles get their points (on the GSHHG coastlines, 0.55 of the points an order
+    /// by angle needs).
+    fn bucket(&self, t: u32) -> usize {
+        let b = 3 * t;
+        let (pa, pb, pc) = (
+            self.at(self.mesh.org(b)),
+            self.at(self.mesh.org(b + 1)),
+            self.at(self.mesh.org(b + 2)),
+        );
+        let l2 = dist2(pa, pb).min(dist2(pb, pc)).min(dist2(pc, pa));
+        // Two buckets per binary order of magnitude of the square.
+        let bits = l2.to_bits();
+        let k =
+            2 * (((bits >> 52) & 0x7FF) as i64 - self.base_exponent) + ((bits >> 51) & 1) as i64;
+        k.clamp(0, BUCKETS as i64 - 1) as usize
     }
 
     /// Does the apex of a domain triangle beside segment `h` encroach it?
@@ -349,40 +434,42 @@ impl Refine<'_, '_> {
                 self.check_segment(h);
             }
         }
+        let mut least = f64::INFINITY;
+        for t in 0..self.mesh.triangles {
+            if self.kept.get(t) {
+                let b = 3 * t;
+                let (pa, pb, pc) = (
+                    self.at(self.mesh.org(b)),
+                    self.at(self.mesh.org(b + 1)),
+                    self.at(self.mesh.org(b + 2)),
+                );
+                least = least.min(dist2(pa, pb).min(dist2(pb, pc)).min(dist2(pc, pa)));
+            }
+        }
+        self.base_exponent = if least > 0.0 && least.is_finite() {
+            ((least.to_bits() >> 52) & 0x7FF) as i64
+        } else {
+            0
+        };
         for t in 0..self.mesh.triangles {
             self.touch(t);
         }
-        let mut cursor = 0u32;
         loop {
             self.split_encroached()?;
             if self.out_of_budget {
                 return Ok(());
             }
-            let Some(t) = self.next_dirty(&mut cursor) else {
+            let Some(t) = self.queue.pop() else {
                 return Ok(());
             };
             if !self.step() {
                 return Ok(());
             }
-            self.dirty.clear(t);
-            if !self.kept.get(t) || !matches!(self.bad(t), Some(Bad::Angle | Bad::Area)) {
+            if !self.kept.get(t) || !matches!(self.bad(t), Some(Bad::Angle(_) | Bad::Area)) {
                 continue;
             }
             self.improve(t)?;
         }
-    }
-
-    /// The next dirty slot at or after `cursor`, wrapping once.
-    fn next_dirty(&self, cursor: &mut u32) -> Option<u32> {
-        let n = self.mesh.triangles;
-        for _ in 0..2 {
-            if let Some(t) = self.dirty.next_set(*cursor, n) {
-                *cursor = t + 1;
-                return Some(t);
-            }
-            *cursor = 0;
-        }
-        None
     }
 
     /// Splits every queued encroached segment (and what splitting queues).
@@ -398,6 +485,7 @@ impl Refine<'_, '_> {
                 if !self.step() {
                     return Ok(());
                 }
+                why(10);
                 self.split(h)?;
                 if self.out_of_budget {
                     return Ok(());
@@ -420,6 +508,7 @@ impl Refine<'_, '_> {
         let p = self.candidate(t);
         match self.walk(t, p) {
             Walk::Blocked(h) => {
+                why(8);
                 // A segment in the way is split, and the triangle waits for another look;
                 // when it cannot be split, the triangle is left.
                 if self.split(h)? {
@@ -449,6 +538,7 @@ impl Refine<'_, '_> {
                 let mut hits: heapless::Vec<(u32, u32), 16> = heapless::Vec::new();
                 self.encroached_by(tri(e), p, &mut hits);
                 if !hits.is_empty() && self.split_segments {
+                    why(9);
                     let mut any = false;
                     for (u, v) in hits {
                         if let Some(h) = crate::constrain::find_edge(self.mesh, self.vinfo, u, v) {
@@ -462,6 +552,7 @@ impl Refine<'_, '_> {
                     }
                     return Ok(());
                 }
+                why(11);
                 self.insert_free(p, e)
             }
         }

@@ -108,6 +108,8 @@ pub(crate) struct Layout {
     pub refine: usize,
     /// Of `refine`, the copy of the mesh for heights (0 without heights).
     pub tin: usize,
+    /// Of `refine`, the bad-triangle queue (`queue::words_for` the triangle slots).
+    pub queue: usize,
     pub total: usize,
 }
 
@@ -123,9 +125,9 @@ impl Layout {
         Ok(layout)
     }
 
-    /// Adds refinement's arenas: per added point its shell centre, and with `heights` a
-    /// copy of the mesh before refinement (its half-edges and `vinfo`) with one word per
-    /// added point (where a walk in the copy starts).
+    /// Adds refinement's arenas: per added point its shell centre, the bad-triangle
+    /// queue, and with `heights` a copy of the mesh before refinement (its half-edges and
+    /// `vinfo`) with one word per added point (where a walk in the copy starts).
     pub fn with_refinement(mut self, heights: bool) -> Result<Layout, Error> {
         let too_many = Error::CapacityExceeded {
             what: "added points overflow the workspace size",
@@ -137,7 +139,12 @@ impl Layout {
         } else {
             0
         };
-        self.refine = self.tin.checked_add(self.steiner).ok_or(too_many)?;
+        self.queue = crate::queue::words_for(2 * self.n.max(3));
+        self.refine = self
+            .tin
+            .checked_add(self.steiner)
+            .and_then(|x| x.checked_add(self.queue))
+            .ok_or(too_many)?;
         self.total = self.total.checked_add(self.refine).ok_or(too_many)?;
         if self.total > (isize::MAX as usize) / 4 {
             return Err(too_many);
@@ -196,6 +203,7 @@ impl Layout {
             edge_slots,
             refine: 0,
             tin: 0,
+            queue: 0,
             total,
         })
     }
