@@ -192,40 +192,6 @@ pub(crate) fn run<const STACK: usize>(
         observer.phase(Phase::Refine);
         report = refine_mesh(input, options, &mut domain, room, added, steiner)?;
         steiner += report.added;
-        #[cfg(feature = "debugstd")]
-        {
-            extern crate std;
-            if std::env::var("ISLETS_DEBUG_DOMAIN").is_ok() {
-                let before: std::vec::Vec<bool> = (0..domain.mesh.triangles)
-                    .map(|t| domain.kept.get(t))
-                    .collect();
-                domain.find::<STACK>(
-                    input,
-                    options,
-                    &added[..steiner],
-                    counts.constraint_edges > 0,
-                )?;
-                let mut diff = 0;
-                for (t, b) in before.iter().enumerate() {
-                    if *b != domain.kept.get(t as u32) {
-                        if diff < 5 {
-                            let e = 3 * t as u32;
-                            std::eprintln!(
-                                "slot {t} refine {b} final {} tri {:?}",
-                                domain.kept.get(t as u32),
-                                [
-                                    domain.mesh.org(e),
-                                    domain.mesh.org(e + 1),
-                                    domain.mesh.org(e + 2)
-                                ]
-                            );
-                        }
-                        diff += 1;
-                    }
-                }
-                std::eprintln!("domain diff {diff}");
-            }
-        }
     }
     let verts = WithAdded {
         input: points,

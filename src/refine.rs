@@ -42,15 +42,6 @@ use crate::steiner::{self, Placed};
 use crate::verts::{Verts, WithAdded};
 use crate::{Error, Input, Polyline, Quality, Steiner};
 
-#[cfg(feature = "debugstd")]
-pub(crate) static WHY: [core::sync::atomic::AtomicUsize; 12] =
-    [const { core::sync::atomic::AtomicUsize::new(0) }; 12];
-#[inline(always)]
-fn why(_k: usize) {
-    #[cfg(feature = "debugstd")]
-    WHY[_k].fetch_add(1, core::sync::atomic::Ordering::Relaxed);
-}
-
 /// Encroached segments waiting to be split.
 const ENCROACHED: usize = 256;
 /// Triangles one cavity search visits at most.
@@ -202,13 +193,21 @@ fn circumcenter(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> [f64; 2] {
     ]
 }
 
-/// The smallest angle of triangle `a b c`, in radians.
-pub(crate) fn min_angle(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    let ang = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
-        let (u, w) = ([q[0] - p[0], q[1] - p[1]], [r[0] - p[0], r[1] - p[1]]);
-        libm::atan2((u[0] * w[1] - u[1] * w[0]).abs(), u[0] * w[0] + u[1] * w[1])
+/// `cos^2` of the smallest angle of triangle `a b c` (the angle opposite its shortest
+/// edge, below 60 degrees, so its cosine is positive).
+fn smallest_cos2(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    let [p, q, r] = match shortest(a, b, c) {
+        0 => [a, b, c],
+        1 => [b, c, a],
+        _ => [c, a, b],
     };
-    ang(a, b, c).min(ang(b, c, a)).min(ang(c, a, b))
+    let (u, w) = ([p[0] - r[0], p[1] - r[1]], [q[0] - r[0], q[1] - r[1]]);
+    let dot = u[0] * w[0] + u[1] * w[1];
+    let l = (u[0] * u[0] + u[1] * u[1]) * (w[0] * w[0] + w[1] * w[1]);
+    if dot <= 0.0 || l == 0.0 {
+        return if l == 0.0 { 1.0 } else { 0.0 };
+    }
+    dot * dot / l
 }
 
 impl Refine<'_, '_> {
@@ -253,31 +252,15 @@ impl Refine<'_, '_> {
             self.at(self.mesh.org(b + 2)),
         );
         let area = 0.5 * ((pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0]));
-        let k = shortest(pa, pb, pc);
-        let e = b + k;
-        // The angle at the apex of the shortest edge, between the two longer edges.
-        let (p, q, r) = (
-            self.at(self.mesh.org(e)),
-            self.at(self.mesh.dst(e)),
-            self.at(self.mesh.apex(e)),
-        );
-        let (u, w) = ([p[0] - r[0], p[1] - r[1]], [q[0] - r[0], q[1] - r[1]]);
-        let dot = u[0] * w[0] + u[1] * w[1];
-        let small = dot > 0.0
-            && dot * dot
-                > self.criteria.cos2 * (u[0] * u[0] + u[1] * u[1]) * (w[0] * w[0] + w[1] * w[1]);
-        if small {
-            if self.input_limited(e) {
-                return if area > self.criteria.max_area {
-                    Some(Bad::Area)
-                } else {
-                    Some(Bad::Input)
-                };
+        let large = area > self.criteria.max_area;
+        let cos2 = smallest_cos2(pa, pb, pc);
+        if cos2 > self.criteria.cos2 {
+            if self.input_limited(b + shortest(pa, pb, pc)) {
+                return Some(if large { Bad::Area } else { Bad::Input });
             }
-            let cos2 = dot * dot / ((u[0] * u[0] + u[1] * u[1]) * (w[0] * w[0] + w[1] * w[1]));
             return Some(Bad::Angle(cos2));
         }
-        (area > self.criteria.max_area).then_some(Bad::Area)
+        large.then_some(Bad::Area)
     }
 
     /// Is the small angle opposite `e` (the shortest edge `p -> q` of its triangle, apex
@@ -291,7 +274,11 @@ impl Refine<'_, '_> {
             return true;
         }
         let (p, q) = (self.mesh.org(e), self.mesh.dst(e));
-        let (ap, aq) = (self.joins(p), self.joins(q));
+        let ap = self.joins(p);
+        if ap.is_empty() {
+            return false;
+        }
+        let aq = self.joins(q);
         let (pp, pq) = (self.at(p), self.at(q));
         ap.iter().filter(|a| aq.contains(a)).any(|&a| {
             if a == p || a == q {
@@ -316,7 +303,11 @@ impl Refine<'_, '_> {
         };
         if let Some(k) = self.refined(v) {
             add(self.shell[k]);
-            if let Some([a, b]) = self.segment_ends(self.added[self.first + k].segments[0]) {
+            let segment = self.added[self.first + k].segments[0];
+            if segment == NONE {
+                return out;
+            }
+            if let Some([a, b]) = self.segment_ends(segment) {
                 add(a);
                 add(b);
             }
@@ -485,7 +476,6 @@ impl Refine<'_, '_> {
                 if !self.step() {
                     return Ok(());
                 }
-                why(10);
                 self.split(h)?;
                 if self.out_of_budget {
                     return Ok(());
@@ -508,37 +498,29 @@ impl Refine<'_, '_> {
         let p = self.candidate(t);
         match self.walk(t, p) {
             Walk::Blocked(h) => {
-                why(8);
                 // A segment in the way is split, and the triangle waits for another look;
                 // when it cannot be split, the triangle is left.
                 if self.split(h)? {
                     self.touch_if_alive(t);
                 } else {
-                    why(0);
                 }
                 Ok(())
             }
-            Walk::Lost => {
-                why(1);
-                Ok(())
-            }
+            Walk::Lost => Ok(()),
             Walk::Found(e, loc) => {
                 if loc == Loc::Vertex {
-                    why(2);
                     return Ok(());
                 }
                 if loc == Loc::OnEdge && self.is_segment(e) {
                     if self.split_segments && self.split(e)? {
                         self.touch_if_alive(t);
                     } else {
-                        why(3);
                     }
                     return Ok(());
                 }
                 let mut hits: heapless::Vec<(u32, u32), 16> = heapless::Vec::new();
                 self.encroached_by(tri(e), p, &mut hits);
                 if !hits.is_empty() && self.split_segments {
-                    why(9);
                     let mut any = false;
                     for (u, v) in hits {
                         if let Some(h) = crate::constrain::find_edge(self.mesh, self.vinfo, u, v) {
@@ -548,11 +530,9 @@ impl Refine<'_, '_> {
                     if any {
                         self.touch_if_alive(t);
                     } else {
-                        why(4);
                     }
                     return Ok(());
                 }
-                why(11);
                 self.insert_free(p, e)
             }
         }
@@ -764,17 +744,14 @@ impl Refine<'_, '_> {
             match nudge(m, |x| self.keeps_hull_convex(h, x) && between(pu, pv, x)) {
                 Some(x) => m = x,
                 None => {
-                    why(5);
                     return Ok(false);
                 }
             }
         }
         if !between(pu, pv, m) {
-            why(6);
             return Ok(false);
         }
         if !self.fits(h, m) {
-            why(7);
             return Ok(false);
         }
         let Some(w) = self.claim()? else {
@@ -990,21 +967,6 @@ impl Refine<'_, '_> {
             } else {
                 self.kept.set(t);
             }
-            #[cfg(feature = "debugstd")]
-            {
-                extern crate std;
-                if std::env::var("ISLETS_DEBUG_STAR").is_ok() {
-                    std::eprintln!(
-                        "w {w} slot {t} kept {} tri {:?}",
-                        self.kept.get(t),
-                        [
-                            self.mesh.org(3 * t),
-                            self.mesh.org(3 * t + 1),
-                            self.mesh.org(3 * t + 2)
-                        ]
-                    );
-                }
-            }
             if !self.mesh.is_ghost(t) {
                 self.touch(t);
                 let link = next(g);
@@ -1029,23 +991,12 @@ impl Refine<'_, '_> {
 
     /// The report, from the final mesh.
     pub(crate) fn report(&self) -> Report {
-        #[cfg(feature = "debugstd")]
-        {
-            extern crate std;
-            if std::env::var("ISLETS_DEBUG_WHY").is_ok() {
-                std::eprintln!(
-                    "why {:?}",
-                    WHY.iter()
-                        .map(|a| a.load(core::sync::atomic::Ordering::Relaxed))
-                        .collect::<std::vec::Vec<_>>()
-                );
-            }
-        }
         let mut r = Report {
             added: self.n_added - self.first,
-            min_angle_deg: f64::INFINITY,
             ..Report::default()
         };
+        // cos^2 of the smallest angle seen: the largest.
+        let mut worst = f64::NEG_INFINITY;
         for t in 0..self.mesh.triangles {
             if !self.kept.get(t) || self.mesh.is_ghost(t) {
                 continue;
@@ -1056,33 +1007,21 @@ impl Refine<'_, '_> {
                 self.at(self.mesh.org(b + 1)),
                 self.at(self.mesh.org(b + 2)),
             );
-            r.min_angle_deg = r.min_angle_deg.min(min_angle(pa, pb, pc).to_degrees());
+            worst = worst.max(smallest_cos2(pa, pb, pc));
             match self.bad(t) {
                 None => {}
                 Some(Bad::Input) => r.left_input_angle += 1,
                 Some(_) if self.out_of_budget => r.left_budget += 1,
                 Some(_) => {
                     r.left_unsplit += 1;
-                    #[cfg(feature = "debugstd")]
-                    {
-                        extern crate std;
-                        if std::env::var("ISLETS_DEBUG_LEFT").is_ok() && r.left_unsplit < 8 {
-                            let segs: std::vec::Vec<bool> =
-                                (b..b + 3).map(|e| self.is_segment(e)).collect();
-                            std::eprintln!(
-                                "left {t}: {:?} segs {:?} angle {}",
-                                [pa, pb, pc],
-                                segs,
-                                min_angle(pa, pb, pc).to_degrees()
-                            );
-                        }
-                    }
                 }
             }
         }
-        if !r.min_angle_deg.is_finite() {
-            r.min_angle_deg = 0.0;
-        }
+        r.min_angle_deg = if worst.is_finite() {
+            libm::acos(libm::sqrt(worst.clamp(0.0, 1.0))).to_degrees()
+        } else {
+            0.0
+        };
         let _ = self.criteria.angle;
         r
     }
