@@ -52,8 +52,10 @@ const SAME_SHELL: f64 = 0.002;
 /// Steps of one walk before it gives up.
 const WALK: u32 = 1 << 16;
 /// How far the off-center goes of the distance at which the new triangle would meet the
-/// bound exactly.
-const OFF_FACTOR: f64 = 0.95;
+/// bound exactly: at 30 degrees its triangle gets 30.3 (Triangle uses 0.95). Nearer 1,
+/// rounding leaves the new triangle just below the bound and refinement runs away; 0.99
+/// needed 0.97 of the points 0.95 needs on the GSHHG coastlines.
+const OFF_FACTOR: f64 = 0.99;
 
 /// The mesh before refinement, for heights: a copy of its half-edges and `vinfo`, and
 /// per refinement point a half-edge of the copy near it (where a walk starts).
