@@ -202,6 +202,7 @@ def machine_info():
         "crates": sh(f"grep -A1 -E '^name = \"(spade|cdt)\"' {shlex.quote(os.path.join(HERE, 'Cargo.lock'))} | "
                      "sed -n 's/^name = \"\\(.*\\)\"/\\1/p;s/^version = \"\\(.*\\)\"/\\1/p' | paste -sd' '"),
         "islets_commit": sh(f"git -C {shlex.quote(ROOT)} log -1 --format='%h %cs %s'"),
+        "core_commit": sh(f"git -C {shlex.quote(ROOT)} log -1 --format='%h' -- src"),
         "loadavg": sh("cut -d' ' -f1-3 /proc/loadavg"),
     }
 
@@ -643,7 +644,8 @@ def write_report(path, args, info, started, elapsed, matrix, t1, refine=()):
     L.append(f"- date: {started} (took {elapsed / 60:.1f} min)")
     L.append(f"- machine: {info['nproc']} cores, {info['cpu']}, {info['memory']} RAM, {info['os']}; "
              f"load average at the end {info['loadavg']} (shared with other jobs: timings are noisy)")
-    L.append(f"- islets at `{info['islets_commit']}`, {info['rustc']}, release, `lto = true`, "
+    core = f" (core `src/` last changed at `{info['core_commit']}`)" if info.get("core_commit") else ""
+    L.append(f"- islets at `{info['islets_commit']}`{core}, {info['rustc']}, release, `lto = true`, "
              f"`codegen-units = 1`, no `target-cpu`")
     L.append(f"- peers: CGAL {info['cgal']} (g++ `-O3 -DNDEBUG`, {info['gxx']}), "
              f"Triangle via PyPI `triangle` {info['triangle']} (numpy {info['numpy']}), crates {info['crates']}")
