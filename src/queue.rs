@@ -9,9 +9,12 @@
 /// Priority buckets.
 pub(crate) const BUCKETS: usize = 64;
 
-/// Words per triangle slot: its bucket, and a bit in each bucket's set.
+/// Words for `slots` triangle slots: per slot its bucket; per bucket a bit per slot, and
+/// a summary bit per word of those (set when the word is not zero), so that a sweep skips
+/// empty stretches 1024 slots at a time.
 pub(crate) const fn words_for(slots: usize) -> usize {
-    slots + BUCKETS * slots.div_ceil(32)
+    let per = slots.div_ceil(32);
+    slots + BUCKETS * (per + per.div_ceil(32))
 }
 
 const OUT: u32 = u32::MAX;
@@ -20,7 +23,9 @@ const OUT: u32 = u32::MAX;
 pub(crate) struct Queue<'w> {
     bucket: &'w mut [u32],
     bits: &'w mut [u32],
+    summary: &'w mut [u32],
     per: usize,
+    per_summary: usize,
     counts: [u32; BUCKETS],
     cursors: [u32; BUCKETS],
 }
@@ -29,20 +34,26 @@ impl<'w> Queue<'w> {
     /// An empty queue over `words` ([`words_for`] a number of slots).
     pub(crate) fn new(words: &'w mut [u32]) -> Self {
         // slots + BUCKETS * ceil(slots / 32) = words
-        let mut slots = words.len() * 32 / (32 + BUCKETS);
+        let mut slots = words.len() * 32 / (32 + BUCKETS + 1);
         while words_for(slots + 1) <= words.len() {
             slots += 1;
         }
         while words_for(slots) > words.len() {
             slots -= 1;
         }
-        let (bucket, bits) = words.split_at_mut(slots);
+        let per = slots.div_ceil(32);
+        let (bucket, rest) = words.split_at_mut(slots);
+        let (bits, rest) = rest.split_at_mut(BUCKETS * per);
+        let (summary, _) = rest.split_at_mut(BUCKETS * per.div_ceil(32));
         bucket.fill(OUT);
         bits.fill(0);
+        summary.fill(0);
         Queue {
             bucket,
             bits,
-            per: slots.div_ceil(32),
+            summary,
+            per,
+            per_summary: per.div_ceil(32),
             counts: [0; BUCKETS],
             cursors: [0; BUCKETS],
         }
@@ -52,7 +63,9 @@ impl<'w> Queue<'w> {
     pub(crate) fn put(&mut self, t: u32, b: usize) {
         self.remove(t);
         self.bucket[t as usize] = b as u32;
-        self.bits[b * self.per + (t >> 5) as usize] |= 1 << (t & 31);
+        let w = (t >> 5) as usize;
+        self.bits[b * self.per + w] |= 1 << (t & 31);
+        self.summary[b * self.per_summary + (w >> 5)] |= 1 << (w & 31);
         self.counts[b] += 1;
     }
 
@@ -60,8 +73,13 @@ impl<'w> Queue<'w> {
     pub(crate) fn remove(&mut self, t: u32) {
         let b = self.bucket[t as usize];
         if b != OUT {
-            self.bits[b as usize * self.per + (t >> 5) as usize] &= !(1 << (t & 31));
-            self.counts[b as usize] -= 1;
+            let (b, w) = (b as usize, (t >> 5) as usize);
+            let word = &mut self.bits[b * self.per + w];
+            *word &= !(1 << (t & 31));
+            if *word == 0 {
+                self.summary[b * self.per_summary + (w >> 5)] &= !(1 << (w & 31));
+            }
+            self.counts[b] -= 1;
             self.bucket[t as usize] = OUT;
         }
     }
@@ -70,23 +88,33 @@ impl<'w> Queue<'w> {
     pub(crate) fn pop(&mut self) -> Option<u32> {
         let b = (0..BUCKETS).find(|&b| self.counts[b] > 0)?;
         let set = &self.bits[b * self.per..(b + 1) * self.per];
-        let t = next_set(set, self.cursors[b]).or_else(|| next_set(set, 0))?;
+        let summary = &self.summary[b * self.per_summary..(b + 1) * self.per_summary];
+        let t = next_set(set, summary, self.cursors[b]).or_else(|| next_set(set, summary, 0))?;
         self.cursors[b] = t + 1;
         self.remove(t);
         Some(t)
     }
 }
 
-/// The first set bit of `set` from bit `from` on.
-fn next_set(set: &[u32], from: u32) -> Option<u32> {
-    let mut i = (from >> 5) as usize;
-    let mut w = *set.get(i)? & (u32::MAX << (from & 31));
+/// The first set bit of `set` from bit `from` on; `summary` has a bit per word of `set`,
+/// set when the word is not zero.
+fn next_set(set: &[u32], summary: &[u32], from: u32) -> Option<u32> {
+    let i = (from >> 5) as usize;
+    let w = *set.get(i)? & (u32::MAX << (from & 31));
+    if w != 0 {
+        return Some((i as u32) << 5 | w.trailing_zeros());
+    }
+    // The next non-zero word after `i`, by the summary.
+    let j = i + 1;
+    let mut k = j >> 5;
+    let mut s = *summary.get(k)? & u32::MAX.checked_shl((j & 31) as u32).unwrap_or(0);
     loop {
-        if w != 0 {
-            return Some((i as u32) << 5 | w.trailing_zeros());
+        if s != 0 {
+            let word = k << 5 | s.trailing_zeros() as usize;
+            return Some((word as u32) << 5 | set[word].trailing_zeros());
         }
-        i += 1;
-        w = *set.get(i)?;
+        k += 1;
+        s = *summary.get(k)?;
     }
 }
 
@@ -104,10 +132,28 @@ mod tests {
         q.put(7, 3);
         assert_eq!(q.pop(), Some(33));
         assert_eq!(q.pop(), Some(5));
-        q.put(6, 3); // behind the cursor: after the wrap
+        q.put(4, 3); // behind the cursor: after the wrap
         assert_eq!(q.pop(), Some(7));
         assert_eq!(q.pop(), Some(40));
-        assert_eq!(q.pop(), Some(6));
+        assert_eq!(q.pop(), Some(4));
+        assert_eq!(q.pop(), None);
+    }
+
+    #[test]
+    fn the_sweep_skips_empty_stretches_and_wraps() {
+        let mut words = [0u32; words_for(5000)];
+        let mut q = Queue::new(&mut words);
+        for t in [4999, 3, 2048, 1025] {
+            q.put(t, 7);
+        }
+        assert_eq!(q.pop(), Some(3));
+        assert_eq!(q.pop(), Some(1025));
+        q.put(1024, 7);
+        q.put(2047, 7);
+        assert_eq!(q.pop(), Some(2047));
+        assert_eq!(q.pop(), Some(2048));
+        assert_eq!(q.pop(), Some(4999));
+        assert_eq!(q.pop(), Some(1024));
         assert_eq!(q.pop(), None);
     }
 
