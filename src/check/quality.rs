@@ -124,7 +124,8 @@ impl QualityReport {
     ///   not is in `left_budget`, `left_unsplit`, or the rest of `left_input_angle` (the
     ///   spec's rule (b), which the output cannot show);
     /// - `left_budget` only with a budget ([`Quality::max_steiner`]), which is never
-    ///   exceeded.
+    ///   exceeded;
+    /// - without refinement ([`Quality::is_on`] false) all of these are 0.
     pub fn agrees_with(
         &self,
         summary: &Summary,
@@ -146,6 +147,17 @@ impl QualityReport {
         }
         if s.triangles != self.triangles {
             return bad("triangles");
+        }
+        if !quality.is_on() {
+            // No refinement: nothing added or counted, no smallest angle reported.
+            let none = s.refined == 0
+                && s.min_angle_deg == 0.0
+                && s.left_input_angle + s.left_budget + s.left_unsplit == 0;
+            return if none {
+                Ok(())
+            } else {
+                bad("counts without refinement")
+            };
         }
         if (s.min_angle_deg - self.min_angle_deg).abs() > 1e-9 * self.min_angle_deg.max(1.0) {
             return bad("min_angle_deg");
