@@ -513,3 +513,54 @@ fn regression_zero_budget_keeps_the_unrefined_mesh() {
     };
     verify(&t, &o).unwrap();
 }
+
+/// Regression (found by `refinement_of_a_shore_with_breaklines`, core at 9dc4084): two
+/// breaklines and no ring, refined to 20 degrees (nesting, delete mode). Breakline 0,
+/// (10, 22) -> (3, 0), is split many times; the output then holds triangles whose three
+/// vertices all lie on it (refinement points `[0, u32::MAX]` and its ends, e.g. the
+/// points at (7.667, 14.667), (5.333, 7.333), (6.5, 11.0)), counter-clockwise only by
+/// rounding, smallest angle 1e-14 degrees. The summary says `min_angle_deg` 6.66 and counts
+/// 8 triangles left (`left_unsplit`), none of them these slivers; the checker counts 15
+/// below the bound. `QualityReport::agrees_with` reports `min_angle_deg`.
+#[test]
+fn regression_no_flat_triangles_along_a_split_breakline() {
+    let t = shore_case(18031967308262462314);
+    assert_eq!(t.case.breaklines, [[0, 1], [2, 3]]);
+    assert_eq!(t.case.points[..2], [[10.0, 22.0], [3.0, 0.0]]);
+    let o = Options {
+        quality: Quality::angle(20.0),
+        ..Options::DEFAULT
+    };
+    verify(&t, &o).unwrap();
+}
+
+/// Regression (found by `refinement_of_a_shore_with_breaklines`, core at 9dc4084; not
+/// yet reduced): `shore_case(12486644629448356682)` (no ring, breaklines), nesting,
+/// delete mode, 26 degrees: the refined mesh has boundary edge 7 -> 1 on neither a ring
+/// nor the convex hull (`StrayBoundary { from: 7, to: 1 }`).
+#[test]
+fn regression_no_stray_boundary_after_refining_breaklines() {
+    let o = Options {
+        quality: Quality::angle(26.0),
+        ..Options::DEFAULT
+    };
+    verify(&shore_case(12486644629448356682), &o).unwrap();
+}
+
+/// Regression (found by `refinement_of_a_shore_with_breaklines`, core at 9dc4084; not
+/// yet reduced): `shore_case(16142071739043499890)` (no ring, breaklines), nesting,
+/// delete mode, 20 degrees, segments unsplit: the output has triangles below the bound
+/// whose smallest angle lies between two segment edges (rule (a)), yet the summary's
+/// `left_input_angle` is smaller than their count (they are counted elsewhere or not at
+/// all): `agrees_with` reports "left_input_angle misses input-limited triangles".
+#[test]
+fn regression_input_limited_triangles_are_counted_as_such() {
+    let o = Options {
+        quality: Quality {
+            split_segments: false,
+            ..Quality::angle(20.0)
+        },
+        ..Options::DEFAULT
+    };
+    verify(&shore_case(16142071739043499890), &o).unwrap();
+}
