@@ -19,6 +19,7 @@
 //! (pieces of a ring's or breakline's chain, or convex-hull edges).
 //! [`QualityReport::agrees_with`] holds the counts against the run's [`Summary`].
 
+use alloc::boxed::Box;
 use alloc::vec::Vec;
 use core::ops::RangeInclusive;
 
@@ -74,8 +75,8 @@ pub enum QualityViolation {
     /// The run's summary disagrees with what the checker counted.
     Counts {
         what: &'static str,
-        summary: Summary,
-        report: QualityReport,
+        summary: Box<Summary>,
+        report: Box<QualityReport>,
     },
 }
 
@@ -134,8 +135,8 @@ impl QualityReport {
         let bad = |what| {
             Err(QualityViolation::Counts {
                 what,
-                summary: *summary,
-                report: *self,
+                summary: Box::new(*summary),
+                report: Box::new(*self),
             })
         };
         let s = summary;
@@ -304,7 +305,8 @@ pub fn check_quality(
         if !expected.is_finite() {
             continue;
         }
-        if !((s.z - expected).abs() <= Z_TOLERANCE * zscale) {
+        let off = (s.z - expected).abs();
+        if off.is_nan() || off > Z_TOLERANCE * zscale {
             return Err(QualityViolation::HeightOffSurface {
                 steiner: k,
                 z: s.z,
