@@ -212,6 +212,15 @@ fn smallest_cos2(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     dot * dot / l
 }
 
+/// The smallest angle of triangle `a b c`, in radians.
+fn min_angle(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    let ang = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
+        let (u, w) = ([q[0] - p[0], q[1] - p[1]], [r[0] - p[0], r[1] - p[1]]);
+        libm::atan2((u[0] * w[1] - u[1] * w[0]).abs(), u[0] * w[0] + u[1] * w[1])
+    };
+    ang(a, b, c).min(ang(b, c, a)).min(ang(c, a, b))
+}
+
 impl Refine<'_, '_> {
     fn verts(&self) -> WithAdded<'_> {
         WithAdded {
@@ -999,6 +1008,7 @@ impl Refine<'_, '_> {
         };
         // cos^2 of the smallest angle seen: the largest.
         let mut worst = f64::NEG_INFINITY;
+        let mut worst_tri = [[0.0; 2]; 3];
         for t in 0..self.mesh.triangles {
             if !self.kept.get(t) || self.mesh.is_ghost(t) {
                 continue;
@@ -1009,7 +1019,11 @@ impl Refine<'_, '_> {
                 self.at(self.mesh.org(b + 1)),
                 self.at(self.mesh.org(b + 2)),
             );
-            worst = worst.max(smallest_cos2(pa, pb, pc));
+            let c = smallest_cos2(pa, pb, pc);
+            if c > worst {
+                worst = c;
+                worst_tri = [pa, pb, pc];
+            }
             match self.bad(t) {
                 None => {}
                 Some(Bad::Input) => r.left_input_angle += 1,
@@ -1019,8 +1033,10 @@ impl Refine<'_, '_> {
                 }
             }
         }
+        // The angle itself by atan2 (acos of a cosine near 1 loses half the digits).
         r.min_angle_deg = if worst.is_finite() {
-            libm::acos(libm::sqrt(worst.clamp(0.0, 1.0))).to_degrees()
+            let [a, b, c] = worst_tri;
+            min_angle(a, b, c).to_degrees()
         } else {
             0.0
         };
