@@ -333,7 +333,6 @@ pub(crate) fn options_in(
         fill,
         crossings,
         steiner_capacity: o.steiner_capacity,
-        quality: islets::Quality::OFF,
     })
 }
 
@@ -485,7 +484,6 @@ mod tests {
             fill: Fill::Winding,
             crossings: Crossings::Refuse,
             steiner_capacity: 7,
-            quality: islets::Quality::OFF,
         };
         assert_eq!(options_in(Some(&o), 10).unwrap(), want);
     }
