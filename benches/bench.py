@@ -83,6 +83,25 @@ def matrix_specs(quick):
     return specs
 
 
+# The refinement rows (issue #13): Triangle `pq30` against islets' Quality::angle(30.0).
+REFINE_GSHHG = ["africa_l", "australia_l", "north_america_l", "baltic_islands_l"]
+REFINE_LAKES = (20_000, 300)
+REFINE_BOUND = 30.0
+
+
+def refine_specs(quick):
+    """The same rows in quick and full mode: they take seconds."""
+    specs = []
+    g = gshhg_dir()
+    for f in REFINE_GSHHG:
+        p = os.path.join(g, f + ".poly")
+        if os.path.exists(p):
+            specs.append(Spec(f"refine_{f}", ["poly", p], "refine", poly=f))
+    n, k = REFINE_LAKES
+    specs.append(Spec(f"refine_lakes_n{n}_k{k}", ["lakes", str(n), str(k), str(SEED)], "refine", n=n, k=k))
+    return specs
+
+
 def table1_specs(quick):
     sizes = [10_000, 100_000] if quick else [10_000, 100_000, 1_000_000]
     return [random_spec(n, k, "table1") for n in sizes for k in (2, 3, 4, 5, 100, 1_000, 10_000)]
@@ -183,6 +202,7 @@ def machine_info():
         "crates": sh(f"grep -A1 -E '^name = \"(spade|cdt)\"' {shlex.quote(os.path.join(HERE, 'Cargo.lock'))} | "
                      "sed -n 's/^name = \"\\(.*\\)\"/\\1/p;s/^version = \"\\(.*\\)\"/\\1/p' | paste -sd' '"),
         "islets_commit": sh(f"git -C {shlex.quote(ROOT)} log -1 --format='%h %cs %s'"),
+        "core_commit": sh(f"git -C {shlex.quote(ROOT)} log -1 --format='%h' -- src"),
         "loadavg": sh("cut -d' ' -f1-3 /proc/loadavg"),
     }
 
@@ -220,6 +240,60 @@ def run_matrix(specs, args):
             row["peers"][peer] = out
             log(f"  {spec.name:28} {peer:12} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
                 f"peak={mb(out['rss_peak_kb']):.0f} MB  ({out['wall_s']:.1f} s)")
+        rows.append(row)
+    return rows
+
+
+def run_refine(specs, args):
+    """Triangle `pq30Q` (peer_triangle.py ... q30) and islets_refine on each input, then the
+    quality of both meshes by the same function (peer_triangle.py's `quality`)."""
+    rows = []
+    for spec in specs:
+        path = spec.ensure()
+        with open(path, "rb") as f:
+            f.seek(8)
+            points, rings, ring_indices, seeds = (int.from_bytes(f.read(8), "little") for _ in range(4))
+        row = {"spec": spec.name, "group": spec.group, "meta": spec.meta, "peers": {},
+               "points": points, "rings": rings, "segments": ring_indices, "seeds": seeds}
+        reps = reps_for(points, args)
+        out, err = run_json([VENV_PY, os.path.join(HERE, "peer_triangle.py"), path, str(reps),
+                             f"q{REFINE_BOUND:g}"], args.timeout)
+        if err:
+            log(f"  {spec.name:28} {'triangle':14} ERROR {err}")
+            out = {"error": err}
+        else:
+            out["median_ms"] = statistics.median(out["times_ms"])
+            log(f"  {spec.name:28} {'triangle':14} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
+                f"steiner={out['steiner']}  below={out['below']}  min={out['min_angle']:.3g}")
+        row["peers"]["triangle"] = out
+        # islets runs last, with the matrix's timeout rule.
+        timeout = args.timeout
+        if "wall_s" in out:
+            timeout = min(args.timeout, max(args.min_timeout, 10 * out["wall_s"]))
+        mesh = os.path.join(INPUTS, spec.name + ".islm")
+        out, err = run_json([BIN, "run", "islets_refine", path, str(reps), mesh], timeout)
+        if not err:
+            q, err = run_json([VENV_PY, os.path.join(HERE, "peer_triangle.py"), "measure", mesh], args.timeout)
+            if not err:
+                if q["triangles"] != out["triangles"]:
+                    err = f"mesh file has {q['triangles']} triangles, the run {out['triangles']}"
+                q.pop("wall_s", None)
+                out.update({k: v for k, v in q.items() if k not in ("mesh", "triangles")})
+        if os.path.exists(mesh):
+            os.remove(mesh)
+        if err:
+            log(f"  {spec.name:28} {'islets_refine':14} ERROR {err}")
+            out = {"error": err}
+        else:
+            out["median_ms"] = statistics.median(out["times_ms"])
+            tri = row["peers"]["triangle"]
+            if "area" in tri:
+                out["area_rel_diff"] = abs(out["area"] - tri["area"]) / abs(tri["area"])
+            log(f"  {spec.name:28} {'islets_refine':14} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
+                f"steiner={out['steiner']:.0f}  below={out['below']}  min={out['min_angle']:.3g}  "
+                f"left input/budget/unsplit={out['left_input_angle']:.0f}/{out['left_budget']:.0f}/"
+                f"{out['left_unsplit']:.0f}  area rel diff={out.get('area_rel_diff', float('nan')):.2g}")
+        row["peers"]["islets_refine"] = out
         rows.append(row)
     return rows
 
@@ -409,20 +483,8 @@ def run_notes(rows, peers):
     return notes
 
 
-def write_report(path, args, info, started, elapsed, matrix, t1):
-    peers = args.peers
-    L = []
-    mode = "quick" if args.quick else "full"
-    L.append(f"# islets against its peers ({mode} mode)")
-    L.append("")
-    L.append(f"- command: `{args.command}` (from the repository root)")
-    L.append(f"- date: {started} (took {elapsed / 60:.1f} min)")
-    L.append(f"- machine: {info['nproc']} cores, {info['cpu']}, {info['memory']} RAM, {info['os']}; "
-             f"load average at the end {info['loadavg']} (shared with other jobs: timings are noisy)")
-    L.append(f"- islets at `{info['islets_commit']}`, {info['rustc']}, release, `lto = true`, "
-             f"`codegen-units = 1`, no `target-cpu`")
-    L.append(f"- peers: CGAL {info['cgal']} (g++ `-O3 -DNDEBUG`, {info['gxx']}), "
-             f"Triangle via PyPI `triangle` {info['triangle']} (numpy {info['numpy']}), crates {info['crates']}")
+def matrix_section(L, args, matrix, peers):
+    """The matrix rows: their inputs, times and memory."""
     L.append("")
     L.append("Every peer runs in its own process per input and reads the same generated binary "
              "input file before timing. The timed region is the triangulation call plus the removal of "
@@ -478,6 +540,119 @@ def write_report(path, args, info, started, elapsed, matrix, t1):
              "Triangle's includes the numpy copies the Python wrapper makes.")
     L.append("")
     L += memory_table(matrix, peers)
+
+
+def fmt_angle(x):
+    return "—" if x is None else f"{x:.3g}"
+
+
+def refine_table(rows):
+    head = ["input", "points", "segments", "hole seeds",
+            "Steiner islets", "Steiner Triangle", "Steiner islets/Triangle",
+            "T islets", "T Triangle", f"<{REFINE_BOUND:g}° islets", f"<{REFINE_BOUND:g}° Triangle",
+            "min angle islets", "min angle Triangle", "islets ms", "Triangle ms", "time islets/Triangle",
+            "islets left input/budget/unsplit", "area rel. diff"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        i, t = r["peers"].get("islets_refine", {}), r["peers"].get("triangle", {})
+        cells = [r["spec"], str(r["points"]), str(r["segments"]), str(r["seeds"])]
+
+        def both(key, fmt=str):
+            return [fmt(v[key]) if key in v else v.get("error", "—") for v in (i, t)]
+        si, st = i.get("steiner"), t.get("steiner")
+        cells += [str(int(si)) if si is not None else i.get("error", "—"), str(st) if st is not None else t.get("error", "—"),
+                  f"{si / st:.2f}" if si is not None and st else "—"]
+        cells += both("triangles")
+        cells += both("below")
+        cells += both("min_angle", fmt_angle)
+        cells += both("median_ms", fmt_ms)
+        cells.append(f"{i['median_ms'] / t['median_ms']:.2f}" if "median_ms" in i and "median_ms" in t else "—")
+        cells.append("/".join(f"{i[k]:.0f}" for k in ("left_input_angle", "left_budget", "left_unsplit"))
+                     if "left_budget" in i else "—")
+        cells.append(f"{i['area_rel_diff']:.1e}" if "area_rel_diff" in i else "—")
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def refine_section(L, args, rows):
+    """The refinement rows (issue #13): islets' Quality::angle(30) against Triangle pq30."""
+    n, k = REFINE_LAKES
+    L.append("")
+    L.append("## Quality refinement: islets `Quality::angle(30.0)` against Triangle `pq30`")
+    L.append("")
+    L.append("Both peers run in their own process on the same binary input file (read before timing): the "
+             "points, the ring segments and the hole seeds. Triangle: PyPI `triangle`, switches `pq30Q`, "
+             "with the file's hole seeds (`-p` eats from the convex hull and from each seed up to the "
+             "segments). islets: `islets::triangulate` with `Options { domain: Domain::HoleSeeds, quality: "
+             "Quality::angle(30.0), ..Default }` and the same hole seeds as `Input::hole_seeds` (with no "
+             "seeds, as on the Baltic file, both only eat from the hull). Times are the in-process call "
+             "only (Triangle's includes the wrapper's numpy copies), medians of "
+             + (f"{args.reps} runs" if args.reps else "3 runs in quick mode, 5 in full mode (3 above 300k points)")
+             + ", in milliseconds.")
+    L.append("")
+    L.append(f"- *Steiner*: points added: Triangle's output vertices minus its input points; islets' "
+             "`Mesh::steiner.len()` (crossings and refinement; no input here has crossings, so all are "
+             "refinement's, `Summary::refined`).")
+    L.append(f"- *<{REFINE_BOUND:g}°*, *min angle*: from the output coordinates of each peer's last mesh by "
+             "one function for both (`quality` in `peer_triangle.py`; islets' mesh is written by "
+             "`islets-bench run islets_refine INPUT REPS MESH` after timing and read back): each triangle's "
+             "smallest angle from `atan2(|cross|, dot)` at its corners, in degrees; the count is of triangles "
+             f"whose smallest angle is below {REFINE_BOUND:g}.")
+    L.append("- *islets left input/budget/unsplit*: islets' own `Summary::left_input_angle`, `left_budget`, "
+             "`left_unsplit` (output triangles still failing the bound: forced by the input's angles, budget "
+             "ran out, a segment that could not be split).")
+    L.append("- *area rel. diff*: |islets' domain area − Triangle's| / Triangle's, each the `math.fsum` of its "
+             "triangles' areas: the two meshes cover the same region.")
+    L.append(f"- `refine_<file>`: `tests/data/gshhg_basemap/<file>.poly` (lon/lat degrees; land, lakes, "
+             "islands in lakes), its hole seeds being the file's (one per lake; none in the Baltic file).")
+    L.append(f"- `refine_lakes_n{n}_k{k}`: `islets-bench gen lakes {n} {k} {SEED}`: a lake district in a "
+             "10 000 x 10 000 square: a wobbly coastline ring (4 096 vertices, radius about 4 600), up to "
+             f"{k} lakes (star-shaped 12- to 31-gons on a jittered grid, never touching), an island in about one "
+             f"lake in four, one hole seed per lake between its island and its shore, and {n} survey points "
+             "scattered in the disc of radius 4 300 (in lakes and islands too).")
+    L.append("")
+    L += refine_table(rows)
+    tgt = []
+    for r in rows:
+        i, t = r["peers"].get("islets_refine", {}), r["peers"].get("triangle", {})
+        if "steiner" not in i or "steiner" not in t:
+            continue
+        miss = []
+        if i["below"] > t["below"]:
+            miss.append(f"more triangles below {REFINE_BOUND:g}° ({i['below']} vs {t['below']})")
+        if t["steiner"] and i["steiner"] > 0.85 * t["steiner"]:
+            miss.append(f"Steiner {i['steiner'] / t['steiner']:.2f}x > 0.85x")
+        if i["median_ms"] > t["median_ms"]:
+            miss.append(f"time {i['median_ms'] / t['median_ms']:.2f}x > 1x")
+        tgt.append(f"{r['spec']}: " + ("; ".join(miss) if miss else "all met"))
+    if tgt:
+        L.append("")
+        L.append("Issue #13's targets (no more triangles below 30° than Triangle, at most 0.85x its Steiner "
+                 "points, no slower), row by row: " + ". ".join(tgt) + ".")
+
+
+def write_report(path, args, info, started, elapsed, matrix, t1, refine=()):
+    peers = args.peers
+    L = []
+    mode = "quick" if args.quick else "full"
+    if refine and not matrix and not t1:
+        L.append(f"# islets against Triangle: quality refinement ({mode} mode)")
+    else:
+        L.append(f"# islets against its peers ({mode} mode)")
+    L.append("")
+    L.append(f"- command: `{args.command}` (from the repository root)")
+    L.append(f"- date: {started} (took {elapsed / 60:.1f} min)")
+    L.append(f"- machine: {info['nproc']} cores, {info['cpu']}, {info['memory']} RAM, {info['os']}; "
+             f"load average at the end {info['loadavg']} (shared with other jobs: timings are noisy)")
+    core = f" (core `src/` last changed at `{info['core_commit']}`)" if info.get("core_commit") else ""
+    L.append(f"- islets at `{info['islets_commit']}`{core}, {info['rustc']}, release, `lto = true`, "
+             f"`codegen-units = 1`, no `target-cpu`")
+    L.append(f"- peers: CGAL {info['cgal']} (g++ `-O3 -DNDEBUG`, {info['gxx']}), "
+             f"Triangle via PyPI `triangle` {info['triangle']} (numpy {info['numpy']}), crates {info['crates']}")
+    if matrix:
+        matrix_section(L, args, matrix, peers)
+    if refine:
+        refine_section(L, args, refine)
     if t1:
         L.append("")
         L.append("## Table 1 of the paper, reproduced and extended: islet search vs centroid point-in-polygon")
@@ -519,7 +694,9 @@ def main():
                     help="least timeout for islets when it is scaled from the peers' times")
     ap.add_argument("--only", default="", help="run only inputs whose name contains this")
     ap.add_argument("--no-table1", action="store_true")
-    ap.add_argument("--out", default="", help="report path (default benches/RESULTS.md, or RESULTS-quick.md)")
+    ap.add_argument("--out", default="",
+                    help="report path (default benches/RESULTS.md, or RESULTS-quick.md, or RESULTS-refine.md "
+                         "when only refinement rows run)")
     ap.add_argument("--command", default="python3 benches/bench.py " + " ".join(sys.argv[1:]))
     ap.add_argument("--report-from", default="",
                     help="rewrite the report from a saved target/results-*.json without running anything")
@@ -535,17 +712,26 @@ def main():
         saved = json.load(open(args.report_from))
         args.command = saved["command"]
         write_report(out, args, saved["info"], saved["started"], saved["elapsed"], saved["matrix"],
-                     saved["table1"])
+                     saved["table1"], saved.get("refine", []))
         print(open(out).read())
         return
     started = datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
     t0 = time.monotonic()
     specs = [s for s in matrix_specs(args.quick) if args.only in s.name]
-    log(f"generating {len(specs)} inputs into {INPUTS}")
-    for s in specs:
+    rspecs = [s for s in refine_specs(args.quick) if args.only in s.name]
+    if not args.out and rspecs and not specs:
+        out = os.path.join(HERE, "RESULTS-refine.md")
+    log(f"generating {len(specs) + len(rspecs)} inputs into {INPUTS}")
+    for s in specs + rspecs:
         s.ensure()
-    log("running the matrix")
-    matrix = run_matrix(specs, args)
+    matrix = []
+    if specs:
+        log("running the matrix")
+        matrix = run_matrix(specs, args)
+    refine = []
+    if rspecs:
+        log("running the refinement rows")
+        refine = run_refine(rspecs, args)
     t1 = []
     if not args.no_table1:
         log("running Table 1")
@@ -555,8 +741,8 @@ def main():
     raw = os.path.join(TARGET, f"results-{'quick' if args.quick else 'full'}.json")
     with open(raw, "w") as f:
         json.dump({"info": info, "command": args.command, "started": started, "elapsed": elapsed,
-                   "matrix": matrix, "table1": t1}, f, indent=1)
-    write_report(out, args, info, started, elapsed, matrix, t1)
+                   "matrix": matrix, "table1": t1, "refine": refine}, f, indent=1)
+    write_report(out, args, info, started, elapsed, matrix, t1, refine)
     print(open(out).read())
     # A wrong count is a failure of the run, not just a number in the table.
     bad = [f"{r['spec']}: islets T = {r['peers']['islets']['triangles']}, CGAL T = {r['peers']['cgal']['triangles']}"
@@ -567,6 +753,14 @@ def main():
     bad += [f"{r['spec']}: islets failed: {r['peers']['islets']['error']}" for r in matrix
             if "error" in r["peers"].get("islets", {}) and r["peers"]["islets"]["error"] != "skipped"]
     bad += [f"table1 {r['spec']}: {r['error']}" for r in t1 if "error" in r]
+    for r in refine:
+        i = r["peers"]["islets_refine"]
+        if "error" in i:
+            bad.append(f"{r['spec']}: islets refinement failed: {i['error']}")
+        elif i.get("nonpositive"):
+            bad.append(f"{r['spec']}: islets wrote {i['nonpositive']} triangles of area <= 0")
+        elif i.get("area_rel_diff", 0) > 1e-9:
+            bad.append(f"{r['spec']}: islets' domain area differs from Triangle's by {i['area_rel_diff']:.1e}")
     for b in bad:
         log("MISMATCH " + b)
     sys.exit(1 if bad else 0)

@@ -6,7 +6,10 @@
 //! added point `steiner[v - n]` otherwise ([`check_mesh`]; [`check`] is the case of no
 //! added points). Checked, all with exact predicates unless said otherwise:
 //! 1. every added point is finite, in the predicates' exact range, distinct from every
-//!    other point, and lies within [`STEINER_TOLERANCE`] of both its segments;
+//!    other point, and lies within [`STEINER_TOLERANCE`] of its segments: both of a
+//!    crossing's (`segments` two segment numbers), the one of a refinement point on a
+//!    segment (`[segment, u32::MAX]`); a free refinement point (`[u32::MAX, u32::MAX]`,
+//!    inside the domain or on a convex-hull edge) names none. The crossings come first;
 //! 2. every triangle refers to existing, distinct, non-duplicate points and is
 //!    counter-clockwise;
 //! 3. every directed edge is used once at most (a consistently oriented manifold);
@@ -30,6 +33,11 @@
 //!
 //! The tolerance tests of 1 and 4 are in floating point (with a margin for its rounding);
 //! everything else is exact.
+//!
+//! [`check_quality`] (in `check/quality.rs`) checks a refined mesh against the same input
+//! triangulated without refinement: the domain's area, the angle and area criteria with
+//! the input-angle exception, the heights of the refinement points, and (in keep mode)
+//! the regions.
 
 use alloc::vec::Vec;
 use hashbrown::{HashMap, HashSet};
@@ -38,6 +46,9 @@ use crate::predicates::{
     circle_sign, coordinate_ok, lex_less, orient, segments_cross, Orientation,
 };
 use crate::{Domain, Fill, Input, Options, Polyline, Polylines, Segment, Steiner};
+
+mod quality;
+pub use quality::{check_quality, QualityReport, QualityViolation};
 
 /// How far an added point (or an input point a crossing was snapped to) may lie from a
 /// segment it is on, relative to the longest of that segment and the added point's own two
@@ -99,6 +110,26 @@ pub fn check_mesh(
     triangles: &[[u32; 3]],
     steiner: &[Steiner],
 ) -> Result<(), Violation> {
+    check_mesh_facts(input, options, triangles, steiner).map(|_| ())
+}
+
+/// What [`check_mesh`] learnt about a mesh that passed, for [`check_quality`].
+pub(crate) struct Facts {
+    /// Coordinates by vertex id.
+    pub(crate) pos: Vec<[f64; 2]>,
+    /// Undirected constraint edges (low, high): pieces of a ring's or breakline's chain.
+    pub(crate) constraint: HashSet<(u32, u32)>,
+    /// Directed convex-hull edges, counter-clockwise.
+    pub(crate) hull: HashSet<(u32, u32)>,
+}
+
+/// [`check_mesh`], keeping what it found.
+pub(crate) fn check_mesh_facts(
+    input: &Input,
+    options: &Options,
+    triangles: &[[u32; 3]],
+    steiner: &[Steiner],
+) -> Result<Facts, Violation> {
     check_input(input)?;
     let v = Vertices::new(input, steiner)?;
     let total = v.pos.len();
@@ -304,7 +335,11 @@ pub fn check_mesh(
             });
         }
     }
-    Ok(())
+    Ok(Facts {
+        pos: v.pos,
+        constraint,
+        hull,
+    })
 }
 
 /// The input's own consistency: `starts` and point indices in range.
@@ -348,8 +383,8 @@ struct Vertices {
     /// The vertex each id stands for: the first of equal input points; itself for an
     /// added point.
     rep: Vec<u32>,
-    /// Per vertex: 0 for an input point, the length of its longer segment for an added
-    /// point (the scale of its error bound).
+    /// Per vertex: 0 for an input point or a free refinement point, the length of its
+    /// longest segment for an added point on segments (the scale of its error bound).
     scale: Vec<f64>,
     /// Number of distinct vertices.
     distinct: usize,
@@ -367,8 +402,19 @@ impl Vertices {
         }
         let mut pos = pts.to_vec();
         let mut scale = alloc::vec![0.0; n];
+        let mut refined = false;
         for (k, s) in steiner.iter().enumerate() {
             let bad = Violation::BadSteiner { steiner: k };
+            // A crossing names two segments, a refinement point one (first) or none; no
+            // crossing after a refinement point.
+            let named = match s.segments {
+                [u32::MAX, u32::MAX] => 0,
+                [_, u32::MAX] => 1,
+                [u32::MAX, _] => return Err(bad),
+                _ if refined => return Err(bad),
+                _ => 2,
+            };
+            refined |= named < 2;
             let q = s.point;
             if !q.iter().all(|&c| c.is_finite() && coordinate_ok(c)) {
                 return Err(bad);
@@ -378,11 +424,12 @@ impl Vertices {
                 return Err(bad);
             }
             let mut ends = [(0, 0); 2];
-            for (j, &segment) in s.segments.iter().enumerate() {
+            for (j, &segment) in s.segments[..named].iter().enumerate() {
                 ends[j] = segment_ends(input, &rep[..n], segment).ok_or(bad.clone())?;
             }
-            let length = |(a, b): (u32, u32)| distance(pts[a as usize], pts[b as usize]);
-            let sc = length(ends[0]).max(length(ends[1]));
+            let ends = &ends[..named];
+            let length = |&(a, b): &(u32, u32)| distance(pts[a as usize], pts[b as usize]);
+            let sc = ends.iter().map(length).fold(0.0, f64::max);
             for (j, &(a, b)) in ends.iter().enumerate() {
                 if !near_segment(pts[a as usize], pts[b as usize], q, sc) {
                     return Err(Violation::SteinerOffSegment {
@@ -1065,6 +1112,74 @@ mod tests {
                 breakline: 1,
                 edge: 0
             })
+        );
+    }
+
+    #[test]
+    fn refinement_points_name_one_segment_or_none() {
+        let line = PolylineSet::from_slices(&[&[0u32, 2][..]]);
+        let input = Input {
+            breaklines: line.as_polylines(),
+            ..Input::points(&SQUARE[..4])
+        };
+        let o = Options::default();
+        let on = Steiner {
+            point: [1.0, 1.0],
+            z: f64::NAN,
+            segments: [0, u32::MAX],
+        };
+        assert_eq!(check_mesh(&input, &o, &fan(), &[on]), Ok(()));
+        // Off the segment it names.
+        let off = Steiner {
+            point: [1.0, 1.0 + 1e-9],
+            ..on
+        };
+        assert_eq!(
+            check_mesh(&input, &o, &fan(), &[off]),
+            Err(Violation::SteinerOffSegment {
+                steiner: 0,
+                segment: 0
+            })
+        );
+        // Free: no segment to be on, but the breakline must still run through it.
+        let free = Steiner {
+            segments: [u32::MAX, u32::MAX],
+            ..on
+        };
+        assert_eq!(check_mesh(&input, &o, &fan(), &[free]), Ok(()));
+        assert_eq!(
+            check_mesh(&Input::points(&SQUARE[..4]), &o, &fan(), &[free]),
+            Ok(())
+        );
+        // A second segment without a first, an unknown segment, and a crossing after a
+        // refinement point are malformed.
+        let lines = PolylineSet::from_slices(&[&[0u32, 2][..], &[1, 3][..]]);
+        let input = Input {
+            breaklines: lines.as_polylines(),
+            ..Input::points(&SQUARE[..4])
+        };
+        for bad in [[u32::MAX, 0], [5, u32::MAX]] {
+            let s = Steiner {
+                segments: bad,
+                ..on
+            };
+            assert_eq!(
+                check_mesh(&input, &o, &fan(), &[s]),
+                Err(Violation::BadSteiner { steiner: 0 })
+            );
+        }
+        let cross = Steiner {
+            segments: [0, 2],
+            ..on
+        };
+        let refined = Steiner {
+            point: [0.5, 1.5],
+            z: f64::NAN,
+            segments: [u32::MAX, u32::MAX],
+        };
+        assert_eq!(
+            check_mesh(&input, &o, &[], &[refined, cross]),
+            Err(Violation::BadSteiner { steiner: 1 })
         );
     }
 

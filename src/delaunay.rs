@@ -219,7 +219,7 @@ pub(crate) fn locate<P: Verts + ?Sized>(
 }
 
 /// Where `p` is in a triangle, from which of its edges' lines it lies on.
-fn classify(base: u32, on: [bool; 3]) -> (u32, Loc) {
+pub(crate) fn classify(base: u32, on: [bool; 3]) -> (u32, Loc) {
     match on.iter().filter(|&&x| x).count() {
         0 => (base, Loc::Inside),
         1 => (

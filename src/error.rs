@@ -70,6 +70,8 @@ pub enum Error {
     OutputTooSmall { needed: usize, got: usize },
     /// A fixed internal capacity was exhausted (documented in the README's limits).
     CapacityExceeded { what: &'static str },
+    /// A [`Quality`](crate::Quality) field out of its range (named in `what`).
+    InvalidQuality { what: &'static str },
     /// Resolving crossings needs more added points than `Options::steiner_capacity`
     /// allows: at least `needed_at_least` (the embedding stops at the first point that
     /// does not fit, so the total may be higher).
@@ -169,6 +171,7 @@ impl fmt::Display for Error {
                 "output has room for {got} triangles, {needed} are needed"
             ),
             CapacityExceeded { what } => write!(f, "capacity exceeded: {what}"),
+            InvalidQuality { what } => write!(f, "invalid quality option: {what}"),
             SteinerCapacity {
                 capacity,
                 needed_at_least,

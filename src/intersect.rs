@@ -75,7 +75,7 @@ fn exact_nearby(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2], x: [f64; 2])
     x
 }
 
-fn next_up(v: f64) -> f64 {
+pub(crate) fn next_up(v: f64) -> f64 {
     if v.is_nan() || v == f64::INFINITY {
         return v;
     }
@@ -86,7 +86,7 @@ fn next_up(v: f64) -> f64 {
     f64::from_bits(if v > 0.0 { b + 1 } else { b - 1 })
 }
 
-fn next_down(v: f64) -> f64 {
+pub(crate) fn next_down(v: f64) -> f64 {
     -next_up(-v)
 }
 

@@ -54,6 +54,8 @@ mod pipeline;
 mod polyline;
 pub mod predicates;
 mod prefetch;
+mod queue;
+mod refine;
 mod resolve;
 mod rings;
 mod search;
@@ -261,8 +263,59 @@ pub enum Crossings {
     Refuse,
 }
 
+/// Quality refinement: Delaunay refinement of the finished mesh until every triangle of
+/// the domain meets the criteria (README, "Quality meshing"). Off by default
+/// ([`Quality::OFF`]). Refinement adds points (numbered after the input's and the
+/// crossings', in [`Output::steiner`]), so it needs [`Options::steiner_capacity`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Quality {
+    /// Smallest angle every triangle should have, in degrees; `0` turns the angle
+    /// criterion off. Met for every bound up to 30 except where the input forces a
+    /// smaller angle (README, "Quality meshing"); above 30 a best effort within the
+    /// budget. At most 60 (exclusive).
+    pub min_angle: f64,
+    /// Largest triangle area; `0` (or infinity) means no limit.
+    pub max_area: f64,
+    /// Most points refinement may add; when they run out, refinement stops and
+    /// [`Summary::left_budget`] counts the triangles still failing a criterion.
+    pub max_steiner: usize,
+    /// Split constraint segments (rings, breaklines, the hull as the domain's edge) where
+    /// they are encroached; `false` keeps every input segment whole (Triangle's `-Y`), at
+    /// the cost of triangles left below the criteria ([`Summary::left_unsplit`]).
+    pub split_segments: bool,
+}
+
+impl Quality {
+    /// No refinement.
+    pub const OFF: Quality = Quality {
+        min_angle: 0.0,
+        max_area: 0.0,
+        max_steiner: usize::MAX,
+        split_segments: true,
+    };
+
+    /// Refinement to a smallest angle of `degrees`, with no area limit or budget.
+    pub const fn angle(degrees: f64) -> Quality {
+        Quality {
+            min_angle: degrees,
+            ..Quality::OFF
+        }
+    }
+
+    /// Does this ask for refinement at all?
+    pub fn is_on(&self) -> bool {
+        self.min_angle != 0.0 || (self.max_area != 0.0 && self.max_area != f64::INFINITY)
+    }
+}
+
+impl Default for Quality {
+    fn default() -> Self {
+        Quality::OFF
+    }
+}
+
 /// How to triangulate.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Options {
     /// Which triangles make up the domain.
     pub domain: Domain,
@@ -272,10 +325,13 @@ pub struct Options {
     pub fill: Fill,
     /// Crossing constraints: resolved with added points, or refused.
     pub crossings: Crossings,
-    /// Most points [`triangulate_into`] may add (with [`Crossings::Resolve`]); the
-    /// workspace ([`workspace_words_for`]) and [`Output::steiner`] are sized for it.
-    /// Running out is [`Error::SteinerCapacity`]. [`triangulate`] sizes it itself.
+    /// Most points [`triangulate_into`] may add (with [`Crossings::Resolve`] or
+    /// [`Options::quality`]), crossings and refinement together; the workspace
+    /// ([`workspace_words_for`]) and [`Output::steiner`] are sized for it. Running out is
+    /// [`Error::SteinerCapacity`]. [`triangulate`] sizes it itself.
     pub steiner_capacity: usize,
+    /// Quality refinement ([`Quality::OFF`]: none).
+    pub quality: Quality,
 }
 
 impl Options {
@@ -287,22 +343,27 @@ impl Options {
         fill: Fill::EvenOdd,
         crossings: Crossings::Resolve,
         steiner_capacity: 0,
+        quality: Quality::OFF,
     };
 }
 
-/// A point added where constraints cross. Added points are numbered after the input
-/// points: added point `k` is vertex `n + k` of the output triangles.
+/// A point added where constraints cross, or by quality refinement. Added points are
+/// numbered after the input points: added point `k` is vertex `n + k` of the output
+/// triangles. The crossings come first, then the refinement's points.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Steiner {
     /// Its coordinates: the exact intersection, rounded once (README, "Crossings").
     pub point: [f64; 2],
-    /// Its height, interpolated along `segments[0]`'s piece, or NaN without input z.
+    /// Its height, or NaN without input z: at a crossing, interpolated along
+    /// `segments[0]`'s piece; a refinement point lies on the surface of the mesh before
+    /// refinement (interpolated in the triangle, or along the segment, it falls in).
     pub z: f64,
-    /// The two input segments it lies on, by global segment number: the entry index in
+    /// The input segments it lies on, by global segment number: the entry index in
     /// `rings.indices` of the segment's first vertex, or `rings.indices.len()` plus the
-    /// entry index in `breaklines.indices` (see [`Input::segment`]). `segments[0]` was
-    /// embedded first.
+    /// entry index in `breaklines.indices` (see [`Input::segment`]). At a crossing, two
+    /// (`segments[0]` was embedded first); a refinement point on a segment has
+    /// `[segment, u32::MAX]`, one off the segments `[u32::MAX, u32::MAX]`.
     pub segments: [u32; 2],
 }
 
@@ -336,7 +397,7 @@ impl<'o> Output<'o> {
 }
 
 /// Counts from one triangulation.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Summary {
     /// Input points.
     pub points: usize,
@@ -358,7 +419,8 @@ pub struct Summary {
     pub rings: usize,
     /// Workspace bytes used.
     pub workspace_bytes: usize,
-    /// Points added where constraints cross (numbered from `points` on).
+    /// Points added: where constraints cross, and by refinement (numbered from `points`
+    /// on, in that order).
     pub steiner: usize,
     /// Crossings resolved: pairs of constraint pieces that crossed (several through one
     /// added point count once each).
@@ -368,6 +430,20 @@ pub struct Summary {
     /// Added points where two constraints with different heights cross: the earlier
     /// constraint's height is kept (README, "Crossings").
     pub z_conflicts: usize,
+    /// Of `steiner`, the points added by quality refinement.
+    pub refined: usize,
+    /// With refinement: the smallest angle of any output triangle, in degrees (0 without
+    /// refinement).
+    pub min_angle_deg: f64,
+    /// With refinement: output triangles still below the angle bound because the input
+    /// forces it (README, "Quality meshing": two constraints meeting at a small angle).
+    pub left_input_angle: usize,
+    /// With refinement: output triangles still failing a criterion because
+    /// [`Quality::max_steiner`] ran out.
+    pub left_budget: usize,
+    /// With refinement: output triangles still failing a criterion because a segment could
+    /// not be split ([`Quality::split_segments`] off, or too short to split in doubles).
+    pub left_unsplit: usize,
 }
 
 /// The phases of a triangulation, reported to an [`Observer`] as each starts.
@@ -381,6 +457,8 @@ pub enum Phase {
     Constrain,
     /// Ring nesting and the islet search (the removed faces).
     Islets,
+    /// Quality refinement (only with [`Options::quality`]).
+    Refine,
     /// Writing the output triangles (in keep mode, flooding the kept faces as it writes).
     Output,
     /// Finished.
@@ -515,20 +593,56 @@ fn triangulate_vec<const STACK: usize>(
     }
 }
 
-/// The room for added points [`triangulate`] starts with: none when crossings are
-/// refused; else the pairs of polyline segments that cross, counted up front (a uniform
+/// The room for added points [`triangulate`] starts with. For crossings (none when they
+/// are refused): the pairs of polyline segments that cross, counted up front (a uniform
 /// grid and exact tests), plus an eighth and 64, or, when counting would cost too much,
-/// 256 plus one per 16 polyline entries. With [`next_steiner_capacity`], the rule for
-/// callers of [`triangulate_into`] who want `triangulate`'s sizing.
+/// 256 plus one per 16 polyline entries. For refinement ([`Options::quality`]):
+/// [`Quality::max_steiner`] when it is set, else [`refinement_estimate`]. With
+/// [`next_steiner_capacity`], the rule for callers of [`triangulate_into`] who want
+/// `triangulate`'s sizing.
 #[cfg(feature = "alloc")]
 pub fn steiner_capacity_for(input: &Input<'_>, options: &Options) -> usize {
-    if options.crossings == Crossings::Refuse {
-        return 0;
+    let crossings = if options.crossings == Crossings::Refuse {
+        0
+    } else {
+        match estimate::crossings(input) {
+            Some(c) => c + c / 8 + 64,
+            None => 256 + input.segment_entries() / 16,
+        }
+    };
+    let refine = if !options.quality.is_on() {
+        0
+    } else if options.quality.max_steiner != usize::MAX {
+        options.quality.max_steiner
+    } else {
+        refinement_estimate(input, &options.quality)
+    };
+    let most = MAX_POINTS.saturating_sub(input.points.len());
+    crossings.saturating_add(refine).min(most)
+}
+
+/// A first guess of the points refinement to `quality` adds, for sizing: eight per
+/// input point and polyline entry, plus 1024, plus (with an area limit) two per
+/// `max_area` of the points' bounding box. Refinement needs what the input's features
+/// ask for, so this can fall short (then [`next_steiner_capacity`]) or be generous.
+pub fn refinement_estimate(input: &Input<'_>, quality: &Quality) -> usize {
+    let per_feature = 8usize.saturating_mul(input.points.len() + input.segment_entries());
+    let mut guess = per_feature.saturating_add(1024);
+    if quality.max_area > 0.0 && quality.max_area.is_finite() {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in input.points {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+        let by_area = 2.0 * area / quality.max_area;
+        if by_area.is_finite() && by_area > 0.0 {
+            guess = guess.saturating_add(by_area.min(MAX_POINTS as f64) as usize);
+        }
     }
-    match estimate::crossings(input) {
-        Some(c) => c + c / 8 + 64,
-        None => 256 + input.segment_entries() / 16,
-    }
+    guess.min(MAX_POINTS)
 }
 
 /// The room to try after `tried` ran out ([`Error::SteinerCapacity`]; the run stops at the
@@ -550,11 +664,7 @@ fn triangulate_sized<const STACK: usize>(
 ) -> Result<Mesh, Error> {
     use alloc::vec;
     let words = workspace_words_for(input, options)?;
-    let m = if options.crossings == Crossings::Resolve {
-        options.steiner_capacity
-    } else {
-        0
-    };
+    let m = storage::steiner_room(options);
     let mut steiner = vec![Steiner::default(); m];
     if !with_regions {
         // The triangles are packed over the half-edge arena at the front of the

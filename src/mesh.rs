@@ -67,6 +67,16 @@ impl<'w> Mesh<'w> {
         Mesh { he, triangles: 0 }
     }
 
+    /// A copy of this mesh in `he` (which must hold its half-edges).
+    pub fn copy_into<'x>(&self, he: &'x mut [[u32; 2]]) -> Mesh<'x> {
+        let used = 3 * self.triangles as usize;
+        he[..used].copy_from_slice(&self.he[..used]);
+        Mesh {
+            he,
+            triangles: self.triangles,
+        }
+    }
+
     /// Entry `k` of the insertion order of `n` points, kept in the arena's last `n` words
     /// (see `delaunay::sort_order`) until the triangles fill them.
     #[inline(always)]

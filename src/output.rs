@@ -17,6 +17,9 @@ pub(crate) enum Sink<'o> {
     /// arena order, so triangle `t` is read before its words are overwritten (see
     /// [`Mesh::pack`]).
     Packed(&'o mut [crate::Steiner]),
+    /// Nothing written: the classification only marks the kept triangles (the domain
+    /// that refinement works in).
+    Domain,
 }
 
 impl<'o> Sink<'o> {
@@ -25,13 +28,14 @@ impl<'o> Sink<'o> {
         match self {
             Sink::Arrays(o) => o.steiner.take().unwrap_or(&mut []),
             Sink::Packed(s) => core::mem::take(s),
+            Sink::Domain => &mut [],
         }
     }
 
     pub(crate) fn arrays(&mut self) -> Result<&mut Output<'o>, Error> {
         match self {
             Sink::Arrays(o) => Ok(o),
-            Sink::Packed(_) => Err(Error::CapacityExceeded {
+            Sink::Packed(_) | Sink::Domain => Err(Error::CapacityExceeded {
                 what: "packed output in keep mode (internal)",
             }),
         }
@@ -59,6 +63,7 @@ pub(crate) fn write_land(
                 }
             }
         }
+        Sink::Domain => {}
         Sink::Packed(_) => {
             debug_assert_eq!(written, 0);
             for t in 0..mesh.triangles {

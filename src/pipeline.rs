@@ -25,6 +25,8 @@ use crate::edges::Edges;
 use crate::embed::Embed;
 use crate::mesh::Mesh;
 use crate::output::Sink;
+use crate::queue::Queue;
+use crate::refine::{Criteria, Refine, Report, Tin};
 use crate::resolve::{Counts, Resolve};
 use crate::search::{hole_seeds, search, Depths};
 use crate::storage::{self, Layout, RING_WORDS};
@@ -92,25 +94,32 @@ pub(crate) fn run<const STACK: usize>(
     let mut spill = Bits(spill_words);
     marks.clear_all();
     let resolving = storage::topology(options) && options.crossings == Crossings::Resolve;
-    let summary = |(removed, islet_triangles, written), counts: Counts, steiner| Summary {
-        points: n,
-        vertices: built.vertices + steiner,
-        duplicates: built.duplicates,
-        triangles: written,
-        removed,
-        islet_triangles,
-        constraint_edges: counts.constraint_edges,
-        splits: counts.splits,
-        rings: n_rings,
-        workspace_bytes: layout.total * 4,
-        steiner,
-        crossings: counts.crossings,
-        overlaps: counts.overlaps,
-        z_conflicts: counts.z_conflicts,
-    };
+    let refining = options.quality.is_on();
+    let summary =
+        |(removed, islet_triangles, written), counts: Counts, steiner, r: Report| Summary {
+            points: n,
+            vertices: built.vertices + steiner,
+            duplicates: built.duplicates,
+            triangles: written,
+            removed,
+            islet_triangles,
+            constraint_edges: counts.constraint_edges,
+            splits: counts.splits,
+            rings: n_rings,
+            workspace_bytes: layout.total * 4,
+            steiner,
+            crossings: counts.crossings,
+            overlaps: counts.overlaps,
+            z_conflicts: counts.z_conflicts,
+            refined: r.added,
+            min_angle_deg: r.min_angle_deg,
+            left_input_angle: r.left_input_angle,
+            left_budget: r.left_budget,
+            left_unsplit: r.left_unsplit,
+        };
 
     // The fast path, without the edge table, while nothing needs it.
-    if options.fill == Fill::EvenOdd {
+    if options.fill == Fill::EvenOdd && !refining {
         let arenas = CleanArenas {
             mesh: &mut mesh,
             vinfo: &mut *vinfo,
@@ -122,7 +131,7 @@ pub(crate) fn run<const STACK: usize>(
         match clean::<STACK>(input, options, arenas, &mut out, observer) {
             Ok((found, counts)) => {
                 observer.phase(Phase::Done);
-                return Ok(summary(found, counts, 0));
+                return Ok(summary(found, counts, 0, Report::default()));
             }
             Err(e) if !resolving || !messy(&e) => return Err(e),
             // Start again with the edge table, from the same Delaunay triangulation.
@@ -155,13 +164,45 @@ pub(crate) fn run<const STACK: usize>(
     };
     resolve.rings(observer)?;
     resolve.breaklines()?;
-    let (counts, steiner) = (resolve.counts, resolve.n_added);
+    let (counts, mut steiner) = (resolve.counts, resolve.n_added);
+
+    let mut report = Report::default();
+    let mut kept = Bits(kept_words);
+    if refining {
+        observer.phase(Phase::Islets);
+        let room = Room {
+            layout: &layout,
+            words: arenas.refine,
+        };
+        let mut domain = DomainArenas {
+            mesh: &mut mesh,
+            vinfo: &mut *vinfo,
+            edges: &mut edges,
+            marks: &mut marks,
+            spill: &mut spill,
+            kept: &mut kept,
+            nonsimple: &*nonsimple,
+        };
+        domain.find::<STACK>(
+            input,
+            options,
+            &added[..steiner],
+            counts.constraint_edges > 0,
+        )?;
+        observer.phase(Phase::Refine);
+        report = refine_mesh(input, options, &mut domain, room, added, steiner)?;
+        steiner += report.added;
+        // The final pass floods the faces again from scratch.
+        domain.edges.forget_sides();
+    }
     let verts = WithAdded {
         input: points,
         added: &added[..steiner],
     };
 
-    observer.phase(Phase::Islets);
+    if !refining {
+        observer.phase(Phase::Islets);
+    }
     let vinfo: &[u32] = vinfo;
     spill.clear_all();
     let found = if options.domain == Domain::HoleSeeds {
@@ -178,7 +219,6 @@ pub(crate) fn run<const STACK: usize>(
             &verts, &mut ctx, &mut spill, options, any, &mut out, observer,
         )?
     } else {
-        let mut kept = Bits(kept_words);
         let mut arenas = winding::Arenas {
             mesh: &mut mesh,
             vinfo,
@@ -192,7 +232,146 @@ pub(crate) fn run<const STACK: usize>(
         winding::regions::<STACK>(&mut arenas, options, hull_is_domain, &mut out, observer)?
     };
     observer.phase(Phase::Done);
-    Ok(summary(found, counts, steiner))
+    Ok(summary(found, counts, steiner, report))
+}
+
+/// The arenas the domain and refinement work in.
+struct DomainArenas<'a, 'w> {
+    mesh: &'a mut Mesh<'w>,
+    vinfo: &'a mut [u32],
+    edges: &'a mut Edges<'w>,
+    marks: &'a mut Bits<'w>,
+    spill: &'a mut Bits<'w>,
+    kept: &'a mut Bits<'w>,
+    nonsimple: &'a [u32],
+}
+
+impl DomainArenas<'_, '_> {
+    /// The triangles the output will hold, as `kept` bits: the classification of phases
+    /// 5 and 6 without writing anything.
+    fn find<const STACK: usize>(
+        &mut self,
+        input: &Input,
+        options: &Options,
+        added: &[crate::Steiner],
+        any_constraint: bool,
+    ) -> Result<(), Error> {
+        let mut quiet = crate::Quiet;
+        let mut sink = Sink::Domain;
+        self.spill.clear_all();
+        if options.domain == Domain::HoleSeeds {
+            let verts = WithAdded {
+                input: input.points,
+                added,
+            };
+            let mut ctx = Ctx {
+                points: input.points,
+                input,
+                vinfo: self.vinfo,
+                mesh: self.mesh,
+                marks: self.marks,
+                table: &[],
+            };
+            hole_seeds::<STACK, _>(
+                &verts,
+                &mut ctx,
+                self.spill,
+                options,
+                any_constraint,
+                &mut sink,
+                &mut quiet,
+            )?;
+            self.kept.clear_all();
+            for t in 0..self.mesh.triangles {
+                if !self.marks.get(t) {
+                    self.kept.set(t);
+                }
+            }
+        } else {
+            let mut arenas = winding::Arenas {
+                mesh: self.mesh,
+                vinfo: self.vinfo,
+                edges: self.edges,
+                marks: self.marks,
+                spill: self.spill,
+                kept: self.kept,
+                nonsimple: self.nonsimple,
+            };
+            let hull_is_domain = options.domain == Domain::ConvexHull || input.rings.is_empty();
+            winding::regions::<STACK>(&mut arenas, options, hull_is_domain, &mut sink, &mut quiet)?;
+        }
+        Ok(())
+    }
+}
+
+/// Refinement's words of the workspace.
+struct Room<'a, 'w> {
+    layout: &'a Layout,
+    words: &'w mut [u32],
+}
+
+/// Phase 6b: quality refinement of the domain (`refine`), with `crossings` points added
+/// so far. Returns its report; the points it adds follow those in `added`.
+fn refine_mesh(
+    input: &Input,
+    options: &Options,
+    a: &mut DomainArenas,
+    room: Room,
+    added: &mut [crate::Steiner],
+    crossings: usize,
+) -> Result<Report, Error> {
+    let q = &options.quality;
+    let m = room.layout.steiner;
+    let (tin_words, rest) = room.words.split_at_mut(room.layout.tin);
+    let (shell, queue_words) = rest.split_at_mut(m);
+    let tin = if tin_words.is_empty() {
+        None
+    } else {
+        let (he, rest) = tin_words.split_at_mut(2 * room.layout.half_edges);
+        let (tin_vinfo, hint) = rest.split_at_mut(room.layout.n);
+        let (he, _) = he.as_chunks_mut::<2>();
+        let copy = a.mesh.copy_into(he);
+        tin_vinfo.copy_from_slice(&a.vinfo[..room.layout.n]);
+        Some(Tin {
+            mesh: copy,
+            vinfo: &*tin_vinfo,
+            hint,
+        })
+    };
+    a.marks.clear_all();
+    a.spill.clear_all();
+    let room_points = q.max_steiner.min(m - crossings);
+    let triangles = a.mesh.triangles as usize;
+    let mut r = Refine {
+        input,
+        mesh: &mut *a.mesh,
+        vinfo: &mut *a.vinfo,
+        edges: &mut *a.edges,
+        added,
+        n_added: crossings,
+        first: crossings,
+        kept: &mut *a.kept,
+        queue: Queue::new(queue_words),
+        seen: &mut *a.spill,
+        shell,
+        tin,
+        criteria: Criteria::new(q),
+        split_segments: q.split_segments,
+        allowed: q.max_steiner,
+        steps: room_points
+            .saturating_add(triangles)
+            .saturating_mul(64)
+            .saturating_add(4096),
+        encroached: heapless::Vec::new(),
+        overflow: false,
+        out_of_budget: false,
+        base_exponent: 0,
+    };
+    r.run()?;
+    let report = r.report();
+    a.marks.clear_all();
+    a.spill.clear_all();
+    Ok(report)
 }
 
 /// Errors the edge table resolves: the fast path stops at them and the run starts again.

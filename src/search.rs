@@ -192,6 +192,10 @@ pub(crate) fn search<const STACK: usize>(
             }
         }
     });
+    if matches!(out, Sink::Domain) {
+        // Only the domain: every triangle not marked.
+        return Ok((removed, islets, 0));
+    }
     let kept = mesh.triangles as usize - ghosts - removed;
     check_room(out, kept)?;
     observer.phase(Phase::Output);
@@ -288,13 +292,23 @@ pub(crate) fn hole_seeds<const STACK: usize, P: Verts + ?Sized>(
     } else {
         &[]
     };
+    // Each walk starts where the last one ended (seeds given in order are near each
+    // other more often than not).
+    let mut start = start;
     if !keep {
         for s in seeds {
             let e = delaunay::locate_point(points, mesh, start, *s);
+            if !mesh.is_ghost(tri(e)) {
+                start = e;
+            }
             let c = flood::<STACK>(mesh, marks, spill, tri(e), stop, |_, _| {});
             removed += c;
             islets += c;
         }
+    }
+    if matches!(out, Sink::Domain) {
+        // Only the domain: every triangle not marked.
+        return Ok((removed, islets, 0));
     }
     let kept = mesh.triangles as usize - ghosts - removed;
     check_room(out, kept)?;
@@ -304,6 +318,9 @@ pub(crate) fn hole_seeds<const STACK: usize, P: Verts + ?Sized>(
         let out = out.arrays()?;
         for (k, s) in seeds.iter().enumerate() {
             let e = delaunay::locate_point(points, mesh, start, *s);
+            if !mesh.is_ghost(tri(e)) {
+                start = e;
+            }
             let face = Face {
                 depth: 1,
                 region: k as u32 + 1,

@@ -62,7 +62,19 @@ pub fn workspace_words_for(input: &Input, options: &Options) -> Result<usize, Er
 /// Does the run need the topology arenas (the edge table, the kept bits, room for added
 /// points)? With crossings resolved, or the winding rule.
 pub(crate) fn topology(options: &Options) -> bool {
-    options.crossings == Crossings::Resolve || options.fill == Fill::Winding
+    options.crossings == Crossings::Resolve
+        || options.fill == Fill::Winding
+        || options.quality.is_on()
+}
+
+/// The added points the workspace has room for: [`Options::steiner_capacity`] when
+/// crossings are resolved or the mesh is refined, else none.
+pub(crate) fn steiner_room(options: &Options) -> usize {
+    if options.crossings == Crossings::Resolve || options.quality.is_on() {
+        options.steiner_capacity
+    } else {
+        0
+    }
 }
 
 /// Entries of the edge table for `s` polyline entries and `m` added points: one per
@@ -92,6 +104,12 @@ pub(crate) struct Layout {
     pub steiner: usize,
     /// Edge table entries (0 without the topology arenas).
     pub edge_slots: usize,
+    /// Refinement's words ([`Layout::with_refinement`]; 0 without refinement).
+    pub refine: usize,
+    /// Of `refine`, the copy of the mesh for heights (0 without heights).
+    pub tin: usize,
+    /// Of `refine`, the bad-triangle queue (`queue::words_for` the triangle slots).
+    pub queue: usize,
     pub total: usize,
 }
 
@@ -99,12 +117,39 @@ impl Layout {
     /// The layout for `input` with `options`.
     pub fn for_input(input: &Input, options: &Options) -> Result<Layout, Error> {
         let topo = topology(options);
-        let m = if options.crossings == Crossings::Resolve {
-            options.steiner_capacity
+        let m = steiner_room(options);
+        let layout = Layout::new(input.points.len(), input.segment_entries(), m, topo)?;
+        if options.quality.is_on() {
+            return layout.with_refinement(!input.z.is_empty());
+        }
+        Ok(layout)
+    }
+
+    /// Adds refinement's arenas: per added point its shell centre, the bad-triangle
+    /// queue, and with `heights` a copy of the mesh before refinement (its half-edges and
+    /// `vinfo`) with one word per added point (where a walk in the copy starts).
+    pub fn with_refinement(mut self, heights: bool) -> Result<Layout, Error> {
+        let too_many = Error::CapacityExceeded {
+            what: "added points overflow the workspace size",
+        };
+        self.tin = if heights {
+            (2 * self.half_edges + self.n)
+                .checked_add(self.steiner)
+                .ok_or(too_many)?
         } else {
             0
         };
-        Layout::new(input.points.len(), input.segment_entries(), m, topo)
+        self.queue = crate::queue::words_for(2 * self.n.max(3));
+        self.refine = self
+            .tin
+            .checked_add(self.steiner)
+            .and_then(|x| x.checked_add(self.queue))
+            .ok_or(too_many)?;
+        self.total = self.total.checked_add(self.refine).ok_or(too_many)?;
+        if self.total > (isize::MAX as usize) / 4 {
+            return Err(too_many);
+        }
+        Ok(self)
     }
 
     /// `n_points` points, `n_segments` polyline entries, room for `steiner` added points,
@@ -156,6 +201,9 @@ impl Layout {
             ring_slots,
             steiner,
             edge_slots,
+            refine: 0,
+            tin: 0,
+            queue: 0,
             total,
         })
     }
@@ -170,6 +218,8 @@ pub(crate) struct Arenas<'w> {
     pub rings: &'w mut [u32],
     /// The edge table (empty without the topology arenas).
     pub edges: &'w mut [u32],
+    /// Refinement's words (empty without refinement).
+    pub refine: &'w mut [u32],
 }
 
 impl Layout {
@@ -185,7 +235,8 @@ impl Layout {
         let (scratch, rest) = rest.split_at_mut(self.scratch);
         let (marks, rest) = rest.split_at_mut(self.marks);
         let (rings, rest) = rest.split_at_mut(RING_WORDS * self.ring_slots);
-        let (edges, _) = rest.split_at_mut(EDGE_WORDS * self.edge_slots);
+        let (edges, rest) = rest.split_at_mut(EDGE_WORDS * self.edge_slots);
+        let (refine, _) = rest.split_at_mut(self.refine);
         Ok(Arenas {
             half_edges,
             vinfo,
@@ -193,6 +244,7 @@ impl Layout {
             marks,
             rings,
             edges,
+            refine,
         })
     }
 }

@@ -6,10 +6,11 @@
 use crate::mesh::NONE;
 use crate::predicates::coordinate_ok;
 use crate::storage::Layout;
-use crate::{Domain, Error, Input, Options, Polyline, Polylines};
+use crate::{Domain, Error, Input, Options, Polyline, Polylines, Quality};
 
 /// Checks `input` (see the module docs) for a workspace cut as `layout`.
 pub(crate) fn input(input: &Input<'_>, options: &Options, layout: &Layout) -> Result<(), Error> {
+    quality(&options.quality)?;
     let n = input.points.len();
     for (i, p) in input.points.iter().enumerate() {
         if !p[0].is_finite() || !p[1].is_finite() {
@@ -120,6 +121,21 @@ fn polylines(set: &Polylines, breaklines: bool, n: usize) -> Result<(), Error> {
                 distinct,
             });
         }
+    }
+    Ok(())
+}
+
+/// Checks the refinement criteria (see [`Quality`]).
+pub(crate) fn quality(q: &Quality) -> Result<(), Error> {
+    if !(q.min_angle >= 0.0 && q.min_angle < 60.0) {
+        return Err(Error::InvalidQuality {
+            what: "min_angle must be at least 0 and below 60 degrees",
+        });
+    }
+    if !(q.max_area >= 0.0) {
+        return Err(Error::InvalidQuality {
+            what: "max_area must be 0 (no limit), positive or infinite",
+        });
     }
     Ok(())
 }

@@ -211,6 +211,7 @@ pub(crate) fn regions<const STACK: usize>(
         }
     }
     let written = match out {
+        Sink::Domain => 0,
         Sink::Packed(_) => {
             let mut i = 0;
             for t in 0..a.mesh.triangles {
@@ -354,10 +355,10 @@ fn face<const STACK: usize>(
     let mut error = None;
     let edges = &mut *a.edges;
     let kept_bits = &mut *a.kept;
-    let mut pack = matches!(out, Sink::Packed(_));
+    let mut pack = matches!(out, Sink::Packed(_) | Sink::Domain);
     let mut arrays = match out {
         Sink::Arrays(o) => Some(o),
-        Sink::Packed(_) => None,
+        Sink::Packed(_) | Sink::Domain => None,
     };
     let mut written = state.written;
     let mut short = state.capacity_short;

@@ -232,3 +232,91 @@ fn resolving_crossings_allocates_nothing() {
         }
     );
 }
+
+/// Quality refinement inside the caller's memory: a lake with an island and a breakline,
+/// refined to 25 degrees with an area bound, heights given, delete and keep mode, sized
+/// by `steiner_capacity_for` and `workspace_words_for` (grown with
+/// `next_steiner_capacity` outside the count when the estimate is short).
+#[test]
+fn refinement_allocates_nothing() {
+    use islets::*;
+    let pts = [
+        [0.0, 0.0],
+        [20.0, 0.0],
+        [20.0, 14.0],
+        [0.0, 14.0],
+        [4.0, 3.0],
+        [15.0, 4.0],
+        [14.0, 11.0],
+        [5.0, 10.0],
+        [8.0, 6.0],
+        [11.0, 6.5],
+        [9.5, 8.0],
+        [1.0, 1.0],
+        [19.0, 2.5],
+        [2.0, 13.0],
+    ];
+    let z: Vec<f64> = pts.iter().map(|p| 0.1 * p[0] + 0.05 * p[1]).collect();
+    let rings = [0u32, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10];
+    let starts = [0u32, 4, 8, 11];
+    let lines = [11u32, 12];
+    let line_starts = [0u32, 2];
+    let input = Input {
+        points: &pts,
+        rings: Polylines::new(&rings, &starts),
+        breaklines: Polylines::new(&lines, &line_starts),
+        hole_seeds: &[],
+        z: &z,
+    };
+    for keep_islets in [false, true] {
+        let mut options = Options {
+            keep_islets,
+            quality: Quality {
+                max_area: 4.0,
+                ..Quality::angle(25.0)
+            },
+            ..Options::DEFAULT
+        };
+        options.steiner_capacity = steiner_capacity_for(&input, &options);
+        loop {
+            let m = options.steiner_capacity;
+            let words = workspace_words_for(&input, &options).unwrap();
+            let mut workspace = vec![0u32; words];
+            let cap = max_triangles(pts.len() + m);
+            let mut tris = vec![[0u32; 3]; cap];
+            let mut regions = vec![0u32; cap];
+            let mut depths = vec![0u32; cap];
+            let mut steiner = vec![Steiner::default(); m];
+            let before = allocations();
+            let out = Output {
+                triangles: &mut tris,
+                regions: Some(&mut regions),
+                depths: Some(&mut depths),
+                steiner: Some(&mut steiner),
+            };
+            let result = triangulate_into(&input, &options, &mut workspace, out, &mut Quiet);
+            assert_eq!(
+                allocations() - before,
+                0,
+                "allocations during triangulate_into"
+            );
+            match result {
+                Err(Error::SteinerCapacity { capacity, .. }) => {
+                    options.steiner_capacity = next_steiner_capacity(capacity, pts.len()).unwrap();
+                }
+                Err(e) => panic!("{e}"),
+                Ok(summary) => {
+                    assert!(summary.refined > 0, "{summary:?}");
+                    assert_eq!(summary.workspace_bytes, words * 4);
+                    let added = &steiner[..summary.steiner];
+                    check::check_mesh(&input, &options, &tris[..summary.triangles], added).unwrap();
+                    // The same as `triangulate`.
+                    let mesh = triangulate(&input, &options).unwrap();
+                    assert_eq!(mesh.triangles.len(), summary.triangles);
+                    assert_eq!(mesh.steiner, added);
+                    break;
+                }
+            }
+        }
+    }
+}

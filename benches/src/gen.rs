@@ -69,6 +69,93 @@ pub fn lake(n: usize, seed: u64) -> BenchInput {
     inp
 }
 
+/// A lake district for the refinement rows (issue #13): a wobbly coastline ring (depth 0,
+/// 4,096 vertices, radius about 0.46 side around the centre of the square), `lakes` lakes
+/// (depth 1: star-shaped 12- to 31-gons, one per cell of a jittered grid, never touching,
+/// only in cells whose lake lies well inside the coast), an island (depth 2: a 6- to 9-gon around the lake's
+/// centre) in about one lake in four, and `n` survey points scattered uniformly in the disc
+/// of radius 0.43 side (inside the coast; in lakes and islands too). One hole seed per
+/// lake, between its island and its shore, for Triangle and `Domain::HoleSeeds`; outside
+/// the coast is eaten from the convex hull.
+pub fn lakes(n: usize, lakes: usize, seed: u64) -> BenchInput {
+    let mut rng = Rng::new(seed);
+    let mut inp = BenchInput::default();
+    let c = SIDE / 2.0;
+    let coast = 4096;
+    inp.begin_ring(0);
+    for v in 0..coast {
+        let a = TAU * v as f64 / coast as f64;
+        let w = 0.04 * (5.0 * a).sin() + 0.02 * (13.0 * a + 1.0).sin() + rng.range(-0.003, 0.003);
+        let r = 0.46 * SIDE * (1.0 + w);
+        inp.push_ring_point([c + r * a.cos(), c + r * a.sin()]);
+    }
+    // The coast never comes nearer the centre than 0.46 x (1 - 0.063) > 0.43 side.
+    let inner = 0.43 * SIDE;
+    if lakes > 0 {
+        // About half the grid's cells fit inside the coast.
+        let m = ((2 * lakes) as f64).sqrt().ceil() as usize + 1;
+        let cell = SIDE / m as f64;
+        let lake_r = 0.3 * cell; // with the jitter, within 0.45 cell of the cell's centre
+        let mut cells: Vec<(f64, f64)> = Vec::new();
+        for j in 0..m {
+            for i in 0..m {
+                let (x, y) = ((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
+                if (x - c).hypot(y - c) + 0.22 * cell + lake_r < inner {
+                    cells.push((x, y));
+                }
+            }
+        }
+        let take = lakes.min(cells.len());
+        for i in 0..take {
+            let j = i + rng.below((cells.len() - i) as u64) as usize;
+            cells.swap(i, j);
+        }
+        let mut chosen = cells[..take].to_vec();
+        chosen.sort_by(|a, b| (a.1, a.0).partial_cmp(&(b.1, b.0)).unwrap());
+        for (x, y) in chosen {
+            let centre = [
+                x + rng.range(-0.15, 0.15) * cell,
+                y + rng.range(-0.15, 0.15) * cell,
+            ];
+            let radius = lake_r * rng.range(0.6, 1.0);
+            let k = 12 + rng.below(20) as usize;
+            inp.begin_ring(1);
+            for v in 0..k {
+                let a = TAU * (v as f64 + rng.range(-0.3, 0.3)) / k as f64;
+                let r = radius * rng.range(0.75, 1.0);
+                inp.push_ring_point([centre[0] + r * a.cos(), centre[1] + r * a.sin()]);
+            }
+            if rng.unit() < 0.25 {
+                let k = 6 + rng.below(4) as usize;
+                let ri = 0.25 * radius * rng.range(0.7, 1.0);
+                inp.begin_ring(2);
+                for v in 0..k {
+                    let a = TAU * (v as f64 + rng.range(-0.2, 0.2)) / k as f64;
+                    let r = ri * rng.range(0.8, 1.0);
+                    inp.push_ring_point([centre[0] + r * a.cos(), centre[1] + r * a.sin()]);
+                }
+            }
+            // Lake vertices are at least 0.75 radius out and at most 48 degrees apart, so
+            // the shore stays beyond 0.68 radius; the island within 0.25 radius.
+            let b = rng.range(0.0, TAU);
+            inp.seeds.push([
+                centre[0] + 0.5 * radius * b.cos(),
+                centre[1] + 0.5 * radius * b.sin(),
+            ]);
+        }
+    }
+    let mut left = n;
+    while left > 0 {
+        let x = rng.range(-1.0, 1.0) * inner;
+        let y = rng.range(-1.0, 1.0) * inner;
+        if x.hypot(y) < inner {
+            inp.points.push([c + x, c + y]);
+            left -= 1;
+        }
+    }
+    inp
+}
+
 /// `n` points uniformly strictly inside the square: never on the boundary ring.
 fn scatter(inp: &mut BenchInput, rng: &mut Rng, n: usize) {
     for _ in 0..n {

@@ -3,10 +3,13 @@
 //! ```text
 //! islets-bench gen random N ISLETS SEED OUT     scattered points + islets in a square
 //! islets-bench gen lake N SEED OUT              scattered points, one big lake with an island
+//! islets-bench gen lakes N LAKES SEED OUT       a lake district: coast, lakes, islands, points
 //! islets-bench gen crossings N K SEED OUT       scattered points, K crossing breaklines
 //! islets-bench gen lattice M OUT                an M x M integer lattice, no rings
 //! islets-bench gen poly IN.poly OUT             convert a ring-by-ring .poly file
-//! islets-bench run PEER INPUT REPS              PEER = islets | islets_into | spade | cdt
+//! islets-bench run PEER INPUT REPS [MESH]       PEER = islets | islets_into | spade | cdt
+//!                                               | islets_refine (Triangle's domain and -q30;
+//!                                               MESH: where to write its last mesh)
 //! islets-bench table1 INPUT REPS                islet search vs centroid point-in-polygon
 //! ```
 //! `run` and `table1` print one JSON object on stdout. `run.sh` / `bench.py` drive it.
@@ -76,7 +79,28 @@ fn json_f(x: f64) -> String {
     }
 }
 
-fn run_peer(peer: &str, path: &str, reps: usize) -> Result<String, String> {
+/// Writes an output mesh for the refinement rows' measures (`peer_triangle.py measure`):
+/// "ISLM0001", u64 vertices, u64 triangles, f64 x y per vertex (the input points, then the
+/// added points), u32 a b c per triangle; little-endian.
+fn save_mesh(b: &BenchInput, mesh: &islets::Mesh, path: &str) -> Result<(), String> {
+    let nv = b.points.len() + mesh.steiner.len();
+    let mut buf = Vec::with_capacity(24 + 16 * nv + 12 * mesh.triangles.len());
+    buf.extend_from_slice(b"ISLM0001");
+    buf.extend_from_slice(&(nv as u64).to_le_bytes());
+    buf.extend_from_slice(&(mesh.triangles.len() as u64).to_le_bytes());
+    for p in b.points.iter().chain(mesh.steiner.iter().map(|s| &s.point)) {
+        buf.extend_from_slice(&p[0].to_le_bytes());
+        buf.extend_from_slice(&p[1].to_le_bytes());
+    }
+    for t in &mesh.triangles {
+        for v in t {
+            buf.extend_from_slice(&v.to_le_bytes());
+        }
+    }
+    std::fs::write(path, buf).map_err(|e| format!("{path}: {e}"))
+}
+
+fn run_peer(peer: &str, path: &str, reps: usize, mesh_out: Option<&str>) -> Result<String, String> {
     let b = load(path)?;
     let islets_inp = peers::IsletsInput::new(&b);
     // The base is taken before the no-alloc buffers, so both islets peers count them.
@@ -88,8 +112,17 @@ fn run_peer(peer: &str, path: &str, reps: usize) -> Result<String, String> {
     };
     let mut times = Vec::new();
     let mut last = None;
+    let mut last_mesh = None;
     for _ in 0..reps.max(1) {
         let r = match peer {
+            "islets_refine" => {
+                // The previous run's mesh is dropped before the next timed call.
+                last_mesh = None;
+                peers::run_islets_refine(&islets_inp).map(|(r, m)| {
+                    last_mesh = Some(m);
+                    r
+                })
+            }
             "islets" => peers::run_islets(&islets_inp),
             "islets_into" => peers::run_islets_into(&islets_inp, into_buf.as_mut().unwrap()),
             "spade" => peers::run_spade(&b),
@@ -100,6 +133,9 @@ fn run_peer(peer: &str, path: &str, reps: usize) -> Result<String, String> {
         last = Some(r);
     }
     let mut r = last.unwrap();
+    if let (Some(out), Some(mesh)) = (mesh_out, &last_mesh) {
+        save_mesh(&b, mesh, out)?;
+    }
     if peer == "islets" && b.n_breaklines() > 0 {
         r.extra
             .push(("attempts", peers::islets_attempts(&islets_inp)? as f64));
@@ -167,6 +203,11 @@ fn real_main(args: &[String]) -> Result<(), String> {
                 ),
                 Some("lattice") => gen::lattice(num(args.get(2), "M")?),
                 Some("lake") => gen::lake(num(args.get(2), "N")?, num(args.get(3), "SEED")?),
+                Some("lakes") => gen::lakes(
+                    num(args.get(2), "N")?,
+                    num(args.get(3), "LAKES")?,
+                    num(args.get(4), "SEED")?,
+                ),
                 Some("crossings") => gen::crossings(
                     num(args.get(2), "N")?,
                     num(args.get(3), "K")?,
@@ -177,7 +218,7 @@ fn real_main(args: &[String]) -> Result<(), String> {
                     gen::from_poly(&std::fs::read_to_string(p).map_err(|e| format!("{p}: {e}"))?)
                         .map_err(|e| format!("{p}: {e}"))?
                 }
-                _ => return Err("gen random|lake|crossings|lattice|poly ...".into()),
+                _ => return Err("gen random|lake|lakes|crossings|lattice|poly ...".into()),
             };
             let out = args
                 .last()
@@ -190,6 +231,7 @@ fn real_main(args: &[String]) -> Result<(), String> {
                 args.get(1).ok_or("missing PEER")?,
                 args.get(2).ok_or("missing INPUT")?,
                 num(args.get(3), "REPS")?,
+                args.get(4).map(String::as_str),
             )?;
             println!("{out}");
             Ok(())

@@ -21,6 +21,8 @@ pub struct IsletsInput {
     pub points: Vec<[f64; 2]>,
     pub rings: islets::PolylineSet,
     pub breaklines: islets::PolylineSet,
+    /// The file's hole seeds (Triangle's; used only by [`run_islets_refine`]).
+    pub seeds: Vec<[f64; 2]>,
 }
 
 impl IsletsInput {
@@ -37,6 +39,7 @@ impl IsletsInput {
             points: b.points.clone(),
             rings,
             breaklines,
+            seeds: b.seeds.clone(),
         }
     }
     pub fn input(&self) -> islets::Input<'_> {
@@ -70,6 +73,49 @@ pub fn run_islets(inp: &IsletsInput) -> Result<Run, String> {
             ("crossings", s.crossings as f64),
         ],
     })
+}
+
+/// The options of the refinement rows: Triangle's domain (`Domain::HoleSeeds`: eaten from
+/// the hull and from each hole seed up to the constraints, as Triangle's `-p`) and its
+/// `-q30` (`Quality::angle(30.0)`), everything else default.
+pub fn refine_options() -> islets::Options {
+    islets::Options {
+        domain: islets::Domain::HoleSeeds,
+        quality: islets::Quality::angle(30.0),
+        ..islets::Options::default()
+    }
+}
+
+/// `islets::triangulate` with [`refine_options`] and the file's hole seeds; the same timing
+/// rule as [`run_islets`] (the call only, workspace and output allocated inside it).
+/// Returns the mesh too, for the quality measures taken outside the timing.
+pub fn run_islets_refine(inp: &IsletsInput) -> Result<(Run, islets::Mesh), String> {
+    let input = islets::Input {
+        hole_seeds: &inp.seeds,
+        ..inp.input()
+    };
+    let opts = refine_options();
+    let t = Instant::now();
+    let mesh = islets::triangulate(&input, &opts).map_err(|e| format!("{e:?}"))?;
+    let ms = ms_since(t);
+    let s = mesh.summary;
+    let run = Run {
+        ms,
+        triangles: mesh.triangles.len(),
+        extra: vec![
+            ("workspace_bytes", s.workspace_bytes as f64),
+            ("vertices", s.vertices as f64),
+            ("duplicates", s.duplicates as f64),
+            ("steiner", mesh.steiner.len() as f64),
+            ("crossings", s.crossings as f64),
+            ("refined", s.refined as f64),
+            ("min_angle_deg", s.min_angle_deg),
+            ("left_input_angle", s.left_input_angle as f64),
+            ("left_budget", s.left_budget as f64),
+            ("left_unsplit", s.left_unsplit as f64),
+        ],
+    };
+    Ok((run, mesh))
 }
 
 /// How many times one `islets::triangulate` call runs the pipeline (it counts the starts

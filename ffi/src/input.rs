@@ -333,6 +333,7 @@ pub(crate) fn options_in(
         fill,
         crossings,
         steiner_capacity: o.steiner_capacity,
+        quality: islets::Quality::OFF,
     })
 }
 
@@ -484,6 +485,7 @@ mod tests {
             fill: Fill::Winding,
             crossings: Crossings::Refuse,
             steiner_capacity: 7,
+            quality: islets::Quality::OFF,
         };
         assert_eq!(options_in(Some(&o), 10).unwrap(), want);
     }

@@ -223,6 +223,7 @@ fuzz_target!(|data: &[u8]| {
                 islets::Crossings::Resolve
             },
             steiner_capacity: f.options.steiner_capacity,
+            quality: islets::Quality::OFF,
         }
     };
     let core = islets::triangulate(&core_input, &core_options);

@@ -7,7 +7,8 @@ use islets::predicates::{orient, Orientation};
 use islets::{
     check::{self, Violation},
     max_triangles, triangulate, triangulate_into, workspace_size_for, workspace_words_for,
-    Crossings, Domain, Error, Fill, Input, Mesh, Options, Output, Polylines, Quiet, Steiner,
+    Crossings, Domain, Error, Fill, Input, Mesh, Options, Output, Polylines, Quality, Quiet,
+    Steiner,
 };
 
 /// Fails the current check with a message (the caller adds the input).
@@ -292,6 +293,8 @@ pub fn decode(u: &mut Unstructured) -> Result<Case> {
     } else {
         Vec::new()
     };
+    // Last, so that older seeds (which end before it) decode as before: no refinement.
+    let quality = quality(u, &points)?;
     Ok(Case {
         points,
         rings,
@@ -303,9 +306,69 @@ pub fn decode(u: &mut Unstructured) -> Result<Case> {
             keep_islets,
             fill,
             crossings,
+            quality,
             ..Options::DEFAULT
         },
     })
+}
+
+/// Refinement one time in four: an angle bound of 0 to 35 degrees (now and then with a
+/// fraction), an area bound (a part of the points' bounding box) now and then, a small
+/// budget (always above 30 degrees or with an area bound, where the points refinement
+/// needs are not bounded by the input's features), segments split or not.
+fn quality(u: &mut Unstructured, points: &[[f64; 2]]) -> Result<Quality> {
+    if u.int_in_range(0u8..=3)? != 3 {
+        return Ok(Quality::OFF);
+    }
+    let mut min_angle = f64::from(u.int_in_range(0u8..=35)?);
+    if u.int_in_range(0u8..=3)? == 0 {
+        min_angle += f64::from(u.int_in_range(0u8..=99)?) / 100.0;
+    }
+    let mut max_area = 0.0;
+    if u.int_in_range(0u8..=2)? == 0 {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in points {
+            for i in 0..2 {
+                lo[i] = lo[i].min(p[i]);
+                hi[i] = hi[i].max(p[i]);
+            }
+        }
+        let area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+        let parts = f64::from(u.int_in_range(1u16..=400)?);
+        if area.is_finite() && area > 0.0 {
+            max_area = area / parts;
+        }
+    }
+    let bounded = max_area > 0.0 || min_angle > 30.0;
+    let max_steiner = match u.int_in_range(0u8..=3)? {
+        0 if !bounded => usize::MAX,
+        1 => 0,
+        _ => usize::from(u.int_in_range(1u16..=256)?),
+    };
+    let split_segments = u.int_in_range(0u8..=3)? != 0;
+    Ok(Quality {
+        min_angle,
+        max_area,
+        max_steiner,
+        split_segments,
+    })
+}
+
+/// With refinement: the mesh against the same input without it
+/// ([`check::check_quality`]) and its counts against the summary (running out of budget
+/// is a success, with what is left in `left_budget`).
+pub fn check_refined(input: &Input, options: &Options, mesh: &Mesh) -> Checked {
+    if !options.quality.is_on() {
+        return Ok(());
+    }
+    let report = match check::check_quality(input, options, mesh) {
+        Ok(r) => r,
+        Err(v) => fail!("check_quality: {v:?}"),
+    };
+    if let Err(v) = report.agrees_with(&mesh.summary, &options.quality) {
+        fail!("quality counts: {v:?}");
+    }
+    Ok(())
 }
 
 /// Number of distinct points on the convex hull's boundary (collinear ones included), by
@@ -508,7 +571,10 @@ fn core_checks(input: &Input, options: &Options) -> Checked {
     let n = input.points.len();
     let result = triangulate(input, options);
     match &result {
-        Ok(mesh) => check_mesh(input, options, mesh)?,
+        Ok(mesh) => {
+            check_mesh(input, options, mesh)?;
+            check_refined(input, options, mesh)?;
+        }
         Err(e) => check_error(input, e)?,
     }
     // The firmware path with room for exactly the points `triangulate` added.
@@ -620,6 +686,11 @@ fn core_checks(input: &Input, options: &Options) -> Checked {
             }
             Err(e) => fail!("refused crossings succeed, resolved fail: {e:?}"),
         }
+    }
+    // Refinement refines islets too in keep mode: keep and delete differ, and the
+    // vertex count below includes the added points.
+    if options.quality.is_on() {
+        return Ok(());
     }
     // Keep and delete: the same mesh, islets kept or not (nothing lost either way).
     let other = Options {

@@ -1,0 +1,172 @@
+//! Refinement's bad-triangle queue, in the workspace: one bit set over the triangle
+//! slots per priority bucket, and a word per slot naming the bucket it is in.
+//! [`Queue::pop`] takes a slot from the lowest non-empty bucket, in slot order from where
+//! that bucket's last pop stopped, wrapping around (a sweep: on the GSHHG coastlines it
+//! needs a fifth fewer points than first-in first-out order within a bucket). The order
+//! depends only on which slots are in which bucket, never on a capacity: there is none
+//! to overflow.
+
+/// Priority buckets.
+pub(crate) const BUCKETS: usize = 64;
+
+/// Words for `slots` triangle slots: per slot its bucket; per bucket a bit per slot, and
+/// a summary bit per word of those (set when the word is not zero), so that a sweep skips
+/// empty stretches 1024 slots at a time.
+pub(crate) const fn words_for(slots: usize) -> usize {
+    let per = slots.div_ceil(32);
+    slots + BUCKETS * (per + per.div_ceil(32))
+}
+
+const OUT: u32 = u32::MAX;
+
+/// The queue (see the module docs).
+pub(crate) struct Queue<'w> {
+    bucket: &'w mut [u32],
+    bits: &'w mut [u32],
+    summary: &'w mut [u32],
+    per: usize,
+    per_summary: usize,
+    counts: [u32; BUCKETS],
+    cursors: [u32; BUCKETS],
+}
+
+impl<'w> Queue<'w> {
+    /// An empty queue over `words` ([`words_for`] a number of slots).
+    pub(crate) fn new(words: &'w mut [u32]) -> Self {
+        // slots + BUCKETS * ceil(slots / 32) = words
+        let mut slots = words.len() * 32 / (32 + BUCKETS + 1);
+        while words_for(slots + 1) <= words.len() {
+            slots += 1;
+        }
+        while words_for(slots) > words.len() {
+            slots -= 1;
+        }
+        let per = slots.div_ceil(32);
+        let (bucket, rest) = words.split_at_mut(slots);
+        let (bits, rest) = rest.split_at_mut(BUCKETS * per);
+        let (summary, _) = rest.split_at_mut(BUCKETS * per.div_ceil(32));
+        bucket.fill(OUT);
+        bits.fill(0);
+        summary.fill(0);
+        Queue {
+            bucket,
+            bits,
+            summary,
+            per,
+            per_summary: per.div_ceil(32),
+            counts: [0; BUCKETS],
+            cursors: [0; BUCKETS],
+        }
+    }
+
+    /// Puts slot `t` in bucket `b` (`b < BUCKETS`), out of any other.
+    pub(crate) fn put(&mut self, t: u32, b: usize) {
+        self.remove(t);
+        self.bucket[t as usize] = b as u32;
+        let w = (t >> 5) as usize;
+        self.bits[b * self.per + w] |= 1 << (t & 31);
+        self.summary[b * self.per_summary + (w >> 5)] |= 1 << (w & 31);
+        self.counts[b] += 1;
+    }
+
+    /// Takes slot `t` out of the queue.
+    pub(crate) fn remove(&mut self, t: u32) {
+        let b = self.bucket[t as usize];
+        if b != OUT {
+            let (b, w) = (b as usize, (t >> 5) as usize);
+            let word = &mut self.bits[b * self.per + w];
+            *word &= !(1 << (t & 31));
+            if *word == 0 {
+                self.summary[b * self.per_summary + (w >> 5)] &= !(1 << (w & 31));
+            }
+            self.counts[b] -= 1;
+            self.bucket[t as usize] = OUT;
+        }
+    }
+
+    /// Takes the next slot (see the module docs).
+    pub(crate) fn pop(&mut self) -> Option<u32> {
+        let b = (0..BUCKETS).find(|&b| self.counts[b] > 0)?;
+        let set = &self.bits[b * self.per..(b + 1) * self.per];
+        let summary = &self.summary[b * self.per_summary..(b + 1) * self.per_summary];
+        let t = next_set(set, summary, self.cursors[b]).or_else(|| next_set(set, summary, 0))?;
+        self.cursors[b] = t + 1;
+        self.remove(t);
+        Some(t)
+    }
+}
+
+/// The first set bit of `set` from bit `from` on; `summary` has a bit per word of `set`,
+/// set when the word is not zero.
+fn next_set(set: &[u32], summary: &[u32], from: u32) -> Option<u32> {
+    let i = (from >> 5) as usize;
+    let w = *set.get(i)? & (u32::MAX << (from & 31));
+    if w != 0 {
+        return Some((i as u32) << 5 | w.trailing_zeros());
+    }
+    // The next non-zero word after `i`, by the summary.
+    let j = i + 1;
+    let mut k = j >> 5;
+    let mut s = *summary.get(k)? & u32::MAX.checked_shl((j & 31) as u32).unwrap_or(0);
+    loop {
+        if s != 0 {
+            let word = k << 5 | s.trailing_zeros() as usize;
+            return Some((word as u32) << 5 | set[word].trailing_zeros());
+        }
+        k += 1;
+        s = *summary.get(k)?;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pops_the_lowest_bucket_first_sweeping_slots_from_the_cursor() {
+        let mut words = [0u32; words_for(64)];
+        let mut q = Queue::new(&mut words);
+        q.put(40, 3);
+        q.put(5, 3);
+        q.put(33, 1);
+        q.put(7, 3);
+        assert_eq!(q.pop(), Some(33));
+        assert_eq!(q.pop(), Some(5));
+        q.put(4, 3); // behind the cursor: after the wrap
+        assert_eq!(q.pop(), Some(7));
+        assert_eq!(q.pop(), Some(40));
+        assert_eq!(q.pop(), Some(4));
+        assert_eq!(q.pop(), None);
+    }
+
+    #[test]
+    fn the_sweep_skips_empty_stretches_and_wraps() {
+        let mut words = [0u32; words_for(5000)];
+        let mut q = Queue::new(&mut words);
+        for t in [4999, 3, 2048, 1025] {
+            q.put(t, 7);
+        }
+        assert_eq!(q.pop(), Some(3));
+        assert_eq!(q.pop(), Some(1025));
+        q.put(1024, 7);
+        q.put(2047, 7);
+        assert_eq!(q.pop(), Some(2047));
+        assert_eq!(q.pop(), Some(2048));
+        assert_eq!(q.pop(), Some(4999));
+        assert_eq!(q.pop(), Some(1024));
+        assert_eq!(q.pop(), None);
+    }
+
+    #[test]
+    fn put_moves_a_slot_and_remove_takes_it_out() {
+        let mut words = [0u32; words_for(32)];
+        let mut q = Queue::new(&mut words);
+        q.put(3, 9);
+        q.put(3, 2);
+        q.put(4, 9);
+        q.remove(4);
+        q.remove(5);
+        assert_eq!(q.pop(), Some(3));
+        assert_eq!(q.pop(), None);
+    }
+}

@@ -1,0 +1,1114 @@
+//! Quality refinement (between the domain and the output): Delaunay refinement of the
+//! constrained mesh until every triangle of the domain meets [`Quality`]'s criteria.
+//!
+//! The domain is the set of kept triangles (`kept`, one bit per triangle slot). Its edges
+//! that are constraints, or on the hull, are *segments*. The loop (Ruppert's algorithm
+//! with Üngör's off-centers and Shewchuk's concentric shells):
+//! - a segment whose diametral lens (the points seeing it under at least `180 - 2α`, a
+//!   circle without an angle bound) holds the apex of a domain triangle beside it is
+//!   *encroached* and split ([`Refine::split`]): at its midpoint, or, when exactly one
+//!   end is a corner (a vertex that refinement did not put on a segment), at the power of
+//!   two from that corner nearest the midpoint, so that segments meeting at a small angle
+//!   are split on the same circles;
+//! - otherwise the next *dirty* triangle (a bit per slot, scanned in slot order from a
+//!   cursor that wraps) that fails a criterion gets a point ([`candidate`]): its
+//!   circumcenter, or its off-center when that is nearer to the shortest edge. The point
+//!   is found by a walk that stops at segments; if a segment is in the way, or the point
+//!   would encroach a segment of its cavity, those segments are split instead and the
+//!   triangle waits.
+//!
+//! Triangles are left alone when the input forces their small angle (README, "Quality
+//! meshing"; [`input_limited`]): the angle lies between two segments, or the shortest
+//! edge joins points on two segments that meet at a corner at less than 60 degrees, on
+//! the same circle around it. Flips never cross a constraint, so a new point's star lies
+//! in the face of the triangle it split (or, on a segment, in the faces of both sides).
+//!
+//! Memory: the dirty bits (the islet search's mark bits), the kept bits, a fixed stack of
+//! encroached segments (when it overflows, a scan of the arena finds them again), a
+//! fixed stack for cavities, and per added point its shell centre. With heights, a copy
+//! of the mesh before refinement gives each new point its height on that surface
+//! ([`Tin`]). Termination: every step adds a point (at most `max_steiner`, and the
+//! capacity) or retires a triangle; a step budget ends anything else.
+
+use crate::bits::Bits;
+use crate::delaunay::{classify, legalize, locate, Loc};
+use crate::edges::{Edges, NONE};
+use crate::intersect::dist2;
+use crate::mesh::{next, prev, tri, Mesh, GHOST};
+use crate::polyline::rep;
+use crate::predicates::{in_circle, orient, Orientation};
+use crate::queue::{Queue, BUCKETS};
+use crate::steiner::{self, Placed};
+use crate::verts::{Verts, WithAdded};
+use crate::{Error, Input, Polyline, Quality, Steiner};
+
+/// Encroached segments waiting to be split.
+const ENCROACHED: usize = 256;
+/// Triangles one cavity search visits at most.
+const CAVITY: usize = 128;
+/// Two points are on the same shell when their squared distances from its centre differ
+/// by at most this much, relatively (0.1% in distance, as Triangle).
+const SAME_SHELL: f64 = 0.002;
+/// Steps of one walk before it gives up.
+const WALK: u32 = 1 << 16;
+/// How far the off-center goes of the distance at which the new triangle would meet the
+/// bound exactly: at 30 degrees its triangle gets 30.3 (Triangle uses 0.95). Nearer 1,
+/// rounding leaves the new triangle just below the bound and refinement runs away; 0.99
+/// needed 0.97 of the points 0.95 needs on the GSHHG coastlines.
+const OFF_FACTOR: f64 = 0.99;
+
+/// The mesh before refinement, for heights: a copy of its half-edges and `vinfo`, and
+/// per refinement point a half-edge of the copy near it (where a walk starts).
+pub(crate) struct Tin<'a, 'w> {
+    pub(crate) mesh: Mesh<'w>,
+    pub(crate) vinfo: &'a [u32],
+    pub(crate) hint: &'a mut [u32],
+}
+
+/// What refinement reports.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Report {
+    pub(crate) added: usize,
+    pub(crate) min_angle_deg: f64,
+    pub(crate) left_input_angle: usize,
+    pub(crate) left_budget: usize,
+    pub(crate) left_unsplit: usize,
+}
+
+/// Why a triangle needs a point.
+#[derive(Clone, Copy, PartialEq, Debug)]
+enum Bad {
+    /// Its smallest angle is below the bound (its `cos^2`).
+    Angle(f64),
+    /// It is larger than the area bound.
+    Area,
+    /// Below the angle bound, but the input forces it.
+    Input,
+}
+
+/// The criteria, prepared.
+#[derive(Clone, Copy)]
+pub(crate) struct Criteria {
+    /// `cos^2` of the angle bound (0 when off: nothing is below it).
+    cos2: f64,
+    /// The bound in radians.
+    angle: f64,
+    max_area: f64,
+    /// `cos(2α)` squared, for the lens (negative: a diametral circle).
+    lens: f64,
+    /// Distance of the off-center from the shortest edge's midpoint, per unit of
+    /// half its length: `cot(α / 2)`.
+    off: f64,
+}
+
+impl Criteria {
+    pub(crate) fn new(q: &Quality) -> Criteria {
+        let a = q.min_angle.to_radians();
+        let on = q.min_angle > 0.0;
+        let c = libm::cos(a);
+        let lens = if on && q.min_angle < 45.0 {
+            let c2 = libm::cos(2.0 * a);
+            c2 * c2
+        } else {
+            -1.0
+        };
+        Criteria {
+            cos2: if on { c * c } else { 2.0 },
+            angle: a,
+            max_area: if q.max_area > 0.0 {
+                q.max_area
+            } else {
+                f64::INFINITY
+            },
+            lens,
+            off: if on {
+                OFF_FACTOR / libm::tan(a / 2.0)
+            } else {
+                0.0
+            },
+        }
+    }
+}
+
+/// The refinement's state.
+pub(crate) struct Refine<'a, 'w> {
+    pub(crate) input: &'a Input<'a>,
+    pub(crate) mesh: &'a mut Mesh<'w>,
+    pub(crate) vinfo: &'a mut [u32],
+    pub(crate) edges: &'a mut Edges<'w>,
+    pub(crate) added: &'a mut [Steiner],
+    /// Points added so far (crossings first).
+    pub(crate) n_added: usize,
+    /// The first refinement point's index in `added`.
+    pub(crate) first: usize,
+    /// The domain's triangles.
+    pub(crate) kept: &'a mut Bits<'w>,
+    /// Triangles to look at, worst first.
+    pub(crate) queue: Queue<'a>,
+    /// Marks of one cavity search (clear between searches).
+    pub(crate) seen: &'a mut Bits<'w>,
+    /// Per refinement point: the corner whose circles it was put on, or `NONE`.
+    pub(crate) shell: &'a mut [u32],
+    pub(crate) tin: Option<Tin<'a, 'a>>,
+    pub(crate) criteria: Criteria,
+    pub(crate) split_segments: bool,
+    /// Refinement points still allowed by `max_steiner`.
+    pub(crate) allowed: usize,
+    /// Steps left.
+    pub(crate) steps: usize,
+    pub(crate) encroached: heapless::Vec<(u32, u32), ENCROACHED>,
+    pub(crate) overflow: bool,
+    /// The budget (points or steps) ran out.
+    pub(crate) out_of_budget: bool,
+    /// The binary exponent of the squared shortest edge that bucket 0 holds.
+    pub(crate) base_exponent: i64,
+}
+
+fn internal() -> Error {
+    Error::CapacityExceeded {
+        what: "refinement out of step with the mesh (internal)",
+    }
+}
+
+/// Is `w` inside the diametral lens (or circle, `lens < 0`) of `u - v`?
+fn encroaches(pu: [f64; 2], pv: [f64; 2], pw: [f64; 2], lens: f64) -> bool {
+    let (a, b) = (
+        [pu[0] - pw[0], pu[1] - pw[1]],
+        [pv[0] - pw[0], pv[1] - pw[1]],
+    );
+    let dot = a[0] * b[0] + a[1] * b[1];
+    if dot >= 0.0 {
+        return false;
+    }
+    lens < 0.0 || dot * dot >= lens * (a[0] * a[0] + a[1] * a[1]) * (b[0] * b[0] + b[1] * b[1])
+}
+
+/// The circumcenter of `a b c` (counter-clockwise, not degenerate).
+fn circumcenter(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> [f64; 2] {
+    let (bx, by) = (b[0] - a[0], b[1] - a[1]);
+    let (cx, cy) = (c[0] - a[0], c[1] - a[1]);
+    let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
+    let d = 2.0 * (bx * cy - by * cx);
+    [
+        a[0] + (cy * b2 - by * c2) / d,
+        a[1] + (bx * c2 - cx * b2) / d,
+    ]
+}
+
+/// `cos^2` of the smallest angle of triangle `a b c` (the angle opposite its shortest
+/// edge, below 60 degrees, so its cosine is positive).
+fn smallest_cos2(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    let [p, q, r] = match shortest(a, b, c) {
+        0 => [a, b, c],
+        1 => [b, c, a],
+        _ => [c, a, b],
+    };
+    let (u, w) = ([p[0] - r[0], p[1] - r[1]], [q[0] - r[0], q[1] - r[1]]);
+    let dot = u[0] * w[0] + u[1] * w[1];
+    let l = (u[0] * u[0] + u[1] * u[1]) * (w[0] * w[0] + w[1] * w[1]);
+    if dot <= 0.0 || l == 0.0 {
+        return if l == 0.0 { 1.0 } else { 0.0 };
+    }
+    dot * dot / l
+}
+
+/// The smallest angle of triangle `a b c`, in radians.
+fn min_angle(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    let ang = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
+        let (u, w) = ([q[0] - p[0], q[1] - p[1]], [r[0] - p[0], r[1] - p[1]]);
+        libm::atan2((u[0] * w[1] - u[1] * w[0]).abs(), u[0] * w[0] + u[1] * w[1])
+    };
+    ang(a, b, c).min(ang(b, c, a)).min(ang(c, a, b))
+}
+
+impl Refine<'_, '_> {
+    fn verts(&self) -> WithAdded<'_> {
+        WithAdded {
+            input: self.input.points,
+            added: &self.added[..self.n_added],
+        }
+    }
+
+    fn at(&self, v: u32) -> [f64; 2] {
+        self.verts().at(v)
+    }
+
+    /// The refinement point's index in `shell`, or `None` for a corner.
+    fn refined(&self, v: u32) -> Option<usize> {
+        let k = (v as usize).checked_sub(self.input.points.len() + self.first)?;
+        (k < self.n_added - self.first).then_some(k)
+    }
+
+    fn z(&self, v: u32) -> f64 {
+        let n = self.input.points.len();
+        match (v as usize).checked_sub(n) {
+            None => self.input.z.get(v as usize).copied().unwrap_or(f64::NAN),
+            Some(k) => self.added[k].z,
+        }
+    }
+
+    /// Is half-edge `e` a segment: a constraint, or on the hull?
+    fn is_segment(&self, e: u32) -> bool {
+        self.mesh.is_constraint(e)
+            || self.mesh.is_ghost(tri(self.mesh.twin(e)))
+            || self.mesh.is_ghost(tri(e))
+    }
+
+    /// Why domain triangle `t` needs a point, if it does.
+    fn bad(&self, t: u32) -> Option<Bad> {
+        let b = 3 * t;
+        let (pa, pb, pc) = (
+            self.at(self.mesh.org(b)),
+            self.at(self.mesh.org(b + 1)),
+            self.at(self.mesh.org(b + 2)),
+        );
+        let area = 0.5 * ((pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0]));
+        let large = area > self.criteria.max_area;
+        let cos2 = smallest_cos2(pa, pb, pc);
+        if cos2 > self.criteria.cos2 {
+            if self.input_limited(b + shortest(pa, pb, pc)) {
+                return Some(if large { Bad::Area } else { Bad::Input });
+            }
+            return Some(Bad::Angle(cos2));
+        }
+        large.then_some(Bad::Area)
+    }
+
+    /// Is the small angle opposite `e` (the shortest edge `p -> q` of its triangle, apex
+    /// `r`) forced by the input? Either both edges at `r` are segments, or `p` and `q` lie
+    /// on two segments with a common end `a`, at the same distance from it (within
+    /// [`SAME_SHELL`]): the concentric shells around `a` put them there, and splitting
+    /// the triangle would only start the next shell (Shewchuk's rule for small input
+    /// angles, as in Triangle).
+    fn input_limited(&self, e: u32) -> bool {
+        if self.is_segment(next(e)) && self.is_segment(prev(e)) {
+            return true;
+        }
+        let (p, q) = (self.mesh.org(e), self.mesh.dst(e));
+        let ap = self.joins(p);
+        if ap.is_empty() {
+            return false;
+        }
+        let aq = self.joins(q);
+        let (pp, pq) = (self.at(p), self.at(q));
+        ap.iter().filter(|a| aq.contains(a)).any(|&a| {
+            if a == p || a == q {
+                return false;
+            }
+            let pa = self.at(a);
+            let (dp, dq) = (dist2(pa, pp), dist2(pa, pq));
+            orient(pa, pp, pq) != Orientation::Collinear
+                && (dp - dq).abs() <= SAME_SHELL * dp.max(dq)
+        })
+    }
+
+    /// The ends of the segments vertex `v` lies on (for a corner, of the segments out of
+    /// it), and the centre of the shells it was put on: where its segments may join
+    /// another's.
+    fn joins(&self, v: u32) -> heapless::Vec<u32, 8> {
+        let mut out = heapless::Vec::new();
+        let mut add = |x: u32| {
+            if x != NONE && !out.contains(&x) {
+                let _ = out.push(x);
+            }
+        };
+        if let Some(k) = self.refined(v) {
+            add(self.shell[k]);
+            let segment = self.added[self.first + k].segments[0];
+            if segment == NONE {
+                return out;
+            }
+            if let Some([a, b]) = self.segment_ends(segment) {
+                add(a);
+                add(b);
+            }
+            return out;
+        }
+        let start = self.vinfo[v as usize];
+        let mut g = start;
+        loop {
+            let y = self.mesh.dst(g);
+            if y != GHOST && self.is_segment(g) {
+                match self.refined(y) {
+                    None => add(y),
+                    Some(k) => {
+                        add(self.shell[k]);
+                        if let Some([a, b]) =
+                            self.segment_ends(self.added[self.first + k].segments[0])
+                        {
+                            add(a);
+                            add(b);
+                        }
+                    }
+                }
+            }
+            g = self.mesh.rot_ccw(g);
+            if g == start {
+                return out;
+            }
+        }
+    }
+
+    /// The end vertices of input segment `id` (see [`Steiner::segments`]).
+    fn segment_ends(&self, id: u32) -> Option<[u32; 2]> {
+        let seg = self.input.segment(id)?;
+        let (raw, ring) = match seg.polyline {
+            Polyline::Ring(k) => (self.input.rings.get(k as usize)?, true),
+            Polyline::Breakline(k) => (self.input.breaklines.get(k as usize)?, false),
+        };
+        let i = seg.edge as usize;
+        let a = rep(self.vinfo, *raw.get(i)?);
+        let len = raw.len();
+        let steps = if ring { len } else { len - i };
+        let b = (1..steps)
+            .map(|k| rep(self.vinfo, raw[(i + k) % len]))
+            .find(|&v| v != a)?;
+        Some([a, b])
+    }
+
+    /// Queues `t` when it is in the domain and needs a point (by how bad it is), else
+    /// takes it out of the queue.
+    fn touch(&mut self, t: u32) {
+        match self.kept.get(t).then(|| self.bad(t)).flatten() {
+            Some(Bad::Angle(_) | Bad::Area) => {
+                let b = self.bucket(t);
+                self.queue.put(t, b);
+            }
+            _ => self.queue.remove(t),
+        }
+    }
+
+    /// The queue bucket of bad triangle `t`: by its shortest edge, shortest first (two
+    /// buckets per factor of two in its square). Splitting the triangles with the shortest
+    /// edges first lets the small features' refinement grade outwards before the large
+    /// triangles get their points (on the GSHHG coastlines, 0.55 of the points an order
+    /// by angle needs).
+    fn bucket(&self, t: u32) -> usize {
+        let b = 3 * t;
+        let (pa, pb, pc) = (
+            self.at(self.mesh.org(b)),
+            self.at(self.mesh.org(b + 1)),
+            self.at(self.mesh.org(b + 2)),
+        );
+        let l2 = dist2(pa, pb).min(dist2(pb, pc)).min(dist2(pc, pa));
+        // Two buckets per binary order of magnitude of the square.
+        let bits = l2.to_bits();
+        let k =
+            2 * (((bits >> 52) & 0x7FF) as i64 - self.base_exponent) + ((bits >> 51) & 1) as i64;
+        k.clamp(0, BUCKETS as i64 - 1) as usize
+    }
+
+    /// Does the apex of a domain triangle beside segment `h` encroach it?
+    fn segment_encroached(&self, h: u32) -> bool {
+        let (pu, pv) = (self.at(self.mesh.org(h)), self.at(self.mesh.dst(h)));
+        [h, self.mesh.twin(h)].into_iter().any(|side| {
+            let w = self.mesh.apex(side);
+            self.kept.get(tri(side))
+                && w != GHOST
+                && encroaches(pu, pv, self.at(w), self.criteria.lens)
+        })
+    }
+
+    /// Queues segment `h` when it is encroached (see [`Self::segment_encroached`]).
+    fn check_segment(&mut self, h: u32) {
+        if self.split_segments && self.segment_encroached(h) {
+            let (u, v) = (self.mesh.org(h), self.mesh.dst(h));
+            if self.encroached.push((u, v)).is_err() {
+                self.overflow = true;
+            }
+        }
+    }
+
+    /// Counts a step; false when the budget is spent.
+    fn step(&mut self) -> bool {
+        if self.steps == 0 {
+            self.out_of_budget = true;
+            return false;
+        }
+        self.steps -= 1;
+        true
+    }
+
+    /// Runs the loop (see the module docs).
+    pub(crate) fn run(&mut self) -> Result<(), Error> {
+        for h in 0..3 * self.mesh.triangles {
+            if self.kept.get(tri(h)) && self.is_segment(h) && h < self.mesh.twin(h) {
+                self.check_segment(h);
+            }
+        }
+        let mut least = f64::INFINITY;
+        for t in 0..self.mesh.triangles {
+            if self.kept.get(t) {
+                let b = 3 * t;
+                let (pa, pb, pc) = (
+                    self.at(self.mesh.org(b)),
+                    self.at(self.mesh.org(b + 1)),
+                    self.at(self.mesh.org(b + 2)),
+                );
+                least = least.min(dist2(pa, pb).min(dist2(pb, pc)).min(dist2(pc, pa)));
+            }
+        }
+        self.base_exponent = if least > 0.0 && least.is_finite() {
+            ((least.to_bits() >> 52) & 0x7FF) as i64
+        } else {
+            0
+        };
+        for t in 0..self.mesh.triangles {
+            self.touch(t);
+        }
+        loop {
+            self.split_encroached()?;
+            if self.out_of_budget {
+                return Ok(());
+            }
+            let Some(t) = self.queue.pop() else {
+                return Ok(());
+            };
+            if !self.step() {
+                return Ok(());
+            }
+            if !self.kept.get(t) || !matches!(self.bad(t), Some(Bad::Angle(_) | Bad::Area)) {
+                continue;
+            }
+            self.improve(t)?;
+        }
+    }
+
+    /// Splits every queued encroached segment (and what splitting queues).
+    fn split_encroached(&mut self) -> Result<(), Error> {
+        loop {
+            while let Some((u, v)) = self.encroached.pop() {
+                let Some(h) = crate::constrain::find_edge(self.mesh, self.vinfo, u, v) else {
+                    continue;
+                };
+                if !self.segment_encroached(h) {
+                    continue;
+                }
+                if !self.step() {
+                    return Ok(());
+                }
+                self.split(h)?;
+                if self.out_of_budget {
+                    return Ok(());
+                }
+            }
+            if !self.overflow {
+                return Ok(());
+            }
+            self.overflow = false;
+            for h in 0..3 * self.mesh.triangles {
+                if self.kept.get(tri(h)) && self.is_segment(h) && h < self.mesh.twin(h) {
+                    self.check_segment(h);
+                }
+            }
+        }
+    }
+
+    /// One point for bad triangle `t`, or the segments in its way split.
+    fn improve(&mut self, t: u32) -> Result<(), Error> {
+        let p = self.candidate(t);
+        match self.walk(t, p) {
+            Walk::Blocked(h) => {
+                // A segment in the way is split, and the triangle waits for another look;
+                // when it cannot be split, the triangle is left.
+                if self.split(h)? {
+                    self.touch_if_alive(t);
+                } else {
+                }
+                Ok(())
+            }
+            Walk::Lost => Ok(()),
+            Walk::Found(e, loc) => {
+                if loc == Loc::Vertex {
+                    return Ok(());
+                }
+                if loc == Loc::OnEdge && self.is_segment(e) {
+                    if self.split_segments && self.split(e)? {
+                        self.touch_if_alive(t);
+                    } else {
+                    }
+                    return Ok(());
+                }
+                let mut hits: heapless::Vec<(u32, u32), 16> = heapless::Vec::new();
+                self.encroached_by(tri(e), p, &mut hits);
+                if !hits.is_empty() && self.split_segments {
+                    let mut any = false;
+                    for (u, v) in hits {
+                        if let Some(h) = crate::constrain::find_edge(self.mesh, self.vinfo, u, v) {
+                            any |= self.split(h)?;
+                        }
+                    }
+                    if any {
+                        self.touch_if_alive(t);
+                    } else {
+                    }
+                    return Ok(());
+                }
+                self.insert_free(p, e)
+            }
+        }
+    }
+
+    /// Marks `t` for another look (it may have been replaced: then its slot is looked at).
+    fn touch_if_alive(&mut self, t: u32) {
+        if t < self.mesh.triangles {
+            self.touch(t);
+        }
+    }
+
+    /// The point for bad triangle `t`: its circumcenter, or its off-center (on the
+    /// shortest edge's bisector, where that edge is seen under the angle bound) when that
+    /// is nearer the edge.
+    fn candidate(&self, t: u32) -> [f64; 2] {
+        let b = 3 * t;
+        let (pa, pb, pc) = (
+            self.at(self.mesh.org(b)),
+            self.at(self.mesh.org(b + 1)),
+            self.at(self.mesh.org(b + 2)),
+        );
+        let cc = circumcenter(pa, pb, pc);
+        if self.criteria.off == 0.0 {
+            return cc;
+        }
+        let e = b + shortest(pa, pb, pc);
+        let (p, q) = (self.at(self.mesh.org(e)), self.at(self.mesh.dst(e)));
+        let m = [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])];
+        let d = libm::sqrt(dist2(m, cc));
+        let h = 0.5 * libm::sqrt(dist2(p, q)) * self.criteria.off;
+        if d <= h || d == 0.0 {
+            return cc;
+        }
+        let f = h / d;
+        [m[0] + f * (cc[0] - m[0]), m[1] + f * (cc[1] - m[1])]
+    }
+
+    /// Walks from triangle `t` to `p` without crossing a segment.
+    fn walk(&self, t: u32, p: [f64; 2]) -> Walk {
+        let mut t = t;
+        let mut came = u32::MAX;
+        for step in 0..WALK {
+            let base = 3 * t;
+            let mut on = [false; 3];
+            let mut moved = false;
+            for i in 0..3 {
+                let e = base + (i + step) % 3;
+                if e == came {
+                    continue;
+                }
+                let (a, b) = (self.mesh.org(e), self.mesh.dst(e));
+                match orient(self.at(a), self.at(b), p) {
+                    Orientation::Cw => {
+                        if self.is_segment(e) {
+                            return Walk::Blocked(e);
+                        }
+                        came = self.mesh.twin(e);
+                        t = tri(came);
+                        moved = true;
+                        break;
+                    }
+                    Orientation::Collinear => on[((e - base) % 3) as usize] = true,
+                    Orientation::Ccw => {}
+                }
+            }
+            if !moved {
+                let (e, loc) = classify(base, on);
+                return Walk::Found(e, loc);
+            }
+        }
+        Walk::Lost
+    }
+
+    /// The segments on the border of `p`'s cavity (from triangle `t`, which holds it)
+    /// that `p` would encroach.
+    fn encroached_by(&mut self, t: u32, p: [f64; 2], hits: &mut heapless::Vec<(u32, u32), 16>) {
+        let mut stack: heapless::Vec<u32, CAVITY> = heapless::Vec::new();
+        let mut seen: heapless::Vec<u32, CAVITY> = heapless::Vec::new();
+        let _ = stack.push(t);
+        let _ = seen.push(t);
+        self.seen.set(t);
+        while let Some(t) = stack.pop() {
+            for e in 3 * t..3 * t + 3 {
+                let (u, v) = (self.mesh.org(e), self.mesh.dst(e));
+                if self.is_segment(e) {
+                    if encroaches(self.at(u), self.at(v), p, self.criteria.lens) {
+                        let _ = hits.push((u, v));
+                    }
+                    continue;
+                }
+                let f = self.mesh.twin(e);
+                let n = tri(f);
+                if self.seen.get(n) || seen.is_full() {
+                    continue;
+                }
+                let w = self.mesh.apex(f);
+                if w == GHOST || !in_circle(self.at(v), self.at(u), self.at(w), p) {
+                    continue;
+                }
+                self.seen.set(n);
+                let _ = seen.push(n);
+                let _ = stack.push(n);
+            }
+        }
+        for t in seen {
+            self.seen.clear(t);
+        }
+    }
+
+    /// Takes the next added point's slot, if the budget and the capacity allow.
+    fn claim(&mut self) -> Result<Option<u32>, Error> {
+        if self.allowed == 0 {
+            self.out_of_budget = true;
+            return Ok(None);
+        }
+        if self.n_added == self.added.len() {
+            let cap = self.added.len();
+            return Err(Error::SteinerCapacity {
+                capacity: cap,
+                needed_at_least: cap + 1,
+            });
+        }
+        Ok(Some((self.input.points.len() + self.n_added) as u32))
+    }
+
+    /// Inserts a free point at `p` (in the triangle of `e`).
+    fn insert_free(&mut self, p: [f64; 2], e: u32) -> Result<(), Error> {
+        let Some(v) = self.claim()? else {
+            return Ok(());
+        };
+        let hint = self.tin_hint(self.mesh.org(e));
+        let (z, zh) = self.height_at(p, hint);
+        self.added[self.n_added] = Steiner {
+            point: p,
+            z,
+            segments: [NONE, NONE],
+        };
+        self.shell[self.n_added - self.first] = NONE;
+        self.n_added += 1;
+        let verts = WithAdded {
+            input: self.input.points,
+            added: &self.added[..self.n_added],
+        };
+        match steiner::insert(&verts, self.mesh, self.vinfo, v, e)? {
+            Placed::New => {}
+            Placed::Existing(_) => {
+                self.n_added -= 1;
+                return Ok(());
+            }
+            Placed::OnConstraint(..) => return Err(internal()),
+        }
+        self.allowed -= 1;
+        if let Some(tin) = self.tin.as_mut() {
+            tin.hint[self.n_added - 1 - self.first] = zh;
+        }
+        self.after_insert(v, None);
+        Ok(())
+    }
+
+    /// A half-edge of the copy near vertex `v`.
+    fn tin_hint(&self, v: u32) -> u32 {
+        let Some(tin) = self.tin.as_ref() else {
+            return 0;
+        };
+        match self.refined(v) {
+            Some(k) => tin.hint[k],
+            None => match tin.vinfo.get(v as usize) {
+                Some(&h) if h & crate::delaunay::DUP == 0 => h,
+                _ => 0,
+            },
+        }
+    }
+
+    /// The height at `p` on the mesh before refinement, and the copy's half-edge there.
+    fn height_at(&self, p: [f64; 2], hint: u32) -> (f64, u32) {
+        let Some(tin) = self.tin.as_ref() else {
+            return (f64::NAN, 0);
+        };
+        let verts = self.verts();
+        let mut step = 0;
+        let (e, _) = locate(&verts, &tin.mesh, hint, p, &mut step);
+        let b = 3 * tri(e);
+        let vs = [tin.mesh.org(b), tin.mesh.org(b + 1), tin.mesh.org(b + 2)];
+        if vs.contains(&GHOST) {
+            return (f64::NAN, e);
+        }
+        let [pa, pb, pc] = vs.map(|v| verts.at(v));
+        let area = crate::predicates::orient_value(pa, pb, pc);
+        let la = crate::predicates::orient_value(pb, pc, p) / area;
+        let lb = crate::predicates::orient_value(pc, pa, p) / area;
+        let lc = 1.0 - la - lb;
+        let z = la * self.z(vs[0]) + lb * self.z(vs[1]) + lc * self.z(vs[2]);
+        (z, e)
+    }
+
+    /// Splits segment `h`; false when it cannot be split (too short in doubles, or the
+    /// split point would fold a triangle over).
+    fn split(&mut self, h: u32) -> Result<bool, Error> {
+        if !self.split_segments {
+            return Ok(false);
+        }
+        let (u, v) = (self.mesh.org(h), self.mesh.dst(h));
+        let (pu, pv) = (self.at(u), self.at(v));
+        let (f, center) = self.split_fraction(u, v, pu, pv);
+        let mut m = [pu[0] + f * (pv[0] - pu[0]), pu[1] + f * (pv[1] - pu[1])];
+        let hull = !self.mesh.is_constraint(h);
+        if hull && !self.keeps_hull_convex(h, m) {
+            match nudge(m, |x| self.keeps_hull_convex(h, x) && between(pu, pv, x)) {
+                Some(x) => m = x,
+                None => {
+                    return Ok(false);
+                }
+            }
+        }
+        if !between(pu, pv, m) {
+            return Ok(false);
+        }
+        if !self.fits(h, m) {
+            return Ok(false);
+        }
+        let Some(w) = self.claim()? else {
+            return Ok(false);
+        };
+        let (zu, zv) = (self.z(u), self.z(v));
+        let z = zu + f * (zv - zu);
+        let slot = self.edges.find(u, v);
+        let segment = slot.map_or(NONE, |s| self.edges.tag(s, u).segment);
+        self.added[self.n_added] = Steiner {
+            point: m,
+            z,
+            segments: [segment, NONE],
+        };
+        self.shell[self.n_added - self.first] = center;
+        let zh = self.tin_hint(u);
+        self.n_added += 1;
+        self.allowed -= 1;
+        if let Some(tin) = self.tin.as_mut() {
+            tin.hint[self.n_added - 1 - self.first] = zh;
+        }
+        // The sides' domain bits, by the side of u -> v.
+        let left = self.kept.get(tri(h));
+        let right = self.kept.get(tri(self.mesh.twin(h)));
+        let start = self.mesh.split_edge(h, w).ok_or(Error::CapacityExceeded {
+            what: "triangle arena (added points)",
+        })?;
+        let verts = WithAdded {
+            input: self.input.points,
+            added: &self.added[..self.n_added],
+        };
+        let start = legalize::<_, true>(&verts, self.mesh, start, w, 4);
+        fix_star(self.mesh, self.vinfo, w, start);
+        if let Some(s) = slot {
+            let tag = self.edges.tag(s, u);
+            self.edges.set_route(s, w);
+            for (from, to, partner) in [(u, w, v), (w, v, u)] {
+                let e = self
+                    .edges
+                    .entry(from, to)
+                    .map_err(|_| Error::CapacityExceeded {
+                        what: "edge table (constraint pieces; raise steiner_capacity)",
+                    })?;
+                self.edges
+                    .lay(e, from, tag)
+                    .map_err(|_| Error::CapacityExceeded {
+                        what: "edge table windings",
+                    })?;
+                self.edges.set_partner(e, partner);
+            }
+        }
+        self.after_insert(w, Some((u, v, left, right)));
+        Ok(true)
+    }
+
+    /// Does splitting hull edge `h` at `m` keep the hull convex (`m` on or outside the
+    /// edge's line, and no reflex turn at its ends)?
+    fn keeps_hull_convex(&self, h: u32, m: [f64; 2]) -> bool {
+        // `k`: the hull edge `a -> b` with the mesh on its left.
+        let k = if self.mesh.is_ghost(tri(h)) {
+            self.mesh.twin(h)
+        } else {
+            h
+        };
+        let g = self.mesh.twin(k); // b -> a in the ghost triangle (b, a, ghost)
+        let before = self.mesh.dst(next(self.mesh.twin(next(g))));
+        let after = self.mesh.org(prev(self.mesh.twin(prev(g))));
+        let (a, b) = (self.mesh.org(k), self.mesh.dst(k));
+        if [before, after].contains(&GHOST) {
+            return false;
+        }
+        let (pa, pb) = (self.at(a), self.at(b));
+        orient(pa, pb, m) != Orientation::Ccw
+            && orient(self.at(before), pa, m) != Orientation::Cw
+            && orient(m, pb, self.at(after)) != Orientation::Cw
+    }
+
+    /// Can `h` (`u -> v`) be split at `m` with every triangle staying counter-clockwise?
+    fn fits(&self, h: u32, m: [f64; 2]) -> bool {
+        for side in [h, self.mesh.twin(h)] {
+            let (a, b, c) = (
+                self.mesh.org(side),
+                self.mesh.dst(side),
+                self.mesh.apex(side),
+            );
+            if c == GHOST || a == GHOST || b == GHOST {
+                continue;
+            }
+            let (pa, pb, pc) = (self.at(a), self.at(b), self.at(c));
+            if orient(pa, m, pc) != Orientation::Ccw || orient(m, pb, pc) != Orientation::Ccw {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Where to split `u - v`: the fraction from `u`, and the corner whose circles it
+    /// lies on (`NONE` for a midpoint).
+    fn split_fraction(&self, u: u32, v: u32, pu: [f64; 2], pv: [f64; 2]) -> (f64, u32) {
+        let (cu, cv) = (self.corner_of(u, v), self.corner_of(v, u));
+        let len = libm::sqrt(dist2(pu, pv));
+        let shell = |from_u: bool, center: u32| {
+            // The power of two nearest half the length, within [1/3, 2/3] of it.
+            let half = 0.5 * len;
+            let mut r = libm::exp2(libm::floor(libm::log2(half)));
+            if half / r > 4.0 / 3.0 {
+                r *= 2.0;
+            }
+            let f = (r / len).clamp(1.0 / 3.0, 2.0 / 3.0);
+            (if from_u { f } else { 1.0 - f }, center)
+        };
+        match (cu, cv) {
+            (Some(a), None) => shell(true, a),
+            (None, Some(b)) => shell(false, b),
+            // A piece between two points on the same circles stays on them.
+            (None, None) => {
+                let (su, sv) = (self.shell_of(u), self.shell_of(v));
+                if su != NONE && su == sv {
+                    let pa = self.at(su);
+                    let (du, dv) = (libm::sqrt(dist2(pa, pu)), libm::sqrt(dist2(pa, pv)));
+                    if du < dv {
+                        return self.shell_between(du, dv, len, su, true);
+                    }
+                    return self.shell_between(dv, du, len, su, false);
+                }
+                (0.5, NONE)
+            }
+            (Some(_), Some(_)) => (0.5, NONE),
+        }
+    }
+
+    /// On a piece from radius `near` to `far` around a corner: the power of two between
+    /// them nearest their middle (a midpoint when there is none within a third).
+    fn shell_between(
+        &self,
+        near: f64,
+        far: f64,
+        len: f64,
+        center: u32,
+        from_u: bool,
+    ) -> (f64, u32) {
+        let mid = 0.5 * (near + far);
+        let mut r = libm::exp2(libm::floor(libm::log2(mid)));
+        if mid / r > 4.0 / 3.0 {
+            r *= 2.0;
+        }
+        let f = (r - near) / len;
+        if !(1.0 / 3.0..=2.0 / 3.0).contains(&f) {
+            return (0.5, NONE);
+        }
+        (if from_u { f } else { 1.0 - f }, center)
+    }
+
+    /// `Some(v)` when `v` is a corner (not put on a segment by refinement) where another
+    /// segment meets `v - other` at an acute angle: the centre of concentric shells.
+    fn corner_of(&self, v: u32, other: u32) -> Option<u32> {
+        if self.refined(v).is_some() {
+            return None;
+        }
+        let (pv, po) = (self.at(v), self.at(other));
+        let d = [po[0] - pv[0], po[1] - pv[1]];
+        let start = self.vinfo[v as usize];
+        let mut g = start;
+        loop {
+            let w = self.mesh.dst(g);
+            if w != other && w != GHOST && self.is_segment(g) {
+                let pw = self.at(w);
+                if d[0] * (pw[0] - pv[0]) + d[1] * (pw[1] - pv[1]) > 0.0 {
+                    return Some(v);
+                }
+            }
+            g = self.mesh.rot_ccw(g);
+            if g == start {
+                return None;
+            }
+        }
+    }
+
+    fn shell_of(&self, v: u32) -> u32 {
+        self.refined(v).map_or(NONE, |k| self.shell[k])
+    }
+
+    /// After vertex `w` went in: its star's domain bits (all kept, or on a split
+    /// segment `u - v` each side's), dirty bits, and the segments it encroaches.
+    fn after_insert(&mut self, w: u32, split: Option<(u32, u32, bool, bool)>) {
+        let start = self.vinfo[w as usize];
+        let mut g = start;
+        // Past `w -> u` (rotating counter-clockwise from `w -> v`) lies the right side.
+        let mut side = match split {
+            Some((_, v, _, _)) => {
+                // Rotate to w -> v first.
+                let mut k = 0;
+                while self.mesh.dst(g) != v && k < 1 << 20 {
+                    g = self.mesh.rot_ccw(g);
+                    k += 1;
+                }
+                true
+            }
+            None => true,
+        };
+        let first = g;
+        loop {
+            let t = tri(g);
+            if let Some((u, _, left, right)) = split {
+                if self.mesh.dst(g) == u {
+                    side = false;
+                }
+                if (side && left) || (!side && right) {
+                    self.kept.set(t);
+                } else {
+                    self.kept.clear(t);
+                }
+            } else {
+                self.kept.set(t);
+            }
+            if !self.mesh.is_ghost(t) {
+                self.touch(t);
+                let link = next(g);
+                if self.kept.get(t) && self.is_segment(link) {
+                    self.check_segment(link);
+                }
+            }
+            g = self.mesh.rot_ccw(g);
+            if g == first {
+                break;
+            }
+        }
+        // The halves of a split segment, against their new apexes.
+        if let Some((u, v, _, _)) = split {
+            for x in [u, v] {
+                if let Some(h) = crate::constrain::find_edge(self.mesh, self.vinfo, w, x) {
+                    self.check_segment(h);
+                }
+            }
+        }
+    }
+
+    /// The report, from the final mesh.
+    pub(crate) fn report(&self) -> Report {
+        let mut r = Report {
+            added: self.n_added - self.first,
+            ..Report::default()
+        };
+        // cos^2 of the smallest angle seen: the largest.
+        let mut worst = f64::NEG_INFINITY;
+        let mut worst_tri = [[0.0; 2]; 3];
+        for t in 0..self.mesh.triangles {
+            if !self.kept.get(t) || self.mesh.is_ghost(t) {
+                continue;
+            }
+            let b = 3 * t;
+            let (pa, pb, pc) = (
+                self.at(self.mesh.org(b)),
+                self.at(self.mesh.org(b + 1)),
+                self.at(self.mesh.org(b + 2)),
+            );
+            let c = smallest_cos2(pa, pb, pc);
+            if c > worst {
+                worst = c;
+                worst_tri = [pa, pb, pc];
+            }
+            match self.bad(t) {
+                None => {}
+                Some(Bad::Input) => r.left_input_angle += 1,
+                Some(_) if self.out_of_budget => r.left_budget += 1,
+                Some(_) => {
+                    r.left_unsplit += 1;
+                }
+            }
+        }
+        // The angle itself by atan2 (acos of a cosine near 1 loses half the digits).
+        r.min_angle_deg = if worst.is_finite() {
+            let [a, b, c] = worst_tri;
+            min_angle(a, b, c).to_degrees()
+        } else {
+            0.0
+        };
+        let _ = self.criteria.angle;
+        r
+    }
+}
+
+/// Where a walk ended.
+enum Walk {
+    Found(u32, Loc),
+    /// At segment half-edge `h` (its triangle on the walk's side).
+    Blocked(u32),
+    Lost,
+}
+
+/// Index (0, 1, 2) of the shortest edge of triangle `a b c` (edge `k` starts at vertex
+/// `k`).
+fn shortest(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> u32 {
+    let l = [dist2(a, b), dist2(b, c), dist2(c, a)];
+    if l[0] <= l[1] && l[0] <= l[2] {
+        0
+    } else if l[1] <= l[2] {
+        1
+    } else {
+        2
+    }
+}
+
+/// Is `m` strictly between `a` and `b` (along the larger coordinate difference)?
+fn between(a: [f64; 2], b: [f64; 2], m: [f64; 2]) -> bool {
+    if m == a || m == b {
+        return false;
+    }
+    let k = usize::from((b[1] - a[1]).abs() > (b[0] - a[0]).abs());
+    (a[k] < m[k] && m[k] < b[k]) || (b[k] < m[k] && m[k] < a[k])
+}
+
+/// The nearest of the eight neighbouring doubles of `m` (one ulp in x, y or both) that
+/// `ok` accepts.
+fn nudge(m: [f64; 2], ok: impl Fn([f64; 2]) -> bool) -> Option<[f64; 2]> {
+    let step = |x: f64, d: i32| match d {
+        1 => crate::intersect::next_up(x),
+        -1 => crate::intersect::next_down(x),
+        _ => x,
+    };
+    for dx in [-1, 0, 1] {
+        for dy in [-1, 0, 1] {
+            if dx == 0 && dy == 0 {
+                continue;
+            }
+            let c = [step(m[0], dx), step(m[1], dy)];
+            if ok(c) {
+                return Some(c);
+            }
+        }
+    }
+    None
+}
+
+/// Points `vinfo` of every vertex of `w`'s star at its edge to `w`, and `w`'s at `start`.
+fn fix_star(mesh: &Mesh, vinfo: &mut [u32], w: u32, start: u32) {
+    vinfo[w as usize] = start;
+    let mut g = start;
+    loop {
+        let x = mesh.dst(g);
+        if x != GHOST {
+            vinfo[x as usize] = mesh.twin(g);
+        }
+        g = mesh.rot_ccw(g);
+        if g == start {
+            break;
+        }
+    }
+}
