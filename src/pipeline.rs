@@ -118,6 +118,25 @@ pub(crate) fn run<const STACK: usize>(
             left_unsplit: r.left_unsplit,
         };
 
+    // Refinement starts from the mesh the same run without it makes (so that its heights
+    // lie on that surface): the fast path's embedding first, even where it stops at a
+    // crossing, as below.
+    if options.fill == Fill::EvenOdd && refining {
+        let mut embed = Embed {
+            input,
+            points,
+            mesh: &mut mesh,
+            vinfo: &mut *vinfo,
+            pairs: &mut *pairs,
+            marks: &mut marks,
+            splits: 0,
+            constraint_edges: 0,
+        };
+        match embed.rings(observer).and_then(|()| embed.breaklines()) {
+            Err(e) if !resolving || !messy(&e) => return Err(e),
+            _ => mesh.clear_flags(),
+        }
+    }
     // The fast path, without the edge table, while nothing needs it.
     if options.fill == Fill::EvenOdd && !refining {
         let arenas = CleanArenas {

@@ -49,6 +49,9 @@ const CAVITY: usize = 128;
 /// Two points are on the same shell when their squared distances from its centre differ
 /// by at most this much, relatively (0.1% in distance, as Triangle).
 const SAME_SHELL: f64 = 0.002;
+/// A point is on a segment's line when its distance from it is at most this fraction of
+/// the segment's length (`2^-40`).
+const ON_LINE: f64 = 1.0 / (1u64 << 40) as f64;
 /// Steps of one walk before it gives up.
 const WALK: u32 = 1 << 16;
 /// How far the off-center goes of the distance at which the new triangle would meet the
@@ -275,14 +278,21 @@ impl Refine<'_, '_> {
     }
 
     /// Is the small angle opposite `e` (the shortest edge `p -> q` of its triangle, apex
-    /// `r`) forced by the input? Either both edges at `r` are segments, or `p` and `q` lie
+    /// `r`) forced by the input? Either an angle below the bound lies between two
+    /// segments, or `p` and `q` lie
     /// on two segments with a common end `a`, at the same distance from it (within
     /// [`SAME_SHELL`]): the concentric shells around `a` put them there, and splitting
     /// the triangle would only start the next shell (Shewchuk's rule for small input
     /// angles, as in Triangle).
     fn input_limited(&self, e: u32) -> bool {
-        if self.is_segment(next(e)) && self.is_segment(prev(e)) {
-            return true;
+        // Any angle below the bound between two segments (in a nearly flat triangle the
+        // two small angles are too close to tell which is smaller).
+        let b = 3 * tri(e);
+        for f in b..b + 3 {
+            if self.along_segment(next(f)) && self.along_segment(prev(f)) && self.below_at_apex(f)
+            {
+                return true;
+            }
         }
         let (p, q) = (self.mesh.org(e), self.mesh.dst(e));
         let ap = self.joins(p);
@@ -300,6 +310,87 @@ impl Refine<'_, '_> {
             orient(pa, pp, pq) != Orientation::Collinear
                 && (dp - dq).abs() <= SAME_SHELL * dp.max(dq)
         })
+    }
+
+    /// Does edge `e` lie along a segment: a segment edge, or a chord between two points
+    /// of one input segment (a crossing rounded next to a point exactly on the segment
+    /// leaves a flat triangle whose other edges are such chords)?
+    fn along_segment(&self, e: u32) -> bool {
+        if self.is_segment(e) {
+            return true;
+        }
+        let (a, b) = (self.mesh.org(e), self.mesh.dst(e));
+        let mut candidates: heapless::Vec<u32, 16> = heapless::Vec::new();
+        for v in [a, b] {
+            for s in self.segments_at(v) {
+                if s != NONE && !candidates.contains(&s) {
+                    let _ = candidates.push(s);
+                }
+            }
+        }
+        candidates
+            .iter()
+            .any(|&s| self.lies_on(a, s) && self.lies_on(b, s))
+    }
+
+    /// The input segments vertex `v` is on, as far as the mesh tells: an added point's,
+    /// and those laid on the constraint edges out of it.
+    fn segments_at(&self, v: u32) -> heapless::Vec<u32, 8> {
+        let mut out = heapless::Vec::new();
+        if let Some(k) = (v as usize).checked_sub(self.input.points.len()) {
+            for s in self.added[k].segments {
+                let _ = out.push(s);
+            }
+        }
+        let start = self.vinfo[v as usize];
+        let mut g = start;
+        loop {
+            let w = self.mesh.dst(g);
+            if w != GHOST && self.mesh.is_constraint(g) {
+                if let Some(slot) = self.edges.find(v, w) {
+                    let s = self.edges.tag(slot, v).segment;
+                    if !out.contains(&s) && out.push(s).is_err() {
+                        return out;
+                    }
+                }
+            }
+            g = self.mesh.rot_ccw(g);
+            if g == start {
+                return out;
+            }
+        }
+    }
+
+    /// Is vertex `v` on input segment `s`: an end of it, an added point on it, or exactly
+    /// on it?
+    fn lies_on(&self, v: u32, s: u32) -> bool {
+        if let Some(k) = (v as usize).checked_sub(self.input.points.len()) {
+            if self.added[k].segments.contains(&s) {
+                return true;
+            }
+        }
+        let Some([a, b]) = self.segment_ends(s) else {
+            return false;
+        };
+        if v == a || v == b {
+            return true;
+        }
+        let (pa, pb, pv) = (self.at(a), self.at(b), self.at(v));
+        orient(pa, pb, pv) == Orientation::Collinear && between(pa, pb, pv)
+    }
+
+    /// Is the angle at the apex of `f` (opposite it) below the bound?
+    fn below_at_apex(&self, f: u32) -> bool {
+        let (p, q, r) = (
+            self.at(self.mesh.org(f)),
+            self.at(self.mesh.dst(f)),
+            self.at(self.mesh.apex(f)),
+        );
+        let (u, w) = ([p[0] - r[0], p[1] - r[1]], [q[0] - r[0], q[1] - r[1]]);
+        let dot = u[0] * w[0] + u[1] * w[1];
+        dot > 0.0
+            && dot * dot
+                > self.criteria.cos2 * (u[0] * u[0] + u[1] * u[1]) * (w[0] * w[0] + w[1] * w[1])
     }
 
     /// The ends of the segments vertex `v` lies on (for a corner, of the segments out of
@@ -398,14 +489,21 @@ impl Refine<'_, '_> {
         k.clamp(0, BUCKETS as i64 - 1) as usize
     }
 
-    /// Does the apex of a domain triangle beside segment `h` encroach it?
+    /// Does the apex of a domain triangle beside segment `h` encroach it? An apex within
+    /// rounding of the segment's line ([`ON_LINE`]: a point of the input on a segment
+    /// that a rounded crossing bent away from it) does not count: splitting cannot move
+    /// the segment off it, only cascade down to the last bit.
     fn segment_encroached(&self, h: u32) -> bool {
         let (pu, pv) = (self.at(self.mesh.org(h)), self.at(self.mesh.dst(h)));
+        let l2 = dist2(pu, pv);
         [h, self.mesh.twin(h)].into_iter().any(|side| {
             let w = self.mesh.apex(side);
-            self.kept.get(tri(side))
-                && w != GHOST
-                && encroaches(pu, pv, self.at(w), self.criteria.lens)
+            if !self.kept.get(tri(side)) || w == GHOST {
+                return false;
+            }
+            let pw = self.at(w);
+            encroaches(pu, pv, pw, self.criteria.lens)
+                && crate::predicates::orient_value(pu, pv, pw).abs() > ON_LINE * l2
         })
     }
 
@@ -531,7 +629,10 @@ impl Refine<'_, '_> {
                 }
                 let mut hits: heapless::Vec<(u32, u32), 16> = heapless::Vec::new();
                 self.encroached_by(tri(e), p, &mut hits);
-                if !hits.is_empty() && self.split_segments {
+                // A point encroaching a segment is not inserted (it could lie within
+                // rounding of it, folding a flat triangle against it): the segments are
+                // split instead, and without splitting the triangle is left.
+                if !hits.is_empty() {
                     let mut any = false;
                     for (u, v) in hits {
                         if let Some(h) = crate::constrain::find_edge(self.mesh, self.vinfo, u, v) {
@@ -540,7 +641,6 @@ impl Refine<'_, '_> {
                     }
                     if any {
                         self.touch_if_alive(t);
-                    } else {
                     }
                     return Ok(());
                 }
@@ -750,7 +850,8 @@ impl Refine<'_, '_> {
         let (pu, pv) = (self.at(u), self.at(v));
         let (f, center) = self.split_fraction(u, v, pu, pv);
         let mut m = [pu[0] + f * (pv[0] - pu[0]), pu[1] + f * (pv[1] - pu[1])];
-        let hull = !self.mesh.is_constraint(h);
+        // A segment on the hull too (a ring or breakline along it) must keep it convex.
+        let hull = self.mesh.is_ghost(tri(h)) || self.mesh.is_ghost(tri(self.mesh.twin(h)));
         if hull && !self.keeps_hull_convex(h, m) {
             match nudge(m, |x| self.keeps_hull_convex(h, x) && between(pu, pv, x)) {
                 Some(x) => m = x,

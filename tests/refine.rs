@@ -564,3 +564,39 @@ fn regression_input_limited_triangles_are_counted_as_such() {
     };
     verify(&shore_case(16142071739043499890), &o).unwrap();
 }
+
+#[test]
+fn zz_debug_flat() {
+    let t = terrain(9513688989652379020, 1, true);
+    let sets = t.case.sets();
+    let inp = t.input(&sets);
+    let o = Options {
+        quality: Quality::angle(23.0),
+        ..Options::DEFAULT
+    };
+    let m = triangulate(&inp, &o).unwrap();
+    let n = inp.points.len();
+    eprintln!("n={n} summary={:?}", m.summary);
+    eprintln!("check {:?}", check_mesh(&inp, &o, &m.triangles, &m.steiner));
+    let pt = |v: u32| if (v as usize) < n { inp.points[v as usize] } else { m.steiner[v as usize - n].point };
+    for tr in &m.triangles { if tr.contains(&155) && tr.contains(&259) { eprintln!("tri {:?} {:?}", tr, tr.map(pt)); } }
+    for v in [155u32, 259] { if v as usize >= n { eprintln!("v{v} {:?}", m.steiner[v as usize - n]); } else { eprintln!("v{v} input {:?}", inp.points[v as usize]); } }
+    for (k, st) in m.steiner.iter().enumerate().take(10) {
+        eprintln!("steiner {k} (v{}) {:?}", n + k, st);
+    }
+    eprintln!("{:?}", check_quality(&inp, &o, &m).err());
+    let u = triangulate(&inp, &Options::DEFAULT).unwrap();
+    let at = |v: u32| if (v as usize) < n { inp.points[v as usize] } else { u.steiner[v as usize - n].point };
+    let p = m.steiner[12].point;
+    eprintln!("s12 {:?}", m.steiner[12]);
+    for tr in &u.triangles {
+        let [a, b, c] = tr.map(at);
+        let o = |a: [f64; 2], b: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+        if o(a, b) >= -1e-9 && o(b, c) >= -1e-9 && o(c, a) >= -1e-9 {
+            eprintln!("unrefined tri {:?} {:?}", tr, [a, b, c]);
+        }
+        for k in 0..3 { let (x, y) = (tr[k], tr[(k + 1) % 3]); if (x == 37 && y == 38) || (x == 38 && y == 37) { eprintln!("edge 37-38 in {:?}", tr); } }
+    }
+    eprintln!("unrefined steiner {:?}", u.steiner);
+    eprintln!("breaklines {:?} rings {:?} z {:?}", t.case.breaklines, t.case.rings, t.z);
+}

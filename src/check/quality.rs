@@ -291,26 +291,41 @@ pub fn check_quality(
             }
             continue;
         }
-        let t = surface
-            .containing(q)
-            .next()
-            .or_else(|| surface.nearest(q).filter(|&(_, d)| d <= near).map(|x| x.0));
-        let Some(t) = t else {
+        // On an edge or a vertex the point is in several triangles; where they are flat
+        // (a rounded crossing next to a point on its segment) their planes differ: any of
+        // them is the surface there.
+        let mut candidates: Vec<usize> = surface.containing(q).collect();
+        candidates.extend(surface.near_edges(q, near));
+        if candidates.is_empty() {
+            candidates.extend(surface.nearest(q).filter(|&(_, d)| d <= near).map(|x| x.0));
+        }
+        if candidates.is_empty() {
             return Err(QualityViolation::OutsideDomain {
                 steiner: k,
                 point: q,
             });
-        };
-        let expected = interpolate(&old_pos, &zs, &whole.triangles[t], q);
-        if !expected.is_finite() {
+        }
+        let heights: Vec<f64> = candidates
+            .iter()
+            .flat_map(|&t| {
+                let tri = &whole.triangles[t];
+                [
+                    interpolate(&old_pos, &zs, tri, q),
+                    along_edge(&old_pos, &zs, tri, q),
+                ]
+            })
+            .collect();
+        if !heights.iter().any(|h| h.is_finite()) {
             continue;
         }
-        let off = (s.z - expected).abs();
-        if off.is_nan() || off > Z_TOLERANCE * zscale {
+        let on = heights
+            .iter()
+            .any(|&h| h.is_finite() && (s.z - h).abs() <= Z_TOLERANCE * zscale);
+        if !on {
             return Err(QualityViolation::HeightOffSurface {
                 steiner: k,
                 z: s.z,
-                expected,
+                expected: heights.iter().copied().find(|h| h.is_finite()).unwrap_or(f64::NAN),
             });
         }
     }
@@ -445,6 +460,25 @@ fn interpolate(pos: &[[f64; 2]], z: &[f64], t: &[u32; 3], q: [f64; 2]) -> f64 {
     (0..3).map(|i| l[i] / sum * z[t[i] as usize]).sum::<f64>()
 }
 
+/// The heights at `q` along the edges of triangle `t` that `q` lies on (within `1e-12`
+/// of the edge's length): on an edge every triangle's plane gives the edge's line, except
+/// a flat triangle's (a rounded crossing next to a point on its segment), which rounding
+/// leaves undefined. NaN when `q` is on no edge.
+fn along_edge(pos: &[[f64; 2]], z: &[f64], t: &[u32; 3], q: [f64; 2]) -> f64 {
+    for i in 0..3 {
+        let (a, b) = (pos[t[i] as usize], pos[t[(i + 1) % 3] as usize]);
+        let l2 = (b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]);
+        if l2 == 0.0 || segment_distance(a, b, q) > 1e-12 * libm::sqrt(l2) {
+            continue;
+        }
+        let f = (((q[0] - a[0]) * (b[0] - a[0]) + (q[1] - a[1]) * (b[1] - a[1])) / l2)
+            .clamp(0.0, 1.0);
+        let (za, zb) = (z[t[i] as usize], z[t[(i + 1) % 3] as usize]);
+        return za + f * (zb - za);
+    }
+    f64::NAN
+}
+
 /// Distance from `q` to the segment `a b`.
 fn segment_distance(a: [f64; 2], b: [f64; 2], q: [f64; 2]) -> f64 {
     let d = [b[0] - a[0], b[1] - a[1]];
@@ -558,6 +592,23 @@ impl<'a> Locator<'a> {
                 let t = self.tris[k];
                 let p = t.map(|v| self.pos[v as usize]);
                 (0..3).all(|i| orient(p[i], p[(i + 1) % 3], q) != Orientation::Cw)
+            })
+    }
+
+    /// The triangles of `q`'s cell with an edge within `d` of `q`.
+    fn near_edges(&self, q: [f64; 2], d: f64) -> impl Iterator<Item = usize> + '_ {
+        let c = self.cell(q[0], 0) * self.cells + self.cell(q[1], 1);
+        let range = if self.tris.is_empty() {
+            0..0
+        } else {
+            self.start[c] as usize..self.start[c + 1] as usize
+        };
+        self.items[range]
+            .iter()
+            .map(|&k| k as usize)
+            .filter(move |&k| {
+                let p = self.tris[k].map(|v| self.pos[v as usize]);
+                (0..3).any(|i| segment_distance(p[i], p[(i + 1) % 3], q) <= d)
             })
     }
 
