@@ -52,6 +52,12 @@ const SAME_SHELL: f64 = 0.002;
 /// A point is on a segment's line when its distance from it is at most this fraction of
 /// the segment's length (`2^-40`).
 const ON_LINE: f64 = 1.0 / (1u64 << 40) as f64;
+/// And when it is within this fraction of the coordinates (`2^-46`, 64 ulps), however
+/// short the segment; nor is a segment that short split at all.
+const NEAR_ULPS: f64 = 1.0 / (1u64 << 46) as f64;
+/// A split point this near an apex, relative to the segment's length (`2^-20`), is not
+/// made (see [`Refine::next_to_apex`]).
+const NEXT_TO: f64 = 1.0 / (1u64 << 20) as f64;
 /// Steps of one walk before it gives up.
 const WALK: u32 = 1 << 16;
 /// How far the off-center goes of the distance at which the new triangle would meet the
@@ -502,8 +508,11 @@ impl Refine<'_, '_> {
                 return false;
             }
             let pw = self.at(w);
+            // |orient| / |uv| is the distance from the line.
+            let off = crate::predicates::orient_value(pu, pv, pw).abs();
+            let size = pu[0].abs().max(pu[1].abs()).max(pv[0].abs()).max(pv[1].abs());
             encroaches(pu, pv, pw, self.criteria.lens)
-                && crate::predicates::orient_value(pu, pv, pw).abs() > ON_LINE * l2
+                && off > (ON_LINE * l2).max(NEAR_ULPS * size * libm::sqrt(l2))
         })
     }
 
@@ -586,6 +595,7 @@ impl Refine<'_, '_> {
                     return Ok(());
                 }
                 self.split(h)?;
+
                 if self.out_of_budget {
                     return Ok(());
                 }
@@ -848,6 +858,10 @@ impl Refine<'_, '_> {
         }
         let (u, v) = (self.mesh.org(h), self.mesh.dst(h));
         let (pu, pv) = (self.at(u), self.at(v));
+        let size = pu[0].abs().max(pu[1].abs()).max(pv[0].abs()).max(pv[1].abs());
+        if libm::sqrt(dist2(pu, pv)) <= NEAR_ULPS * size {
+            return Ok(false);
+        }
         let (f, center) = self.split_fraction(u, v, pu, pv);
         let mut m = [pu[0] + f * (pv[0] - pu[0]), pu[1] + f * (pv[1] - pu[1])];
         // A segment on the hull too (a ring or breakline along it) must keep it convex.
@@ -860,7 +874,7 @@ impl Refine<'_, '_> {
                 }
             }
         }
-        if !between(pu, pv, m) {
+        if !between(pu, pv, m) || self.next_to_apex(h, m) {
             return Ok(false);
         }
         if !self.fits(h, m) {
@@ -939,6 +953,18 @@ impl Refine<'_, '_> {
         orient(pa, pb, m) != Orientation::Ccw
             && orient(self.at(before), pa, m) != Orientation::Cw
             && orient(m, pb, self.at(after)) != Orientation::Cw
+    }
+
+    /// Would split point `m` of segment `h` fall next to an apex beside it (within
+    /// [`NEXT_TO`] of the segment's length)? Only a point of the input lying on the
+    /// segment (that a rounded crossing bent the segment past) is there; a split point on
+    /// top of it would start a cascade of splits down to the last bit.
+    fn next_to_apex(&self, h: u32, m: [f64; 2]) -> bool {
+        let l2 = dist2(self.at(self.mesh.org(h)), self.at(self.mesh.dst(h)));
+        [h, self.mesh.twin(h)].into_iter().any(|side| {
+            let w = self.mesh.apex(side);
+            w != GHOST && dist2(self.at(w), m) <= NEXT_TO * NEXT_TO * l2
+        })
     }
 
     /// Can `h` (`u -> v`) be split at `m` with every triangle staying counter-clockwise?

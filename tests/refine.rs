@@ -571,7 +571,7 @@ fn zz_debug_flat() {
     let sets = t.case.sets();
     let inp = t.input(&sets);
     let o = Options {
-        quality: Quality::angle(23.0),
+        quality: Quality::angle(20.0),
         ..Options::DEFAULT
     };
     let m = triangulate(&inp, &o).unwrap();
@@ -579,7 +579,8 @@ fn zz_debug_flat() {
     eprintln!("n={n} summary={:?}", m.summary);
     eprintln!("check {:?}", check_mesh(&inp, &o, &m.triangles, &m.steiner));
     let pt = |v: u32| if (v as usize) < n { inp.points[v as usize] } else { m.steiner[v as usize - n].point };
-    for tr in &m.triangles { if tr.contains(&155) && tr.contains(&259) { eprintln!("tri {:?} {:?}", tr, tr.map(pt)); } }
+    let ang = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| { let u = [q[0]-p[0], q[1]-p[1]]; let w = [r[0]-p[0], r[1]-p[1]]; (u[0]*w[1]-u[1]*w[0]).abs().atan2(u[0]*w[0]+u[1]*w[1]).to_degrees() };
+    for tr in &m.triangles { let [a,b,c] = tr.map(pt); let mn = ang(a,b,c).min(ang(b,c,a)).min(ang(c,a,b)); if mn < 1e-6 { eprintln!("tiny {:?} {:?} {mn} segs {:?}", tr, [a,b,c], tr.map(|v| if v as usize >= n { m.steiner[v as usize - n].segments } else { [9,9] })); } }
     for v in [155u32, 259] { if v as usize >= n { eprintln!("v{v} {:?}", m.steiner[v as usize - n]); } else { eprintln!("v{v} input {:?}", inp.points[v as usize]); } }
     for (k, st) in m.steiner.iter().enumerate().take(10) {
         eprintln!("steiner {k} (v{}) {:?}", n + k, st);
