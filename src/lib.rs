@@ -45,6 +45,7 @@ mod embed;
 pub mod error;
 #[cfg(feature = "alloc")]
 mod estimate;
+mod faces;
 mod intersect;
 mod mesh;
 pub mod metrics;

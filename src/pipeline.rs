@@ -23,12 +23,13 @@ use crate::bits::Bits;
 use crate::delaunay;
 use crate::edges::Edges;
 use crate::embed::Embed;
+use crate::faces::Faces;
 use crate::mesh::Mesh;
 use crate::output::Sink;
 use crate::queue::Queue;
 use crate::refine::{Criteria, Refine, Report, Tin};
 use crate::resolve::{Counts, Resolve};
-use crate::search::{hole_seeds, search, Depths};
+use crate::search::{hole_seed_faces, hole_seeds, search, Depths};
 use crate::storage::{self, Layout, RING_WORDS};
 use crate::verts::WithAdded;
 use crate::{nesting, rings, validate, winding};
@@ -187,13 +188,22 @@ pub(crate) fn run<const STACK: usize>(
 
     let mut report = Report::default();
     let mut kept = Bits(kept_words);
+    let (tin_words, rest) = arenas
+        .refine
+        .split_at_mut(layout.tin.min(arenas.refine.len()));
+    let (shell, rest) = rest.split_at_mut(if refining { layout.steiner } else { 0 });
+    let (queue_words, face_words) = rest.split_at_mut(layout.queue);
+    let mut faces = Faces::new(face_words);
     if refining {
         observer.phase(Phase::Islets);
         let room = Room {
             layout: &layout,
-            words: arenas.refine,
+            tin: tin_words,
+            shell,
+            queue: queue_words,
         };
         let mut domain = DomainArenas {
+            faces: &mut faces,
             mesh: &mut mesh,
             vinfo: &mut *vinfo,
             edges: &mut edges,
@@ -224,7 +234,11 @@ pub(crate) fn run<const STACK: usize>(
     }
     let vinfo: &[u32] = vinfo;
     spill.clear_all();
-    let found = if options.domain == Domain::HoleSeeds {
+    let found = if refining {
+        // The faces of the domain pass, as refinement handed them on.
+        observer.phase(Phase::Output);
+        faces.write(&mut mesh, &kept, &mut out)?
+    } else if options.domain == Domain::HoleSeeds {
         let mut ctx = Ctx {
             points,
             input,
@@ -246,6 +260,7 @@ pub(crate) fn run<const STACK: usize>(
             spill: &mut spill,
             kept: &mut kept,
             nonsimple,
+            faces: None,
         };
         let hull_is_domain = options.domain == Domain::ConvexHull || n_rings == 0;
         winding::regions::<STACK>(&mut arenas, options, hull_is_domain, &mut out, observer)?
@@ -256,6 +271,7 @@ pub(crate) fn run<const STACK: usize>(
 
 /// The arenas the domain and refinement work in.
 struct DomainArenas<'a, 'w> {
+    faces: &'a mut Faces<'w>,
     mesh: &'a mut Mesh<'w>,
     vinfo: &'a mut [u32],
     edges: &'a mut Edges<'w>,
@@ -283,29 +299,17 @@ impl DomainArenas<'_, '_> {
                 input: input.points,
                 added,
             };
-            let mut ctx = Ctx {
-                points: input.points,
-                input,
-                vinfo: self.vinfo,
-                mesh: self.mesh,
-                marks: self.marks,
-                table: &[],
-            };
-            hole_seeds::<STACK, _>(
+            hole_seed_faces::<STACK, _>(
                 &verts,
-                &mut ctx,
+                self.mesh,
+                self.marks,
                 self.spill,
+                input.hole_seeds,
                 options,
                 any_constraint,
-                &mut sink,
-                &mut quiet,
-            )?;
-            self.kept.clear_all();
-            for t in 0..self.mesh.triangles {
-                if !self.marks.get(t) {
-                    self.kept.set(t);
-                }
-            }
+                self.faces,
+                self.kept,
+            );
         } else {
             let mut arenas = winding::Arenas {
                 mesh: self.mesh,
@@ -315,6 +319,7 @@ impl DomainArenas<'_, '_> {
                 spill: self.spill,
                 kept: self.kept,
                 nonsimple: self.nonsimple,
+                faces: Some(&mut *self.faces),
             };
             let hull_is_domain = options.domain == Domain::ConvexHull || input.rings.is_empty();
             winding::regions::<STACK>(&mut arenas, options, hull_is_domain, &mut sink, &mut quiet)?;
@@ -323,10 +328,13 @@ impl DomainArenas<'_, '_> {
     }
 }
 
-/// Refinement's words of the workspace.
+/// Refinement's words of the workspace: for the copy of the mesh (heights), the shell
+/// centres, the queue.
 struct Room<'a, 'w> {
     layout: &'a Layout,
-    words: &'w mut [u32],
+    tin: &'w mut [u32],
+    shell: &'w mut [u32],
+    queue: &'w mut [u32],
 }
 
 /// Phase 6b: quality refinement of the domain (`refine`), with `crossings` points added
@@ -341,8 +349,7 @@ fn refine_mesh(
 ) -> Result<Report, Error> {
     let q = &options.quality;
     let m = room.layout.steiner;
-    let (tin_words, rest) = room.words.split_at_mut(room.layout.tin);
-    let (shell, queue_words) = rest.split_at_mut(m);
+    let (tin_words, shell, queue_words) = (room.tin, room.shell, room.queue);
     let tin = if tin_words.is_empty() {
         None
     } else {
@@ -371,6 +378,7 @@ fn refine_mesh(
         first: crossings,
         kept: &mut *a.kept,
         queue: Queue::new(queue_words),
+        faces: &mut *a.faces,
         seen: &mut *a.spill,
         shell,
         tin,

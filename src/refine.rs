@@ -33,6 +33,7 @@
 use crate::bits::Bits;
 use crate::delaunay::{classify, legalize, locate, Loc};
 use crate::edges::{Edges, NONE};
+use crate::faces::Faces;
 use crate::intersect::dist2;
 use crate::mesh::{next, prev, tri, Mesh, GHOST};
 use crate::polyline::rep;
@@ -154,6 +155,8 @@ pub(crate) struct Refine<'a, 'w> {
     pub(crate) kept: &'a mut Bits<'w>,
     /// Triangles to look at, worst first.
     pub(crate) queue: Queue<'a>,
+    /// The classification's faces, handed on to new triangles.
+    pub(crate) faces: &'a mut Faces<'w>,
     /// Marks of one cavity search (clear between searches).
     pub(crate) seen: &'a mut Bits<'w>,
     /// Per refinement point: the corner whose circles it was put on, or `NONE`.
@@ -295,8 +298,7 @@ impl Refine<'_, '_> {
         // two small angles are too close to tell which is smaller).
         let b = 3 * tri(e);
         for f in b..b + 3 {
-            if self.along_segment(next(f)) && self.along_segment(prev(f)) && self.below_at_apex(f)
-            {
+            if self.along_segment(next(f)) && self.along_segment(prev(f)) && self.below_at_apex(f) {
                 return true;
             }
         }
@@ -510,7 +512,11 @@ impl Refine<'_, '_> {
             let pw = self.at(w);
             // |orient| / |uv| is the distance from the line.
             let off = crate::predicates::orient_value(pu, pv, pw).abs();
-            let size = pu[0].abs().max(pu[1].abs()).max(pv[0].abs()).max(pv[1].abs());
+            let size = pu[0]
+                .abs()
+                .max(pu[1].abs())
+                .max(pv[0].abs())
+                .max(pv[1].abs());
             encroaches(pu, pv, pw, self.criteria.lens)
                 && off > (ON_LINE * l2).max(NEAR_ULPS * size * libm::sqrt(l2))
         })
@@ -785,6 +791,7 @@ impl Refine<'_, '_> {
         let Some(v) = self.claim()? else {
             return Ok(());
         };
+        let face = self.faces.of(tri(e));
         let hint = self.tin_hint(self.mesh.org(e));
         let (z, zh) = self.height_at(p, hint);
         self.added[self.n_added] = Steiner {
@@ -810,7 +817,7 @@ impl Refine<'_, '_> {
         if let Some(tin) = self.tin.as_mut() {
             tin.hint[self.n_added - 1 - self.first] = zh;
         }
-        self.after_insert(v, None);
+        self.after_insert(v, None, [face, face]);
         Ok(())
     }
 
@@ -858,7 +865,11 @@ impl Refine<'_, '_> {
         }
         let (u, v) = (self.mesh.org(h), self.mesh.dst(h));
         let (pu, pv) = (self.at(u), self.at(v));
-        let size = pu[0].abs().max(pu[1].abs()).max(pv[0].abs()).max(pv[1].abs());
+        let size = pu[0]
+            .abs()
+            .max(pu[1].abs())
+            .max(pv[0].abs())
+            .max(pv[1].abs());
         if libm::sqrt(dist2(pu, pv)) <= NEAR_ULPS * size {
             return Ok(false);
         }
@@ -902,6 +913,7 @@ impl Refine<'_, '_> {
         // The sides' domain bits, by the side of u -> v.
         let left = self.kept.get(tri(h));
         let right = self.kept.get(tri(self.mesh.twin(h)));
+        let sides = [self.faces.of(tri(h)), self.faces.of(tri(self.mesh.twin(h)))];
         let start = self.mesh.split_edge(h, w).ok_or(Error::CapacityExceeded {
             what: "triangle arena (added points)",
         })?;
@@ -929,7 +941,7 @@ impl Refine<'_, '_> {
                 self.edges.set_partner(e, partner);
             }
         }
-        self.after_insert(w, Some((u, v, left, right)));
+        self.after_insert(w, Some((u, v, left, right)), sides);
         Ok(true)
     }
 
@@ -1072,9 +1084,10 @@ impl Refine<'_, '_> {
         self.refined(v).map_or(NONE, |k| self.shell[k])
     }
 
-    /// After vertex `w` went in: its star's domain bits (all kept, or on a split
-    /// segment `u - v` each side's), dirty bits, and the segments it encroaches.
-    fn after_insert(&mut self, w: u32, split: Option<(u32, u32, bool, bool)>) {
+    /// After vertex `w` went in: its star's domain bits and faces (all those of the
+    /// triangle it fell in, `faces[0]`, or on a split segment `u - v` each side's: left
+    /// `faces[0]`, right `faces[1]`), its queue entries, and the segments it encroaches.
+    fn after_insert(&mut self, w: u32, split: Option<(u32, u32, bool, bool)>, faces: [u32; 2]) {
         let start = self.vinfo[w as usize];
         let mut g = start;
         // Past `w -> u` (rotating counter-clockwise from `w -> v`) lies the right side.
@@ -1102,8 +1115,10 @@ impl Refine<'_, '_> {
                 } else {
                     self.kept.clear(t);
                 }
+                self.faces.put(t, faces[usize::from(!side)]);
             } else {
                 self.kept.set(t);
+                self.faces.put(t, faces[0]);
             }
             if !self.mesh.is_ghost(t) {
                 self.touch(t);
@@ -1129,6 +1144,8 @@ impl Refine<'_, '_> {
 
     /// The report, from the final mesh.
     pub(crate) fn report(&self) -> Report {
+        // With no point left to add, whatever fails is left for the budget.
+        let out_of_budget = self.out_of_budget || self.allowed == 0;
         let mut r = Report {
             added: self.n_added - self.first,
             ..Report::default()
@@ -1154,7 +1171,7 @@ impl Refine<'_, '_> {
             match self.bad(t) {
                 None => {}
                 Some(Bad::Input) => r.left_input_angle += 1,
-                Some(_) if self.out_of_budget => r.left_budget += 1,
+                Some(_) if out_of_budget => r.left_budget += 1,
                 Some(_) => {
                     r.left_unsplit += 1;
                 }

@@ -334,3 +334,74 @@ pub(crate) fn hole_seeds<const STACK: usize, P: Verts + ?Sized>(
     written = write_land(mesh, marks, out, written);
     Ok((removed, islets, written))
 }
+
+/// [`hole_seeds`]'s classification recorded as faces, for refinement (see
+/// [`Faces`](crate::faces::Faces)): the exterior (removed), each seed's face (an islet,
+/// removed, or kept as region `k + 1` at depth 1), and the land (the rest). Sets `kept`
+/// to the triangles of the output.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn hole_seed_faces<const STACK: usize, P: Verts + ?Sized>(
+    points: &P,
+    mesh: &Mesh,
+    marks: &mut Bits,
+    spill: &mut Bits,
+    seeds: &[[f64; 2]],
+    options: &Options,
+    any_constraint: bool,
+    faces: &mut crate::faces::Faces,
+    kept: &mut Bits,
+) {
+    marks.clear_all();
+    mark_ghosts(mesh, marks);
+    let stop = |m: &Mesh, e: u32| m.is_constraint(e);
+    let exterior = faces.open();
+    faces.record(
+        exterior,
+        Face {
+            depth: -1,
+            region: 0,
+        },
+        false,
+        false,
+    );
+    if any_constraint {
+        for_each_hull_edge(mesh, |e| {
+            if !mesh.is_constraint(e) {
+                flood::<STACK>(mesh, marks, spill, tri(mesh.twin(e)), stop, |_, t| {
+                    faces.put(t, exterior)
+                });
+            }
+        });
+    }
+    let start = (0..mesh.triangles)
+        .find(|&t| !mesh.is_ghost(t))
+        .unwrap_or(0)
+        * 3;
+    let keep = options.keep_islets;
+    let seeds = if any_constraint { seeds } else { &[] };
+    let mut from = start;
+    for (k, s) in seeds.iter().enumerate() {
+        let e = delaunay::locate_point(points, mesh, from, *s);
+        if !mesh.is_ghost(tri(e)) {
+            from = e;
+        }
+        let f = faces.open();
+        let face = Face {
+            depth: 1,
+            region: k as u32 + 1,
+        };
+        faces.record(f, face, keep, true);
+        flood::<STACK>(mesh, marks, spill, tri(e), stop, |_, t| faces.put(t, f));
+    }
+    let land = faces.open();
+    faces.record(land, LAND, true, false);
+    kept.clear_all();
+    for t in 0..mesh.triangles {
+        if !marks.get(t) {
+            faces.put(t, land);
+        }
+        if !mesh.is_ghost(t) && faces.is_kept(faces.of(t)) {
+            kept.set(t);
+        }
+    }
+}

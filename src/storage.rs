@@ -110,6 +110,8 @@ pub(crate) struct Layout {
     pub tin: usize,
     /// Of `refine`, the bad-triangle queue (`queue::words_for` the triangle slots).
     pub queue: usize,
+    /// Of `refine`, each triangle slot's face and what the faces are (`faces::words_for`).
+    pub faces: usize,
     pub total: usize,
 }
 
@@ -126,7 +128,7 @@ impl Layout {
     }
 
     /// Adds refinement's arenas: per added point its shell centre, the bad-triangle
-    /// queue, and with `heights` a copy of the mesh before refinement (its half-edges and
+    /// queue, the faces of the classification, and with `heights` a copy of the mesh before refinement (its half-edges and
     /// `vinfo`) with one word per added point (where a walk in the copy starts).
     pub fn with_refinement(mut self, heights: bool) -> Result<Layout, Error> {
         let too_many = Error::CapacityExceeded {
@@ -140,10 +142,12 @@ impl Layout {
             0
         };
         self.queue = crate::queue::words_for(2 * self.n.max(3));
+        self.faces = crate::faces::words_for(2 * self.n.max(3));
         self.refine = self
             .tin
             .checked_add(self.steiner)
             .and_then(|x| x.checked_add(self.queue))
+            .and_then(|x| x.checked_add(self.faces))
             .ok_or(too_many)?;
         self.total = self.total.checked_add(self.refine).ok_or(too_many)?;
         if self.total > (isize::MAX as usize) / 4 {
@@ -204,6 +208,7 @@ impl Layout {
             refine: 0,
             tin: 0,
             queue: 0,
+            faces: 0,
             total,
         })
     }

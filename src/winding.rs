@@ -32,13 +32,14 @@
 use crate::bits::Bits;
 use crate::constrain::find_edge;
 use crate::edges::{Edges, Full, Wind, NONE};
+use crate::faces::Faces;
 use crate::mesh::{tri, Mesh, INNER};
 use crate::output::{emit, Sink};
 use crate::search::{flood, for_each_hull_edge, mark_ghosts, Face};
 use crate::{Error, Fill, Observer, Options, Phase};
 
 /// The arenas the phase works in.
-pub(crate) struct Arenas<'a, 'w> {
+pub(crate) struct Arenas<'a, 'w, 'f> {
     pub(crate) mesh: &'a mut Mesh<'w>,
     pub(crate) vinfo: &'a [u32],
     pub(crate) edges: &'a mut Edges<'w>,
@@ -47,6 +48,8 @@ pub(crate) struct Arenas<'a, 'w> {
     pub(crate) kept: &'a mut Bits<'w>,
     /// Per ring: non-zero when it passes a point twice or crosses itself.
     pub(crate) nonsimple: &'a [u32],
+    /// Where the classification is recorded per triangle (the domain pass of refinement).
+    pub(crate) faces: Option<&'a mut Faces<'f>>,
 }
 
 /// Counts from the phase: (removed, islet triangles, written).
@@ -362,6 +365,8 @@ fn face<const STACK: usize>(
     };
     let mut written = state.written;
     let mut short = state.capacity_short;
+    let mut faces = a.faces.as_deref_mut();
+    let id = faces.as_deref_mut().map(|f| f.open());
     let count = flood::<STACK>(
         a.mesh,
         a.marks,
@@ -369,6 +374,9 @@ fn face<const STACK: usize>(
         seed,
         |m: &Mesh, e| m.is_ring(e),
         |m: &Mesh, t| {
+            if let (Some(f), Some(id)) = (faces.as_deref_mut(), id) {
+                f.put(t, id);
+            }
             for e in 3 * t..3 * t + 3 {
                 if !m.is_ring(e) {
                     continue;
@@ -471,7 +479,7 @@ fn face<const STACK: usize>(
         state.islets += count;
         if !removed {
             face.region = innermost.wrapping_add(1);
-            if let Sink::Arrays(o) = out {
+            if let Sink::Arrays(o) = &mut *out {
                 if let Some(r) = o.regions.as_deref_mut() {
                     let end = state.written.min(r.len());
                     for x in &mut r[start.min(end)..end] {
@@ -480,6 +488,9 @@ fn face<const STACK: usize>(
                 }
             }
         }
+    }
+    if let (Some(f), Some(id)) = (a.faces.as_deref_mut(), id) {
+        f.record(id, face, !removed, islet);
     }
     Ok(())
 }

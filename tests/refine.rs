@@ -271,8 +271,13 @@ proptest! {
         };
         if let Some((m, report)) = verify(&t, &o)? {
             prop_assert_eq!(m.summary.left_budget, 0);
+            // (An empty domain, every triangle removed, has no smallest angle: 0.)
             prop_assert!(
-                report.min_angle_deg >= f64::from(angle) * (1.0 - 1e-9) || report.failing > 0
+                report.min_angle_deg >= f64::from(angle) * (1.0 - 1e-9)
+                    || report.failing > 0
+                    || report.triangles == 0,
+                "{:?}",
+                report
             );
         }
     }
@@ -563,41 +568,4 @@ fn regression_input_limited_triangles_are_counted_as_such() {
         ..Options::DEFAULT
     };
     verify(&shore_case(16142071739043499890), &o).unwrap();
-}
-
-#[test]
-fn zz_debug_flat() {
-    let t = terrain(9513688989652379020, 1, true);
-    let sets = t.case.sets();
-    let inp = t.input(&sets);
-    let o = Options {
-        quality: Quality::angle(20.0),
-        ..Options::DEFAULT
-    };
-    let m = triangulate(&inp, &o).unwrap();
-    let n = inp.points.len();
-    eprintln!("n={n} summary={:?}", m.summary);
-    eprintln!("check {:?}", check_mesh(&inp, &o, &m.triangles, &m.steiner));
-    let pt = |v: u32| if (v as usize) < n { inp.points[v as usize] } else { m.steiner[v as usize - n].point };
-    let ang = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| { let u = [q[0]-p[0], q[1]-p[1]]; let w = [r[0]-p[0], r[1]-p[1]]; (u[0]*w[1]-u[1]*w[0]).abs().atan2(u[0]*w[0]+u[1]*w[1]).to_degrees() };
-    for tr in &m.triangles { let [a,b,c] = tr.map(pt); let mn = ang(a,b,c).min(ang(b,c,a)).min(ang(c,a,b)); if mn < 1e-6 { eprintln!("tiny {:?} {:?} {mn} segs {:?}", tr, [a,b,c], tr.map(|v| if v as usize >= n { m.steiner[v as usize - n].segments } else { [9,9] })); } }
-    for v in [155u32, 259] { if v as usize >= n { eprintln!("v{v} {:?}", m.steiner[v as usize - n]); } else { eprintln!("v{v} input {:?}", inp.points[v as usize]); } }
-    for (k, st) in m.steiner.iter().enumerate().take(10) {
-        eprintln!("steiner {k} (v{}) {:?}", n + k, st);
-    }
-    eprintln!("{:?}", check_quality(&inp, &o, &m).err());
-    let u = triangulate(&inp, &Options::DEFAULT).unwrap();
-    let at = |v: u32| if (v as usize) < n { inp.points[v as usize] } else { u.steiner[v as usize - n].point };
-    let p = m.steiner[12].point;
-    eprintln!("s12 {:?}", m.steiner[12]);
-    for tr in &u.triangles {
-        let [a, b, c] = tr.map(at);
-        let o = |a: [f64; 2], b: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
-        if o(a, b) >= -1e-9 && o(b, c) >= -1e-9 && o(c, a) >= -1e-9 {
-            eprintln!("unrefined tri {:?} {:?}", tr, [a, b, c]);
-        }
-        for k in 0..3 { let (x, y) = (tr[k], tr[(k + 1) % 3]); if (x == 37 && y == 38) || (x == 38 && y == 37) { eprintln!("edge 37-38 in {:?}", tr); } }
-    }
-    eprintln!("unrefined steiner {:?}", u.steiner);
-    eprintln!("breaklines {:?} rings {:?} z {:?}", t.case.breaklines, t.case.rings, t.z);
 }

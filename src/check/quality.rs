@@ -325,7 +325,11 @@ pub fn check_quality(
             return Err(QualityViolation::HeightOffSurface {
                 steiner: k,
                 z: s.z,
-                expected: heights.iter().copied().find(|h| h.is_finite()).unwrap_or(f64::NAN),
+                expected: heights
+                    .iter()
+                    .copied()
+                    .find(|h| h.is_finite())
+                    .unwrap_or(f64::NAN),
             });
         }
     }
@@ -471,8 +475,8 @@ fn along_edge(pos: &[[f64; 2]], z: &[f64], t: &[u32; 3], q: [f64; 2]) -> f64 {
         if l2 == 0.0 || segment_distance(a, b, q) > 1e-12 * libm::sqrt(l2) {
             continue;
         }
-        let f = (((q[0] - a[0]) * (b[0] - a[0]) + (q[1] - a[1]) * (b[1] - a[1])) / l2)
-            .clamp(0.0, 1.0);
+        let f =
+            (((q[0] - a[0]) * (b[0] - a[0]) + (q[1] - a[1]) * (b[1] - a[1])) / l2).clamp(0.0, 1.0);
         let (za, zb) = (z[t[i] as usize], z[t[(i + 1) % 3] as usize]);
         return za + f * (zb - za);
     }
