@@ -271,17 +271,6 @@ impl<'w> Edges<'w> {
         })
     }
 
-    /// Forgets every entry's winding numbers (before the faces are flooded again, after
-    /// refinement).
-    pub(crate) fn forget_sides(&mut self) {
-        for s in 0..self.slots {
-            if self.w(s, 0) != EMPTY {
-                let v = self.w(s, 1);
-                self.set(s, 1, v & !KNOWN);
-            }
-        }
-    }
-
     /// Records the winding numbers `w` on the left of `from -> to`.
     pub(crate) fn set_left(&mut self, s: usize, from: u32, w: Wind) -> Result<(), Full> {
         let l = if from == self.w(s, 0) {

@@ -622,12 +622,12 @@ pub fn steiner_capacity_for(input: &Input<'_>, options: &Options) -> usize {
     crossings.saturating_add(refine).min(most)
 }
 
-/// A first guess of the points refinement to `quality` adds, for sizing: eight per
+/// A first guess of the points refinement to `quality` adds, for sizing: five per
 /// input point and polyline entry, plus 1024, plus (with an area limit) two per
 /// `max_area` of the points' bounding box. Refinement needs what the input's features
 /// ask for, so this can fall short (then [`next_steiner_capacity`]) or be generous.
 pub fn refinement_estimate(input: &Input<'_>, quality: &Quality) -> usize {
-    let per_feature = 8usize.saturating_mul(input.points.len() + input.segment_entries());
+    let per_feature = 5usize.saturating_mul(input.points.len() + input.segment_entries());
     let mut guess = per_feature.saturating_add(1024);
     if quality.max_area > 0.0 && quality.max_area.is_finite() {
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);

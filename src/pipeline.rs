@@ -221,8 +221,6 @@ pub(crate) fn run<const STACK: usize>(
         observer.phase(Phase::Refine);
         report = refine_mesh(input, options, &mut domain, room, added, steiner)?;
         steiner += report.added;
-        // The final pass floods the faces again from scratch.
-        domain.edges.forget_sides();
     }
     let verts = WithAdded {
         input: points,

@@ -298,7 +298,13 @@ impl Refine<'_, '_> {
         // two small angles are too close to tell which is smaller).
         let b = 3 * tri(e);
         for f in b..b + 3 {
-            if self.along_segment(next(f)) && self.along_segment(prev(f)) && self.below_at_apex(f) {
+            if !self.below_at_apex(f) {
+                continue;
+            }
+            let (x, y) = (next(f), prev(f));
+            let (sx, sy) = (self.is_segment(x), self.is_segment(y));
+            // (A chord lies beside a segment edge: at least one of the two is one.)
+            if (sx && sy) || (sx && self.along_segment(y)) || (sy && self.along_segment(x)) {
                 return true;
             }
         }
@@ -580,9 +586,8 @@ impl Refine<'_, '_> {
             if !self.step() {
                 return Ok(());
             }
-            if !self.kept.get(t) || !matches!(self.bad(t), Some(Bad::Angle(_) | Bad::Area)) {
-                continue;
-            }
+            // Every change to a slot queues or unqueues it (`touch`), so what comes out
+            // is in the domain and needs a point.
             self.improve(t)?;
         }
     }
