@@ -35,7 +35,7 @@
 /**
  * Minor version of the library this header belongs to.
  */
-#define ISLETS_VERSION_MINOR 2
+#define ISLETS_VERSION_MINOR 3
 
 /**
  * Patch version of the library this header belongs to.
@@ -155,9 +155,16 @@ enum islets_status
      * An `islets_options` field has an invalid value (`domain` not one of
      * `ISLETS_DOMAIN_*`, `keep_islets` neither 0 nor 1, `fill` not one of
      * `ISLETS_FILL_*`, `crossings` not one of `ISLETS_CROSSINGS_*`, `steiner_capacity`
-     * above `ISLETS_MAX_POINTS - n_points`); `argument` names the field.
+     * above `ISLETS_MAX_POINTS - n_points`, `no_split_segments` neither 0 nor 1);
+     * `argument` names the field.
      */
     ISLETS_INVALID_OPTION = 103,
+    /**
+     * A quality refinement criterion of `islets_options` is out of range: `min_angle`
+     * not at least 0 and below 60 degrees (or NaN), `max_area` negative or NaN;
+     * `argument` names the field (`"options->min_angle"`, `"options->max_area"`).
+     */
+    ISLETS_INVALID_QUALITY = 104,
     /**
      * More points than `ISLETS_MAX_POINTS`.
      */
@@ -378,11 +385,15 @@ typedef struct islets_input {
 } islets_input;
 
 /**
- * How to triangulate. Input only, owned by the caller. Every field is an integer and is
- * checked: a value out of range gives `ISLETS_INVALID_OPTION`, naming the field in
- * `islets_error_detail.argument`. A zero-initialised struct (or a NULL pointer) means
- * the defaults: nesting domain, islets removed, even-odd fill, crossings resolved, no
- * room for added points on the firmware path.
+ * How to triangulate. Input only, owned by the caller. Every field is checked: a value
+ * out of range gives `ISLETS_INVALID_OPTION` (`ISLETS_INVALID_QUALITY` for `min_angle`
+ * and `max_area`), naming the field in `islets_error_detail.argument`. A
+ * zero-initialised struct (`islets_options o = {0};`, or a NULL pointer) means the
+ * defaults: nesting domain, islets removed, even-odd fill, crossings resolved, no room
+ * for added points on the firmware path, no quality refinement. Every field added to
+ * this struct has a zero value meaning what the library did before it existed
+ * (README, "ABI policy"), so code that zero-initialises the struct and sets only the
+ * fields it knows keeps its meaning when rebuilt against a newer header.
  */
 typedef struct islets_options {
     /**
@@ -409,37 +420,71 @@ typedef struct islets_options {
      * `steiner` array and the triangle arrays (`islets_max_triangles(n_points +
      * steiner_capacity)`) are sized for it, and running out is
      * `ISLETS_STEINER_CAPACITY`. At most `ISLETS_MAX_POINTS - n_points`. Ignored by
-     * `islets_triangulate`, which sizes it itself, and by `islets_validate`.
+     * `islets_triangulate`, which sizes it itself, and by `islets_validate`. With quality
+     * refinement (`min_angle` or `max_area`) it is the room for the crossings' and the
+     * refinement's added points together, also with `ISLETS_CROSSINGS_REFUSE`.
      */
     size_t steiner_capacity;
+    /**
+     * Input: quality refinement: the smallest angle every triangle of the domain should
+     * have, in degrees, at least 0 and below 60 (else `ISLETS_INVALID_QUALITY`); 0 (the
+     * default) turns the angle criterion off. Met up to 30 except where two
+     * constraints meet at a smaller angle (`islets_summary.left_input_angle`); 30 is
+     * Triangle's `-q`. Refinement adds points (after the crossings' ones, see
+     * `islets_steiner`) and needs room for them: `steiner_capacity` on the firmware path.
+     */
+    double min_angle;
+    /**
+     * Input: quality refinement: the largest triangle area; 0 (the default) or infinity
+     * means no limit; negative or NaN is `ISLETS_INVALID_QUALITY`.
+     */
+    double max_area;
+    /**
+     * Input: quality refinement: the most points refinement may add; when they run out
+     * refinement stops and `islets_summary.left_budget` counts the triangles still
+     * failing a criterion. 0 (the default) or `SIZE_MAX` means no limit.
+     */
+    size_t max_steiner;
+    /**
+     * Input: quality refinement: 1 keeps every constraint segment (rings, breaklines,
+     * the hull as the domain's edge) whole (Triangle's `-Y`), at the cost of triangles
+     * left below the criteria (`islets_summary.left_unsplit`); 0 (the default) splits
+     * segments where they are encroached.
+     */
+    uint32_t no_split_segments;
 } islets_options;
 
 /**
- * A point the library added where two constraint segments cross. Output only. Added
- * point `k` is vertex `n_points + k` of the output triangles.
+ * A point the library added: where two constraint segments cross, or by quality
+ * refinement (`islets_options.min_angle`, `max_area`; after the crossings' points).
+ * Output only. Added point `k` is vertex `n_points + k` of the output triangles.
  */
 typedef struct islets_steiner {
     /**
-     * x of the exact intersection, rounded once to a double.
+     * x: at a crossing, of the exact intersection, rounded once to a double.
      */
     double x;
     /**
-     * y of the exact intersection, rounded once to a double.
+     * y: at a crossing, of the exact intersection, rounded once to a double.
      */
     double y;
     /**
-     * The height, interpolated along `segment0` (the constraint embedded first), or NaN
-     * when `islets_input.z` is NULL.
+     * The height, or NaN when `islets_input.z` is NULL: at a crossing, interpolated
+     * along `segment0` (the constraint embedded first); a refinement point's lies on the
+     * surface of the mesh before refinement.
      */
     double z;
     /**
      * The first input segment the point lies on, by global segment number: the entry
      * index in `ring_indices` of the segment's first vertex, or `n_ring_indices` plus
-     * the entry index in `breakline_indices`.
+     * the entry index in `breakline_indices`. `ISLETS_NO_INDEX` for a refinement point
+     * on no input segment (inside the domain, or on a convex-hull edge that is no input
+     * segment).
      */
     uint32_t segment0;
     /**
-     * The second input segment the point lies on (numbered as `segment0`).
+     * The second input segment the point lies on (numbered as `segment0`) at a crossing;
+     * `ISLETS_NO_INDEX` for a refinement point.
      */
     uint32_t segment1;
 } islets_steiner;
@@ -489,7 +534,8 @@ typedef struct islets_summary {
      */
     size_t workspace_bytes;
     /**
-     * Points added where constraints cross (vertices `points` and up).
+     * Points added, where constraints cross and by quality refinement (vertices
+     * `points` and up, the crossings' first).
      */
     size_t steiner;
     /**
@@ -505,6 +551,31 @@ typedef struct islets_summary {
      * one embedded first is kept).
      */
     size_t z_conflicts;
+    /**
+     * Of `steiner`, the points added by quality refinement (the last `refined` ones).
+     */
+    size_t refined;
+    /**
+     * With quality refinement: the smallest angle of any output triangle, in degrees;
+     * 0 without refinement.
+     */
+    double min_angle_deg;
+    /**
+     * With quality refinement: output triangles still below `min_angle` because the
+     * input forces it (two constraints meeting at a smaller angle).
+     */
+    size_t left_input_angle;
+    /**
+     * With quality refinement: output triangles still failing a criterion because
+     * `max_steiner` ran out.
+     */
+    size_t left_budget;
+    /**
+     * With quality refinement: output triangles still failing a criterion because a
+     * segment could not be split (`no_split_segments`, or too short to split in
+     * doubles).
+     */
+    size_t left_unsplit;
 } islets_summary;
 
 /**
@@ -634,14 +705,16 @@ islets_status islets_workspace_size(size_t n_points, size_t n_segment_entries, s
 
 /**
  * Computes the exact workspace size in bytes that `islets_triangulate_into` needs for
- * `input` with `options` (its `crossings` and `steiner_capacity` included). Only the
+ * `input` with `options` (its `crossings`, `steiner_capacity` and quality refinement
+ * included: refinement needs room of its own). Only the
  * sizes of `input` matter (`n_points`, `n_ring_indices + n_breakline_indices`); its
  * arrays are checked as by `islets_triangulate_into` but their contents are not read.
  *
  * # Returns
  * `ISLETS_OK` and `*out_bytes` set; `ISLETS_NULL_ARGUMENT`, `ISLETS_MISALIGNED` or
- * `ISLETS_BAD_ARGUMENT` for a bad pointer or length; `ISLETS_INVALID_OPTION` for a bad
- * option value; `ISLETS_TOO_MANY_POINTS` above `ISLETS_MAX_POINTS`;
+ * `ISLETS_BAD_ARGUMENT` for a bad pointer or length; `ISLETS_INVALID_OPTION` or
+ * `ISLETS_INVALID_QUALITY` for a bad option value; `ISLETS_TOO_MANY_POINTS` above
+ * `ISLETS_MAX_POINTS`;
  * `ISLETS_CAPACITY_EXCEEDED` when the size overflows. `*out_bytes` is written only on
  * success.
  *
@@ -689,10 +762,14 @@ islets_status islets_max_triangles(size_t n_points, size_t *out_triangles);
  * * `depths`, `depths_cap` (optional, NULL/0 for none): per triangle, the nesting depth
  *   of its region (0 for the outermost land, 1 for an islet, 2 for an island in it...).
  * * `steiner`, `steiner_cap`: the added points (`out_summary->steiner` of them are
- *   written), at least `options->steiner_capacity` entries (else
- *   `ISLETS_OUTPUT_TOO_SMALL`, `detail->needed` that capacity); NULL/0 when it is 0.
- *   With crossings resolved and more crossings than the capacity allows, the call fails
- *   with `ISLETS_STEINER_CAPACITY` (`detail->needed`: at least that many).
+ *   written, the crossings' first, then the refinement's), at least
+ *   `options->steiner_capacity` entries (else `ISLETS_OUTPUT_TOO_SMALL`,
+ *   `detail->needed` that capacity); NULL/0 when it is 0. With crossings resolved and
+ *   more crossings than the capacity allows, or quality refinement that needs more
+ *   points than the capacity leaves (and `options->max_steiner` allows), the call fails
+ *   with `ISLETS_STEINER_CAPACITY` (`detail->needed`: at least that many); a run
+ *   stopped by `options->max_steiner` succeeds and counts what is left in
+ *   `out_summary->left_budget`.
  * * `out_summary`: required, receives the counts (`out_summary->triangles` is the number
  *   of triangles written).
  * * `out_detail`: optional, filled on failure.
@@ -732,7 +809,9 @@ islets_status islets_triangulate_into(const struct islets_input *input,
  * allocates the workspace and the arrays itself and frees the workspace before
  * returning). Region ids and depths are always computed: see `islets_mesh_regions`.
  * The room for added points is sized here (`options->steiner_capacity` is ignored): a
- * first guess, and another run with more room when the crossings need it.
+ * first guess (the crossings counted up front, plus `options->max_steiner` or an
+ * estimate for quality refinement), and another run with four times more room when the
+ * crossings or the refinement need it.
  *
  * * `input`: required; `options`: NULL for the defaults;
  * * `out_mesh`: required; on success `*out_mesh` receives the new mesh, which the
@@ -807,8 +886,8 @@ const uint32_t *islets_mesh_regions(const struct islets_mesh *mesh);
 const uint32_t *islets_mesh_depths(const struct islets_mesh *mesh);
 
 /**
- * Returns the number of points the library added to `mesh` where constraints cross
- * (`islets_summary.steiner`).
+ * Returns the number of points the library added to `mesh`, where constraints cross
+ * and by quality refinement (`islets_summary.steiner`).
  *
  * # Returns
  * The count, or 0 when `mesh` is NULL.
@@ -819,8 +898,8 @@ const uint32_t *islets_mesh_depths(const struct islets_mesh *mesh);
 size_t islets_mesh_steiner_count(const struct islets_mesh *mesh);
 
 /**
- * Returns the points the library added to `mesh` where constraints cross: added point
- * `k` is vertex `n_points + k` of `islets_mesh_triangles`.
+ * Returns the points the library added to `mesh`, the crossings' first, then the
+ * refinement's: added point `k` is vertex `n_points + k` of `islets_mesh_triangles`.
  *
  * # Returns
  * `islets_mesh_steiner_count(mesh)` points owned by the mesh, valid until

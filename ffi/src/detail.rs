@@ -203,6 +203,7 @@ impl Failure {
             Error::OutputTooSmall { .. } => ISLETS_OUTPUT_TOO_SMALL,
             Error::CapacityExceeded { .. } => ISLETS_CAPACITY_EXCEEDED,
             Error::SteinerCapacity { .. } => ISLETS_STEINER_CAPACITY,
+            Error::InvalidQuality { .. } => ISLETS_INVALID_QUALITY,
             _ => ISLETS_UNKNOWN_ERROR,
         };
         let mut f = Failure::new(status);
@@ -280,6 +281,19 @@ impl Failure {
             } => {
                 d.needed = needed_at_least;
                 d.got = capacity;
+            }
+            Error::InvalidQuality { what } => {
+                // The core names the criterion first ("min_angle must be ..."); the C
+                // field of the same name is the argument at fault.
+                let field = if what.starts_with("max_area") {
+                    c"options->max_area"
+                } else {
+                    c"options->min_angle"
+                };
+                d.argument = field.as_ptr();
+                let name = field.to_str().unwrap_or("options");
+                f.message(format_args!("{name}: {e}"));
+                return f;
             }
             _ => {}
         }
@@ -469,6 +483,28 @@ mod tests {
         assert_eq!(f.status(), ISLETS_STEINER_CAPACITY);
         assert_eq!((f.detail.needed, f.detail.got), (5, 4));
         assert!(text(&f).contains("at least 5 added points"), "{}", text(&f));
+    }
+
+    #[test]
+    fn invalid_quality_names_the_option_field() {
+        for (what, field) in [
+            (
+                "min_angle must be at least 0 and below 60 degrees",
+                c"options->min_angle",
+            ),
+            (
+                "max_area must be 0 (no limit), positive or infinite",
+                c"options->max_area",
+            ),
+        ] {
+            let f = Failure::from_error(&Error::InvalidQuality { what });
+            assert_eq!(f.status(), ISLETS_INVALID_QUALITY);
+            assert_eq!(f.detail.status, ISLETS_INVALID_QUALITY as u32);
+            // SAFETY: `argument` is a static NUL-terminated name.
+            assert_eq!(unsafe { CStr::from_ptr(f.detail.argument) }, field);
+            let want = format!("{}: invalid quality option: {what}", field.to_str().unwrap());
+            assert_eq!(text(&f), want);
+        }
     }
 
     #[test]

@@ -19,7 +19,7 @@ const _: () = assert!(ISLETS_MAX_POINTS == islets::MAX_POINTS);
 /// Counts from one triangulation. Output only, owned by the caller.
 #[allow(non_camel_case_types)]
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct islets_summary {
     /// Input points.
     pub points: usize,
@@ -41,7 +41,8 @@ pub struct islets_summary {
     pub rings: usize,
     /// Workspace bytes used.
     pub workspace_bytes: usize,
-    /// Points added where constraints cross (vertices `points` and up).
+    /// Points added, where constraints cross and by quality refinement (vertices
+    /// `points` and up, the crossings' first).
     pub steiner: usize,
     /// Crossings resolved: pairs of constraint pieces that crossed.
     pub crossings: usize,
@@ -50,6 +51,21 @@ pub struct islets_summary {
     /// Added points where two constraints of different heights cross (the height of the
     /// one embedded first is kept).
     pub z_conflicts: usize,
+    /// Of `steiner`, the points added by quality refinement (the last `refined` ones).
+    pub refined: usize,
+    /// With quality refinement: the smallest angle of any output triangle, in degrees;
+    /// 0 without refinement.
+    pub min_angle_deg: f64,
+    /// With quality refinement: output triangles still below `min_angle` because the
+    /// input forces it (two constraints meeting at a smaller angle).
+    pub left_input_angle: usize,
+    /// With quality refinement: output triangles still failing a criterion because
+    /// `max_steiner` ran out.
+    pub left_budget: usize,
+    /// With quality refinement: output triangles still failing a criterion because a
+    /// segment could not be split (`no_split_segments`, or too short to split in
+    /// doubles).
+    pub left_unsplit: usize,
 }
 
 impl From<Summary> for islets_summary {
@@ -69,6 +85,11 @@ impl From<Summary> for islets_summary {
             crossings: s.crossings,
             overlaps: s.overlaps,
             z_conflicts: s.z_conflicts,
+            refined: s.refined,
+            min_angle_deg: s.min_angle_deg,
+            left_input_angle: s.left_input_angle,
+            left_budget: s.left_budget,
+            left_unsplit: s.left_unsplit,
         }
     }
 }
@@ -104,14 +125,16 @@ pub unsafe extern "C" fn islets_workspace_size(
 }
 
 /// Computes the exact workspace size in bytes that `islets_triangulate_into` needs for
-/// `input` with `options` (its `crossings` and `steiner_capacity` included). Only the
+/// `input` with `options` (its `crossings`, `steiner_capacity` and quality refinement
+/// included: refinement needs room of its own). Only the
 /// sizes of `input` matter (`n_points`, `n_ring_indices + n_breakline_indices`); its
 /// arrays are checked as by `islets_triangulate_into` but their contents are not read.
 ///
 /// # Returns
 /// `ISLETS_OK` and `*out_bytes` set; `ISLETS_NULL_ARGUMENT`, `ISLETS_MISALIGNED` or
-/// `ISLETS_BAD_ARGUMENT` for a bad pointer or length; `ISLETS_INVALID_OPTION` for a bad
-/// option value; `ISLETS_TOO_MANY_POINTS` above `ISLETS_MAX_POINTS`;
+/// `ISLETS_BAD_ARGUMENT` for a bad pointer or length; `ISLETS_INVALID_OPTION` or
+/// `ISLETS_INVALID_QUALITY` for a bad option value; `ISLETS_TOO_MANY_POINTS` above
+/// `ISLETS_MAX_POINTS`;
 /// `ISLETS_CAPACITY_EXCEEDED` when the size overflows. `*out_bytes` is written only on
 /// success.
 ///
@@ -186,10 +209,14 @@ pub unsafe extern "C" fn islets_max_triangles(
 /// * `depths`, `depths_cap` (optional, NULL/0 for none): per triangle, the nesting depth
 ///   of its region (0 for the outermost land, 1 for an islet, 2 for an island in it...).
 /// * `steiner`, `steiner_cap`: the added points (`out_summary->steiner` of them are
-///   written), at least `options->steiner_capacity` entries (else
-///   `ISLETS_OUTPUT_TOO_SMALL`, `detail->needed` that capacity); NULL/0 when it is 0.
-///   With crossings resolved and more crossings than the capacity allows, the call fails
-///   with `ISLETS_STEINER_CAPACITY` (`detail->needed`: at least that many).
+///   written, the crossings' first, then the refinement's), at least
+///   `options->steiner_capacity` entries (else `ISLETS_OUTPUT_TOO_SMALL`,
+///   `detail->needed` that capacity); NULL/0 when it is 0. With crossings resolved and
+///   more crossings than the capacity allows, or quality refinement that needs more
+///   points than the capacity leaves (and `options->max_steiner` allows), the call fails
+///   with `ISLETS_STEINER_CAPACITY` (`detail->needed`: at least that many); a run
+///   stopped by `options->max_steiner` succeeds and counts what is left in
+///   `out_summary->left_budget`.
 /// * `out_summary`: required, receives the counts (`out_summary->triangles` is the number
 ///   of triangles written).
 /// * `out_detail`: optional, filled on failure.
@@ -246,7 +273,10 @@ pub unsafe extern "C" fn islets_triangulate_into(
             span_of(steiner, steiner_cap, c"steiner"),
         ];
         no_overlap(&plan, &borrowed.spans)?;
-        if opts.crossings == Crossings::Resolve && steiner_cap < opts.steiner_capacity {
+        // The core uses the room when it may add points: crossings resolved, or
+        // quality refinement.
+        let adds = opts.crossings == Crossings::Resolve || opts.quality.is_on();
+        if adds && steiner_cap < opts.steiner_capacity {
             let mut f = Failure::new(ISLETS_OUTPUT_TOO_SMALL);
             f.detail.needed = opts.steiner_capacity;
             f.detail.got = steiner_cap;

@@ -85,11 +85,15 @@ pub struct islets_input {
     pub z: *const f64,
 }
 
-/// How to triangulate. Input only, owned by the caller. Every field is an integer and is
-/// checked: a value out of range gives `ISLETS_INVALID_OPTION`, naming the field in
-/// `islets_error_detail.argument`. A zero-initialised struct (or a NULL pointer) means
-/// the defaults: nesting domain, islets removed, even-odd fill, crossings resolved, no
-/// room for added points on the firmware path.
+/// How to triangulate. Input only, owned by the caller. Every field is checked: a value
+/// out of range gives `ISLETS_INVALID_OPTION` (`ISLETS_INVALID_QUALITY` for `min_angle`
+/// and `max_area`), naming the field in `islets_error_detail.argument`. A
+/// zero-initialised struct (`islets_options o = {0};`, or a NULL pointer) means the
+/// defaults: nesting domain, islets removed, even-odd fill, crossings resolved, no room
+/// for added points on the firmware path, no quality refinement. Every field added to
+/// this struct has a zero value meaning what the library did before it existed
+/// (README, "ABI policy"), so code that zero-initialises the struct and sets only the
+/// fields it knows keeps its meaning when rebuilt against a newer header.
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
@@ -109,8 +113,29 @@ pub struct islets_options {
     /// `steiner` array and the triangle arrays (`islets_max_triangles(n_points +
     /// steiner_capacity)`) are sized for it, and running out is
     /// `ISLETS_STEINER_CAPACITY`. At most `ISLETS_MAX_POINTS - n_points`. Ignored by
-    /// `islets_triangulate`, which sizes it itself, and by `islets_validate`.
+    /// `islets_triangulate`, which sizes it itself, and by `islets_validate`. With quality
+    /// refinement (`min_angle` or `max_area`) it is the room for the crossings' and the
+    /// refinement's added points together, also with `ISLETS_CROSSINGS_REFUSE`.
     pub steiner_capacity: usize,
+    /// Input: quality refinement: the smallest angle every triangle of the domain should
+    /// have, in degrees, at least 0 and below 60 (else `ISLETS_INVALID_QUALITY`); 0 (the
+    /// default) turns the angle criterion off. Met up to 30 except where two
+    /// constraints meet at a smaller angle (`islets_summary.left_input_angle`); 30 is
+    /// Triangle's `-q`. Refinement adds points (after the crossings' ones, see
+    /// `islets_steiner`) and needs room for them: `steiner_capacity` on the firmware path.
+    pub min_angle: f64,
+    /// Input: quality refinement: the largest triangle area; 0 (the default) or infinity
+    /// means no limit; negative or NaN is `ISLETS_INVALID_QUALITY`.
+    pub max_area: f64,
+    /// Input: quality refinement: the most points refinement may add; when they run out
+    /// refinement stops and `islets_summary.left_budget` counts the triangles still
+    /// failing a criterion. 0 (the default) or `SIZE_MAX` means no limit.
+    pub max_steiner: usize,
+    /// Input: quality refinement: 1 keeps every constraint segment (rings, breaklines,
+    /// the hull as the domain's edge) whole (Triangle's `-Y`), at the cost of triangles
+    /// left below the criteria (`islets_summary.left_unsplit`); 0 (the default) splits
+    /// segments where they are encroached.
+    pub no_split_segments: u32,
 }
 
 /// A byte range of a buffer, for the overlap check.
@@ -266,6 +291,51 @@ fn invalid_option(field: &'static CStr, why: core::fmt::Arguments<'_>) -> Failur
     f
 }
 
+/// An `ISLETS_INVALID_QUALITY` failure naming `field`.
+fn invalid_quality(field: &'static CStr, why: core::fmt::Arguments<'_>) -> Failure {
+    let mut f = invalid_option(field, why);
+    f.status = ISLETS_INVALID_QUALITY;
+    f.detail.status = ISLETS_INVALID_QUALITY as u32;
+    f
+}
+
+/// The refinement criteria of C options, checked as the core checks them
+/// (`Error::InvalidQuality`), with the field named.
+fn quality_in(o: &islets_options) -> Result<islets::Quality, Failure> {
+    if !(o.min_angle >= 0.0 && o.min_angle < 60.0) {
+        return Err(invalid_quality(
+            c"options->min_angle",
+            format_args!("{} is not at least 0 and below 60 degrees", o.min_angle),
+        ));
+    }
+    if !(o.max_area >= 0.0) {
+        return Err(invalid_quality(
+            c"options->max_area",
+            format_args!("{} is not 0 (no limit), positive or infinite", o.max_area),
+        ));
+    }
+    let split_segments = match o.no_split_segments {
+        0 => true,
+        1 => false,
+        other => {
+            return Err(invalid_option(
+                c"options->no_split_segments",
+                format_args!("{other} is not 0 or 1"),
+            ))
+        }
+    };
+    Ok(islets::Quality {
+        min_angle: o.min_angle,
+        max_area: o.max_area,
+        max_steiner: if o.max_steiner == 0 {
+            usize::MAX
+        } else {
+            o.max_steiner
+        },
+        split_segments,
+    })
+}
+
 /// Converts C options (NULL means the defaults) for an input of `n_points` points.
 pub(crate) fn options_in(
     opts: Option<&islets_options>,
@@ -315,6 +385,7 @@ pub(crate) fn options_in(
             ))
         }
     };
+    let quality = quality_in(o)?;
     // Too many input points on their own is the input's error (ISLETS_TOO_MANY_POINTS).
     let room = islets::MAX_POINTS.saturating_sub(n_points);
     if n_points <= islets::MAX_POINTS && o.steiner_capacity > room {
@@ -333,7 +404,7 @@ pub(crate) fn options_in(
         fill,
         crossings,
         steiner_capacity: o.steiner_capacity,
-        quality: islets::Quality::OFF,
+        quality,
     })
 }
 
@@ -478,6 +549,10 @@ mod tests {
             fill: ISLETS_FILL_WINDING,
             crossings: ISLETS_CROSSINGS_REFUSE,
             steiner_capacity: 7,
+            min_angle: 25.5,
+            max_area: 0.25,
+            max_steiner: 100,
+            no_split_segments: 1,
         };
         let want = Options {
             domain: Domain::HoleSeeds,
@@ -485,9 +560,84 @@ mod tests {
             fill: Fill::Winding,
             crossings: Crossings::Refuse,
             steiner_capacity: 7,
-            quality: islets::Quality::OFF,
+            quality: islets::Quality {
+                min_angle: 25.5,
+                max_area: 0.25,
+                max_steiner: 100,
+                split_segments: false,
+            },
         };
         assert_eq!(options_in(Some(&o), 10).unwrap(), want);
+    }
+
+    #[test]
+    fn quality_fields_default_to_off_and_no_limits() {
+        let base = islets_options::default();
+        let q = options_in(Some(&base), 10).unwrap().quality;
+        assert_eq!(q, islets::Quality::OFF);
+        assert!(!q.is_on());
+        let angle = islets_options {
+            min_angle: 30.0,
+            ..base
+        };
+        let q = options_in(Some(&angle), 10).unwrap().quality;
+        assert_eq!(q, islets::Quality::angle(30.0));
+        assert_eq!(q.max_steiner, usize::MAX);
+        assert!(q.split_segments);
+        let inf = islets_options {
+            max_area: f64::INFINITY,
+            max_steiner: usize::MAX,
+            ..base
+        };
+        let q = options_in(Some(&inf), 10).unwrap().quality;
+        assert!(!q.is_on());
+        assert_eq!(q.max_steiner, usize::MAX);
+    }
+
+    #[test]
+    fn a_bad_quality_names_its_field() {
+        let base = islets_options::default();
+        for bad in [-1.0, 60.0, 75.0, f64::NAN, f64::INFINITY] {
+            let (s, arg, msg) = refused(
+                islets_options {
+                    min_angle: bad,
+                    ..base
+                },
+                10,
+            );
+            assert_eq!(
+                (s, arg.as_str()),
+                (ISLETS_INVALID_QUALITY, "options->min_angle"),
+                "{bad}"
+            );
+            assert!(msg.starts_with("options->min_angle: "), "{msg}");
+        }
+        for bad in [-1.0, f64::NAN, f64::NEG_INFINITY] {
+            let (s, arg, _) = refused(
+                islets_options {
+                    max_area: bad,
+                    ..base
+                },
+                10,
+            );
+            assert_eq!(
+                (s, arg.as_str()),
+                (ISLETS_INVALID_QUALITY, "options->max_area"),
+                "{bad}"
+            );
+        }
+        let (s, arg, msg) = refused(
+            islets_options {
+                no_split_segments: 2,
+                ..base
+            },
+            10,
+        );
+        assert_eq!(
+            (s, arg.as_str()),
+            (ISLETS_INVALID_OPTION, "options->no_split_segments")
+        );
+        assert_eq!(msg, "options->no_split_segments: 2 is not 0 or 1");
     }
 
     #[test]

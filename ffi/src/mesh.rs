@@ -4,8 +4,10 @@
 //! `ISLETS_OUT_OF_MEMORY`, never an abort; every error path drops what it reserved.
 //! For that reason the handle path runs the core's `triangulate_into` on `Vec`s of its
 //! own rather than the core's `triangulate` (whose `Vec`s abort when memory runs out),
-//! and sizes the room for added points as the core does there: a first guess, then a
-//! retry with four times more whenever the core reports `ISLETS_STEINER_CAPACITY`.
+//! and sizes the room for added points as the core does there: a first guess
+//! (`islets::steiner_capacity_for`: crossings and refinement), then a retry with
+//! `islets::next_steiner_capacity` (four times more) whenever the core reports
+//! `ISLETS_STEINER_CAPACITY`.
 
 use islets::{Input, Options, Output, Quiet, Steiner};
 
@@ -83,7 +85,9 @@ fn attempt(input: &Input<'_>, options: &Options) -> Result<islets_mesh, Failure>
 /// allocates the workspace and the arrays itself and frees the workspace before
 /// returning). Region ids and depths are always computed: see `islets_mesh_regions`.
 /// The room for added points is sized here (`options->steiner_capacity` is ignored): a
-/// first guess, and another run with more room when the crossings need it.
+/// first guess (the crossings counted up front, plus `options->max_steiner` or an
+/// estimate for quality refinement), and another run with four times more room when the
+/// crossings or the refinement need it.
 ///
 /// * `input`: required; `options`: NULL for the defaults;
 /// * `out_mesh`: required; on success `*out_mesh` receives the new mesh, which the
@@ -225,8 +229,8 @@ pub unsafe extern "C" fn islets_mesh_depths(mesh: *const islets_mesh) -> *const 
     })
 }
 
-/// Returns the number of points the library added to `mesh` where constraints cross
-/// (`islets_summary.steiner`).
+/// Returns the number of points the library added to `mesh`, where constraints cross
+/// and by quality refinement (`islets_summary.steiner`).
 ///
 /// # Returns
 /// The count, or 0 when `mesh` is NULL.
@@ -242,8 +246,8 @@ pub unsafe extern "C" fn islets_mesh_steiner_count(mesh: *const islets_mesh) -> 
     })
 }
 
-/// Returns the points the library added to `mesh` where constraints cross: added point
-/// `k` is vertex `n_points + k` of `islets_mesh_triangles`.
+/// Returns the points the library added to `mesh`, the crossings' first, then the
+/// refinement's: added point `k` is vertex `n_points + k` of `islets_mesh_triangles`.
 ///
 /// # Returns
 /// `islets_mesh_steiner_count(mesh)` points owned by the mesh, valid until

@@ -35,8 +35,13 @@ pub enum islets_status {
     /// An `islets_options` field has an invalid value (`domain` not one of
     /// `ISLETS_DOMAIN_*`, `keep_islets` neither 0 nor 1, `fill` not one of
     /// `ISLETS_FILL_*`, `crossings` not one of `ISLETS_CROSSINGS_*`, `steiner_capacity`
-    /// above `ISLETS_MAX_POINTS - n_points`); `argument` names the field.
+    /// above `ISLETS_MAX_POINTS - n_points`, `no_split_segments` neither 0 nor 1);
+    /// `argument` names the field.
     ISLETS_INVALID_OPTION = 103,
+    /// A quality refinement criterion of `islets_options` is out of range: `min_angle`
+    /// not at least 0 and below 60 degrees (or NaN), `max_area` negative or NaN;
+    /// `argument` names the field (`"options->min_angle"`, `"options->max_area"`).
+    ISLETS_INVALID_QUALITY = 104,
 
     /// More points than `ISLETS_MAX_POINTS`.
     ISLETS_TOO_MANY_POINTS = 200,
@@ -114,7 +119,7 @@ pub enum islets_status {
 
 /// Every status, in numeric order (for tests).
 #[cfg(test)]
-pub const ALL: [islets_status; 35] = {
+pub const ALL: [islets_status; 36] = {
     use islets_status::*;
     [
         ISLETS_OK,
@@ -122,6 +127,7 @@ pub const ALL: [islets_status; 35] = {
         ISLETS_MISALIGNED,
         ISLETS_BAD_ARGUMENT,
         ISLETS_INVALID_OPTION,
+        ISLETS_INVALID_QUALITY,
         ISLETS_TOO_MANY_POINTS,
         ISLETS_TOO_FEW_POINTS,
         ISLETS_ALL_COLLINEAR,
@@ -163,6 +169,7 @@ pub(crate) fn describe(status: u32) -> &'static CStr {
         101 => c"a pointer is misaligned for its type",
         102 => c"an argument is out of range or buffers overlap",
         103 => c"an option has an invalid value",
+        104 => c"a quality refinement option is out of range",
         200 => c"too many points",
         201 => c"fewer than 3 distinct points",
         202 => c"all points are collinear",

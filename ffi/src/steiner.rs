@@ -1,4 +1,5 @@
-//! `islets_steiner`: a point added where constraints cross, for C callers.
+//! `islets_steiner`: a point added where constraints cross or by quality refinement, for
+//! C callers.
 //!
 //! It has the layout of the core's `#[repr(C)] islets::Steiner` (`point: [f64; 2]`,
 //! `z: f64`, `segments: [u32; 2]`), checked field by field at compile time below, so a
@@ -9,24 +10,29 @@ use core::mem::{align_of, offset_of, size_of};
 
 use islets::Steiner;
 
-/// A point the library added where two constraint segments cross. Output only. Added
-/// point `k` is vertex `n_points + k` of the output triangles.
+/// A point the library added: where two constraint segments cross, or by quality
+/// refinement (`islets_options.min_angle`, `max_area`; after the crossings' points).
+/// Output only. Added point `k` is vertex `n_points + k` of the output triangles.
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct islets_steiner {
-    /// x of the exact intersection, rounded once to a double.
+    /// x: at a crossing, of the exact intersection, rounded once to a double.
     pub x: f64,
-    /// y of the exact intersection, rounded once to a double.
+    /// y: at a crossing, of the exact intersection, rounded once to a double.
     pub y: f64,
-    /// The height, interpolated along `segment0` (the constraint embedded first), or NaN
-    /// when `islets_input.z` is NULL.
+    /// The height, or NaN when `islets_input.z` is NULL: at a crossing, interpolated
+    /// along `segment0` (the constraint embedded first); a refinement point's lies on the
+    /// surface of the mesh before refinement.
     pub z: f64,
     /// The first input segment the point lies on, by global segment number: the entry
     /// index in `ring_indices` of the segment's first vertex, or `n_ring_indices` plus
-    /// the entry index in `breakline_indices`.
+    /// the entry index in `breakline_indices`. `ISLETS_NO_INDEX` for a refinement point
+    /// on no input segment (inside the domain, or on a convex-hull edge that is no input
+    /// segment).
     pub segment0: u32,
-    /// The second input segment the point lies on (numbered as `segment0`).
+    /// The second input segment the point lies on (numbered as `segment0`) at a crossing;
+    /// `ISLETS_NO_INDEX` for a refinement point.
     pub segment1: u32,
 }
 

@@ -36,7 +36,7 @@ __all__ = [
     "FILLS",
     "CROSSINGS",
 ]
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
 #: The accepted values of ``domain`` (see the README's "Islet semantics").
 DOMAINS = ("nesting", "convex-hull", "hole-seeds")

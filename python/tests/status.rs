@@ -88,7 +88,7 @@ impl Case {
             keep_islets: 0,
             fill: islets_ffi::ISLETS_FILL_EVEN_ODD,
             crossings: islets_ffi::ISLETS_CROSSINGS_REFUSE,
-            steiner_capacity: 0,
+            ..islets_options::default()
         };
         let mut mesh: *mut islets_mesh = std::ptr::null_mut();
         let mut detail = MaybeUninit::<islets_error_detail>::uninit();
