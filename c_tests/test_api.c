@@ -168,7 +168,8 @@ static void test_version_and_status_strings(void) {
     char want[64];
     static const uint32_t all[] = {
         ISLETS_OK, ISLETS_NULL_ARGUMENT, ISLETS_MISALIGNED, ISLETS_BAD_ARGUMENT,
-        ISLETS_INVALID_OPTION, ISLETS_TOO_MANY_POINTS, ISLETS_TOO_FEW_POINTS,
+        ISLETS_INVALID_OPTION, ISLETS_INVALID_QUALITY, ISLETS_TOO_MANY_POINTS,
+        ISLETS_TOO_FEW_POINTS,
         ISLETS_ALL_COLLINEAR, ISLETS_NON_FINITE_COORDINATE, ISLETS_COORDINATE_OUT_OF_RANGE,
         ISLETS_BAD_HOLE_SEED, ISLETS_BAD_POLYLINE_STARTS, ISLETS_POINT_INDEX_OUT_OF_RANGE,
         ISLETS_RING_TOO_SHORT, ISLETS_BREAKLINE_TOO_SHORT, ISLETS_RING_DEGENERATE,
@@ -192,7 +193,7 @@ static void test_version_and_status_strings(void) {
     /* Never renumbered: a few spot checks of the ABI numbers. */
     CHECK(ISLETS_OK == 0 && ISLETS_NULL_ARGUMENT == 100 && ISLETS_TOO_MANY_POINTS == 200);
     CHECK(ISLETS_WORKSPACE_TOO_SMALL == 300 && ISLETS_INVALID_VERTEX == 400);
-    CHECK(ISLETS_STEINER_CAPACITY == 303);
+    CHECK(ISLETS_STEINER_CAPACITY == 303 && ISLETS_INVALID_QUALITY == 104);
     CHECK(ISLETS_FILL_EVEN_ODD == 0 && ISLETS_FILL_WINDING == 1);
     CHECK(ISLETS_CROSSINGS_RESOLVE == 0 && ISLETS_CROSSINGS_REFUSE == 1);
     CHECK(ISLETS_PANIC == 900 && ISLETS_UNKNOWN_ERROR == 999);
@@ -1199,6 +1200,316 @@ static void test_crossings_firmware(void) {
     CHECK(d.status == ISLETS_STEINER_CAPACITY && d.needed >= 1 && d.got == 0);
 }
 
+/* Quality refinement (#13): land with an 11.4-degree corner (two ring segments) and a
+ * lake. Ring 0: (0,0) (10,0) (30,2) (10,4) (0,4), the sharp corner at (30,2); ring 1, the
+ * lake: (2,1) (6,1) (6,3) (2,3). Points 9 to 12 are survey points around it, outside the
+ * land (removed), so that no ring edge is a convex-hull edge; without them (the first 9
+ * points) the land is its own convex hull. */
+static const double Q_XY[] = {0,  0,  10, 0,  30, 2,  10, 4, 0,  4, 2, 1, 6,
+                              1,  6,  3,  2,  3,  -5, -5, 35, -5, 35, 9, -5, 9};
+static const double Q_Z[] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 9, 9, 9};
+static const uint32_t Q_RINGS[] = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+static const uint32_t Q_STARTS[] = {0, 5, 9};
+
+static islets_input quality_input(void) {
+    islets_input in;
+    memset(&in, 0, sizeof in);
+    in.points_xy = Q_XY;
+    in.n_points = 13;
+    in.ring_indices = Q_RINGS;
+    in.n_ring_indices = 9;
+    in.ring_starts = Q_STARTS;
+    in.n_ring_starts = 3;
+    return in;
+}
+
+/* Coordinates of vertex v: an input point, or added point v - n. */
+static void vertex_xy(const islets_input *in, const islets_steiner *added, uint32_t v,
+                      double out[2]) {
+    if (v < in->n_points) {
+        out[0] = in->points_xy[2 * v];
+        out[1] = in->points_xy[2 * v + 1];
+    } else {
+        out[0] = added[v - in->n_points].x;
+        out[1] = added[v - in->n_points].y;
+    }
+}
+
+/* Does the segment u-v lie on an input ring segment (within rounding: added points on
+ * a segment are rounded to doubles)? */
+static int on_ring_segment(const islets_input *in, const double u[2], const double v[2]) {
+    size_t r, k;
+    for (r = 0; r + 1 < in->n_ring_starts; r++) {
+        uint32_t s0 = in->ring_starts[r], s1 = in->ring_starts[r + 1];
+        for (k = s0; k < s1; k++) {
+            uint32_t ia = in->ring_indices[k], ib = in->ring_indices[k + 1 < s1 ? k + 1 : s0];
+            double ax = in->points_xy[2 * ia], ay = in->points_xy[2 * ia + 1];
+            double dx = in->points_xy[2 * ib] - ax, dy = in->points_xy[2 * ib + 1] - ay;
+            double len2 = dx * dx + dy * dy;
+            double cu = dx * (u[1] - ay) - dy * (u[0] - ax);
+            double cv = dx * (v[1] - ay) - dy * (v[0] - ax);
+            double tu = (dx * (u[0] - ax) + dy * (u[1] - ay)) / len2;
+            double tv = (dx * (v[0] - ax) + dy * (v[1] - ay)) / len2;
+            double tol = 1e-9 * len2;
+            if (fabs(cu) <= tol && fabs(cv) <= tol && tu >= -1e-9 && tu <= 1 + 1e-9 &&
+                tv >= -1e-9 && tv <= 1 + 1e-9) {
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
+
+/* The angle at a between b and c, in degrees. */
+static double angle_at(const double a[2], const double b[2], const double c[2]) {
+    double ux = b[0] - a[0], uy = b[1] - a[1], vx = c[0] - a[0], vy = c[1] - a[1];
+    return atan2(fabs(ux * vy - uy * vx), ux * vx + uy * vy) * 180.0 / 3.14159265358979323846;
+}
+
+/* Checks a refined mesh: every triangle has a smallest angle of at least `bound` (less
+ * a rounding margin) unless the two edges at that angle lie on input segments (case (a)
+ * of the input-angle exception), and is no larger than `max_area` (when not 0). Case (b)
+ * (two points on the concentric shells of one corner) cannot be seen from outside, so the
+ * other failing triangles are only counted: with the (a) ones, at most the summary's
+ * `left_input_angle` plus `unexplained` (the count of those refinement could not fix,
+ * e.g. `left_unsplit`). No added point is inside the lake (2,1)-(6,3); the smallest
+ * angle matches the summary's. Returns the (a) triangles. */
+static size_t check_refined(const islets_input *in, const uint32_t *tris, size_t n_tris,
+                            const islets_steiner *added, size_t n_added,
+                            const islets_summary *sum, double bound, double max_area,
+                            size_t unexplained) {
+    size_t i, limited = 0, bad = 0;
+    double smallest = 180;
+    for (i = 0; i < n_tris; i++) {
+        double p[3][2], ang[3], area;
+        int k, at = 0;
+        for (k = 0; k < 3; k++) {
+            vertex_xy(in, added, tris[3 * i + k], p[k]);
+        }
+        for (k = 0; k < 3; k++) {
+            ang[k] = angle_at(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+            if (ang[k] < ang[at]) {
+                at = k;
+            }
+        }
+        if (ang[at] < smallest) {
+            smallest = ang[at];
+        }
+        area = 0.5 * ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) -
+                      (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]));
+        CHECK(area > 0);
+        if (ang[at] < bound - 1e-9 && on_ring_segment(in, p[at], p[(at + 1) % 3]) &&
+            on_ring_segment(in, p[at], p[(at + 2) % 3])) {
+            limited++;
+        } else if (ang[at] < bound - 1e-9 || (max_area > 0 && area > max_area * (1 + 1e-12))) {
+            bad++;
+        }
+    }
+    CHECK(limited + bad <= sum->left_input_angle + unexplained);
+    if (limited + bad > sum->left_input_angle + unexplained) {
+        printf("FAIL: %zu triangles input-limited by their segments, %zu others fail; the "
+               "summary counts %zu input angles, %zu unsplit, %zu over budget\n",
+               limited, bad, sum->left_input_angle, sum->left_unsplit, sum->left_budget);
+    }
+    CHECK(fabs(smallest - sum->min_angle_deg) < 1e-6);
+    for (i = 0; i < n_added; i++) {
+        CHECK(!(added[i].x > 2 && added[i].x < 6 && added[i].y > 1 && added[i].y < 3));
+    }
+    return limited;
+}
+
+static void test_quality(void) {
+    islets_input in = quality_input();
+    islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
+    islets_mesh *mesh = NULL;
+    islets_summary sum;
+    islets_error_detail d;
+    size_t n_tris, n_added, i, limited;
+    const islets_steiner *added;
+
+    /* Without refinement: no added point, and the summary's quality fields are 0. */
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
+    CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
+    CHECK(sum.steiner == 0 && sum.refined == 0 && sum.min_angle_deg == 0);
+    CHECK(sum.left_input_angle == 0 && sum.left_budget == 0 && sum.left_unsplit == 0);
+    islets_mesh_free(mesh);
+    mesh = NULL;
+
+    /* Triangle's -q: 30 degrees. */
+    opt.min_angle = 30;
+    in.z = Q_Z;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
+    if (mesh == NULL) {
+        printf("FAIL: refinement: %s\n", d.message);
+        return;
+    }
+    CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
+    n_tris = islets_mesh_triangle_count(mesh);
+    n_added = islets_mesh_steiner_count(mesh);
+    added = islets_mesh_steiner(mesh);
+    CHECK(sum.triangles == n_tris && sum.steiner == n_added);
+    CHECK(sum.refined > 0 && sum.refined == n_added && sum.crossings == 0);
+    CHECK(sum.left_budget == 0);
+    CHECK(sum.left_unsplit == 0);
+    limited =
+        check_refined(&in, islets_mesh_triangles(mesh), n_tris, added, n_added, &sum, 30, 0, 0);
+    /* The 11.4-degree corner stays; everything below 30 is input-limited. */
+    CHECK(sum.min_angle_deg > 11 && sum.min_angle_deg < 12);
+    CHECK(limited >= 1);
+    /* Here every triangle below 30 degrees has both edges at its small angle on segments
+     * (no shell pair, nothing unsplit). */
+    CHECK(limited == sum.left_input_angle);
+    for (i = 0; i < n_added; i++) {
+        /* Refinement points: one segment or none, and a height from the input's TIN. */
+        CHECK(added[i].segment1 == ISLETS_NO_INDEX);
+        CHECK(added[i].segment0 == ISLETS_NO_INDEX || added[i].segment0 < in.n_ring_indices);
+        CHECK(!isnan(added[i].z));
+    }
+    islets_mesh_free(mesh);
+    mesh = NULL;
+
+    /* An area bound as well. */
+    opt.max_area = 0.5;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
+    if (mesh != NULL) {
+        size_t before = sum.refined;
+        CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
+        CHECK(sum.refined > before && sum.left_budget == 0 && sum.left_unsplit == 0);
+        check_refined(&in, islets_mesh_triangles(mesh), islets_mesh_triangle_count(mesh),
+                      islets_mesh_steiner(mesh), islets_mesh_steiner_count(mesh), &sum, 30, 0.5,
+                      0);
+        islets_mesh_free(mesh);
+        mesh = NULL;
+    }
+    /* The land as its own convex hull: ring edges on the hull may stay whole (a split
+     * point rounded off the line would dent the hull); those triangles are counted. */
+    in.n_points = 9;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
+    if (mesh != NULL) {
+        CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
+        CHECK(sum.refined > 0 && sum.left_budget == 0);
+        check_refined(&in, islets_mesh_triangles(mesh), islets_mesh_triangle_count(mesh),
+                      islets_mesh_steiner(mesh), islets_mesh_steiner_count(mesh), &sum, 30, 0.5,
+                      sum.left_unsplit);
+        islets_mesh_free(mesh);
+        mesh = NULL;
+    }
+    in.n_points = 13;
+    opt.max_area = 0;
+
+    /* A budget: at most 3 points, the rest counted as left for the budget. */
+    opt.max_steiner = 3;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
+    if (mesh != NULL) {
+        CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
+        CHECK(sum.refined <= 3 && sum.left_budget > 0);
+        islets_mesh_free(mesh);
+        mesh = NULL;
+    }
+    opt.max_steiner = 0;
+
+    /* Segments kept whole: no added point on a ring. */
+    opt.no_split_segments = 1;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
+    if (mesh != NULL) {
+        CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
+        added = islets_mesh_steiner(mesh);
+        for (i = 0; i < islets_mesh_steiner_count(mesh); i++) {
+            CHECK(added[i].segment0 == ISLETS_NO_INDEX && added[i].segment1 == ISLETS_NO_INDEX);
+            CHECK(!(added[i].x > 2 && added[i].x < 6 && added[i].y > 1 && added[i].y < 3));
+        }
+        islets_mesh_free(mesh);
+        mesh = NULL;
+    }
+    opt.no_split_segments = 0;
+
+    /* The firmware path: room from the handle run's count, no allocation by the library. */
+    {
+        size_t ws_bytes = 0, cap = 0, room = sum.steiner;
+        islets_summary fw;
+        void *ws;
+        uint32_t(*tris)[3];
+        islets_steiner *pts;
+        CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
+        CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
+        room = sum.steiner;
+        opt.steiner_capacity = room;
+        opt.crossings = ISLETS_CROSSINGS_REFUSE; /* the room is for refinement too */
+        CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
+        CHECK_STATUS(islets_max_triangles(in.n_points + room, &cap), ISLETS_OK);
+        ws = malloc(ws_bytes);
+        tris = malloc(cap * sizeof *tris);
+        pts = malloc((room + 1) * sizeof *pts);
+        CHECK(ws != NULL && tris != NULL && pts != NULL);
+        if (ws != NULL && tris != NULL && pts != NULL) {
+            CHECK_STATUS(islets_triangulate_into(&in, &opt, ws, ws_bytes, tris, cap, NULL, 0,
+                                                 NULL, 0, pts, room, &fw, &d),
+                         ISLETS_OK);
+            CHECK(fw.triangles == sum.triangles && fw.refined == sum.refined);
+            CHECK(fw.min_angle_deg == sum.min_angle_deg);
+            CHECK(memcmp(tris, islets_mesh_triangles(mesh), fw.triangles * sizeof *tris) == 0);
+            CHECK(memcmp(pts, islets_mesh_steiner(mesh), fw.steiner * sizeof *pts) == 0);
+            /* The steiner array must have room for the capacity, also with crossings
+             * refused when refinement is on. */
+            CHECK_STATUS(islets_triangulate_into(&in, &opt, ws, ws_bytes, tris, cap, NULL, 0,
+                                                 NULL, 0, pts, room - 1, &fw, &d),
+                         ISLETS_OUTPUT_TOO_SMALL);
+            /* One point short of the room refinement needs. */
+            opt.steiner_capacity = room - 1;
+            CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
+            fill_detail(&d);
+            CHECK_STATUS(islets_triangulate_into(&in, &opt, ws, ws_bytes, tris, cap, NULL, 0,
+                                                 NULL, 0, pts, room - 1, &fw, &d),
+                         ISLETS_STEINER_CAPACITY);
+            CHECK(d.got == room - 1 && d.needed >= room);
+        }
+        free(ws);
+        free(tris);
+        free(pts);
+        islets_mesh_free(mesh);
+        mesh = NULL;
+        opt = options(ISLETS_DOMAIN_NESTING, 0);
+    }
+
+    /* Bad criteria name their field. */
+    {
+        static const double bad_angles[] = {-1, 60, 75};
+        static const char *fields[] = {"options->min_angle", "options->min_angle",
+                                       "options->min_angle", "options->min_angle",
+                                       "options->max_area", "options->max_area"};
+        size_t bytes = 777;
+        int k;
+        for (k = 0; k < 6; k++) {
+            opt = options(ISLETS_DOMAIN_NESTING, 0);
+            if (k < 3) {
+                opt.min_angle = bad_angles[k];
+            } else if (k == 3) {
+                opt.min_angle = NAN;
+            } else if (k == 4) {
+                opt.max_area = -1;
+            } else {
+                opt.max_area = NAN;
+            }
+            d = expect_failure(&in, &opt, ISLETS_INVALID_QUALITY, __LINE__);
+            CHECK(d.argument != NULL && strcmp(d.argument, fields[k]) == 0);
+            CHECK(strncmp(d.message, fields[k], strlen(fields[k])) == 0);
+            CHECK_STATUS(islets_workspace_size_for(&in, &opt, &bytes), ISLETS_INVALID_QUALITY);
+            CHECK(bytes == 777);
+        }
+        opt = options(ISLETS_DOMAIN_NESTING, 0);
+        opt.no_split_segments = 2;
+        d = expect_failure(&in, &opt, ISLETS_INVALID_OPTION, __LINE__);
+        CHECK(d.argument != NULL && strcmp(d.argument, "options->no_split_segments") == 0);
+        /* Infinity is no area limit; SIZE_MAX no budget. */
+        opt = options(ISLETS_DOMAIN_NESTING, 0);
+        opt.max_area = INFINITY;
+        opt.max_steiner = SIZE_MAX;
+        CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
+        CHECK(islets_mesh_steiner_count(mesh) == 0);
+        islets_mesh_free(mesh);
+    }
+}
+
 int main(void) {
     test_version_and_status_strings();
     test_sizes();
@@ -1215,6 +1526,7 @@ int main(void) {
     test_winding_fill();
     test_crossings_handle();
     test_crossings_firmware();
+    test_quality();
     printf("%d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;
 }

@@ -64,7 +64,7 @@ static uint32_t g_bl_starts[2];
 static uint32_t g_ws[(64 * NP + 64 * NRING + 768 * NSTEINER) / 4];
 static uint32_t g_tris[2 * (NP + NSTEINER)][3];
 static uint32_t g_regions[2 * (NP + NSTEINER)], g_depths[2 * (NP + NSTEINER)];
-static islets_steiner g_steiner[NSTEINER];
+static islets_steiner g_steiner[NSTEINER], g_refined[NSTEINER];
 
 static uint64_t lcg(uint64_t *s) {
     *s = *s * 6364136223846793005ull + 1442695040888963407ull;
@@ -89,7 +89,10 @@ int main(void) {
     islets_options opt;
     islets_summary sum, sum2, sum3;
     islets_error_detail detail, detail3, detail4;
-    islets_status st[11];
+    islets_status st[12];
+    size_t ws_bytes4 = 0;
+    islets_summary sum4;
+    islets_error_detail detail5;
     islets_mesh *mesh = NULL;
 
     memset(&opt, 0, sizeof opt);
@@ -180,11 +183,24 @@ int main(void) {
                                          0, g_steiner, 10, &sum2, &detail4);
     }
     opt.steiner_capacity = 0;
-    seen = calls;
     in.breakline_indices = NULL;
     in.n_breakline_indices = 0;
     in.breakline_starts = NULL;
     in.n_breakline_starts = 0;
+    /* Quality refinement (#13) with a budget of NSTEINER points, in the same fixed room. */
+    opt.min_angle = 20;
+    opt.max_steiner = NSTEINER;
+    opt.steiner_capacity = NSTEINER;
+    st[11] = islets_workspace_size_for(&in, &opt, &ws_bytes4);
+    if (st[11] == ISLETS_OK && ws_bytes4 <= sizeof g_ws) {
+        st[11] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes4, g_tris, cap3, g_regions,
+                                         cap3, g_depths, cap3, g_refined, NSTEINER, &sum4,
+                                         &detail5);
+    }
+    opt.min_angle = 0;
+    opt.max_steiner = 0;
+    opt.steiner_capacity = 0;
+    seen = calls;
 
     CHECK(seen == 0);
     CHECK(st[0] == ISLETS_OK && st[1] == ISLETS_OK);
@@ -214,6 +230,16 @@ int main(void) {
         printf("  steiner capacity 10: status %u (%s)\n", (unsigned)st[10], detail4.message);
     } else {
         CHECK(detail4.needed > 10 && detail4.got == 10);
+    }
+
+    CHECK(ws_bytes4 <= sizeof g_ws);
+    CHECK(st[11] == ISLETS_OK);
+    if (st[11] != ISLETS_OK) {
+        printf("  refinement: status %u (%s), %zu bytes of workspace\n", (unsigned)st[11],
+               detail5.message, ws_bytes4);
+    } else {
+        CHECK(sum4.refined == sum4.steiner && sum4.refined <= NSTEINER && sum4.refined > 0);
+        CHECK(sum4.left_budget > 0 && sum4.min_angle_deg > 0);
     }
 
     /* Control: the handle API allocates, and the wrappers see it. */

@@ -1,7 +1,7 @@
 /* A program outside the repository's build: it finds libislets through an installed
  * prefix (pkg-config or CMake), checks that the header and the library it linked agree,
- * and triangulates the README's square with a lake through ABI 1's options. Prints
- * "islets X.Y.Z: 8 triangles". */
+ * and triangulates the README's square with a lake through ABI 2's options, once plain
+ * and once refined to 30 degrees. Prints "islets X.Y.Z: 8 triangles". */
 #include <islets.h>
 #include <stdio.h>
 #include <string.h>
@@ -23,7 +23,7 @@ int main(void) {
     in.points_xy = xy, in.n_points = 8;
     in.ring_indices = rings, in.n_ring_indices = 8;
     in.ring_starts = starts, in.n_ring_starts = 3;
-    /* Options of ABI 1 (libislets.so.1): a zeroed struct is the defaults. */
+    /* Options of ABI 2 (libislets.so.2): a zeroed struct is the defaults. */
     memset(&opt, 0, sizeof opt);
     opt.crossings = ISLETS_CROSSINGS_RESOLVE;
     if (islets_triangulate(&in, &opt, &mesh, &err) != ISLETS_OK) {
@@ -35,6 +35,24 @@ int main(void) {
         return 1;
     }
     printf("islets %s: %zu triangles\n", islets_version(), islets_mesh_triangle_count(mesh));
+    islets_mesh_free(mesh);
+    mesh = NULL;
+    /* Quality refinement: every angle of the square with a lake can reach 30 degrees. */
+    opt.min_angle = 30;
+    if (islets_triangulate(&in, &opt, &mesh, &err) != ISLETS_OK) {
+        fprintf(stderr, "refinement error: %s\n", err.message);
+        return 1;
+    }
+    {
+        islets_summary sum;
+        if (islets_mesh_summary(mesh, &sum) != ISLETS_OK || sum.refined != sum.steiner ||
+            sum.min_angle_deg < 30 - 1e-9) {
+            fprintf(stderr, "refinement: %zu points, smallest angle %g\n", sum.refined,
+                    sum.min_angle_deg);
+            islets_mesh_free(mesh);
+            return 1;
+        }
+    }
     islets_mesh_free(mesh);
     return 0;
 }
