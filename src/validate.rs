@@ -132,7 +132,7 @@ pub(crate) fn quality(q: &Quality) -> Result<(), Error> {
             what: "min_angle must be at least 0 and below 60 degrees",
         });
     }
-    if !(q.max_area >= 0.0) {
+    if q.max_area.is_nan() || q.max_area < 0.0 {
         return Err(Error::InvalidQuality {
             what: "max_area must be 0 (no limit), positive or infinite",
         });
