@@ -38,6 +38,8 @@ enum Command {
         islets triangulate lake.poly --keep-islets --out lake.ele --out lake.node --stats\n  \
         islets triangulate parcels.geojson --fill winding --out parcels.svg\n  \
         islets triangulate roads.poly --crossings refuse --out roads.ele\n  \
+        islets triangulate lake.poly --quality --out lake.ele --stats\n  \
+        islets triangulate lake.poly --quality 25 --max-area 0.5 --max-steiner 10000 --out lake.ele\n  \
         islets triangulate points.xyz --rings lakes.geojson --out tin.obj --out tin.svg\n  \
         islets triangulate shore.wkt --to geojson > tin.geojson"
     )]
@@ -124,13 +126,72 @@ struct TriangulateArgs {
     /// goes to stdout (e.g. `--to obj`).
     #[arg(long, value_enum, value_name = "FORMAT")]
     to: Option<OutFormat>,
+    #[command(flatten)]
+    quality: QualityArgs,
     /// Print one JSON object on stderr: counts (with `steiner` points added, `crossings`,
-    /// `overlaps` merged and `z_conflicts`), ms per phase, workspace bytes, smallest angle.
+    /// `overlaps` merged and `z_conflicts`; with refinement `refined` and the triangles
+    /// left below the criteria, `left_input_angle`, `left_budget`, `left_unsplit`), ms
+    /// per phase, workspace bytes, smallest angle (`min_angle_deg`).
     #[arg(long)]
     stats: bool,
     /// No progress bar and no notes on stderr.
     #[arg(long, short)]
     quiet: bool,
+}
+
+/// Quality refinement (Ruppert-style Delaunay refinement of the domain, as Triangle's
+/// `-q`, `-a`, `-S`, `-Y`). Added points follow the input's in every output.
+#[derive(Args)]
+struct QualityArgs {
+    /// Refine until every triangle's smallest angle is at least DEG degrees (0 <= DEG <
+    /// 60; without a value 30, Triangle's -q). Angles between two input segments that
+    /// meet at a smaller angle stay (counted as `left_input_angle` by --stats). Put it
+    /// after the input file, or write `--quality=DEG` (e.g. `--quality`, `--quality 25`).
+    #[arg(long, value_name = "DEG", num_args = 0..=1, default_missing_value = "30",
+          allow_negative_numbers = true, value_parser = run::parse_min_angle)]
+    quality: Option<f64>,
+    /// Refine until no triangle is larger than A (a positive number, in the input's
+    /// units squared), with or without --quality (e.g. `--max-area 0.5`).
+    #[arg(long, value_name = "A", allow_negative_numbers = true,
+          value_parser = run::parse_max_area)]
+    max_area: Option<f64>,
+    /// Add at most N points by refinement; when they run out refinement stops and
+    /// --stats counts what is left (`left_budget`) (e.g. `--max-steiner 10000`).
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    max_steiner: Option<usize>,
+    /// Refine without splitting any ring, breakline or hull segment (Triangle's -Y); the
+    /// triangles this leaves below the criteria are counted (`left_unsplit`).
+    #[arg(long)]
+    no_split_segments: bool,
+}
+
+impl QualityArgs {
+    /// The core's refinement criteria, or an error for options that need --quality or
+    /// --max-area.
+    fn quality(&self) -> Result<islets::Quality> {
+        let on = self.quality.is_some() || self.max_area.is_some();
+        if !on {
+            let lonely = if self.max_steiner.is_some() {
+                Some("--max-steiner")
+            } else if self.no_split_segments {
+                Some("--no-split-segments")
+            } else {
+                None
+            };
+            if let Some(flag) = lonely {
+                return Err(CliError::new(format!(
+                    "{flag} limits quality refinement: give --quality [DEG] or --max-area A too"
+                )));
+            }
+            return Ok(islets::Quality::OFF);
+        }
+        Ok(islets::Quality {
+            min_angle: self.quality.unwrap_or(0.0),
+            max_area: self.max_area.unwrap_or(0.0),
+            max_steiner: self.max_steiner.unwrap_or(usize::MAX),
+            split_segments: !self.no_split_segments,
+        })
+    }
 }
 
 #[derive(Args)]
@@ -261,8 +322,12 @@ fn triangulate(a: TriangulateArgs) -> Result<()> {
             targets.push((None, f));
         }
     }
+    let quality = a.quality.quality()?;
     let t = read_input(&a.input)?;
-    let options = a.input.options(a.keep_islets);
+    let options = islets::Options {
+        quality,
+        ..a.input.options(a.keep_islets)
+    };
     let tin = run::triangulate(&t, &options, &mut bar(a.quiet))?;
     for (path, format) in targets {
         let mut buf: Vec<u8> = Vec::new();

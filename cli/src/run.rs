@@ -40,6 +40,8 @@ pub struct Timings {
     pub constrain_ms: f64,
     /// Nesting and islet search.
     pub islets_ms: f64,
+    /// Quality refinement (0 without it).
+    pub refine_ms: f64,
     /// Writing triangles.
     pub output_ms: f64,
     /// All of it.
@@ -90,6 +92,7 @@ impl Watch {
             delaunay_ms: span(Phase::Delaunay).unwrap_or(0.0),
             constrain_ms: span(Phase::Constrain).unwrap_or(0.0),
             islets_ms: span(Phase::Islets).unwrap_or(0.0),
+            refine_ms: span(Phase::Refine).unwrap_or(0.0),
             output_ms: span(Phase::Output).unwrap_or(0.0),
             total_ms: ms(end - self.start),
         }
@@ -213,6 +216,32 @@ pub fn options_for(
         crossings: crossings.into(),
         ..Options::DEFAULT
     }
+}
+
+/// `--quality DEG`: a smallest angle in degrees, at least 0 and below 60.
+pub fn parse_min_angle(text: &str) -> Result<f64, String> {
+    let deg: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{text}' is not a number of degrees"))?;
+    if !(0.0..60.0).contains(&deg) {
+        return Err(format!(
+            "{text} degrees is out of range: the smallest angle must be at least 0 and below 60"
+        ));
+    }
+    Ok(deg)
+}
+
+/// `--max-area A`: a positive area (infinity: no limit).
+pub fn parse_max_area(text: &str) -> Result<f64, String> {
+    let a: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{text}' is not a number"))?;
+    if a.is_nan() || a <= 0.0 {
+        return Err(format!("{text} is not a positive area"));
+    }
+    Ok(a)
 }
 
 /// Triangulates `t`, asking the core for regions and depths in every mode.
@@ -364,6 +393,10 @@ pub fn stats_json(t: &Terrain, options: &Options, tin: &Tin) -> serde_json::Valu
         "constraint_edges": s.constraint_edges,
         "splits": s.splits,
         "steiner": s.steiner,
+        "refined": s.refined,
+        "left_input_angle": s.left_input_angle,
+        "left_budget": s.left_budget,
+        "left_unsplit": s.left_unsplit,
         "crossings": s.crossings,
         "overlaps": s.overlaps,
         "z_conflicts": s.z_conflicts,
@@ -372,6 +405,7 @@ pub fn stats_json(t: &Terrain, options: &Options, tin: &Tin) -> serde_json::Valu
         "delaunay_ms": round(t_ms.delaunay_ms),
         "constrain_ms": round(t_ms.constrain_ms),
         "islets_ms": round(t_ms.islets_ms),
+        "refine_ms": round(t_ms.refine_ms),
         "output_ms": round(t_ms.output_ms),
         "total_ms": round(t_ms.total_ms),
         "min_angle_deg": islets::metrics::min_angle_deg(&tin.points(t), &tin.triangles),

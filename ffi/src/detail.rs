@@ -502,7 +502,10 @@ mod tests {
             assert_eq!(f.detail.status, ISLETS_INVALID_QUALITY as u32);
             // SAFETY: `argument` is a static NUL-terminated name.
             assert_eq!(unsafe { CStr::from_ptr(f.detail.argument) }, field);
-            let want = format!("{}: invalid quality option: {what}", field.to_str().unwrap());
+            let want = format!(
+                "{}: invalid quality option: {what}",
+                field.to_str().unwrap()
+            );
             assert_eq!(text(&f), want);
         }
     }

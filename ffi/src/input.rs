@@ -302,13 +302,13 @@ fn invalid_quality(field: &'static CStr, why: core::fmt::Arguments<'_>) -> Failu
 /// The refinement criteria of C options, checked as the core checks them
 /// (`Error::InvalidQuality`), with the field named.
 fn quality_in(o: &islets_options) -> Result<islets::Quality, Failure> {
-    if !(o.min_angle >= 0.0 && o.min_angle < 60.0) {
+    if !(0.0..60.0).contains(&o.min_angle) {
         return Err(invalid_quality(
             c"options->min_angle",
             format_args!("{} is not at least 0 and below 60 degrees", o.min_angle),
         ));
     }
-    if !(o.max_area >= 0.0) {
+    if o.max_area.is_nan() || o.max_area < 0.0 {
         return Err(invalid_quality(
             c"options->max_area",
             format_args!("{} is not 0 (no limit), positive or infinite", o.max_area),
