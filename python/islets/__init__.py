@@ -52,26 +52,30 @@ _U32 = 2**32
 
 
 class Steiner:
-    """The points the core added where constraints cross (``crossings="resolve"``).
+    """The points the core added where constraints cross (``crossings="resolve"``), then
+    those quality refinement added (``quality``, ``max_area``).
 
     Added point ``i`` is vertex ``n + i`` of :attr:`Mesh.triangles` (``n`` input points)
     and row ``n + i`` of :attr:`Mesh.points` and :attr:`Mesh.z`.
 
     Attributes:
-        points: ``(k, 2)`` ``float64`` coordinates: the exact intersection, rounded once.
+        points: ``(k, 2)`` ``float64`` coordinates: at a crossing the exact intersection,
+            rounded once.
         z: ``(k,)`` ``float64`` heights, interpolated along the first of the two segments
-            (the one embedded first: rings before breaklines, then input order); NaN when
-            the input has no z.
+            (the one embedded first: rings before breaklines, then input order); a
+            refinement point's on the mesh before refinement; NaN when the input has no
+            z.
         segments: ``(k, 2)`` ``uint32`` global segment ids of the two input segments the
             point lies on: the position in the flat ring index array (``rings``
             concatenated, or ``rings`` with ``ring_starts``) of the segment's first vertex,
             or the number of ring indices plus the position in the flat breakline index
-            array.
+            array. A refinement point has ``2**32 - 1`` for the second (and for the
+            first when it lies on no input segment).
         sources: ``segments`` decoded, one pair per point of ``(kind, polyline, edge)``
             tuples: ``kind`` is ``"ring"`` or ``"breakline"``, ``polyline`` its number and
             ``edge`` the edge in it (edge ``j`` joins vertices ``j`` and ``j + 1``, a
             ring's last edge closes it), e.g. ``(("breakline", 1, 0), ("breakline", 0,
-            0))``.
+            0))``; ``None`` for the missing segments of a refinement point.
     """
 
     __slots__ = ("points", "z", "segments", "sources")
@@ -157,11 +161,15 @@ class Mesh:
         ``removed``, ``islet_triangles``, ``islet_triangles_removed``,
         ``constraint_edges``, ``splits``, ``steiner`` (points added), ``crossings``
         (crossings split), ``overlaps`` (overlapping pieces merged), ``z_conflicts``
-        (added points where two constraints' heights differ), ``workspace_bytes``,
+        (added points where two constraints' heights differ), ``refined`` (of
+        ``steiner``, the points quality refinement added), ``left_input_angle``,
+        ``left_budget``, ``left_unsplit`` (triangles still failing a refinement criterion
+        because two constraints meet at a smaller angle, because ``max_steiner`` ran
+        out, because a segment could not be split), ``workspace_bytes``,
         ``validate_ms``,
-        ``delaunay_ms``, ``constrain_ms``, ``islets_ms``, ``output_ms``, ``total_ms``
-        (the core call, timed as the CLI times it) and ``min_angle_deg`` (computed when
-        first asked for)."""
+        ``delaunay_ms``, ``constrain_ms``, ``islets_ms``, ``refine_ms``, ``output_ms``,
+        ``total_ms`` (the core call, timed as the CLI times it) and ``min_angle_deg``
+        (the smallest angle of the triangles, computed when first asked for)."""
         if "min_angle_deg" not in self._summary:
             self._summary["min_angle_deg"] = _native.min_angle_deg(
                 self.points, self.triangles
@@ -387,6 +395,69 @@ def _checked_u32(
     return np.ascontiguousarray(flat, dtype=np.uint32)
 
 
+def _real(value: Any) -> Optional[float]:
+    """``value`` as a float when it is a real number (not a bool), else None."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        return None
+    return float(value)
+
+
+def _quality(
+    quality: Any, max_area: Any, max_steiner: Any, split_segments: Any
+) -> Tuple[float, float, Optional[int], bool]:
+    """The refinement arguments checked: ``(min_angle, max_area, max_steiner,
+    split_segments)`` for the core (0 means no criterion), or ``IsletsError`` (a
+    ValueError, status ``ISLETS_INVALID_QUALITY`` or ``ISLETS_INVALID_OPTION``) naming the
+    argument."""
+    min_angle = 0.0
+    if quality is not None:
+        q = _real(quality)
+        if q is None or not (0.0 <= q < 60.0):
+            raise _bad(
+                f"quality must be a smallest angle in degrees, at least 0 and below 60, "
+                f"got {quality!r}",
+                _native.INVALID_QUALITY,
+                option="quality",
+            )
+        min_angle = q
+    area = 0.0
+    if max_area is not None:
+        a = _real(max_area)
+        if a is None or not a > 0.0:
+            raise _bad(
+                f"max_area must be a positive number, got {max_area!r}",
+                _native.INVALID_QUALITY,
+                option="max_area",
+            )
+        area = a
+    budget = None
+    if max_steiner is not None:
+        if isinstance(max_steiner, (bool, np.bool_)) or not isinstance(
+            max_steiner, (int, np.integer)
+        ) or max_steiner < 0:
+            raise _bad(
+                f"max_steiner must be an integer >= 0, got {max_steiner!r}",
+                _native.INVALID_OPTION,
+                option="max_steiner",
+            )
+        budget = min(int(max_steiner), _native.MAX_POINTS)
+    if not isinstance(split_segments, (bool, np.bool_)):
+        raise _bad(
+            f"split_segments must be True or False, got {split_segments!r}",
+            _native.INVALID_OPTION,
+            option="split_segments",
+        )
+    refining = quality is not None or max_area is not None
+    if not refining and (max_steiner is not None or not split_segments):
+        name = "max_steiner" if max_steiner is not None else "split_segments"
+        raise _bad(
+            f"{name} limits quality refinement: give quality or max_area too",
+            _native.INVALID_OPTION,
+            option=name,
+        )
+    return min_angle, area, budget, bool(split_segments)
+
+
 def triangulate(
     points: Any,
     rings: Any = None,
@@ -399,6 +470,10 @@ def triangulate(
     crossings: str = "resolve",
     ring_starts: Any = None,
     breakline_starts: Any = None,
+    quality: Optional[float] = None,
+    max_area: Optional[float] = None,
+    max_steiner: Optional[int] = None,
+    split_segments: bool = True,
 ) -> Mesh:
     """Constrained Delaunay triangulation of ``points`` with rings and breaklines.
 
@@ -431,6 +506,19 @@ def triangulate(
             (crossing or overlapping constraints and rings through one point twice raise
             IsletsError, and no point is added).
         ring_starts, breakline_starts: see ``rings`` and ``breaklines``.
+        quality: quality refinement: the smallest angle every triangle of the domain
+            should have, in degrees (``0 <= quality < 60``; 30 is Triangle's ``-q``), or
+            ``None`` (default) for none. Angles between two constraints that meet at a
+            smaller angle stay (``summary["left_input_angle"]``). Refinement points are
+            added points (:attr:`Mesh.steiner`, after the crossings' ones).
+        max_area: refinement to a largest triangle area (a positive number), with or
+            without ``quality``; ``None`` (default) for no limit.
+        max_steiner: the most points refinement may add (an integer ``>= 0``); when they
+            run out refinement stops and ``summary["left_budget"]`` counts the triangles
+            still failing a criterion. ``None`` (default): no limit.
+        split_segments: ``False`` keeps every ring, breakline and hull segment whole
+            (Triangle's ``-Y``); the triangles this leaves below the criteria are
+            ``summary["left_unsplit"]``.
 
     Returns:
         A :class:`Mesh`.
@@ -465,6 +553,7 @@ def triangulate(
             _native.INVALID_OPTION,
             option="keep_islets",
         )
+    min_angle, area, budget, split = _quality(quality, max_area, max_steiner, split_segments)
     xy, z = _points(points)
     ring_idx, ring_st = _polylines(rings, ring_starts, "ring")
     line_idx, line_st = _polylines(breaklines, breakline_starts, "breakline")
@@ -491,6 +580,10 @@ def triangulate(
         bool(keep_islets),
         fill,
         crossings,
+        min_angle,
+        area,
+        budget,
+        split,
     )
     steiner = Steiner(*added)
     if len(steiner):

@@ -14,7 +14,7 @@ CROSSINGS: Tuple[str, ...]
 
 _Indices = Union[npt.ArrayLike, Sequence[npt.ArrayLike]]
 
-_Source = Tuple[str, int, int]
+_Source = Optional[Tuple[str, int, int]]
 
 class Steiner:
     points: npt.NDArray[np.float64]
@@ -69,5 +69,9 @@ def triangulate(
     crossings: str = ...,
     ring_starts: Optional[npt.ArrayLike] = ...,
     breakline_starts: Optional[npt.ArrayLike] = ...,
+    quality: Optional[float] = ...,
+    max_area: Optional[float] = ...,
+    max_steiner: Optional[int] = ...,
+    split_segments: bool = ...,
 ) -> Mesh: ...
 def from_shapely(geometries: Any, points: Optional[npt.ArrayLike] = ..., **options: Any) -> Mesh: ...

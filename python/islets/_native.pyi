@@ -4,13 +4,14 @@ Its functions take exactly typed arrays (``islets.triangulate`` prepares them) a
 ``islets.IsletsError``.
 """
 
-from typing import Any, Dict, List, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
 
 BAD_ARGUMENT: str
 INVALID_OPTION: str
+INVALID_QUALITY: str
 POINT_INDEX_OUT_OF_RANGE: str
 BAD_POLYLINE_STARTS: str
 MAX_POINTS: int
@@ -27,6 +28,10 @@ def triangulate(
     keep_islets: bool,
     fill: str,
     crossings: str,
+    min_angle: float = ...,
+    max_area: float = ...,
+    max_steiner: Optional[int] = ...,
+    split_segments: bool = ...,
 ) -> Tuple[
     npt.NDArray[np.uint32],
     npt.NDArray[np.uint32],
@@ -36,7 +41,7 @@ def triangulate(
         npt.NDArray[np.float64],
         npt.NDArray[np.float64],
         npt.NDArray[np.uint32],
-        List[Tuple[Tuple[str, int, int], Tuple[str, int, int]]],
+        List[Tuple[Optional[Tuple[str, int, int]], Optional[Tuple[str, int, int]]]],
     ],
 ]:
     """Triangulates (GIL released): ``(triangles (m, 3), regions (m,), depths (m,),

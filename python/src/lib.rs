@@ -120,6 +120,15 @@ impl Failure {
             } => f
                 .with("capacity", z(capacity))
                 .with("needed_at_least", z(needed_at_least)),
+            // The Python argument of the criterion the core names first.
+            Error::InvalidQuality { what } => f.with(
+                "option",
+                Text(if what.starts_with("max_area") {
+                    "max_area"
+                } else {
+                    "quality"
+                }),
+            ),
             _ => f,
         }
     }
@@ -386,7 +395,7 @@ fn triangles_array(py: Python<'_>, t: Vec<[u32; 3]>) -> PyResult<Bound<'_, PyArr
 /// The added points as numpy arrays and Python tuples: `(points (k, 2) float64, z (k,)
 /// float64, segments (k, 2) uint32, sources)`, `sources[i]` the pair of
 /// `(kind, polyline, edge)` tuples (`kind` "ring" or "breakline") that `segments[i]`
-/// decode to.
+/// decode to, `None` for `u32::MAX` (no segment: refinement points).
 type SteinerArrays<'py> = (
     Bound<'py, PyArray2<f64>>,
     Bound<'py, PyArray1<f64>>,
@@ -405,16 +414,18 @@ fn steiner_arrays<'py>(
     let segments: Vec<u32> = steiner.iter().flat_map(|s| s.segments).collect();
     let sources = PyList::empty(py);
     for s in steiner {
+        // `u32::MAX`: no segment (a refinement point's second, or both off the segments).
         let decode = |id: u32| match input.segment(id) {
+            _ if id == u32::MAX => None,
             Some(Segment {
                 polyline: Polyline::Ring(r),
                 edge,
-            }) => ("ring", r, edge),
+            }) => Some(("ring", r, edge)),
             Some(Segment {
                 polyline: Polyline::Breakline(b),
                 edge,
-            }) => ("breakline", b, edge),
-            None => ("unknown", id, 0),
+            }) => Some(("breakline", b, edge)),
+            None => Some(("unknown", id, 0)),
         };
         sources.append((decode(s.segments[0]), decode(s.segments[1])))?;
     }
@@ -432,7 +443,7 @@ fn steiner_arrays<'py>(
 /// summary dict, steiner)`, `steiner` as [`steiner_arrays`] gives it. Raises
 /// `islets.IsletsError`.
 #[pyfunction]
-#[pyo3(signature = (points, z, ring_indices, ring_starts, breakline_indices, breakline_starts, hole_seeds, domain, keep_islets, fill, crossings))]
+#[pyo3(signature = (points, z, ring_indices, ring_starts, breakline_indices, breakline_starts, hole_seeds, domain, keep_islets, fill, crossings, min_angle=0.0, max_area=0.0, max_steiner=None, split_segments=true))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn triangulate<'py>(
     py: Python<'py>,
@@ -447,6 +458,10 @@ fn triangulate<'py>(
     keep_islets: bool,
     fill: &str,
     crossings: &str,
+    min_angle: f64,
+    max_area: f64,
+    max_steiner: Option<usize>,
+    split_segments: bool,
 ) -> PyResult<(
     Bound<'py, PyArray2<u32>>,
     Bound<'py, PyArray1<u32>>,
@@ -481,6 +496,12 @@ fn triangulate<'py>(
             keep_islets,
             fill: fill_of(fill)?,
             crossings: crossings_of(crossings)?,
+            quality: islets::Quality {
+                min_angle,
+                max_area,
+                max_steiner: max_steiner.unwrap_or(usize::MAX),
+                split_segments,
+            },
             ..Options::DEFAULT
         };
         Ok((input, options))
@@ -528,6 +549,10 @@ fn summary_dict<'py>(
     d.set_item("constraint_edges", s.constraint_edges)?;
     d.set_item("splits", s.splits)?;
     d.set_item("steiner", s.steiner)?;
+    d.set_item("refined", s.refined)?;
+    d.set_item("left_input_angle", s.left_input_angle)?;
+    d.set_item("left_budget", s.left_budget)?;
+    d.set_item("left_unsplit", s.left_unsplit)?;
     d.set_item("crossings", s.crossings)?;
     d.set_item("overlaps", s.overlaps)?;
     d.set_item("z_conflicts", s.z_conflicts)?;
@@ -536,6 +561,7 @@ fn summary_dict<'py>(
     d.set_item("delaunay_ms", round(t.delaunay_ms))?;
     d.set_item("constrain_ms", round(t.constrain_ms))?;
     d.set_item("islets_ms", round(t.islets_ms))?;
+    d.set_item("refine_ms", round(t.refine_ms))?;
     d.set_item("output_ms", round(t.output_ms))?;
     d.set_item("total_ms", round(t.total_ms))?;
     Ok(d)
@@ -708,6 +734,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add("BAD_ARGUMENT", status::BAD_ARGUMENT)?;
     m.add("INVALID_OPTION", status::INVALID_OPTION)?;
+    m.add("INVALID_QUALITY", status::INVALID_QUALITY)?;
     m.add("POINT_INDEX_OUT_OF_RANGE", status::POINT_INDEX_OUT_OF_RANGE)?;
     m.add("BAD_POLYLINE_STARTS", status::BAD_POLYLINE_STARTS)?;
     m.add("MAX_POINTS", islets::MAX_POINTS)?;

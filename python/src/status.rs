@@ -9,6 +9,8 @@ use islets::Error;
 pub const BAD_ARGUMENT: &str = "ISLETS_BAD_ARGUMENT";
 /// An option has an invalid value (`domain`, `fill`).
 pub const INVALID_OPTION: &str = "ISLETS_INVALID_OPTION";
+/// A quality refinement criterion is out of range (`quality`, `max_area`).
+pub const INVALID_QUALITY: &str = "ISLETS_INVALID_QUALITY";
 /// A polyline refers to a point that does not exist (also a negative index).
 pub const POINT_INDEX_OUT_OF_RANGE: &str = "ISLETS_POINT_INDEX_OUT_OF_RANGE";
 /// A `starts` array is malformed (also a negative entry).
@@ -42,6 +44,7 @@ pub fn name(e: &Error) -> &'static str {
         Error::OutputTooSmall { .. } => "ISLETS_OUTPUT_TOO_SMALL",
         Error::CapacityExceeded { .. } => "ISLETS_CAPACITY_EXCEEDED",
         Error::SteinerCapacity { .. } => "ISLETS_STEINER_CAPACITY",
+        Error::InvalidQuality { .. } => INVALID_QUALITY,
         _ => UNKNOWN_ERROR,
     }
 }

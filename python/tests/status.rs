@@ -356,6 +356,51 @@ fn every_core_error_has_the_c_abi_status_name() {
     let s = unsafe { islets_ffi::islets_workspace_size(islets::MAX_POINTS + 1, 0, &mut bytes) };
     check(e, s);
 
+    // A refinement criterion out of range: the core's error and the C ABI's status.
+    for (min_angle, max_area) in [(75.0, 0.0), (f64::NAN, 0.0), (30.0, -1.0)] {
+        let pts = [[0.0, 0.0], [4.0, 0.0], [0.0, 4.0], [4.0, 4.0]];
+        let quality = islets::Quality {
+            min_angle,
+            max_area,
+            ..islets::Quality::OFF
+        };
+        let opts = Options {
+            quality,
+            ..Options::DEFAULT
+        };
+        let e = islets::triangulate(&Input::points(&pts), &opts).unwrap_err();
+        assert!(matches!(e, Error::InvalidQuality { .. }), "{e:?}");
+        let c_in = islets_input {
+            points_xy: pts.as_ptr().cast(),
+            n_points: pts.len(),
+            ring_indices: std::ptr::null(),
+            n_ring_indices: 0,
+            ring_starts: std::ptr::null(),
+            n_ring_starts: 0,
+            breakline_indices: std::ptr::null(),
+            n_breakline_indices: 0,
+            breakline_starts: std::ptr::null(),
+            n_breakline_starts: 0,
+            hole_seeds_xy: std::ptr::null(),
+            n_hole_seeds: 0,
+            z: std::ptr::null(),
+        };
+        let c_opts = islets_options {
+            min_angle,
+            max_area,
+            ..islets_options::default()
+        };
+        let mut mesh: *mut islets_mesh = std::ptr::null_mut();
+        // SAFETY: the input borrows `pts`; `mesh` is valid for one write; no detail.
+        let s = unsafe {
+            islets_ffi::islets_triangulate(&c_in, &c_opts, &mut mesh, std::ptr::null_mut())
+        };
+        // SAFETY: NULL (on failure) or the mesh just returned.
+        unsafe { islets_mesh_free(mesh) };
+        assert_eq!(status::name(&e), name(s), "{e:?}");
+        assert_eq!(name(s), status::INVALID_QUALITY);
+    }
+
     // No known input reaches it (a zero-area ring overlaps itself first): by name.
     check(
         Error::RingDegenerate { ring: 0 },
@@ -376,6 +421,7 @@ fn the_binding_statuses_are_c_abi_names() {
     use islets_status::*;
     assert_eq!(status::BAD_ARGUMENT, name(ISLETS_BAD_ARGUMENT));
     assert_eq!(status::INVALID_OPTION, name(ISLETS_INVALID_OPTION));
+    assert_eq!(status::INVALID_QUALITY, name(ISLETS_INVALID_QUALITY));
     assert_eq!(
         status::POINT_INDEX_OUT_OF_RANGE,
         name(ISLETS_POINT_INDEX_OUT_OF_RANGE)

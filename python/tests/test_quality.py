@@ -1,0 +1,170 @@
+"""Quality refinement (#13): islets.triangulate(..., quality=, max_area=, max_steiner=,
+split_segments=), the summary's new counts, the refinement points, and ValueErrors that
+name the argument."""
+
+import math
+
+import numpy as np
+import pytest
+
+import islets
+from islets import IsletsError
+
+# Land with an 11.4-degree corner at (30, 2) and a lake (2,1)-(6,3); the last four points
+# are survey points outside the land (removed), so no ring edge is a hull edge.
+LAND = [[0, 0], [10, 0], [30, 2], [10, 4], [0, 4]]
+LAKE = [[2, 1], [6, 1], [6, 3], [2, 3]]
+AROUND = [[-5, -5], [35, -5], [35, 9], [-5, 9]]
+POINTS = np.array(LAND + LAKE + AROUND, dtype=np.float64)
+RINGS = [[0, 1, 2, 3, 4], [5, 6, 7, 8]]
+
+
+def angles(mesh):
+    """Per triangle: the three angles in degrees, and the index of the smallest."""
+    p = mesh.points[mesh.triangles]  # (m, 3, 2)
+    out = np.empty((len(mesh), 3))
+    for k in range(3):
+        u = p[:, (k + 1) % 3] - p[:, k]
+        v = p[:, (k + 2) % 3] - p[:, k]
+        cross = np.abs(u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0])
+        dot = (u * v).sum(axis=1)
+        out[:, k] = np.degrees(np.arctan2(cross, dot))
+    return out, out.argmin(axis=1)
+
+
+def on_ring_segment(a, b):
+    """Does a-b lie on an input ring segment (within rounding)?"""
+    for ring in RINGS:
+        for i, j in zip(ring, ring[1:] + ring[:1]):
+            p, q = POINTS[i], POINTS[j]
+            d = q - p
+            l2 = float(d @ d)
+            ok = True
+            for x in (a, b):
+                cross = d[0] * (x[1] - p[1]) - d[1] * (x[0] - p[0])
+                t = float(d @ (x - p)) / l2
+                ok = ok and abs(cross) <= 1e-9 * l2 and -1e-9 <= t <= 1 + 1e-9
+            if ok:
+                return True
+    return False
+
+
+def test_quality_30_except_between_two_segments():
+    plain = islets.triangulate(POINTS, rings=RINGS)
+    assert plain.summary["refined"] == 0 and plain.summary["refine_ms"] == 0
+    mesh = islets.triangulate(POINTS, rings=RINGS, quality=30)
+    s = mesh.summary
+    for key in ("refined", "left_input_angle", "left_budget", "left_unsplit", "refine_ms"):
+        assert key in s, key
+    assert s["refined"] > 0 and s["steiner"] == s["refined"] == len(mesh.steiner)
+    assert s["left_budget"] == 0 and s["left_unsplit"] == 0
+    assert mesh.points.shape == (len(POINTS) + len(mesh.steiner), 2)
+    ang, at = angles(mesh)
+    small = ang[np.arange(len(mesh)), at]
+    limited = 0
+    for t in np.flatnonzero(small < 30 - 1e-9):
+        tri = mesh.triangles[t]
+        r = mesh.points[tri[at[t]]]
+        p = mesh.points[tri[(at[t] + 1) % 3]]
+        q = mesh.points[tri[(at[t] + 2) % 3]]
+        assert on_ring_segment(r, p) and on_ring_segment(r, q), (t, small[t])
+        limited += 1
+    assert limited == s["left_input_angle"] >= 1
+    assert math.isclose(s["min_angle_deg"], small.min(), abs_tol=1e-9)
+    assert 11 < s["min_angle_deg"] < 12  # the input's corner
+    # No point in the removed lake.
+    pts = mesh.steiner.points
+    inside = (pts[:, 0] > 2) & (pts[:, 0] < 6) & (pts[:, 1] > 1) & (pts[:, 1] < 3)
+    assert not inside.any()
+    # Refinement points: one segment or none; the second is always u32::MAX.
+    assert (mesh.steiner.segments[:, 1] == 2**32 - 1).all()
+    for first, second in mesh.steiner.sources:
+        assert second is None
+        assert first is None or first[0] == "ring"
+
+
+def test_heights_and_area_budget_and_unsplit():
+    pts3 = np.column_stack([POINTS, np.arange(len(POINTS), dtype=np.float64)])
+    mesh = islets.triangulate(pts3, rings=RINGS, quality=25, max_area=0.5)
+    assert mesh.z is not None and len(mesh.z) == len(mesh.points)
+    assert not np.isnan(mesh.steiner.z).any()
+    p = mesh.points[mesh.triangles]
+    area = 0.5 * (
+        (p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
+        - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0])
+    )
+    assert (area > 0).all()
+    assert (area <= 0.5 * (1 + 1e-12)).sum() >= len(mesh) - mesh.summary["left_unsplit"]
+    area_only = islets.triangulate(POINTS, rings=RINGS, max_area=0.5)
+    assert area_only.summary["refined"] > 0
+    budget = islets.triangulate(POINTS, rings=RINGS, quality=30, max_steiner=3)
+    assert budget.summary["refined"] <= 3 and budget.summary["left_budget"] > 0
+    none = islets.triangulate(POINTS, rings=RINGS, quality=30, max_steiner=0)
+    assert none.summary["refined"] == 0 and none.summary["left_budget"] > 0
+    whole = islets.triangulate(POINTS, rings=RINGS, quality=30, split_segments=False)
+    assert (whole.steiner.segments == 2**32 - 1).all()
+    assert whole.summary["left_budget"] == 0
+
+
+def test_keep_mode_refines_the_lake_too():
+    # Unrefined, the 4x2 lake is two triangles with 26.6-degree angles; kept, it is
+    # refined like the land (its corners are right angles: nothing input-limited).
+    plain = islets.triangulate(POINTS, rings=RINGS, keep_islets=True)
+    ang, _ = angles(plain)
+    assert ang[plain.regions == 2].min() < 27
+    kept = islets.triangulate(POINTS, rings=RINGS, quality=30, keep_islets=True)
+    lake = kept.regions == 2
+    assert lake.any() and (kept.depths[lake] == 1).all()
+    ang, _ = angles(kept)
+    assert ang[lake].min() >= 30 - 1e-9
+
+
+def test_from_shapely_passes_quality():
+    shapely = pytest.importorskip("shapely")
+    land = shapely.geometry.Polygon(LAND, holes=[LAKE])
+    mesh = islets.from_shapely([land], quality=30)
+    assert mesh.summary["refined"] > 0
+    assert abs(sum(t.area for t in mesh.to_shapely()) - land.area) < 1e-9
+
+
+@pytest.mark.parametrize(
+    "kwargs, option, status",
+    [
+        (dict(quality=-1), "quality", "ISLETS_INVALID_QUALITY"),
+        (dict(quality=60), "quality", "ISLETS_INVALID_QUALITY"),
+        (dict(quality=75.0), "quality", "ISLETS_INVALID_QUALITY"),
+        (dict(quality=float("nan")), "quality", "ISLETS_INVALID_QUALITY"),
+        (dict(quality="30"), "quality", "ISLETS_INVALID_QUALITY"),
+        (dict(quality=True), "quality", "ISLETS_INVALID_QUALITY"),
+        (dict(max_area=0), "max_area", "ISLETS_INVALID_QUALITY"),
+        (dict(max_area=-2.5), "max_area", "ISLETS_INVALID_QUALITY"),
+        (dict(max_area=float("nan")), "max_area", "ISLETS_INVALID_QUALITY"),
+        (dict(quality=30, max_steiner=-1), "max_steiner", "ISLETS_INVALID_OPTION"),
+        (dict(quality=30, max_steiner=2.5), "max_steiner", "ISLETS_INVALID_OPTION"),
+        (dict(quality=30, split_segments="no"), "split_segments", "ISLETS_INVALID_OPTION"),
+        (dict(max_steiner=5), "max_steiner", "ISLETS_INVALID_OPTION"),
+        (dict(split_segments=False), "split_segments", "ISLETS_INVALID_OPTION"),
+    ],
+)
+def test_bad_values_are_value_errors_naming_the_argument(kwargs, option, status):
+    with pytest.raises(ValueError, match=option) as info:
+        islets.triangulate(POINTS, rings=RINGS, **kwargs)
+    e = info.value
+    assert isinstance(e, IsletsError)
+    assert e.status == status, (e.status, str(e))
+    assert e.detail == {"option": option}
+
+
+def test_the_core_check_names_the_argument_too():
+    # Past the Python checks (the native call directly): the core's InvalidQuality.
+    from islets import _native
+
+    empty = np.zeros(0, dtype=np.uint32)
+    args = (POINTS, np.zeros(0), empty, empty, empty, empty, np.zeros((0, 2)),
+            "nesting", False, "even-odd", "resolve")
+    for kwargs, option in [(dict(min_angle=70.0), "quality"), (dict(max_area=-1.0), "max_area")]:
+        with pytest.raises(IsletsError) as info:
+            _native.triangulate(*args, **kwargs)
+        assert info.value.status == "ISLETS_INVALID_QUALITY"
+        assert info.value.detail == {"option": option}
+        assert "invalid quality option" in str(info.value)
