@@ -90,6 +90,8 @@ fn decode(u: &mut Unstructured) -> Result<Ffi> {
             fill,
             crossings,
             steiner_capacity,
+            // Quality refinement off: this target fuzzes the arguments and the topology.
+            ..islets_options::default()
         },
         null_options: u.int_in_range(0u8..=15)? == 0,
         misuse,
