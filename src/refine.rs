@@ -304,7 +304,7 @@ impl Refine<'_, '_> {
             let (x, y) = (next(f), prev(f));
             let (sx, sy) = (self.is_segment(x), self.is_segment(y));
             // (A chord lies beside a segment edge: at least one of the two is one.)
-            if (sx && sy) || (sx && self.along_segment(y)) || (sy && self.along_segment(x)) {
+            if (sx && (sy || self.along_segment(y))) || (sy && self.along_segment(x)) {
                 return true;
             }
         }
@@ -632,7 +632,6 @@ impl Refine<'_, '_> {
                 // when it cannot be split, the triangle is left.
                 if self.split(h)? {
                     self.touch_if_alive(t);
-                } else {
                 }
                 Ok(())
             }
@@ -644,7 +643,6 @@ impl Refine<'_, '_> {
                 if loc == Loc::OnEdge && self.is_segment(e) {
                     if self.split_segments && self.split(e)? {
                         self.touch_if_alive(t);
-                    } else {
                     }
                     return Ok(());
                 }
