@@ -60,8 +60,9 @@ static uint32_t g_ring_starts[2 + GRID * GRID];
 static uint32_t g_bl_idx[2];
 static uint32_t g_bl_starts[2];
 /* The budget is fixed at compile time, as on a device: 64 bytes a point is plenty, and
- * 512 bytes per added point. */
-static uint32_t g_ws[(64 * NP + 64 * NRING + 768 * NSTEINER) / 4];
+ * 768 bytes per added point; refinement adds about 48.5 bytes per vertex (its queue and
+ * faces, README "Input limits") and 52 more with heights: 112 per vertex here. */
+static uint32_t g_ws[(64 * NP + 64 * NRING + 768 * NSTEINER + 112 * (NP + NSTEINER)) / 4];
 static uint32_t g_tris[2 * (NP + NSTEINER)][3];
 static uint32_t g_regions[2 * (NP + NSTEINER)], g_depths[2 * (NP + NSTEINER)];
 static islets_steiner g_steiner[NSTEINER], g_refined[NSTEINER];
