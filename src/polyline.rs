@@ -81,6 +81,25 @@ impl Iterator for Effective<'_> {
     }
 }
 
+/// The end vertices of input segment `id` (by global number, [`crate::Steiner::segments`]),
+/// through the duplicate mapping: its first vertex and the next distinct one along its
+/// polyline.
+pub(crate) fn segment_ends(input: &crate::Input, vinfo: &[u32], id: u32) -> Option<[u32; 2]> {
+    let seg = input.segment(id)?;
+    let (raw, ring) = match seg.polyline {
+        crate::Polyline::Ring(k) => (input.rings.get(k as usize)?, true),
+        crate::Polyline::Breakline(k) => (input.breaklines.get(k as usize)?, false),
+    };
+    let i = seg.edge as usize;
+    let a = rep(vinfo, *raw.get(i)?);
+    let len = raw.len();
+    let steps = if ring { len } else { len - i };
+    let b = (1..steps)
+        .map(|k| rep(vinfo, raw[(i + k) % len]))
+        .find(|&v| v != a)?;
+    Some([a, b])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

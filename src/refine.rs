@@ -36,12 +36,12 @@ use crate::edges::{Edges, NONE};
 use crate::faces::Faces;
 use crate::intersect::dist2;
 use crate::mesh::{next, prev, tri, Mesh, GHOST};
-use crate::polyline::rep;
+use crate::polyline::segment_ends;
 use crate::predicates::{in_circle, orient, Orientation};
 use crate::queue::{Queue, BUCKETS};
-use crate::steiner::{self, Placed};
+use crate::steiner::{self, fix_star, Placed};
 use crate::verts::{Verts, WithAdded};
-use crate::{Error, Input, Polyline, Quality, Steiner};
+use crate::{Error, Input, Quality, Steiner};
 
 /// Encroached segments waiting to be split.
 const ENCROACHED: usize = 256;
@@ -252,11 +252,7 @@ impl Refine<'_, '_> {
     }
 
     fn z(&self, v: u32) -> f64 {
-        let n = self.input.points.len();
-        match (v as usize).checked_sub(n) {
-            None => self.input.z.get(v as usize).copied().unwrap_or(f64::NAN),
-            Some(k) => self.added[k].z,
-        }
+        self.verts().z(self.input.z, v)
     }
 
     /// Is half-edge `e` a segment: a constraint, or on the hull?
@@ -456,19 +452,7 @@ impl Refine<'_, '_> {
 
     /// The end vertices of input segment `id` (see [`Steiner::segments`]).
     fn segment_ends(&self, id: u32) -> Option<[u32; 2]> {
-        let seg = self.input.segment(id)?;
-        let (raw, ring) = match seg.polyline {
-            Polyline::Ring(k) => (self.input.rings.get(k as usize)?, true),
-            Polyline::Breakline(k) => (self.input.breaklines.get(k as usize)?, false),
-        };
-        let i = seg.edge as usize;
-        let a = rep(self.vinfo, *raw.get(i)?);
-        let len = raw.len();
-        let steps = if ring { len } else { len - i };
-        let b = (1..steps)
-            .map(|k| rep(self.vinfo, raw[(i + k) % len]))
-            .find(|&v| v != a)?;
-        Some([a, b])
+        segment_ends(self.input, self.vinfo, id)
     }
 
     /// Queues `t` when it is in the domain and needs a point (by how bad it is), else
@@ -1242,20 +1226,4 @@ fn nudge(m: [f64; 2], ok: impl Fn([f64; 2]) -> bool) -> Option<[f64; 2]> {
         }
     }
     None
-}
-
-/// Points `vinfo` of every vertex of `w`'s star at its edge to `w`, and `w`'s at `start`.
-fn fix_star(mesh: &Mesh, vinfo: &mut [u32], w: u32, start: u32) {
-    vinfo[w as usize] = start;
-    let mut g = start;
-    loop {
-        let x = mesh.dst(g);
-        if x != GHOST {
-            vinfo[x as usize] = mesh.twin(g);
-        }
-        g = mesh.rot_ccw(g);
-        if g == start {
-            break;
-        }
-    }
 }

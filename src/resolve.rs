@@ -27,12 +27,12 @@ use crate::edges::{Edges, Full, Tag, Wind, NONE};
 use crate::embed::hit_error;
 use crate::intersect::{crossing, dist2, fraction};
 use crate::mesh::Mesh;
-use crate::polyline::{rep, Cursor, Effective};
+use crate::polyline::{segment_ends, Cursor, Effective};
 use crate::predicates::{orient, segments_cross, strictly_between, Orientation};
 use crate::rings::ring_ccw;
 use crate::steiner::{self, Placed};
 use crate::verts::{Verts, WithAdded};
-use crate::{Error, Input, Observer, Polyline, Steiner};
+use crate::{Error, Input, Observer, Steiner};
 
 /// Snapping distance, relative to the length of the piece a snap bends: `2^-42`.
 pub(crate) const SNAP: f64 = 1.0 / (1u64 << 42) as f64;
@@ -112,11 +112,7 @@ impl Resolve<'_, '_> {
 
     /// Height of vertex `v` (NaN without input heights).
     fn z(&self, v: u32) -> f64 {
-        let n = self.input.points.len();
-        match (v as usize).checked_sub(n) {
-            None => self.input.z.get(v as usize).copied().unwrap_or(f64::NAN),
-            Some(k) => self.added[k].z,
-        }
+        self.verts().z(self.input.z, v)
     }
 
     /// Embeds every ring, in input order.
@@ -374,18 +370,7 @@ impl Resolve<'_, '_> {
 
     /// The end points of input segment `id` (see [`Steiner::segments`]).
     fn ends(&self, id: u32) -> Option<([f64; 2], [f64; 2])> {
-        let seg = self.input.segment(id)?;
-        let (raw, ring) = match seg.polyline {
-            Polyline::Ring(k) => (self.input.rings.get(k as usize)?, true),
-            Polyline::Breakline(k) => (self.input.breaklines.get(k as usize)?, false),
-        };
-        let i = seg.edge as usize;
-        let a = rep(self.vinfo, *raw.get(i)?);
-        let len = raw.len();
-        let steps = if ring { len } else { len - i };
-        let b = (1..steps)
-            .map(|k| rep(self.vinfo, raw[(i + k) % len]))
-            .find(|&v| v != a)?;
+        let [a, b] = segment_ends(self.input, self.vinfo, id)?;
         let pts = self.input.points;
         Some((pts[a as usize], pts[b as usize]))
     }

@@ -50,8 +50,13 @@ pub(crate) fn insert<P: Verts + ?Sized>(
         }
     };
     let start = legalize::<_, true>(points, mesh, h, v, degree);
-    // Flips and splits move half-edges between slots only inside the new star: point every
-    // vertex of it at its edge to `v`.
+    fix_star(mesh, vinfo, v, start);
+    Ok(placed)
+}
+
+/// Points `vinfo` of every vertex of `v`'s star at its edge to `v`, and `v`'s at `start`
+/// (flips and splits move half-edges between slots only inside the new star).
+pub(crate) fn fix_star(mesh: &Mesh, vinfo: &mut [u32], v: u32, start: u32) {
     vinfo[v as usize] = start;
     let mut g = start;
     loop {
@@ -64,7 +69,6 @@ pub(crate) fn insert<P: Verts + ?Sized>(
             break;
         }
     }
-    Ok(placed)
 }
 
 /// Restores the constrained Delaunay property around edge `e` (just unflagged: it was

@@ -24,6 +24,17 @@ pub(crate) struct WithAdded<'a> {
     pub(crate) added: &'a [Steiner],
 }
 
+impl WithAdded<'_> {
+    /// Height of vertex `v`: the input's `z` (NaN where there is none), or the added
+    /// point's.
+    pub(crate) fn z(&self, input_z: &[f64], v: u32) -> f64 {
+        match (v as usize).checked_sub(self.input.len()) {
+            None => input_z.get(v as usize).copied().unwrap_or(f64::NAN),
+            Some(k) => self.added.get(k).map_or(f64::NAN, |s| s.z),
+        }
+    }
+}
+
 impl Verts for WithAdded<'_> {
     #[inline(always)]
     fn at(&self, v: u32) -> [f64; 2] {

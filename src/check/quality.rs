@@ -583,13 +583,7 @@ impl<'a> Locator<'a> {
 
     /// The triangles containing `q` (on their boundary too), by exact predicates.
     fn containing(&self, q: [f64; 2]) -> impl Iterator<Item = usize> + '_ {
-        let c = self.cell(q[0], 0) * self.cells + self.cell(q[1], 1);
-        let range = if self.tris.is_empty() {
-            0..0
-        } else {
-            self.start[c] as usize..self.start[c + 1] as usize
-        };
-        self.items[range]
+        self.in_cell(q)
             .iter()
             .map(|&k| k as usize)
             .filter(move |&k| {
@@ -599,15 +593,18 @@ impl<'a> Locator<'a> {
             })
     }
 
+    /// The triangles whose bounding boxes overlap `q`'s cell.
+    fn in_cell(&self, q: [f64; 2]) -> &[u32] {
+        if self.tris.is_empty() {
+            return &[];
+        }
+        let c = self.cell(q[0], 0) * self.cells + self.cell(q[1], 1);
+        &self.items[self.start[c] as usize..self.start[c + 1] as usize]
+    }
+
     /// The triangles of `q`'s cell with an edge within `d` of `q`.
     fn near_edges(&self, q: [f64; 2], d: f64) -> impl Iterator<Item = usize> + '_ {
-        let c = self.cell(q[0], 0) * self.cells + self.cell(q[1], 1);
-        let range = if self.tris.is_empty() {
-            0..0
-        } else {
-            self.start[c] as usize..self.start[c + 1] as usize
-        };
-        self.items[range]
+        self.in_cell(q)
             .iter()
             .map(|&k| k as usize)
             .filter(move |&k| {
