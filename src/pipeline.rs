@@ -26,7 +26,7 @@ use crate::embed::Embed;
 use crate::faces::Faces;
 use crate::mesh::Mesh;
 use crate::output::Sink;
-use crate::queue::Queue;
+use crate::queue::{Pending, Queue};
 use crate::refine::{Criteria, Refine, Report, Tin};
 use crate::resolve::{Counts, Resolve};
 use crate::search::{hole_seed_faces, hole_seeds, search, Depths};
@@ -192,7 +192,8 @@ pub(crate) fn run<const STACK: usize>(
         .refine
         .split_at_mut(layout.tin.min(arenas.refine.len()));
     let (shell, rest) = rest.split_at_mut(if refining { layout.steiner } else { 0 });
-    let (queue_words, face_words) = rest.split_at_mut(layout.queue);
+    let (queue_words, rest) = rest.split_at_mut(layout.queue);
+    let (pending_words, face_words) = rest.split_at_mut(layout.pending);
     let mut faces = Faces::new(face_words);
     if refining {
         observer.phase(Phase::Islets);
@@ -201,6 +202,7 @@ pub(crate) fn run<const STACK: usize>(
             tin: tin_words,
             shell,
             queue: queue_words,
+            pending: pending_words,
         };
         let mut domain = DomainArenas {
             faces: &mut faces,
@@ -333,6 +335,7 @@ struct Room<'a, 'w> {
     tin: &'w mut [u32],
     shell: &'w mut [u32],
     queue: &'w mut [u32],
+    pending: &'w mut [u32],
 }
 
 /// Phase 6b: quality refinement of the domain (`refine`), with `crossings` points added
@@ -387,8 +390,7 @@ fn refine_mesh(
             .saturating_add(triangles)
             .saturating_mul(64)
             .saturating_add(4096),
-        encroached: heapless::Vec::new(),
-        overflow: false,
+        encroached: Pending::new(room.pending),
         out_of_budget: false,
         base_exponent: 0,
     };

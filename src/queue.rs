@@ -118,6 +118,73 @@ fn next_set(set: &[u32], summary: &[u32], from: u32) -> Option<u32> {
     }
 }
 
+/// Words for a [`Pending`] set over `slots` slots.
+pub(crate) const fn pending_words(slots: usize) -> usize {
+    let per = slots.div_ceil(32);
+    per + per.div_ceil(32)
+}
+
+/// A set of slots taken in sweeps (refinement's encroached segments, by half-edge): one
+/// bit per slot and a summary bit per word. [`Pending::pop`] takes the next slot at or
+/// after where the last stopped, wrapping around: an order given by the calls alone, with
+/// no capacity to overflow.
+pub(crate) struct Pending<'w> {
+    bits: &'w mut [u32],
+    summary: &'w mut [u32],
+    count: usize,
+    cursor: u32,
+}
+
+impl<'w> Pending<'w> {
+    /// An empty set over [`pending_words`] words.
+    pub(crate) fn new(words: &'w mut [u32]) -> Self {
+        let mut per = words.len() * 32 / 33;
+        while per + per.div_ceil(32) > words.len() {
+            per -= 1;
+        }
+        let (bits, rest) = words.split_at_mut(per);
+        let (summary, _) = rest.split_at_mut(per.div_ceil(32));
+        bits.fill(0);
+        summary.fill(0);
+        Pending {
+            bits,
+            summary,
+            count: 0,
+            cursor: 0,
+        }
+    }
+
+    /// Adds slot `h`.
+    pub(crate) fn put(&mut self, h: u32) {
+        let w = (h >> 5) as usize;
+        let Some(word) = self.bits.get_mut(w) else {
+            return;
+        };
+        if *word & (1 << (h & 31)) == 0 {
+            *word |= 1 << (h & 31);
+            self.summary[w >> 5] |= 1 << (w & 31);
+            self.count += 1;
+        }
+    }
+
+    /// Takes the next slot (see the type's docs).
+    pub(crate) fn pop(&mut self) -> Option<u32> {
+        if self.count == 0 {
+            return None;
+        }
+        let h = next_set(self.bits, self.summary, self.cursor)
+            .or_else(|| next_set(self.bits, self.summary, 0))?;
+        self.cursor = h + 1;
+        let w = (h >> 5) as usize;
+        self.bits[w] &= !(1 << (h & 31));
+        if self.bits[w] == 0 {
+            self.summary[w >> 5] &= !(1 << (w & 31));
+        }
+        self.count -= 1;
+        Some(h)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -155,6 +222,23 @@ mod tests {
         assert_eq!(q.pop(), Some(4999));
         assert_eq!(q.pop(), Some(1024));
         assert_eq!(q.pop(), None);
+    }
+
+    #[test]
+    fn pending_sweeps_from_where_it_stopped() {
+        let mut words = [0u32; pending_words(3000)];
+        let mut p = Pending::new(&mut words);
+        for h in [2999, 40, 7, 40] {
+            p.put(h);
+        }
+        assert_eq!(p.pop(), Some(7));
+        p.put(3); // behind the cursor: after the wrap
+        p.put(1500);
+        assert_eq!(p.pop(), Some(40));
+        assert_eq!(p.pop(), Some(1500));
+        assert_eq!(p.pop(), Some(2999));
+        assert_eq!(p.pop(), Some(3));
+        assert_eq!(p.pop(), None);
     }
 
     #[test]

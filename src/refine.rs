@@ -38,13 +38,11 @@ use crate::intersect::dist2;
 use crate::mesh::{next, prev, tri, Mesh, GHOST};
 use crate::polyline::segment_ends;
 use crate::predicates::{in_circle, orient, Orientation};
-use crate::queue::{Queue, BUCKETS};
+use crate::queue::{Pending, Queue, BUCKETS};
 use crate::steiner::{self, fix_star, Placed};
 use crate::verts::{Verts, WithAdded};
 use crate::{Error, Input, Quality, Steiner};
 
-/// Encroached segments waiting to be split.
-const ENCROACHED: usize = 256;
 /// Triangles one cavity search visits at most.
 const CAVITY: usize = 128;
 /// Two points are on the same shell when their squared distances from its centre differ
@@ -168,8 +166,8 @@ pub(crate) struct Refine<'a, 'w> {
     pub(crate) allowed: usize,
     /// Steps left.
     pub(crate) steps: usize,
-    pub(crate) encroached: heapless::Vec<(u32, u32), ENCROACHED>,
-    pub(crate) overflow: bool,
+    /// Encroached segments waiting to be split, by half-edge.
+    pub(crate) encroached: Pending<'a>,
     /// The budget (points or steps) ran out.
     pub(crate) out_of_budget: bool,
     /// The binary exponent of the squared shortest edge that bucket 0 holds.
@@ -257,8 +255,10 @@ impl Refine<'_, '_> {
 
     /// Is half-edge `e` a segment: a constraint, or on the hull?
     fn is_segment(&self, e: u32) -> bool {
+        // A hull edge's other side is its ghost triangle, whose apex is the ghost vertex
+        // (one word of the neighbour read, not three).
         self.mesh.is_constraint(e)
-            || self.mesh.is_ghost(tri(self.mesh.twin(e)))
+            || self.mesh.apex(self.mesh.twin(e)) == GHOST
             || self.mesh.is_ghost(tri(e))
     }
 
@@ -515,10 +515,7 @@ impl Refine<'_, '_> {
     /// Queues segment `h` when it is encroached (see [`Self::segment_encroached`]).
     fn check_segment(&mut self, h: u32) {
         if self.split_segments && self.segment_encroached(h) {
-            let (u, v) = (self.mesh.org(h), self.mesh.dst(h));
-            if self.encroached.push((u, v)).is_err() {
-                self.overflow = true;
-            }
+            self.encroached.put(h);
         }
     }
 
@@ -578,33 +575,20 @@ impl Refine<'_, '_> {
 
     /// Splits every queued encroached segment (and what splitting queues).
     fn split_encroached(&mut self) -> Result<(), Error> {
-        loop {
-            while let Some((u, v)) = self.encroached.pop() {
-                let Some(h) = crate::constrain::find_edge(self.mesh, self.vinfo, u, v) else {
-                    continue;
-                };
-                if !self.segment_encroached(h) {
-                    continue;
-                }
-                if !self.step() {
-                    return Ok(());
-                }
-                self.split(h)?;
-
-                if self.out_of_budget {
-                    return Ok(());
-                }
+        // A slot queued may hold another edge by now: each is looked at again.
+        while let Some(h) = self.encroached.pop() {
+            if h >= 3 * self.mesh.triangles || !self.is_segment(h) || !self.segment_encroached(h) {
+                continue;
             }
-            if !self.overflow {
+            if !self.step() {
                 return Ok(());
             }
-            self.overflow = false;
-            for h in 0..3 * self.mesh.triangles {
-                if self.kept.get(tri(h)) && self.is_segment(h) && h < self.mesh.twin(h) {
-                    self.check_segment(h);
-                }
+            self.split(h)?;
+            if self.out_of_budget {
+                return Ok(());
             }
         }
+        Ok(())
     }
 
     /// One point for bad triangle `t`, or the segments in its way split.

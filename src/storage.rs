@@ -112,6 +112,8 @@ pub(crate) struct Layout {
     pub queue: usize,
     /// Of `refine`, each triangle slot's face and what the faces are (`faces::words_for`).
     pub faces: usize,
+    /// Of `refine`, the encroached segments waiting (a bit per half-edge slot).
+    pub pending: usize,
     pub total: usize,
 }
 
@@ -143,11 +145,13 @@ impl Layout {
         };
         self.queue = crate::queue::words_for(2 * self.n.max(3));
         self.faces = crate::faces::words_for(2 * self.n.max(3));
+        self.pending = crate::queue::pending_words(6 * self.n.max(3));
         self.refine = self
             .tin
             .checked_add(self.steiner)
             .and_then(|x| x.checked_add(self.queue))
             .and_then(|x| x.checked_add(self.faces))
+            .and_then(|x| x.checked_add(self.pending))
             .ok_or(too_many)?;
         self.total = self.total.checked_add(self.refine).ok_or(too_many)?;
         if self.total > (isize::MAX as usize) / 4 {
@@ -209,6 +213,7 @@ impl Layout {
             tin: 0,
             queue: 0,
             faces: 0,
+            pending: 0,
             total,
         })
     }
