@@ -48,7 +48,7 @@ use crate::predicates::{
 use crate::{Domain, Fill, Input, Options, Polyline, Polylines, Segment, Steiner};
 
 mod quality;
-pub use quality::{check_quality, QualityReport, QualityViolation};
+pub use quality::{check_quality, QualityReport, QualityViolation, MARGIN};
 
 /// How far an added point (or an input point a crossing was snapped to) may lie from a
 /// segment it is on, relative to the longest of that segment and the added point's own two

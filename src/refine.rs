@@ -6,29 +6,28 @@
 //! with Üngör's off-centers and Shewchuk's concentric shells):
 //! - a segment whose diametral lens (the points seeing it under at least `180 - 2α`, a
 //!   circle without an angle bound) holds the apex of a domain triangle beside it is
-//!   *encroached* and split ([`Refine::split`]): at its midpoint, or, when exactly one
-//!   end is a corner (a vertex that refinement did not put on a segment), at the power of
-//!   two from that corner nearest the midpoint, so that segments meeting at a small angle
-//!   are split on the same circles;
-//! - otherwise the next *dirty* triangle (a bit per slot, scanned in slot order from a
-//!   cursor that wraps) that fails a criterion gets a point ([`candidate`]): its
-//!   circumcenter, or its off-center when that is nearer to the shortest edge. The point
-//!   is found by a walk that stops at segments; if a segment is in the way, or the point
-//!   would encroach a segment of its cavity, those segments are split instead and the
-//!   triangle waits.
+//!   *encroached* and split ([`Refine::split`]): at its midpoint, or, when one end is a
+//!   corner where another segment meets it at an acute angle, at the power of two from
+//!   that corner nearest the midpoint, so that segments meeting at a small angle are split
+//!   on the same circles;
+//! - otherwise the next triangle from the queue ([`Queue`]: shortest edge first) gets a
+//!   point ([`Refine::candidate`]): its circumcenter, or its off-center when that is nearer
+//!   to the shortest edge. The point is found by a walk that stops at segments; if a
+//!   segment is in the way, or the point would encroach a segment of its cavity, those
+//!   segments are split instead and the triangle waits.
 //!
 //! Triangles are left alone when the input forces their small angle (README, "Quality
-//! meshing"; [`input_limited`]): the angle lies between two segments, or the shortest
-//! edge joins points on two segments that meet at a corner at less than 60 degrees, on
-//! the same circle around it. Flips never cross a constraint, so a new point's star lies
-//! in the face of the triangle it split (or, on a segment, in the faces of both sides).
+//! meshing"; [`Refine::input_limited`]). Flips never cross a constraint, so a new point's
+//! star lies in the face of the triangle it split (or, on a segment, in the faces of both
+//! sides), whose face ([`Faces`]) and kept bit it takes.
 //!
-//! Memory: the dirty bits (the islet search's mark bits), the kept bits, a fixed stack of
-//! encroached segments (when it overflows, a scan of the arena finds them again), a
-//! fixed stack for cavities, and per added point its shell centre. With heights, a copy
-//! of the mesh before refinement gives each new point its height on that surface
-//! ([`Tin`]). Termination: every step adds a point (at most `max_steiner`, and the
-//! capacity) or retires a triangle; a step budget ends anything else.
+//! Memory, all in the workspace and with no capacity that changes the result: the queue
+//! and the set of encroached segments waiting (bit sets swept in slot order), the kept
+//! bits, the faces, a shell centre per added point, and a fixed stack for one point's
+//! cavity. With heights, a copy of the mesh before refinement gives each new point its
+//! height on that surface ([`Tin`]). Termination: every step adds a point (at most
+//! `max_steiner`, and the capacity) or retires a triangle; a step budget ends anything
+//! else.
 
 use crate::bits::Bits;
 use crate::delaunay::{classify, legalize, locate, Loc};
