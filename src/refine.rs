@@ -592,6 +592,11 @@ impl Refine<'_, '_> {
 
     /// One point for bad triangle `t`, or the segments in its way split.
     fn improve(&mut self, t: u32) -> Result<(), Error> {
+        if self.too_small(t) {
+            // Points of the input within a few ulps of each other: no point between them
+            // is a double, and refining around them would grade down to the last bit.
+            return Ok(());
+        }
         let p = self.candidate(t);
         match self.walk(t, p) {
             Walk::Blocked(h) => {
@@ -640,6 +645,17 @@ impl Refine<'_, '_> {
         if t < self.mesh.triangles {
             self.touch(t);
         }
+    }
+
+    /// Is triangle `t`'s shortest edge within [`NEAR_ULPS`] of its coordinates?
+    fn too_small(&self, t: u32) -> bool {
+        let b = 3 * t;
+        let [pa, pb, pc] = [b, b + 1, b + 2].map(|e| self.at(self.mesh.org(e)));
+        let l2 = dist2(pa, pb).min(dist2(pb, pc)).min(dist2(pc, pa));
+        let size = [pa, pb, pc]
+            .iter()
+            .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+        libm::sqrt(l2) <= NEAR_ULPS * size
     }
 
     /// The point for bad triangle `t`: its circumcenter, or its off-center (on the

@@ -157,11 +157,14 @@ pub fn nested_case(seed: u64) -> Case {
     let outer = if concave {
         {
             let ccw = rng.below(2) == 0;
+            // Its edges stay beyond 0.85 cos(7.5 deg) s / 2 = 421 of the centre; the
+            // farthest lake reaches 399 (6 cells: a corner cell's centre at 354, radius
+            // 45). With 0.8 (a chord at 397) a corner lake could cross it.
             star(
                 &mut rng,
                 [s / 2.0, s / 2.0],
                 24,
-                0.8 * s / 2.0,
+                0.85 * s / 2.0,
                 0.98 * s / 2.0,
                 ccw,
             )
