@@ -98,8 +98,6 @@ enum Bad {
 pub(crate) struct Criteria {
     /// `cos^2` of the angle bound (0 when off: nothing is below it).
     cos2: f64,
-    /// The bound in radians.
-    angle: f64,
     max_area: f64,
     /// `cos(2α)` squared, for the lens (negative: a diametral circle).
     lens: f64,
@@ -121,7 +119,6 @@ impl Criteria {
         };
         Criteria {
             cos2: if on { c * c } else { 2.0 },
-            angle: a,
             max_area: if q.max_area > 0.0 {
                 q.max_area
             } else {
@@ -1139,6 +1136,7 @@ impl Refine<'_, '_> {
         // cos^2 of the smallest angle seen: the largest.
         let mut worst = f64::NEG_INFINITY;
         let mut worst_tri = [[0.0; 2]; 3];
+        let mut flattest = f64::INFINITY;
         for t in 0..self.mesh.triangles {
             if !self.kept.get(t) || self.mesh.is_ghost(t) {
                 continue;
@@ -1154,6 +1152,11 @@ impl Refine<'_, '_> {
                 worst = c;
                 worst_tri = [pa, pb, pc];
             }
+            // Below about 1.8 degrees cos^2 rounds too coarsely to rank: the angles
+            // themselves.
+            if c > 0.999 {
+                flattest = flattest.min(min_angle(pa, pb, pc));
+            }
             match self.bad(t) {
                 None => {}
                 Some(Bad::Input) => r.left_input_angle += 1,
@@ -1164,13 +1167,14 @@ impl Refine<'_, '_> {
             }
         }
         // The angle itself by atan2 (acos of a cosine near 1 loses half the digits).
-        r.min_angle_deg = if worst.is_finite() {
+        r.min_angle_deg = if flattest.is_finite() {
+            flattest.to_degrees()
+        } else if worst.is_finite() {
             let [a, b, c] = worst_tri;
             min_angle(a, b, c).to_degrees()
         } else {
             0.0
         };
-        let _ = self.criteria.angle;
         r
     }
 }
