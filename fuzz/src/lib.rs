@@ -449,7 +449,9 @@ pub fn check_mesh(input: &Input, options: &Options, mesh: &Mesh) -> Checked {
         "more than max_triangles"
     );
     if options.crossings == Crossings::Refuse {
-        ensure_eq!(s.steiner, 0, "added points with crossings refused");
+        // Refinement's points only (they follow the crossings', of which there are none).
+        ensure_eq!(s.steiner, s.refined, "added points with crossings refused");
+        ensure_eq!(s.crossings, 0, "crossings resolved while refused");
     }
     // The workspace held at least the room for the points added.
     let room = Options {
