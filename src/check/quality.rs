@@ -246,7 +246,15 @@ pub fn check_quality(
     let area_before: f64 = before.triangles.iter().map(|t| area(&old_pos, t)).sum();
     let area_after: f64 = mesh.triangles.iter().map(|t| area(pos, t)).sum();
     let whole_area: f64 = whole.triangles.iter().map(|t| area(&old_pos, t)).sum();
-    if (area_after - area_before).abs() > AREA_TOLERANCE * area_before.max(whole_area) {
+    // A point put on the domain's boundary is rounded to a double (and on the hull moved
+    // outwards by an ulp or two to keep it convex): each bends the boundary by a few ulps
+    // of the coordinates over a piece of it, so the area may move by that much times the
+    // boundary's length.
+    let ulp = f64::EPSILON * old_pos.iter().fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+    let rounding = 4.0 * ulp * boundary_length(&old_pos, &before.triangles);
+    if (area_after - area_before).abs()
+        > AREA_TOLERANCE * area_before.max(whole_area) + rounding
+    {
         return Err(QualityViolation::AreaChanged {
             before: area_before,
             after: area_after,
@@ -430,6 +438,24 @@ fn same_point(a: &Steiner, b: &Steiner) -> bool {
 fn angle_at(p: [f64; 2], q: [f64; 2], r: [f64; 2]) -> f64 {
     let (u, w) = ([q[0] - p[0], q[1] - p[1]], [r[0] - p[0], r[1] - p[1]]);
     libm::atan2((u[0] * w[1] - u[1] * w[0]).abs(), u[0] * w[0] + u[1] * w[1]).to_degrees()
+}
+
+/// The length of the boundary of `triangles`: their edges without a twin among them.
+fn boundary_length(pos: &[[f64; 2]], triangles: &[[u32; 3]]) -> f64 {
+    let mut directed = hashbrown::HashSet::new();
+    for t in triangles {
+        for i in 0..3 {
+            directed.insert((t[i], t[(i + 1) % 3]));
+        }
+    }
+    directed
+        .iter()
+        .filter(|&&(a, b)| !directed.contains(&(b, a)))
+        .map(|&(a, b)| {
+            let (p, q) = (pos[a as usize], pos[b as usize]);
+            libm::hypot(q[0] - p[0], q[1] - p[1])
+        })
+        .sum()
 }
 
 fn area(pos: &[[f64; 2]], t: &[u32; 3]) -> f64 {
