@@ -262,7 +262,9 @@ pub fn check_quality(
     }
 
     let extent = extent(pos);
-    let near = NEAR * extent;
+    // Within rounding of the unrefined domain: a relative `NEAR`, or four ulps of the
+    // coordinates (hull splits move outwards by an ulp or two to keep the hull convex).
+    let near = (NEAR * extent).max(4.0 * ulp);
     let domain = Locator::new(&old_pos, &before.triangles);
     let surface = Locator::new(&old_pos, &whole.triangles);
     let zs: Vec<f64> = (0..old_pos.len())
