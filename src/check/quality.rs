@@ -250,11 +250,12 @@ pub fn check_quality(
     // outwards by an ulp or two to keep it convex): each bends the boundary by a few ulps
     // of the coordinates over a piece of it, so the area may move by that much times the
     // boundary's length.
-    let ulp = f64::EPSILON * old_pos.iter().fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+    let ulp = f64::EPSILON
+        * old_pos
+            .iter()
+            .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
     let rounding = 4.0 * ulp * boundary_length(&old_pos, &before.triangles);
-    if (area_after - area_before).abs()
-        > AREA_TOLERANCE * area_before.max(whole_area) + rounding
-    {
+    if (area_after - area_before).abs() > AREA_TOLERANCE * area_before.max(whole_area) + rounding {
         return Err(QualityViolation::AreaChanged {
             before: area_before,
             after: area_after,
@@ -315,29 +316,33 @@ pub fn check_quality(
                 point: q,
             });
         }
-        let heights: Vec<f64> = candidates
+        // Each candidate height with its slack: the relative tolerance, plus the plane's
+        // slope times a few ulps of the coordinates (the point itself is rounded; on steep
+        // slivers of millimetre detail far from the origin that is more than 1e-9 of z).
+        let heights: Vec<(f64, f64)> = candidates
             .iter()
             .flat_map(|&t| {
                 let tri = &whole.triangles[t];
+                let slack = 4.0 * ulp * slope(&old_pos, &zs, tri);
                 [
-                    interpolate(&old_pos, &zs, tri, q),
-                    along_edge(&old_pos, &zs, tri, q),
+                    (interpolate(&old_pos, &zs, tri, q), slack),
+                    (along_edge(&old_pos, &zs, tri, q), 0.0),
                 ]
             })
             .collect();
-        if !heights.iter().any(|h| h.is_finite()) {
+        if !heights.iter().any(|h| h.0.is_finite()) {
             continue;
         }
         let on = heights
             .iter()
-            .any(|&h| h.is_finite() && (s.z - h).abs() <= Z_TOLERANCE * zscale);
+            .any(|&(h, slack)| h.is_finite() && (s.z - h).abs() <= Z_TOLERANCE * zscale + slack);
         if !on {
             return Err(QualityViolation::HeightOffSurface {
                 steiner: k,
                 z: s.z,
                 expected: heights
                     .iter()
-                    .copied()
+                    .map(|h| h.0)
                     .find(|h| h.is_finite())
                     .unwrap_or(f64::NAN),
             });
@@ -440,6 +445,28 @@ fn same_point(a: &Steiner, b: &Steiner) -> bool {
 fn angle_at(p: [f64; 2], q: [f64; 2], r: [f64; 2]) -> f64 {
     let (u, w) = ([q[0] - p[0], q[1] - p[1]], [r[0] - p[0], r[1] - p[1]]);
     libm::atan2((u[0] * w[1] - u[1] * w[0]).abs(), u[0] * w[0] + u[1] * w[1]).to_degrees()
+}
+
+/// The slope of triangle `t`'s plane (`|grad z|`; 0 for a flat or vertical triangle,
+/// whose plane is left to [`along_edge`]).
+fn slope(pos: &[[f64; 2]], z: &[f64], t: &[u32; 3]) -> f64 {
+    let p = t.map(|v| pos[v as usize]);
+    let h = t.map(|v| z[v as usize]);
+    let (u, w) = (
+        [p[1][0] - p[0][0], p[1][1] - p[0][1], h[1] - h[0]],
+        [p[2][0] - p[0][0], p[2][1] - p[0][1], h[2] - h[0]],
+    );
+    let n = [
+        u[1] * w[2] - u[2] * w[1],
+        u[2] * w[0] - u[0] * w[2],
+        u[0] * w[1] - u[1] * w[0],
+    ];
+    let g = libm::hypot(n[0], n[1]) / n[2].abs();
+    if g.is_finite() {
+        g
+    } else {
+        0.0
+    }
 }
 
 /// The length of the boundary of `triangles`: their edges without a twin among them.
