@@ -8,7 +8,7 @@
 
 use crate::bits::Bits;
 use crate::mesh::Mesh;
-use crate::output::{emit, Sink};
+use crate::output::{emit, room, Sink};
 use crate::search::Face;
 use crate::{Error, Output};
 
@@ -129,16 +129,4 @@ impl<'w> Faces<'w> {
         }
         Ok((removed, islets, written))
     }
-}
-
-/// Triangles the output arrays hold.
-fn room(o: &Output) -> usize {
-    let mut got = o.triangles.len();
-    if let Some(r) = o.regions.as_deref() {
-        got = got.min(r.len());
-    }
-    if let Some(d) = o.depths.as_deref() {
-        got = got.min(d.len());
-    }
-    got
 }

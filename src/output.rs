@@ -94,15 +94,21 @@ pub(crate) fn check_room(out: &Sink, needed: usize) -> Result<(), Error> {
     let Sink::Arrays(out) = out else {
         return Ok(());
     };
-    let mut got = out.triangles.len();
-    if let Some(r) = out.regions.as_deref() {
-        got = got.min(r.len());
-    }
-    if let Some(d) = out.depths.as_deref() {
-        got = got.min(d.len());
-    }
+    let got = room(out);
     if needed > got {
         return Err(Error::OutputTooSmall { needed, got });
     }
     Ok(())
+}
+
+/// Triangles the output arrays hold (the shortest of them).
+pub(crate) fn room(o: &Output) -> usize {
+    let mut got = o.triangles.len();
+    if let Some(r) = o.regions.as_deref() {
+        got = got.min(r.len());
+    }
+    if let Some(d) = o.depths.as_deref() {
+        got = got.min(d.len());
+    }
+    got
 }

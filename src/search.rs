@@ -192,10 +192,6 @@ pub(crate) fn search<const STACK: usize>(
             }
         }
     });
-    if matches!(out, Sink::Domain) {
-        // Only the domain: every triangle not marked.
-        return Ok((removed, islets, 0));
-    }
     let kept = mesh.triangles as usize - ghosts - removed;
     check_room(out, kept)?;
     observer.phase(Phase::Output);
@@ -305,10 +301,6 @@ pub(crate) fn hole_seeds<const STACK: usize, P: Verts + ?Sized>(
             removed += c;
             islets += c;
         }
-    }
-    if matches!(out, Sink::Domain) {
-        // Only the domain: every triangle not marked.
-        return Ok((removed, islets, 0));
     }
     let kept = mesh.triangles as usize - ghosts - removed;
     check_room(out, kept)?;
