@@ -61,6 +61,7 @@ mod queue;
 mod refine;
 mod resolve;
 mod rings;
+mod room;
 mod search;
 mod sort;
 mod steiner;
@@ -70,6 +71,9 @@ mod verts;
 mod winding;
 
 pub use error::{Error, Polyline, Segment};
+#[cfg(feature = "alloc")]
+pub use room::{crossing_capacity_for, sized, steiner_capacity_for};
+pub use room::{next_room, next_steiner_capacity, refinement_estimate};
 pub use storage::{
     max_triangles, workspace_size, workspace_size_for, workspace_words, workspace_words_for,
     MAX_POINTS,
@@ -341,6 +345,13 @@ pub struct Options {
     /// ([`workspace_words_for`]) and [`Output::steiner`] are sized for it. Running out is
     /// [`Error::SteinerCapacity`]. [`triangulate`] sizes it itself.
     pub steiner_capacity: usize,
+    /// Of [`Options::steiner_capacity`], the most points crossings may add (with
+    /// [`Crossings::Resolve`]); 0 (the default) is all of it. Only these take room in the
+    /// workspace's edge table (about 270 bytes each; README, "Memory"), so a refinement
+    /// that expects few crossings needs far less workspace with a small value here.
+    /// Running out is [`Error::SteinerCapacity`] with this capacity. [`triangulate`]
+    /// sizes it itself ([`sized`]).
+    pub crossing_capacity: usize,
     /// Quality refinement ([`Quality::OFF`]: none).
     pub quality: Quality,
     /// Threads for the Delaunay phase: 0 (the default) for as many as the machine has, 1
@@ -364,6 +375,7 @@ impl Options {
         fill: Fill::EvenOdd,
         crossings: Crossings::Resolve,
         steiner_capacity: 0,
+        crossing_capacity: 0,
         quality: Quality::OFF,
         threads: 0,
     };
@@ -649,77 +661,15 @@ fn triangulate_vec<const STACK: usize>(
             max: MAX_POINTS,
         });
     }
-    let mut options = *options;
-    options.steiner_capacity = steiner_capacity_for(input, &options);
+    let mut options = sized(input, options);
     loop {
         match triangulate_sized::<STACK>(input, &options, observer, with_regions) {
-            Err(e @ Error::SteinerCapacity { capacity, .. }) => {
-                options.steiner_capacity = next_steiner_capacity(capacity, n).ok_or(e)?;
+            Err(e @ Error::SteinerCapacity { .. }) => {
+                options = next_room(&options, n).ok_or(e)?;
             }
             r => return r,
         }
     }
-}
-
-/// The room for added points [`triangulate`] starts with. For crossings (none when they
-/// are refused): the pairs of polyline segments that cross, counted up front (a uniform
-/// grid and exact tests), plus an eighth and 64, or, when counting would cost too much,
-/// 256 plus one per 16 polyline entries. For refinement ([`Options::quality`]):
-/// [`Quality::max_steiner`] when it is set, else [`refinement_estimate`]. With
-/// [`next_steiner_capacity`], the rule for callers of [`triangulate_into`] who want
-/// `triangulate`'s sizing.
-#[cfg(feature = "alloc")]
-pub fn steiner_capacity_for(input: &Input<'_>, options: &Options) -> usize {
-    let crossings = if options.crossings == Crossings::Refuse {
-        0
-    } else {
-        match estimate::crossings(input) {
-            Some(c) => c + c / 8 + 64,
-            None => 256 + input.segment_entries() / 16,
-        }
-    };
-    let refine = if !options.quality.is_on() {
-        0
-    } else if options.quality.max_steiner != usize::MAX {
-        options.quality.max_steiner
-    } else {
-        refinement_estimate(input, &options.quality)
-    };
-    let most = MAX_POINTS.saturating_sub(input.points.len());
-    crossings.saturating_add(refine).min(most)
-}
-
-/// A first guess of the points refinement to `quality` adds, for sizing: five per
-/// input point and polyline entry, plus 1024, plus (with an area limit) two per
-/// `max_area` of the points' bounding box. Refinement needs what the input's features
-/// ask for, so this can fall short (then [`next_steiner_capacity`]) or be generous.
-pub fn refinement_estimate(input: &Input<'_>, quality: &Quality) -> usize {
-    let per_feature = 5usize.saturating_mul(input.points.len() + input.segment_entries());
-    let mut guess = per_feature.saturating_add(1024);
-    if quality.max_area > 0.0 && quality.max_area.is_finite() {
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for p in input.points {
-            for k in 0..2 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
-        let area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
-        let by_area = 2.0 * area / quality.max_area;
-        if by_area.is_finite() && by_area > 0.0 {
-            guess = guess.saturating_add(by_area.min(MAX_POINTS as f64) as usize);
-        }
-    }
-    guess.min(MAX_POINTS)
-}
-
-/// The room to try after `tried` ran out ([`Error::SteinerCapacity`]; the run stops at the
-/// first point that does not fit, so the total is not known): four times more, at most
-/// what [`MAX_POINTS`] leaves beside `n_points`; `None` when `tried` was that already.
-pub fn next_steiner_capacity(tried: usize, n_points: usize) -> Option<usize> {
-    let most = MAX_POINTS.saturating_sub(n_points);
-    let grown = tried.saturating_mul(4).max(1).min(most);
-    (grown > tried).then_some(grown)
 }
 
 /// The threads [`Options::threads`] asks for: 0 is every core the machine reports.

@@ -211,7 +211,8 @@ pub(crate) fn run<const STACK: usize>(
         vinfo,
         pairs,
         edges: &mut edges,
-        added: &mut *added,
+        // Crossings take room only up to theirs: the edge table is sized for them.
+        added: &mut added[..layout.crossings],
         n_added: 0,
         refuse: !resolving,
         marks: &mut marks,
@@ -219,7 +220,7 @@ pub(crate) fn run<const STACK: usize>(
         ring: crate::edges::NONE,
         chain: heapless::Vec::new(),
         counts: Counts::default(),
-        budget: 64 * (segments + layout.steiner) + 4096,
+        budget: 64 * (segments + layout.crossings) + 4096,
     };
     resolve.rings(observer)?;
     resolve.breaklines()?;

@@ -376,11 +376,9 @@ impl Refine<'_, '_> {
         loop {
             let w = self.mesh.dst(g);
             if w != GHOST && self.mesh.is_constraint(g) {
-                if let Some(slot) = self.edges.find(v, w) {
-                    let s = self.edges.tag(slot, v).segment;
-                    if !out.contains(&s) && out.push(s).is_err() {
-                        return out;
-                    }
+                let s = self.piece_segment(v, w);
+                if s != NONE && !out.contains(&s) && out.push(s).is_err() {
+                    return out;
                 }
             }
             g = self.mesh.rot_ccw(g);
@@ -388,6 +386,24 @@ impl Refine<'_, '_> {
                 return out;
             }
         }
+    }
+
+    /// The input segment that constraint edge `u - v` lies along ([`NONE`] for a hull edge
+    /// that is no constraint): a refinement split point's at either end (the edge is a
+    /// half of the piece it split), else the edge table's entry for the piece (between
+    /// input points and crossings).
+    fn piece_segment(&self, u: u32, v: u32) -> u32 {
+        for x in [u, v] {
+            if let Some(k) = self.refined(x) {
+                let s = self.added[self.first + k].segments[0];
+                if s != NONE {
+                    return s;
+                }
+            }
+        }
+        self.edges
+            .find(u, v)
+            .map_or(NONE, |slot| self.edges.tag(slot, u).segment)
     }
 
     /// Is vertex `v` on input segment `s`: an end of it, an added point on it, or exactly
@@ -910,8 +926,7 @@ impl Refine<'_, '_> {
         };
         let (zu, zv) = (self.z(u), self.z(v));
         let z = zu + f * (zv - zu);
-        let slot = self.edges.find(u, v);
-        let segment = slot.map_or(NONE, |s| self.edges.tag(s, u).segment);
+        let segment = self.piece_segment(u, v);
         self.added[self.n_added] = Steiner {
             point: m,
             z,
@@ -937,24 +952,9 @@ impl Refine<'_, '_> {
         };
         let start = legalize::<_, true>(&verts, self.mesh, start, w, 4);
         fix_star(self.mesh, self.vinfo, w, start);
-        if let Some(s) = slot {
-            let tag = self.edges.tag(s, u);
-            self.edges.set_route(s, w);
-            for (from, to, partner) in [(u, w, v), (w, v, u)] {
-                let e = self
-                    .edges
-                    .entry(from, to)
-                    .map_err(|_| Error::CapacityExceeded {
-                        what: "edge table (constraint pieces; raise steiner_capacity)",
-                    })?;
-                self.edges
-                    .lay(e, from, tag)
-                    .map_err(|_| Error::CapacityExceeded {
-                        what: "edge table windings",
-                    })?;
-                self.edges.set_partner(e, partner);
-            }
-        }
+        // The halves take no edge table entries: their segment is `w`'s
+        // (`piece_segment`), and nothing after refinement reads their windings (the
+        // faces are found before it).
         self.after_insert(w, Some((u, v, left, right)), sides);
         Ok(true)
     }

@@ -45,7 +45,7 @@ pub fn workspace_size(n_points: usize, n_segments: usize) -> Result<usize, Error
 
 /// [`workspace_size`] in 32-bit words: the length of the `&mut [u32]` workspace.
 pub fn workspace_words(n_points: usize, n_segments: usize) -> Result<usize, Error> {
-    Ok(Layout::new(n_points, n_segments, 0, true)?.total)
+    Ok(Layout::new(n_points, n_segments, 0, 0, true)?.total)
 }
 
 /// Bytes of workspace [`crate::triangulate_into`] needs for `input` with `options`
@@ -77,9 +77,21 @@ pub(crate) fn steiner_room(options: &Options) -> usize {
     }
 }
 
-/// Entries of the edge table for `s` polyline entries and `m` added points: one per
-/// constraint piece (a segment's pieces between points on it, 3 more per added point) and
-/// per route (2 per added point), at a load of at most 4/5.
+/// Of [`steiner_room`], the points crossings may add: [`Options::crossing_capacity`]
+/// (0: all of it) when crossings are resolved, else none. Only they take edge table
+/// entries; refinement's points do not.
+pub(crate) fn crossing_room(options: &Options) -> usize {
+    let m = steiner_room(options);
+    match (options.crossings, options.crossing_capacity) {
+        (Crossings::Refuse, _) => 0,
+        (Crossings::Resolve, 0) => m,
+        (Crossings::Resolve, c) => c.min(m),
+    }
+}
+
+/// Entries of the edge table for `s` polyline entries and `m` points added at crossings:
+/// one per constraint piece (a segment's pieces between points on it, 3 more per added
+/// point) and per route (2 per added point), at a load of at most 4/5.
 pub(crate) fn edge_slots(s: usize, m: usize) -> Option<usize> {
     let entries = s.checked_add(m.checked_mul(6)?)?.checked_add(64)?;
     entries.checked_add(entries / 4)
@@ -102,6 +114,8 @@ pub(crate) struct Layout {
     pub ring_slots: usize,
     /// Added points the arenas have room for.
     pub steiner: usize,
+    /// Of `steiner`, the points crossings may add ([`crossing_room`]).
+    pub crossings: usize,
     /// Edge table entries (0 without the topology arenas).
     pub edge_slots: usize,
     /// Refinement's words ([`Layout::with_refinement`]; 0 without refinement).
@@ -121,8 +135,8 @@ impl Layout {
     /// The layout for `input` with `options`.
     pub fn for_input(input: &Input, options: &Options) -> Result<Layout, Error> {
         let topo = topology(options);
-        let m = steiner_room(options);
-        let layout = Layout::new(input.points.len(), input.segment_entries(), m, topo)?;
+        let (m, c) = (steiner_room(options), crossing_room(options));
+        let layout = Layout::new(input.points.len(), input.segment_entries(), m, c, topo)?;
         if options.quality.is_on() {
             return layout.with_refinement(!input.z.is_empty());
         }
@@ -160,14 +174,17 @@ impl Layout {
         Ok(self)
     }
 
-    /// `n_points` points, `n_segments` polyline entries, room for `steiner` added points,
-    /// and the topology arenas when `topology` is true.
+    /// `n_points` points, `n_segments` polyline entries, room for `steiner` added points
+    /// of which `crossings` (at most `steiner`) at crossings, and the topology arenas
+    /// when `topology` is true.
     pub fn new(
         n_points: usize,
         n_segments: usize,
         steiner: usize,
+        crossings: usize,
         topology: bool,
     ) -> Result<Layout, Error> {
+        let crossings = crossings.min(steiner);
         let too_many = Error::CapacityExceeded {
             what: "polyline entries or added points overflow the workspace size",
         };
@@ -189,7 +206,7 @@ impl Layout {
         let marks = bitsets * (2 * nv).div_ceil(32);
         let ring_slots = n_segments / 3 + 1;
         let edge_slots = if topology {
-            edge_slots(n_segments, steiner).ok_or(too_many)?
+            edge_slots(n_segments, crossings).ok_or(too_many)?
         } else {
             0
         };
@@ -208,6 +225,7 @@ impl Layout {
             marks,
             ring_slots,
             steiner,
+            crossings,
             edge_slots,
             refine: 0,
             tin: 0,
@@ -269,7 +287,7 @@ mod tests {
         // the edge table (crossings refused).
         let n = 1_000_000;
         for s in [0, n / 100, n] {
-            let bytes = Layout::new(n, s, 0, false).unwrap().total * 4;
+            let bytes = Layout::new(n, s, 0, 0, false).unwrap().total * 4;
             assert!(bytes as f64 / n as f64 <= 64.0, "s = {s}: {bytes}");
         }
     }

@@ -231,7 +231,66 @@ fn verify(t: &Terrain, o: &Options) -> Result<Option<(Mesh, QualityReport)>, Tes
         "with regions, added points"
     );
     check_quality(&inp, o, &r).map_err(|v| fail("check_quality with regions", t, o, v))?;
+    exact_room(&inp, o, &r).map_err(|v| fail("exact room", t, o, v))?;
     Ok(Some((m, report)))
+}
+
+/// `r` again through the firmware path, with room for exactly the points it added, of
+/// which exactly the crossings' for crossings: the same mesh, from a workspace whose edge
+/// table holds only the crossings' pieces; one point less of crossing room is
+/// `SteinerCapacity` naming that room.
+fn exact_room(inp: &Input, o: &Options, r: &Mesh) -> Result<(), String> {
+    let s = &r.summary;
+    let at_crossings = s.steiner - s.refined;
+    let run = |crossing_capacity: usize| {
+        let o = Options {
+            steiner_capacity: s.steiner,
+            crossing_capacity,
+            threads: 1,
+            ..*o
+        };
+        let words = islets::workspace_words_for(inp, &o).map_err(|e| format!("{e:?}"))?;
+        let cap = islets::max_triangles(inp.points.len() + s.steiner);
+        let (mut tris, mut regions, mut depths) = (vec![[0; 3]; cap], vec![0; cap], vec![0; cap]);
+        let mut added = vec![Steiner::default(); s.steiner];
+        let out = islets::Output {
+            triangles: &mut tris,
+            regions: Some(&mut regions),
+            depths: Some(&mut depths),
+            steiner: Some(&mut added),
+        };
+        let mut ws = vec![0u32; words];
+        let got = islets::triangulate_into(inp, &o, &mut ws, out, &mut Quiet);
+        Ok::<_, String>((got, tris, regions, added, words))
+    };
+    if s.steiner == 0 {
+        return Ok(());
+    }
+    let (got, tris, regions, added, words) = run(at_crossings.max(1))?;
+    let summary = got.map_err(|e| format!("with the exact room: {e:?}"))?;
+    let t = summary.triangles;
+    if tris[..t] != r.triangles[..]
+        || regions[..t] != r.regions[..]
+        || bits(&added) != bits(&r.steiner)
+    {
+        return Err("another mesh with the exact room".into());
+    }
+    let (.., all_words) = run(0)?;
+    if at_crossings + 1 < s.steiner && words >= all_words {
+        return Err(format!(
+            "crossing room {at_crossings} of {}: {words} words, all of it {all_words}",
+            s.steiner
+        ));
+    }
+    // (0 is all of the room.)
+    if at_crossings > 1 {
+        let (got, ..) = run(at_crossings - 1)?;
+        match got {
+            Err(Error::SteinerCapacity { capacity, .. }) if capacity == at_crossings - 1 => {}
+            other => return Err(format!("one point less of crossing room: {other:?}")),
+        }
+    }
+    Ok(())
 }
 
 fn domain(k: u8) -> Domain {

@@ -404,6 +404,9 @@ pub(crate) fn options_in(
         fill,
         crossings,
         steiner_capacity: o.steiner_capacity,
+        // All of it for crossings (`islets_options` has no field for a part under
+        // `libislets.so.2`; the handle path sizes it itself).
+        crossing_capacity: 0,
         quality,
         // One thread, as before threads existed: `islets_triangulate_into` never starts
         // one, and the handle path sets `threads` itself (1 for `islets_triangulate`).
@@ -567,6 +570,7 @@ mod tests {
             fill: Fill::Winding,
             crossings: Crossings::Refuse,
             steiner_capacity: 7,
+            crossing_capacity: 0,
             quality: islets::Quality {
                 min_angle: 25.5,
                 max_area: 0.25,

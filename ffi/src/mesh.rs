@@ -5,8 +5,8 @@
 //! For that reason the handle path runs the core's `triangulate_into` on `Vec`s of its
 //! own rather than the core's `triangulate` (whose `Vec`s abort when memory runs out),
 //! and sizes the room for added points as the core does there: a first guess
-//! (`islets::steiner_capacity_for`: crossings and refinement), then a retry with
-//! `islets::next_steiner_capacity` (four times more) whenever the core reports
+//! (`islets::sized`: crossings and refinement, and of that the crossings' part), then a
+//! retry with `islets::next_room` (four times more) whenever the core reports
 //! `ISLETS_STEINER_CAPACITY`. It calls the core's `triangulate_into_threads` (feature
 //! `parallel`), which runs the Delaunay phase on up to `Options::threads` threads:
 //! `islets_triangulate` asks for one, `islets_triangulate_threads` for the caller's count.
@@ -177,19 +177,14 @@ unsafe fn triangulate_handle(
         let input = &borrowed.input;
         // At most `MAX_POINTS` (checked with the input).
         let n = input.points.len();
-        let mut opts = Options {
-            steiner_capacity: islets::steiner_capacity_for(input, &opts)
-                .min(islets::MAX_POINTS.saturating_sub(n)),
-            threads,
-            ..opts
-        };
+        let mut opts = islets::sized(input, &Options { threads, ..opts });
         let mesh = loop {
             match attempt(input, &opts) {
                 Err(f) if f.status == ISLETS_STEINER_CAPACITY => {
-                    let Some(next) = islets::next_steiner_capacity(opts.steiner_capacity, n) else {
+                    let Some(next) = islets::next_room(&opts, n) else {
                         return Err(f);
                     };
-                    opts.steiner_capacity = next;
+                    opts = next;
                 }
                 other => break other?,
             }

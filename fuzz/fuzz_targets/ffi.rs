@@ -228,6 +228,7 @@ fuzz_target!(|data: &[u8]| {
                 islets::Crossings::Resolve
             },
             steiner_capacity: f.options.steiner_capacity,
+            crossing_capacity: 0,
             quality: islets::Quality::OFF,
             // `islets_triangulate` builds on one thread.
             threads: 1,

@@ -303,21 +303,17 @@ struct Result3 {
 
 /// The same work as `islets::triangulate_with_regions` (what the CLI runs), timed by the
 /// CLI's own phase watch, with fallible allocation of the workspace and the outputs.
-/// Room for added points starts at `islets::steiner_capacity_for`; a run that runs out
-/// (`Error::SteinerCapacity`) is repeated with `islets::next_steiner_capacity`, as
+/// Room for added points starts at `islets::sized`; a run that runs out
+/// (`Error::SteinerCapacity`) is repeated with `islets::next_room`, as
 /// `islets::triangulate` does.
 fn run(input: &Input<'_>, options: &Options) -> Result<Result3, Failure> {
     let n = input.points.len();
-    let mut capacity = islets::steiner_capacity_for(input, options);
+    let mut opts = islets::sized(input, options);
     loop {
-        let opts = Options {
-            steiner_capacity: capacity,
-            ..*options
-        };
         match run_once(input, &opts) {
-            Err(RunError::Core(e @ Error::SteinerCapacity { capacity: had, .. })) => {
-                match islets::next_steiner_capacity(had, n) {
-                    Some(grown) => capacity = grown,
+            Err(RunError::Core(e @ Error::SteinerCapacity { .. })) => {
+                match islets::next_room(&opts, n) {
+                    Some(grown) => opts = grown,
                     None => return Err(Failure::from_error(&e)),
                 }
             }

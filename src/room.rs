@@ -1,0 +1,149 @@
+//! How much room for added points the entry points that allocate give a run: a first
+//! guess from the input, and four times more whenever a run reports
+//! [`crate::Error::SteinerCapacity`]. Callers of [`crate::triangulate_into`] who want the same
+//! sizing use these functions ([`sized`], [`next_room`]).
+//!
+//! The room has two parts (README, "Memory"): [`Options::steiner_capacity`], every added
+//! point, and of it [`Options::crossing_capacity`], the points crossings may add. A
+//! point of room costs the arenas about 60 bytes; a point of crossing room about 270
+//! more, for the edge table entries of the pieces it cuts a segment into. Refinement's
+//! points take none, so a guess that keeps the two apart keeps a refinement's workspace
+//! small.
+
+use crate::{Input, Options, Quality, MAX_POINTS};
+
+/// The room for added points [`crate::triangulate`] starts with: for the crossings
+/// ([`crossing_capacity_for`]) plus, for refinement ([`Options::quality`]),
+/// [`Quality::max_steiner`] when it is set, else [`refinement_estimate`]. With
+/// [`next_steiner_capacity`], the rule for callers of [`crate::triangulate_into`] who want
+/// `triangulate`'s sizing ([`sized`] sets both parts of the room).
+#[cfg(feature = "alloc")]
+pub fn steiner_capacity_for(input: &Input<'_>, options: &Options) -> usize {
+    let refine = if !options.quality.is_on() {
+        0
+    } else if options.quality.max_steiner != usize::MAX {
+        options.quality.max_steiner
+    } else {
+        refinement_estimate(input, &options.quality)
+    };
+    let most = MAX_POINTS.saturating_sub(input.points.len());
+    crossing_capacity_for(input, options)
+        .saturating_add(refine)
+        .min(most)
+}
+
+/// The room for points at crossings [`crate::triangulate`] starts with (none when they
+/// are refused): the pairs of polyline segments that cross, counted up front (a uniform
+/// grid and exact tests), plus an eighth and 64, or, when counting would cost too much,
+/// 256 plus one per 16 polyline entries.
+#[cfg(feature = "alloc")]
+pub fn crossing_capacity_for(input: &Input<'_>, options: &Options) -> usize {
+    if options.crossings == crate::Crossings::Refuse {
+        return 0;
+    }
+    let c = match crate::estimate::crossings(input) {
+        Some(c) => c + c / 8 + 64,
+        None => 256 + input.segment_entries() / 16,
+    };
+    c.min(MAX_POINTS.saturating_sub(input.points.len()))
+}
+
+/// `options` with the room [`crate::triangulate`] starts with:
+/// [`Options::steiner_capacity`] from [`steiner_capacity_for`], and
+/// [`Options::crossing_capacity`] from [`crossing_capacity_for`] (at least 1, so that 0,
+/// "all of it", never stands for none).
+#[cfg(feature = "alloc")]
+pub fn sized(input: &Input<'_>, options: &Options) -> Options {
+    let steiner_capacity = steiner_capacity_for(input, options);
+    Options {
+        steiner_capacity,
+        crossing_capacity: crossing_capacity_for(input, options).clamp(1, steiner_capacity.max(1)),
+        ..*options
+    }
+}
+
+/// A first guess of the points refinement to `quality` adds, for sizing: five per
+/// input point and polyline entry, plus 1024, plus (with an area limit) two per
+/// `max_area` of the points' bounding box. Refinement needs what the input's features
+/// ask for, so this can fall short (then [`next_steiner_capacity`]) or be generous.
+pub fn refinement_estimate(input: &Input<'_>, quality: &Quality) -> usize {
+    let per_feature = 5usize.saturating_mul(input.points.len() + input.segment_entries());
+    let mut guess = per_feature.saturating_add(1024);
+    if quality.max_area > 0.0 && quality.max_area.is_finite() {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in input.points {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+        let by_area = 2.0 * area / quality.max_area;
+        if by_area.is_finite() && by_area > 0.0 {
+            guess = guess.saturating_add(by_area.min(MAX_POINTS as f64) as usize);
+        }
+    }
+    guess.min(MAX_POINTS)
+}
+
+/// The room to try after `tried` ran out ([`crate::Error::SteinerCapacity`]; the run stops at the
+/// first point that does not fit, so the total is not known): four times more, at most
+/// what [`MAX_POINTS`] leaves beside `n_points`; `None` when `tried` was that already.
+pub fn next_steiner_capacity(tried: usize, n_points: usize) -> Option<usize> {
+    let most = MAX_POINTS.saturating_sub(n_points);
+    let grown = tried.saturating_mul(4).max(1).min(most);
+    (grown > tried).then_some(grown)
+}
+
+/// `options` with four times the room after a run with it ran out
+/// ([`crate::Error::SteinerCapacity`]): both [`Options::steiner_capacity`] (by
+/// [`next_steiner_capacity`]) and [`Options::crossing_capacity`] (within the new total),
+/// since either part may have been the one; `None` when neither can grow.
+pub fn next_room(options: &Options, n_points: usize) -> Option<Options> {
+    let total = options.steiner_capacity;
+    let grown = next_steiner_capacity(total, n_points).unwrap_or(total);
+    let crossings = match options.crossing_capacity {
+        0 => 0,
+        c => c.saturating_mul(4).min(grown).max(c),
+    };
+    if grown == total && crossings == options.crossing_capacity {
+        return None;
+    }
+    Some(Options {
+        steiner_capacity: grown,
+        crossing_capacity: crossings,
+        ..*options
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn next_room_grows_both_parts_and_stops_when_neither_can() {
+        let o = Options {
+            steiner_capacity: 100,
+            crossing_capacity: 10,
+            ..Options::DEFAULT
+        };
+        let g = next_room(&o, 5).unwrap();
+        assert_eq!((g.steiner_capacity, g.crossing_capacity), (400, 40));
+        // The total at its most: the crossings' part still grows, up to the total.
+        let most = MAX_POINTS - 5;
+        let o = Options {
+            steiner_capacity: most,
+            crossing_capacity: most / 2,
+            ..Options::DEFAULT
+        };
+        let g = next_room(&o, 5).unwrap();
+        assert_eq!((g.steiner_capacity, g.crossing_capacity), (most, most));
+        assert!(next_room(&g, 5).is_none());
+        // 0 ("all of it") stays 0.
+        let o = Options {
+            steiner_capacity: 3,
+            ..Options::DEFAULT
+        };
+        assert_eq!(next_room(&o, 5).unwrap().crossing_capacity, 0);
+    }
+}
