@@ -493,13 +493,26 @@ impl Refine<'_, '_> {
     /// Queues `t` when it is in the domain and needs a point (by how bad it is), else
     /// takes it out of the queue.
     fn touch(&mut self, t: u32) {
-        match self.kept.get(t).then(|| self.bad(t)).flatten() {
-            Some(Bad::Angle(_) | Bad::Area) => {
-                let b = self.bucket(t);
-                self.queue.put(t, b);
-            }
-            _ => self.queue.remove(t),
+        if self.kept.get(t) && self.fails(t) {
+            let b = self.bucket(t);
+            self.queue.put(t, b);
+        } else {
+            self.queue.remove(t);
         }
+    }
+
+    /// Does triangle `t` fail a criterion? Whether the input forces its angle
+    /// ([`Self::input_limited`], which looks around its corners) is asked only when it
+    /// leaves the queue: most triangles touched are touched again before that.
+    fn fails(&self, t: u32) -> bool {
+        let b = 3 * t;
+        let (pa, pb, pc) = (
+            self.at(self.mesh.org(b)),
+            self.at(self.mesh.org(b + 1)),
+            self.at(self.mesh.org(b + 2)),
+        );
+        let area = 0.5 * ((pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0]));
+        area > self.criteria.max_area || smallest_cos2(pa, pb, pc) > self.criteria.cos2
     }
 
     /// The queue bucket of bad triangle `t`: by its shortest edge, shortest first (two
@@ -600,11 +613,15 @@ impl Refine<'_, '_> {
             let Some(t) = self.queue.pop() else {
                 return Ok(());
             };
+            if !matches!(self.bad(t), Some(Bad::Angle(_) | Bad::Area)) {
+                // Its angle is the input's (see `fails`).
+                continue;
+            }
             if !self.step() {
                 return Ok(());
             }
             // Every change to a slot queues or unqueues it (`touch`), so what comes out
-            // is in the domain and needs a point.
+            // is in the domain.
             self.improve(t)?;
         }
     }
