@@ -783,27 +783,34 @@ impl Refine<'_, '_> {
     /// The segments on the border of `p`'s cavity (from triangle `t`, which holds it)
     /// that `p` would encroach.
     fn encroached_by(&mut self, t: u32, p: [f64; 2], hits: &mut heapless::Vec<(u32, u32), 16>) {
+        let verts = WithAdded {
+            input: self.input.points,
+            added: &self.added[..self.n_added],
+        };
+        let mesh = &*self.mesh;
+        let lens = self.criteria.lens;
         let mut stack: heapless::Vec<u32, CAVITY> = heapless::Vec::new();
         let mut seen: heapless::Vec<u32, CAVITY> = heapless::Vec::new();
         let _ = stack.push(t);
         let _ = seen.push(t);
         self.seen.set(t);
         while let Some(t) = stack.pop() {
-            for e in 3 * t..3 * t + 3 {
-                let (u, v) = (self.mesh.org(e), self.mesh.dst(e));
-                if self.is_segment(e) {
-                    if encroaches(self.at(u), self.at(v), p, self.criteria.lens) {
-                        let _ = hits.push((u, v));
+            let b = 3 * t;
+            let vs = [mesh.org(b), mesh.org(b + 1), mesh.org(b + 2)];
+            let ps = vs.map(|v| verts.at(v));
+            for i in 0..3 {
+                let j = (i + 1) % 3;
+                let f = mesh.twin(b + i as u32);
+                let w = mesh.apex(f);
+                // A segment (`is_segment`; the cavity's triangles are no ghosts).
+                if mesh.is_constraint(b + i as u32) || w == GHOST {
+                    if encroaches(ps[i], ps[j], p, lens) {
+                        let _ = hits.push((vs[i], vs[j]));
                     }
                     continue;
                 }
-                let f = self.mesh.twin(e);
                 let n = tri(f);
-                if self.seen.get(n) || seen.is_full() {
-                    continue;
-                }
-                let w = self.mesh.apex(f);
-                if w == GHOST || !in_circle(self.at(v), self.at(u), self.at(w), p) {
+                if self.seen.get(n) || seen.is_full() || !in_circle(ps[j], ps[i], verts.at(w), p) {
                     continue;
                 }
                 self.seen.set(n);
