@@ -27,6 +27,10 @@ pub(crate) const fn words_for(slots: usize) -> usize {
 /// The faces (see the module docs).
 pub(crate) struct Faces<'w> {
     of: &'w mut [u32],
+    /// Slots below this have their face word written (`NO_FACE` or a face): the words
+    /// are written from the first slot up as the slots are used, so that a refinement
+    /// that adds fewer points than its room touches no more pages than it needs.
+    ready: usize,
     table: &'w mut [u32],
     count: u32,
 }
@@ -36,9 +40,9 @@ impl<'w> Faces<'w> {
     pub(crate) fn new(words: &'w mut [u32]) -> Self {
         let slots = words.len() / 3;
         let (of, rest) = words.split_at_mut(slots);
-        of.fill(NO_FACE);
         Faces {
             of,
+            ready: 0,
             table: &mut rest[..2 * slots],
             count: 0,
         }
@@ -53,14 +57,25 @@ impl<'w> Faces<'w> {
 
     /// Triangle slot `t` belongs to face `f`.
     pub(crate) fn put(&mut self, t: u32, f: u32) {
-        if let Some(x) = self.of.get_mut(t as usize) {
-            *x = f;
+        let t = t as usize;
+        if t >= self.of.len() {
+            return;
         }
+        if t >= self.ready {
+            self.of[self.ready..t].fill(NO_FACE);
+            self.ready = t + 1;
+        }
+        self.of[t] = f;
     }
 
     /// The face of slot `t`.
     pub(crate) fn of(&self, t: u32) -> u32 {
-        self.of.get(t as usize).copied().unwrap_or(NO_FACE)
+        let t = t as usize;
+        if t < self.ready {
+            self.of[t]
+        } else {
+            NO_FACE
+        }
     }
 
     /// What face `f` is.
@@ -128,5 +143,29 @@ impl<'w> Faces<'w> {
             });
         }
         Ok((removed, islets, written))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Whatever the words held, a slot has no face until it is given one, and slots
+    /// skipped on the way up have none either.
+    #[test]
+    fn a_slot_has_no_face_until_put_whatever_the_memory_held() {
+        let mut words = [7u32; words_for(16)];
+        let mut faces = Faces::new(&mut words);
+        assert_eq!(faces.of(3), NO_FACE);
+        faces.put(5, 2);
+        assert_eq!(
+            (faces.of(5), faces.of(4), faces.of(0)),
+            (2, NO_FACE, NO_FACE)
+        );
+        faces.put(1, 9);
+        faces.put(5, 3);
+        assert_eq!((faces.of(1), faces.of(5), faces.of(6)), (9, 3, NO_FACE));
+        faces.put(99, 1); // beyond the slots: ignored
+        assert_eq!(faces.of(99), NO_FACE);
     }
 }

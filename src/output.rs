@@ -15,7 +15,8 @@ pub(crate) enum Sink<'o> {
     /// by the last pass of delete mode: triangle `i` in words `3i .. 3i + 3`. Only for
     /// delete mode without regions or depths, where the kept triangles are written in
     /// arena order, so triangle `t` is read before its words are overwritten (see
-    /// [`Mesh::pack`]).
+    /// [`Mesh::pack`]). Made only by the `Vec` API (feature `alloc`).
+    #[cfg_attr(not(feature = "alloc"), allow(dead_code))]
     Packed(&'o mut [crate::Steiner]),
     /// Nothing written: the classification only marks the kept triangles (the domain
     /// that refinement works in).

@@ -5,6 +5,12 @@
 //! needs a fifth fewer points than first-in first-out order within a bucket). The order
 //! depends only on which slots are in which bucket, never on a capacity: there is none
 //! to overflow.
+//!
+//! Only the summaries are cleared up front. A word of a bit set whose summary bit is
+//! clear holds nothing, whatever its memory says (its first bit overwrites it), and the
+//! bucket words are written from the first slot up as the slots are used: the arenas are
+//! sized for every point the room allows, and a refinement that needs few of them
+//! touches few pages.
 
 /// Priority buckets.
 pub(crate) const BUCKETS: usize = 64;
@@ -22,6 +28,8 @@ const OUT: u32 = u32::MAX;
 /// The queue (see the module docs).
 pub(crate) struct Queue<'w> {
     bucket: &'w mut [u32],
+    /// Slots below this have a bucket word written (`OUT` or their bucket).
+    ready: usize,
     bits: &'w mut [u32],
     summary: &'w mut [u32],
     per: usize,
@@ -45,11 +53,10 @@ impl<'w> Queue<'w> {
         let (bucket, rest) = words.split_at_mut(slots);
         let (bits, rest) = rest.split_at_mut(BUCKETS * per);
         let (summary, _) = rest.split_at_mut(BUCKETS * per.div_ceil(32));
-        bucket.fill(OUT);
-        bits.fill(0);
         summary.fill(0);
         Queue {
             bucket,
+            ready: 0,
             bits,
             summary,
             per,
@@ -63,15 +70,24 @@ impl<'w> Queue<'w> {
     pub(crate) fn put(&mut self, t: u32, b: usize) {
         self.remove(t);
         self.bucket[t as usize] = b as u32;
-        let w = (t >> 5) as usize;
-        self.bits[b * self.per + w] |= 1 << (t & 31);
-        self.summary[b * self.per_summary + (w >> 5)] |= 1 << (w & 31);
+        set_bit(
+            &mut self.bits[b * self.per..(b + 1) * self.per],
+            &mut self.summary[b * self.per_summary..(b + 1) * self.per_summary],
+            t,
+        );
         self.counts[b] += 1;
     }
 
     /// Takes slot `t` out of the queue.
     pub(crate) fn remove(&mut self, t: u32) {
-        let b = self.bucket[t as usize];
+        let t_ = t as usize;
+        if t_ >= self.ready {
+            // Slots are written up to `t` on their first use.
+            self.bucket[self.ready..=t_].fill(OUT);
+            self.ready = t_ + 1;
+            return;
+        }
+        let b = self.bucket[t_];
         if b != OUT {
             let (b, w) = (b as usize, (t >> 5) as usize);
             let word = &mut self.bits[b * self.per + w];
@@ -96,11 +112,35 @@ impl<'w> Queue<'w> {
     }
 }
 
+/// Sets bit `h` of `set`, whose words hold nothing where their bit in `summary` is clear
+/// (see the module docs).
+fn set_bit(set: &mut [u32], summary: &mut [u32], h: u32) {
+    let w = (h >> 5) as usize;
+    let s = &mut summary[w >> 5];
+    if *s & (1 << (w & 31)) == 0 {
+        *s |= 1 << (w & 31);
+        set[w] = 1 << (h & 31);
+    } else {
+        set[w] |= 1 << (h & 31);
+    }
+}
+
+/// Is bit `h` of `set` set (see [`set_bit`])?
+fn get_bit(set: &[u32], summary: &[u32], h: u32) -> bool {
+    let w = (h >> 5) as usize;
+    summary[w >> 5] & (1 << (w & 31)) != 0 && set[w] & (1 << (h & 31)) != 0
+}
+
 /// The first set bit of `set` from bit `from` on; `summary` has a bit per word of `set`,
-/// set when the word is not zero.
+/// set when the word is not zero (a word whose bit is clear holds nothing).
 fn next_set(set: &[u32], summary: &[u32], from: u32) -> Option<u32> {
     let i = (from >> 5) as usize;
-    let w = *set.get(i)? & (u32::MAX << (from & 31));
+    let live = *summary.get(i >> 5)? & (1 << (i & 31)) != 0;
+    let w = if live {
+        *set.get(i)? & (u32::MAX << (from & 31))
+    } else {
+        0
+    };
     if w != 0 {
         return Some((i as u32) << 5 | w.trailing_zeros());
     }
@@ -144,7 +184,6 @@ impl<'w> Pending<'w> {
         }
         let (bits, rest) = words.split_at_mut(per);
         let (summary, _) = rest.split_at_mut(per.div_ceil(32));
-        bits.fill(0);
         summary.fill(0);
         Pending {
             bits,
@@ -156,15 +195,11 @@ impl<'w> Pending<'w> {
 
     /// Adds slot `h`.
     pub(crate) fn put(&mut self, h: u32) {
-        let w = (h >> 5) as usize;
-        let Some(word) = self.bits.get_mut(w) else {
+        if (h >> 5) as usize >= self.bits.len() || get_bit(self.bits, self.summary, h) {
             return;
-        };
-        if *word & (1 << (h & 31)) == 0 {
-            *word |= 1 << (h & 31);
-            self.summary[w >> 5] |= 1 << (w & 31);
-            self.count += 1;
         }
+        set_bit(self.bits, self.summary, h);
+        self.count += 1;
     }
 
     /// Takes the next slot (see the type's docs).
@@ -188,6 +223,7 @@ impl<'w> Pending<'w> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use alloc::vec::Vec;
 
     #[test]
     fn pops_the_lowest_bucket_first_sweeping_slots_from_the_cursor() {
@@ -239,6 +275,45 @@ mod tests {
         assert_eq!(p.pop(), Some(2999));
         assert_eq!(p.pop(), Some(3));
         assert_eq!(p.pop(), None);
+    }
+
+    /// The same pops from memory holding anything (only the summaries are cleared).
+    #[test]
+    fn what_the_words_held_before_does_not_matter() {
+        let run = |fill: &dyn Fn(usize) -> u32| {
+            let mut words: Vec<u32> = (0..words_for(3000)).map(fill).collect();
+            let mut q = Queue::new(&mut words);
+            let mut pending_words: Vec<u32> = (0..pending_words(3000)).map(fill).collect();
+            let mut p = Pending::new(&mut pending_words);
+            let mut out = Vec::new();
+            let mut x = 12345u64;
+            for _ in 0..4000 {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let t = ((x >> 33) % 3000) as u32;
+                match (x >> 20) % 4 {
+                    0 => q.remove(t),
+                    1 => out.push(q.pop().map_or(u64::MAX, u64::from)),
+                    2 => p.put(t),
+                    _ => q.put(t, ((x >> 40) % 8) as usize),
+                }
+                if x.is_multiple_of(7) {
+                    out.push(p.pop().map_or(u64::MAX, |h| u64::from(h) << 32));
+                }
+            }
+            while let Some(t) = q.pop() {
+                out.push(u64::from(t));
+            }
+            out
+        };
+        let zero = run(&|_| 0);
+        assert!(zero.iter().filter(|&&t| t != u64::MAX).count() > 1000);
+        assert_eq!(run(&|_| u32::MAX), zero);
+        assert_eq!(
+            run(&|i| (i as u32).wrapping_mul(2654435761) ^ 0x5bd1_e995),
+            zero
+        );
     }
 
     #[test]

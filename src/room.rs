@@ -19,6 +19,12 @@ use crate::{Input, Options, Quality, MAX_POINTS};
 /// `triangulate`'s sizing ([`sized`] sets both parts of the room).
 #[cfg(feature = "alloc")]
 pub fn steiner_capacity_for(input: &Input<'_>, options: &Options) -> usize {
+    with_refinement(input, options, crossing_capacity_for(input, options))
+}
+
+/// `crossings` plus the room for refinement (see [`steiner_capacity_for`]).
+#[cfg(feature = "alloc")]
+fn with_refinement(input: &Input<'_>, options: &Options, crossings: usize) -> usize {
     let refine = if !options.quality.is_on() {
         0
     } else if options.quality.max_steiner != usize::MAX {
@@ -27,9 +33,7 @@ pub fn steiner_capacity_for(input: &Input<'_>, options: &Options) -> usize {
         refinement_estimate(input, &options.quality)
     };
     let most = MAX_POINTS.saturating_sub(input.points.len());
-    crossing_capacity_for(input, options)
-        .saturating_add(refine)
-        .min(most)
+    crossings.saturating_add(refine).min(most)
 }
 
 /// The room for points at crossings [`crate::triangulate`] starts with (none when they
@@ -54,10 +58,12 @@ pub fn crossing_capacity_for(input: &Input<'_>, options: &Options) -> usize {
 /// "all of it", never stands for none).
 #[cfg(feature = "alloc")]
 pub fn sized(input: &Input<'_>, options: &Options) -> Options {
-    let steiner_capacity = steiner_capacity_for(input, options);
+    // (The crossings are counted once.)
+    let crossings = crossing_capacity_for(input, options);
+    let steiner_capacity = with_refinement(input, options, crossings);
     Options {
         steiner_capacity,
-        crossing_capacity: crossing_capacity_for(input, options).clamp(1, steiner_capacity.max(1)),
+        crossing_capacity: crossings.clamp(1, steiner_capacity.max(1)),
         ..*options
     }
 }
