@@ -35,6 +35,7 @@ extern crate alloc;
 extern crate std;
 
 mod bits;
+mod cavity;
 #[cfg(feature = "alloc")]
 pub mod check;
 mod constrain;

@@ -143,6 +143,12 @@ impl<'w> Mesh<'w> {
         self.he[e as usize][1] & INDEX
     }
 
+    /// The twin word of `e`: its twin's index and its flags.
+    #[inline(always)]
+    pub fn word(&self, e: u32) -> u32 {
+        self.he[e as usize][1]
+    }
+
     /// Flags of `e` ([`CONSTRAINT`], [`INNER`]).
     #[inline(always)]
     pub fn flags(&self, e: u32) -> u32 {
@@ -357,6 +363,36 @@ impl<'w> Mesh<'w> {
     ///       \ /              \|/
     ///        d                d
     /// ```
+    /// Replaces the triangles in slots `cavity` by the star of new vertex `p` over `ring`:
+    /// the cavity's boundary half-edges counter-clockwise around `p`, each as its origin and
+    /// its twin word (the outside half-edge, with the edge's flags), `ring.len() ==
+    /// cavity.len() + 2`. The star's triangles take the cavity's slots, then two free ones;
+    /// its `i`-th triangle is `ring[i].0, ring[i + 1].0, p`, with the boundary edge first.
+    /// Returns the half-edge `p -> ring[0].0`, or `None` (nothing changed) without two free
+    /// slots.
+    pub fn star(&mut self, p: u32, cavity: &[u32], ring: &[(u32, u32)]) -> Option<u32> {
+        let n = ring.len();
+        let t = self.triangles as usize;
+        if n != cavity.len() + 2 || 3 * t + 6 > self.he.len() {
+            return None;
+        }
+        self.triangles += 2;
+        let slot = |i: usize| match cavity.get(i) {
+            Some(&s) => 3 * s,
+            None => 3 * (t + i - cavity.len()) as u32,
+        };
+        for i in 0..n {
+            let (s, after, before) = (slot(i), slot((i + 1) % n), slot((i + n - 1) % n));
+            let (u, word) = ring[i];
+            let (v, _) = ring[(i + 1) % n];
+            self.he[s as usize] = [u, word];
+            self.relink(word, s);
+            self.he[s as usize + 1] = [v, after + 2];
+            self.he[s as usize + 2] = [p, before + 1];
+        }
+        Some(slot(0) + 2)
+    }
+
     #[inline(always)]
     pub fn flip(&mut self, e: u32) {
         let f = self.twin(e);
@@ -380,6 +416,7 @@ impl<'w> Mesh<'w> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use alloc::{vec, vec::Vec};
 
     fn check_links(m: &Mesh) {
         for e in 0..3 * m.triangles {
@@ -404,6 +441,57 @@ mod tests {
         m.link(g1 + 1, g0 + 2);
         m.link(g2 + 1, g1 + 2);
         m
+    }
+
+    /// The star over a cavity of two triangles (0 1 2 split at 3, then 3's triangles
+    /// 0 1 3 and 1 2 3 taken out) is linked like a split: four triangles around 4.
+    #[test]
+    fn a_star_replaces_its_cavity() {
+        let mut he = [[0u32; 2]; 60];
+        let mut m = base(&mut he);
+        let p = m.split_triangle(0, 3).unwrap(); // 3 -> 0 in triangle 0 1 3
+        check_links(&m);
+        let (a, b) = (tri(p), tri(m.rot_ccw(p)));
+        // The cavity {a, b}: boundary counter-clockwise around the new vertex 4.
+        let mut ring = Vec::new();
+        for t in [a, b] {
+            for e in 3 * t..3 * t + 3 {
+                let out = tri(m.twin(e));
+                if out != a && out != b {
+                    ring.push(e);
+                }
+            }
+        }
+        assert_eq!(ring.len(), 4);
+        // Ordered: each starts where the previous ends.
+        let mut order = vec![ring.remove(0)];
+        while !ring.is_empty() {
+            let end = m.dst(*order.last().unwrap());
+            let i = ring.iter().position(|&e| m.org(e) == end).unwrap();
+            order.push(ring.remove(i));
+        }
+        let words: Vec<(u32, u32)> = order
+            .iter()
+            .map(|&e| (m.org(e), m.he[e as usize][1]))
+            .collect();
+        let before = m.triangles;
+        let h = m.star(4, &[a, b], &words).unwrap();
+        assert_eq!(m.triangles, before + 2);
+        check_links(&m);
+        assert_eq!((m.org(h), m.dst(h)), (4, words[0].0));
+        let mut deg = 0;
+        let mut g = h;
+        loop {
+            deg += 1;
+            g = m.rot_ccw(g);
+            if g == h {
+                break;
+            }
+        }
+        assert_eq!(deg, 4);
+        // Too short a ring: nothing changes.
+        assert_eq!(m.star(5, &[a], &words[..2]), None);
+        check_links(&m);
     }
 
     #[test]

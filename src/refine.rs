@@ -30,6 +30,7 @@
 //! else.
 
 use crate::bits::Bits;
+use crate::cavity::CAVITY;
 use crate::delaunay::{classify, legalize, locate, Loc};
 use crate::edges::{Edges, NONE};
 use crate::faces::Faces;
@@ -42,8 +43,6 @@ use crate::steiner::{self, fix_star, Placed};
 use crate::verts::{Verts, WithAdded};
 use crate::{Error, Input, Quality, Steiner};
 
-/// Triangles one cavity search visits at most.
-const CAVITY: usize = 128;
 /// Two points are on the same shell when their squared distances from its centre differ
 /// by at most this much, relatively (0.1% in distance, as Triangle).
 const SAME_SHELL: f64 = 0.002;
@@ -678,11 +677,16 @@ impl Refine<'_, '_> {
                     return Ok(());
                 }
                 let mut hits: heapless::Vec<(u32, u32), 16> = heapless::Vec::new();
-                self.encroached_by(tri(e), p, &mut hits);
+                let mut cavity = Cavity {
+                    tris: heapless::Vec::new(),
+                    whole: true,
+                };
+                self.encroached_by(tri(e), p, &mut hits, &mut cavity);
                 // A point encroaching a segment is not inserted (it could lie within
                 // rounding of it, folding a flat triangle against it): the segments are
                 // split instead, and without splitting the triangle is left.
                 if !hits.is_empty() {
+                    self.forget(&cavity);
                     let mut any = false;
                     for (u, v) in hits {
                         if let Some(h) = crate::constrain::find_edge(self.mesh, self.vinfo, u, v) {
@@ -694,8 +698,15 @@ impl Refine<'_, '_> {
                     }
                     return Ok(());
                 }
-                self.insert_free(p, e)
+                self.insert_free(p, e, &cavity)
             }
+        }
+    }
+
+    /// Clears the marks of a cavity that [`Self::encroached_by`] left.
+    fn forget(&mut self, cavity: &Cavity) {
+        for &t in &cavity.tris {
+            self.seen.clear(t);
         }
     }
 
@@ -781,8 +792,15 @@ impl Refine<'_, '_> {
     }
 
     /// The segments on the border of `p`'s cavity (from triangle `t`, which holds it)
-    /// that `p` would encroach.
-    fn encroached_by(&mut self, t: u32, p: [f64; 2], hits: &mut heapless::Vec<(u32, u32), 16>) {
+    /// that `p` would encroach, and the cavity (into `cavity`, empty and whole), its
+    /// triangles marked in `seen` until [`Self::forget`].
+    fn encroached_by(
+        &mut self,
+        t: u32,
+        p: [f64; 2],
+        hits: &mut heapless::Vec<(u32, u32), 16>,
+        cavity: &mut Cavity,
+    ) {
         let verts = WithAdded {
             input: self.input.points,
             added: &self.added[..self.n_added],
@@ -790,7 +808,7 @@ impl Refine<'_, '_> {
         let mesh = &*self.mesh;
         let lens = self.criteria.lens;
         let mut stack: heapless::Vec<u32, CAVITY> = heapless::Vec::new();
-        let mut seen: heapless::Vec<u32, CAVITY> = heapless::Vec::new();
+        let seen = &mut cavity.tris;
         let _ = stack.push(t);
         let _ = seen.push(t);
         self.seen.set(t);
@@ -810,16 +828,16 @@ impl Refine<'_, '_> {
                     continue;
                 }
                 let n = tri(f);
-                if self.seen.get(n) || seen.is_full() || !in_circle(ps[j], ps[i], verts.at(w), p) {
+                if self.seen.get(n) || !in_circle(ps[j], ps[i], verts.at(w), p) {
+                    continue;
+                }
+                if seen.push(n).is_err() {
+                    cavity.whole = false;
                     continue;
                 }
                 self.seen.set(n);
-                let _ = seen.push(n);
                 let _ = stack.push(n);
             }
-        }
-        for t in seen {
-            self.seen.clear(t);
         }
     }
 
@@ -839,10 +857,12 @@ impl Refine<'_, '_> {
         Ok(Some((self.input.points.len() + self.n_added) as u32))
     }
 
-    /// Inserts a free point at `p` (in the triangle of `e`).
-    fn insert_free(&mut self, p: [f64; 2], e: u32) -> Result<(), Error> {
-        let Some(v) = self.claim()? else {
-            return Ok(());
+    /// Inserts a free point at `p` (in the triangle of `e`, its cavity `cavity`).
+    fn insert_free(&mut self, p: [f64; 2], e: u32, cavity: &Cavity) -> Result<(), Error> {
+        let claimed = self.claim();
+        let Ok(Some(v)) = claimed else {
+            self.forget(cavity);
+            return claimed.map(|_| ());
         };
         let face = self.faces.of(tri(e));
         let hint = self.tin_hint(self.mesh.org(e));
@@ -858,7 +878,22 @@ impl Refine<'_, '_> {
             input: self.input.points,
             added: &self.added[..self.n_added],
         };
-        match steiner::insert(&verts, self.mesh, self.vinfo, v, e)? {
+        // By the cavity when it is whole and the star is what flips would make, else by
+        // flips.
+        let seen = &*self.seen;
+        let star = cavity.whole.then(|| {
+            crate::cavity::insert(&verts, self.mesh, self.vinfo, v, &cavity.tris, |t| {
+                seen.get(t)
+            })
+        });
+        for &t in &cavity.tris {
+            self.seen.clear(t);
+        }
+        let placed = match star.flatten() {
+            Some(_) => Placed::New,
+            None => steiner::insert(&verts, self.mesh, self.vinfo, v, e)?,
+        };
+        match placed {
             Placed::New => {}
             Placed::Existing(_) => {
                 self.n_added -= 1;
@@ -1232,6 +1267,13 @@ impl Refine<'_, '_> {
         };
         r
     }
+}
+
+/// The triangles whose circumcircle holds a point, found from the one it lies in without
+/// crossing a segment; `whole` unless the fixed stack cut it short.
+struct Cavity {
+    tris: heapless::Vec<u32, CAVITY>,
+    whole: bool,
 }
 
 /// Where a walk ended.
