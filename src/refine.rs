@@ -492,18 +492,21 @@ impl Refine<'_, '_> {
     /// Queues `t` when it is in the domain and needs a point (by how bad it is), else
     /// takes it out of the queue.
     fn touch(&mut self, t: u32) {
-        if self.kept.get(t) && self.fails(t) {
-            let b = self.bucket(t);
-            self.queue.put(t, b);
-        } else {
-            self.queue.remove(t);
+        match self.kept.get(t).then(|| self.failing(t)).flatten() {
+            Some(b) => self.queue.put(t, b),
+            None => self.queue.remove(t),
         }
     }
 
-    /// Does triangle `t` fail a criterion? Whether the input forces its angle
-    /// ([`Self::input_limited`], which looks around its corners) is asked only when it
-    /// leaves the queue: most triangles touched are touched again before that.
-    fn fails(&self, t: u32) -> bool {
+    /// The queue bucket of triangle `t` if it fails a criterion. Whether the input forces
+    /// its angle ([`Self::input_limited`], which looks around its corners) is asked only
+    /// when it leaves the queue: most triangles touched are touched again before that.
+    ///
+    /// The buckets go by the shortest edge, shortest first (two per factor of two in its
+    /// square). Splitting the triangles with the shortest edges first lets the small
+    /// features' refinement grade outwards before the large triangles get their points
+    /// (on the GSHHG coastlines, 0.55 of the points an order by angle needs).
+    fn failing(&self, t: u32) -> Option<usize> {
         let b = 3 * t;
         let (pa, pb, pc) = (
             self.at(self.mesh.org(b)),
@@ -511,27 +514,15 @@ impl Refine<'_, '_> {
             self.at(self.mesh.org(b + 2)),
         );
         let area = 0.5 * ((pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0]));
-        area > self.criteria.max_area || smallest_cos2(pa, pb, pc) > self.criteria.cos2
-    }
-
-    /// The queue bucket of bad triangle `t`: by its shortest edge, shortest first (two
-    /// buckets per factor of two in its square). Splitting the triangles with the shortest
-    /// edges first lets the small features' refinement grade outwards before the large
-    /// triangles get their points (on the GSHHG coastlines, 0.55 of the points an order
-    /// by angle needs).
-    fn bucket(&self, t: u32) -> usize {
-        let b = 3 * t;
-        let (pa, pb, pc) = (
-            self.at(self.mesh.org(b)),
-            self.at(self.mesh.org(b + 1)),
-            self.at(self.mesh.org(b + 2)),
-        );
+        if area <= self.criteria.max_area && smallest_cos2(pa, pb, pc) <= self.criteria.cos2 {
+            return None;
+        }
         let l2 = dist2(pa, pb).min(dist2(pb, pc)).min(dist2(pc, pa));
         // Two buckets per binary order of magnitude of the square.
         let bits = l2.to_bits();
         let k =
             2 * (((bits >> 52) & 0x7FF) as i64 - self.base_exponent) + ((bits >> 51) & 1) as i64;
-        k.clamp(0, BUCKETS as i64 - 1) as usize
+        Some(k.clamp(0, BUCKETS as i64 - 1) as usize)
     }
 
     /// Does the apex of a domain triangle beside segment `h` encroach it? An apex within
@@ -613,7 +604,7 @@ impl Refine<'_, '_> {
                 return Ok(());
             };
             if !matches!(self.bad(t), Some(Bad::Angle(_) | Bad::Area)) {
-                // Its angle is the input's (see `fails`).
+                // Its angle is the input's (see `failing`).
                 continue;
             }
             if !self.step() {
