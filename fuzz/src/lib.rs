@@ -453,9 +453,11 @@ pub fn check_mesh(input: &Input, options: &Options, mesh: &Mesh) -> Checked {
         ensure_eq!(s.steiner, s.refined, "added points with crossings refused");
         ensure_eq!(s.crossings, 0, "crossings resolved while refused");
     }
-    // The workspace held at least the room for the points added.
+    // The workspace held at least the room for the points added, of which the crossings'
+    // for crossings (0 would be all of it).
     let room = Options {
         steiner_capacity: s.steiner,
+        crossing_capacity: (s.steiner - s.refined).max(1),
         ..*options
     };
     let least = workspace_size_for(input, &room).unwrap();
