@@ -54,6 +54,7 @@ mod output;
 #[cfg(feature = "parallel")]
 mod parallel;
 mod pipeline;
+mod placement;
 mod polyline;
 pub mod predicates;
 mod prefetch;

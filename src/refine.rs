@@ -12,9 +12,10 @@
 //!   on the same circles;
 //! - otherwise the next triangle from the queue ([`Queue`]: shortest edge first) gets a
 //!   point ([`Refine::candidate`]): its circumcenter, or its off-center when that is nearer
-//!   to the shortest edge. The point is found by a walk that stops at segments; if a
-//!   segment is in the way, or the point would encroach a segment of its cavity, those
-//!   segments are split instead and the triangle waits.
+//!   to the shortest edge, or below the angle bound a point of the shortest edge's petal
+//!   judged by its cavity ([`placement`]). The point is found by a walk that stops at
+//!   segments; if a segment is in the way, or the point would encroach a segment of its
+//!   cavity, those segments are split instead and the triangle waits.
 //!
 //! Triangles are left alone when the input forces their small angle (README, "Quality
 //! meshing"; [`Refine::input_limited`]). Flips never cross a constraint, so a new point's
@@ -35,6 +36,7 @@ use crate::edges::{Edges, NONE};
 use crate::faces::Faces;
 use crate::intersect::dist2;
 use crate::mesh::{next, prev, tri, Mesh, GHOST};
+use crate::placement;
 use crate::polyline::segment_ends;
 use crate::predicates::{in_circle, orient, Orientation};
 use crate::queue::{Pending, Queue, BUCKETS};
@@ -687,7 +689,8 @@ impl Refine<'_, '_> {
 
     /// The point for bad triangle `t`: its circumcenter, or its off-center (on the
     /// shortest edge's bisector, where that edge is seen under the angle bound) when that
-    /// is nearer the edge.
+    /// is nearer the edge; below the angle bound, the point of the shortest edge's petal
+    /// that makes the fewest bad triangles ([`placement::choose`]), this one among them.
     fn candidate(&self, t: u32) -> [f64; 2] {
         let b = 3 * t;
         let (pa, pb, pc) = (
@@ -704,11 +707,28 @@ impl Refine<'_, '_> {
         let m = [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])];
         let d = libm::sqrt(dist2(m, cc));
         let h = 0.5 * libm::sqrt(dist2(p, q)) * self.criteria.off;
-        if d <= h || d == 0.0 {
-            return cc;
+        let usual = if d <= h || d == 0.0 {
+            cc
+        } else {
+            let f = h / d;
+            [m[0] + f * (cc[0] - m[0]), m[1] + f * (cc[1] - m[1])]
+        };
+        if smallest_cos2(pa, pb, pc) <= self.criteria.cos2 {
+            return usual;
         }
-        let f = h / d;
-        [m[0] + f * (cc[0] - m[0]), m[1] + f * (cc[1] - m[1])]
+        let bound = placement::Bound {
+            cos2: self.criteria.cos2,
+            lens: self.criteria.lens,
+        };
+        placement::choose(
+            self.mesh,
+            &|v| self.at(v),
+            &|e| self.is_segment(e),
+            t,
+            e,
+            usual,
+            &bound,
+        )
     }
 
     /// Walks from triangle `t` to `p` without crossing a segment.
