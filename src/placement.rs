@@ -101,9 +101,8 @@ pub(crate) struct Outcome {
 /// The cavity of `x` from triangle `t` (whose circumdisk holds it), flooded across
 /// non-segment edges, and the triangles `x` makes with its border. `None` when the cavity
 /// is larger than [`CAVITY`], a border edge does not see `x`, `x` encroaches a border
-/// segment, a border vertex lies within `sqrt(min_near2)` of it, or more than `max_bad`
-/// new triangles are below the bound (`sin2` is `sin^2 α`).
-#[allow(clippy::too_many_arguments)]
+/// segment, or `hopeless` holds for the outcome so far (checked after each border edge:
+/// `bad` only grows and `near2` only shrinks as the border is walked).
 pub(crate) fn evaluate(
     mesh: &Mesh,
     at: &impl Fn(u32) -> [f64; 2],
@@ -111,8 +110,7 @@ pub(crate) fn evaluate(
     t: u32,
     x: [f64; 2],
     bound: &Bound,
-    min_near2: f64,
-    max_bad: u32,
+    hopeless: &impl Fn(&Outcome) -> bool,
 ) -> Option<Outcome> {
     let sin2 = 1.0 - bound.cos2;
     let mut cavity: heapless::Vec<u32, CAVITY> = heapless::Vec::new();
@@ -147,7 +145,7 @@ pub(crate) fn evaluate(
             }
             out.near2 = out.near2.min(dist2(pu, x)).min(dist2(pv, x));
             out.bad += u32::from(s < sin2);
-            if out.near2 < min_near2 || out.bad > max_bad {
+            if hopeless(&out) {
                 return None;
             }
         }
@@ -214,22 +212,16 @@ pub(crate) fn choose(
         if !x.iter().all(|&c| coordinate_ok(c)) || !in_circle(pa, pb, pc, x) {
             continue;
         }
-        let max_bad = best.map_or(u32::MAX, |(_, o)| o.bad);
-        let Some(o) = evaluate(
-            mesh,
-            at,
-            is_segment,
-            t,
-            x,
-            bound,
-            GOOD_RADIUS2 * pq2,
-            max_bad,
-        ) else {
+        // Hopeless: too near a vertex, or no better than the best so far.
+        let hopeless = |o: &Outcome| {
+            o.near2 < GOOD_RADIUS2 * pq2
+                || (o.bad > 0 && o.near2 < FAIR_RADIUS2 * pq2)
+                || best
+                    .is_some_and(|(_, k)| o.bad > k.bad || (o.bad == k.bad && o.near2 <= k.near2))
+        };
+        let Some(o) = evaluate(mesh, at, is_segment, t, x, bound, &hopeless) else {
             continue;
         };
-        if o.bad > 0 && o.near2 < FAIR_RADIUS2 * pq2 {
-            continue;
-        }
         if best.is_none_or(|(_, k)| o.bad < k.bad || (o.bad == k.bad && o.near2 > k.near2)) {
             best = Some((x, o));
         }
@@ -342,18 +334,18 @@ mod tests {
             let t = find(mesh, [0, 1, 2]);
             // Its circumcenter (0.5, 1.97) is in its own triangle, 1.97 from all three.
             let cc = [0.5, (16.0 - 0.25) / 8.0];
-            let o = evaluate(mesh, &at, &hull, t, cc, &bound(), 0.0, u32::MAX).unwrap();
+            let o = evaluate(mesh, &at, &hull, t, cc, &bound(), &|_| false).unwrap();
             assert!((o.near2 - dist2(cc, pts[0])).abs() < 1e-9, "{o:?}");
             // The new triangles with 0 - 1 (seen from 1.97 above: fine) and with the
             // long edges out to the ring; with 1 - 2 and 2 - 0 from inside their
             // lenses at least one is below 30 degrees.
             assert!(o.bad >= 1 && o.bad < 8, "{o:?}");
             // Refused: a vertex nearer than asked, or more bad triangles than allowed.
-            assert!(evaluate(mesh, &at, &hull, t, cc, &bound(), 5.0, u32::MAX).is_none());
-            assert!(evaluate(mesh, &at, &hull, t, cc, &bound(), 0.0, o.bad - 1).is_none());
+            assert!(evaluate(mesh, &at, &hull, t, cc, &bound(), &|o| o.near2 < 5.0).is_none());
+            assert!(evaluate(mesh, &at, &hull, t, cc, &bound(), &|k| k.bad >= o.bad).is_none());
             // A point beyond the hull is not seen by its border.
             let far = [0.5, 100.0];
-            assert!(evaluate(mesh, &at, &hull, t, far, &bound(), 0.0, u32::MAX).is_none());
+            assert!(evaluate(mesh, &at, &hull, t, far, &bound(), &|_| false).is_none());
         });
     }
 
@@ -380,8 +372,8 @@ mod tests {
             let e = (3 * t..3 * t + 3).find(|&h| mesh.org(h) == 0).unwrap();
             let usual = [0.5, 0.99 * 0.5 * (2.0 + 3f64.sqrt())];
             let x = choose(mesh, &at, &hull, t, e, usual, &bound());
-            let chosen = evaluate(mesh, &at, &hull, t, x, &bound(), 0.0, u32::MAX).unwrap();
-            let was = evaluate(mesh, &at, &hull, t, usual, &bound(), 0.0, u32::MAX).unwrap();
+            let chosen = evaluate(mesh, &at, &hull, t, x, &bound(), &|_| false).unwrap();
+            let was = evaluate(mesh, &at, &hull, t, usual, &bound(), &|_| false).unwrap();
             assert!(chosen.bad <= was.bad, "{chosen:?} against {was:?}");
             assert_ne!(x, usual, "the off-center makes {was:?}");
             assert!(chosen.near2 >= GOOD_RADIUS2);
@@ -391,7 +383,9 @@ mod tests {
                 if !in_circle(pts[0], pts[1], pts[2], y) {
                     continue;
                 }
-                if let Some(o) = evaluate(mesh, &at, &hull, t, y, &bound(), 1.0, u32::MAX) {
+                if let Some(o) = evaluate(mesh, &at, &hull, t, y, &bound(), &|o| {
+                    o.near2 < GOOD_RADIUS2
+                }) {
                     if o.bad == 0 || o.near2 >= FAIR_RADIUS2 {
                         assert!(
                             o.bad > chosen.bad || (o.bad == chosen.bad && o.near2 <= chosen.near2),
