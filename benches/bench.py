@@ -87,7 +87,9 @@ def matrix_specs(quick):
     return specs
 
 
-# The refinement rows (issue #13): Triangle `pq30` against islets' Quality::angle(30.0).
+# The refinement rows (issue #13): Triangle `pq30` against islets' Quality::angle(30.0),
+# with each placement (`islets::Placement`): the default off-centers, and the petal's points.
+REFINE_PEERS = ["islets_refine", "islets_refine_petal"]
 REFINE_GSHHG = ["africa_l", "australia_l", "north_america_l", "baltic_islands_l"]
 REFINE_LAKES = (20_000, 300)
 REFINE_BOUND = 30.0
@@ -270,36 +272,43 @@ def run_refine(specs, args):
             log(f"  {spec.name:28} {'triangle':14} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
                 f"steiner={out['steiner']}  below={out['below']}  min={out['min_angle']:.3g}")
         row["peers"]["triangle"] = out
-        # islets runs last, with the matrix's timeout rule.
+        # islets runs last, with the matrix's timeout rule; both placements.
         timeout = args.timeout
         if "wall_s" in out:
             timeout = min(args.timeout, max(args.min_timeout, 10 * out["wall_s"]))
-        mesh = os.path.join(INPUTS, spec.name + ".islm")
-        out, err = run_json([BIN, "run", "islets_refine", path, str(reps), mesh], timeout)
-        if not err:
-            q, err = run_json([VENV_PY, os.path.join(HERE, "peer_triangle.py"), "measure", mesh], args.timeout)
-            if not err:
-                if q["triangles"] != out["triangles"]:
-                    err = f"mesh file has {q['triangles']} triangles, the run {out['triangles']}"
-                q.pop("wall_s", None)
-                out.update({k: v for k, v in q.items() if k not in ("mesh", "triangles")})
-        if os.path.exists(mesh):
-            os.remove(mesh)
-        if err:
-            log(f"  {spec.name:28} {'islets_refine':14} ERROR {err}")
-            out = {"error": err}
-        else:
-            out["median_ms"] = statistics.median(out["times_ms"])
-            tri = row["peers"]["triangle"]
-            if "area" in tri:
-                out["area_rel_diff"] = abs(out["area"] - tri["area"]) / abs(tri["area"])
-            log(f"  {spec.name:28} {'islets_refine':14} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
-                f"steiner={out['steiner']:.0f}  below={out['below']}  min={out['min_angle']:.3g}  "
-                f"left input/budget/unsplit={out['left_input_angle']:.0f}/{out['left_budget']:.0f}/"
-                f"{out['left_unsplit']:.0f}  area rel diff={out.get('area_rel_diff', float('nan')):.2g}")
-        row["peers"]["islets_refine"] = out
+        for peer in REFINE_PEERS:
+            row["peers"][peer] = run_islets_refine(spec, path, reps, timeout, row, peer, args)
         rows.append(row)
     return rows
+
+
+def run_islets_refine(spec, path, reps, timeout, row, peer, args):
+    """One islets refinement peer (`islets_refine`, `islets_refine_petal`) on one input:
+    its run, then the measures of its last mesh by peer_triangle.py's `quality`."""
+    mesh = os.path.join(INPUTS, spec.name + ".islm")
+    out, err = run_json([BIN, "run", peer, path, str(reps), mesh], timeout)
+    if not err:
+        q, err = run_json([VENV_PY, os.path.join(HERE, "peer_triangle.py"), "measure", mesh], args.timeout)
+        if not err:
+            if q["triangles"] != out["triangles"]:
+                err = f"mesh file has {q['triangles']} triangles, the run {out['triangles']}"
+            q.pop("wall_s", None)
+            out.update({k: v for k, v in q.items() if k not in ("mesh", "triangles")})
+    if os.path.exists(mesh):
+        os.remove(mesh)
+    if err:
+        log(f"  {spec.name:28} {peer:20} ERROR {err}")
+        out = {"error": err}
+    else:
+        out["median_ms"] = statistics.median(out["times_ms"])
+        tri = row["peers"]["triangle"]
+        if "area" in tri:
+            out["area_rel_diff"] = abs(out["area"] - tri["area"]) / abs(tri["area"])
+        log(f"  {spec.name:28} {peer:20} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
+            f"steiner={out['steiner']:.0f}  below={out['below']}  min={out['min_angle']:.3g}  "
+            f"left input/budget/unsplit={out['left_input_angle']:.0f}/{out['left_budget']:.0f}/"
+            f"{out['left_unsplit']:.0f}  area rel diff={out.get('area_rel_diff', float('nan')):.2g}")
+    return out
 
 
 def run_table1(specs, args):
@@ -577,7 +586,7 @@ def fmt_angle(x):
     return "—" if x is None else f"{x:.3g}"
 
 
-def refine_table(rows):
+def refine_table(rows, peer="islets_refine"):
     head = ["input", "points", "segments", "hole seeds",
             "Steiner islets", "Steiner Triangle", "Steiner islets/Triangle",
             "T islets", "T Triangle", f"<{REFINE_BOUND:g}° islets", f"<{REFINE_BOUND:g}° Triangle",
@@ -585,7 +594,7 @@ def refine_table(rows):
             "islets left input/budget/unsplit", "area rel. diff"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
-        i, t = r["peers"].get("islets_refine", {}), r["peers"].get("triangle", {})
+        i, t = r["peers"].get(peer, {}), r["peers"].get("triangle", {})
         cells = [r["spec"], str(r["points"]), str(r["segments"]), str(r["seeds"])]
 
         def both(key, fmt=str):
@@ -615,7 +624,8 @@ def refine_section(L, args, rows):
              "points, the ring segments and the hole seeds. Triangle: PyPI `triangle`, switches `pq30Q`, "
              "with the file's hole seeds (`-p` eats from the convex hull and from each seed up to the "
              "segments). islets: `islets::triangulate` with `Options { domain: Domain::HoleSeeds, quality: "
-             "Quality::angle(30.0), ..Default }` and the same hole seeds as `Input::hole_seeds` (with no "
+             "Quality { placement, ..Quality::angle(30.0) }, ..Default }`, once with each placement "
+             "(`islets-bench run islets_refine` and `islets_refine_petal`), and the same hole seeds as `Input::hole_seeds` (with no "
              "seeds, as on the Baltic file, both only eat from the hull). Times are the in-process call "
              "only (Triangle's includes the wrapper's numpy copies), medians of "
              + (f"{args.reps} runs" if args.reps else "3 runs in quick mode, 5 in full mode (3 above 300k points)")
@@ -642,24 +652,29 @@ def refine_section(L, args, rows):
              f"lake in four, one hole seed per lake between its island and its shore, and {n} survey points "
              "scattered in the disc of radius 4 300 (in lakes and islands too).")
     L.append("")
-    L += refine_table(rows)
-    tgt = []
-    for r in rows:
-        i, t = r["peers"].get("islets_refine", {}), r["peers"].get("triangle", {})
-        if "steiner" not in i or "steiner" not in t:
-            continue
-        miss = []
-        if i["below"] > t["below"]:
-            miss.append(f"more triangles below {REFINE_BOUND:g}° ({i['below']} vs {t['below']})")
-        if t["steiner"] and i["steiner"] > 0.85 * t["steiner"]:
-            miss.append(f"Steiner {i['steiner'] / t['steiner']:.2f}x > 0.85x")
-        if i["median_ms"] > t["median_ms"]:
-            miss.append(f"time {i['median_ms'] / t['median_ms']:.2f}x > 1x")
-        tgt.append(f"{r['spec']}: " + ("; ".join(miss) if miss else "all met"))
-    if tgt:
+    for peer, what in (("islets_refine", "`Placement::OffCenter` (the default)"),
+                       ("islets_refine_petal", "`Placement::Petal`")):
+        L.append(f"### islets with {what}")
         L.append("")
-        L.append("Issue #13's targets (no more triangles below 30° than Triangle, at most 0.85x its Steiner "
-                 "points, no slower), row by row: " + ". ".join(tgt) + ".")
+        L += refine_table(rows, peer)
+        tgt = []
+        for r in rows:
+            i, t = r["peers"].get(peer, {}), r["peers"].get("triangle", {})
+            if "steiner" not in i or "steiner" not in t:
+                continue
+            miss = []
+            if i["below"] > t["below"]:
+                miss.append(f"more triangles below {REFINE_BOUND:g}° ({i['below']} vs {t['below']})")
+            if t["steiner"] and i["steiner"] > 0.85 * t["steiner"]:
+                miss.append(f"Steiner {i['steiner'] / t['steiner']:.2f}x > 0.85x")
+            if i["median_ms"] > t["median_ms"]:
+                miss.append(f"time {i['median_ms'] / t['median_ms']:.2f}x > 1x")
+            tgt.append(f"{r['spec']}: " + ("; ".join(miss) if miss else "all met"))
+        if tgt:
+            L.append("")
+            L.append("Issue #13's targets (no more triangles below 30° than Triangle, at most 0.85x its "
+                     "Steiner points, no slower), row by row: " + ". ".join(tgt) + ".")
+        L.append("")
 
 
 def write_report(path, args, info, started, elapsed, matrix, t1, refine=()):
@@ -789,13 +804,14 @@ def main():
             if "error" in r["peers"].get("islets", {}) and r["peers"]["islets"]["error"] != "skipped"]
     bad += [f"table1 {r['spec']}: {r['error']}" for r in t1 if "error" in r]
     for r in refine:
-        i = r["peers"]["islets_refine"]
-        if "error" in i:
-            bad.append(f"{r['spec']}: islets refinement failed: {i['error']}")
-        elif i.get("nonpositive"):
-            bad.append(f"{r['spec']}: islets wrote {i['nonpositive']} triangles of area <= 0")
-        elif i.get("area_rel_diff", 0) > 1e-9:
-            bad.append(f"{r['spec']}: islets' domain area differs from Triangle's by {i['area_rel_diff']:.1e}")
+        for peer in REFINE_PEERS:
+            i = r["peers"][peer]
+            if "error" in i:
+                bad.append(f"{r['spec']}: {peer} failed: {i['error']}")
+            elif i.get("nonpositive"):
+                bad.append(f"{r['spec']}: {peer} wrote {i['nonpositive']} triangles of area <= 0")
+            elif i.get("area_rel_diff", 0) > 1e-9:
+                bad.append(f"{r['spec']}: {peer}'s domain area differs from Triangle's by {i['area_rel_diff']:.1e}")
     for b in bad:
         log("MISMATCH " + b)
     sys.exit(1 if bad else 0)

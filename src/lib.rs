@@ -55,6 +55,7 @@ mod output;
 #[cfg(feature = "parallel")]
 mod parallel;
 mod pipeline;
+mod placement;
 mod polyline;
 pub mod predicates;
 mod prefetch;
@@ -291,6 +292,22 @@ pub struct Quality {
     /// they are encroached; `false` keeps every input segment whole (Triangle's `-Y`), at
     /// the cost of triangles left below the criteria ([`Summary::left_unsplit`]).
     pub split_segments: bool,
+    /// Where a triangle below the angle bound gets its point (README, "Quality meshing").
+    pub placement: Placement,
+}
+
+/// Where refinement puts the point of a triangle below the angle bound.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Placement {
+    /// Its circumcenter, or its off-center (Üngör) when that is nearer its shortest edge,
+    /// as Triangle does: the default.
+    #[default]
+    OffCenter,
+    /// The point of its shortest edge's petal whose cavity makes the fewest new triangles
+    /// below the bound, among 40 (after Erten and Üngör's locally optimal Steiner points):
+    /// on the inputs of `benches/run.sh` about 0.6 of [`Placement::OffCenter`]'s points,
+    /// in about 2.5 times its time.
+    Petal,
 }
 
 impl Quality {
@@ -300,6 +317,7 @@ impl Quality {
         max_area: 0.0,
         max_steiner: usize::MAX,
         split_segments: true,
+        placement: Placement::OffCenter,
     };
 
     /// Refinement to a smallest angle of `degrees`, with no area limit or budget.

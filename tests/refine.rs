@@ -12,7 +12,7 @@ use common::*;
 use islets::check::{check_mesh, check_quality, QualityReport};
 use islets::{
     triangulate, triangulate_with_regions, triangulate_with_stack, Domain, Error, Fill, Input,
-    Mesh, Options, PolylineSet, Quality, Quiet, Steiner,
+    Mesh, Options, Placement, PolylineSet, Quality, Quiet, Steiner,
 };
 use proptest::prelude::*;
 
@@ -293,6 +293,15 @@ fn exact_room(inp: &Input, o: &Options, r: &Mesh) -> Result<(), String> {
     Ok(())
 }
 
+/// The placement a property test asked for.
+fn placement(petal: bool) -> Placement {
+    if petal {
+        Placement::Petal
+    } else {
+        Placement::OffCenter
+    }
+}
+
 fn domain(k: u8) -> Domain {
     [Domain::Nesting, Domain::ConvexHull, Domain::HoleSeeds][k as usize % 3]
 }
@@ -319,13 +328,17 @@ proptest! {
         winding in prop::bool::weighted(0.25),
         angle in 20u32..=33,
         heights in prop::bool::weighted(0.3),
+        petal in prop::bool::weighted(0.3),
     ) {
         let t = terrain(seed, kind, heights);
         let o = Options {
             domain: domain(dom),
             keep_islets,
             fill: if winding { Fill::Winding } else { Fill::EvenOdd },
-            quality: Quality::angle(f64::from(angle)),
+            quality: Quality {
+                placement: placement(petal),
+                ..Quality::angle(f64::from(angle))
+            },
             ..Options::DEFAULT
         };
         if let Some((m, report)) = verify(&t, &o)? {
@@ -353,6 +366,7 @@ proptest! {
         budget in prop::option::of(prop_oneof![Just(0usize), 1usize..300]),
         split_segments in prop::bool::weighted(0.6),
         heights in prop::bool::weighted(0.3),
+        petal in prop::bool::weighted(0.3),
     ) {
         let t = terrain(seed, kind, heights);
         let max_area = area.map_or(0.0, |k| bbox_area(&t.case.points) / f64::from(k));
@@ -361,6 +375,7 @@ proptest! {
             max_area,
             max_steiner: budget.unwrap_or(usize::MAX),
             split_segments,
+            placement: placement(petal),
         };
         let o = Options {
             domain: domain(dom),
@@ -386,6 +401,7 @@ proptest! {
         area in prop::option::of(2u32..200),
         budget in prop::option::of(0usize..100),
         split_segments in prop::bool::weighted(0.7),
+        petal in prop::bool::weighted(0.3),
     ) {
         let t = shore_case(seed);
         let max_area = area.map_or(0.0, |k| bbox_area(&t.case.points) / f64::from(k));
@@ -397,6 +413,7 @@ proptest! {
                 max_area,
                 max_steiner: budget.unwrap_or(usize::MAX),
                 split_segments,
+                placement: placement(petal),
             },
             ..Options::DEFAULT
         };
@@ -509,6 +526,35 @@ fn a_lake_district_refined_to_30_degrees() {
             assert!(report.unexplained <= m.summary.left_unsplit + m.summary.left_input_angle);
         }
     }
+}
+
+/// `Placement::Petal` passes the same checks with fewer points than the off-centers.
+#[test]
+fn petal_placement_adds_fewer_points() {
+    let (mut petal, mut off) = (0, 0);
+    for kind in [0, 1] {
+        let t = terrain(3, kind, true);
+        for placement in [Placement::OffCenter, Placement::Petal] {
+            let o = Options {
+                quality: Quality {
+                    placement,
+                    ..Quality::angle(30.0)
+                },
+                ..Options::DEFAULT
+            };
+            let (m, report) = verify(&t, &o).unwrap().unwrap();
+            assert_eq!(m.summary.left_budget, 0);
+            assert!(report.unexplained <= m.summary.left_unsplit + m.summary.left_input_angle);
+            match placement {
+                Placement::Petal => petal += m.summary.refined,
+                Placement::OffCenter => off += m.summary.refined,
+            }
+        }
+    }
+    assert!(
+        off > 100 && 10 * petal < 9 * off,
+        "petal {petal}, off-center {off}"
+    );
 }
 
 /// A square of land, a lake in it and an island in the lake.

@@ -10,7 +10,8 @@
 //! islets-bench run PEER INPUT REPS [MESH]       PEER = islets | islets_threads | islets_into
 //!                                               | spade | cdt | islets_refine (Triangle's
 //!                                               domain and -q30; MESH: where to write its
-//!                                               last mesh); islets_threads is islets with
+//!                                               last mesh) | islets_refine_petal (the same,
+//!                                               Placement::Petal); islets_threads is islets with
 //!                                               `Options::threads` 2, the others use 1
 //! islets-bench table1 INPUT REPS                islet search vs centroid point-in-polygon
 //! ```
@@ -120,10 +121,15 @@ fn run_peer(peer: &str, path: &str, reps: usize, mesh_out: Option<&str>) -> Resu
     let mut last_mesh = None;
     for _ in 0..reps.max(1) {
         let r = match peer {
-            "islets_refine" => {
+            "islets_refine" | "islets_refine_petal" => {
+                let placement = if peer == "islets_refine" {
+                    islets::Placement::OffCenter
+                } else {
+                    islets::Placement::Petal
+                };
                 // The previous run's mesh is dropped before the next timed call.
                 last_mesh = None;
-                peers::run_islets_refine(&islets_inp).map(|(r, m)| {
+                peers::run_islets_refine(&islets_inp, placement).map(|(r, m)| {
                     last_mesh = Some(m);
                     r
                 })

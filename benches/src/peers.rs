@@ -92,10 +92,13 @@ pub fn run_islets(inp: &IsletsInput, threads: usize) -> Result<Run, String> {
 /// The options of the refinement rows: Triangle's domain (`Domain::HoleSeeds`: eaten from
 /// the hull and from each hole seed up to the constraints, as Triangle's `-p`) and its
 /// `-q30` (`Quality::angle(30.0)`), everything else default.
-pub fn refine_options() -> islets::Options {
+pub fn refine_options(placement: islets::Placement) -> islets::Options {
     islets::Options {
         domain: islets::Domain::HoleSeeds,
-        quality: islets::Quality::angle(30.0),
+        quality: islets::Quality {
+            placement,
+            ..islets::Quality::angle(30.0)
+        },
         // Refinement runs on one thread anyway; said here so the rows mean that.
         ..options_one_thread()
     }
@@ -104,12 +107,15 @@ pub fn refine_options() -> islets::Options {
 /// `islets::triangulate` with [`refine_options`] and the file's hole seeds; the same timing
 /// rule as [`run_islets`] (the call only, workspace and output allocated inside it).
 /// Returns the mesh too, for the quality measures taken outside the timing.
-pub fn run_islets_refine(inp: &IsletsInput) -> Result<(Run, islets::Mesh), String> {
+pub fn run_islets_refine(
+    inp: &IsletsInput,
+    placement: islets::Placement,
+) -> Result<(Run, islets::Mesh), String> {
     let input = islets::Input {
         hole_seeds: &inp.seeds,
         ..inp.input()
     };
-    let opts = refine_options();
+    let opts = refine_options(placement);
     let t = Instant::now();
     let mesh = islets::triangulate(&input, &opts).map_err(|e| format!("{e:?}"))?;
     let ms = ms_since(t);

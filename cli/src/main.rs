@@ -172,6 +172,12 @@ struct QualityArgs {
     /// triangles this leaves below the criteria are counted (`left_unsplit`).
     #[arg(long)]
     no_split_segments: bool,
+    /// Where a triangle below the angle bound gets its point: `off-center` (its
+    /// circumcenter or off-center, as Triangle) or `petal` (the point of its shortest
+    /// edge's petal making the fewest new bad triangles: about 0.6 of the points, in about
+    /// 2.5 times the time) (e.g. `--placement petal`).
+    #[arg(long, value_enum, value_name = "HOW", default_value_t = run::PlacementRule::OffCenter)]
+    placement: run::PlacementRule,
 }
 
 impl QualityArgs {
@@ -184,6 +190,8 @@ impl QualityArgs {
                 Some("--max-steiner")
             } else if self.no_split_segments {
                 Some("--no-split-segments")
+            } else if self.placement != run::PlacementRule::OffCenter {
+                Some("--placement")
             } else {
                 None
             };
@@ -199,6 +207,10 @@ impl QualityArgs {
             max_area: self.max_area.unwrap_or(0.0),
             max_steiner: self.max_steiner.unwrap_or(usize::MAX),
             split_segments: !self.no_split_segments,
+            placement: match self.placement {
+                run::PlacementRule::OffCenter => islets::Placement::OffCenter,
+                run::PlacementRule::Petal => islets::Placement::Petal,
+            },
         })
     }
 }

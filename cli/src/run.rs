@@ -155,6 +155,16 @@ pub enum FillRule {
     Winding,
 }
 
+/// `--placement`: where refinement puts a bad triangle's point (`islets::Placement`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlacementRule {
+    /// Its circumcenter, or its off-center when that is nearer its shortest edge.
+    #[default]
+    OffCenter,
+    /// The point of its shortest edge's petal making the fewest new bad triangles.
+    Petal,
+}
+
 /// `--crossings`: what to do where constraints cross or overlap.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum CrossingRule {

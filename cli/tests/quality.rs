@@ -119,6 +119,10 @@ fn budget_area_and_unsplit_segments() {
     let y = stats(&["triangulate", s(&src), "--quality", "--no-split-segments"]);
     assert_eq!(n(&y, "left_budget"), 0, "{y}");
     assert!(f(&y, "min_angle_deg") > 0.0);
+    // The petal's points: the same criteria met, and not the off-centers' mesh.
+    let p = stats(&["triangulate", s(&src), "--quality", "--placement", "petal"]);
+    check_refined_stats(&p, "placement petal", 30.0);
+    assert_ne!(n(&p, "refined"), all, "{p}");
 }
 
 /// Refinement points (some on no input segment, `segments = [u32::MAX, u32::MAX]`) are
@@ -255,7 +259,11 @@ fn bad_quality_values_are_clear_errors() {
         );
     }
     // Limits of refinement without refinement: one error line, exit 1.
-    for flag in [&["--max-steiner", "5"][..], &["--no-split-segments"][..]] {
+    for flag in [
+        &["--max-steiner", "5"][..],
+        &["--no-split-segments"][..],
+        &["--placement", "petal"][..],
+    ] {
         let mut a = vec!["triangulate", s(&src)];
         a.extend_from_slice(flag);
         let r = islets(&a, None, T);

@@ -333,6 +333,8 @@ fn quality_in(o: &islets_options) -> Result<islets::Quality, Failure> {
             o.max_steiner
         },
         split_segments,
+        // `islets_options` has no field for it under `libislets.so.2`.
+        placement: islets::Placement::OffCenter,
     })
 }
 
@@ -576,6 +578,7 @@ mod tests {
                 max_area: 0.25,
                 max_steiner: 100,
                 split_segments: false,
+                placement: islets::Placement::OffCenter,
             },
             threads: 1,
         };

@@ -346,11 +346,18 @@ fn quality(u: &mut Unstructured, points: &[[f64; 2]]) -> Result<Quality> {
         _ => usize::from(u.int_in_range(1u16..=256)?),
     };
     let split_segments = u.int_in_range(0u8..=3)? != 0;
+    // Last, and 0 (what an input that ends before it reads) is the default.
+    let placement = if u.int_in_range(0u8..=3)? == 3 {
+        islets::Placement::Petal
+    } else {
+        islets::Placement::OffCenter
+    };
     Ok(Quality {
         min_angle,
         max_area,
         max_steiner,
         split_segments,
+        placement,
     })
 }
 

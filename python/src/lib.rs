@@ -500,6 +500,8 @@ fn triangulate<'py>(
                 max_area,
                 max_steiner: max_steiner.unwrap_or(usize::MAX),
                 split_segments,
+                // The Python API does not offer it yet: the default.
+                placement: islets::Placement::OffCenter,
             },
             threads,
             ..Options::DEFAULT
