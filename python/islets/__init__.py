@@ -403,10 +403,10 @@ def _real(value: Any) -> Optional[float]:
 
 
 def _quality(
-    quality: Any, max_area: Any, max_steiner: Any, split_segments: Any
-) -> Tuple[float, float, Optional[int], bool]:
+    quality: Any, max_area: Any, max_steiner: Any, split_segments: Any, placement: Any = "off-center"
+) -> Tuple[float, float, Optional[int], bool, bool]:
     """The refinement arguments checked: ``(min_angle, max_area, max_steiner,
-    split_segments)`` for the core (0 means no criterion), or ``IsletsError`` (a
+    split_segments, petal)`` for the core (0 means no criterion), or ``IsletsError`` (a
     ValueError, status ``ISLETS_INVALID_QUALITY`` or ``ISLETS_INVALID_OPTION``) naming the
     argument."""
     min_angle = 0.0
@@ -447,15 +447,25 @@ def _quality(
             _native.INVALID_OPTION,
             option="split_segments",
         )
+    if placement not in ("off-center", "petal"):
+        raise _bad(
+            f"placement must be 'off-center' or 'petal', got {placement!r}",
+            _native.INVALID_OPTION,
+            option="placement",
+        )
     refining = quality is not None or max_area is not None
-    if not refining and (max_steiner is not None or not split_segments):
-        name = "max_steiner" if max_steiner is not None else "split_segments"
+    if not refining and (max_steiner is not None or not split_segments or placement != "off-center"):
+        name = (
+            "max_steiner" if max_steiner is not None
+            else "split_segments" if not split_segments
+            else "placement"
+        )
         raise _bad(
             f"{name} limits quality refinement: give quality or max_area too",
             _native.INVALID_OPTION,
             option=name,
         )
-    return min_angle, area, budget, bool(split_segments)
+    return min_angle, area, budget, bool(split_segments), placement == "petal"
 
 
 def triangulate(
@@ -475,6 +485,7 @@ def triangulate(
     max_steiner: Optional[int] = None,
     split_segments: bool = True,
     threads: int = 0,
+    placement: str = "off-center",
 ) -> Mesh:
     """Constrained Delaunay triangulation of ``points`` with rings and breaklines.
 
@@ -526,6 +537,10 @@ def triangulate(
             refinement, run on one; ``summary["threads"]`` says how many ran. The mesh has
             the same triangles (with the same regions and depths) for any ``threads``,
             in another order.
+        placement: where refinement puts a point for a triangle below the angle bound:
+            ``"off-center"`` (default; its circumcenter or off-center, as Triangle) or
+            ``"petal"`` (the point of its shortest edge's petal that makes the fewest new
+            bad triangles: about 0.6 of the points, in 2 to 3 times the time).
 
     Returns:
         A :class:`Mesh`.
@@ -560,7 +575,9 @@ def triangulate(
             _native.INVALID_OPTION,
             option="keep_islets",
         )
-    min_angle, area, budget, split = _quality(quality, max_area, max_steiner, split_segments)
+    min_angle, area, budget, split, petal = _quality(
+        quality, max_area, max_steiner, split_segments, placement
+    )
     if isinstance(threads, (bool, np.bool_)) or not isinstance(
         threads, (int, np.integer)
     ) or threads < 0:
@@ -601,6 +618,7 @@ def triangulate(
         split,
         # More threads than strips of 32768 points never run: the clamp changes nothing.
         min(int(threads), _native.MAX_POINTS),
+        petal,
     )
     steiner = Steiner(*added)
     if len(steiner):

@@ -33,6 +33,7 @@ def triangulate(
     max_steiner: Optional[int] = ...,
     split_segments: bool = ...,
     threads: int = ...,
+    petal: bool = ...,
 ) -> Tuple[
     npt.NDArray[np.uint32],
     npt.NDArray[np.uint32],

@@ -441,7 +441,7 @@ fn steiner_arrays<'py>(
 /// summary dict, steiner)`, `steiner` as [`steiner_arrays`] gives it. Raises
 /// `islets.IsletsError`.
 #[pyfunction]
-#[pyo3(signature = (points, z, ring_indices, ring_starts, breakline_indices, breakline_starts, hole_seeds, domain, keep_islets, fill, crossings, min_angle=0.0, max_area=0.0, max_steiner=None, split_segments=true, threads=0))]
+#[pyo3(signature = (points, z, ring_indices, ring_starts, breakline_indices, breakline_starts, hole_seeds, domain, keep_islets, fill, crossings, min_angle=0.0, max_area=0.0, max_steiner=None, split_segments=true, threads=0, petal=false))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn triangulate<'py>(
     py: Python<'py>,
@@ -461,6 +461,7 @@ fn triangulate<'py>(
     max_steiner: Option<usize>,
     split_segments: bool,
     threads: usize,
+    petal: bool,
 ) -> PyResult<(
     Bound<'py, PyArray2<u32>>,
     Bound<'py, PyArray1<u32>>,
@@ -500,8 +501,11 @@ fn triangulate<'py>(
                 max_area,
                 max_steiner: max_steiner.unwrap_or(usize::MAX),
                 split_segments,
-                // The Python API does not offer it yet: the default.
-                placement: islets::Placement::OffCenter,
+                placement: if petal {
+                    islets::Placement::Petal
+                } else {
+                    islets::Placement::OffCenter
+                },
             },
             threads,
             ..Options::DEFAULT

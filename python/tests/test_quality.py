@@ -106,6 +106,22 @@ def test_heights_and_area_budget_and_unsplit():
     assert whole.summary["left_budget"] == 0
 
 
+def test_the_petal_placement_meets_the_same_bound():
+    # A lake district-like scatter: the petal's points meet 30 degrees as the off-centers
+    # do, with another (here smaller) set of points.
+    rng = np.random.default_rng(5)
+    pts = np.concatenate([POINTS, rng.uniform([0.5, 0.5], [9.5, 3.5], (40, 2))])
+    off = islets.triangulate(pts, rings=RINGS, quality=30)
+    petal = islets.triangulate(pts, rings=RINGS, quality=30, placement="petal")
+    for mesh in (off, petal):
+        ang, _ = angles(mesh)
+        assert mesh.summary["left_budget"] == 0
+        low = (ang.min(axis=1) < 30 - 1e-9).sum()
+        assert low <= mesh.summary["left_input_angle"] + mesh.summary["left_unsplit"]
+    assert petal.summary["refined"] != off.summary["refined"]
+    assert abs(petal.summary["refined"] - off.summary["refined"]) < off.summary["refined"]
+
+
 def test_keep_mode_refines_the_lake_too():
     # Unrefined, the 4x2 lake is two triangles with 26.6-degree angles; kept, it is
     # refined like the land (its corners are right angles: nothing input-limited).
@@ -144,6 +160,8 @@ def test_from_shapely_passes_quality():
         (dict(quality=30, split_segments="no"), "split_segments", "ISLETS_INVALID_OPTION"),
         (dict(max_steiner=5), "max_steiner", "ISLETS_INVALID_OPTION"),
         (dict(split_segments=False), "split_segments", "ISLETS_INVALID_OPTION"),
+        (dict(quality=30, placement="middle"), "placement", "ISLETS_INVALID_OPTION"),
+        (dict(placement="petal"), "placement", "ISLETS_INVALID_OPTION"),
     ],
 )
 def test_bad_values_are_value_errors_naming_the_argument(kwargs, option, status):
