@@ -27,8 +27,10 @@
 //! On the GSHHG coastlines and the lake district this adds 0.6 to 0.7 of the points the
 //! usual point alone adds (README, "Quality meshing").
 
+use crate::intersect::dist2;
 use crate::mesh::{Mesh, GHOST};
 use crate::predicates::{coordinate_ok, in_circle};
+use crate::refine::encroaches;
 
 /// Triangles one cavity evaluation visits at most (a larger cavity refuses the
 /// candidate).
@@ -70,23 +72,6 @@ pub(crate) fn sin2_min(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
         x * y
     };
     area2 * area2 / prod
-}
-
-fn dist2(p: [f64; 2], q: [f64; 2]) -> f64 {
-    (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1])
-}
-
-/// Is `w` inside the diametral lens (or circle, `lens < 0`) of `u - v`?
-fn encroaches(pu: [f64; 2], pv: [f64; 2], pw: [f64; 2], lens: f64) -> bool {
-    let (a, b) = (
-        [pu[0] - pw[0], pu[1] - pw[1]],
-        [pv[0] - pw[0], pv[1] - pw[1]],
-    );
-    let dot = a[0] * b[0] + a[1] * b[1];
-    if dot >= 0.0 {
-        return false;
-    }
-    lens < 0.0 || dot * dot >= lens * (a[0] * a[0] + a[1] * a[1]) * (b[0] * b[0] + b[1] * b[1])
 }
 
 /// What inserting a candidate would make, as far as its cavity shows.

@@ -187,7 +187,7 @@ fn internal() -> Error {
 }
 
 /// Is `w` inside the diametral lens (or circle, `lens < 0`) of `u - v`?
-fn encroaches(pu: [f64; 2], pv: [f64; 2], pw: [f64; 2], lens: f64) -> bool {
+pub(crate) fn encroaches(pu: [f64; 2], pv: [f64; 2], pw: [f64; 2], lens: f64) -> bool {
     let (a, b) = (
         [pu[0] - pw[0], pu[1] - pw[1]],
         [pv[0] - pw[0], pv[1] - pw[1]],
