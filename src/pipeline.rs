@@ -413,7 +413,7 @@ fn refine_mesh(
         input,
         mesh: &mut *a.mesh,
         vinfo: &mut *a.vinfo,
-        edges: &mut *a.edges,
+        edges: &*a.edges,
         added,
         n_added: crossings,
         first: crossings,

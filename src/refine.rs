@@ -146,7 +146,8 @@ pub(crate) struct Refine<'a, 'w> {
     pub(crate) input: &'a Input<'a>,
     pub(crate) mesh: &'a mut Mesh<'w>,
     pub(crate) vinfo: &'a mut [u32],
-    pub(crate) edges: &'a mut Edges<'w>,
+    /// Read only: refinement's split pieces take no entries (`piece_segment`).
+    pub(crate) edges: &'a Edges<'w>,
     pub(crate) added: &'a mut [Steiner],
     /// Points added so far (crossings first).
     pub(crate) n_added: usize,
@@ -901,14 +902,12 @@ impl Refine<'_, '_> {
                 seen.get(t)
             })
         });
-        for &t in &cavity.tris {
-            self.seen.clear(t);
-        }
         let placed = match star.flatten() {
-            Some(_) => Placed::New,
-            None => steiner::insert(&verts, self.mesh, self.vinfo, v, e)?,
+            Some(_) => Ok(Placed::New),
+            None => steiner::insert(&verts, self.mesh, self.vinfo, v, e),
         };
-        match placed {
+        self.forget(cavity);
+        match placed? {
             Placed::New => {}
             Placed::Existing(_) => {
                 self.n_added -= 1;
