@@ -61,6 +61,7 @@ pub mod predicates;
 mod prefetch;
 mod queue;
 mod refine;
+mod region;
 mod resolve;
 mod rings;
 mod room;

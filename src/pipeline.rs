@@ -433,6 +433,7 @@ fn refine_mesh(
         encroached: Pending::new(room.pending),
         out_of_budget: false,
         base_exponent: 0,
+        region: crate::region::Region::new(),
         scale: input
             .points
             .iter()

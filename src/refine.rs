@@ -110,6 +110,8 @@ pub(crate) struct Criteria {
     off: f64,
     /// Choose among the petal's points ([`Placement::Petal`]).
     petal: bool,
+    /// The bound as the petal's points need it.
+    bound: placement::Bound,
 }
 
 impl Criteria {
@@ -137,6 +139,7 @@ impl Criteria {
                 0.0
             },
             petal: q.placement == Placement::Petal,
+            bound: placement::Bound::new(c * c, lens),
         }
     }
 }
@@ -176,6 +179,9 @@ pub(crate) struct Refine<'a, 'w> {
     pub(crate) out_of_budget: bool,
     /// The binary exponent of the squared shortest edge that bucket 0 holds.
     pub(crate) base_exponent: i64,
+    /// The petal's candidates' surroundings ([`Placement::Petal`]), kept between bad
+    /// triangles.
+    pub(crate) region: crate::region::Region,
     /// The input points' largest coordinate magnitude: the scale below which
     /// ([`NEAR_ULPS`] of it) no length is refined.
     pub(crate) scale: f64,
@@ -238,6 +244,13 @@ fn min_angle(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     ang(a, b, c).min(ang(b, c, a)).min(ang(c, a, b))
 }
 
+/// Does edge `e` stop refinement's cavities: a constraint, or on the hull?
+fn is_segment(mesh: &Mesh, e: u32) -> bool {
+    // A hull edge's other side is its ghost triangle, whose apex is the ghost vertex (one
+    // word of the neighbour read, not three).
+    mesh.is_constraint(e) || mesh.apex(mesh.twin(e)) == GHOST || mesh.is_ghost(tri(e))
+}
+
 impl Refine<'_, '_> {
     fn verts(&self) -> WithAdded<'_> {
         WithAdded {
@@ -268,11 +281,7 @@ impl Refine<'_, '_> {
 
     /// Is half-edge `e` a segment: a constraint, or on the hull?
     fn is_segment(&self, e: u32) -> bool {
-        // A hull edge's other side is its ghost triangle, whose apex is the ghost vertex
-        // (one word of the neighbour read, not three).
-        self.mesh.is_constraint(e)
-            || self.mesh.apex(self.mesh.twin(e)) == GHOST
-            || self.mesh.is_ghost(tri(e))
+        is_segment(self.mesh, e)
     }
 
     /// Why domain triangle `t` needs a point, if it does.
@@ -731,7 +740,7 @@ impl Refine<'_, '_> {
     /// is nearer the edge; with [`Placement::Petal`] and below the angle bound, the point
     /// of the shortest edge's petal that makes the fewest bad triangles
     /// ([`placement::choose`]), this one among them.
-    fn candidate(&self, t: u32) -> [f64; 2] {
+    fn candidate(&mut self, t: u32) -> [f64; 2] {
         let b = 3 * t;
         let (pa, pb, pc) = (
             self.at(self.mesh.org(b)),
@@ -756,18 +765,20 @@ impl Refine<'_, '_> {
         if !self.criteria.petal || smallest_cos2(pa, pb, pc) <= self.criteria.cos2 {
             return usual;
         }
-        let bound = placement::Bound {
-            cos2: self.criteria.cos2,
-            lens: self.criteria.lens,
+        let verts = WithAdded {
+            input: self.input.points,
+            added: &self.added[..self.n_added],
         };
+        let mesh = &*self.mesh;
         placement::choose(
-            self.mesh,
-            &|v| self.at(v),
-            &|e| self.is_segment(e),
+            mesh,
+            &|v| verts.at(v),
+            &|e| is_segment(mesh, e),
             t,
             e,
             usual,
-            &bound,
+            &self.criteria.bound,
+            &mut self.region,
         )
     }
 

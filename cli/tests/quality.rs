@@ -122,7 +122,15 @@ fn budget_area_and_unsplit_segments() {
     // The petal's points: the same criteria met, and not the off-centers' mesh.
     let p = stats(&["triangulate", s(&src), "--quality", "--placement", "petal"]);
     check_refined_stats(&p, "placement petal", 30.0);
-    assert_ne!(n(&p, "refined"), all, "{p}");
+    let tmp = temp_dir("quality-placement");
+    let nodes = |placement: &str| {
+        let out = tmp.join(format!("{placement}.node"));
+        let args = ["triangulate", s(&src), "--quality", "--placement", placement];
+        let r = islets(&[&args[..], &["--out", s(&out), "--quiet"]].concat(), None, T);
+        assert_eq!(r.code, Some(0), "{placement}: {}", r.stderr);
+        std::fs::read_to_string(&out).unwrap()
+    };
+    assert_ne!(nodes("petal"), nodes("off-center"));
 }
 
 /// Refinement points (some on no input segment, `segments = [u32::MAX, u32::MAX]`) are

@@ -108,7 +108,7 @@ def test_heights_and_area_budget_and_unsplit():
 
 def test_the_petal_placement_meets_the_same_bound():
     # A lake district-like scatter: the petal's points meet 30 degrees as the off-centers
-    # do, with another (here smaller) set of points.
+    # do, with another set of points.
     rng = np.random.default_rng(5)
     pts = np.concatenate([POINTS, rng.uniform([0.5, 0.5], [9.5, 3.5], (40, 2))])
     off = islets.triangulate(pts, rings=RINGS, quality=30)
@@ -118,7 +118,9 @@ def test_the_petal_placement_meets_the_same_bound():
         assert mesh.summary["left_budget"] == 0
         low = (ang.min(axis=1) < 30 - 1e-9).sum()
         assert low <= mesh.summary["left_input_angle"] + mesh.summary["left_unsplit"]
-    assert petal.summary["refined"] != off.summary["refined"]
+    # Another mesh: other points (the counts may happen to agree).
+    same = petal.points.shape == off.points.shape and np.array_equal(petal.points, off.points)
+    assert not same
     assert abs(petal.summary["refined"] - off.summary["refined"]) < off.summary["refined"]
 
 
