@@ -174,8 +174,8 @@ struct QualityArgs {
     no_split_segments: bool,
     /// Where a triangle below the angle bound gets its point: `off-center` (its
     /// circumcenter or off-center, as Triangle) or `petal` (the point of its shortest
-    /// edge's petal making the fewest new bad triangles: about 0.6 of the points, in about
-    /// 2.5 times the time) (e.g. `--placement petal`).
+    /// edge's petal making the fewest new bad triangles: about 0.7 of the points, in about
+    /// 1.6 times the time) (e.g. `--placement petal`).
     #[arg(long, value_enum, value_name = "HOW", default_value_t = run::PlacementRule::OffCenter)]
     placement: run::PlacementRule,
 }

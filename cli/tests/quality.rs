@@ -125,8 +125,18 @@ fn budget_area_and_unsplit_segments() {
     let tmp = temp_dir("quality-placement");
     let nodes = |placement: &str| {
         let out = tmp.join(format!("{placement}.node"));
-        let args = ["triangulate", s(&src), "--quality", "--placement", placement];
-        let r = islets(&[&args[..], &["--out", s(&out), "--quiet"]].concat(), None, T);
+        let args = [
+            "triangulate",
+            s(&src),
+            "--quality",
+            "--placement",
+            placement,
+        ];
+        let r = islets(
+            &[&args[..], &["--out", s(&out), "--quiet"]].concat(),
+            None,
+            T,
+        );
         assert_eq!(r.code, Some(0), "{placement}: {}", r.stderr);
         std::fs::read_to_string(&out).unwrap()
     };
