@@ -214,7 +214,7 @@ mod tests {
     use super::*;
     use crate::predicates::{orient, Orientation};
     use crate::region::sin2_min;
-    use crate::region::tests::{find, hull, with_mesh, COS2_30, LENS_30};
+    use crate::region::tests::{find, hull, with_mesh, COS2_30, LENS_30, SKINNY_IN_RING};
 
     fn bound() -> Bound {
         Bound::new(COS2_30, LENS_30)
@@ -302,17 +302,9 @@ mod tests {
         // A thin triangle 0 1 2 with its short edge 0 - 1, beside two points that leave
         // one of the off-center's new triangles below 30 degrees (found by a search);
         // a point of the petal's arc beside the bisector makes none.
-        let pts = [
-            [0.0, 0.0],
-            [1.0, 0.0],
-            [0.5, 4.0],
-            [-6.0, -6.0],
-            [7.0, -6.0],
-            [7.0, 9.0],
-            [-6.0, 9.0],
-            [-1.25, 0.5],
-            [2.5, 2.5],
-        ];
+        let mut pts = [[0.0; 2]; 9];
+        pts[..7].copy_from_slice(&SKINNY_IN_RING);
+        pts[7..].copy_from_slice(&[[-1.25, 0.5], [2.5, 2.5]]);
         with_mesh(&pts, |mesh| {
             let at = |v: u32| pts[v as usize];
             let is_segment = hull(mesh);

@@ -359,18 +359,20 @@ pub(crate) mod tests {
         assert_eq!(sin2_min([0.0, 0.0], [1.0, 0.0], [2.0, 0.0]), 0.0);
     }
 
+    /// A skinny triangle 0 1 2 (its short edge 0 - 1) in a ring of far points.
+    pub(crate) const SKINNY_IN_RING: [[f64; 2]; 7] = [
+        [0.0, 0.0],
+        [1.0, 0.0],
+        [0.5, 4.0],
+        [-6.0, -6.0],
+        [7.0, -6.0],
+        [7.0, 9.0],
+        [-6.0, 9.0],
+    ];
+
     #[test]
     fn evaluate_counts_the_cavity_triangles_below_the_bound() {
-        // A skinny triangle 0 1 2 in a ring of far points.
-        let pts = [
-            [0.0, 0.0],
-            [1.0, 0.0],
-            [0.5, 4.0],
-            [-6.0, -6.0],
-            [7.0, -6.0],
-            [7.0, 9.0],
-            [-6.0, 9.0],
-        ];
+        let pts = SKINNY_IN_RING;
         with_mesh(&pts, |mesh| {
             let at = |v: u32| pts[v as usize];
             let t = find(mesh, [0, 1, 2]);
