@@ -34,7 +34,7 @@
 use crate::intersect::dist2;
 use crate::mesh::Mesh;
 use crate::predicates::{coordinate_ok, in_circle};
-use crate::region::{Outcome, Region};
+use crate::region::{Around, Outcome, Region};
 
 /// The arc's positions on each side of the bisector.
 const SIDE: u32 = 4;
@@ -102,17 +102,6 @@ pub(crate) fn candidates(
     core::iter::once(usual).chain(arc)
 }
 
-/// The disk holding every candidate of edge `p -> q` (the usual point lies on the
-/// bisector below the arc's top): the petal's circle, `cot α` half-lengths left of the
-/// midpoint, of radius `1 / sin α` half-lengths.
-pub(crate) fn petal_disk(p: [f64; 2], q: [f64; 2], cos2: f64) -> ([f64; 2], f64) {
-    let m = [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])];
-    let n = [-0.5 * (q[1] - p[1]), 0.5 * (q[0] - p[0])];
-    let (c, s) = (libm::sqrt(cos2), libm::sqrt(1.0 - cos2));
-    let half = libm::sqrt(n[0] * n[0] + n[1] * n[1]);
-    ([m[0] + c / s * n[0], m[1] + c / s * n[1]], half / s)
-}
-
 /// The point for triangle `t`, below the angle bound, whose shortest edge is half-edge
 /// `e` and whose usual point is `usual` (see the module docs); `region` is scratch.
 #[allow(clippy::too_many_arguments)]
@@ -130,13 +119,18 @@ pub(crate) fn choose(
     let [pa, pb, pc] = [b, b + 1, b + 2].map(|h| at(mesh.org(h)));
     let (p, q) = (at(mesh.org(e)), at(mesh.dst(e)));
     let pq2 = dist2(p, q);
-    region.gather(mesh, at, is_segment, t, petal_disk(p, q, bound.cos2));
+    let around = Around {
+        mesh,
+        at,
+        is_segment,
+    };
+    region.start(&around, t);
     let first = First::new([pa, pb, pc], region.first_disk());
     // (bad, near2) of the best so far: fewer bad, then farther.
     let mut best: Option<([f64; 2], Outcome)> = None;
     for x in candidates(p, q, bound, usual) {
         if !x.iter().all(|&c| coordinate_ok(c))
-            || region.nearest2(x) < GOOD_RADIUS2 * pq2
+            || !region.clear_of(x, GOOD_RADIUS2 * pq2)
             || !first.holds(x)
         {
             continue;
@@ -148,7 +142,7 @@ pub(crate) fn choose(
                 || best
                     .is_some_and(|(_, k)| o.bad > k.bad || (o.bad == k.bad && o.near2 <= k.near2))
         };
-        let Some(o) = region.evaluate(x, bound.cos2, bound.lens, &hopeless) else {
+        let Some(o) = region.evaluate(&around, x, bound.cos2, bound.lens, &hopeless) else {
             continue;
         };
         if best.is_none_or(|(_, k)| o.bad < k.bad || (o.bad == k.bad && o.near2 > k.near2)) {
@@ -213,8 +207,18 @@ impl First {
 mod tests {
     use super::*;
     use crate::predicates::{orient, Orientation};
-    use crate::region::sin2_min;
-    use crate::region::tests::{find, hull, with_mesh, COS2_30, LENS_30, SKINNY_IN_RING};
+    use crate::region::tests::{find, hull, sin2_min, with_mesh, COS2_30, LENS_30, SKINNY_IN_RING};
+
+    /// The disk holding every candidate of edge `p -> q` (the usual point lies on the
+    /// bisector below the arc's top): the petal's circle, `cot α` half-lengths left of the
+    /// midpoint, of radius `1 / sin α` half-lengths.
+    fn petal_disk(p: [f64; 2], q: [f64; 2], cos2: f64) -> ([f64; 2], f64) {
+        let m = [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])];
+        let n = [-0.5 * (q[1] - p[1]), 0.5 * (q[0] - p[0])];
+        let (c, s) = (libm::sqrt(cos2), libm::sqrt(1.0 - cos2));
+        let half = libm::sqrt(n[0] * n[0] + n[1] * n[1]);
+        ([m[0] + c / s * n[0], m[1] + c / s * n[1]], half / s)
+    }
 
     fn bound() -> Bound {
         Bound::new(COS2_30, LENS_30)
@@ -314,10 +318,16 @@ mod tests {
             let b = bound();
             let mut region = Region::new();
             let x = choose(mesh, &at, &is_segment, t, e, usual, &b, &mut region);
+            let is_segment = hull(mesh);
             // Judged on a region holding every candidate's cavity.
-            region.gather(mesh, &at, &is_segment, t, ([0.5, 2.0], 20.0));
-            let judge = |x, hopeless: &dyn Fn(&Outcome) -> bool| {
-                region.evaluate(x, COS2_30, LENS_30, &|o: &Outcome| hopeless(o))
+            let around = Around {
+                mesh,
+                at,
+                is_segment,
+            };
+            region.start(&around, t);
+            let mut judge = |x, hopeless: &dyn Fn(&Outcome) -> bool| {
+                region.evaluate(&around, x, COS2_30, LENS_30, &|o: &Outcome| hopeless(o))
             };
             let chosen = judge(x, &|_| false).unwrap();
             let was = judge(usual, &|_| false).unwrap();

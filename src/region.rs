@@ -1,9 +1,10 @@
-//! A bad triangle's surroundings, copied once so that its petal's candidates
-//! (`placement.rs`) are judged without reading the mesh: the triangles around it whose
-//! circumdisks meet the disk holding every candidate. Every candidate's cavity (the
-//! triangles whose circumdisk holds it, flooded from the bad triangle across non-segment
-//! edges) lies among them, so each candidate is judged by walking a few dozen local
-//! triangles instead of the mesh, with its circumdisks computed once for all candidates.
+//! A bad triangle's surroundings, copied as its petal's candidates (`placement.rs`)
+//! need them, so that each triangle is read from the mesh and has its circumdisk computed
+//! once for all the candidates. A candidate's cavity (the triangles whose circumdisk holds
+//! it, flooded from the bad triangle across non-segment edges) is walked on the copy,
+//! which grows by the triangles across the edges the walk reaches first; the candidates
+//! share most of their cavities, and on the GSHHG coastlines and the lake district a
+//! region holds 9 to 11 triangles on average, 35 at most.
 //!
 //! The judging is in floating point: it is a choice among candidates, never a change to
 //! the mesh (insertion finds the chosen point's cavity again, exactly). Compared with a
@@ -16,38 +17,22 @@ use crate::mesh::{tri, Mesh};
 use crate::refine::encroaches;
 
 /// Triangles a region holds at most (a candidate whose cavity reaches past them is
-/// refused); at most 64, a cavity's marks being the bits of a `u64`. On the GSHHG
-/// coastlines and the lake district a region has about 11 triangles.
+/// refused); at most 64, a cavity's marks being the bits of a `u64`.
 const REGION: usize = 48;
-/// The relative margin on the squared sum of radii with which two disks are taken to
-/// meet (for the rounding of their centres).
-const MEET_MARGIN: f64 = 1e-9;
 /// A link: the edge is a segment or on the hull (a cavity stops there).
 const SEGMENT: u8 = 0xFF;
-/// A link: the neighbour's circumdisk misses the candidates' disk, so no candidate's
-/// cavity crosses the edge.
-const OUTSIDE: u8 = 0xFE;
-/// A link: the neighbour was not copied (the region is full, or its circumdisk is not
+/// A link: the neighbour cannot be copied (the region is full, or its circumdisk is not
 /// finite); a candidate whose cavity reaches it is refused.
 const UNKNOWN: u8 = 0xFD;
+/// A link not looked at yet.
+const UNRESOLVED: u8 = 0xFC;
 
-/// `sin^2` of the smallest angle of triangle `a b c`; 0 when it is not counter-clockwise.
-pub(crate) fn sin2_min(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    let area2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-    if area2 <= 0.0 {
-        return 0.0;
-    }
-    let (x, y, z) = (dist2(a, b), dist2(b, c), dist2(c, a));
-    // The smallest angle lies between the two longer edges: sin = 2A / (|u| |w|).
-    let least = x.min(y).min(z);
-    let prod = if least == x {
-        y * z
-    } else if least == y {
-        x * z
-    } else {
-        x * y
-    };
-    area2 * area2 / prod
+/// Where a region's triangles come from: the mesh, the vertices' coordinates, and which
+/// edges stop a cavity (segments, and the hull's edges).
+pub(crate) struct Around<'a, 'w, A, S> {
+    pub(crate) mesh: &'a Mesh<'w>,
+    pub(crate) at: A,
+    pub(crate) is_segment: S,
 }
 
 /// The circumdisk of `a b c`: its centre and squared radius (not finite for a flat
@@ -76,6 +61,8 @@ pub(crate) struct Outcome {
 /// bad triangles (a few kilobytes, so not on the stack of each).
 pub(crate) struct Region {
     corners: heapless::Vec<[[f64; 2]; 3], REGION>,
+    /// Squared edge lengths, edge `i` from corner `i` to `i + 1`.
+    lengths: heapless::Vec<[f64; 3], REGION>,
     disks: heapless::Vec<([f64; 2], f64), REGION>,
     links: heapless::Vec<[u8; 3], REGION>,
     /// The mesh's triangles, by region index.
@@ -91,6 +78,7 @@ impl Region {
     pub(crate) fn new() -> Region {
         Region {
             corners: heapless::Vec::new(),
+            lengths: heapless::Vec::new(),
             disks: heapless::Vec::new(),
             links: heapless::Vec::new(),
             ids: heapless::Vec::new(),
@@ -99,19 +87,15 @@ impl Region {
         }
     }
 
-    /// Copies the surroundings of triangle `t` for candidates within the disk `within`
-    /// (centre, radius): flooding from `t` across edges that are not segments
-    /// (`is_segment`, which holds for hull edges), the triangles whose circumdisk meets
-    /// it, up to [`REGION`].
-    pub(crate) fn gather(
-        &mut self,
-        mesh: &Mesh,
-        at: &impl Fn(u32) -> [f64; 2],
-        is_segment: &impl Fn(u32) -> bool,
-        t: u32,
-        within: ([f64; 2], f64),
-    ) {
+    /// Starts a region at triangle `t` (its neighbours are copied as candidates'
+    /// cavities reach them).
+    pub(crate) fn start<A, S>(&mut self, around: &Around<'_, '_, A, S>, t: u32)
+    where
+        A: Fn(u32) -> [f64; 2],
+    {
+        let (mesh, at) = (around.mesh, &around.at);
         self.corners.clear();
+        self.lengths.clear();
         self.disks.clear();
         self.links.clear();
         self.ids.clear();
@@ -124,61 +108,55 @@ impl Region {
             let _ = self.verts.push(p);
         }
         self.add(t, c, circumdisk(c[0], c[1], c[2]));
-        let mut i = 0;
-        while i < self.ids.len() {
-            let c = self.corners[i];
-            let mut links = [UNKNOWN; 3];
-            for (j, link) in links.iter_mut().enumerate() {
-                let e = 3 * self.ids[i] + j as u32;
-                *link = if is_segment(e) {
-                    SEGMENT
-                } else {
-                    self.across(mesh, at, mesh.twin(e), [c[(j + 1) % 3], c[j]], within)
-                };
-            }
-            self.links[i] = links;
-            i += 1;
-        }
+    }
+
+    /// The link across edge `j` of region triangle `k`, copying the triangle there.
+    fn resolve<A, S>(&mut self, around: &Around<'_, '_, A, S>, k: usize, j: usize) -> u8
+    where
+        A: Fn(u32) -> [f64; 2],
+        S: Fn(u32) -> bool,
+    {
+        let e = 3 * self.ids[k] + j as u32;
+        let link = if (around.is_segment)(e) {
+            SEGMENT
+        } else {
+            let c = self.corners[k];
+            self.across(around, around.mesh.twin(e), [c[(j + 1) % 3], c[j]])
+        };
+        self.links[k][j] = link;
+        link
     }
 
     /// Appends triangle `t` with its corners and circumdisk (there is room).
     fn add(&mut self, t: u32, corners: [[f64; 2]; 3], disk: ([f64; 2], f64)) {
         let _ = self.corners.push(corners);
+        let _ = self
+            .lengths
+            .push([0, 1, 2].map(|i| dist2(corners[i], corners[(i + 1) % 3])));
         let _ = self.disks.push(disk);
-        let _ = self.links.push([UNKNOWN; 3]);
+        let _ = self.links.push([UNRESOLVED; 3]);
         let _ = self.ids.push(t);
     }
 
     /// The link across to half-edge `f` (of a triangle that is no ghost; it runs from
     /// `ends[0]` to `ends[1]`): the index of its triangle, copied now if its circumdisk
     /// meets `within`.
-    fn across(
-        &mut self,
-        mesh: &Mesh,
-        at: &impl Fn(u32) -> [f64; 2],
-        f: u32,
-        ends: [[f64; 2]; 2],
-        within: ([f64; 2], f64),
-    ) -> u8 {
+    fn across<A, S>(&mut self, around: &Around<'_, '_, A, S>, f: u32, ends: [[f64; 2]; 2]) -> u8
+    where
+        A: Fn(u32) -> [f64; 2],
+    {
         let n = tri(f);
         if let Some(k) = self.ids.iter().position(|&m| m == n) {
             return k as u8;
         }
-        let w = mesh.apex(f);
-        let pw = at(w);
+        let w = around.mesh.apex(f);
+        let pw = (around.at)(w);
         let j = (f - 3 * n) as usize;
         let mut c = [pw; 3];
         c[j] = ends[0];
         c[(j + 1) % 3] = ends[1];
         let (centre, r2) = circumdisk(c[0], c[1], c[2]);
-        if !r2.is_finite() || !centre.iter().all(|v| v.is_finite()) {
-            return UNKNOWN;
-        }
-        let reach = libm::sqrt(r2) + within.1;
-        if dist2(centre, within.0) > reach * reach * (1.0 + MEET_MARGIN) {
-            return OUTSIDE;
-        }
-        if self.ids.is_full() {
+        if !r2.is_finite() || !centre.iter().all(|v| v.is_finite()) || self.ids.is_full() {
             return UNKNOWN;
         }
         self.add(n, c, (centre, r2));
@@ -194,13 +172,12 @@ impl Region {
         self.disks[0]
     }
 
-    /// The squared distance from `x` to the region's nearest vertex. The vertex nearest
-    /// a point becomes its neighbour, on its cavity's border, so unless a segment hides
-    /// it this is the outcome's `near2`, found without walking the cavity.
-    pub(crate) fn nearest2(&self, x: [f64; 2]) -> f64 {
-        self.verts
-            .iter()
-            .fold(f64::INFINITY, |m, &p| m.min(dist2(p, x)))
+    /// Is every vertex copied so far at least `sqrt(r2)` from `x`? The vertex nearest a
+    /// point becomes its neighbour, on its cavity's border, so (unless a segment hides
+    /// it) a point failing this makes a new edge shorter than that, found without
+    /// walking its cavity.
+    pub(crate) fn clear_of(&self, x: [f64; 2], r2: f64) -> bool {
+        self.verts.iter().all(|&p| dist2(p, x) >= r2)
     }
 
     /// What inserting `x` (in the first triangle's circumdisk) would make: its cavity,
@@ -211,13 +188,18 @@ impl Region {
     /// encroaches a border segment (by the diametral lens `lens`, as refinement), or
     /// `hopeless` holds for the outcome so far (asked after each border edge: `bad`
     /// only grows and `near2` only shrinks as the border is walked).
-    pub(crate) fn evaluate(
-        &self,
+    pub(crate) fn evaluate<A, S>(
+        &mut self,
+        around: &Around<'_, '_, A, S>,
         x: [f64; 2],
         cos2: f64,
         lens: f64,
         hopeless: &impl Fn(&Outcome) -> bool,
-    ) -> Option<Outcome> {
+    ) -> Option<Outcome>
+    where
+        A: Fn(u32) -> [f64; 2],
+        S: Fn(u32) -> bool,
+    {
         let sin2 = 1.0 - cos2;
         let mut inside: u64 = 1;
         let mut order: heapless::Vec<u8, REGION> = heapless::Vec::new();
@@ -230,12 +212,14 @@ impl Region {
         while i < order.len() {
             let k = usize::from(order[i]);
             i += 1;
-            let c = &self.corners[k];
             for j in 0..3 {
-                let link = self.links[k][j];
+                let mut link = self.links[k][j];
+                if link == UNRESOLVED {
+                    link = self.resolve(around, k, j);
+                }
                 match link {
                     UNKNOWN => return None,
-                    SEGMENT | OUTSIDE => {}
+                    SEGMENT => {}
                     n if inside & (1 << n) != 0 => continue,
                     n => {
                         let (centre, r2) = self.disks[usize::from(n)];
@@ -246,13 +230,27 @@ impl Region {
                         }
                     }
                 }
+                let c = &self.corners[k];
                 let (pu, pv) = (c[j], c[(j + 1) % 3]);
-                let s = sin2_min(pu, pv, x);
-                if s == 0.0 || (link == SEGMENT && encroaches(pu, pv, x, lens)) {
+                // The new triangle `u v x`: its smallest angle lies between its two
+                // longer edges, `sin = 2A / (|a| |b|)` ([`sin2_min`], without dividing).
+                let area2 = (pv[0] - pu[0]) * (x[1] - pu[1]) - (pv[1] - pu[1]) * (x[0] - pu[0]);
+                if area2 <= 0.0 || (link == SEGMENT && encroaches(pu, pv, x, lens)) {
                     return None;
                 }
-                out.near2 = out.near2.min(dist2(pu, x)).min(dist2(pv, x));
-                out.bad += u32::from(s < sin2);
+                let (uv, du, dv) = (self.lengths[k][j], dist2(pu, x), dist2(pv, x));
+                let least = uv.min(du).min(dv);
+                let prod = if least == uv {
+                    du * dv
+                } else if least == du {
+                    uv * dv
+                } else {
+                    uv * du
+                };
+                // Every border vertex starts a border edge: its origin's distance is
+                // enough.
+                out.near2 = out.near2.min(du);
+                out.bad += u32::from(area2 * area2 < sin2 * prod);
                 if hopeless(&out) {
                     return None;
                 }
@@ -359,6 +357,25 @@ pub(crate) mod tests {
         assert_eq!(sin2_min([0.0, 0.0], [1.0, 0.0], [2.0, 0.0]), 0.0);
     }
 
+    /// `sin^2` of the smallest angle of triangle `a b c`; 0 when it is not counter-clockwise.
+    pub(crate) fn sin2_min(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+        let area2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+        if area2 <= 0.0 {
+            return 0.0;
+        }
+        let (x, y, z) = (dist2(a, b), dist2(b, c), dist2(c, a));
+        // The smallest angle lies between the two longer edges: sin = 2A / (|u| |w|).
+        let least = x.min(y).min(z);
+        let prod = if least == x {
+            y * z
+        } else if least == y {
+            x * z
+        } else {
+            x * y
+        };
+        area2 * area2 / prod
+    }
+
     /// A skinny triangle 0 1 2 (its short edge 0 - 1) in a ring of far points.
     pub(crate) const SKINNY_IN_RING: [[f64; 2]; 7] = [
         [0.0, 0.0],
@@ -377,15 +394,19 @@ pub(crate) mod tests {
             let at = |v: u32| pts[v as usize];
             let t = find(mesh, [0, 1, 2]);
             let mut r = Region::new();
-            r.gather(mesh, &at, &hull(mesh), t, ([0.5, 2.0], 3.0));
+            let around = Around {
+                mesh,
+                at,
+                is_segment: hull(mesh),
+            };
+            r.start(&around, t);
             // Its circumcenter (0.5, 1.97) is in its own triangle, 1.97 from all three.
             let cc = [0.5, (16.0 - 0.25) / 8.0];
-            let eval = |x, hopeless: &dyn Fn(&Outcome) -> bool| {
-                r.evaluate(x, COS2_30, LENS_30, &|o: &Outcome| hopeless(o))
+            let mut eval = |x, hopeless: &dyn Fn(&Outcome) -> bool| {
+                r.evaluate(&around, x, COS2_30, LENS_30, &|o: &Outcome| hopeless(o))
             };
             let o = eval(cc, &|_| false).unwrap();
             assert!((o.near2 - dist2(cc, pts[0])).abs() < 1e-9, "{o:?}");
-            assert!((r.nearest2(cc) - o.near2).abs() < 1e-9);
             // The new triangles with 0 - 1 (seen from 1.97 above: fine) and with the
             // long edges out to the ring; with 1 - 2 and 2 - 0 from inside their
             // lenses at least one is below 30 degrees.
@@ -399,9 +420,10 @@ pub(crate) mod tests {
 
     #[test]
     fn outcomes_are_those_of_the_exact_walk_on_random_meshes() {
-        // Every triangle's candidates in a disk about its shortest edge, judged on the
+        // Points in each triangle's circumdisk, judged on the
         // region and by walking the mesh with exact predicates: the same outcomes (and
-        // None for the same points), and `nearest2` the shortest new edge.
+        // None for the same points), and `clear_of` the shortest new edge; a region
+        // kept for all a triangle's points, as the petal's candidates share one.
         let mut seed = 0x9E37_79B9_7F4A_7C15u64;
         let mut compared = 0;
         for _ in 0..20 {
@@ -418,7 +440,12 @@ pub(crate) mod tests {
                     let c = [3 * t, 3 * t + 1, 3 * t + 2].map(|h| at(mesh.org(h)));
                     let (centre, r2) = circumdisk(c[0], c[1], c[2]);
                     let radius = libm::sqrt(r2);
-                    r.gather(mesh, &at, &hull(mesh), t, (centre, radius));
+                    let around = Around {
+                        mesh,
+                        at,
+                        is_segment: hull(mesh),
+                    };
+                    r.start(&around, t);
                     for _ in 0..8 {
                         let x = [
                             centre[0] + (2.0 * noise(&mut seed) - 1.0) * radius,
@@ -428,10 +455,11 @@ pub(crate) mod tests {
                             continue;
                         }
                         let want = walked(mesh, &pts, t, x);
-                        let got = r.evaluate(x, COS2_30, LENS_30, &|_| false);
+                        let got = r.evaluate(&around, x, COS2_30, LENS_30, &|_| false);
                         assert_eq!(got, want, "triangle {t}, x {x:?}");
                         if let Some(o) = got {
-                            assert_eq!(r.nearest2(x), o.near2, "triangle {t}, x {x:?}");
+                            assert!(r.clear_of(x, o.near2), "triangle {t}, x {x:?}");
+                            assert!(!r.clear_of(x, o.near2 * (1.0 + 1e-12)), "{t}, {x:?}");
                         }
                         compared += 1;
                     }
