@@ -175,7 +175,7 @@ struct QualityArgs {
     /// Where a triangle below the angle bound gets its point: `off-center` (its
     /// circumcenter or off-center, as Triangle) or `petal` (the point of its shortest
     /// edge's petal making the fewest new bad triangles: about 0.7 of the points, in about
-    /// 1.6 times the time) (e.g. `--placement petal`).
+    /// 1.4 times the time) (e.g. `--placement petal`).
     #[arg(long, value_enum, value_name = "HOW", default_value_t = run::PlacementRule::OffCenter)]
     placement: run::PlacementRule,
 }

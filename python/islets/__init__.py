@@ -540,7 +540,7 @@ def triangulate(
         placement: where refinement puts a point for a triangle below the angle bound:
             ``"off-center"`` (default; its circumcenter or off-center, as Triangle) or
             ``"petal"`` (the point of its shortest edge's petal that makes the fewest new
-            bad triangles: about 0.7 of the points, in about 1.6 times the time).
+            bad triangles: about 0.7 of the points, in about 1.4 times the time).
 
     Returns:
         A :class:`Mesh`.
