@@ -1488,6 +1488,145 @@ static void test_quality(void) {
     }
 }
 
+/* The quality input with 48 scattered survey points on the land around the lake (a
+ * fixed pseudo-random sequence), so that refinement has something to choose. */
+static double PL_XY[2 * (13 + 48)];
+
+static islets_input placement_input(void) {
+    islets_input in = quality_input();
+    uint32_t state = 12345u;
+    size_t i = 0;
+    memcpy(PL_XY, Q_XY, sizeof Q_XY);
+    while (i < 48) {
+        double x, y;
+        state = state * 1664525u + 1013904223u;
+        x = (double)(state >> 8) / 16777216.0 * 30.0;
+        state = state * 1664525u + 1013904223u;
+        y = (double)(state >> 8) / 16777216.0 * 4.0;
+        /* On the land: inside the outer ring (0,0) (10,0) (30,2) (10,4) (0,4) and off
+         * the lake's box, with a margin. */
+        if (x < 0.5 || (x > 1.5 && x < 6.5 && y > 0.5 && y < 3.5) || y < 0.3 || y > 3.7 ||
+            (x > 10 && (y < (x - 10) * 0.1 + 0.3 || y > 4 - (x - 10) * 0.1 - 0.3)) ||
+            x > 28) {
+            continue;
+        }
+        PL_XY[2 * (13 + i)] = x;
+        PL_XY[2 * (13 + i) + 1] = y;
+        i++;
+    }
+    in.points_xy = PL_XY;
+    in.n_points = 13 + 48;
+    return in;
+}
+
+static void test_placement(void) {
+    islets_input in = placement_input();
+    islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
+    islets_refinement petal, zero, bad;
+    islets_mesh *plain = NULL, *same = NULL, *mesh = NULL;
+    islets_summary sum, psum;
+    islets_error_detail d;
+    size_t n_tris;
+    memset(&zero, 0, sizeof zero);
+    memset(&petal, 0, sizeof petal);
+    petal.placement = ISLETS_PLACEMENT_PETAL;
+    opt.min_angle = 30;
+
+    /* A zero-initialised refinement (or NULL) is islets_triangulate's mesh. */
+    CHECK_STATUS(islets_triangulate(&in, &opt, &plain, &d), ISLETS_OK);
+    CHECK_STATUS(islets_triangulate_refined(&in, &opt, &zero, 1, &same, &d), ISLETS_OK);
+    if (plain == NULL || same == NULL) {
+        printf("FAIL: placement: %s\n", d.message);
+        return;
+    }
+    CHECK_STATUS(islets_mesh_summary(plain, &sum), ISLETS_OK);
+    CHECK(islets_mesh_triangle_count(same) == sum.triangles);
+    CHECK(memcmp(islets_mesh_triangles(same), islets_mesh_triangles(plain),
+                 sum.triangles * 3 * sizeof(uint32_t)) == 0);
+    islets_mesh_free(same);
+    same = NULL;
+    CHECK_STATUS(islets_triangulate_refined(&in, &opt, NULL, 1, &same, &d), ISLETS_OK);
+    CHECK(same != NULL && islets_mesh_steiner_count(same) == sum.steiner);
+    islets_mesh_free(same);
+    same = NULL;
+
+    /* The petal: the same criteria met, with other points. */
+    CHECK_STATUS(islets_triangulate_refined(&in, &opt, &petal, 1, &mesh, &d), ISLETS_OK);
+    if (mesh == NULL) {
+        printf("FAIL: petal placement: %s\n", d.message);
+        islets_mesh_free(plain);
+        return;
+    }
+    CHECK_STATUS(islets_mesh_summary(mesh, &psum), ISLETS_OK);
+    n_tris = islets_mesh_triangle_count(mesh);
+    CHECK(psum.refined > 0 && psum.left_budget == 0);
+    check_refined(&in, islets_mesh_triangles(mesh), n_tris, islets_mesh_steiner(mesh),
+                  islets_mesh_steiner_count(mesh), &psum, 30, 0, psum.left_unsplit);
+    CHECK(psum.steiner != sum.steiner ||
+          memcmp(islets_mesh_steiner(mesh), islets_mesh_steiner(plain),
+                 sum.steiner * sizeof(islets_steiner)) != 0);
+
+    /* The firmware path with the petal: the handle's mesh, in exactly its room. */
+    {
+        size_t ws_bytes = 0, cap = 0, room = psum.steiner;
+        islets_summary fw;
+        void *ws;
+        uint32_t(*tris)[3];
+        islets_steiner *pts;
+        opt.steiner_capacity = room;
+        CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
+        CHECK_STATUS(islets_max_triangles(in.n_points + room, &cap), ISLETS_OK);
+        ws = malloc(ws_bytes);
+        tris = malloc(cap * sizeof *tris);
+        pts = malloc((room + 1) * sizeof *pts);
+        CHECK(ws != NULL && tris != NULL && pts != NULL);
+        if (ws != NULL && tris != NULL && pts != NULL) {
+            CHECK_STATUS(islets_triangulate_into_refined(&in, &opt, &petal, ws, ws_bytes, tris,
+                                                         cap, NULL, 0, NULL, 0, pts, room, &fw,
+                                                         &d),
+                         ISLETS_OK);
+            CHECK(fw.triangles == n_tris && fw.refined == psum.refined);
+            CHECK(memcmp(tris, islets_mesh_triangles(mesh), n_tris * sizeof *tris) == 0);
+            CHECK(memcmp(pts, islets_mesh_steiner(mesh), fw.steiner * sizeof *pts) == 0);
+            /* NULL: islets_triangulate_into's placement. */
+            CHECK_STATUS(islets_triangulate_into_refined(&in, &opt, NULL, ws, ws_bytes, tris,
+                                                         cap, NULL, 0, NULL, 0, pts, room, &fw,
+                                                         &d),
+                         room >= sum.steiner ? ISLETS_OK : ISLETS_STEINER_CAPACITY);
+        }
+        free(ws);
+        free(tris);
+        free(pts);
+        opt.steiner_capacity = 0;
+    }
+
+    /* A bad placement, and the petal without a criterion, name the field. */
+    memset(&bad, 0, sizeof bad);
+    bad.placement = 2;
+    fill_detail(&d);
+    same = NULL;
+    CHECK_STATUS(islets_triangulate_refined(&in, &opt, &bad, 1, &same, &d),
+                 ISLETS_INVALID_OPTION);
+    CHECK(same == NULL);
+    CHECK(d.argument != NULL && strcmp(d.argument, "refinement->placement") == 0);
+    opt.min_angle = 0;
+    fill_detail(&d);
+    CHECK_STATUS(islets_triangulate_refined(&in, &opt, &petal, 1, &same, &d),
+                 ISLETS_INVALID_OPTION);
+    CHECK(d.argument != NULL && strcmp(d.argument, "refinement->placement") == 0);
+    {
+        islets_summary fw;
+        uint32_t tri[8][3];
+        fill_detail(&d);
+        CHECK_STATUS(islets_triangulate_into_refined(&in, &opt, &bad, NULL, 0, tri, 8, NULL, 0,
+                                                     NULL, 0, NULL, 0, &fw, &d),
+                     ISLETS_INVALID_OPTION);
+        CHECK(d.argument != NULL && strcmp(d.argument, "refinement->placement") == 0);
+    }
+    islets_mesh_free(mesh);
+    islets_mesh_free(plain);
+}
+
 int main(void) {
     test_version_and_status_strings();
     test_sizes();
@@ -1505,6 +1644,7 @@ int main(void) {
     test_crossings_handle();
     test_crossings_firmware();
     test_quality();
+    test_placement();
     printf("%d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;
 }

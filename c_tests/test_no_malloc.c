@@ -1,6 +1,7 @@
 /*
  * test_no_malloc.c: proves that the firmware path (islets_workspace_size,
- * islets_workspace_size_for, islets_max_triangles, islets_triangulate_into) never calls
+ * islets_workspace_size_for, islets_max_triangles, islets_triangulate_into,
+ * islets_triangulate_into_refined) never calls
  * the allocator, on success and on failure, with crossings refused and resolved (added
  * points written into the caller's islets_steiner array). Linked with -Wl,--wrap=malloc,--wrap=calloc,... so that every
  * allocator call made by libislets.a goes through the counting wrappers below. As a
@@ -90,10 +91,11 @@ int main(void) {
     islets_options opt;
     islets_summary sum, sum2, sum3;
     islets_error_detail detail, detail3, detail4;
-    islets_status st[12];
+    islets_status st[13];
     size_t ws_bytes4 = 0;
-    islets_summary sum4;
-    islets_error_detail detail5;
+    islets_summary sum4, sum5;
+    islets_error_detail detail5, detail6;
+    islets_refinement petal;
     islets_mesh *mesh = NULL;
 
     memset(&opt, 0, sizeof opt);
@@ -198,6 +200,15 @@ int main(void) {
                                          cap3, g_depths, cap3, g_refined, NSTEINER, &sum4,
                                          &detail5);
     }
+    /* The same with the petal's points (islets_refinement), in the same room. */
+    memset(&petal, 0, sizeof petal);
+    petal.placement = ISLETS_PLACEMENT_PETAL;
+    st[12] = ISLETS_BAD_ARGUMENT;
+    if (st[11] == ISLETS_OK) {
+        st[12] = islets_triangulate_into_refined(&in, &opt, &petal, g_ws, ws_bytes4, g_tris, cap3,
+                                                 g_regions, cap3, g_depths, cap3, g_refined,
+                                                 NSTEINER, &sum5, &detail6);
+    }
     opt.min_angle = 0;
     opt.max_steiner = 0;
     opt.steiner_capacity = 0;
@@ -241,6 +252,12 @@ int main(void) {
     } else {
         CHECK(sum4.refined == sum4.steiner && sum4.refined <= NSTEINER && sum4.refined > 0);
         CHECK(sum4.left_budget > 0 && sum4.min_angle_deg > 0);
+    }
+    CHECK(st[12] == ISLETS_OK);
+    if (st[12] != ISLETS_OK) {
+        printf("  petal refinement: status %u (%s)\n", (unsigned)st[12], detail6.message);
+    } else {
+        CHECK(sum5.refined == sum5.steiner && sum5.refined <= NSTEINER && sum5.refined > 0);
     }
 
     /* Control: the handle API allocates, and the wrappers see it. */

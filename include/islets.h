@@ -116,6 +116,22 @@
 #define ISLETS_CROSSINGS_REFUSE 1
 
 /**
+ * `islets_refinement.placement`: a triangle below the angle bound gets its
+ * circumcenter, or its off-center when that is nearer its shortest edge, as Triangle
+ * (the default, and what `islets_triangulate` and `islets_triangulate_into` do).
+ */
+#define ISLETS_PLACEMENT_OFF_CENTER 0
+
+/**
+ * `islets_refinement.placement`: the point of its shortest edge's petal whose cavity
+ * makes the fewest new triangles below the bound, among 10 (after Erten and Üngör's
+ * locally optimal Steiner points): on the GSHHG coastlines and a lake district 0.66 to
+ * 0.98 of the default's added points, in 1.2 to 1.5 times its time (README, "Quality
+ * refinement"). It needs no more workspace than the default.
+ */
+#define ISLETS_PLACEMENT_PETAL 1
+
+/**
  * The result of every fallible `islets_*` call. `ISLETS_OK` is 0; every other value is
  * an error. The numbers are part of the ABI and never change:
  *
@@ -668,6 +684,22 @@ typedef struct islets_error_detail {
     char message[ISLETS_MESSAGE_BYTES];
 } islets_error_detail;
 
+/**
+ * How quality refinement places its points. Input only, owned by the caller. A
+ * zero-initialised struct, or a NULL pointer, means the defaults (what
+ * `islets_triangulate` does). Every field is checked: a value out of range gives
+ * `ISLETS_INVALID_OPTION` naming it in `islets_error_detail.argument`.
+ */
+typedef struct islets_refinement {
+    /**
+     * Input: where a triangle below the angle bound gets its point:
+     * `ISLETS_PLACEMENT_OFF_CENTER` (0) or `ISLETS_PLACEMENT_PETAL` (1). The petal needs
+     * the angle criterion or the area one (`islets_options.min_angle` or `max_area`),
+     * else `ISLETS_INVALID_OPTION`, as a choice that would do nothing.
+     */
+    uint32_t placement;
+} islets_refinement;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -805,6 +837,37 @@ islets_status islets_triangulate_into(const struct islets_input *input,
                                       struct islets_error_detail *out_detail);
 
 /**
+ * As `islets_triangulate_into` (the same workspace, arrays, room for added points and
+ * errors, no allocator call), with refinement's points placed as `refinement` says
+ * (NULL, or a zero-initialised struct: as `islets_triangulate_into`). The workspace is
+ * `islets_workspace_size_for`'s with either placement.
+ *
+ * * `refinement`: NULL for the defaults; every other parameter as
+ *   `islets_triangulate_into`'s.
+ *
+ * # Returns
+ * As `islets_triangulate_into` (a bad `refinement` field is `ISLETS_INVALID_OPTION`).
+ *
+ * # Safety
+ * As `islets_triangulate_into`, and `refinement` NULL or valid.
+ */
+islets_status islets_triangulate_into_refined(const struct islets_input *input,
+                                              const struct islets_options *options,
+                                              const struct islets_refinement *refinement,
+                                              void *workspace,
+                                              size_t workspace_bytes,
+                                              uint32_t (*triangles)[3],
+                                              size_t triangles_cap,
+                                              uint32_t *regions,
+                                              size_t regions_cap,
+                                              uint32_t *depths,
+                                              size_t depths_cap,
+                                              struct islets_steiner *steiner,
+                                              size_t steiner_cap,
+                                              struct islets_summary *out_summary,
+                                              struct islets_error_detail *out_detail);
+
+/**
  * Triangulates `input` into a new mesh owned by the library (the desktop path: it
  * allocates the workspace and the arrays itself and frees the workspace before
  * returning). Region ids and depths are always computed: see `islets_mesh_regions`.
@@ -861,6 +924,33 @@ islets_status islets_triangulate(const struct islets_input *input,
  */
 islets_status islets_triangulate_threads(const struct islets_input *input,
                                          const struct islets_options *options,
+                                         size_t threads,
+                                         struct islets_mesh **out_mesh,
+                                         struct islets_error_detail *out_detail);
+
+/**
+ * As `islets_triangulate_threads` (the same room for added points, the same errors, the
+ * same ownership of the new mesh), with refinement's points placed as `refinement`
+ * says (NULL, or a zero-initialised struct: as `islets_triangulate_threads`).
+ *
+ * * `input`: required; `options`: NULL for the defaults; `refinement`: NULL for the
+ *   defaults;
+ * * `threads`: the most threads for the Delaunay phase; 0: every core;
+ * * `out_mesh`: required; on success `*out_mesh` receives the new mesh, which the
+ *   caller owns and must release with `islets_mesh_free`; on failure it is untouched
+ *   and nothing stays allocated;
+ * * `out_detail`: optional, filled on failure.
+ *
+ * # Returns
+ * `ISLETS_OK`, or the status of the failure (as `islets_triangulate`; a bad
+ * `refinement` field is `ISLETS_INVALID_OPTION`).
+ *
+ * # Safety
+ * As `islets_triangulate_threads`, and `refinement` NULL or valid.
+ */
+islets_status islets_triangulate_refined(const struct islets_input *input,
+                                         const struct islets_options *options,
+                                         const struct islets_refinement *refinement,
                                          size_t threads,
                                          struct islets_mesh **out_mesh,
                                          struct islets_error_detail *out_detail);

@@ -2,11 +2,13 @@
 //! Nothing here calls the allocator (`c_tests/test_no_malloc.c` proves it).
 
 use core::ffi::c_void;
+use core::ptr::null;
 
 use islets::{Crossings, Output, Quiet, Summary};
 
 use crate::detail::{islets_error_detail, Failure};
 use crate::input::{self, islets_input, islets_options, no_overlap, out_ptr, Span};
+use crate::refinement::{islets_refinement, refinement_in};
 use crate::status::islets_status::{self, *};
 use crate::steiner::{self, islets_steiner};
 
@@ -252,9 +254,114 @@ pub unsafe extern "C" fn islets_triangulate_into(
     out_summary: *mut islets_summary,
     out_detail: *mut islets_error_detail,
 ) -> islets_status {
+    let arrays = Arrays {
+        workspace,
+        workspace_bytes,
+        triangles,
+        triangles_cap,
+        regions,
+        regions_cap,
+        depths,
+        depths_cap,
+        steiner,
+        steiner_cap,
+    };
+    // SAFETY: the same contract as `triangulate_into`'s (the caller's).
+    unsafe { triangulate_into(input, options, null(), &arrays, out_summary, out_detail) }
+}
+
+/// As `islets_triangulate_into` (the same workspace, arrays, room for added points and
+/// errors, no allocator call), with refinement's points placed as `refinement` says
+/// (NULL, or a zero-initialised struct: as `islets_triangulate_into`). The workspace is
+/// `islets_workspace_size_for`'s with either placement.
+///
+/// * `refinement`: NULL for the defaults; every other parameter as
+///   `islets_triangulate_into`'s.
+///
+/// # Returns
+/// As `islets_triangulate_into` (a bad `refinement` field is `ISLETS_INVALID_OPTION`).
+///
+/// # Safety
+/// As `islets_triangulate_into`, and `refinement` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn islets_triangulate_into_refined(
+    input: *const islets_input,
+    options: *const islets_options,
+    refinement: *const islets_refinement,
+    workspace: *mut c_void,
+    workspace_bytes: usize,
+    triangles: *mut [u32; 3],
+    triangles_cap: usize,
+    regions: *mut u32,
+    regions_cap: usize,
+    depths: *mut u32,
+    depths_cap: usize,
+    steiner: *mut islets_steiner,
+    steiner_cap: usize,
+    out_summary: *mut islets_summary,
+    out_detail: *mut islets_error_detail,
+) -> islets_status {
+    let arrays = Arrays {
+        workspace,
+        workspace_bytes,
+        triangles,
+        triangles_cap,
+        regions,
+        regions_cap,
+        depths,
+        depths_cap,
+        steiner,
+        steiner_cap,
+    };
+    // SAFETY: the same contract as `triangulate_into`'s (the caller's).
+    unsafe { triangulate_into(input, options, refinement, &arrays, out_summary, out_detail) }
+}
+
+/// The caller's buffers of `islets_triangulate_into`, as passed.
+#[derive(Clone, Copy)]
+struct Arrays {
+    workspace: *mut c_void,
+    workspace_bytes: usize,
+    triangles: *mut [u32; 3],
+    triangles_cap: usize,
+    regions: *mut u32,
+    regions_cap: usize,
+    depths: *mut u32,
+    depths_cap: usize,
+    steiner: *mut islets_steiner,
+    steiner_cap: usize,
+}
+
+/// The body of `islets_triangulate_into` and `islets_triangulate_into_refined`.
+///
+/// # Safety
+/// As `islets_triangulate_into`'s, and `refinement` NULL or valid.
+unsafe fn triangulate_into(
+    input: *const islets_input,
+    options: *const islets_options,
+    refinement: *const islets_refinement,
+    arrays: &Arrays,
+    out_summary: *mut islets_summary,
+    out_detail: *mut islets_error_detail,
+) -> islets_status {
+    let Arrays {
+        workspace,
+        workspace_bytes,
+        triangles,
+        triangles_cap,
+        regions,
+        regions_cap,
+        depths,
+        depths_cap,
+        steiner,
+        steiner_cap,
+    } = *arrays;
     let result = crate::run(|| {
         // SAFETY: `input` and `options` are NULL or valid (caller contract).
         let (borrowed, opts) = unsafe { input::arguments(input, options)? };
+        // SAFETY: `refinement` is NULL or valid (caller contract).
+        let refinement = unsafe { input::struct_in(refinement, c"refinement")? };
+        let opts = refinement_in(refinement, opts)?;
         out_ptr(out_summary, c"out_summary")?;
         let ws_words = workspace_bytes / 4;
         // The workspace is typed `u32`: check alignment 4 before anything is zeroed.

@@ -282,7 +282,7 @@ pub(crate) fn out_ptr<T>(ptr: *mut T, name: &'static CStr) -> Result<(), Failure
 }
 
 /// An `ISLETS_INVALID_OPTION` failure naming `field`.
-fn invalid_option(field: &'static CStr, why: core::fmt::Arguments<'_>) -> Failure {
+pub(crate) fn invalid_option(field: &'static CStr, why: core::fmt::Arguments<'_>) -> Failure {
     let mut f = Failure::argument(ISLETS_INVALID_OPTION, field, "");
     f.message(format_args!(
         "{}: {why}",

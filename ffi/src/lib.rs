@@ -24,6 +24,10 @@
 //!   arrays, read through accessors and released with [`islets_mesh_free`];
 //!   [`islets_triangulate_threads`] runs its Delaunay phase on several threads (the
 //!   core's feature `parallel`), [`islets_mesh_threads`] says how many ran.
+//!
+//! [`islets_triangulate_refined`] and [`islets_triangulate_into_refined`] take
+//! refinement's choices beyond `islets_options` ([`islets_refinement`]: where the points
+//! go), in a struct of their own as the ABI policy asks under one SONAME.
 #![deny(unsafe_op_in_unsafe_fn)]
 #![deny(clippy::undocumented_unsafe_blocks)]
 #![warn(missing_docs)]
@@ -35,6 +39,7 @@ mod detail;
 mod firmware;
 mod input;
 mod mesh;
+mod refinement;
 mod status;
 mod steiner;
 mod validate;
@@ -47,8 +52,8 @@ pub use detail::{
     ISLETS_POLYLINE_BREAKLINE, ISLETS_POLYLINE_NONE, ISLETS_POLYLINE_RING,
 };
 pub use firmware::{
-    islets_max_triangles, islets_summary, islets_triangulate_into, islets_workspace_size,
-    islets_workspace_size_for, ISLETS_MAX_POINTS,
+    islets_max_triangles, islets_summary, islets_triangulate_into, islets_triangulate_into_refined,
+    islets_workspace_size, islets_workspace_size_for, ISLETS_MAX_POINTS,
 };
 pub use input::{
     islets_input, islets_options, ISLETS_CROSSINGS_REFUSE, ISLETS_CROSSINGS_RESOLVE,
@@ -59,8 +64,9 @@ pub use mesh::{
     islets_mesh, islets_mesh_depths, islets_mesh_free, islets_mesh_regions, islets_mesh_steiner,
     islets_mesh_steiner_count, islets_mesh_summary, islets_mesh_threads,
     islets_mesh_triangle_count, islets_mesh_triangles, islets_triangulate,
-    islets_triangulate_threads,
+    islets_triangulate_refined, islets_triangulate_threads,
 };
+pub use refinement::{islets_refinement, ISLETS_PLACEMENT_OFF_CENTER, ISLETS_PLACEMENT_PETAL};
 pub use status::{islets_status, islets_status_str};
 pub use steiner::islets_steiner;
 pub use validate::islets_validate;

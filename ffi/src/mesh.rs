@@ -11,11 +11,14 @@
 //! `parallel`), which runs the Delaunay phase on up to `Options::threads` threads:
 //! `islets_triangulate` asks for one, `islets_triangulate_threads` for the caller's count.
 
+use core::ptr::null;
+
 use islets::{Input, Options, Output, Quiet, Steiner};
 
 use crate::detail::{islets_error_detail, Failure};
 use crate::firmware::islets_summary;
 use crate::input::{self, islets_input, islets_options, out_ptr};
+use crate::refinement::{islets_refinement, refinement_in};
 use crate::status::islets_status::{self, *};
 use crate::steiner::{self, islets_steiner};
 
@@ -119,7 +122,7 @@ pub unsafe extern "C" fn islets_triangulate(
     out_detail: *mut islets_error_detail,
 ) -> islets_status {
     // SAFETY: the same contract as `triangulate_handle`'s (the caller's).
-    unsafe { triangulate_handle(input, options, 1, out_mesh, out_detail) }
+    unsafe { triangulate_handle(input, options, null(), 1, out_mesh, out_detail) }
 }
 
 /// As `islets_triangulate` (the same room for added points, the same errors, the same
@@ -154,18 +157,51 @@ pub unsafe extern "C" fn islets_triangulate_threads(
     out_detail: *mut islets_error_detail,
 ) -> islets_status {
     // SAFETY: the same contract as `triangulate_handle`'s (the caller's).
-    unsafe { triangulate_handle(input, options, threads, out_mesh, out_detail) }
+    unsafe { triangulate_handle(input, options, null(), threads, out_mesh, out_detail) }
 }
 
-/// The body of `islets_triangulate` and `islets_triangulate_threads`: the room for added
-/// points sized and grown, the Delaunay phase on up to `threads` threads (0: every core).
+/// As `islets_triangulate_threads` (the same room for added points, the same errors, the
+/// same ownership of the new mesh), with refinement's points placed as `refinement`
+/// says (NULL, or a zero-initialised struct: as `islets_triangulate_threads`).
+///
+/// * `input`: required; `options`: NULL for the defaults; `refinement`: NULL for the
+///   defaults;
+/// * `threads`: the most threads for the Delaunay phase; 0: every core;
+/// * `out_mesh`: required; on success `*out_mesh` receives the new mesh, which the
+///   caller owns and must release with `islets_mesh_free`; on failure it is untouched
+///   and nothing stays allocated;
+/// * `out_detail`: optional, filled on failure.
+///
+/// # Returns
+/// `ISLETS_OK`, or the status of the failure (as `islets_triangulate`; a bad
+/// `refinement` field is `ISLETS_INVALID_OPTION`).
 ///
 /// # Safety
-/// As `islets_triangulate`: `input` NULL or valid for its lengths, `options` NULL or
-/// valid, `out_mesh` and `out_detail` NULL or valid for one write.
+/// As `islets_triangulate_threads`, and `refinement` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn islets_triangulate_refined(
+    input: *const islets_input,
+    options: *const islets_options,
+    refinement: *const islets_refinement,
+    threads: usize,
+    out_mesh: *mut *mut islets_mesh,
+    out_detail: *mut islets_error_detail,
+) -> islets_status {
+    // SAFETY: the same contract as `triangulate_handle`'s (the caller's).
+    unsafe { triangulate_handle(input, options, refinement, threads, out_mesh, out_detail) }
+}
+
+/// The body of `islets_triangulate`, `islets_triangulate_threads` and
+/// `islets_triangulate_refined`: the room for added points sized and grown, the Delaunay
+/// phase on up to `threads` threads (0: every core).
+///
+/// # Safety
+/// As `islets_triangulate`: `input` NULL or valid for its lengths, `options` and
+/// `refinement` NULL or valid, `out_mesh` and `out_detail` NULL or valid for one write.
 unsafe fn triangulate_handle(
     input: *const islets_input,
     options: *const islets_options,
+    refinement: *const islets_refinement,
     threads: usize,
     out_mesh: *mut *mut islets_mesh,
     out_detail: *mut islets_error_detail,
@@ -173,6 +209,9 @@ unsafe fn triangulate_handle(
     let result = crate::run(|| {
         // SAFETY: `input` and `options` are NULL or valid (caller contract).
         let (borrowed, opts) = unsafe { input::arguments(input, options)? };
+        // SAFETY: `refinement` is NULL or valid (caller contract).
+        let refinement = unsafe { input::struct_in(refinement, c"refinement")? };
+        let opts = refinement_in(refinement, opts)?;
         out_ptr(out_mesh, c"out_mesh")?;
         let input = &borrowed.input;
         // At most `MAX_POINTS` (checked with the input).
