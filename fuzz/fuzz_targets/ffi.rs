@@ -3,7 +3,9 @@
 //! values): no panic, the documented status for each misuse, the desktop and firmware
 //! paths agree with each other and with the core (the firmware path with a small room
 //! for added points may run out of it: `ISLETS_STEINER_CAPACITY`), and every mesh
-//! without added points passes `islets_validate`.
+//! without added points passes `islets_validate`. Both paths run through
+//! `islets_triangulate` and `islets_triangulate_into`, or through their `_refined` forms
+//! with a NULL or zeroed `islets_refinement` (the same answers).
 #![no_main]
 
 use std::ptr;
@@ -14,7 +16,8 @@ use islets_ffi::{
     islets_error_detail, islets_input, islets_max_triangles, islets_mesh, islets_mesh_depths,
     islets_mesh_free, islets_mesh_regions, islets_mesh_steiner, islets_mesh_steiner_count,
     islets_mesh_summary, islets_mesh_triangle_count, islets_mesh_triangles, islets_options,
-    islets_status_str, islets_steiner, islets_summary, islets_triangulate, islets_triangulate_into,
+    islets_refinement, islets_status_str, islets_steiner, islets_summary, islets_triangulate,
+    islets_triangulate_into, islets_triangulate_into_refined, islets_triangulate_refined,
     islets_validate, islets_workspace_size_for,
 };
 use libfuzzer_sys::fuzz_target;
@@ -41,6 +44,9 @@ struct Ffi {
     options: islets_options,
     null_options: bool,
     misuse: Misuse,
+    /// Which entry points: the plain ones (`None`), or the `_refined` ones with a NULL
+    /// (`Some(None)`) or zeroed (`Some(Some(_))`) refinement.
+    refined: Option<Option<islets_refinement>>,
 }
 
 fn flat(p: &[[f64; 2]]) -> Vec<f64> {
@@ -95,6 +101,12 @@ fn decode(u: &mut Unstructured) -> Result<Ffi> {
         },
         null_options: u.int_in_range(0u8..=15)? == 0,
         misuse,
+        // Last, so that older inputs decode as before (0 when the data ran out).
+        refined: match u.int_in_range(0u8..=2)? {
+            0 => None,
+            1 => Some(None),
+            _ => Some(Some(islets_refinement::default())),
+        },
     })
 }
 
@@ -171,9 +183,20 @@ fuzz_target!(|data: &[u8]| {
     // The desktop path.
     let mut mesh: *mut islets_mesh = ptr::null_mut();
     let mut detail = empty_detail();
+    let refinement: *const islets_refinement = match &f.refined {
+        Some(Some(r)) => r,
+        _ => ptr::null(),
+    };
     // SAFETY: every array of `input` is valid for its length (or NULL / misaligned with
-    // a length the ABI must refuse), `opts` is NULL or valid, the out-pointers are valid.
-    let desktop = unsafe { islets_triangulate(&input, opts, &mut mesh, &mut detail) };
+    // a length the ABI must refuse), `opts` and `refinement` are NULL or valid, the
+    // out-pointers are valid.
+    let desktop = unsafe {
+        if f.refined.is_some() {
+            islets_triangulate_refined(&input, opts, refinement, 1, &mut mesh, &mut detail)
+        } else {
+            islets_triangulate(&input, opts, &mut mesh, &mut detail)
+        }
+    };
     status_ok(desktop, "islets_triangulate");
     let misused_points = n > 0 && f.misuse != Misuse::None && f.misuse != Misuse::Overlap;
     if misused_points {
@@ -368,22 +391,42 @@ fuzz_target!(|data: &[u8]| {
         // capacity (the overlapping one lies inside the workspace, which the ABI must
         // refuse before writing), the input as above, the out-pointers writable.
         let fw = unsafe {
-            islets_triangulate_into(
-                &input,
-                opts,
-                ws.as_mut_ptr().cast(),
-                words * 4,
-                tri_ptr,
-                tri_cap,
-                regions.as_mut_ptr(),
-                cap,
-                depths.as_mut_ptr(),
-                cap,
-                added.as_mut_ptr(),
-                room,
-                &mut summary,
-                &mut detail,
-            )
+            if f.refined.is_some() {
+                islets_triangulate_into_refined(
+                    &input,
+                    opts,
+                    refinement,
+                    ws.as_mut_ptr().cast(),
+                    words * 4,
+                    tri_ptr,
+                    tri_cap,
+                    regions.as_mut_ptr(),
+                    cap,
+                    depths.as_mut_ptr(),
+                    cap,
+                    added.as_mut_ptr(),
+                    room,
+                    &mut summary,
+                    &mut detail,
+                )
+            } else {
+                islets_triangulate_into(
+                    &input,
+                    opts,
+                    ws.as_mut_ptr().cast(),
+                    words * 4,
+                    tri_ptr,
+                    tri_cap,
+                    regions.as_mut_ptr(),
+                    cap,
+                    depths.as_mut_ptr(),
+                    cap,
+                    added.as_mut_ptr(),
+                    room,
+                    &mut summary,
+                    &mut detail,
+                )
+            }
         };
         status_ok(fw, "islets_triangulate_into");
         if overlap && !bad_option && !misused_points {
