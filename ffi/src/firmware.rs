@@ -254,20 +254,27 @@ pub unsafe extern "C" fn islets_triangulate_into(
     out_summary: *mut islets_summary,
     out_detail: *mut islets_error_detail,
 ) -> islets_status {
-    let arrays = Arrays {
-        workspace,
-        workspace_bytes,
-        triangles,
-        triangles_cap,
-        regions,
-        regions_cap,
-        depths,
-        depths_cap,
-        steiner,
-        steiner_cap,
-    };
-    // SAFETY: the same contract as `triangulate_into`'s (the caller's).
-    unsafe { triangulate_into(input, options, null(), &arrays, out_summary, out_detail) }
+    // SAFETY: the same contract as `islets_triangulate_into_refined`'s (the caller's),
+    // with no refinement.
+    unsafe {
+        islets_triangulate_into_refined(
+            input,
+            options,
+            null(),
+            workspace,
+            workspace_bytes,
+            triangles,
+            triangles_cap,
+            regions,
+            regions_cap,
+            depths,
+            depths_cap,
+            steiner,
+            steiner_cap,
+            out_summary,
+            out_detail,
+        )
+    }
 }
 
 /// As `islets_triangulate_into` (the same workspace, arrays, room for added points and
@@ -301,61 +308,6 @@ pub unsafe extern "C" fn islets_triangulate_into_refined(
     out_summary: *mut islets_summary,
     out_detail: *mut islets_error_detail,
 ) -> islets_status {
-    let arrays = Arrays {
-        workspace,
-        workspace_bytes,
-        triangles,
-        triangles_cap,
-        regions,
-        regions_cap,
-        depths,
-        depths_cap,
-        steiner,
-        steiner_cap,
-    };
-    // SAFETY: the same contract as `triangulate_into`'s (the caller's).
-    unsafe { triangulate_into(input, options, refinement, &arrays, out_summary, out_detail) }
-}
-
-/// The caller's buffers of `islets_triangulate_into`, as passed.
-#[derive(Clone, Copy)]
-struct Arrays {
-    workspace: *mut c_void,
-    workspace_bytes: usize,
-    triangles: *mut [u32; 3],
-    triangles_cap: usize,
-    regions: *mut u32,
-    regions_cap: usize,
-    depths: *mut u32,
-    depths_cap: usize,
-    steiner: *mut islets_steiner,
-    steiner_cap: usize,
-}
-
-/// The body of `islets_triangulate_into` and `islets_triangulate_into_refined`.
-///
-/// # Safety
-/// As `islets_triangulate_into`'s, and `refinement` NULL or valid.
-unsafe fn triangulate_into(
-    input: *const islets_input,
-    options: *const islets_options,
-    refinement: *const islets_refinement,
-    arrays: &Arrays,
-    out_summary: *mut islets_summary,
-    out_detail: *mut islets_error_detail,
-) -> islets_status {
-    let Arrays {
-        workspace,
-        workspace_bytes,
-        triangles,
-        triangles_cap,
-        regions,
-        regions_cap,
-        depths,
-        depths_cap,
-        steiner,
-        steiner_cap,
-    } = *arrays;
     let result = crate::run(|| {
         // SAFETY: `input` and `options` are NULL or valid (caller contract).
         let (borrowed, opts) = unsafe { input::arguments(input, options)? };
