@@ -55,10 +55,10 @@ pub(crate) struct Outcome {
     pub(crate) near2: f64,
 }
 
-/// The copied triangles (see the module docs). Per triangle: its corners, its
-/// circumdisk, and per edge `i` (from corner `i` to `i + 1`, half-edge `3 t + i`) the
-/// region triangle across it, or [`SEGMENT`], [`OUTSIDE`], [`UNKNOWN`]. Kept between
-/// bad triangles (a few kilobytes, so not on the stack of each).
+/// The copied triangles (see the module docs). Per triangle: its corners, its edges'
+/// squared lengths, its circumdisk, and per edge `i` (from corner `i` to `i + 1`,
+/// half-edge `3 t + i`) the region triangle across it, or [`SEGMENT`], [`UNKNOWN`],
+/// [`UNRESOLVED`]. Kept between bad triangles (about 6 KB, so not on the stack of each).
 pub(crate) struct Region {
     corners: heapless::Vec<[[f64; 2]; 3], REGION>,
     /// Squared edge lengths, edge `i` from corner `i` to `i + 1`.
