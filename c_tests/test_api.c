@@ -1296,6 +1296,36 @@ static size_t check_refined(const islets_input *in, const uint32_t *tris, size_t
     return limited;
 }
 
+/* The firmware path's buffers for `room` added points: a workspace of
+ * islets_workspace_size_for's size, islets_max_triangles' triangles and the steiner
+ * array (one entry spare). */
+typedef struct fw_buffers {
+    void *ws;
+    size_t ws_bytes;
+    uint32_t (*tris)[3];
+    size_t cap;
+    islets_steiner *pts;
+} fw_buffers;
+
+/* Sizes and allocates `b`; 0 (a failed check) when a size call or an allocation fails. */
+static int fw_alloc(const islets_input *in, const islets_options *opt, size_t room,
+                    fw_buffers *b) {
+    memset(b, 0, sizeof *b);
+    CHECK_STATUS(islets_workspace_size_for(in, opt, &b->ws_bytes), ISLETS_OK);
+    CHECK_STATUS(islets_max_triangles(in->n_points + room, &b->cap), ISLETS_OK);
+    b->ws = malloc(b->ws_bytes);
+    b->tris = malloc(b->cap * sizeof *b->tris);
+    b->pts = malloc((room + 1) * sizeof *b->pts);
+    CHECK(b->ws != NULL && b->tris != NULL && b->pts != NULL);
+    return b->ws != NULL && b->tris != NULL && b->pts != NULL;
+}
+
+static void fw_free(fw_buffers *b) {
+    free(b->ws);
+    free(b->tris);
+    free(b->pts);
+}
+
 static void test_quality(void) {
     islets_input in = quality_input();
     islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
@@ -1403,47 +1433,37 @@ static void test_quality(void) {
 
     /* The firmware path: room from the handle run's count, no allocation by the library. */
     {
-        size_t ws_bytes = 0, cap = 0, room = sum.steiner;
+        size_t room = sum.steiner;
         islets_summary fw;
-        void *ws;
-        uint32_t(*tris)[3];
-        islets_steiner *pts;
+        fw_buffers b;
         CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
         CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
         room = sum.steiner;
         opt.steiner_capacity = room;
         opt.crossings = ISLETS_CROSSINGS_REFUSE; /* the room is for refinement too */
-        CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
-        CHECK_STATUS(islets_max_triangles(in.n_points + room, &cap), ISLETS_OK);
-        ws = malloc(ws_bytes);
-        tris = malloc(cap * sizeof *tris);
-        pts = malloc((room + 1) * sizeof *pts);
-        CHECK(ws != NULL && tris != NULL && pts != NULL);
-        if (ws != NULL && tris != NULL && pts != NULL) {
-            CHECK_STATUS(islets_triangulate_into(&in, &opt, ws, ws_bytes, tris, cap, NULL, 0,
-                                                 NULL, 0, pts, room, &fw, &d),
+        if (fw_alloc(&in, &opt, room, &b)) {
+            CHECK_STATUS(islets_triangulate_into(&in, &opt, b.ws, b.ws_bytes, b.tris, b.cap,
+                                                 NULL, 0, NULL, 0, b.pts, room, &fw, &d),
                          ISLETS_OK);
             CHECK(fw.triangles == sum.triangles && fw.refined == sum.refined);
             CHECK(fw.min_angle_deg == sum.min_angle_deg);
-            CHECK(memcmp(tris, islets_mesh_triangles(mesh), fw.triangles * sizeof *tris) == 0);
-            CHECK(memcmp(pts, islets_mesh_steiner(mesh), fw.steiner * sizeof *pts) == 0);
+            CHECK(memcmp(b.tris, islets_mesh_triangles(mesh), fw.triangles * sizeof *b.tris) == 0);
+            CHECK(memcmp(b.pts, islets_mesh_steiner(mesh), fw.steiner * sizeof *b.pts) == 0);
             /* The steiner array must have room for the capacity, also with crossings
              * refused when refinement is on. */
-            CHECK_STATUS(islets_triangulate_into(&in, &opt, ws, ws_bytes, tris, cap, NULL, 0,
-                                                 NULL, 0, pts, room - 1, &fw, &d),
+            CHECK_STATUS(islets_triangulate_into(&in, &opt, b.ws, b.ws_bytes, b.tris, b.cap,
+                                                 NULL, 0, NULL, 0, b.pts, room - 1, &fw, &d),
                          ISLETS_OUTPUT_TOO_SMALL);
             /* One point short of the room refinement needs. */
             opt.steiner_capacity = room - 1;
-            CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
+            CHECK_STATUS(islets_workspace_size_for(&in, &opt, &b.ws_bytes), ISLETS_OK);
             fill_detail(&d);
-            CHECK_STATUS(islets_triangulate_into(&in, &opt, ws, ws_bytes, tris, cap, NULL, 0,
-                                                 NULL, 0, pts, room - 1, &fw, &d),
+            CHECK_STATUS(islets_triangulate_into(&in, &opt, b.ws, b.ws_bytes, b.tris, b.cap,
+                                                 NULL, 0, NULL, 0, b.pts, room - 1, &fw, &d),
                          ISLETS_STEINER_CAPACITY);
             CHECK(d.got == room - 1 && d.needed >= room);
         }
-        free(ws);
-        free(tris);
-        free(pts);
+        fw_free(&b);
         islets_mesh_free(mesh);
         mesh = NULL;
         opt = options(ISLETS_DOMAIN_NESTING, 0);
@@ -1568,35 +1588,25 @@ static void test_placement(void) {
 
     /* The firmware path with the petal: the handle's mesh, in exactly its room. */
     {
-        size_t ws_bytes = 0, cap = 0, room = psum.steiner;
+        size_t room = psum.steiner;
         islets_summary fw;
-        void *ws;
-        uint32_t(*tris)[3];
-        islets_steiner *pts;
+        fw_buffers b;
         opt.steiner_capacity = room;
-        CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
-        CHECK_STATUS(islets_max_triangles(in.n_points + room, &cap), ISLETS_OK);
-        ws = malloc(ws_bytes);
-        tris = malloc(cap * sizeof *tris);
-        pts = malloc((room + 1) * sizeof *pts);
-        CHECK(ws != NULL && tris != NULL && pts != NULL);
-        if (ws != NULL && tris != NULL && pts != NULL) {
-            CHECK_STATUS(islets_triangulate_into_refined(&in, &opt, &petal, ws, ws_bytes, tris,
-                                                         cap, NULL, 0, NULL, 0, pts, room, &fw,
-                                                         &d),
+        if (fw_alloc(&in, &opt, room, &b)) {
+            CHECK_STATUS(islets_triangulate_into_refined(&in, &opt, &petal, b.ws, b.ws_bytes,
+                                                         b.tris, b.cap, NULL, 0, NULL, 0, b.pts,
+                                                         room, &fw, &d),
                          ISLETS_OK);
             CHECK(fw.triangles == n_tris && fw.refined == psum.refined);
-            CHECK(memcmp(tris, islets_mesh_triangles(mesh), n_tris * sizeof *tris) == 0);
-            CHECK(memcmp(pts, islets_mesh_steiner(mesh), fw.steiner * sizeof *pts) == 0);
+            CHECK(memcmp(b.tris, islets_mesh_triangles(mesh), n_tris * sizeof *b.tris) == 0);
+            CHECK(memcmp(b.pts, islets_mesh_steiner(mesh), fw.steiner * sizeof *b.pts) == 0);
             /* NULL: islets_triangulate_into's placement. */
-            CHECK_STATUS(islets_triangulate_into_refined(&in, &opt, NULL, ws, ws_bytes, tris,
-                                                         cap, NULL, 0, NULL, 0, pts, room, &fw,
-                                                         &d),
+            CHECK_STATUS(islets_triangulate_into_refined(&in, &opt, NULL, b.ws, b.ws_bytes,
+                                                         b.tris, b.cap, NULL, 0, NULL, 0, b.pts,
+                                                         room, &fw, &d),
                          room >= sum.steiner ? ISLETS_OK : ISLETS_STEINER_CAPACITY);
         }
-        free(ws);
-        free(tris);
-        free(pts);
+        fw_free(&b);
         opt.steiner_capacity = 0;
     }
 
