@@ -352,17 +352,6 @@ impl<'w> Mesh<'w> {
         Some(e1)
     }
 
-    /// Flips the edge of `e`: triangles `a b c` (e = a -> b) and `b a d` become
-    /// `c d b` and `d c a`. Afterwards `e` is `c -> d` and its twin `d -> c`. The edge must
-    /// not be a constraint; the caller checks the quadrilateral is convex.
-    ///
-    /// ```text
-    ///        c                c
-    ///       / \              /|\
-    ///      a---b     =>     a | b
-    ///       \ /              \|/
-    ///        d                d
-    /// ```
     /// Replaces the triangles in slots `cavity` by the star of new vertex `p` over `ring`:
     /// the cavity's boundary half-edges counter-clockwise around `p`, each as its origin and
     /// its twin word (the outside half-edge, with the edge's flags), `ring.len() ==
@@ -393,6 +382,17 @@ impl<'w> Mesh<'w> {
         Some(slot(0) + 2)
     }
 
+    /// Flips the edge of `e`: triangles `a b c` (e = a -> b) and `b a d` become
+    /// `c d b` and `d c a`. Afterwards `e` is `c -> d` and its twin `d -> c`. The edge must
+    /// not be a constraint; the caller checks the quadrilateral is convex.
+    ///
+    /// ```text
+    ///        c                c
+    ///       / \              /|\
+    ///      a---b     =>     a | b
+    ///       \ /              \|/
+    ///        d                d
+    /// ```
     #[inline(always)]
     pub fn flip(&mut self, e: u32) {
         let f = self.twin(e);
@@ -470,10 +470,7 @@ mod tests {
             let i = ring.iter().position(|&e| m.org(e) == end).unwrap();
             order.push(ring.remove(i));
         }
-        let words: Vec<(u32, u32)> = order
-            .iter()
-            .map(|&e| (m.org(e), m.he[e as usize][1]))
-            .collect();
+        let words: Vec<(u32, u32)> = order.iter().map(|&e| (m.org(e), m.word(e))).collect();
         let before = m.triangles;
         let h = m.star(4, &[a, b], &words).unwrap();
         assert_eq!(m.triangles, before + 2);

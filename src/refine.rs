@@ -13,9 +13,10 @@
 //! - otherwise the next triangle from the queue ([`Queue`]: shortest edge first) gets a
 //!   point ([`Refine::candidate`]): its circumcenter, or its off-center when that is nearer
 //!   to the shortest edge, or with [`Placement::Petal`] and below the angle bound a point
-//!   of the shortest edge's petal judged by its cavity ([`placement`]). The point is found by a walk that stops at
-//!   segments; if a segment is in the way, or the point would encroach a segment of its
-//!   cavity, those segments are split instead and the triangle waits.
+//!   of the shortest edge's petal judged by its cavity ([`placement`]). The point is found
+//!   by a walk that stops at segments; if a segment is in the way, or the point would
+//!   encroach a segment of its cavity, those segments are split instead and the triangle
+//!   waits.
 //!
 //! Triangles are left alone when the input forces their small angle (README, "Quality
 //! meshing"; [`Refine::input_limited`]). Flips never cross a constraint, so a new point's
@@ -41,6 +42,7 @@ use crate::placement;
 use crate::polyline::segment_ends;
 use crate::predicates::{in_circle, orient, Orientation};
 use crate::queue::{Pending, Queue, BUCKETS};
+use crate::region::circumdisk;
 use crate::steiner::{self, fix_star, Placed};
 use crate::verts::{Verts, WithAdded};
 use crate::{Error, Input, Placement, Quality, Steiner};
@@ -204,18 +206,6 @@ pub(crate) fn encroaches(pu: [f64; 2], pv: [f64; 2], pw: [f64; 2], lens: f64) ->
         return false;
     }
     lens < 0.0 || dot * dot >= lens * (a[0] * a[0] + a[1] * a[1]) * (b[0] * b[0] + b[1] * b[1])
-}
-
-/// The circumcenter of `a b c` (counter-clockwise, not degenerate).
-fn circumcenter(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> [f64; 2] {
-    let (bx, by) = (b[0] - a[0], b[1] - a[1]);
-    let (cx, cy) = (c[0] - a[0], c[1] - a[1]);
-    let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
-    let d = 2.0 * (bx * cy - by * cx);
-    [
-        a[0] + (cy * b2 - by * c2) / d,
-        a[1] + (bx * c2 - cx * b2) / d,
-    ]
 }
 
 /// `cos^2` of the smallest angle of triangle `a b c` (the angle opposite its shortest
@@ -747,7 +737,7 @@ impl Refine<'_, '_> {
             self.at(self.mesh.org(b + 1)),
             self.at(self.mesh.org(b + 2)),
         );
-        let cc = circumcenter(pa, pb, pc);
+        let (cc, _) = circumdisk(pa, pb, pc);
         if self.criteria.off == 0.0 {
             return cc;
         }
