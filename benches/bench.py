@@ -147,6 +147,30 @@ def run_json(cmd, timeout):
     return out, None
 
 
+def rounds_for(points, args):
+    """How many times the whole row of peers runs, one process per peer each time: the
+    machine's speed drifts between seconds-long states (this one has run the same call at
+    8.5 and at 12.7 ms in one process), so each peer's runs are spread over the row's
+    rounds rather than taken back to back. One round above 300k points (a few seconds
+    per process there already)."""
+    if args.rounds:
+        return args.rounds
+    return 1 if points > 300_000 else (2 if args.quick else 3)
+
+
+def pooled(before, out):
+    """A peer's result over the rounds so far: `out` (the latest process) with every
+    round's times and their median; the memory figures stay the first process's (peak
+    and base of one process belong together)."""
+    if before and "times_ms" in before:
+        out["times_ms"] = before["times_ms"] + out["times_ms"]
+        for k in ("rss_peak_kb", "rss_base_kb"):
+            out[k] = before[k]
+        out["wall_s"] = max(before["wall_s"], out["wall_s"])
+    out["median_ms"] = statistics.median(out["times_ms"])
+    return out
+
+
 def reps_for(points, args):
     if args.reps:
         return args.reps
@@ -227,25 +251,28 @@ def run_matrix(specs, args):
         # input, so a hang in the core costs seconds, not the full --timeout.
         order = [p for p in args.peers if not p.startswith("islets")] + \
                 [p for p in args.peers if p.startswith("islets")]
-        for peer in order:
-            timeout = args.timeout
-            walls = [v["wall_s"] for v in row["peers"].values() if "wall_s" in v]
-            if peer.startswith("islets") and walls:
-                timeout = min(args.timeout, max(args.min_timeout, 10 * max(walls)))
-            why = skip_reason(peer, row, args)
-            if why:
-                row["peers"][peer] = {"error": why}
-                continue
-            reps = reps_for(points, args)
-            out, err = run_json(peer_cmd(peer, path, reps), timeout)
-            if err:
-                log(f"  {spec.name:28} {peer:12} ERROR {err}")
-                row["peers"][peer] = {"error": err}
-                continue
-            out["median_ms"] = statistics.median(out["times_ms"])
-            row["peers"][peer] = out
-            log(f"  {spec.name:28} {peer:12} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
-                f"peak={mb(out['rss_peak_kb']):.0f} MB  ({out['wall_s']:.1f} s)")
+        for rnd in range(rounds_for(points, args)):
+            for peer in order:
+                if rnd and "error" in row["peers"].get(peer, {}):
+                    continue
+                timeout = args.timeout
+                walls = [v["wall_s"] for v in row["peers"].values() if "wall_s" in v]
+                if peer.startswith("islets") and walls:
+                    timeout = min(args.timeout, max(args.min_timeout, 10 * max(walls)))
+                why = skip_reason(peer, row, args)
+                if why:
+                    row["peers"][peer] = {"error": why}
+                    continue
+                reps = reps_for(points, args)
+                out, err = run_json(peer_cmd(peer, path, reps), timeout)
+                if err:
+                    log(f"  {spec.name:28} {peer:12} ERROR {err}")
+                    row["peers"][peer] = {"error": err}
+                    continue
+                out = pooled(row["peers"].get(peer), out)
+                row["peers"][peer] = out
+                log(f"  {spec.name:28} {peer:12} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
+                    f"peak={mb(out['rss_peak_kb']):.0f} MB  ({out['wall_s']:.1f} s)")
         rows.append(row)
     return rows
 
@@ -262,29 +289,36 @@ def run_refine(specs, args):
         row = {"spec": spec.name, "group": spec.group, "meta": spec.meta, "peers": {},
                "points": points, "rings": rings, "segments": ring_indices, "seeds": seeds}
         reps = reps_for(points, args)
-        out, err = run_json([VENV_PY, os.path.join(HERE, "peer_triangle.py"), path, str(reps),
-                             f"q{REFINE_BOUND:g}"], args.timeout)
-        if err:
-            log(f"  {spec.name:28} {'triangle':14} ERROR {err}")
-            out = {"error": err}
-        else:
-            out["median_ms"] = statistics.median(out["times_ms"])
-            log(f"  {spec.name:28} {'triangle':14} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
-                f"steiner={out['steiner']}  below={out['below']}  min={out['min_angle']:.3g}")
-        row["peers"]["triangle"] = out
-        # islets runs last, with the matrix's timeout rule; both placements.
-        timeout = args.timeout
-        if "wall_s" in out:
-            timeout = min(args.timeout, max(args.min_timeout, 10 * out["wall_s"]))
-        for peer in REFINE_PEERS:
-            row["peers"][peer] = run_islets_refine(spec, path, reps, timeout, row, peer, args)
+        for rnd in range(rounds_for(points, args)):
+            if rnd and "error" in row["peers"]["triangle"]:
+                break
+            out, err = run_json([VENV_PY, os.path.join(HERE, "peer_triangle.py"), path, str(reps),
+                                 f"q{REFINE_BOUND:g}"], args.timeout)
+            if err:
+                log(f"  {spec.name:28} {'triangle':14} ERROR {err}")
+                out = {"error": err}
+            else:
+                out = pooled(row["peers"].get("triangle"), out)
+                log(f"  {spec.name:28} {'triangle':14} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
+                    f"steiner={out['steiner']}  below={out['below']}  min={out['min_angle']:.3g}")
+            row["peers"]["triangle"] = out
+            # islets runs after it, with the matrix's timeout rule; both placements.
+            timeout = args.timeout
+            if "wall_s" in out:
+                timeout = min(args.timeout, max(args.min_timeout, 10 * out["wall_s"]))
+            for peer in REFINE_PEERS:
+                if rnd and "error" in row["peers"][peer]:
+                    continue
+                row["peers"][peer] = run_islets_refine(spec, path, reps, timeout, row, peer, args,
+                                                       row["peers"].get(peer))
         rows.append(row)
     return rows
 
 
-def run_islets_refine(spec, path, reps, timeout, row, peer, args):
+def run_islets_refine(spec, path, reps, timeout, row, peer, args, before=None):
     """One islets refinement peer (`islets_refine`, `islets_refine_petal`) on one input:
-    its run, then the measures of its last mesh by peer_triangle.py's `quality`."""
+    its run, then the measures of its last mesh by peer_triangle.py's `quality`; `before`
+    is its result from the earlier rounds (`pooled`)."""
     mesh = os.path.join(INPUTS, spec.name + ".islm")
     out, err = run_json([BIN, "run", peer, path, str(reps), mesh], timeout)
     if not err:
@@ -300,7 +334,7 @@ def run_islets_refine(spec, path, reps, timeout, row, peer, args):
         log(f"  {spec.name:28} {peer:20} ERROR {err}")
         out = {"error": err}
     else:
-        out["median_ms"] = statistics.median(out["times_ms"])
+        out = pooled(before, out)
         tri = row["peers"]["triangle"]
         if "area" in tri:
             out["area_rel_diff"] = abs(out["area"] - tri["area"]) / abs(tri["area"])
@@ -520,15 +554,23 @@ def threads_note(rows):
             "order. On a machine shared with other jobs, a second thread may not be free.")
 
 
+def runs_text(args):
+    """What a median is taken over (`reps_for`, `rounds_for`)."""
+    reps = f"{args.reps}" if args.reps else ("3" if args.quick else "5 (3 above 300k points)")
+    rounds = f"{args.rounds}" if args.rounds else ("2" if args.quick else "3 (1 above 300k points)")
+    return (f"all the runs of {rounds} processes per peer of {reps} runs each, the processes of a row "
+            "taking turns (peer after peer, then again), so that a drift of the machine's speed "
+            "falls on every peer alike")
+
+
 def matrix_section(L, args, matrix, peers):
     """The matrix rows: their inputs, times and memory."""
     L.append("")
     L.append("Every peer runs in its own process per input and reads the same generated binary "
              "input file before timing. The timed region is the triangulation call plus the removal of "
              "the triangles outside the boundary and inside islets (nesting parity); no I/O. "
-             "Times are medians of "
-             + ("3 runs" if args.quick else "5 runs (3 above 300k points)")
-             + " in milliseconds; `(r x)` is that peer's time over islets' (`islets::triangulate`, "
+             "Times are medians of " + runs_text(args)
+             + ", in milliseconds; `(r x)` is that peer's time over islets' (`islets::triangulate`, "
              "which allocates its workspace inside the call, as the peers do). "
              "`islets (no-alloc)` is `islets::triangulate_into` in a preallocated, pre-touched workspace. "
              + (f"`{PEER_TITLE['islets_threads']}` is `islets::triangulate` with its Delaunay phase on up to "
@@ -627,8 +669,7 @@ def refine_section(L, args, rows):
              "Quality { placement, ..Quality::angle(30.0) }, ..Default }`, once with each placement "
              "(`islets-bench run islets_refine` and `islets_refine_petal`), and the same hole seeds as `Input::hole_seeds` (with no "
              "seeds, as on the Baltic file, both only eat from the hull). Times are the in-process call "
-             "only (Triangle's includes the wrapper's numpy copies), medians of "
-             + (f"{args.reps} runs" if args.reps else "3 runs in quick mode, 5 in full mode (3 above 300k points)")
+             "only (Triangle's includes the wrapper's numpy copies), medians of " + runs_text(args)
              + ", in milliseconds.")
     L.append("")
     L.append(f"- *Steiner*: points added: Triangle's output vertices minus its input points; islets' "
@@ -732,7 +773,9 @@ def write_report(path, args, info, started, elapsed, matrix, t1, refine=()):
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--quick", action="store_true", help="small sizes only (< 2 minutes)")
-    ap.add_argument("--reps", type=int, default=0, help="runs per peer and input (default 3 quick, 5/3 full)")
+    ap.add_argument("--reps", type=int, default=0, help="runs per peer process (default 3 quick, 5/3 full)")
+    ap.add_argument("--rounds", type=int, default=0,
+                    help="processes per peer and input, run in turn with the others (default 2 quick, 3 full; 1 above 300k points)")
     ap.add_argument("--peers", default=",".join(PEERS), help="comma-separated subset of " + ",".join(PEERS))
     ap.add_argument("--skip-peers", default="", help="peers not to run")
     ap.add_argument("--timeout", type=float, default=0, help="seconds per peer process (default 20 quick, 300 full)")
