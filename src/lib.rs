@@ -75,8 +75,8 @@ mod winding;
 
 pub use error::{Error, Polyline, Segment};
 #[cfg(feature = "alloc")]
-pub use room::{crossing_capacity_for, sized, steiner_capacity_for};
-pub use room::{next_room, next_steiner_capacity, refinement_estimate};
+pub use room::{crossing_capacity_for, crossing_guess, sized, steiner_capacity_for};
+pub use room::{next_room, next_room_for, next_steiner_capacity, refinement_estimate};
 pub use storage::{
     max_triangles, workspace_size, workspace_size_for, workspace_words, workspace_words_for,
     MAX_POINTS,
@@ -685,7 +685,7 @@ fn triangulate_vec<const STACK: usize>(
     loop {
         match triangulate_sized::<STACK>(input, &options, observer, with_regions) {
             Err(e @ Error::SteinerCapacity { .. }) => {
-                options = next_room(&options, n).ok_or(e)?;
+                options = next_room_for(input, &options).ok_or(e)?;
             }
             r => return r,
         }

@@ -1,6 +1,7 @@
 //! How much room for added points the entry points that allocate give a run: a first
-//! guess from the input, and four times more whenever a run reports
-//! [`crate::Error::SteinerCapacity`]. Callers of [`crate::triangulate_into`] who want the same
+//! guess from the input ([`sized`]), then, whenever a run reports
+//! [`crate::Error::SteinerCapacity`], the counted crossings if rings' crossings were
+//! guessed, else four times more ([`next_room_for`]). Callers of [`crate::triangulate_into`] who want the same
 //! sizing use these functions ([`sized`], [`next_room`]).
 //!
 //! The room has two parts (README, "Memory"): [`Options::steiner_capacity`], every added
@@ -54,18 +55,67 @@ pub fn crossing_capacity_for(input: &Input<'_>, options: &Options) -> usize {
 
 /// `options` with the room [`crate::triangulate`] starts with:
 /// [`Options::steiner_capacity`] from [`steiner_capacity_for`], and
-/// [`Options::crossing_capacity`] from [`crossing_capacity_for`] (at least 1, so that 0,
-/// "all of it", never stands for none).
+/// [`Options::crossing_capacity`] (at least 1, so that 0, "all of it", never stands for
+/// none): with breaklines, [`crossing_capacity_for`] (counted); with rings alone,
+/// [`crossing_guess`], since rings seldom cross and counting costs about a seventh of a
+/// ring-heavy run (`gshhg_world_c`: 12.7 ms against 10.9 without it). A run whose guess
+/// runs out is repeated with [`next_room_for`], which counts.
 #[cfg(feature = "alloc")]
 pub fn sized(input: &Input<'_>, options: &Options) -> Options {
-    // (The crossings are counted once.)
-    let crossings = crossing_capacity_for(input, options);
+    // (The crossings are counted at most once.)
+    let crossings = if input.breaklines.is_empty() {
+        crossing_guess(input, options)
+    } else {
+        crossing_capacity_for(input, options)
+    };
+    with_crossings(input, options, crossings)
+}
+
+/// `options` with `crossings` points of crossing room, and that plus refinement's room
+/// in all.
+#[cfg(feature = "alloc")]
+fn with_crossings(input: &Input<'_>, options: &Options, crossings: usize) -> Options {
     let steiner_capacity = with_refinement(input, options, crossings);
     Options {
         steiner_capacity,
         crossing_capacity: crossings.clamp(1, steiner_capacity.max(1)),
         ..*options
     }
+}
+
+/// The crossing room [`sized`] gives rings without counting (none when crossings are
+/// refused): 256 plus one per 16 polyline entries, what [`crossing_capacity_for`] gives
+/// when counting would cost too much.
+#[cfg(feature = "alloc")]
+pub fn crossing_guess(input: &Input<'_>, options: &Options) -> usize {
+    if options.crossings == crate::Crossings::Refuse {
+        return 0;
+    }
+    (256 + input.segment_entries() / 16).min(MAX_POINTS.saturating_sub(input.points.len()))
+}
+
+/// The room to try after a run of `input` with `options` ran out
+/// ([`crate::Error::SteinerCapacity`]): the counted crossing room
+/// ([`crossing_capacity_for`]) when it is more than the run had (a guess, [`sized`]),
+/// with refinement's part as it was; else [`next_room`], four times more.
+#[cfg(feature = "alloc")]
+pub fn next_room_for(input: &Input<'_>, options: &Options) -> Option<Options> {
+    let had = options.crossing_capacity;
+    if had != 0 {
+        let counted = crossing_capacity_for(input, options);
+        if counted > had {
+            let most = MAX_POINTS.saturating_sub(input.points.len());
+            let steiner_capacity = (options.steiner_capacity - had.min(options.steiner_capacity))
+                .saturating_add(counted)
+                .min(most);
+            return Some(Options {
+                steiner_capacity,
+                crossing_capacity: counted.clamp(1, steiner_capacity.max(1)),
+                ..*options
+            });
+        }
+    }
+    next_room(options, input.points.len())
 }
 
 /// A first guess of the points refinement to `quality` adds, for sizing: five per
@@ -151,5 +201,93 @@ mod tests {
             ..Options::DEFAULT
         };
         assert_eq!(next_room(&o, 5).unwrap().crossing_capacity, 0);
+    }
+
+    /// A comb of `teeth` teeth (two vertical sides each) and a band across them: four
+    /// crossings a tooth, as rings or as the band a breakline.
+    fn comb(
+        teeth: u32,
+    ) -> (
+        alloc::vec::Vec<[f64; 2]>,
+        alloc::vec::Vec<u32>,
+        alloc::vec::Vec<u32>,
+    ) {
+        let mut pts = alloc::vec::Vec::new();
+        for k in 0..teeth {
+            let x = f64::from(4 * k);
+            pts.extend([[x, 0.0], [x, 10.0], [x + 2.0, 10.0], [x + 2.0, 0.0]]);
+        }
+        let right = f64::from(4 * teeth);
+        pts.extend([[right, -1.0], [-1.0, -1.0]]);
+        let comb: alloc::vec::Vec<u32> = (0..pts.len() as u32).collect();
+        let n = pts.len() as u32;
+        pts.extend([
+            [-2.0, 4.0],
+            [right + 1.0, 4.0],
+            [right + 1.0, 6.0],
+            [-2.0, 6.0],
+        ]);
+        (pts, comb, (n..n + 4).collect())
+    }
+
+    #[test]
+    fn rings_start_with_the_guess_and_count_when_it_runs_out() {
+        let (pts, comb_ring, band) = comb(200);
+        let set = crate::PolylineSet::from_slices(&[comb_ring, band.clone()]);
+        let rings = Input {
+            rings: set.as_polylines(),
+            ..Input::points(&pts)
+        };
+        let o = Options::DEFAULT;
+        let counted = crossing_capacity_for(&rings, &o);
+        // 800 crossings, counted with the margin; the guess is far below.
+        assert_eq!(counted, 800 + 100 + 64);
+        let first = sized(&rings, &o);
+        assert_eq!(first.crossing_capacity, crossing_guess(&rings, &o));
+        assert!(first.crossing_capacity < 800);
+        // The retry counts, keeping refinement's part (none here).
+        let next = next_room_for(&rings, &first).unwrap();
+        assert_eq!(
+            (next.steiner_capacity, next.crossing_capacity),
+            (counted, counted)
+        );
+        // Counted once, a retry grows fourfold.
+        let again = next_room_for(&rings, &next).unwrap();
+        assert_eq!(again.crossing_capacity, 4 * counted);
+        // The Vec API gets there: a point at each crossing.
+        let mesh = crate::triangulate(&rings, &o).unwrap();
+        assert_eq!(mesh.steiner.len(), 800);
+        // With a breakline, counted at once.
+        let lines = crate::PolylineSet::from_slices(&[band]);
+        let with_line = Input {
+            breaklines: lines.as_polylines(),
+            ..rings
+        };
+        let first = sized(&with_line, &o);
+        assert_eq!(
+            first.crossing_capacity,
+            crossing_capacity_for(&with_line, &o)
+        );
+    }
+
+    #[test]
+    fn a_retry_after_refinement_ran_out_grows_fourfold() {
+        let (pts, comb_ring, _) = comb(3);
+        let set = crate::PolylineSet::from_slices(&[comb_ring]);
+        let input = Input {
+            rings: set.as_polylines(),
+            ..Input::points(&pts)
+        };
+        // No crossings: the counted room (64) is below what the run had.
+        let o = Options {
+            steiner_capacity: 1000,
+            crossing_capacity: 300,
+            ..Options::DEFAULT
+        };
+        let next = next_room_for(&input, &o).unwrap();
+        assert_eq!(
+            (next.steiner_capacity, next.crossing_capacity),
+            (4000, 1200)
+        );
     }
 }

@@ -6,7 +6,7 @@
 //! own rather than the core's `triangulate` (whose `Vec`s abort when memory runs out),
 //! and sizes the room for added points as the core does there: a first guess
 //! (`islets::sized`: crossings and refinement, and of that the crossings' part), then a
-//! retry with `islets::next_room` (four times more) whenever the core reports
+//! retry with `islets::next_room_for` (the counted crossings, or four times more) whenever the core reports
 //! `ISLETS_STEINER_CAPACITY`. It calls the core's `triangulate_into_threads` (feature
 //! `parallel`), which runs the Delaunay phase on up to `Options::threads` threads:
 //! `islets_triangulate` asks for one, `islets_triangulate_threads` for the caller's count.
@@ -214,13 +214,11 @@ unsafe fn triangulate_handle(
         let opts = refinement_in(refinement, opts)?;
         out_ptr(out_mesh, c"out_mesh")?;
         let input = &borrowed.input;
-        // At most `MAX_POINTS` (checked with the input).
-        let n = input.points.len();
         let mut opts = islets::sized(input, &Options { threads, ..opts });
         let mesh = loop {
             match attempt(input, &opts) {
                 Err(f) if f.status == ISLETS_STEINER_CAPACITY => {
-                    let Some(next) = islets::next_room(&opts, n) else {
+                    let Some(next) = islets::next_room_for(input, &opts) else {
                         return Err(f);
                     };
                     opts = next;

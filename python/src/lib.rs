@@ -304,15 +304,14 @@ struct Result3 {
 /// The same work as `islets::triangulate_with_regions` (what the CLI runs), timed by the
 /// CLI's own phase watch, with fallible allocation of the workspace and the outputs.
 /// Room for added points starts at `islets::sized`; a run that runs out
-/// (`Error::SteinerCapacity`) is repeated with `islets::next_room`, as
+/// (`Error::SteinerCapacity`) is repeated with `islets::next_room_for`, as
 /// `islets::triangulate` does.
 fn run(input: &Input<'_>, options: &Options) -> Result<Result3, Failure> {
-    let n = input.points.len();
     let mut opts = islets::sized(input, options);
     loop {
         match run_once(input, &opts) {
             Err(RunError::Core(e @ Error::SteinerCapacity { .. })) => {
-                match islets::next_room(&opts, n) {
+                match islets::next_room_for(input, &opts) {
                     Some(grown) => opts = grown,
                     None => return Err(Failure::from_error(&e)),
                 }
