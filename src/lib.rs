@@ -75,8 +75,8 @@ mod winding;
 
 pub use error::{Error, Polyline, Segment};
 #[cfg(feature = "alloc")]
-pub use room::{crossing_capacity_for, crossing_guess, sized, steiner_capacity_for};
-pub use room::{next_room, next_room_for, next_steiner_capacity, refinement_estimate};
+pub use room::{crossing_capacity_for, crossing_guess, next_room_for, sized, steiner_capacity_for};
+pub use room::{next_room, next_steiner_capacity, refinement_estimate};
 pub use storage::{
     max_triangles, workspace_size, workspace_size_for, workspace_words, workspace_words_for,
     MAX_POINTS,
