@@ -151,11 +151,13 @@ def rounds_for(points, args):
     """How many times the whole row of peers runs, one process per peer each time: the
     machine's speed drifts between seconds-long states (this one has run the same call at
     8.5 and at 12.7 ms in one process), so each peer's runs are spread over the row's
-    rounds rather than taken back to back. One round above 300k points (a few seconds
-    per process there already)."""
+    rounds rather than taken back to back. Two rounds up to 2M points (1e6 points, the
+    issues' yardstick), one above (tens of seconds per process there)."""
     if args.rounds:
         return args.rounds
-    return 1 if points > 300_000 else (2 if args.quick else 3)
+    if points > 2_000_000:
+        return 1
+    return 2 if args.quick or points > 300_000 else 3
 
 
 def pooled(before, out):
@@ -557,7 +559,7 @@ def threads_note(rows):
 def runs_text(args):
     """What a median is taken over (`reps_for`, `rounds_for`)."""
     reps = f"{args.reps}" if args.reps else ("3" if args.quick else "5 (3 above 300k points)")
-    rounds = f"{args.rounds}" if args.rounds else ("2" if args.quick else "3 (1 above 300k points)")
+    rounds = f"{args.rounds}" if args.rounds else ("2" if args.quick else "3 (2 above 300k points, 1 above 2M)")
     return (f"all the runs of {rounds} processes per peer of {reps} runs each, the processes of a row "
             "taking turns (peer after peer, then again), so that a drift of the machine's speed "
             "falls on every peer alike")
@@ -775,7 +777,7 @@ def main():
     ap.add_argument("--quick", action="store_true", help="small sizes only (< 2 minutes)")
     ap.add_argument("--reps", type=int, default=0, help="runs per peer process (default 3 quick, 5/3 full)")
     ap.add_argument("--rounds", type=int, default=0,
-                    help="processes per peer and input, run in turn with the others (default 2 quick, 3 full; 1 above 300k points)")
+                    help="processes per peer and input, run in turn with the others (default 2 quick, 3 full; 2 above 300k points, 1 above 2M)")
     ap.add_argument("--peers", default=",".join(PEERS), help="comma-separated subset of " + ",".join(PEERS))
     ap.add_argument("--skip-peers", default="", help="peers not to run")
     ap.add_argument("--timeout", type=float, default=0, help="seconds per peer process (default 20 quick, 300 full)")
