@@ -348,12 +348,7 @@ impl Refine<'_, '_> {
             let pw = self.at(w);
             // |orient| / |uv| is the distance from the line.
             let off = crate::predicates::orient_value(pu, pv, pw).abs();
-            let size = pu[0]
-                .abs()
-                .max(pu[1].abs())
-                .max(pv[0].abs())
-                .max(pv[1].abs())
-                .max(self.scale);
+            let size = self.extent(&[pu, pv]);
             encroaches(pu, pv, pw, self.criteria.lens)
                 && off > (ON_LINE * l2).max(NEAR_ULPS * size * libm::sqrt(l2))
         })
@@ -516,15 +511,20 @@ impl Refine<'_, '_> {
         }
     }
 
+    /// The largest coordinate magnitude of `ps`, or [`Refine::scale`] when larger: what
+    /// "within a few ulps" is measured against.
+    fn extent(&self, ps: &[[f64; 2]]) -> f64 {
+        ps.iter()
+            .fold(self.scale, |m, p| m.max(p[0].abs()).max(p[1].abs()))
+    }
+
     /// Is triangle `t`'s shortest edge within [`NEAR_ULPS`] of its coordinates (or of
     /// [`Refine::scale`])?
     fn too_small(&self, t: u32) -> bool {
         let b = 3 * t;
         let [pa, pb, pc] = [b, b + 1, b + 2].map(|e| self.at(self.mesh.org(e)));
         let l2 = dist2(pa, pb).min(dist2(pb, pc)).min(dist2(pc, pa));
-        let size = [pa, pb, pc]
-            .iter()
-            .fold(self.scale, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+        let size = self.extent(&[pa, pb, pc]);
         libm::sqrt(l2) <= NEAR_ULPS * size
     }
 

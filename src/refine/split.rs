@@ -15,12 +15,7 @@ impl Refine<'_, '_> {
         }
         let (u, v) = (self.mesh.org(h), self.mesh.dst(h));
         let (pu, pv) = (self.at(u), self.at(v));
-        let size = pu[0]
-            .abs()
-            .max(pu[1].abs())
-            .max(pv[0].abs())
-            .max(pv[1].abs())
-            .max(self.scale);
+        let size = self.extent(&[pu, pv]);
         if libm::sqrt(dist2(pu, pv)) <= NEAR_ULPS * size {
             return Ok(false);
         }
