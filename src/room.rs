@@ -1,8 +1,9 @@
 //! How much room for added points the entry points that allocate give a run: a first
 //! guess from the input ([`sized`]), then, whenever a run reports
 //! [`crate::Error::SteinerCapacity`], the counted crossings if rings' crossings were
-//! guessed, else four times more ([`next_room_for`]). Callers of [`crate::triangulate_into`] who want the same
-//! sizing use these functions ([`sized`], [`next_room`]).
+//! guessed, else four times more ([`next_room_for`]). Callers of
+//! [`crate::triangulate_into`] who want the same sizing use these functions ([`sized`],
+//! [`next_room_for`]).
 //!
 //! The room has two parts (README, "Memory"): [`Options::steiner_capacity`], every added
 //! point, and of it [`Options::crossing_capacity`], the points crossings may add. A
@@ -40,17 +41,16 @@ fn with_refinement(input: &Input<'_>, options: &Options, crossings: usize) -> us
 /// The room for points at crossings [`crate::triangulate`] starts with (none when they
 /// are refused): the pairs of polyline segments that cross, counted up front (a uniform
 /// grid and exact tests), plus an eighth and 64, or, when counting would cost too much,
-/// 256 plus one per 16 polyline entries.
+/// [`crossing_guess`].
 #[cfg(feature = "alloc")]
 pub fn crossing_capacity_for(input: &Input<'_>, options: &Options) -> usize {
     if options.crossings == crate::Crossings::Refuse {
         return 0;
     }
-    let c = match crate::estimate::crossings(input) {
-        Some(c) => c + c / 8 + 64,
-        None => 256 + input.segment_entries() / 16,
-    };
-    c.min(MAX_POINTS.saturating_sub(input.points.len()))
+    match crate::estimate::crossings(input) {
+        Some(c) => (c + c / 8 + 64).min(MAX_POINTS.saturating_sub(input.points.len())),
+        None => crossing_guess(input, options),
+    }
 }
 
 /// `options` with the room [`crate::triangulate`] starts with:
@@ -84,8 +84,8 @@ fn with_crossings(input: &Input<'_>, options: &Options, crossings: usize) -> Opt
 }
 
 /// The crossing room [`sized`] gives rings without counting (none when crossings are
-/// refused): 256 plus one per 16 polyline entries, what [`crossing_capacity_for`] gives
-/// when counting would cost too much.
+/// refused): 256 plus one per 16 polyline entries, also what [`crossing_capacity_for`]
+/// gives when counting would cost too much.
 #[cfg(feature = "alloc")]
 pub fn crossing_guess(input: &Input<'_>, options: &Options) -> usize {
     if options.crossings == crate::Crossings::Refuse {

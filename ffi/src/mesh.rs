@@ -6,10 +6,11 @@
 //! own rather than the core's `triangulate` (whose `Vec`s abort when memory runs out),
 //! and sizes the room for added points as the core does there: a first guess
 //! (`islets::sized`: crossings and refinement, and of that the crossings' part), then a
-//! retry with `islets::next_room_for` (the counted crossings, or four times more) whenever the core reports
-//! `ISLETS_STEINER_CAPACITY`. It calls the core's `triangulate_into_threads` (feature
-//! `parallel`), which runs the Delaunay phase on up to `Options::threads` threads:
-//! `islets_triangulate` asks for one, `islets_triangulate_threads` for the caller's count.
+//! retry with `islets::next_room_for` (the counted crossings, or four times more)
+//! whenever the core reports `ISLETS_STEINER_CAPACITY`. It calls the core's
+//! `triangulate_into_threads` (feature `parallel`), which runs the Delaunay phase on up to
+//! `Options::threads` threads: `islets_triangulate` asks for one,
+//! `islets_triangulate_threads` for the caller's count.
 
 use core::ptr::null;
 
