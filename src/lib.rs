@@ -309,6 +309,12 @@ pub enum Placement {
     /// on the inputs of `benches/run.sh` 0.66 to 0.98 of [`Placement::OffCenter`]'s
     /// points, in 1.2 to 1.5 times its time.
     Petal,
+    /// The point among its usual one and five of its shortest edge's petal that lies
+    /// farthest from the six vertices around the triangle (its corners and the apexes
+    /// across its edges): on the inputs of `benches/run.sh` 0.56 to 0.78 of
+    /// [`Placement::OffCenter`]'s points in no more instructions, the fewer points
+    /// paying for the choice (README, "Quality meshing").
+    Farthest,
 }
 
 impl Quality {

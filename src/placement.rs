@@ -36,6 +36,9 @@ use crate::mesh::Mesh;
 use crate::predicates::{coordinate_ok, in_circle};
 use crate::region::{Around, Outcome, Region};
 
+mod farthest;
+pub(crate) use farthest::farthest;
+
 /// The arc's positions on each side of the bisector.
 const SIDE: u32 = 4;
 /// The part of the petal's arc the positions span (1: out to where the angle at `p` or

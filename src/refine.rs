@@ -12,8 +12,9 @@
 //!   on the same circles;
 //! - otherwise the next triangle from the queue ([`Queue`]: shortest edge first) gets a
 //!   point ([`Refine::candidate`]): its circumcenter, or its off-center when that is nearer
-//!   to the shortest edge, or with [`Placement::Petal`] and below the angle bound a point
-//!   of the shortest edge's petal judged by its cavity ([`placement`]). The point is found
+//!   to the shortest edge, or below the angle bound a point of the shortest edge's petal:
+//!   with [`Placement::Petal`] judged by its cavity ([`placement`]), with
+//!   [`Placement::Farthest`] by its distance from the vertices around. The point is found
 //!   by a walk that stops at segments; if a segment is in the way, or the point would
 //!   encroach a segment of its cavity, those segments are split instead and the triangle
 //!   waits.
@@ -113,8 +114,8 @@ pub(crate) struct Criteria {
     /// Distance of the off-center from the shortest edge's midpoint, per unit of
     /// half its length: `cot(α / 2)`.
     off: f64,
-    /// Choose among the petal's points ([`Placement::Petal`]).
-    petal: bool,
+    /// Where a triangle below the bound gets its point.
+    placement: Placement,
     /// The bound as the petal's points need it.
     bound: placement::Bound,
 }
@@ -143,7 +144,7 @@ impl Criteria {
             } else {
                 0.0
             },
-            petal: q.placement == Placement::Petal,
+            placement: q.placement,
             bound: placement::Bound::new(c * c, lens),
         }
     }
@@ -213,7 +214,7 @@ pub(crate) fn encroaches(pu: [f64; 2], pv: [f64; 2], pw: [f64; 2], lens: f64) ->
 
 /// `cos^2` of the smallest angle of triangle `a b c` (the angle opposite its shortest
 /// edge, below 60 degrees, so its cosine is positive).
-fn smallest_cos2(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+pub(crate) fn smallest_cos2(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     let [p, q, r] = match shortest(a, b, c) {
         0 => [a, b, c],
         1 => [b, c, a],
@@ -530,9 +531,10 @@ impl Refine<'_, '_> {
 
     /// The point for bad triangle `t`: its circumcenter, or its off-center (on the
     /// shortest edge's bisector, where that edge is seen under the angle bound) when that
-    /// is nearer the edge; with [`Placement::Petal`] and below the angle bound, the point
-    /// of the shortest edge's petal that makes the fewest bad triangles
-    /// ([`placement::choose`]), this one among them.
+    /// is nearer the edge; below the angle bound, with [`Placement::Petal`] the point of
+    /// the shortest edge's petal that makes the fewest bad triangles
+    /// ([`placement::choose`]), with [`Placement::Farthest`] the one farthest from the
+    /// vertices around ([`placement::farthest`]), this one among them.
     fn candidate(&mut self, t: u32) -> [f64; 2] {
         let b = 3 * t;
         let (pa, pb, pc) = (
@@ -555,7 +557,9 @@ impl Refine<'_, '_> {
             let f = h / d;
             [m[0] + f * (cc[0] - m[0]), m[1] + f * (cc[1] - m[1])]
         };
-        if !self.criteria.petal || smallest_cos2(pa, pb, pc) <= self.criteria.cos2 {
+        if self.criteria.placement == Placement::OffCenter
+            || smallest_cos2(pa, pb, pc) <= self.criteria.cos2
+        {
             return usual;
         }
         let verts = WithAdded {
@@ -563,16 +567,21 @@ impl Refine<'_, '_> {
             added: &self.added[..self.n_added],
         };
         let mesh = &*self.mesh;
-        placement::choose(
-            mesh,
-            &|v| verts.at(v),
-            &|e| is_segment(mesh, e),
-            t,
-            e,
-            usual,
-            &self.criteria.bound,
-            &mut self.region,
-        )
+        let at = |v| verts.at(v);
+        let bound = &self.criteria.bound;
+        match self.criteria.placement {
+            Placement::Farthest => placement::farthest(mesh, &at, t, e, usual, bound),
+            _ => placement::choose(
+                mesh,
+                &at,
+                &|e| is_segment(mesh, e),
+                t,
+                e,
+                usual,
+                bound,
+                &mut self.region,
+            ),
+        }
     }
 
     /// Walks from triangle `t` to `p` without crossing a segment.
@@ -892,7 +901,7 @@ enum Walk {
 
 /// Index (0, 1, 2) of the shortest edge of triangle `a b c` (edge `k` starts at vertex
 /// `k`).
-fn shortest(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> u32 {
+pub(crate) fn shortest(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> u32 {
     let l = [dist2(a, b), dist2(b, c), dist2(c, a)];
     if l[0] <= l[1] && l[0] <= l[2] {
         0

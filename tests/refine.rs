@@ -293,12 +293,13 @@ fn exact_room(inp: &Input, o: &Options, r: &Mesh) -> Result<(), String> {
     Ok(())
 }
 
-/// The placement a property test asked for.
-fn placement(petal: bool) -> Placement {
-    if petal {
-        Placement::Petal
-    } else {
-        Placement::OffCenter
+/// The placement a property test asked for: 0 and 1 the off-centers (the default), 2 the
+/// petal's cavity judging, 3 the farthest petal point.
+fn placement(k: u8) -> Placement {
+    match k {
+        2 => Placement::Petal,
+        3 => Placement::Farthest,
+        _ => Placement::OffCenter,
     }
 }
 
@@ -328,7 +329,7 @@ proptest! {
         winding in prop::bool::weighted(0.25),
         angle in 20u32..=33,
         heights in prop::bool::weighted(0.3),
-        petal in prop::bool::weighted(0.3),
+        place in 0u8..4,
     ) {
         let t = terrain(seed, kind, heights);
         let o = Options {
@@ -336,7 +337,7 @@ proptest! {
             keep_islets,
             fill: if winding { Fill::Winding } else { Fill::EvenOdd },
             quality: Quality {
-                placement: placement(petal),
+                placement: placement(place),
                 ..Quality::angle(f64::from(angle))
             },
             ..Options::DEFAULT
@@ -366,7 +367,7 @@ proptest! {
         budget in prop::option::of(prop_oneof![Just(0usize), 1usize..300]),
         split_segments in prop::bool::weighted(0.6),
         heights in prop::bool::weighted(0.3),
-        petal in prop::bool::weighted(0.3),
+        place in 0u8..4,
     ) {
         let t = terrain(seed, kind, heights);
         let max_area = area.map_or(0.0, |k| bbox_area(&t.case.points) / f64::from(k));
@@ -375,7 +376,7 @@ proptest! {
             max_area,
             max_steiner: budget.unwrap_or(usize::MAX),
             split_segments,
-            placement: placement(petal),
+            placement: placement(place),
         };
         let o = Options {
             domain: domain(dom),
@@ -401,7 +402,7 @@ proptest! {
         area in prop::option::of(2u32..200),
         budget in prop::option::of(0usize..100),
         split_segments in prop::bool::weighted(0.7),
-        petal in prop::bool::weighted(0.3),
+        place in 0u8..4,
     ) {
         let t = shore_case(seed);
         let max_area = area.map_or(0.0, |k| bbox_area(&t.case.points) / f64::from(k));
@@ -413,7 +414,7 @@ proptest! {
                 max_area,
                 max_steiner: budget.unwrap_or(usize::MAX),
                 split_segments,
-                placement: placement(petal),
+                placement: placement(place),
             },
             ..Options::DEFAULT
         };
@@ -528,13 +529,15 @@ fn a_lake_district_refined_to_30_degrees() {
     }
 }
 
-/// `Placement::Petal` passes the same checks with fewer points than the off-centers.
+/// `Placement::Petal` and `Placement::Farthest` pass the same checks with fewer points
+/// than the off-centers.
 #[test]
-fn petal_placement_adds_fewer_points() {
-    let (mut petal, mut off) = (0, 0);
+fn petal_placements_add_fewer_points() {
+    let mut added = [0usize; 3];
+    let placements = [Placement::OffCenter, Placement::Petal, Placement::Farthest];
     for kind in [0, 1] {
         let t = terrain(3, kind, true);
-        for placement in [Placement::OffCenter, Placement::Petal] {
+        for (i, placement) in placements.into_iter().enumerate() {
             let o = Options {
                 quality: Quality {
                     placement,
@@ -545,15 +548,13 @@ fn petal_placement_adds_fewer_points() {
             let (m, report) = verify(&t, &o).unwrap().unwrap();
             assert_eq!(m.summary.left_budget, 0);
             assert!(report.unexplained <= m.summary.left_unsplit + m.summary.left_input_angle);
-            match placement {
-                Placement::Petal => petal += m.summary.refined,
-                Placement::OffCenter => off += m.summary.refined,
-            }
+            added[i] += m.summary.refined;
         }
     }
+    let [off, petal, farthest] = added;
     assert!(
-        off > 100 && 10 * petal < 9 * off,
-        "petal {petal}, off-center {off}"
+        off > 100 && 10 * petal < 9 * off && 10 * farthest < 9 * off,
+        "off-center {off}, petal {petal}, farthest {farthest}"
     );
 }
 
