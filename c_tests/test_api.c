@@ -1539,17 +1539,137 @@ static islets_input placement_input(void) {
     return in;
 }
 
+/* A refusal of `refinement` by islets_triangulate_refined and, in a workspace of
+ * islets_workspace_size_for's size, islets_triangulate_into_refined:
+ * ISLETS_INVALID_OPTION naming refinement->placement, with `message` (after the field's
+ * name) as the detail's message, and no mesh. The detail is read only when the status
+ * is the one expected (it is written only on failure). */
+static void expect_placement_refused(const islets_input *in, const islets_options *opt,
+                                     const islets_refinement *r, const char *message) {
+    static const char field[] = "refinement->placement";
+    char want[ISLETS_MESSAGE_BYTES];
+    islets_error_detail d;
+    islets_mesh *mesh = NULL;
+    islets_status st;
+    int path;
+    snprintf(want, sizeof want, "%s: %s", field, message);
+    for (path = 0; path < 2; path++) {
+        fill_detail(&d);
+        if (path == 0) {
+            st = islets_triangulate_refined(in, opt, r, 1, &mesh, &d);
+            CHECK(mesh == NULL);
+            islets_mesh_free(mesh);
+            mesh = NULL;
+        } else {
+            islets_summary fw;
+            fw_buffers b;
+            if (!fw_alloc(in, opt, 0, &b)) {
+                fw_free(&b);
+                continue;
+            }
+            memset(&fw, 0x5A, sizeof fw);
+            st = islets_triangulate_into_refined(in, opt, r, b.ws, b.ws_bytes, b.tris, b.cap,
+                                                 NULL, 0, NULL, 0, NULL, 0, &fw, &d);
+            /* The summary is written only on success. */
+            CHECK(fw.triangles == (size_t)0x5A5A5A5A5A5A5A5Aull);
+            fw_free(&b);
+        }
+        CHECK_STATUS(st, ISLETS_INVALID_OPTION);
+        if (st != ISLETS_INVALID_OPTION) {
+            printf("  placement %u, path %d: not refused\n", (unsigned)r->placement, path);
+            continue;
+        }
+        CHECK(d.status == (uint32_t)ISLETS_INVALID_OPTION);
+        CHECK(d.argument != NULL && strcmp(d.argument, field) == 0);
+        CHECK(strcmp(d.message, want) == 0);
+        if (strcmp(d.message, want) != 0) {
+            printf("  message \"%s\", expected \"%s\"\n", d.message, want);
+        }
+    }
+}
+
+/* `r`'s placement on both paths, refined to 30 degrees as `opt` says (`plain` is
+ * islets_triangulate's mesh, `sum` its summary): the same criteria met as the
+ * off-center meets them, with other points, and islets_triangulate_into_refined the
+ * handle's mesh in exactly the handle's room. Returns the handle's mesh (NULL on
+ * failure), its summary in *out. */
+static islets_mesh *check_placement(const islets_input *in, islets_options opt,
+                                    const islets_refinement *r, const char *name,
+                                    const islets_mesh *plain, const islets_summary *sum,
+                                    islets_summary *out) {
+    islets_mesh *mesh = NULL;
+    islets_error_detail d;
+    size_t n_tris, room;
+    islets_summary fw;
+    fw_buffers b;
+    memset(out, 0, sizeof *out);
+    CHECK_STATUS(islets_triangulate_refined(in, &opt, r, 1, &mesh, &d), ISLETS_OK);
+    if (mesh == NULL) {
+        printf("FAIL: %s placement: %s\n", name, d.message);
+        return NULL;
+    }
+    CHECK_STATUS(islets_mesh_summary(mesh, out), ISLETS_OK);
+    n_tris = islets_mesh_triangle_count(mesh);
+    CHECK(n_tris == out->triangles);
+    CHECK(out->refined > 0 && out->refined == out->steiner && out->left_budget == 0);
+    check_refined(in, islets_mesh_triangles(mesh), n_tris, islets_mesh_steiner(mesh),
+                  islets_mesh_steiner_count(mesh), out, 30, 0, out->left_unsplit);
+    CHECK(out->steiner != sum->steiner ||
+          memcmp(islets_mesh_steiner(mesh), islets_mesh_steiner(plain),
+                 sum->steiner * sizeof(islets_steiner)) != 0);
+
+    /* The firmware path: the handle's mesh, in exactly its room. */
+    room = out->steiner;
+    opt.steiner_capacity = room;
+    if (fw_alloc(in, &opt, room, &b)) {
+        CHECK_STATUS(islets_triangulate_into_refined(in, &opt, r, b.ws, b.ws_bytes, b.tris,
+                                                     b.cap, NULL, 0, NULL, 0, b.pts, room,
+                                                     &fw, &d),
+                     ISLETS_OK);
+        CHECK(fw.triangles == n_tris && fw.steiner == room && fw.refined == out->refined);
+        CHECK(fw.left_input_angle == out->left_input_angle && fw.left_budget == 0);
+        CHECK(fw.min_angle_deg == out->min_angle_deg);
+        CHECK(memcmp(b.tris, islets_mesh_triangles(mesh), n_tris * sizeof *b.tris) == 0);
+        CHECK(memcmp(b.pts, islets_mesh_steiner(mesh), fw.steiner * sizeof *b.pts) == 0);
+        check_refined(in, &b.tris[0][0], fw.triangles, b.pts, fw.steiner, &fw, 30, 0,
+                      fw.left_unsplit);
+        /* NULL: islets_triangulate_into's placement. */
+        CHECK_STATUS(islets_triangulate_into_refined(in, &opt, NULL, b.ws, b.ws_bytes, b.tris,
+                                                     b.cap, NULL, 0, NULL, 0, b.pts, room,
+                                                     &fw, &d),
+                     room >= sum->steiner ? ISLETS_OK : ISLETS_STEINER_CAPACITY);
+    }
+    fw_free(&b);
+    /* One point short of the room: out of room, as with the off-center. */
+    if (room > 0) {
+        opt.steiner_capacity = room - 1;
+        if (fw_alloc(in, &opt, room - 1, &b)) {
+            fill_detail(&d);
+            CHECK_STATUS(islets_triangulate_into_refined(in, &opt, r, b.ws, b.ws_bytes, b.tris,
+                                                         b.cap, NULL, 0, NULL, 0, b.pts,
+                                                         room - 1, &fw, &d),
+                         ISLETS_STEINER_CAPACITY);
+        }
+        fw_free(&b);
+    }
+    return mesh;
+}
+
 static void test_placement(void) {
     islets_input in = placement_input();
     islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
-    islets_refinement petal, zero, bad;
-    islets_mesh *plain = NULL, *same = NULL, *mesh = NULL;
-    islets_summary sum, psum;
+    islets_refinement petal, farthest, zero, bad;
+    islets_mesh *plain = NULL, *same = NULL, *pmesh, *fmesh;
+    islets_summary sum, psum, fsum;
     islets_error_detail d;
-    size_t n_tris;
     memset(&zero, 0, sizeof zero);
     memset(&petal, 0, sizeof petal);
     petal.placement = ISLETS_PLACEMENT_PETAL;
+    memset(&farthest, 0, sizeof farthest);
+    farthest.placement = ISLETS_PLACEMENT_FARTHEST;
+    /* The values are the ABI's (c_tests/abi.txt): 0 stays the default. */
+    CHECK(ISLETS_PLACEMENT_OFF_CENTER == 0 && ISLETS_PLACEMENT_PETAL == 1 &&
+          ISLETS_PLACEMENT_FARTHEST == 2);
     opt.min_angle = 30;
 
     /* A zero-initialised refinement (or NULL) is islets_triangulate's mesh. */
@@ -1557,9 +1677,12 @@ static void test_placement(void) {
     CHECK_STATUS(islets_triangulate_refined(&in, &opt, &zero, 1, &same, &d), ISLETS_OK);
     if (plain == NULL || same == NULL) {
         printf("FAIL: placement: %s\n", d.message);
+        islets_mesh_free(plain);
+        islets_mesh_free(same);
         return;
     }
     CHECK_STATUS(islets_mesh_summary(plain, &sum), ISLETS_OK);
+    CHECK(sum.refined > 0);
     CHECK(islets_mesh_triangle_count(same) == sum.triangles);
     CHECK(memcmp(islets_mesh_triangles(same), islets_mesh_triangles(plain),
                  sum.triangles * 3 * sizeof(uint32_t)) == 0);
@@ -1570,70 +1693,83 @@ static void test_placement(void) {
     islets_mesh_free(same);
     same = NULL;
 
-    /* The petal: the same criteria met, with other points. */
-    CHECK_STATUS(islets_triangulate_refined(&in, &opt, &petal, 1, &mesh, &d), ISLETS_OK);
-    if (mesh == NULL) {
-        printf("FAIL: petal placement: %s\n", d.message);
-        islets_mesh_free(plain);
-        return;
+    /* The petal and the farthest point: the same criteria met, with other points, on
+     * both paths; and each its own choice (two placements giving one mesh would mean
+     * one of them is not the one asked for). */
+    pmesh = check_placement(&in, opt, &petal, "petal", plain, &sum, &psum);
+    fmesh = check_placement(&in, opt, &farthest, "farthest", plain, &sum, &fsum);
+    if (pmesh != NULL && fmesh != NULL) {
+        CHECK(fsum.steiner != psum.steiner ||
+              memcmp(islets_mesh_steiner(fmesh), islets_mesh_steiner(pmesh),
+                     psum.steiner * sizeof(islets_steiner)) != 0);
     }
-    CHECK_STATUS(islets_mesh_summary(mesh, &psum), ISLETS_OK);
-    n_tris = islets_mesh_triangle_count(mesh);
-    CHECK(psum.refined > 0 && psum.left_budget == 0);
-    check_refined(&in, islets_mesh_triangles(mesh), n_tris, islets_mesh_steiner(mesh),
-                  islets_mesh_steiner_count(mesh), &psum, 30, 0, psum.left_unsplit);
-    CHECK(psum.steiner != sum.steiner ||
-          memcmp(islets_mesh_steiner(mesh), islets_mesh_steiner(plain),
-                 sum.steiner * sizeof(islets_steiner)) != 0);
+    islets_mesh_free(pmesh);
+    islets_mesh_free(fmesh);
 
-    /* The firmware path with the petal: the handle's mesh, in exactly its room. */
+    /* An area bound alone is quality refinement too: both are accepted, and with no
+     * angle bound no triangle is below it, so both give the off-center's mesh. */
     {
-        size_t room = psum.steiner;
-        islets_summary fw;
-        fw_buffers b;
-        opt.steiner_capacity = room;
-        if (fw_alloc(&in, &opt, room, &b)) {
-            CHECK_STATUS(islets_triangulate_into_refined(&in, &opt, &petal, b.ws, b.ws_bytes,
-                                                         b.tris, b.cap, NULL, 0, NULL, 0, b.pts,
-                                                         room, &fw, &d),
-                         ISLETS_OK);
-            CHECK(fw.triangles == n_tris && fw.refined == psum.refined);
-            CHECK(memcmp(b.tris, islets_mesh_triangles(mesh), n_tris * sizeof *b.tris) == 0);
-            CHECK(memcmp(b.pts, islets_mesh_steiner(mesh), fw.steiner * sizeof *b.pts) == 0);
-            /* NULL: islets_triangulate_into's placement. */
-            CHECK_STATUS(islets_triangulate_into_refined(&in, &opt, NULL, b.ws, b.ws_bytes,
-                                                         b.tris, b.cap, NULL, 0, NULL, 0, b.pts,
-                                                         room, &fw, &d),
-                         room >= sum.steiner ? ISLETS_OK : ISLETS_STEINER_CAPACITY);
+        const islets_refinement *rs[2];
+        int k;
+        islets_mesh *area = NULL;
+        islets_summary asum;
+        rs[0] = &petal;
+        rs[1] = &farthest;
+        opt.min_angle = 0;
+        opt.max_area = 0.5;
+        CHECK_STATUS(islets_triangulate(&in, &opt, &area, &d), ISLETS_OK);
+        if (area != NULL) {
+            CHECK_STATUS(islets_mesh_summary(area, &asum), ISLETS_OK);
+            CHECK(asum.refined > 0);
+            for (k = 0; k < 2; k++) {
+                same = NULL;
+                CHECK_STATUS(islets_triangulate_refined(&in, &opt, rs[k], 1, &same, &d),
+                             ISLETS_OK);
+                CHECK(same != NULL && islets_mesh_triangle_count(same) == asum.triangles &&
+                      islets_mesh_steiner_count(same) == asum.steiner);
+                if (same != NULL && islets_mesh_triangle_count(same) == asum.triangles) {
+                    CHECK(memcmp(islets_mesh_triangles(same), islets_mesh_triangles(area),
+                                 asum.triangles * 3 * sizeof(uint32_t)) == 0);
+                }
+                islets_mesh_free(same);
+            }
         }
-        fw_free(&b);
-        opt.steiner_capacity = 0;
+        islets_mesh_free(area);
+        opt.max_area = 0;
+        opt.min_angle = 30;
     }
 
-    /* A bad placement, and the petal without a criterion, name the field. */
+    /* The first value past the last placement, and the petal or the farthest point
+     * without a criterion, name the field, on both paths. */
     memset(&bad, 0, sizeof bad);
-    bad.placement = 2;
-    fill_detail(&d);
-    same = NULL;
-    CHECK_STATUS(islets_triangulate_refined(&in, &opt, &bad, 1, &same, &d),
-                 ISLETS_INVALID_OPTION);
-    CHECK(same == NULL);
-    CHECK(d.argument != NULL && strcmp(d.argument, "refinement->placement") == 0);
+    bad.placement = 3;
+    expect_placement_refused(&in, &opt, &bad, "3 is not 0 (off-center), 1 (petal) or 2 (farthest)");
+    bad.placement = UINT32_MAX;
+    expect_placement_refused(&in, &opt, &bad,
+                             "4294967295 is not 0 (off-center), 1 (petal) or 2 (farthest)");
     opt.min_angle = 0;
-    fill_detail(&d);
-    CHECK_STATUS(islets_triangulate_refined(&in, &opt, &petal, 1, &same, &d),
-                 ISLETS_INVALID_OPTION);
-    CHECK(d.argument != NULL && strcmp(d.argument, "refinement->placement") == 0);
+    expect_placement_refused(&in, &opt, &petal,
+                             "1 (petal) needs quality refinement: options->min_angle or "
+                             "options->max_area");
+    expect_placement_refused(&in, &opt, &farthest,
+                             "2 (farthest) needs quality refinement: options->min_angle or "
+                             "options->max_area");
+    /* The bad value is refused before the workspace is looked at. */
     {
         islets_summary fw;
         uint32_t tri[8][3];
+        bad.placement = 3;
         fill_detail(&d);
         CHECK_STATUS(islets_triangulate_into_refined(&in, &opt, &bad, NULL, 0, tri, 8, NULL, 0,
                                                      NULL, 0, NULL, 0, &fw, &d),
                      ISLETS_INVALID_OPTION);
-        CHECK(d.argument != NULL && strcmp(d.argument, "refinement->placement") == 0);
+        CHECK(d.status == (uint32_t)ISLETS_INVALID_OPTION && d.argument != NULL &&
+              strcmp(d.argument, "refinement->placement") == 0);
     }
-    islets_mesh_free(mesh);
+    /* Without a criterion the off-center (0) is still accepted: nothing to refine. */
+    CHECK_STATUS(islets_triangulate_refined(&in, &opt, &zero, 1, &same, &d), ISLETS_OK);
+    CHECK(same != NULL && islets_mesh_steiner_count(same) == 0);
+    islets_mesh_free(same);
     islets_mesh_free(plain);
 }
 

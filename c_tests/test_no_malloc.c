@@ -3,7 +3,8 @@
  * islets_workspace_size_for, islets_max_triangles, islets_triangulate_into,
  * islets_triangulate_into_refined) never calls
  * the allocator, on success and on failure, with crossings refused and resolved (added
- * points written into the caller's islets_steiner array). Linked with -Wl,--wrap=malloc,--wrap=calloc,... so that every
+ * points written into the caller's islets_steiner array), and refined with each
+ * placement (off-center, petal, farthest). Linked with -Wl,--wrap=malloc,--wrap=calloc,... so that every
  * allocator call made by libislets.a goes through the counting wrappers below. As a
  * control, the handle API (islets_triangulate) must be seen allocating.
  */
@@ -91,11 +92,11 @@ int main(void) {
     islets_options opt;
     islets_summary sum, sum2, sum3;
     islets_error_detail detail, detail3, detail4;
-    islets_status st[13];
+    islets_status st[14];
     size_t ws_bytes4 = 0;
-    islets_summary sum4, sum5;
-    islets_error_detail detail5, detail6;
-    islets_refinement petal;
+    islets_summary sum4, sum5, sum6;
+    islets_error_detail detail5, detail6, detail7;
+    islets_refinement petal, farthest;
     islets_mesh *mesh = NULL;
 
     memset(&opt, 0, sizeof opt);
@@ -209,6 +210,15 @@ int main(void) {
                                                  g_regions, cap3, g_depths, cap3, g_refined,
                                                  NSTEINER, &sum5, &detail6);
     }
+    /* And with the farthest point (ISLETS_PLACEMENT_FARTHEST), in the same room. */
+    memset(&farthest, 0, sizeof farthest);
+    farthest.placement = ISLETS_PLACEMENT_FARTHEST;
+    st[13] = ISLETS_BAD_ARGUMENT;
+    if (st[11] == ISLETS_OK) {
+        st[13] = islets_triangulate_into_refined(&in, &opt, &farthest, g_ws, ws_bytes4, g_tris,
+                                                 cap3, g_regions, cap3, g_depths, cap3,
+                                                 g_refined, NSTEINER, &sum6, &detail7);
+    }
     opt.min_angle = 0;
     opt.max_steiner = 0;
     opt.steiner_capacity = 0;
@@ -258,6 +268,13 @@ int main(void) {
         printf("  petal refinement: status %u (%s)\n", (unsigned)st[12], detail6.message);
     } else {
         CHECK(sum5.refined == sum5.steiner && sum5.refined <= NSTEINER && sum5.refined > 0);
+    }
+    CHECK(st[13] == ISLETS_OK);
+    if (st[13] != ISLETS_OK) {
+        printf("  farthest refinement: status %u (%s)\n", (unsigned)st[13], detail7.message);
+    } else {
+        CHECK(sum6.refined == sum6.steiner && sum6.refined <= NSTEINER && sum6.refined > 0);
+        CHECK(sum6.left_budget > 0 && sum6.min_angle_deg > 0);
     }
 
     /* Control: the handle API allocates, and the wrappers see it. */

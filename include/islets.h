@@ -132,6 +132,16 @@
 #define ISLETS_PLACEMENT_PETAL 1
 
 /**
+ * `islets_refinement.placement`: of its usual point (the circumcenter or off-center, as
+ * `ISLETS_PLACEMENT_OFF_CENTER`) and five points of its shortest edge's petal, the one
+ * farthest from the six vertices around the triangle (its corners and the apexes across
+ * its edges): on the GSHHG coastlines and a lake district 0.56 to 0.78 of the default's
+ * added points, in no more time (README, "Quality refinement"). It needs no more
+ * workspace than the default.
+ */
+#define ISLETS_PLACEMENT_FARTHEST 2
+
+/**
  * The result of every fallible `islets_*` call. `ISLETS_OK` is 0; every other value is
  * an error. The numbers are part of the ABI and never change:
  *
@@ -693,9 +703,10 @@ typedef struct islets_error_detail {
 typedef struct islets_refinement {
     /**
      * Input: where a triangle below the angle bound gets its point:
-     * `ISLETS_PLACEMENT_OFF_CENTER` (0) or `ISLETS_PLACEMENT_PETAL` (1). The petal needs
-     * the angle criterion or the area one (`islets_options.min_angle` or `max_area`),
-     * else `ISLETS_INVALID_OPTION`, as a choice that would do nothing.
+     * `ISLETS_PLACEMENT_OFF_CENTER` (0), `ISLETS_PLACEMENT_PETAL` (1) or
+     * `ISLETS_PLACEMENT_FARTHEST` (2). The petal and the farthest point need the angle
+     * criterion or the area one (`islets_options.min_angle` or `max_area`), else
+     * `ISLETS_INVALID_OPTION`, as a choice that would do nothing.
      */
     uint32_t placement;
 } islets_refinement;
@@ -840,7 +851,7 @@ islets_status islets_triangulate_into(const struct islets_input *input,
  * As `islets_triangulate_into` (the same workspace, arrays, room for added points and
  * errors, no allocator call), with refinement's points placed as `refinement` says
  * (NULL, or a zero-initialised struct: as `islets_triangulate_into`). The workspace is
- * `islets_workspace_size_for`'s with either placement.
+ * `islets_workspace_size_for`'s with any placement.
  *
  * * `refinement`: NULL for the defaults; every other parameter as
  *   `islets_triangulate_into`'s.

@@ -280,7 +280,7 @@ pub unsafe extern "C" fn islets_triangulate_into(
 /// As `islets_triangulate_into` (the same workspace, arrays, room for added points and
 /// errors, no allocator call), with refinement's points placed as `refinement` says
 /// (NULL, or a zero-initialised struct: as `islets_triangulate_into`). The workspace is
-/// `islets_workspace_size_for`'s with either placement.
+/// `islets_workspace_size_for`'s with any placement.
 ///
 /// * `refinement`: NULL for the defaults; every other parameter as
 ///   `islets_triangulate_into`'s.

@@ -66,7 +66,10 @@ pub use mesh::{
     islets_mesh_triangle_count, islets_mesh_triangles, islets_triangulate,
     islets_triangulate_refined, islets_triangulate_threads,
 };
-pub use refinement::{islets_refinement, ISLETS_PLACEMENT_OFF_CENTER, ISLETS_PLACEMENT_PETAL};
+pub use refinement::{
+    islets_refinement, ISLETS_PLACEMENT_FARTHEST, ISLETS_PLACEMENT_OFF_CENTER,
+    ISLETS_PLACEMENT_PETAL,
+};
 pub use status::{islets_status, islets_status_str};
 pub use steiner::islets_steiner;
 pub use validate::islets_validate;

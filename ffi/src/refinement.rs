@@ -18,6 +18,13 @@ pub const ISLETS_PLACEMENT_OFF_CENTER: u32 = 0;
 /// 0.98 of the default's added points, in 1.2 to 1.5 times its time (README, "Quality
 /// refinement"). It needs no more workspace than the default.
 pub const ISLETS_PLACEMENT_PETAL: u32 = 1;
+/// `islets_refinement.placement`: of its usual point (the circumcenter or off-center, as
+/// `ISLETS_PLACEMENT_OFF_CENTER`) and five points of its shortest edge's petal, the one
+/// farthest from the six vertices around the triangle (its corners and the apexes across
+/// its edges): on the GSHHG coastlines and a lake district 0.56 to 0.78 of the default's
+/// added points, in no more time (README, "Quality refinement"). It needs no more
+/// workspace than the default.
+pub const ISLETS_PLACEMENT_FARTHEST: u32 = 2;
 
 /// How quality refinement places its points. Input only, owned by the caller. A
 /// zero-initialised struct, or a NULL pointer, means the defaults (what
@@ -28,9 +35,10 @@ pub const ISLETS_PLACEMENT_PETAL: u32 = 1;
 #[allow(non_camel_case_types)]
 pub struct islets_refinement {
     /// Input: where a triangle below the angle bound gets its point:
-    /// `ISLETS_PLACEMENT_OFF_CENTER` (0) or `ISLETS_PLACEMENT_PETAL` (1). The petal needs
-    /// the angle criterion or the area one (`islets_options.min_angle` or `max_area`),
-    /// else `ISLETS_INVALID_OPTION`, as a choice that would do nothing.
+    /// `ISLETS_PLACEMENT_OFF_CENTER` (0), `ISLETS_PLACEMENT_PETAL` (1) or
+    /// `ISLETS_PLACEMENT_FARTHEST` (2). The petal and the farthest point need the angle
+    /// criterion or the area one (`islets_options.min_angle` or `max_area`), else
+    /// `ISLETS_INVALID_OPTION`, as a choice that would do nothing.
     pub placement: u32,
 }
 
@@ -45,23 +53,119 @@ pub(crate) fn refinement_in(
     let placement = match r.placement {
         ISLETS_PLACEMENT_OFF_CENTER => Placement::OffCenter,
         ISLETS_PLACEMENT_PETAL => Placement::Petal,
+        ISLETS_PLACEMENT_FARTHEST => Placement::Farthest,
         other => {
             return Err(invalid_option(
                 c"refinement->placement",
-                format_args!("{other} is not 0 (off-center) or 1 (petal)"),
+                format_args!("{other} is not 0 (off-center), 1 (petal) or 2 (farthest)"),
             ))
         }
     };
-    if placement == Placement::Petal && !opts.quality.is_on() {
-        return Err(invalid_option(
-            c"refinement->placement",
-            format_args!(
-                "1 (petal) needs quality refinement: options->min_angle or \
-                 options->max_area"
-            ),
-        ));
+    if !opts.quality.is_on() {
+        let chosen = match placement {
+            Placement::OffCenter => None,
+            Placement::Petal => Some("1 (petal)"),
+            Placement::Farthest => Some("2 (farthest)"),
+        };
+        if let Some(chosen) = chosen {
+            return Err(invalid_option(
+                c"refinement->placement",
+                format_args!(
+                    "{chosen} needs quality refinement: options->min_angle or \
+                     options->max_area"
+                ),
+            ));
+        }
     }
     let mut opts = opts;
     opts.quality.placement = placement;
     Ok(opts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::ffi::CStr;
+
+    /// The status, the argument named and the message of `refinement_in`'s failure.
+    fn refused(placement: u32, opts: Options) -> (crate::islets_status, String, String) {
+        let f = refinement_in(Some(&islets_refinement { placement }), opts).unwrap_err();
+        // SAFETY: `argument` is a static NUL-terminated name for option failures.
+        let arg = unsafe { CStr::from_ptr(f.detail.argument) };
+        let text: Vec<u8> = f
+            .detail
+            .message
+            .iter()
+            .take_while(|&&c| c != 0)
+            .map(|&c| c as u8)
+            .collect();
+        (
+            f.status,
+            arg.to_str().unwrap().to_owned(),
+            String::from_utf8(text).unwrap(),
+        )
+    }
+
+    fn refined() -> Options {
+        Options {
+            quality: islets::Quality::angle(30.0),
+            ..Options::DEFAULT
+        }
+    }
+
+    #[test]
+    fn every_placement_is_converted() {
+        for (value, want) in [
+            (ISLETS_PLACEMENT_OFF_CENTER, Placement::OffCenter),
+            (ISLETS_PLACEMENT_PETAL, Placement::Petal),
+            (ISLETS_PLACEMENT_FARTHEST, Placement::Farthest),
+        ] {
+            let r = islets_refinement { placement: value };
+            let got = refinement_in(Some(&r), refined()).unwrap();
+            assert_eq!(got.quality.placement, want, "placement {value}");
+            assert_eq!(
+                got,
+                Options {
+                    quality: islets::Quality {
+                        placement: want,
+                        ..refined().quality
+                    },
+                    ..refined()
+                }
+            );
+        }
+        // NULL and a zeroed struct: the options as they are (the off-center).
+        assert_eq!(refinement_in(None, refined()).unwrap(), refined());
+        let zero = islets_refinement::default();
+        assert_eq!(
+            refinement_in(Some(&zero), Options::DEFAULT).unwrap(),
+            Options::DEFAULT
+        );
+    }
+
+    #[test]
+    fn a_bad_placement_names_the_field() {
+        let (status, arg, msg) = refused(3, refined());
+        assert_eq!(status, crate::islets_status::ISLETS_INVALID_OPTION);
+        assert_eq!(arg, "refinement->placement");
+        assert_eq!(
+            msg,
+            "refinement->placement: 3 is not 0 (off-center), 1 (petal) or 2 (farthest)"
+        );
+        for (value, name) in [
+            (ISLETS_PLACEMENT_PETAL, "1 (petal)"),
+            (ISLETS_PLACEMENT_FARTHEST, "2 (farthest)"),
+        ] {
+            let (status, arg, msg) = refused(value, Options::DEFAULT);
+            assert_eq!(status, crate::islets_status::ISLETS_INVALID_OPTION);
+            assert_eq!(arg, "refinement->placement");
+            assert_eq!(
+                msg,
+                format!(
+                    "refinement->placement: {name} needs quality refinement: \
+                     options->min_angle or options->max_area"
+                )
+            );
+        }
+    }
 }
