@@ -117,8 +117,12 @@ pub fn check_mesh(
 pub(crate) struct Facts {
     /// Coordinates by vertex id.
     pub(crate) pos: Vec<[f64; 2]>,
-    /// Undirected constraint edges (low, high): pieces of a ring's or breakline's chain.
+    /// Undirected constraint edges (low, high): every output edge between two vertices on
+    /// a ring's or breakline's segment, within rounding of it.
     pub(crate) constraint: HashSet<(u32, u32)>,
+    /// Of those, the pieces of the segments' chains (the edges the walk along each
+    /// segment took): the others are slivers' edges within an ulp of a segment.
+    pub(crate) chain: HashSet<(u32, u32)>,
     /// Directed convex-hull edges, counter-clockwise.
     pub(crate) hull: HashSet<(u32, u32)>,
 }
@@ -338,6 +342,7 @@ pub(crate) fn check_mesh_facts(
     Ok(Facts {
         pos: v.pos,
         constraint,
+        chain: seen_pieces,
         hull,
     })
 }

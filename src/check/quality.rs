@@ -107,12 +107,15 @@ pub struct QualityReport {
     /// Triangles surely or maybe failing a criterion.
     pub failing_maybe: usize,
     /// Triangles surely below the angle bound whose smallest angle is input-limited by
-    /// rule (a), and surely within the area bound (the core counts each in
-    /// `left_input_angle`).
+    /// rule (a) between two pieces of segments' chains (or hull edges), and surely within
+    /// the area bound (the core counts each in `left_input_angle`).
     pub input_angle: usize,
     /// Triangles surely failing a criterion that rule (a) does not explain: surely below
-    /// the angle bound with an angle not input-limited by (a), or surely above the area
-    /// bound.
+    /// the angle bound with an angle not input-limited by (a) even counting every edge
+    /// within rounding of a segment, or surely above the area bound. A sliver whose
+    /// smallest angle lies between a chain's piece and an edge within an ulp of the
+    /// segment beside it is neither: the core may count it in `left_input_angle` or, as a
+    /// split impossible in doubles, in `left_unsplit`.
     pub unexplained: usize,
     /// Triangles surely above the area bound.
     pub over_area: usize,
@@ -412,11 +415,12 @@ fn measure(facts: &Facts, options: &Options, mesh: &Mesh, mut r: QualityReport) 
     } else {
         f64::INFINITY
     };
-    let segment = |u: u32, v: u32| {
-        facts.constraint.contains(&key(u, v))
-            || facts.hull.contains(&(u, v))
-            || facts.hull.contains(&(v, u))
-    };
+    let hull = |u: u32, v: u32| facts.hull.contains(&(u, v)) || facts.hull.contains(&(v, u));
+    // Surely along a segment: a piece of its chain, or a hull edge; maybe: any edge within
+    // rounding of a segment (a sliver's edge beside the chain, which the core may take for
+    // a segment or not).
+    let surely_segment = |u: u32, v: u32| facts.chain.contains(&key(u, v)) || hull(u, v);
+    let maybe_segment = |u: u32, v: u32| facts.constraint.contains(&key(u, v)) || hull(u, v);
     let mut min = f64::INFINITY;
     for t in &mesh.triangles {
         let p = [pos[t[0] as usize], pos[t[1] as usize], pos[t[2] as usize]];
@@ -431,15 +435,18 @@ fn measure(facts: &Facts, options: &Options, mesh: &Mesh, mut r: QualityReport) 
         let area_surely = a > max_area * (1.0 + MARGIN);
         let area_maybe = a > max_area * (1.0 - MARGIN);
         // Rule (a) at a vertex with the smallest angle (ties: any of them).
-        let limited = (0..3).any(|i| {
-            angles[i] <= smallest * (1.0 + MARGIN)
-                && segment(t[i], t[(i + 1) % 3])
-                && segment(t[i], t[(i + 2) % 3])
-        });
+        let limited = |segment: &dyn Fn(u32, u32) -> bool| {
+            (0..3).any(|i| {
+                angles[i] <= smallest * (1.0 + MARGIN)
+                    && segment(t[i], t[(i + 1) % 3])
+                    && segment(t[i], t[(i + 2) % 3])
+            })
+        };
+        let (surely, maybe) = (limited(&surely_segment), limited(&maybe_segment));
         r.failing += usize::from(angle_surely || area_surely);
         r.failing_maybe += usize::from(angle_maybe || area_maybe);
-        r.input_angle += usize::from(angle_surely && limited && !area_maybe);
-        r.unexplained += usize::from((angle_surely && !limited) || area_surely);
+        r.input_angle += usize::from(angle_surely && surely && !area_maybe);
+        r.unexplained += usize::from((angle_surely && !maybe) || area_surely);
         r.over_area += usize::from(area_surely);
     }
     r.min_angle_deg = if min.is_finite() { min } else { 0.0 };
