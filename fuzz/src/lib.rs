@@ -315,7 +315,8 @@ pub fn decode(u: &mut Unstructured) -> Result<Case> {
 /// Refinement one time in four: an angle bound of 0 to 35 degrees (now and then with a
 /// fraction), an area bound (a part of the points' bounding box) now and then, a small
 /// budget (always above 30 degrees or with an area bound, where the points refinement
-/// needs are not bounded by the input's features), segments split or not.
+/// needs are not bounded by the input's features), segments split or not, and each
+/// placement (the off-centers half the time, the petal's or the farthest point).
 fn quality(u: &mut Unstructured, points: &[[f64; 2]]) -> Result<Quality> {
     if u.int_in_range(0u8..=3)? != 3 {
         return Ok(Quality::OFF);
@@ -346,11 +347,12 @@ fn quality(u: &mut Unstructured, points: &[[f64; 2]]) -> Result<Quality> {
         _ => usize::from(u.int_in_range(1u16..=256)?),
     };
     let split_segments = u.int_in_range(0u8..=3)? != 0;
-    // Last, and 0 (what an input that ends before it reads) is the default.
-    let placement = if u.int_in_range(0u8..=3)? == 3 {
-        islets::Placement::Petal
-    } else {
-        islets::Placement::OffCenter
+    // Last, and 0 (what an input that ends before it reads) is the default; 3 stays the
+    // petal, as before the farthest point was added.
+    let placement = match u.int_in_range(0u8..=3)? {
+        3 => islets::Placement::Petal,
+        2 => islets::Placement::Farthest,
+        _ => islets::Placement::OffCenter,
     };
     Ok(Quality {
         min_angle,
