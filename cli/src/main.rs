@@ -173,9 +173,11 @@ struct QualityArgs {
     #[arg(long)]
     no_split_segments: bool,
     /// Where a triangle below the angle bound gets its point: `off-center` (its
-    /// circumcenter or off-center, as Triangle) or `petal` (the point of its shortest
+    /// circumcenter or off-center, as Triangle), `petal` (the point of its shortest
     /// edge's petal making the fewest new bad triangles: about 0.7 of the points, in about
-    /// 1.4 times the time) (e.g. `--placement petal`).
+    /// 1.4 times the time) or `farthest` (of the usual point and five of the petal's, the
+    /// one farthest from the six vertices around the triangle: 0.56 to 0.78 of the
+    /// points, in no more time) (e.g. `--placement farthest`).
     #[arg(long, value_enum, value_name = "HOW", default_value_t = run::PlacementRule::OffCenter)]
     placement: run::PlacementRule,
 }
@@ -210,6 +212,7 @@ impl QualityArgs {
             placement: match self.placement {
                 run::PlacementRule::OffCenter => islets::Placement::OffCenter,
                 run::PlacementRule::Petal => islets::Placement::Petal,
+                run::PlacementRule::Farthest => islets::Placement::Farthest,
             },
         })
     }

@@ -163,6 +163,9 @@ pub enum PlacementRule {
     OffCenter,
     /// The point of its shortest edge's petal making the fewest new bad triangles.
     Petal,
+    /// Of its usual point and five of its shortest edge's petal, the one farthest from
+    /// the six vertices around it (its corners and the apexes across its edges).
+    Farthest,
 }
 
 /// `--crossings`: what to do where constraints cross or overlap.

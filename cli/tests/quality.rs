@@ -119,9 +119,18 @@ fn budget_area_and_unsplit_segments() {
     let y = stats(&["triangulate", s(&src), "--quality", "--no-split-segments"]);
     assert_eq!(n(&y, "left_budget"), 0, "{y}");
     assert!(f(&y, "min_angle_deg") > 0.0);
-    // The petal's points: the same criteria met, and not the off-centers' mesh.
-    let p = stats(&["triangulate", s(&src), "--quality", "--placement", "petal"]);
-    check_refined_stats(&p, "placement petal", 30.0);
+    // The petal's and the farthest points: the same criteria met, and not the
+    // off-centers' mesh.
+    for placement in ["petal", "farthest"] {
+        let args = [
+            "triangulate",
+            s(&src),
+            "--quality",
+            "--placement",
+            placement,
+        ];
+        check_refined_stats(&stats(&args), &format!("placement {placement}"), 30.0);
+    }
     let tmp = temp_dir("quality-placement");
     let nodes = |placement: &str| {
         let out = tmp.join(format!("{placement}.node"));
@@ -140,7 +149,9 @@ fn budget_area_and_unsplit_segments() {
         assert_eq!(r.code, Some(0), "{placement}: {}", r.stderr);
         std::fs::read_to_string(&out).unwrap()
     };
-    assert_ne!(nodes("petal"), nodes("off-center"));
+    let off_center = nodes("off-center");
+    assert_ne!(nodes("petal"), off_center);
+    assert_ne!(nodes("farthest"), off_center);
 }
 
 /// Refinement points (some on no input segment, `segments = [u32::MAX, u32::MAX]`) are
@@ -281,6 +292,7 @@ fn bad_quality_values_are_clear_errors() {
         &["--max-steiner", "5"][..],
         &["--no-split-segments"][..],
         &["--placement", "petal"][..],
+        &["--placement", "farthest"][..],
     ] {
         let mut a = vec!["triangulate", s(&src)];
         a.extend_from_slice(flag);
