@@ -47,6 +47,9 @@ FILLS = ("even-odd", "winding")
 #: The accepted values of ``crossings``: ``"resolve"`` (a point is added where
 #: constraints cross, overlaps are merged) and ``"refuse"`` (the named error instead).
 CROSSINGS = ("resolve", "refuse")
+# The accepted values of ``placement`` (``islets::Placement``): ``"off-center"`` (the
+# default), ``"petal"`` and ``"farthest"``.
+_PLACEMENTS = ("off-center", "petal", "farthest")
 
 _U32 = 2**32
 
@@ -404,11 +407,11 @@ def _real(value: Any) -> Optional[float]:
 
 def _quality(
     quality: Any, max_area: Any, max_steiner: Any, split_segments: Any, placement: Any = "off-center"
-) -> Tuple[float, float, Optional[int], bool, bool]:
+) -> Tuple[float, float, Optional[int], bool, str]:
     """The refinement arguments checked: ``(min_angle, max_area, max_steiner,
-    split_segments, petal)`` for the core (0 means no criterion), or ``IsletsError`` (a
-    ValueError, status ``ISLETS_INVALID_QUALITY`` or ``ISLETS_INVALID_OPTION``) naming the
-    argument."""
+    split_segments, placement)`` for the core (0 means no criterion; ``placement`` is one
+    of ``_PLACEMENTS``), or ``IsletsError`` (a ValueError, status
+    ``ISLETS_INVALID_QUALITY`` or ``ISLETS_INVALID_OPTION``) naming the argument."""
     min_angle = 0.0
     if quality is not None:
         q = _real(quality)
@@ -447,9 +450,9 @@ def _quality(
             _native.INVALID_OPTION,
             option="split_segments",
         )
-    if placement not in ("off-center", "petal"):
+    if not isinstance(placement, str) or placement not in _PLACEMENTS:
         raise _bad(
-            f"placement must be 'off-center' or 'petal', got {placement!r}",
+            f"placement must be 'off-center', 'petal' or 'farthest', got {placement!r}",
             _native.INVALID_OPTION,
             option="placement",
         )
@@ -465,7 +468,7 @@ def _quality(
             _native.INVALID_OPTION,
             option=name,
         )
-    return min_angle, area, budget, bool(split_segments), placement == "petal"
+    return min_angle, area, budget, bool(split_segments), str(placement)
 
 
 def triangulate(
@@ -538,9 +541,14 @@ def triangulate(
             the same triangles (with the same regions and depths) for any ``threads``,
             in another order.
         placement: where refinement puts a point for a triangle below the angle bound:
-            ``"off-center"`` (default; its circumcenter or off-center, as Triangle) or
+            ``"off-center"`` (default; its circumcenter or off-center, as Triangle),
             ``"petal"`` (the point of its shortest edge's petal that makes the fewest new
-            bad triangles: about 0.7 of the points, in about 1.4 times the time).
+            bad triangles: about 0.7 of the points, in about 1.4 times the time) or
+            ``"farthest"`` (of the usual point and five of the petal's, the one farthest
+            from the six vertices around the triangle, its corners and the apexes across
+            its edges: 0.56 to 0.78 of the points, in no more time). Any other value
+            raises IsletsError, as does a placement other than ``"off-center"`` without
+            ``quality`` or ``max_area``.
 
     Returns:
         A :class:`Mesh`.
@@ -575,7 +583,7 @@ def triangulate(
             _native.INVALID_OPTION,
             option="keep_islets",
         )
-    min_angle, area, budget, split, petal = _quality(
+    min_angle, area, budget, split, placement = _quality(
         quality, max_area, max_steiner, split_segments, placement
     )
     if isinstance(threads, (bool, np.bool_)) or not isinstance(
@@ -618,7 +626,7 @@ def triangulate(
         split,
         # More threads than strips of 32768 points never run: the clamp changes nothing.
         min(int(threads), _native.MAX_POINTS),
-        petal,
+        placement,
     )
     steiner = Steiner(*added)
     if len(steiner):

@@ -291,6 +291,19 @@ fn crossings_of(name: &str) -> Result<Crossings, Failure> {
     }
 }
 
+fn placement_of(name: &str) -> Result<islets::Placement, Failure> {
+    match name {
+        "off-center" => Ok(islets::Placement::OffCenter),
+        "petal" => Ok(islets::Placement::Petal),
+        "farthest" => Ok(islets::Placement::Farthest),
+        other => Err(Failure::new(
+            status::INVALID_OPTION,
+            format!("placement '{other}' is not one of 'off-center', 'petal', 'farthest'"),
+        )
+        .with("option", Item::Text("placement"))),
+    }
+}
+
 /// What one triangulation gives back, before it becomes numpy arrays.
 struct Result3 {
     triangles: Vec<[u32; 3]>,
@@ -440,7 +453,7 @@ fn steiner_arrays<'py>(
 /// summary dict, steiner)`, `steiner` as [`steiner_arrays`] gives it. Raises
 /// `islets.IsletsError`.
 #[pyfunction]
-#[pyo3(signature = (points, z, ring_indices, ring_starts, breakline_indices, breakline_starts, hole_seeds, domain, keep_islets, fill, crossings, min_angle=0.0, max_area=0.0, max_steiner=None, split_segments=true, threads=0, petal=false))]
+#[pyo3(signature = (points, z, ring_indices, ring_starts, breakline_indices, breakline_starts, hole_seeds, domain, keep_islets, fill, crossings, min_angle=0.0, max_area=0.0, max_steiner=None, split_segments=true, threads=0, placement="off-center"))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn triangulate<'py>(
     py: Python<'py>,
@@ -460,7 +473,7 @@ fn triangulate<'py>(
     max_steiner: Option<usize>,
     split_segments: bool,
     threads: usize,
-    petal: bool,
+    placement: &str,
 ) -> PyResult<(
     Bound<'py, PyArray2<u32>>,
     Bound<'py, PyArray1<u32>>,
@@ -500,11 +513,7 @@ fn triangulate<'py>(
                 max_area,
                 max_steiner: max_steiner.unwrap_or(usize::MAX),
                 split_segments,
-                placement: if petal {
-                    islets::Placement::Petal
-                } else {
-                    islets::Placement::OffCenter
-                },
+                placement: placement_of(placement)?,
             },
             threads,
             ..Options::DEFAULT

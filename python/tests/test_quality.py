@@ -124,6 +124,24 @@ def test_the_petal_placement_meets_the_same_bound():
     assert abs(petal.summary["refined"] - off.summary["refined"]) < off.summary["refined"]
 
 
+def test_the_farthest_placement_meets_the_same_bound():
+    # The same scatter: the farthest points meet 30 degrees as the off-centers do, with
+    # another set of points (and another than the petal's).
+    rng = np.random.default_rng(5)
+    pts = np.concatenate([POINTS, rng.uniform([0.5, 0.5], [9.5, 3.5], (40, 2))])
+    off = islets.triangulate(pts, rings=RINGS, quality=30)
+    petal = islets.triangulate(pts, rings=RINGS, quality=30, placement="petal")
+    far = islets.triangulate(pts, rings=RINGS, quality=30, placement="farthest")
+    ang, _ = angles(far)
+    assert far.summary["left_budget"] == 0
+    low = (ang.min(axis=1) < 30 - 1e-9).sum()
+    assert low <= far.summary["left_input_angle"] + far.summary["left_unsplit"]
+    for other in (off, petal):
+        same = far.points.shape == other.points.shape and np.array_equal(far.points, other.points)
+        assert not same
+    assert abs(far.summary["refined"] - off.summary["refined"]) < off.summary["refined"]
+
+
 def test_keep_mode_refines_the_lake_too():
     # Unrefined, the 4x2 lake is two triangles with 26.6-degree angles; kept, it is
     # refined like the land (its corners are right angles: nothing input-limited).
@@ -163,7 +181,10 @@ def test_from_shapely_passes_quality():
         (dict(max_steiner=5), "max_steiner", "ISLETS_INVALID_OPTION"),
         (dict(split_segments=False), "split_segments", "ISLETS_INVALID_OPTION"),
         (dict(quality=30, placement="middle"), "placement", "ISLETS_INVALID_OPTION"),
+        (dict(quality=30, placement="Farthest"), "placement", "ISLETS_INVALID_OPTION"),
+        (dict(quality=30, placement=2), "placement", "ISLETS_INVALID_OPTION"),
         (dict(placement="petal"), "placement", "ISLETS_INVALID_OPTION"),
+        (dict(placement="farthest"), "placement", "ISLETS_INVALID_OPTION"),
     ],
 )
 def test_bad_values_are_value_errors_naming_the_argument(kwargs, option, status):
@@ -188,3 +209,9 @@ def test_the_core_check_names_the_argument_too():
         assert info.value.status == "ISLETS_INVALID_QUALITY"
         assert info.value.detail == {"option": option}
         assert "invalid quality option" in str(info.value)
+    # The native side names a placement it does not know, too.
+    with pytest.raises(IsletsError) as info:
+        _native.triangulate(*args, min_angle=30.0, placement="middle")
+    assert info.value.status == "ISLETS_INVALID_OPTION"
+    assert info.value.detail == {"option": "placement"}
+    assert "'off-center', 'petal', 'farthest'" in str(info.value)
