@@ -88,8 +88,9 @@ def matrix_specs(quick):
 
 
 # The refinement rows (issue #13): Triangle `pq30` against islets' Quality::angle(30.0),
-# with each placement (`islets::Placement`): the default off-centers, and the petal's points.
-REFINE_PEERS = ["islets_refine", "islets_refine_petal"]
+# with each placement (`islets::Placement`): the default off-centers, the petal's points, and
+# the farthest of the usual point and five of the petal's.
+REFINE_PEERS = ["islets_refine", "islets_refine_petal", "islets_refine_farthest"]
 REFINE_GSHHG = ["africa_l", "australia_l", "north_america_l", "baltic_islands_l"]
 REFINE_LAKES = (20_000, 300)
 REFINE_BOUND = 30.0
@@ -304,7 +305,7 @@ def run_refine(specs, args):
                 log(f"  {spec.name:28} {'triangle':14} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
                     f"steiner={out['steiner']}  below={out['below']}  min={out['min_angle']:.3g}")
             row["peers"]["triangle"] = out
-            # islets runs after it, with the matrix's timeout rule; both placements.
+            # islets runs after it, with the matrix's timeout rule; every placement.
             timeout = args.timeout
             if "wall_s" in out:
                 timeout = min(args.timeout, max(args.min_timeout, 10 * out["wall_s"]))
@@ -318,9 +319,9 @@ def run_refine(specs, args):
 
 
 def run_islets_refine(spec, path, reps, timeout, row, peer, args, before=None):
-    """One islets refinement peer (`islets_refine`, `islets_refine_petal`) on one input:
-    its run, then the measures of its last mesh by peer_triangle.py's `quality`; `before`
-    is its result from the earlier rounds (`pooled`)."""
+    """One islets refinement peer (`islets_refine`, `islets_refine_petal`,
+    `islets_refine_farthest`) on one input: its run, then the measures of its last mesh by
+    peer_triangle.py's `quality`; `before` is its result from the earlier rounds (`pooled`)."""
     mesh = os.path.join(INPUTS, spec.name + ".islm")
     out, err = run_json([BIN, "run", peer, path, str(reps), mesh], timeout)
     if not err:
@@ -333,14 +334,14 @@ def run_islets_refine(spec, path, reps, timeout, row, peer, args, before=None):
     if os.path.exists(mesh):
         os.remove(mesh)
     if err:
-        log(f"  {spec.name:28} {peer:20} ERROR {err}")
+        log(f"  {spec.name:28} {peer:22} ERROR {err}")
         out = {"error": err}
     else:
         out = pooled(before, out)
         tri = row["peers"]["triangle"]
         if "area" in tri:
             out["area_rel_diff"] = abs(out["area"] - tri["area"]) / abs(tri["area"])
-        log(f"  {spec.name:28} {peer:20} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
+        log(f"  {spec.name:28} {peer:22} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
             f"steiner={out['steiner']:.0f}  below={out['below']}  min={out['min_angle']:.3g}  "
             f"left input/budget/unsplit={out['left_input_angle']:.0f}/{out['left_budget']:.0f}/"
             f"{out['left_unsplit']:.0f}  area rel diff={out.get('area_rel_diff', float('nan')):.2g}")
@@ -669,7 +670,7 @@ def refine_section(L, args, rows):
              "with the file's hole seeds (`-p` eats from the convex hull and from each seed up to the "
              "segments). islets: `islets::triangulate` with `Options { domain: Domain::HoleSeeds, quality: "
              "Quality { placement, ..Quality::angle(30.0) }, ..Default }`, once with each placement "
-             "(`islets-bench run islets_refine` and `islets_refine_petal`), and the same hole seeds as `Input::hole_seeds` (with no "
+             "(`islets-bench run islets_refine`, `islets_refine_petal` and `islets_refine_farthest`), and the same hole seeds as `Input::hole_seeds` (with no "
              "seeds, as on the Baltic file, both only eat from the hull). Times are the in-process call "
              "only (Triangle's includes the wrapper's numpy copies), medians of " + runs_text(args)
              + ", in milliseconds.")
@@ -696,7 +697,8 @@ def refine_section(L, args, rows):
              "scattered in the disc of radius 4 300 (in lakes and islands too).")
     L.append("")
     for peer, what in (("islets_refine", "`Placement::OffCenter` (the default)"),
-                       ("islets_refine_petal", "`Placement::Petal`")):
+                       ("islets_refine_petal", "`Placement::Petal`"),
+                       ("islets_refine_farthest", "`Placement::Farthest`")):
         L.append(f"### islets with {what}")
         L.append("")
         L += refine_table(rows, peer)

@@ -11,8 +11,10 @@
 //!                                               | spade | cdt | islets_refine (Triangle's
 //!                                               domain and -q30; MESH: where to write its
 //!                                               last mesh) | islets_refine_petal (the same,
-//!                                               Placement::Petal); islets_threads is islets with
-//!                                               `Options::threads` 2, the others use 1
+//!                                               Placement::Petal) | islets_refine_farthest
+//!                                               (Placement::Farthest); islets_threads is
+//!                                               islets with `Options::threads` 2, the others
+//!                                               use 1
 //! islets-bench table1 INPUT REPS                islet search vs centroid point-in-polygon
 //! ```
 //! `run` and `table1` print one JSON object on stdout. `run.sh` / `bench.py` drive it.
@@ -119,14 +121,10 @@ fn run_peer(peer: &str, path: &str, reps: usize, mesh_out: Option<&str>) -> Resu
     let mut times = Vec::new();
     let mut last = None;
     let mut last_mesh = None;
+    let refine = peers::refine_placement(peer);
     for _ in 0..reps.max(1) {
-        let r = match peer {
-            "islets_refine" | "islets_refine_petal" => {
-                let placement = if peer == "islets_refine" {
-                    islets::Placement::OffCenter
-                } else {
-                    islets::Placement::Petal
-                };
+        let r = match (refine, peer) {
+            (Some(placement), _) => {
                 // The previous run's mesh is dropped before the next timed call.
                 last_mesh = None;
                 peers::run_islets_refine(&islets_inp, placement).map(|(r, m)| {
@@ -134,12 +132,14 @@ fn run_peer(peer: &str, path: &str, reps: usize, mesh_out: Option<&str>) -> Resu
                     r
                 })
             }
-            "islets" => peers::run_islets(&islets_inp, 1),
-            "islets_threads" => peers::run_islets(&islets_inp, THREADS),
-            "islets_into" => peers::run_islets_into(&islets_inp, into_buf.as_mut().unwrap()),
-            "spade" => peers::run_spade(&b),
-            "cdt" => peers::run_cdt(&b),
-            _ => return Err(format!("unknown peer {peer}")),
+            (None, "islets") => peers::run_islets(&islets_inp, 1),
+            (None, "islets_threads") => peers::run_islets(&islets_inp, THREADS),
+            (None, "islets_into") => {
+                peers::run_islets_into(&islets_inp, into_buf.as_mut().unwrap())
+            }
+            (None, "spade") => peers::run_spade(&b),
+            (None, "cdt") => peers::run_cdt(&b),
+            (None, _) => return Err(format!("unknown peer {peer}")),
         }?;
         times.push(r.ms);
         last = Some(r);

@@ -89,6 +89,17 @@ pub fn run_islets(inp: &IsletsInput, threads: usize) -> Result<Run, String> {
     })
 }
 
+/// The placement of a refinement peer (`islets_refine`, `islets_refine_petal`,
+/// `islets_refine_farthest`), or `None` for a peer that does not refine.
+pub fn refine_placement(peer: &str) -> Option<islets::Placement> {
+    match peer {
+        "islets_refine" => Some(islets::Placement::OffCenter),
+        "islets_refine_petal" => Some(islets::Placement::Petal),
+        "islets_refine_farthest" => Some(islets::Placement::Farthest),
+        _ => None,
+    }
+}
+
 /// The options of the refinement rows: Triangle's domain (`Domain::HoleSeeds`: eaten from
 /// the hull and from each hole seed up to the constraints, as Triangle's `-p`) and its
 /// `-q30` (`Quality::angle(30.0)`), everything else default.
