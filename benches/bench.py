@@ -620,8 +620,8 @@ def matrix_section(L, args, matrix, peers):
     L.append("`islets workspace B/pt` is `Summary.workspace_bytes` / points. The other columns are each peer "
              "process's peak resident memory (VmHWM) minus its resident memory after loading the input and "
              "before the first timed run, in MiB, and its ratio to islets' (`islets::triangulate`: its workspace, "
-             "over whose front the triangles are packed and returned; pages it never touches are not "
-             "resident). `islets (no-alloc)` holds a whole pre-touched workspace and a separate output array. "
+             "over whose front the triangles are packed, then copied out below 32 MiB of workspace "
+             "and cut down in place above; pages it never touches are not resident). `islets (no-alloc)` holds a whole pre-touched workspace and a separate output array. "
              "Triangle's includes the numpy copies the Python wrapper makes.")
     L.append("")
     L += memory_table(matrix, peers)

@@ -727,7 +727,7 @@ fn triangulate_sized<const STACK: usize>(
     let mut steiner = vec![Steiner::default(); m];
     if !with_regions {
         // The triangles are packed over the half-edge arena at the front of the
-        // workspace, which then becomes the result: no second buffer.
+        // workspace, which `front` then copies out (small) or cuts down (large).
         let mut workspace = vec![[0u32; 3]; words.div_ceil(3)];
         let summary = pipeline::run::<STACK>(
             input,
@@ -737,14 +737,11 @@ fn triangulate_sized<const STACK: usize>(
             observer,
             threads_for(options),
         )?;
-        workspace.truncate(summary.triangles);
-        workspace.shrink_to_fit();
-        steiner.truncate(summary.steiner);
         return Ok(Mesh {
-            triangles: workspace,
+            triangles: front(workspace, summary.triangles),
             regions: vec![],
             depths: vec![],
-            steiner,
+            steiner: front(steiner, summary.steiner),
             summary,
         });
     }
@@ -767,20 +764,57 @@ fn triangulate_sized<const STACK: usize>(
         observer,
         threads_for(options),
     )?;
-    triangles.truncate(summary.triangles);
-    regions.truncate(summary.triangles);
-    depths.truncate(summary.triangles);
-    steiner.truncate(summary.steiner);
+    drop(workspace);
+    let t = summary.triangles;
     Ok(Mesh {
-        triangles,
-        regions,
-        depths,
-        steiner,
+        triangles: front(triangles, t),
+        regions: front(regions, t),
+        depths: front(depths, t),
+        steiner: front(steiner, summary.steiner),
         summary,
     })
+}
+
+/// Below this size a result is copied out of its buffer, above it the buffer is cut down
+/// in place ([`front`]); glibc's largest dynamic mmap threshold (`DEFAULT_MMAP_THRESHOLD_MAX`,
+/// 32 MiB on 64-bit targets, mallopt(3)).
+#[cfg(feature = "alloc")]
+const COPY_BELOW_BYTES: usize = 32 << 20;
+
+/// The first `len` entries of `buffer`, in a `Vec` of their own size. A small buffer is
+/// copied and freed whole, so the allocator keeps its memory for the next call (glibc
+/// raises its mmap threshold to a freed mapping's size and serves later ones from its
+/// heap; shrunk in place, each call maps, faults in and unmaps fresh pages, which took
+/// 8 to 10% of the time of `triangulate` called in a loop on gshhg_north_america_l, and
+/// on australia_l refined). A large one is cut down in place (`realloc`), which keeps the
+/// peak at the workspace.
+#[cfg(feature = "alloc")]
+fn front<T: Clone>(mut buffer: alloc::vec::Vec<T>, len: usize) -> alloc::vec::Vec<T> {
+    if core::mem::size_of_val(buffer.as_slice()) < COPY_BELOW_BYTES {
+        return buffer[..len].to_vec();
+    }
+    buffer.truncate(len);
+    buffer.shrink_to_fit();
+    buffer
 }
 
 /// The README's Rust examples, compiled and run as doctests.
 #[doc = include_str!("../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
+
+#[cfg(all(test, feature = "alloc"))]
+mod tests {
+    use super::*;
+    use alloc::vec::Vec;
+
+    #[test]
+    fn front_keeps_the_first_entries_in_a_buffer_of_their_size() {
+        // One buffer copied out, one (over COPY_BELOW_BYTES) cut down in place.
+        for entries in [1_000u32, (COPY_BELOW_BYTES / 4) as u32 + 1_000] {
+            let kept = front((0..entries).collect::<Vec<u32>>(), 700);
+            assert_eq!(kept, (0..700).collect::<Vec<u32>>(), "{entries} entries");
+            assert_eq!(kept.capacity(), 700, "{entries} entries");
+        }
+    }
+}
