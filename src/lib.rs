@@ -311,8 +311,9 @@ pub enum Placement {
     Petal,
     /// The point among its usual one and five of its shortest edge's petal that lies
     /// farthest from the six vertices around the triangle (its corners and the apexes
-    /// across its edges): on the inputs of `benches/run.sh` 0.56 to 0.78 of
-    /// [`Placement::OffCenter`]'s points in no more instructions, the fewer points
+    /// across its edges): on the inputs of `benches/run.sh` 0.77 to 0.98 of
+    /// [`Placement::OffCenter`]'s points (0.43 to 0.77 of Triangle `pq30`'s) in fewer
+    /// instructions, the fewer points
     /// paying for the choice (README, "Quality meshing").
     Farthest,
 }

@@ -176,8 +176,8 @@ struct QualityArgs {
     /// circumcenter or off-center, as Triangle), `petal` (the point of its shortest
     /// edge's petal making the fewest new bad triangles: about 0.7 of the points, in about
     /// 1.4 times the time) or `farthest` (of the usual point and five of the petal's, the
-    /// one farthest from the six vertices around the triangle: 0.56 to 0.78 of the
-    /// points, in no more time) (e.g. `--placement farthest`).
+    /// one farthest from the six vertices around the triangle: 0.77 to 0.98 of the
+    /// points, in fewer instructions) (e.g. `--placement farthest`).
     #[arg(long, value_enum, value_name = "HOW", default_value_t = run::PlacementRule::OffCenter)]
     placement: run::PlacementRule,
 }

@@ -21,8 +21,8 @@ pub const ISLETS_PLACEMENT_PETAL: u32 = 1;
 /// `islets_refinement.placement`: of its usual point (the circumcenter or off-center, as
 /// `ISLETS_PLACEMENT_OFF_CENTER`) and five points of its shortest edge's petal, the one
 /// farthest from the six vertices around the triangle (its corners and the apexes across
-/// its edges): on the GSHHG coastlines and a lake district 0.56 to 0.78 of the default's
-/// added points, in no more time (README, "Quality refinement"). It needs no more
+/// its edges): on the GSHHG coastlines and a lake district 0.77 to 0.98 of the default's
+/// added points, in fewer instructions (README, "Quality refinement"). It needs no more
 /// workspace than the default.
 pub const ISLETS_PLACEMENT_FARTHEST: u32 = 2;
 

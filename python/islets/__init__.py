@@ -546,7 +546,7 @@ def triangulate(
             bad triangles: about 0.7 of the points, in about 1.4 times the time) or
             ``"farthest"`` (of the usual point and five of the petal's, the one farthest
             from the six vertices around the triangle, its corners and the apexes across
-            its edges: 0.56 to 0.78 of the points, in no more time). Any other value
+            its edges: 0.77 to 0.98 of the points, in fewer instructions). Any other value
             raises IsletsError, as does a placement other than ``"off-center"`` without
             ``quality`` or ``max_area``.
 

@@ -13,10 +13,10 @@
 //! out) insertion sees, as it does for the usual point: it splits the segments instead.
 //!
 //! On the inputs of `benches/run.sh` this adds 0.43 to 0.77 of Triangle `pq30`'s points
-//! (0.56 to 0.78 of [`crate::Placement::OffCenter`]'s) in fewer instructions than the
+//! (0.77 to 0.98 of [`crate::Placement::OffCenter`]'s) in fewer instructions than the
 //! off-centers: fewer points pay for the choice. The nine arc points of the petal's
-//! search give the same counts within 2% (australia_l 2,418 against 2,387 with five,
-//! lakes_n20000_k300 36,208 against 36,531; three give 2 to 3% more).
+//! search give the same counts within 2% (australia_l 2,418 against 2,395 with five,
+//! lakes_n20000_k300 36,208 against 36,527; three give 2 to 3% more).
 
 use super::{candidates, Bound, First, GOOD_RADIUS2};
 use crate::intersect::dist2;
