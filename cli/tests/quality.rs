@@ -121,26 +121,23 @@ fn budget_area_and_unsplit_segments() {
     assert!(f(&y, "min_angle_deg") > 0.0);
     // The petal's and the farthest points: the same criteria met, and not the
     // off-centers' mesh.
-    for placement in ["petal", "farthest"] {
-        let args = [
+    let placed = |placement: &'static str| {
+        [
             "triangulate",
             s(&src),
             "--quality",
             "--placement",
             placement,
-        ];
+        ]
+    };
+    for placement in ["petal", "farthest"] {
+        let args = placed(placement);
         check_refined_stats(&stats(&args), &format!("placement {placement}"), 30.0);
     }
     let tmp = temp_dir("quality-placement");
-    let nodes = |placement: &str| {
+    let nodes = |placement: &'static str| {
         let out = tmp.join(format!("{placement}.node"));
-        let args = [
-            "triangulate",
-            s(&src),
-            "--quality",
-            "--placement",
-            placement,
-        ];
+        let args = placed(placement);
         let r = islets(
             &[&args[..], &["--out", s(&out), "--quiet"]].concat(),
             None,

@@ -160,6 +160,34 @@ impl Failure {
         self.status
     }
 
+    /// The message, up to its NUL (for tests).
+    #[cfg(test)]
+    pub fn text(&self) -> String {
+        let bytes: Vec<u8> = self
+            .detail
+            .message
+            .iter()
+            .take_while(|&&c| c != 0)
+            .map(|&c| c as u8)
+            .collect();
+        String::from_utf8(bytes).unwrap()
+    }
+
+    /// The status, the name of the argument at fault ("" when none) and the message
+    /// (for tests).
+    #[cfg(test)]
+    pub fn parts(&self) -> (islets_status, String, String) {
+        let arg = if self.detail.argument.is_null() {
+            String::new()
+        } else {
+            // SAFETY: a non-null `argument` is a static NUL-terminated name
+            // (`Failure::argument` sets it from a `&'static CStr`).
+            let name = unsafe { CStr::from_ptr(self.detail.argument) };
+            name.to_str().unwrap().to_owned()
+        };
+        (self.status, arg, self.text())
+    }
+
     /// An argument failure (1xx) naming `argument`.
     pub fn argument(status: islets_status, argument: &'static CStr, why: &str) -> Self {
         let mut f = Failure::new(status);
@@ -438,14 +466,7 @@ mod tests {
     use super::*;
 
     fn text(f: &Failure) -> String {
-        let bytes: Vec<u8> = f
-            .detail
-            .message
-            .iter()
-            .take_while(|&&c| c != 0)
-            .map(|&c| c as u8)
-            .collect();
-        String::from_utf8(bytes).unwrap()
+        f.text()
     }
 
     #[test]

@@ -523,21 +523,7 @@ mod tests {
     use super::*;
 
     fn refused(o: islets_options, n: usize) -> (crate::islets_status, String, String) {
-        let f = options_in(Some(&o), n).unwrap_err();
-        // SAFETY: `argument` is a static NUL-terminated name for option failures.
-        let arg = unsafe { CStr::from_ptr(f.detail.argument) };
-        let text: Vec<u8> = f
-            .detail
-            .message
-            .iter()
-            .take_while(|&&c| c != 0)
-            .map(|&c| c as u8)
-            .collect();
-        (
-            f.status,
-            arg.to_str().unwrap().to_owned(),
-            String::from_utf8(text).unwrap(),
-        )
+        options_in(Some(&o), n).unwrap_err().parts()
     }
 
     #[test]

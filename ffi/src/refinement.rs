@@ -85,25 +85,12 @@ pub(crate) fn refinement_in(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use core::ffi::CStr;
 
     /// The status, the argument named and the message of `refinement_in`'s failure.
     fn refused(placement: u32, opts: Options) -> (crate::islets_status, String, String) {
-        let f = refinement_in(Some(&islets_refinement { placement }), opts).unwrap_err();
-        // SAFETY: `argument` is a static NUL-terminated name for option failures.
-        let arg = unsafe { CStr::from_ptr(f.detail.argument) };
-        let text: Vec<u8> = f
-            .detail
-            .message
-            .iter()
-            .take_while(|&&c| c != 0)
-            .map(|&c| c as u8)
-            .collect();
-        (
-            f.status,
-            arg.to_str().unwrap().to_owned(),
-            String::from_utf8(text).unwrap(),
-        )
+        refinement_in(Some(&islets_refinement { placement }), opts)
+            .unwrap_err()
+            .parts()
     }
 
     fn refined() -> Options {
