@@ -742,7 +742,7 @@ fn triangulate_sized<const STACK: usize>(
             triangles: front(workspace, summary.triangles),
             regions: vec![],
             depths: vec![],
-            steiner: front(steiner, summary.steiner),
+            steiner: cut(steiner, summary.steiner),
             summary,
         });
     }
@@ -768,32 +768,40 @@ fn triangulate_sized<const STACK: usize>(
     drop(workspace);
     let t = summary.triangles;
     Ok(Mesh {
-        triangles: front(triangles, t),
-        regions: front(regions, t),
-        depths: front(depths, t),
-        steiner: front(steiner, summary.steiner),
+        triangles: cut(triangles, t),
+        regions: cut(regions, t),
+        depths: cut(depths, t),
+        steiner: cut(steiner, summary.steiner),
         summary,
     })
 }
 
-/// Below this size a result is copied out of its buffer, above it the buffer is cut down
-/// in place ([`front`]); glibc's largest dynamic mmap threshold (`DEFAULT_MMAP_THRESHOLD_MAX`,
-/// 32 MiB on 64-bit targets, mallopt(3)).
+/// Below this size the packed triangles are copied out of the workspace, above it the
+/// workspace is cut down in place ([`front`]); glibc's largest dynamic mmap threshold
+/// (`DEFAULT_MMAP_THRESHOLD_MAX`, 32 MiB on 64-bit targets, mallopt(3)).
 #[cfg(feature = "alloc")]
 const COPY_BELOW_BYTES: usize = 32 << 20;
 
-/// The first `len` entries of `buffer`, in a `Vec` of their own size. A small buffer is
-/// copied and freed whole, so the allocator keeps its memory for the next call (glibc
-/// raises its mmap threshold to a freed mapping's size and serves later ones from its
-/// heap; shrunk in place, each call maps, faults in and unmaps fresh pages, which took
-/// 8 to 10% of the time of `triangulate` called in a loop on gshhg_north_america_l, and
-/// on australia_l refined). A large one is cut down in place (`realloc`), which keeps the
-/// peak at the workspace.
+/// The first `len` entries of the workspace `buffer` (the packed triangles), in a `Vec`
+/// of their own size. A small workspace is copied from and freed whole, so the allocator
+/// keeps its memory for the next call: glibc raises its mmap threshold to a freed
+/// mapping's size and serves later ones from its heap, where a workspace cut down in
+/// place left each call to map, fault in and unmap fresh pages (8 to 10% of the time of
+/// `triangulate` called in a loop on gshhg_north_america_l, and on australia_l and
+/// lakes_n20000_k300 refined). A large one is cut down in place, which keeps the peak at
+/// the workspace.
 #[cfg(feature = "alloc")]
-fn front<T: Clone>(mut buffer: alloc::vec::Vec<T>, len: usize) -> alloc::vec::Vec<T> {
+fn front<T: Clone>(buffer: alloc::vec::Vec<T>, len: usize) -> alloc::vec::Vec<T> {
     if core::mem::size_of_val(buffer.as_slice()) < COPY_BELOW_BYTES {
         return buffer[..len].to_vec();
     }
+    cut(buffer, len)
+}
+
+/// The first `len` entries of `buffer`, cut down in place (`realloc`, no copy): for
+/// arrays beside a workspace that is freed whole.
+#[cfg(feature = "alloc")]
+fn cut<T>(mut buffer: alloc::vec::Vec<T>, len: usize) -> alloc::vec::Vec<T> {
     buffer.truncate(len);
     buffer.shrink_to_fit();
     buffer
