@@ -313,8 +313,8 @@ pub enum Placement {
     /// farthest from the six vertices around the triangle (its corners and the apexes
     /// across its edges): on the inputs of `benches/run.sh` 0.77 to 0.98 of
     /// [`Placement::OffCenter`]'s points (0.43 to 0.77 of Triangle `pq30`'s) in fewer
-    /// instructions, the fewer points
-    /// paying for the choice (README, "Quality meshing").
+    /// instructions, the fewer points paying for the choice (README, "Quality
+    /// meshing").
     Farthest,
 }
 
@@ -786,10 +786,10 @@ const COPY_BELOW_BYTES: usize = 32 << 20;
 /// of their own size. A small workspace is copied from and freed whole, so the allocator
 /// keeps its memory for the next call: glibc raises its mmap threshold to a freed
 /// mapping's size and serves later ones from its heap, where a workspace cut down in
-/// place left each call to map, fault in and unmap fresh pages (8 to 10% of the time of
-/// `triangulate` called in a loop on gshhg_north_america_l, and on australia_l and
-/// lakes_n20000_k300 refined). A large one is cut down in place, which keeps the peak at
-/// the workspace.
+/// place left each call to map, fault in and unmap fresh pages (of `triangulate` called
+/// in a loop: 8% of its time on gshhg_north_america_l, 10% on australia_l refined, 5 to
+/// 10% on lakes_n20000_k300 refined). A large one is cut down in place, which keeps the
+/// peak at the workspace.
 #[cfg(feature = "alloc")]
 fn front<T: Clone>(buffer: alloc::vec::Vec<T>, len: usize) -> alloc::vec::Vec<T> {
     if core::mem::size_of_val(buffer.as_slice()) < COPY_BELOW_BYTES {
