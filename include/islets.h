@@ -35,7 +35,7 @@
 /**
  * Minor version of the library this header belongs to.
  */
-#define ISLETS_VERSION_MINOR 3
+#define ISLETS_VERSION_MINOR 4
 
 /**
  * Patch version of the library this header belongs to.
@@ -118,7 +118,9 @@
 /**
  * `islets_refinement.placement`: a triangle below the angle bound gets its
  * circumcenter, or its off-center when that is nearer its shortest edge, as Triangle
- * (the default, and what `islets_triangulate` and `islets_triangulate_into` do).
+ * (the C default, and what `islets_triangulate` and `islets_triangulate_into` do: 0
+ * keeps the meaning it had in islets 0.3 under `libislets.so.2`, while the Rust, CLI
+ * and Python default became `ISLETS_PLACEMENT_FARTHEST`'s point in islets 0.4).
  */
 #define ISLETS_PLACEMENT_OFF_CENTER 0
 
@@ -126,8 +128,8 @@
  * `islets_refinement.placement`: the point of its shortest edge's petal whose cavity
  * makes the fewest new triangles below the bound, among 10 (after Erten and Üngör's
  * locally optimal Steiner points): on the GSHHG coastlines and a lake district 0.66 to
- * 0.98 of the default's added points, in 1.2 to 1.5 times its time (README, "Quality
- * refinement"). It needs no more workspace than the default.
+ * 0.98 of the off-center's added points, in 1.2 to 1.5 times its time (README,
+ * "Quality refinement"). It needs no more workspace than the off-center.
  */
 #define ISLETS_PLACEMENT_PETAL 1
 
@@ -135,9 +137,11 @@
  * `islets_refinement.placement`: of its usual point (the circumcenter or off-center, as
  * `ISLETS_PLACEMENT_OFF_CENTER`) and five points of its shortest edge's petal, the one
  * farthest from the six vertices around the triangle (its corners and the apexes across
- * its edges): on the GSHHG coastlines and a lake district 0.77 to 0.98 of the default's
- * added points, in fewer instructions (README, "Quality refinement"). It needs no more
- * workspace than the default.
+ * its edges): on the GSHHG coastlines and a lake district 0.77 to 0.98 of the
+ * off-center's added points, in fewer instructions (README, "Quality refinement"). It
+ * needs no more workspace than the off-center. The recommended choice: the default of
+ * the other bindings, and the one that adds at most 0.85 of Triangle `pq30`'s points on
+ * every input of `benches/run.sh`.
  */
 #define ISLETS_PLACEMENT_FARTHEST 2
 

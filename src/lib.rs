@@ -301,8 +301,8 @@ pub struct Quality {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Placement {
     /// Its circumcenter, or its off-center (Üngör) when that is nearer its shortest edge,
-    /// as Triangle does: the default.
-    #[default]
+    /// as Triangle does (the default of islets 0.3, and still what the C ABI's 0 means
+    /// under `libislets.so.2`).
     OffCenter,
     /// The point of its shortest edge's petal whose cavity makes the fewest new triangles
     /// below the bound, among 10 (after Erten and Üngör's locally optimal Steiner points):
@@ -314,7 +314,9 @@ pub enum Placement {
     /// across its edges): on the inputs of `benches/run.sh` 0.77 to 0.98 of
     /// [`Placement::OffCenter`]'s points (0.43 to 0.77 of Triangle `pq30`'s) in fewer
     /// instructions, the fewer points paying for the choice (README, "Quality
-    /// meshing").
+    /// meshing"). The default since islets 0.4: the only placement that meets issue
+    /// #13's targets against Triangle on every input of `benches/run.sh`.
+    #[default]
     Farthest,
 }
 
@@ -325,7 +327,7 @@ impl Quality {
         max_area: 0.0,
         max_steiner: usize::MAX,
         split_segments: true,
-        placement: Placement::OffCenter,
+        placement: Placement::Farthest,
     };
 
     /// Refinement to a smallest angle of `degrees`, with no area limit or budget.

@@ -293,13 +293,13 @@ fn exact_room(inp: &Input, o: &Options, r: &Mesh) -> Result<(), String> {
     Ok(())
 }
 
-/// The placement a property test asked for: 0 and 1 the off-centers (the default), 2 the
-/// petal's cavity judging, 3 the farthest petal point.
+/// The placement a property test asked for: 0 and 1 the farthest point (the default), 2
+/// the petal's cavity judging, 3 the off-centers.
 fn placement(k: u8) -> Placement {
     match k {
         2 => Placement::Petal,
-        3 => Placement::Farthest,
-        _ => Placement::OffCenter,
+        3 => Placement::OffCenter,
+        _ => Placement::Farthest,
     }
 }
 

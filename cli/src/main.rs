@@ -172,14 +172,15 @@ struct QualityArgs {
     /// triangles this leaves below the criteria are counted (`left_unsplit`).
     #[arg(long)]
     no_split_segments: bool,
-    /// Where a triangle below the angle bound gets its point: `off-center` (its
-    /// circumcenter or off-center, as Triangle), `petal` (the point of its shortest
-    /// edge's petal making the fewest new bad triangles: about 0.7 of the points, in about
-    /// 1.4 times the time) or `farthest` (of the usual point and five of the petal's, the
-    /// one farthest from the six vertices around the triangle: 0.77 to 0.98 of the
-    /// points, in fewer instructions) (e.g. `--placement farthest`).
-    #[arg(long, value_enum, value_name = "HOW", default_value_t = run::PlacementRule::OffCenter)]
-    placement: run::PlacementRule,
+    /// Where a triangle below the angle bound gets its point: `farthest` (the default: of
+    /// its circumcenter or off-center and five points of its shortest edge's petal, the
+    /// one farthest from the six vertices around the triangle), `off-center` (its
+    /// circumcenter or off-center, as Triangle: 1.02 to 1.3 times farthest's points) or
+    /// `petal` (the point of the petal making the fewest new bad triangles: 0.85 to 0.99
+    /// times farthest's points, in 1.1 to 1.6 times the time) (e.g. `--placement
+    /// off-center`).
+    #[arg(long, value_enum, value_name = "HOW")]
+    placement: Option<run::PlacementRule>,
 }
 
 impl QualityArgs {
@@ -192,7 +193,7 @@ impl QualityArgs {
                 Some("--max-steiner")
             } else if self.no_split_segments {
                 Some("--no-split-segments")
-            } else if self.placement != run::PlacementRule::OffCenter {
+            } else if self.placement.is_some() {
                 Some("--placement")
             } else {
                 None
@@ -209,7 +210,7 @@ impl QualityArgs {
             max_area: self.max_area.unwrap_or(0.0),
             max_steiner: self.max_steiner.unwrap_or(usize::MAX),
             split_segments: !self.no_split_segments,
-            placement: match self.placement {
+            placement: match self.placement.unwrap_or_default() {
                 run::PlacementRule::OffCenter => islets::Placement::OffCenter,
                 run::PlacementRule::Petal => islets::Placement::Petal,
                 run::PlacementRule::Farthest => islets::Placement::Farthest,

@@ -158,14 +158,14 @@ pub enum FillRule {
 /// `--placement`: where refinement puts a bad triangle's point (`islets::Placement`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum PlacementRule {
-    /// Its circumcenter, or its off-center when that is nearer its shortest edge.
+    /// Of its usual point and five of its shortest edge's petal, the one farthest from
+    /// the six vertices around it (its corners and the apexes across its edges).
     #[default]
+    Farthest,
+    /// Its circumcenter, or its off-center when that is nearer its shortest edge.
     OffCenter,
     /// The point of its shortest edge's petal making the fewest new bad triangles.
     Petal,
-    /// Of its usual point and five of its shortest edge's petal, the one farthest from
-    /// the six vertices around it (its corners and the apexes across its edges).
-    Farthest,
 }
 
 /// `--crossings`: what to do where constraints cross or overlap.

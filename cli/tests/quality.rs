@@ -119,8 +119,8 @@ fn budget_area_and_unsplit_segments() {
     let y = stats(&["triangulate", s(&src), "--quality", "--no-split-segments"]);
     assert_eq!(n(&y, "left_budget"), 0, "{y}");
     assert!(f(&y, "min_angle_deg") > 0.0);
-    // The petal's and the farthest points: the same criteria met, and not the
-    // off-centers' mesh.
+    // Each placement: the same criteria met; the off-centers' and the petal's meshes are
+    // not the default's, which is the farthest point's.
     let placed = |placement: &'static str| {
         [
             "triangulate",
@@ -130,7 +130,7 @@ fn budget_area_and_unsplit_segments() {
             placement,
         ]
     };
-    for placement in ["petal", "farthest"] {
+    for placement in ["off-center", "petal", "farthest"] {
         let args = placed(placement);
         check_refined_stats(&stats(&args), &format!("placement {placement}"), 30.0);
     }
@@ -146,9 +146,26 @@ fn budget_area_and_unsplit_segments() {
         assert_eq!(r.code, Some(0), "{placement}: {}", r.stderr);
         std::fs::read_to_string(&out).unwrap()
     };
-    let off_center = nodes("off-center");
-    assert_ne!(nodes("petal"), off_center);
-    assert_ne!(nodes("farthest"), off_center);
+    let by_default = {
+        let out = tmp.join("default.node");
+        let r = islets(
+            &[
+                "triangulate",
+                s(&src),
+                "--quality",
+                "--out",
+                s(&out),
+                "--quiet",
+            ],
+            None,
+            T,
+        );
+        assert_eq!(r.code, Some(0), "default: {}", r.stderr);
+        std::fs::read_to_string(&out).unwrap()
+    };
+    assert_eq!(nodes("farthest"), by_default);
+    assert_ne!(nodes("off-center"), by_default);
+    assert_ne!(nodes("petal"), by_default);
 }
 
 /// Refinement points (some on no input segment, `segments = [u32::MAX, u32::MAX]`) are
@@ -290,6 +307,7 @@ fn bad_quality_values_are_clear_errors() {
         &["--no-split-segments"][..],
         &["--placement", "petal"][..],
         &["--placement", "farthest"][..],
+        &["--placement", "off-center"][..],
     ] {
         let mut a = vec!["triangulate", s(&src)];
         a.extend_from_slice(flag);

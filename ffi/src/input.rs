@@ -334,8 +334,26 @@ fn quality_in(o: &islets_options) -> Result<islets::Quality, Failure> {
         },
         split_segments,
         // `islets_options` has no field for it under `libislets.so.2`.
-        placement: islets::Placement::OffCenter,
+        placement: C_PLACEMENT,
     })
+}
+
+/// The placement of refinement through the C ABI unless `islets_refinement` asks for
+/// another: the off-center, what 0 meant when `ISLETS_PLACEMENT_*` came (islets 0.3),
+/// kept under `libislets.so.2` (the ABI policy: a constant's meaning does not change under
+/// one SONAME), while the Rust default became `Placement::Farthest` in islets 0.4.
+pub(crate) const C_PLACEMENT: islets::Placement = islets::Placement::OffCenter;
+
+/// The options of a NULL `islets_options`: the core's defaults, with [`C_PLACEMENT`].
+fn c_defaults() -> Options {
+    let d = Options::default();
+    Options {
+        quality: islets::Quality {
+            placement: C_PLACEMENT,
+            ..d.quality
+        },
+        ..d
+    }
 }
 
 /// Converts C options (NULL means the defaults) for an input of `n_points` points.
@@ -344,7 +362,7 @@ pub(crate) fn options_in(
     n_points: usize,
 ) -> Result<Options, Failure> {
     let Some(o) = opts else {
-        return Ok(Options::default());
+        return Ok(c_defaults());
     };
     let domain = match o.domain {
         ISLETS_DOMAIN_NESTING => Domain::Nesting,
@@ -529,14 +547,19 @@ mod tests {
     #[test]
     fn zeroed_options_are_the_defaults() {
         // One thread: the firmware path never starts one; the handle path sets its own.
+        // The placement is the off-center, as in islets 0.3 (`C_PLACEMENT`).
+        let c = Options {
+            quality: islets::Quality {
+                placement: islets::Placement::OffCenter,
+                ..islets::Quality::OFF
+            },
+            ..Options::DEFAULT
+        };
         assert_eq!(
             options_in(Some(&islets_options::default()), 10).unwrap(),
-            Options {
-                threads: 1,
-                ..Options::DEFAULT
-            }
+            Options { threads: 1, ..c }
         );
-        assert_eq!(options_in(None, 10).unwrap(), Options::DEFAULT);
+        assert_eq!(options_in(None, 10).unwrap(), c);
     }
 
     #[test]
@@ -574,15 +597,19 @@ mod tests {
     #[test]
     fn quality_fields_default_to_off_and_no_limits() {
         let base = islets_options::default();
+        let off_center = |q: islets::Quality| islets::Quality {
+            placement: islets::Placement::OffCenter,
+            ..q
+        };
         let q = options_in(Some(&base), 10).unwrap().quality;
-        assert_eq!(q, islets::Quality::OFF);
+        assert_eq!(q, off_center(islets::Quality::OFF));
         assert!(!q.is_on());
         let angle = islets_options {
             min_angle: 30.0,
             ..base
         };
         let q = options_in(Some(&angle), 10).unwrap().quality;
-        assert_eq!(q, islets::Quality::angle(30.0));
+        assert_eq!(q, off_center(islets::Quality::angle(30.0)));
         assert_eq!(q.max_steiner, usize::MAX);
         assert!(q.split_segments);
         let inf = islets_options {

@@ -80,7 +80,7 @@ use status::islets_status::*;
 /// Major version of the library this header belongs to.
 pub const ISLETS_VERSION_MAJOR: u32 = 0;
 /// Minor version of the library this header belongs to.
-pub const ISLETS_VERSION_MINOR: u32 = 3;
+pub const ISLETS_VERSION_MINOR: u32 = 4;
 /// Patch version of the library this header belongs to.
 pub const ISLETS_VERSION_PATCH: u32 = 0;
 

@@ -10,20 +10,24 @@ use crate::input::invalid_option;
 
 /// `islets_refinement.placement`: a triangle below the angle bound gets its
 /// circumcenter, or its off-center when that is nearer its shortest edge, as Triangle
-/// (the default, and what `islets_triangulate` and `islets_triangulate_into` do).
+/// (the C default, and what `islets_triangulate` and `islets_triangulate_into` do: 0
+/// keeps the meaning it had in islets 0.3 under `libislets.so.2`, while the Rust, CLI
+/// and Python default became `ISLETS_PLACEMENT_FARTHEST`'s point in islets 0.4).
 pub const ISLETS_PLACEMENT_OFF_CENTER: u32 = 0;
 /// `islets_refinement.placement`: the point of its shortest edge's petal whose cavity
 /// makes the fewest new triangles below the bound, among 10 (after Erten and Üngör's
 /// locally optimal Steiner points): on the GSHHG coastlines and a lake district 0.66 to
-/// 0.98 of the default's added points, in 1.2 to 1.5 times its time (README, "Quality
-/// refinement"). It needs no more workspace than the default.
+/// 0.98 of the off-center's added points, in 1.2 to 1.5 times its time (README,
+/// "Quality refinement"). It needs no more workspace than the off-center.
 pub const ISLETS_PLACEMENT_PETAL: u32 = 1;
 /// `islets_refinement.placement`: of its usual point (the circumcenter or off-center, as
 /// `ISLETS_PLACEMENT_OFF_CENTER`) and five points of its shortest edge's petal, the one
 /// farthest from the six vertices around the triangle (its corners and the apexes across
-/// its edges): on the GSHHG coastlines and a lake district 0.77 to 0.98 of the default's
-/// added points, in fewer instructions (README, "Quality refinement"). It needs no more
-/// workspace than the default.
+/// its edges): on the GSHHG coastlines and a lake district 0.77 to 0.98 of the
+/// off-center's added points, in fewer instructions (README, "Quality refinement"). It
+/// needs no more workspace than the off-center. The recommended choice: the default of
+/// the other bindings, and the one that adds at most 0.85 of Triangle `pq30`'s points on
+/// every input of `benches/run.sh`.
 pub const ISLETS_PLACEMENT_FARTHEST: u32 = 2;
 
 /// How quality refinement places its points. Input only, owned by the caller. A
@@ -121,13 +125,13 @@ mod tests {
                 }
             );
         }
-        // NULL and a zeroed struct: the options as they are (the off-center).
+        // NULL: the options as they are; a zeroed struct: the off-center (`C_PLACEMENT`),
+        // whatever they had.
         assert_eq!(refinement_in(None, refined()).unwrap(), refined());
         let zero = islets_refinement::default();
-        assert_eq!(
-            refinement_in(Some(&zero), Options::DEFAULT).unwrap(),
-            Options::DEFAULT
-        );
+        let got = refinement_in(Some(&zero), Options::DEFAULT).unwrap();
+        assert_eq!(got.quality.placement, crate::input::C_PLACEMENT);
+        assert_eq!(got.quality.placement, Placement::OffCenter);
     }
 
     #[test]

@@ -316,7 +316,8 @@ pub fn decode(u: &mut Unstructured) -> Result<Case> {
 /// fraction), an area bound (a part of the points' bounding box) now and then, a small
 /// budget (always above 30 degrees or with an area bound, where the points refinement
 /// needs are not bounded by the input's features), segments split or not, and each
-/// placement (the off-centers half the time, the petal's or the farthest point).
+/// placement (the off-centers half the time, the petal's or the farthest point, the
+/// default).
 fn quality(u: &mut Unstructured, points: &[[f64; 2]]) -> Result<Quality> {
     if u.int_in_range(0u8..=3)? != 3 {
         return Ok(Quality::OFF);
@@ -347,8 +348,9 @@ fn quality(u: &mut Unstructured, points: &[[f64; 2]]) -> Result<Quality> {
         _ => usize::from(u.int_in_range(1u16..=256)?),
     };
     let split_segments = u.int_in_range(0u8..=3)? != 0;
-    // Last, and 0 (what an input that ends before it reads) is the default; 3 stays the
-    // petal, as before the farthest point was added.
+    // Last; 0 (what an input that ends before it reads) is the off-centers, the default
+    // before islets 0.4, so that the corpus keeps its meaning; 3 stays the petal, as
+    // before the farthest point was added.
     let placement = match u.int_in_range(0u8..=3)? {
         3 => islets::Placement::Petal,
         2 => islets::Placement::Farthest,

@@ -36,7 +36,7 @@ __all__ = [
     "FILLS",
     "CROSSINGS",
 ]
-__version__ = "0.3.0"
+__version__ = "0.4.0"
 
 #: The accepted values of ``domain`` (see the README's "Islet semantics").
 DOMAINS = ("nesting", "convex-hull", "hole-seeds")
@@ -47,9 +47,9 @@ FILLS = ("even-odd", "winding")
 #: The accepted values of ``crossings``: ``"resolve"`` (a point is added where
 #: constraints cross, overlaps are merged) and ``"refuse"`` (the named error instead).
 CROSSINGS = ("resolve", "refuse")
-# The accepted values of ``placement`` (``islets::Placement``): ``"off-center"`` (the
-# default), ``"petal"`` and ``"farthest"``.
-_PLACEMENTS = ("off-center", "petal", "farthest")
+# The accepted values of ``placement`` (``islets::Placement``): ``"farthest"`` (the
+# default, what ``None`` means), ``"off-center"`` and ``"petal"``.
+_PLACEMENTS = ("farthest", "off-center", "petal")
 
 _U32 = 2**32
 
@@ -406,11 +406,11 @@ def _real(value: Any) -> Optional[float]:
 
 
 def _quality(
-    quality: Any, max_area: Any, max_steiner: Any, split_segments: Any, placement: Any = "off-center"
+    quality: Any, max_area: Any, max_steiner: Any, split_segments: Any, placement: Any = None
 ) -> Tuple[float, float, Optional[int], bool, str]:
     """The refinement arguments checked: ``(min_angle, max_area, max_steiner,
     split_segments, placement)`` for the core (0 means no criterion; ``placement`` is one
-    of ``_PLACEMENTS``), or ``IsletsError`` (a ValueError, status
+    of ``_PLACEMENTS``, ``None`` given being the first), or ``IsletsError`` (a ValueError, status
     ``ISLETS_INVALID_QUALITY`` or ``ISLETS_INVALID_OPTION``) naming the argument."""
     min_angle = 0.0
     if quality is not None:
@@ -450,14 +450,14 @@ def _quality(
             _native.INVALID_OPTION,
             option="split_segments",
         )
-    if not isinstance(placement, str) or placement not in _PLACEMENTS:
+    if placement is not None and (not isinstance(placement, str) or placement not in _PLACEMENTS):
         raise _bad(
-            f"placement must be 'off-center', 'petal' or 'farthest', got {placement!r}",
+            f"placement must be 'farthest', 'off-center' or 'petal', got {placement!r}",
             _native.INVALID_OPTION,
             option="placement",
         )
     refining = quality is not None or max_area is not None
-    if not refining and (max_steiner is not None or not split_segments or placement != "off-center"):
+    if not refining and (max_steiner is not None or not split_segments or placement is not None):
         name = (
             "max_steiner" if max_steiner is not None
             else "split_segments" if not split_segments
@@ -468,7 +468,7 @@ def _quality(
             _native.INVALID_OPTION,
             option=name,
         )
-    return min_angle, area, budget, bool(split_segments), str(placement)
+    return min_angle, area, budget, bool(split_segments), placement or _PLACEMENTS[0]
 
 
 def triangulate(
@@ -488,7 +488,7 @@ def triangulate(
     max_steiner: Optional[int] = None,
     split_segments: bool = True,
     threads: int = 0,
-    placement: str = "off-center",
+    placement: Optional[str] = None,
 ) -> Mesh:
     """Constrained Delaunay triangulation of ``points`` with rings and breaklines.
 
@@ -541,14 +541,14 @@ def triangulate(
             the same triangles (with the same regions and depths) for any ``threads``,
             in another order.
         placement: where refinement puts a point for a triangle below the angle bound:
-            ``"off-center"`` (default; its circumcenter or off-center, as Triangle),
-            ``"petal"`` (the point of its shortest edge's petal that makes the fewest new
-            bad triangles: about 0.7 of the points, in about 1.4 times the time) or
-            ``"farthest"`` (of the usual point and five of the petal's, the one farthest
+            ``"farthest"`` (what ``None``, the default, means: of its circumcenter or
+            off-center and five points of its shortest edge's petal, the one farthest
             from the six vertices around the triangle, its corners and the apexes across
-            its edges: 0.77 to 0.98 of the points, in fewer instructions). Any other value
-            raises IsletsError, as does a placement other than ``"off-center"`` without
-            ``quality`` or ``max_area``.
+            its edges), ``"off-center"`` (its circumcenter or off-center, as Triangle:
+            1.02 to 1.3 times farthest's points) or ``"petal"`` (the point of the petal
+            that makes the fewest new bad triangles: 0.85 to 0.99 times farthest's
+            points, in 1.1 to 1.6 times the time). Any other value raises IsletsError, as
+            does a placement given without ``quality`` or ``max_area``.
 
     Returns:
         A :class:`Mesh`.

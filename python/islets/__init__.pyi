@@ -74,6 +74,6 @@ def triangulate(
     max_steiner: Optional[int] = ...,
     split_segments: bool = ...,
     threads: int = ...,
-    placement: str = ...,
+    placement: Optional[str] = ...,
 ) -> Mesh: ...
 def from_shapely(geometries: Any, points: Optional[npt.ArrayLike] = ..., **options: Any) -> Mesh: ...

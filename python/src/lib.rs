@@ -298,7 +298,7 @@ fn placement_of(name: &str) -> Result<islets::Placement, Failure> {
         "farthest" => Ok(islets::Placement::Farthest),
         other => Err(Failure::new(
             status::INVALID_OPTION,
-            format!("placement '{other}' is not one of 'off-center', 'petal', 'farthest'"),
+            format!("placement '{other}' is not one of 'farthest', 'off-center', 'petal'"),
         )
         .with("option", Item::Text("placement"))),
     }
@@ -453,7 +453,7 @@ fn steiner_arrays<'py>(
 /// summary dict, steiner)`, `steiner` as [`steiner_arrays`] gives it. Raises
 /// `islets.IsletsError`.
 #[pyfunction]
-#[pyo3(signature = (points, z, ring_indices, ring_starts, breakline_indices, breakline_starts, hole_seeds, domain, keep_islets, fill, crossings, min_angle=0.0, max_area=0.0, max_steiner=None, split_segments=true, threads=0, placement="off-center"))]
+#[pyo3(signature = (points, z, ring_indices, ring_starts, breakline_indices, breakline_starts, hole_seeds, domain, keep_islets, fill, crossings, min_angle=0.0, max_area=0.0, max_steiner=None, split_segments=true, threads=0, placement="farthest"))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn triangulate<'py>(
     py: Python<'py>,

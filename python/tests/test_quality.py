@@ -32,19 +32,40 @@ def angles(mesh):
     return out, out.argmin(axis=1)
 
 
+def ring_segments():
+    """The input ring segments, as pairs of point indices."""
+    return [(i, j) for ring in RINGS for i, j in zip(ring, ring[1:] + ring[:1])]
+
+
+def on_segment(seg, *xs):
+    """Do the points ``xs`` lie on ring segment ``seg`` (within rounding)?"""
+    p, q = POINTS[seg[0]], POINTS[seg[1]]
+    d = q - p
+    l2 = float(d @ d)
+    for x in xs:
+        cross = d[0] * (x[1] - p[1]) - d[1] * (x[0] - p[0])
+        t = float(d @ (x - p)) / l2
+        if not (abs(cross) <= 1e-9 * l2 and -1e-9 <= t <= 1 + 1e-9):
+            return False
+    return True
+
+
 def on_ring_segment(a, b):
     """Does a-b lie on an input ring segment (within rounding)?"""
-    for ring in RINGS:
-        for i, j in zip(ring, ring[1:] + ring[:1]):
-            p, q = POINTS[i], POINTS[j]
-            d = q - p
-            l2 = float(d @ d)
-            ok = True
-            for x in (a, b):
-                cross = d[0] * (x[1] - p[1]) - d[1] * (x[0] - p[0])
-                t = float(d @ (x - p)) / l2
-                ok = ok and abs(cross) <= 1e-9 * l2 and -1e-9 <= t <= 1 + 1e-9
-            if ok:
+    return any(on_segment(seg, a, b) for seg in ring_segments())
+
+
+def shells_apart(a, b):
+    """The README's rule (b): do a and b lie on two segments with a common end, at the
+    same distance from it within 0.1% (the concentric shells put them there)?"""
+    for s in ring_segments():
+        for t in ring_segments():
+            common = set(s) & set(t)
+            if s == t or len(common) != 1 or not (on_segment(s, a) and on_segment(t, b)):
+                continue
+            c = POINTS[common.pop()]
+            da, db = np.hypot(*(a - c)), np.hypot(*(b - c))
+            if abs(da - db) <= 1e-3 * max(da, db):
                 return True
     return False
 
@@ -67,7 +88,10 @@ def test_quality_30_except_between_two_segments():
         r = mesh.points[tri[at[t]]]
         p = mesh.points[tri[(at[t] + 1) % 3]]
         q = mesh.points[tri[(at[t] + 2) % 3]]
-        assert on_ring_segment(r, p) and on_ring_segment(r, q), (t, small[t])
+        # Rule (a): the small angle between two edges along segments; or rule (b): the
+        # shortest edge (the one across the smallest angle) between two shells' points.
+        assert (on_ring_segment(r, p) and on_ring_segment(r, q)) or shells_apart(p, q), (
+            t, small[t])
         limited += 1
     assert limited == s["left_input_angle"] >= 1
     assert math.isclose(s["min_angle_deg"], small.min(), abs_tol=1e-9)
@@ -111,7 +135,7 @@ def test_the_petal_placement_meets_the_same_bound():
     # do, with another set of points.
     rng = np.random.default_rng(5)
     pts = np.concatenate([POINTS, rng.uniform([0.5, 0.5], [9.5, 3.5], (40, 2))])
-    off = islets.triangulate(pts, rings=RINGS, quality=30)
+    off = islets.triangulate(pts, rings=RINGS, quality=30, placement="off-center")
     petal = islets.triangulate(pts, rings=RINGS, quality=30, placement="petal")
     for mesh in (off, petal):
         ang, _ = angles(mesh)
@@ -129,9 +153,13 @@ def test_the_farthest_placement_meets_the_same_bound():
     # another set of points (and another than the petal's).
     rng = np.random.default_rng(5)
     pts = np.concatenate([POINTS, rng.uniform([0.5, 0.5], [9.5, 3.5], (40, 2))])
-    off = islets.triangulate(pts, rings=RINGS, quality=30)
+    off = islets.triangulate(pts, rings=RINGS, quality=30, placement="off-center")
     petal = islets.triangulate(pts, rings=RINGS, quality=30, placement="petal")
     far = islets.triangulate(pts, rings=RINGS, quality=30, placement="farthest")
+    # The farthest point is the default: without a placement, the same mesh.
+    default = islets.triangulate(pts, rings=RINGS, quality=30)
+    assert np.array_equal(default.points, far.points)
+    assert np.array_equal(default.triangles, far.triangles)
     ang, _ = angles(far)
     assert far.summary["left_budget"] == 0
     low = (ang.min(axis=1) < 30 - 1e-9).sum()
@@ -185,6 +213,7 @@ def test_from_shapely_passes_quality():
         (dict(quality=30, placement=2), "placement", "ISLETS_INVALID_OPTION"),
         (dict(placement="petal"), "placement", "ISLETS_INVALID_OPTION"),
         (dict(placement="farthest"), "placement", "ISLETS_INVALID_OPTION"),
+        (dict(placement="off-center"), "placement", "ISLETS_INVALID_OPTION"),
     ],
 )
 def test_bad_values_are_value_errors_naming_the_argument(kwargs, option, status):
@@ -214,4 +243,4 @@ def test_the_core_check_names_the_argument_too():
         _native.triangulate(*args, min_angle=30.0, placement="middle")
     assert info.value.status == "ISLETS_INVALID_OPTION"
     assert info.value.detail == {"option": "placement"}
-    assert "'off-center', 'petal', 'farthest'" in str(info.value)
+    assert "'farthest', 'off-center', 'petal'" in str(info.value)
