@@ -88,8 +88,8 @@ def matrix_specs(quick):
 
 
 # The refinement rows (issue #13): Triangle `pq30` against islets' Quality::angle(30.0),
-# with each placement (`islets::Placement`): the default off-centers, the petal's points, and
-# the farthest of the usual point and five of the petal's.
+# with each placement (`islets::Placement`): the off-centers (Triangle's), the petal's points,
+# and the farthest of the usual point and five of the petal's (the default).
 REFINE_PEERS = ["islets_refine", "islets_refine_petal", "islets_refine_farthest"]
 REFINE_GSHHG = ["africa_l", "australia_l", "north_america_l", "baltic_islands_l"]
 REFINE_LAKES = (20_000, 300)
@@ -165,19 +165,32 @@ def pooled(before, out):
     """A peer's result over the rounds so far: `out` (the latest process) with every
     round's times and their median; the memory figures stay the first process's (peak
     and base of one process belong together)."""
+    out["first_ms"] = out["times_ms"][:1]
     if before and "times_ms" in before:
+        out["first_ms"] = before["first_ms"] + out["first_ms"]
         out["times_ms"] = before["times_ms"] + out["times_ms"]
         for k in ("rss_peak_kb", "rss_base_kb"):
             out[k] = before[k]
         out["wall_s"] = max(before["wall_s"], out["wall_s"])
     out["median_ms"] = statistics.median(out["times_ms"])
+    out["first_median_ms"] = statistics.median(out["first_ms"])
     return out
 
 
 def reps_for(points, args):
+    """Runs per process: 15 up to 20k points (calls of a few milliseconds, whose first
+    few in a process pay for the allocator's fresh pages: the median is of the calls
+    after them, and the first calls have their own median, `first_median_ms`), 5 up to
+    300k, 3 above; 3 in quick mode."""
     if args.reps:
         return args.reps
-    return 3 if args.quick or points > 300_000 else 5
+    if args.quick or points > 300_000:
+        return 3
+    return 15 if points <= SMALL_POINTS else 5
+
+
+# Inputs up to this many points get 15 runs per process (`reps_for`).
+SMALL_POINTS = 20_000
 
 
 # Peers run here on rings only: their domain floods take every constraint for a boundary.
@@ -559,7 +572,8 @@ def threads_note(rows):
 
 def runs_text(args):
     """What a median is taken over (`reps_for`, `rounds_for`)."""
-    reps = f"{args.reps}" if args.reps else ("3" if args.quick else "5 (3 above 300k points)")
+    reps = f"{args.reps}" if args.reps else ("3" if args.quick else
+                                             f"15 (5 above {SMALL_POINTS // 1000}k points, 3 above 300k)")
     rounds = f"{args.rounds}" if args.rounds else ("2" if args.quick else "3 (2 above 300k points, 1 above 2M)")
     return (f"all the runs of {rounds} processes per peer of {reps} runs each, the processes of a row "
             "taking turns (peer after peer, then again), so that a drift of the machine's speed "
@@ -636,7 +650,7 @@ def refine_table(rows, peer="islets_refine"):
             "Steiner islets", "Steiner Triangle", "Steiner islets/Triangle",
             "T islets", "T Triangle", f"<{REFINE_BOUND:g}° islets", f"<{REFINE_BOUND:g}° Triangle",
             "min angle islets", "min angle Triangle", "islets ms", "Triangle ms", "time islets/Triangle",
-            "islets left input/budget/unsplit", "area rel. diff"]
+            "first call islets/Triangle", "islets left input/budget/unsplit", "area rel. diff"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         i, t = r["peers"].get(peer, {}), r["peers"].get("triangle", {})
@@ -652,6 +666,8 @@ def refine_table(rows, peer="islets_refine"):
         cells += both("min_angle", fmt_angle)
         cells += both("median_ms", fmt_ms)
         cells.append(f"{i['median_ms'] / t['median_ms']:.2f}" if "median_ms" in i and "median_ms" in t else "—")
+        cells.append(f"{i['first_median_ms'] / t['first_median_ms']:.2f}"
+                     if "first_median_ms" in i and "first_median_ms" in t else "—")
         cells.append("/".join(f"{i[k]:.0f}" for k in ("left_input_angle", "left_budget", "left_unsplit"))
                      if "left_budget" in i else "—")
         cells.append(f"{i['area_rel_diff']:.1e}" if "area_rel_diff" in i else "—")
@@ -673,7 +689,9 @@ def refine_section(L, args, rows):
              "(`islets-bench run islets_refine`, `islets_refine_petal` and `islets_refine_farthest`), and the same hole seeds as `Input::hole_seeds` (with no "
              "seeds, as on the Baltic file, both only eat from the hull). Times are the in-process call "
              "only (Triangle's includes the wrapper's numpy copies), medians of " + runs_text(args)
-             + ", in milliseconds.")
+             + ", in milliseconds. *first call*: the ratio of the medians of each process's first call "
+             "alone (cold caches, and memory fresh from the kernel, as for a program that meshes once; "
+             "one call per process, so a noisy figure, and not one of the targets below).")
     L.append("")
     L.append(f"- *Steiner*: points added: Triangle's output vertices minus its input points; islets' "
              "`Mesh::steiner.len()` (crossings and refinement; no input here has crossings, so all are "
@@ -696,9 +714,10 @@ def refine_section(L, args, rows):
              f"lake in four, one hole seed per lake between its island and its shore, and {n} survey points "
              "scattered in the disc of radius 4 300 (in lakes and islands too).")
     L.append("")
-    for peer, what in (("islets_refine", "`Placement::OffCenter` (the default)"),
-                       ("islets_refine_petal", "`Placement::Petal`"),
-                       ("islets_refine_farthest", "`Placement::Farthest`")):
+    for peer, what in (("islets_refine_farthest", "`Placement::Farthest` (the default)"),
+                       ("islets_refine", "`Placement::OffCenter` (Triangle's placement; the C "
+                                         "ABI's 0, the default before islets 0.4)"),
+                       ("islets_refine_petal", "`Placement::Petal`")):
         L.append(f"### islets with {what}")
         L.append("")
         L += refine_table(rows, peer)

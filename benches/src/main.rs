@@ -9,10 +9,12 @@
 //! islets-bench gen poly IN.poly OUT             convert a ring-by-ring .poly file
 //! islets-bench run PEER INPUT REPS [MESH]       PEER = islets | islets_threads | islets_into
 //!                                               | spade | cdt | islets_refine (Triangle's
-//!                                               domain and -q30; MESH: where to write its
-//!                                               last mesh) | islets_refine_petal (the same,
+//!                                               domain and -q30, Placement::OffCenter;
+//!                                               MESH: where to write its last mesh) |
+//!                                               islets_refine_petal (the same,
 //!                                               Placement::Petal) | islets_refine_farthest
-//!                                               (Placement::Farthest); islets_threads is
+//!                                               (Placement::Farthest, the default);
+//!                                               islets_threads is
 //!                                               islets with `Options::threads` 2, the others
 //!                                               use 1
 //! islets-bench table1 INPUT REPS                islet search vs centroid point-in-polygon
