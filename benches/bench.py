@@ -366,11 +366,15 @@ def run_table1(specs, args):
     for spec in specs:
         path = spec.ensure()
         n, k = spec.meta["n"], spec.meta["k"]
+        # The mesh has the islets' vertices too (8- to 16-gons: 12 on average), which
+        # outnumber the scattered points when k is large (130 064 vertices for 1e4 points
+        # and 1e4 islets).
+        v = n + 12 * k
         # The centroid method costs ~ triangles x islets bbox tests: one run when big.
-        reps = args.reps or (1 if 2 * n * k > 2e9 else 3)
+        reps = args.reps or (1 if 2 * v * k > 2e9 else 3)
         # Generous against a rough cost model (two triangulations of ~5 us a point, and
         # ~1 ns per bbox test), so a hang in the core does not cost the full --timeout.
-        guess = reps * (5e-6 * n + 2e-9 * 2 * n * k)
+        guess = reps * (5e-6 * v + 2e-9 * 2 * v * k)
         timeout = min(args.timeout, max(args.min_timeout, 10 * guess))
         out, err = run_json([BIN, "table1", path, str(reps)], timeout)
         if err:
@@ -784,7 +788,7 @@ def write_report(path, args, info, started, elapsed, matrix, t1, refine=()):
                  "whole baseline pipeline, and *islets total* is islets' whole call.")
         L.append("- *same islet triangles*: the baseline finds exactly as many islet triangles as the search "
                  "(`Summary.islet_triangles`).")
-        L.append("- Medians of 3 runs (1 run when 2 x points x islets > 2e9).")
+        L.append("- Medians of 3 runs (1 run when 2 x V x islets > 2e9, V taken as the scattered points plus 12 per islet).")
         L.append("")
         L += table1_table(t1)
     L.append("")
