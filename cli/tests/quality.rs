@@ -319,3 +319,48 @@ fn bad_quality_values_are_clear_errors() {
         );
     }
 }
+
+/// The benchmark's refinement inputs (`benches/run.sh`, issue #13's GSHHG rows), refined
+/// as the bench refines them (the file's hole seeds, 30 degrees, the default placement):
+/// each mesh passes the invariant checker (every input segment covered, every edge
+/// constrained Delaunay, the domain of the seeds) and `check_quality` against the same
+/// input unrefined (the area, new points inside the domain, the 30 degree bound but where
+/// the input forces it, the summary's counts).
+#[test]
+fn the_benchmarks_refined_coastlines_pass_the_checkers() {
+    use islets::check::{check_mesh, check_quality};
+    use islets::{triangulate, Domain, Options, Quality};
+    let dir = data_dir().join("gshhg_basemap");
+    for file in [
+        "africa_l",
+        "australia_l",
+        "north_america_l",
+        "baltic_islands_l",
+    ] {
+        let path = dir.join(format!("{file}.poly"));
+        let t = islets_cli::formats::read(s(&path), None).expect("the corpus file reads");
+        // One seed per lake, as the bench gives Triangle; the Baltic file has none.
+        assert_eq!(
+            t.hole_seeds.is_empty(),
+            file == "baltic_islands_l",
+            "{file}"
+        );
+        let (rings, breaklines) = t.polyline_sets();
+        let input = t.input(&rings, &breaklines);
+        let o = Options {
+            domain: Domain::HoleSeeds,
+            quality: Quality::angle(30.0),
+            ..Options::DEFAULT
+        };
+        let m = triangulate(&input, &o).expect("refines");
+        assert!(m.summary.refined > 0, "{file}: {:?}", m.summary);
+        assert_eq!(m.summary.left_budget, 0, "{file}");
+        check_mesh(&input, &o, &m.triangles, &m.steiner)
+            .unwrap_or_else(|v| panic!("{file}: checker: {v:?}"));
+        let report =
+            check_quality(&input, &o, &m).unwrap_or_else(|v| panic!("{file}: quality: {v:?}"));
+        report
+            .agrees_with(&m.summary, &o.quality)
+            .unwrap_or_else(|v| panic!("{file}: counts: {v:?}"));
+    }
+}
