@@ -135,34 +135,15 @@ fn budget_area_and_unsplit_segments() {
         check_refined_stats(&stats(&args), &format!("placement {placement}"), 30.0);
     }
     let tmp = temp_dir("quality-placement");
-    let nodes = |placement: &'static str| {
-        let out = tmp.join(format!("{placement}.node"));
-        let args = placed(placement);
-        let r = islets(
-            &[&args[..], &["--out", s(&out), "--quiet"]].concat(),
-            None,
-            T,
-        );
-        assert_eq!(r.code, Some(0), "{placement}: {}", r.stderr);
+    // The .node file of a run with `args`, written as `name.node`.
+    let mesh_of = |name: &str, args: &[&str]| {
+        let out = tmp.join(format!("{name}.node"));
+        let r = islets(&[args, &["--out", s(&out), "--quiet"]].concat(), None, T);
+        assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
         std::fs::read_to_string(&out).unwrap()
     };
-    let by_default = {
-        let out = tmp.join("default.node");
-        let r = islets(
-            &[
-                "triangulate",
-                s(&src),
-                "--quality",
-                "--out",
-                s(&out),
-                "--quiet",
-            ],
-            None,
-            T,
-        );
-        assert_eq!(r.code, Some(0), "default: {}", r.stderr);
-        std::fs::read_to_string(&out).unwrap()
-    };
+    let nodes = |placement: &'static str| mesh_of(placement, &placed(placement));
+    let by_default = mesh_of("default", &["triangulate", s(&src), "--quality"]);
     assert_eq!(nodes("farthest"), by_default);
     assert_ne!(nodes("off-center"), by_default);
     assert_ne!(nodes("petal"), by_default);
