@@ -33,7 +33,9 @@ const INDEX: u32 = (1 << 30) - 1;
 /// Next half-edge of the same triangle (counter-clockwise).
 #[inline(always)]
 pub fn next(e: u32) -> u32 {
-    if e % 3 == 2 {
+    // `e % 3 == 2`, as the divisibility test of `e + 1` (a multiply and a compare, where
+    // the remainder takes a multiply, a shift and a subtraction).
+    if (e + 1).is_multiple_of(3) {
         e - 2
     } else {
         e + 1
@@ -204,8 +206,9 @@ impl<'w> Mesh<'w> {
     /// True when triangle `t` has the ghost vertex.
     #[inline(always)]
     pub fn is_ghost(&self, t: u32) -> bool {
-        let b = 3 * t as usize;
-        self.he[b][0] == GHOST || self.he[b + 1][0] == GHOST || self.he[b + 2][0] == GHOST
+        // One bounds check for the three words.
+        let [a, b, c] = self.vertices(t);
+        a == GHOST || b == GHOST || c == GHOST
     }
 
     /// Links `a` and `b` as twins, keeping each one's flags.
