@@ -31,7 +31,7 @@ use crate::refine::{Criteria, Refine, Report, Tin};
 use crate::resolve::{Counts, Resolve};
 use crate::search::{hole_seed_faces, hole_seeds, search, Depths};
 use crate::storage::{self, Layout, RING_WORDS};
-use crate::verts::WithAdded;
+use crate::verts::{pack, WithAdded};
 use crate::{nesting, rings, validate, winding};
 use crate::{Crossings, Domain, Error, Fill, Input, Observer, Options, Phase, Summary};
 
@@ -233,7 +233,8 @@ pub(crate) fn run<const STACK: usize>(
         .split_at_mut(layout.tin.min(arenas.refine.len()));
     let (shell, rest) = rest.split_at_mut(if refining { layout.steiner } else { 0 });
     let (queue_words, rest) = rest.split_at_mut(layout.queue);
-    let (pending_words, face_words) = rest.split_at_mut(layout.pending);
+    let (pending_words, rest) = rest.split_at_mut(layout.pending);
+    let (coord_words, face_words) = rest.split_at_mut(layout.coords);
     let mut faces = Faces::new(face_words);
     if refining {
         observer.phase(Phase::Islets);
@@ -243,6 +244,7 @@ pub(crate) fn run<const STACK: usize>(
             shell,
             queue: queue_words,
             pending: pending_words,
+            coords: coord_words.as_chunks_mut::<4>().0,
         };
         let mut domain = DomainArenas {
             faces: &mut faces,
@@ -376,6 +378,8 @@ struct Room<'a, 'w> {
     shell: &'w mut [u32],
     queue: &'w mut [u32],
     pending: &'w mut [u32],
+    /// Every vertex's coordinates (`verts::Packed`), written here.
+    coords: &'w mut [[u32; 4]],
 }
 
 /// Phase 6b: quality refinement of the domain (`refine`), with `crossings` points added
@@ -409,6 +413,14 @@ fn refine_mesh(
     a.spill.clear_all();
     let room_points = q.max_steiner.min(m - crossings);
     let triangles = a.mesh.triangles as usize;
+    let n = input.points.len();
+    let (input_words, added_words) = room.coords.split_at_mut(n);
+    for (w, p) in input_words.iter_mut().zip(input.points) {
+        *w = pack(*p);
+    }
+    for (w, s) in added_words.iter_mut().zip(&added[..crossings]) {
+        *w = pack(s.point);
+    }
     let mut r = Refine {
         input,
         mesh: &mut *a.mesh,
@@ -438,6 +450,7 @@ fn refine_mesh(
             .points
             .iter()
             .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs())),
+        coords: room.coords,
     };
     r.run()?;
     let report = r.report();

@@ -26,11 +26,11 @@
 //!
 //! Memory, all in the workspace and with no capacity that changes the result: the queue
 //! and the set of encroached segments waiting (bit sets swept in slot order), the kept
-//! bits, the faces, a shell centre per added point, and a fixed stack for one point's
-//! cavity. With heights, a copy of the mesh before refinement gives each new point its
-//! height on that surface ([`Tin`]). Termination: every step adds a point (at most
-//! `max_steiner`, and the capacity) or retires a triangle; a step budget ends anything
-//! else.
+//! bits, the faces, every vertex's coordinates ([`Packed`]), a shell centre per added
+//! point, and a fixed stack for one point's cavity. With heights, a copy of the mesh
+//! before refinement gives each new point its height on that surface ([`Tin`]).
+//! Termination: every step adds a point (at most `max_steiner`, and the capacity) or
+//! retires a triangle; a step budget ends anything else.
 
 use crate::bits::Bits;
 use crate::cavity::CAVITY;
@@ -45,7 +45,7 @@ use crate::predicates::{in_circle, orient, Orientation};
 use crate::queue::{Pending, Queue, BUCKETS};
 use crate::region::circumdisk;
 use crate::steiner::{self, fix_star, Placed};
-use crate::verts::{Verts, WithAdded};
+use crate::verts::{pack, Packed, Verts, WithAdded};
 use crate::{Error, Input, Placement, Quality, Steiner};
 
 mod input_angle;
@@ -191,6 +191,9 @@ pub(crate) struct Refine<'a, 'w> {
     /// The input points' largest coordinate magnitude: the scale below which
     /// ([`NEAR_ULPS`] of it) no length is refined.
     pub(crate) scale: f64,
+    /// Every vertex's coordinates, the added points' written as they are made (see
+    /// [`Packed`]).
+    pub(crate) coords: &'a mut [[u32; 4]],
 }
 
 fn internal() -> Error {
@@ -246,15 +249,19 @@ fn is_segment(mesh: &Mesh, e: u32) -> bool {
 }
 
 impl Refine<'_, '_> {
-    fn verts(&self) -> WithAdded<'_> {
-        WithAdded {
-            input: self.input.points,
-            added: &self.added[..self.n_added],
-        }
+    /// Every vertex's coordinates (past the last added point the array holds nothing
+    /// that a vertex of the mesh names).
+    fn verts(&self) -> Packed<'_> {
+        Packed(self.coords)
     }
 
     fn at(&self, v: u32) -> [f64; 2] {
         self.verts().at(v)
+    }
+
+    /// Records added point `p` as the next one (its `Steiner` entry is the caller's).
+    fn add_coords(&mut self, p: [f64; 2]) {
+        self.coords[self.input.points.len() + self.n_added] = pack(p);
     }
 
     /// The refinement point's index in `shell`, or `None` for a corner.
@@ -270,7 +277,11 @@ impl Refine<'_, '_> {
     }
 
     fn z(&self, v: u32) -> f64 {
-        self.verts().z(self.input.z, v)
+        let added = WithAdded {
+            input: self.input.points,
+            added: &self.added[..self.n_added],
+        };
+        added.z(self.input.z, v)
     }
 
     /// Is half-edge `e` a segment: a constraint, or on the hull?
@@ -562,10 +573,7 @@ impl Refine<'_, '_> {
         {
             return usual;
         }
-        let verts = WithAdded {
-            input: self.input.points,
-            added: &self.added[..self.n_added],
-        };
+        let verts = Packed(self.coords);
         let mesh = &*self.mesh;
         let at = |v| verts.at(v);
         let bound = &self.criteria.bound;
@@ -630,10 +638,7 @@ impl Refine<'_, '_> {
         hits: &mut heapless::Vec<(u32, u32), 16>,
         cavity: &mut Cavity,
     ) {
-        let verts = WithAdded {
-            input: self.input.points,
-            added: &self.added[..self.n_added],
-        };
+        let verts = Packed(self.coords);
         let mesh = &*self.mesh;
         let lens = self.criteria.lens;
         let mut stack: heapless::Vec<u32, CAVITY> = heapless::Vec::new();
@@ -702,11 +707,9 @@ impl Refine<'_, '_> {
             segments: [NONE, NONE],
         };
         self.shell[self.n_added - self.first] = NONE;
+        self.add_coords(p);
         self.n_added += 1;
-        let verts = WithAdded {
-            input: self.input.points,
-            added: &self.added[..self.n_added],
-        };
+        let verts = Packed(self.coords);
         // By the cavity when it is whole and the star is what flips would make, else by
         // flips.
         let seen = &*self.seen;

@@ -7,7 +7,7 @@
 //!
 //! The room has two parts (README, "Memory"): [`Options::steiner_capacity`], every added
 //! point, and of it [`Options::crossing_capacity`], the points crossings may add. A
-//! point of room costs the arenas about 60 bytes (120 with refinement's); a point of
+//! point of room costs the arenas about 60 bytes (130 with refinement's); a point of
 //! crossing room about 270 more, for the edge table entries of the pieces it cuts a
 //! segment into. Refinement's points take none, so a guess that keeps the two apart keeps
 //! a refinement's workspace small.

@@ -128,6 +128,9 @@ pub(crate) struct Layout {
     pub faces: usize,
     /// Of `refine`, the encroached segments waiting (a bit per half-edge slot).
     pub pending: usize,
+    /// Of `refine`, every vertex's coordinates in one array (`verts::Packed`: 4 words
+    /// per vertex).
+    pub coords: usize,
     pub total: usize,
 }
 
@@ -144,8 +147,9 @@ impl Layout {
     }
 
     /// Adds refinement's arenas: per added point its shell centre, the bad-triangle
-    /// queue, the faces of the classification, and with `heights` a copy of the mesh before refinement (its half-edges and
-    /// `vinfo`) with one word per added point (where a walk in the copy starts).
+    /// queue, the faces of the classification, every vertex's coordinates, and with
+    /// `heights` a copy of the mesh before refinement (its half-edges and `vinfo`) with
+    /// one word per added point (where a walk in the copy starts).
     pub fn with_refinement(mut self, heights: bool) -> Result<Layout, Error> {
         let too_many = Error::CapacityExceeded {
             what: "added points overflow the workspace size",
@@ -160,12 +164,14 @@ impl Layout {
         self.queue = crate::queue::words_for(2 * self.n.max(3));
         self.faces = crate::faces::words_for(2 * self.n.max(3));
         self.pending = crate::queue::pending_words(6 * self.n.max(3));
+        self.coords = self.n.checked_mul(4).ok_or(too_many)?;
         self.refine = self
             .tin
             .checked_add(self.steiner)
             .and_then(|x| x.checked_add(self.queue))
             .and_then(|x| x.checked_add(self.faces))
             .and_then(|x| x.checked_add(self.pending))
+            .and_then(|x| x.checked_add(self.coords))
             .ok_or(too_many)?;
         self.total = self.total.checked_add(self.refine).ok_or(too_many)?;
         if self.total > (isize::MAX as usize) / 4 {
@@ -232,6 +238,7 @@ impl Layout {
             queue: 0,
             faces: 0,
             pending: 0,
+            coords: 0,
             total,
         })
     }

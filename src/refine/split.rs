@@ -49,6 +49,7 @@ impl Refine<'_, '_> {
             segments: [segment, NONE],
         };
         self.shell[self.n_added - self.first] = center;
+        self.add_coords(m);
         let zh = self.tin_hint(u);
         self.n_added += 1;
         self.allowed -= 1;
@@ -62,10 +63,7 @@ impl Refine<'_, '_> {
         let start = self.mesh.split_edge(h, w).ok_or(Error::CapacityExceeded {
             what: "triangle arena (added points)",
         })?;
-        let verts = WithAdded {
-            input: self.input.points,
-            added: &self.added[..self.n_added],
-        };
+        let verts = Packed(self.coords);
         let start = legalize::<_, true>(&verts, self.mesh, start, w, 4);
         fix_star(self.mesh, self.vinfo, w, start);
         // The halves take no edge table entries: their segment is `w`'s
