@@ -169,6 +169,11 @@ pub(crate) enum Loc {
 }
 
 /// Visibility walk from the triangle of `start` to the triangle containing `p`.
+///
+/// In the first triangle every edge is tested; past it, the walk knows the edge it came
+/// in by (`p` is strictly left of it), so it tests the other two, both every time, and
+/// picks the one to cross by a select rather than a branch per test: which edge a walk
+/// leaves by is a coin toss to the branch predictor.
 #[inline(always)]
 pub(crate) fn locate<P: Verts + ?Sized>(
     points: &P,
@@ -177,45 +182,85 @@ pub(crate) fn locate<P: Verts + ?Sized>(
     p: [f64; 2],
     step: &mut u32,
 ) -> (u32, Loc) {
-    let mut t = tri(start);
-    let mut came = NONE; // the half-edge we entered by: p is strictly left of it
-    let mut steps = 0u32;
-    'walk: loop {
-        // Rotate the first edge tried, so that the walk cannot circle; in a triangulation
-        // that is not Delaunay (hole seeds in a CDT) a walk may still circle, so past
-        // one step per triangle a scan of the arena decides.
-        *step = step.wrapping_add(1);
+    let mut came = match first_step(points, mesh, start, p, step) {
+        Ok(found) => return found,
+        Err(came) => came,
+    };
+    // The triangle entered, `u -> v` being `came`, `w` its apex.
+    let mut pu = pt(points, mesh.org(came));
+    let mut pv = pt(points, mesh.dst(came));
+    let mut steps = 1u32;
+    loop {
+        // Past one step per triangle (a mesh that is not Delaunay, as hole seeds walk in
+        // a CDT, can make a walk circle), a scan of the arena decides.
         steps += 1;
         if steps > mesh.triangles {
             return scan(points, mesh, p);
         }
-        let base = 3 * t;
-        let mut on = [false; 3];
-        for i in 0..3 {
-            let e = base + (i + *step) % 3;
-            if e == came {
-                continue;
-            }
-            let (a, b) = (mesh.org(e), mesh.dst(e));
-            if a == GHOST || b == GHOST {
-                continue;
-            }
-            match orient(pt(points, a), pt(points, b), p) {
-                Orientation::Cw => {
-                    came = mesh.twin(e);
-                    t = tri(came);
-                    if mesh.is_ghost(t) {
-                        // Strictly outside the hull edge a -> b.
-                        return (3 * t, Loc::Inside);
-                    }
-                    continue 'walk;
-                }
-                Orientation::Collinear => on[((e - base) % 3) as usize] = true,
-                Orientation::Ccw => {}
-            }
+        *step = step.wrapping_add(1);
+        let (e1, e2) = (next(came), prev(came));
+        let pw = pt(points, mesh.org(e2));
+        let o1 = orient(pv, pw, p);
+        let o2 = orient(pw, pu, p);
+        let (out1, out2) = (o1 == Orientation::Cw, o2 == Orientation::Cw);
+        if !(out1 || out2) {
+            let base = 3 * tri(came);
+            let mut on = [false; 3];
+            on[(e1 - base) as usize] = o1 == Orientation::Collinear;
+            on[(e2 - base) as usize] = o2 == Orientation::Collinear;
+            return classify(base, on);
         }
-        return classify(base, on);
+        // Out past both: the step's parity picks, so that the walk cannot circle.
+        let take1 = out1 && (!out2 || *step & 1 == 0);
+        let e = core::hint::select_unpredictable(take1, e1, e2);
+        // Crossing v -> w, the next triangle comes in by w -> v; crossing w -> u, by u -> w.
+        let (nu, nv) = core::hint::select_unpredictable(take1, (pw, pv), (pu, pw));
+        (pu, pv) = (nu, nv);
+        came = mesh.twin(e);
+        let t = tri(came);
+        if mesh.is_ghost(t) {
+            // Strictly outside the hull edge crossed.
+            return (3 * t, Loc::Inside);
+        }
     }
+}
+
+/// The walk's first triangle, the one of `start`: every edge but those to the ghost
+/// vertex is tested. `Ok` with the answer when `p` is in it (or outside the hull next to
+/// it), else `Err` with the half-edge of the next triangle that `p` is strictly left of.
+#[inline(always)]
+fn first_step<P: Verts + ?Sized>(
+    points: &P,
+    mesh: &Mesh,
+    start: u32,
+    p: [f64; 2],
+    step: &mut u32,
+) -> Result<(u32, Loc), u32> {
+    *step = step.wrapping_add(1);
+    let base = 3 * tri(start);
+    let mut on = [false; 3];
+    for i in 0..3 {
+        // Rotate the first edge tried, as the steps after this one do.
+        let e = base + (i + *step) % 3;
+        let (a, b) = (mesh.org(e), mesh.dst(e));
+        if a == GHOST || b == GHOST {
+            continue;
+        }
+        match orient(pt(points, a), pt(points, b), p) {
+            Orientation::Cw => {
+                let came = mesh.twin(e);
+                let t = tri(came);
+                if mesh.is_ghost(t) {
+                    // Strictly outside the hull edge a -> b.
+                    return Ok((3 * t, Loc::Inside));
+                }
+                return Err(came);
+            }
+            Orientation::Collinear => on[(e - base) as usize] = true,
+            Orientation::Ccw => {}
+        }
+    }
+    Ok(classify(base, on))
 }
 
 /// Where `p` is in a triangle, from which of its edges' lines it lies on.
