@@ -309,9 +309,15 @@ fn scan<P: Verts + ?Sized>(points: &P, mesh: &Mesh, p: [f64; 2]) -> (u32, Loc) {
     (3 * tri(outside), Loc::Inside)
 }
 
-/// Does the link edge `l` of the new vertex `v` (its triangle is `x y v`) need a flip?
-#[inline]
-fn needs_flip<P: Verts + ?Sized, const CDT: bool>(points: &P, mesh: &Mesh, l: u32, v: u32) -> bool {
+/// Does the link edge `l` of the new vertex at `p` (its triangle is `x y p`) need a flip?
+/// Inlined into the legalisation loop, which reads `p` once.
+#[inline(always)]
+fn needs_flip<P: Verts + ?Sized, const CDT: bool>(
+    points: &P,
+    mesh: &Mesh,
+    l: u32,
+    p: [f64; 2],
+) -> bool {
     // In a constrained mesh (`CDT`: an added point), a constraint edge is never flipped.
     if CDT && mesh.is_constraint(l) {
         return false;
@@ -319,7 +325,6 @@ fn needs_flip<P: Verts + ?Sized, const CDT: bool>(points: &P, mesh: &Mesh, l: u3
     let (x, y) = (mesh.org(l), mesh.dst(l));
     let f = mesh.twin(l);
     let z = mesh.apex(f);
-    let p = pt(points, v);
     if x == GHOST {
         // opposite triangle (y, GHOST, z) = ghost of hull edge y -> z
         orient(pt(points, z), pt(points, y), p) == Orientation::Ccw
@@ -353,8 +358,9 @@ pub(crate) fn legalize<P: Verts + ?Sized, const CDT: bool>(
     }
     let mut out = h;
     let mut flips = 0;
+    let p = pt(points, v);
     while let Some(l) = stack.pop() {
-        if needs_flip::<P, CDT>(points, mesh, l, v) {
+        if needs_flip::<P, CDT>(points, mesh, l, p) {
             let f = mesh.twin(l);
             mesh.flip(l);
             flips += 1;
@@ -377,9 +383,10 @@ fn circulate<P: Verts + ?Sized, const CDT: bool>(
     mut degree: u32,
 ) -> u32 {
     let mut clean = 0;
+    let p = pt(points, v);
     loop {
         let l = next(h);
-        if needs_flip::<P, CDT>(points, mesh, l, v) {
+        if needs_flip::<P, CDT>(points, mesh, l, p) {
             let f = mesh.twin(l);
             mesh.flip(l);
             h = next(f);
