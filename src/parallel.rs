@@ -115,9 +115,8 @@ pub fn build(
 }
 
 /// The triangulation as one strip, on the calling thread: [`delaunay::build`] on a copy
-/// of the points in insertion order (20 bytes per point, 4 more while it is ordered, and
-/// 4 for the strip's `vinfo`),
-/// then renumbered to input indices. The mesh is the sequential one, slot for slot, with
+/// of the points in insertion order (20 bytes per point, and 4 for the strip's `vinfo`;
+/// [`whole_in_order`]), then renumbered to input indices. The mesh is the sequential one, slot for slot, with
 /// the same `vinfo`; the copy makes a point's neighbours, inserted shortly before it,
 /// its neighbours in memory (at 4e6 points the points and the arena are larger than the
 /// cache). `None` when an allocation fails or the points do not triangulate: the caller
@@ -212,16 +211,11 @@ fn build_strip(
     first: u32,
 ) -> Option<Strip> {
     let size = region.len() / 12;
-    let mut pts: Vec<[f64; 2]> = try_vec(size)?;
-    let mut ids: Vec<u32> = try_vec(size)?;
-    for (i, &p) in points.iter().enumerate() {
-        if strip_of(keys, p) == j {
-            pts.push(p);
-            ids.push(i as u32);
-        }
-    }
-    delaunay::sort_order(&pts, region);
-    in_insertion_order(points, &mut pts, &mut ids, region)?;
+    let (pts, ids) = if keys.is_empty() {
+        whole_in_order(points, region)?
+    } else {
+        strip_in_order(points, keys, j, region)?
+    };
     let mut local_vinfo: Vec<u32> = try_vec(size)?;
     local_vinfo.resize(size, 0);
     let (half_edges, _) = region.as_chunks_mut::<2>();
@@ -290,6 +284,46 @@ fn classify(strip: &mut Strip, mesh: &Mesh, pts: &[[f64; 2]], ids: &[u32], lo: f
             }
         }
     }
+}
+
+/// Strip `j`'s points (`keys` cut the plane) copied in insertion order, with their input
+/// indices, the order sorted into the last `n` words of `region` and left there as
+/// `0, 1, ..., n - 1` ([`in_insertion_order`]).
+fn strip_in_order(
+    points: &[[f64; 2]],
+    keys: &[[f64; 2]],
+    j: usize,
+    region: &mut [u32],
+) -> Option<(Vec<[f64; 2]>, Vec<u32>)> {
+    let size = region.len() / 12;
+    let mut pts: Vec<[f64; 2]> = try_vec(size)?;
+    let mut ids: Vec<u32> = try_vec(size)?;
+    for (i, &p) in points.iter().enumerate() {
+        if strip_of(keys, p) == j {
+            pts.push(p);
+            ids.push(i as u32);
+        }
+    }
+    delaunay::sort_order(&pts, region);
+    in_insertion_order(points, &mut pts, &mut ids, region)?;
+    Some((pts, ids))
+}
+
+/// As [`strip_in_order`] for the one strip of all the points: they are sorted where
+/// they are, and copied once, in insertion order (a strip's first copy, in input order,
+/// would be the input itself: at 4e6 points 80 MB written, and faulted in, for nothing).
+fn whole_in_order(points: &[[f64; 2]], region: &mut [u32]) -> Option<(Vec<[f64; 2]>, Vec<u32>)> {
+    let n = points.len();
+    delaunay::sort_order(points, region);
+    let order = region.get_mut(11 * n..12 * n)?;
+    let mut ids: Vec<u32> = try_vec(n)?;
+    ids.extend_from_slice(order);
+    let mut pts: Vec<[f64; 2]> = try_vec(n)?;
+    pts.extend(ids.iter().map(|&i| points[i as usize]));
+    for (k, o) in order.iter_mut().enumerate() {
+        *o = k as u32;
+    }
+    Some((pts, ids))
 }
 
 /// Puts the strip's copy (`pts`, and `ids`, their input indices) in the insertion order
