@@ -214,8 +214,7 @@ pub(crate) fn locate<P: Verts + ?Sized>(
         let take1 = out1 && (!out2 || *step & 1 == 0);
         let e = core::hint::select_unpredictable(take1, e1, e2);
         // Crossing v -> w, the next triangle comes in by w -> v; crossing w -> u, by u -> w.
-        let (nu, nv) = core::hint::select_unpredictable(take1, (pw, pv), (pu, pw));
-        (pu, pv) = (nu, nv);
+        (pu, pv) = core::hint::select_unpredictable(take1, (pw, pv), (pu, pw));
         came = mesh.twin(e);
         let t = tri(came);
         if mesh.is_ghost(t) {

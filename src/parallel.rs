@@ -295,9 +295,9 @@ fn strip_in_order(
     j: usize,
     region: &mut [u32],
 ) -> Option<(Vec<[f64; 2]>, Vec<u32>)> {
-    let size = region.len() / 12;
-    let mut pts: Vec<[f64; 2]> = try_vec(size)?;
-    let mut ids: Vec<u32> = try_vec(size)?;
+    let n = region.len() / 12;
+    let mut pts: Vec<[f64; 2]> = try_vec(n)?;
+    let mut ids: Vec<u32> = try_vec(n)?;
     for (i, &p) in points.iter().enumerate() {
         if strip_of(keys, p) == j {
             pts.push(p);
@@ -305,53 +305,46 @@ fn strip_in_order(
         }
     }
     delaunay::sort_order(&pts, region);
-    in_insertion_order(points, &mut pts, &mut ids, region)?;
-    Some((pts, ids))
+    // The copy in input order served the sort; the one in insertion order replaces it.
+    drop(pts);
+    let order = &mut region[11 * n..12 * n];
+    let mut sorted: Vec<u32> = try_vec(n)?;
+    sorted.extend(order.iter().map(|&k| ids[k as usize]));
+    drop(ids);
+    in_insertion_order(points, sorted, order)
 }
 
 /// As [`strip_in_order`] for the one strip of all the points: they are sorted where
-/// they are, and copied once, in insertion order (a strip's first copy, in input order,
-/// would be the input itself: at 4e6 points 80 MB written, and faulted in, for nothing).
+/// they are (a strip's copy in input order would be the input itself: at 4e6 points
+/// 80 MB written, and faulted in, for nothing).
 fn whole_in_order(points: &[[f64; 2]], region: &mut [u32]) -> Option<(Vec<[f64; 2]>, Vec<u32>)> {
     let n = points.len();
     delaunay::sort_order(points, region);
     let order = region.get_mut(11 * n..12 * n)?;
     let mut ids: Vec<u32> = try_vec(n)?;
     ids.extend_from_slice(order);
-    let mut pts: Vec<[f64; 2]> = try_vec(n)?;
+    in_insertion_order(points, ids, order)
+}
+
+/// The points of `ids` (input indices, in insertion order) copied from the input in that
+/// order, and `order`, the insertion order `delaunay::sort_order` left in the region's
+/// last words, set to `0, 1, ..., n - 1`: the build then reads the points one after
+/// another, and a vertex's neighbours, inserted shortly before it, are near it in memory
+/// (at 4e6 points the strips' data is larger than the cache). The points are gathered
+/// from the input by index (loads that do not wait on each other, where following the
+/// permutation's cycles in place waits on a cache miss per point); `None` when the copy
+/// cannot be allocated.
+fn in_insertion_order(
+    points: &[[f64; 2]],
+    ids: Vec<u32>,
+    order: &mut [u32],
+) -> Option<(Vec<[f64; 2]>, Vec<u32>)> {
+    let mut pts: Vec<[f64; 2]> = try_vec(ids.len())?;
     pts.extend(ids.iter().map(|&i| points[i as usize]));
     for (k, o) in order.iter_mut().enumerate() {
         *o = k as u32;
     }
     Some((pts, ids))
-}
-
-/// Puts the strip's copy (`pts`, and `ids`, their input indices) in the insertion order
-/// that `delaunay::sort_order` left in the last `n` words of `region` (`n = pts.len()`),
-/// and that order to `0, 1, ..., n - 1`: the build then reads the points one after
-/// another, and a vertex's neighbours, inserted shortly before it, are near it in memory
-/// (at 4e6 points the strips' data is larger than the cache). The points are gathered
-/// again from the input by index (loads that do not wait on each other, where following
-/// the permutation's cycles in place waits on a cache miss per point); 4 bytes per point
-/// for the new `ids`, `None` when they cannot be allocated.
-fn in_insertion_order(
-    points: &[[f64; 2]],
-    pts: &mut [[f64; 2]],
-    ids: &mut Vec<u32>,
-    region: &mut [u32],
-) -> Option<()> {
-    let n = pts.len();
-    let order = &mut region[11 * n..12 * n];
-    let mut sorted: Vec<u32> = try_vec(n)?;
-    sorted.extend(order.iter().map(|&k| ids[k as usize]));
-    for (p, &i) in pts.iter_mut().zip(&sorted) {
-        *p = points[i as usize];
-    }
-    *ids = sorted;
-    for (k, o) in order.iter_mut().enumerate() {
-        *o = k as u32;
-    }
-    Some(())
 }
 
 /// Is the closed circumdisk of the counter-clockwise triangle `p` strictly between the
