@@ -7,9 +7,9 @@ use core::fmt;
 /// Which input polyline an item belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Polyline {
-    /// Closed ring number `k` of [`crate::Input::rings`].
+    /// Closed ring number `k` of [`crate::input::Input::rings`].
     Ring(u32),
-    /// Open breakline number `k` of [`crate::Input::breaklines`].
+    /// Open breakline number `k` of [`crate::input::Input::breaklines`].
     Breakline(u32),
 }
 
@@ -22,12 +22,63 @@ pub struct Segment {
     pub edge: u32,
 }
 
+/// A fixed capacity an input can outgrow ([`Error::Capacity`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Capacity {
+    /// The workspace's size overflows the address space (too many polyline entries or
+    /// added points).
+    WorkspaceSize,
+    /// More rings than the workspace has slots for (one per three polyline entries), or
+    /// than 2^30 - 2.
+    Rings,
+    /// More than 64 rings meet at one point.
+    RingsAtPoint,
+    /// A winding number beyond 32767 (rings nested or stacked that deep).
+    WindingNumber,
+    /// More than 32767 ring pieces on one edge, or rings around one point.
+    PiecesOnEdge,
+    /// The edge table (constraint pieces and routes) is full: raise
+    /// `Options::crossing_capacity` (or `steiner_capacity`).
+    EdgeTable,
+    /// A segment's crossings need more than 64 pending pieces at once.
+    CrossingStack,
+    /// Crossing resolution did not settle within its step budget.
+    CrossingSteps,
+    /// A segment crosses more edges than the scratch arena holds.
+    SegmentCavity,
+}
+
+impl fmt::Display for Capacity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Capacity::WorkspaceSize => {
+                "the workspace size overflows: too many polyline entries or added points"
+            }
+            Capacity::Rings => "more rings than the workspace has slots for",
+            Capacity::RingsAtPoint => "more than 64 rings meet at one point",
+            Capacity::WindingNumber => {
+                "a winding number beyond 32767 (rings nested or stacked that deep)"
+            }
+            Capacity::PiecesOnEdge => {
+                "more than 32767 ring pieces on one edge or rings around one point"
+            }
+            Capacity::EdgeTable => {
+                "the edge table of constraint pieces is full (raise the crossing capacity)"
+            }
+            Capacity::CrossingStack => "a segment needs more than 64 pending crossing pieces",
+            Capacity::CrossingSteps => "crossing resolution did not settle within its step budget",
+            Capacity::SegmentCavity => "a segment crosses more edges than the scratch arena holds",
+        })
+    }
+}
+
 /// Everything that can go wrong. Variants are never renumbered in the C ABI.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 #[allow(missing_docs)] // the fields are named for what they hold
 pub enum Error {
-    /// More points than 32-bit half-edge indices allow ([`crate::MAX_POINTS`]).
+    /// More points than 32-bit half-edge indices allow ([`crate::sizing::MAX_POINTS`]).
     TooManyPoints { count: usize, max: usize },
     /// Fewer than 3 distinct points.
     TooFewPoints { distinct: usize },
@@ -36,7 +87,7 @@ pub enum Error {
     /// A coordinate is NaN or infinite.
     NonFiniteCoordinate { point: u32 },
     /// A coordinate's magnitude is outside the range where the predicates are exact
-    /// (0, or between [`crate::MIN_COORDINATE`] and [`crate::MAX_COORDINATE`]): of input
+    /// (0, or between [`crate::geom::predicates::MIN_COORDINATE`] and [`crate::geom::predicates::MAX_COORDINATE`]): of input
     /// point `point`, or, for `point = n + k` (`n` input points), of the crossing that
     /// would have been added point `k` (segments near the bottom of the range can cross
     /// below it).
@@ -67,17 +118,26 @@ pub enum Error {
     ConstraintsOverlap { first: Segment, second: Segment },
     /// Two rings meet at a point and cross each other there.
     RingsCross { first: u32, second: u32, point: u32 },
-    /// The caller's workspace is smaller than [`crate::workspace_size`] asks for.
+    /// The caller's workspace is smaller than [`crate::sizing::workspace_bytes`] asks for.
     WorkspaceTooSmall { needed: usize, got: usize },
     /// An output array is shorter than the number of triangles to write.
     OutputTooSmall { needed: usize, got: usize },
-    /// A fixed internal capacity was exhausted (documented in the README's limits).
-    CapacityExceeded { what: &'static str },
-    /// A [`Quality`](crate::Quality) field out of its range (named in `what`).
-    InvalidQuality { what: &'static str },
-    /// Resolving crossings needs more added points than `Options::steiner_capacity`
-    /// allows: at least `needed_at_least` (the embedding stops at the first point that
-    /// does not fit, so the total may be higher).
+    /// A fixed capacity that the input outgrew ([`Capacity`] says which; each is listed
+    /// in docs/memory.md).
+    Capacity { what: Capacity },
+    /// An option out of its range: `option` names the field (`"quality.min_angle"`,
+    /// `"quality.max_area"`, `"search_stack"`), `value` is what it held.
+    InvalidOption { option: &'static str, value: f64 },
+    /// A broken internal invariant: a bug in islets, never the caller's fault (please
+    /// report it with the input). `what` says which invariant.
+    Internal { what: &'static str },
+    /// The run needs more added points than [`Options::steiner_capacity`] allows (or,
+    /// for crossings, [`Options::crossing_capacity`]): at least `needed_at_least`, the
+    /// crossings' and refinement's together (the run stops at the first point that does
+    /// not fit, so the total may be higher).
+    ///
+    /// [`Options::steiner_capacity`]: crate::options::Options::steiner_capacity
+    /// [`Options::crossing_capacity`]: crate::options::Options::crossing_capacity
     SteinerCapacity {
         capacity: usize,
         needed_at_least: usize,
@@ -173,14 +233,20 @@ impl fmt::Display for Error {
                 f,
                 "output has room for {got} triangles, {needed} are needed"
             ),
-            CapacityExceeded { what } => write!(f, "capacity exceeded: {what}"),
-            InvalidQuality { what } => write!(f, "invalid quality option: {what}"),
+            Capacity { what } => write!(f, "capacity exceeded: {what}"),
+            InvalidOption { option, value } => {
+                write!(f, "option {option} is out of its range: {value}")
+            }
+            Internal { what } => write!(
+                f,
+                "internal error (a bug in islets, please report it with the input): {what}"
+            ),
             SteinerCapacity {
                 capacity,
                 needed_at_least,
             } => write!(
                 f,
-                "resolving crossings needs at least {needed_at_least} added points; the capacity is {capacity}"
+                "the run needs at least {needed_at_least} added points (crossings and refinement together); the capacity is {capacity}"
             ),
         }
     }

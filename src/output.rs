@@ -1,242 +1,155 @@
-//! Phase 7: the output. Kept triangles go counter-clockwise, by input index, into the
-//! caller's arrays with their region id and depth, or packed over the front of the
-//! workspace (delete mode without regions).
+//! What a triangulation gives back: the triangles (with region ids and depths), the
+//! added points, the counts, and the phases an observer sees.
 
-use crate::bits::Bits;
-use crate::mesh::Mesh;
-use crate::search::{Face, LAND};
-use crate::{Error, Output};
-
-/// Where the kept triangles go.
-pub(crate) enum Sink<'o> {
-    /// The caller's arrays.
-    Arrays(Output<'o>),
-    /// Packed at the front of the workspace, over the half-edge arena (which starts it),
-    /// by the last pass of delete mode: triangle `i` in words `3i .. 3i + 3`. Only for
-    /// delete mode without regions or depths, where the kept triangles are written in
-    /// arena order, so triangle `t` is read before its words are overwritten (see
-    /// [`Mesh::pack`]). Made only by the `Vec` API (feature `alloc`).
-    #[cfg_attr(not(feature = "alloc"), allow(dead_code))]
-    Packed(&'o mut [crate::Steiner]),
-    /// Nothing written: the classification only marks the kept triangles (the domain
-    /// that refinement works in).
-    Domain,
+/// A point added where constraints cross, or by quality refinement. Added points are
+/// numbered after the input points: added point `k` is vertex `n + k` of the output
+/// triangles. The crossings come first, then the refinement's points.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Steiner {
+    /// Its coordinates: the exact intersection, rounded once (README, "Crossings").
+    pub point: [f64; 2],
+    /// Its height, or NaN without input z: at a crossing, interpolated along
+    /// `segments[0]`'s piece; a refinement point lies on the surface of the mesh before
+    /// refinement (interpolated in the triangle, or along the segment, it falls in).
+    pub z: f64,
+    /// The input segments it lies on, by global segment number: the entry index in
+    /// `rings.indices` of the segment's first vertex, or `rings.indices.len()` plus the
+    /// entry index in `breaklines.indices` (see [`Input::segment`]). At a crossing, two
+    /// (`segments[0]` was embedded first); a refinement point on a segment has
+    /// `[segment, u32::MAX]`, one off the segments `[u32::MAX, u32::MAX]`.
+    pub segments: [u32; 2],
 }
 
-impl<'o> Sink<'o> {
-    /// Takes the array for added points out of the sink (empty when there is none).
-    pub(crate) fn take_added(&mut self) -> &'o mut [crate::Steiner] {
-        match self {
-            Sink::Arrays(o) => o.steiner.take().unwrap_or(&mut []),
-            Sink::Packed(s) => core::mem::take(s),
-            Sink::Domain => &mut [],
-        }
-    }
-
-    pub(crate) fn arrays(&mut self) -> Result<&mut Output<'o>, Error> {
-        match self {
-            Sink::Arrays(o) => Ok(o),
-            Sink::Packed(_) | Sink::Domain => Err(Error::CapacityExceeded {
-                what: "packed output in keep mode (internal)",
-            }),
-        }
-    }
-
-    pub(crate) fn wants_faces(&self) -> bool {
-        matches!(self, Sink::Arrays(o) if o.depths.is_some() || o.regions.is_some())
-    }
+/// Where [`triangulate_into`] writes its result. Triangle `i` is `triangles[i]`,
+/// counter-clockwise, by input point index; `regions[i]` is 0 for land and `k + 1` for
+/// a triangle inside islet ring `k` (hole seed `k` in [`Domain::HoleSeeds`]); `depths[i]`
+/// is the nesting depth of the region (0 for the outermost land). Arrays of at least
+/// [`max_triangles`] entries always suffice.
+#[derive(Debug)]
+pub struct Output<'o> {
+    /// Output triangles.
+    pub triangles: &'o mut [[u32; 3]],
+    /// Region id per triangle (optional).
+    pub regions: Option<&'o mut [u32]>,
+    /// Nesting depth per triangle (optional).
+    pub depths: Option<&'o mut [u32]>,
+    /// Added points, at least [`Options::steiner_capacity`] entries when that is not 0.
+    pub steiner: Option<&'o mut [Steiner]>,
 }
 
-/// The last pass: every triangle no flood has marked, as land, in arena order from
-/// output number `written`. Returns the new count.
-pub(crate) fn write_land(mesh: &mut Mesh, marks: &Bits, out: &mut Sink, written: usize) -> usize {
-    let land = marks.indices(false, mesh.triangles);
-    match out {
-        Sink::Arrays(o) => written + write_face(mesh, o, written, land, LAND),
-        Sink::Domain => written,
-        Sink::Packed(_) => {
-            debug_assert_eq!(written, 0);
-            pack(mesh, land)
+impl<'o> Output<'o> {
+    /// Triangles only.
+    pub fn triangles(triangles: &'o mut [[u32; 3]]) -> Self {
+        Output {
+            triangles,
+            regions: None,
+            depths: None,
+            steiner: None,
         }
     }
 }
 
-/// Writes triangles `ts` (of one face) as output numbers `first, first + 1, ...`: their
-/// vertices, then the face's region and depth over the whole run at once. Returns how many
-/// were written (fewer than `ts` holds only when the arrays are full).
-pub(crate) fn write_face(
-    mesh: &Mesh,
-    out: &mut Output,
-    first: usize,
-    ts: impl Iterator<Item = u32>,
-    face: Face,
-) -> usize {
-    let slots = out.triangles.get_mut(first..).unwrap_or_default();
-    let mut n = 0;
-    for (slot, t) in slots.iter_mut().zip(ts) {
-        *slot = mesh.vertices(t);
-        n += 1;
-    }
-    fill_face(out, first..first + n, face);
-    n
+/// Counts from one triangulation.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Summary {
+    /// Input points.
+    pub points: usize,
+    /// Distinct points in the triangulation.
+    pub vertices: usize,
+    /// Points merged into an equal earlier point.
+    pub duplicates: usize,
+    /// Triangles written.
+    pub triangles: usize,
+    /// Triangles of the convex hull removed (outside the rings, or in islets).
+    pub removed: usize,
+    /// Triangles inside islets (removed, or kept with a region id).
+    pub islet_triangles: usize,
+    /// Constraint edges in the mesh (after splitting at points on them).
+    pub constraint_edges: usize,
+    /// Times a constraint segment was split at a point lying on it.
+    pub splits: usize,
+    /// Rings.
+    pub rings: usize,
+    /// Workspace bytes used.
+    pub workspace_bytes: usize,
+    /// Points added: where constraints cross, and by refinement (numbered from `points`
+    /// on, in that order).
+    pub steiner: usize,
+    /// Crossings resolved: pairs of constraint pieces that crossed (several through one
+    /// added point count once each).
+    pub crossings: usize,
+    /// Constraint pieces laid over an existing constraint edge (overlaps merged).
+    pub overlaps: usize,
+    /// Added points where two constraints with different heights cross: the earlier
+    /// constraint's height is kept (README, "Crossings").
+    pub z_conflicts: usize,
+    /// Of `steiner`, the points added by quality refinement.
+    pub refined: usize,
+    /// With refinement: the smallest angle of any output triangle, in degrees (0 without
+    /// refinement).
+    pub min_angle_deg: f64,
+    /// With refinement: output triangles still below the angle bound because the input
+    /// forces it (README, "Quality meshing": two constraints meeting at a small angle).
+    pub left_input_angle: usize,
+    /// With refinement: output triangles still failing a criterion because
+    /// [`Quality::max_steiner`] ran out.
+    pub left_budget: usize,
+    /// With refinement: output triangles still failing a criterion because a segment could
+    /// not be split ([`Quality::split_segments`] off, or too short to split in doubles).
+    pub left_unsplit: usize,
+    /// Threads the Delaunay phase ran on (see [`Options::threads`]).
+    pub threads: usize,
 }
 
-/// Gives output triangles `run` (written by [`emit_vertices`]) the region and depth of
-/// `face`.
-pub(crate) fn fill_face(out: &mut Output, run: core::ops::Range<usize>, face: Face) {
-    if let Some(r) = out.regions.as_deref_mut() {
-        r[run.clone()].fill(face.region);
-    }
-    if let Some(d) = out.depths.as_deref_mut() {
-        d[run].fill(face.depth.max(0) as u32);
-    }
+/// The phases of a triangulation, reported to an [`Observer`] as each starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Checking the input.
+    Validate,
+    /// Spatial sort and Delaunay triangulation of all points.
+    Delaunay,
+    /// Embedding ring and breakline edges.
+    Constrain,
+    /// Ring nesting and the islet search (the removed faces).
+    Islets,
+    /// Quality refinement (only with [`Options::quality`]).
+    Refine,
+    /// Writing the output triangles (in keep mode, flooding the kept faces as it writes).
+    Output,
+    /// Finished.
+    Done,
 }
 
-/// Writes triangle `t`'s vertices as output number `i`; its region and depth follow with
-/// the rest of its face's ([`fill_face`]).
-#[inline(always)]
-pub(crate) fn emit_vertices(mesh: &Mesh, out: &mut Output, i: usize, t: u32) {
-    out.triangles[i] = mesh.vertices(t);
+/// Watches a triangulation's progress (for timing or a progress bar), given as
+/// [`Options::observer`](crate::options::Options::observer). It is shared (`&self`, `Sync`): keep
+/// its state in atomics or behind a lock.
+pub trait Observer {
+    /// Called when `phase` starts.
+    fn phase(&self, _phase: Phase) {}
+    /// Called now and then within a phase with work done out of `total`.
+    fn progress(&self, _done: usize, _total: usize) {}
 }
 
-/// Writes triangle `t` as output number `i`, with the region and depth of `face`.
-pub(crate) fn emit(mesh: &Mesh, out: &mut Output, i: usize, t: u32, face: Face) {
-    emit_vertices(mesh, out, i, t);
-    fill_face(out, i..i + 1, face);
-}
+/// An observer that ignores everything (what runs without [`Options::observer`]).
+///
+/// [`Options::observer`]: crate::Options::observer
+pub(crate) struct Quiet;
+impl Observer for Quiet {}
 
-/// Packs triangles `ts`, in increasing order, over the front of the arena
-/// ([`Sink::Packed`], see [`Mesh::pack`]); returns how many.
-pub(crate) fn pack(mesh: &mut Mesh, ts: impl Iterator<Item = u32>) -> usize {
-    let mut i = 0;
-    for t in ts {
-        mesh.pack(i, t);
-        i += 1;
-    }
-    i
-}
-
-pub(crate) fn check_room(out: &Sink, needed: usize) -> Result<(), Error> {
-    // Packed: the arena holds 12 words per point, the output at most 6.
-    let Sink::Arrays(out) = out else {
-        return Ok(());
-    };
-    let got = room(out);
-    if needed > got {
-        return Err(Error::OutputTooSmall { needed, got });
-    }
-    Ok(())
-}
-
-/// Triangles the output arrays hold (the shortest of them).
-pub(crate) fn room(o: &Output) -> usize {
-    let mut got = o.triangles.len();
-    if let Some(r) = o.regions.as_deref() {
-        got = got.min(r.len());
-    }
-    if let Some(d) = o.depths.as_deref() {
-        got = got.min(d.len());
-    }
-    got
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::delaunay;
-    use std::vec;
-    use std::vec::Vec;
-
-    /// The land pass before it went a word of marks at a time: every triangle, one by one,
-    /// unless marked (the reference the fast pass must match; land's region and depth
-    /// are 0).
-    fn reference(mesh: &Mesh, marks: &Bits) -> Vec<[u32; 3]> {
-        (0..mesh.triangles)
-            .filter(|&t| !marks.get(t))
-            .map(|t| {
-                let b = 3 * t;
-                [mesh.org(b), mesh.org(b + 1), mesh.org(b + 2)]
-            })
-            .collect()
-    }
-
-    fn next(seed: &mut u64) -> u64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        *seed >> 16
-    }
-
-    /// Every triangle no flood marked, in arena order, as the reference wrote them: in
-    /// arrays after earlier output (with and without regions and depths) and packed over
-    /// the arena, for marks in runs of whole words, single bits and the hull's ghosts.
-    #[test]
-    fn land_pass_writes_what_the_reference_writes() {
-        let mut seed = 7u64;
-        let n = 700;
-        let pts: Vec<[f64; 2]> = (0..n)
-            .map(|_| {
-                [
-                    (next(&mut seed) % 1000) as f64,
-                    (next(&mut seed) % 1000) as f64,
-                ]
-            })
-            .collect();
-        let mut he = vec![[0u32; 2]; 6 * n];
-        let mut vinfo = vec![0u32; n];
-        delaunay::sort_order(&pts, he.as_flattened_mut());
-        let mut mesh = Mesh::new(&mut he);
-        delaunay::build(&pts, &mut mesh, &mut vinfo, &mut crate::Quiet).unwrap();
-        let slots = mesh.triangles as usize;
-        let mut words = vec![0u32; slots.div_ceil(32) + 1];
-        for round in 0..40 {
-            for w in words.iter_mut() {
-                *w = match (round + next(&mut seed) as usize) % 5 {
-                    0 => 0,
-                    1 => u32::MAX,
-                    2 => 1 << (next(&mut seed) % 32),
-                    3 => !(1 << (next(&mut seed) % 32)),
-                    _ => next(&mut seed) as u32,
-                };
-            }
-            let mut marks = Bits(&mut words);
-            if round == 0 {
-                marks.clear_all();
-            }
-            crate::search::mark_ghosts(&mesh, &mut marks);
-            let want = reference(&mesh, &marks);
-            let before = 5;
-            for faces in [false, true] {
-                let (mut tris, mut regions, mut depths) = (
-                    vec![[9; 3]; slots + 8],
-                    vec![9; slots + 8],
-                    vec![9; slots + 8],
-                );
-                let mut out = Sink::Arrays(Output {
-                    triangles: &mut tris,
-                    regions: faces.then_some(&mut regions[..]),
-                    depths: faces.then_some(&mut depths[..]),
-                    steiner: None,
-                });
-                let end = write_land(&mut mesh, &marks, &mut out, before);
-                assert_eq!(end, before + want.len());
-                assert_eq!(&tris[before..end], &want[..]);
-                assert!(tris[..before]
-                    .iter()
-                    .chain(&tris[end..])
-                    .all(|t| *t == [9; 3]));
-                for a in [&regions, &depths] {
-                    let mut untouched = a[..before].iter().chain(&a[end..]);
-                    assert!(untouched.all(|&x| x == 9));
-                    let land = if faces { 0 } else { 9 };
-                    assert!(a[before..end].iter().all(|&x| x == land));
-                }
-            }
-            let mut copy = vec![[0u32; 2]; 6 * n];
-            let mut packed = mesh.copy_into(&mut copy);
-            let count = write_land(&mut packed, &marks, &mut Sink::Packed(&mut []), 0);
-            assert_eq!(count, want.len());
-            assert_eq!(&copy.as_flattened()[..3 * count], want.as_flattened());
-        }
-    }
+/// A triangulation owned in `Vec`s.
+/// What [`triangulate`](crate::triangulate) returns.
+#[cfg(feature = "alloc")]
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// Triangles, counter-clockwise, by input point index.
+    pub triangles: alloc::vec::Vec<[u32; 3]>,
+    /// Region id per triangle (0 = land, `k + 1` = islet ring `k`).
+    pub regions: alloc::vec::Vec<u32>,
+    /// Nesting depth per triangle.
+    pub depths: alloc::vec::Vec<u32>,
+    /// Added points: vertex `points.len() + k` is `steiner[k]`.
+    pub steiner: alloc::vec::Vec<Steiner>,
+    /// Counts.
+    pub summary: Summary,
 }

@@ -3,51 +3,44 @@
 //! 1. [`validate`]: coordinates, polyline arrays and indices, ring lengths.
 //! 2. [`delaunay`]: Hilbert sort and Delaunay triangulation of all points;
 //!    duplicates are merged into their first vertex and every polyline is read through
-//!    that mapping ([`polyline`](crate::polyline)).
-//! 3. [`embed`](crate::embed): ring edges, then breakline edges, as constraints
-//!    ([`constrain`](crate::constrain)), naming the segments at fault on a crossing or an
+//!    that mapping ([`polyline`](crate::constrain::polyline)).
+//! 3. [`embed`](crate::constrain::embed): ring edges, then breakline edges, as constraints
+//!    ([`constrain`](crate::constrain::segment)), naming the segments at fault on a crossing or an
 //!    overlap; a ring that passes a point twice is refused. Unless crossings are refused,
 //!    such an input (and every input under the winding rule) is embedded again by
-//!    [`resolve`](crate::resolve) with the edge table, and phases 4 to 6 are
-//!    [`winding`](crate::winding)'s.
+//!    [`resolve`](crate::constrain::resolve) with the edge table, and phases 4 to 6 are
+//!    [`winding`](crate::classify::winding)'s.
 //! 4. [`rings`]: the ring table (inner halves flagged, one entry per
 //!    segment), and the check at every vertex where rings meet.
 //! 5. [`nesting`]: each ring's depth and parent, by a short walk to the
 //!    left from its extreme vertex.
-//! 6. [`search`](crate::search): the islet search of the paper, on a fixed stack with a
+//! 6. [`search`](crate::classify::search): the islet search of the paper, on a fixed stack with a
 //!    spill set, or Triangle's hole seeds.
-//! 7. [`output`](crate::output): kept triangles counter-clockwise by input index, with
+//! 7. [`output`](crate::classify::emit): kept triangles counter-clockwise by input index, with
 //!    region id and depth.
 
-use crate::bits::Bits;
-use crate::delaunay;
-use crate::edges::Edges;
-use crate::embed::Embed;
-use crate::faces::Faces;
-use crate::mesh::Mesh;
-use crate::output::Sink;
-use crate::queue::{Pending, Queue};
+use crate::build::delaunay;
+use crate::build::validate;
+use crate::classify::ctx::Ctx;
+use crate::classify::emit::Sink;
+use crate::classify::faces::Faces;
+use crate::classify::nesting;
+use crate::classify::rings;
+use crate::classify::search::{hole_seed_faces, hole_seeds, search, Depths};
+use crate::classify::winding;
+use crate::constrain::edges::Edges;
+use crate::constrain::embed::Embed;
+use crate::constrain::resolve::{Counts, Resolve};
+use crate::error::Error;
+use crate::geom::verts::{pack, WithAdded};
+use crate::input::Input;
+use crate::options::{Crossings, Domain, Fill, Options};
+use crate::output::{Observer, Phase, Summary};
+use crate::refine::queue::{Pending, Queue};
 use crate::refine::{Criteria, Refine, Report, Tin};
-use crate::resolve::{Counts, Resolve};
-use crate::search::{hole_seed_faces, hole_seeds, search, Depths};
-use crate::storage::{self, Layout, RING_WORDS};
-use crate::verts::{pack, WithAdded};
-use crate::{nesting, rings, validate, winding};
-use crate::{Crossings, Domain, Error, Fill, Input, Observer, Options, Phase, Summary};
-
-/// Default capacity of the islet search stack (entries of 4 bytes).
-pub const DEFAULT_STACK: usize = 1024;
-
-/// What phases 4 to 7 share.
-pub(crate) struct Ctx<'a, 'w> {
-    pub(crate) points: &'a [[f64; 2]],
-    pub(crate) input: &'a Input<'a>,
-    pub(crate) vinfo: &'a [u32],
-    pub(crate) mesh: &'a mut Mesh<'w>,
-    pub(crate) marks: &'a mut Bits<'w>,
-    /// The ring table (see [`ring_of`](crate::rings::ring_of)).
-    pub(crate) table: &'a [[u32; 2]],
-}
+use crate::sizing::layout::{self, Layout, RING_WORDS};
+use crate::topo::bits::Bits;
+use crate::topo::mesh::Mesh;
 
 /// [`run`]'s `threads` for the firmware path: one thread, and nothing allocated. Any
 /// other value is the most threads the Delaunay phase may use (feature `parallel`), which
@@ -62,21 +55,15 @@ const COPY_MIN_POINTS: usize = 1 << 16;
 /// Runs the whole pipeline (see the module docs) in `workspace`, writing into `out`, with
 /// the Delaunay phase on up to `threads` threads (with the `parallel` feature), or with
 /// [`NO_ALLOCATION`].
-pub(crate) fn run<const STACK: usize>(
+pub(crate) fn run(
     input: &Input<'_>,
     options: &Options,
     workspace: &mut [u32],
     mut out: Sink<'_>,
-    observer: &mut dyn Observer,
     threads: usize,
 ) -> Result<Summary, Error> {
-    const {
-        assert!(
-            STACK >= 1,
-            "the islet search stack needs room for one entry"
-        )
-    };
-    observer.phase(Phase::Validate);
+    let observer = options.observer();
+    options.phase(Phase::Validate);
     let points = input.points;
     let n = points.len();
     let layout = Layout::for_input(input, options)?;
@@ -92,7 +79,7 @@ pub(crate) fn run<const STACK: usize>(
     validate::input(input, options, &layout)?;
     let n_rings = input.rings.len();
 
-    observer.phase(Phase::Delaunay);
+    options.phase(Phase::Delaunay);
     let vinfo = arenas.vinfo;
     // Refinement's order follows the mesh's layout, which differs with the strips.
     let strips = if options.quality.is_on() {
@@ -102,9 +89,9 @@ pub(crate) fn run<const STACK: usize>(
     };
     #[cfg(feature = "parallel")]
     let parallel = if strips > 1 {
-        crate::parallel::build(points, arenas.half_edges, vinfo, strips)
+        crate::build::parallel::build(points, arenas.half_edges, vinfo, strips)
     } else if threads != NO_ALLOCATION && n >= COPY_MIN_POINTS {
-        crate::parallel::build_copied(points, arenas.half_edges, vinfo)
+        crate::build::parallel::build_copied(points, arenas.half_edges, vinfo)
     } else {
         None
     };
@@ -125,14 +112,14 @@ pub(crate) fn run<const STACK: usize>(
     };
     let (pairs, _) = arenas.scratch.as_chunks_mut::<2>();
 
-    observer.phase(Phase::Constrain);
+    options.phase(Phase::Constrain);
     let bitset = (2 * layout.half_edges / 6).div_ceil(32);
     let (mark_words, rest) = arenas.marks.split_at_mut(bitset);
     let (spill_words, kept_words) = rest.split_at_mut(bitset);
     let mut marks = Bits(mark_words);
     let mut spill = Bits(spill_words);
     marks.clear_all();
-    let resolving = storage::topology(options) && options.crossings == Crossings::Resolve;
+    let resolving = layout::topology(options) && options.crossings == Crossings::Resolve;
     let refining = options.quality.is_on();
     let summary =
         |(removed, islet_triangles, written), counts: Counts, steiner, r: Report| Summary {
@@ -187,9 +174,9 @@ pub(crate) fn run<const STACK: usize>(
             spill: &mut spill,
             rings: &mut *arenas.rings,
         };
-        match clean::<STACK>(input, options, arenas, &mut out, observer) {
+        match clean(input, options, arenas, &mut out, observer) {
             Ok((found, counts)) => {
-                observer.phase(Phase::Done);
+                options.phase(Phase::Done);
                 return Ok(summary(found, counts, 0, Report::default()));
             }
             Err(e) if !resolving || !messy(&e) => return Err(e),
@@ -217,7 +204,7 @@ pub(crate) fn run<const STACK: usize>(
         refuse: !resolving,
         marks: &mut marks,
         nonsimple: &mut *nonsimple,
-        ring: crate::edges::NONE,
+        ring: crate::constrain::edges::NONE,
         chain: heapless::Vec::new(),
         counts: Counts::default(),
         budget: 64 * (segments + layout.crossings) + 4096,
@@ -237,7 +224,7 @@ pub(crate) fn run<const STACK: usize>(
     let (coord_words, face_words) = rest.split_at_mut(layout.coords);
     let mut faces = Faces::new(face_words);
     if refining {
-        observer.phase(Phase::Islets);
+        options.phase(Phase::Islets);
         let room = Room {
             layout: &layout,
             tin: tin_words,
@@ -256,13 +243,13 @@ pub(crate) fn run<const STACK: usize>(
             kept: &mut kept,
             nonsimple: &*nonsimple,
         };
-        domain.find::<STACK>(
+        domain.find(
             input,
             options,
             &added[..steiner],
             counts.constraint_edges > 0,
         )?;
-        observer.phase(Phase::Refine);
+        options.phase(Phase::Refine);
         report = refine_mesh(input, options, &mut domain, room, added, steiner)?;
         steiner += report.added;
     }
@@ -272,13 +259,13 @@ pub(crate) fn run<const STACK: usize>(
     };
 
     if !refining {
-        observer.phase(Phase::Islets);
+        options.phase(Phase::Islets);
     }
     let vinfo: &[u32] = vinfo;
     spill.clear_all();
     let found = if refining {
         // The faces of the domain pass, as refinement handed them on.
-        observer.phase(Phase::Output);
+        options.phase(Phase::Output);
         faces.write(&mut mesh, &kept, &mut out)?
     } else if options.domain == Domain::HoleSeeds {
         let mut ctx = Ctx {
@@ -290,7 +277,7 @@ pub(crate) fn run<const STACK: usize>(
             table: &[],
         };
         let any = counts.constraint_edges > 0;
-        hole_seeds::<STACK, _>(
+        hole_seeds(
             &verts, &mut ctx, &mut spill, options, any, &mut out, observer,
         )?
     } else {
@@ -305,9 +292,9 @@ pub(crate) fn run<const STACK: usize>(
             faces: None,
         };
         let hull_is_domain = options.domain == Domain::ConvexHull || n_rings == 0;
-        winding::regions::<STACK>(&mut arenas, options, hull_is_domain, &mut out, observer)?
+        winding::regions(&mut arenas, options, hull_is_domain, &mut out, observer)?
     };
-    observer.phase(Phase::Done);
+    options.phase(Phase::Done);
     Ok(summary(found, counts, steiner, report))
 }
 
@@ -326,14 +313,14 @@ struct DomainArenas<'a, 'w> {
 impl DomainArenas<'_, '_> {
     /// The triangles the output will hold, as `kept` bits: the classification of phases
     /// 5 and 6 without writing anything.
-    fn find<const STACK: usize>(
+    fn find(
         &mut self,
         input: &Input,
         options: &Options,
-        added: &[crate::Steiner],
+        added: &[crate::output::Steiner],
         any_constraint: bool,
     ) -> Result<(), Error> {
-        let mut quiet = crate::Quiet;
+        let quiet = options.without_observer();
         let mut sink = Sink::Domain;
         self.spill.clear_all();
         if options.domain == Domain::HoleSeeds {
@@ -341,7 +328,7 @@ impl DomainArenas<'_, '_> {
                 input: input.points,
                 added,
             };
-            hole_seed_faces::<STACK, _>(
+            hole_seed_faces(
                 &verts,
                 self.mesh,
                 self.marks,
@@ -364,7 +351,13 @@ impl DomainArenas<'_, '_> {
                 faces: Some(&mut *self.faces),
             };
             let hull_is_domain = options.domain == Domain::ConvexHull || input.rings.is_empty();
-            winding::regions::<STACK>(&mut arenas, options, hull_is_domain, &mut sink, &mut quiet)?;
+            winding::regions(
+                &mut arenas,
+                options,
+                hull_is_domain,
+                &mut sink,
+                quiet.observer(),
+            )?;
         }
         Ok(())
     }
@@ -389,7 +382,7 @@ fn refine_mesh(
     options: &Options,
     a: &mut DomainArenas,
     room: Room,
-    added: &mut [crate::Steiner],
+    added: &mut [crate::output::Steiner],
     crossings: usize,
 ) -> Result<Report, Error> {
     let q = &options.quality;
@@ -411,7 +404,8 @@ fn refine_mesh(
     };
     a.marks.clear_all();
     a.spill.clear_all();
-    let room_points = q.max_steiner.min(m - crossings);
+    let allowed = q.max_steiner.unwrap_or(usize::MAX);
+    let room_points = allowed.min(m - crossings);
     let triangles = a.mesh.triangles as usize;
     let n = input.points.len();
     let (input_words, added_words) = room.coords.split_at_mut(n);
@@ -437,7 +431,7 @@ fn refine_mesh(
         tin,
         criteria: Criteria::new(q),
         split_segments: q.split_segments,
-        allowed: q.max_steiner,
+        allowed,
         steps: room_points
             .saturating_add(triangles)
             .saturating_mul(64)
@@ -445,7 +439,7 @@ fn refine_mesh(
         encroached: Pending::new(room.pending),
         out_of_budget: false,
         base_exponent: 0,
-        region: crate::region::Region::new(),
+        region: crate::refine::region::Region::new(),
         scale: input
             .points
             .iter()
@@ -482,14 +476,14 @@ struct CleanArenas<'a, 'w> {
 }
 
 /// Phases 3 to 7 without the edge table (clean topology, even-odd): the embedding of
-/// [`embed`](crate::embed), the ring table, nesting and the paper's search. Returns
+/// [`embed`](crate::constrain::embed), the ring table, nesting and the paper's search. Returns
 /// `((removed, islet triangles, written), counts)`.
-fn clean<const STACK: usize>(
+fn clean(
     input: &Input,
     options: &Options,
     a: CleanArenas,
     out: &mut Sink,
-    observer: &mut dyn Observer,
+    observer: &dyn Observer,
 ) -> Result<((usize, usize, usize), Counts), Error> {
     let points = input.points;
     let n_rings = input.rings.len();
@@ -511,7 +505,7 @@ fn clean<const STACK: usize>(
         ..Counts::default()
     };
 
-    observer.phase(Phase::Islets);
+    options.phase(Phase::Islets);
     a.spill.clear_all();
     let mut ctx = Ctx {
         points,
@@ -523,7 +517,7 @@ fn clean<const STACK: usize>(
     };
     let found = if options.domain == Domain::HoleSeeds {
         let any = counts.constraint_edges > 0;
-        hole_seeds::<STACK, _>(points, &mut ctx, a.spill, options, any, out, observer)?
+        hole_seeds(points, &mut ctx, a.spill, options, any, out, observer)?
     } else {
         ctx.table = rings::table(input, points, ctx.vinfo, ctx.mesh, a.pairs)?;
         rings::check_crossings(&mut ctx)?;
@@ -536,7 +530,7 @@ fn clean<const STACK: usize>(
             parent,
             hull_is_domain,
         };
-        search::<STACK>(&mut ctx, a.spill, depths, options, out, observer)?
+        search(&mut ctx, a.spill, depths, options, out, observer)?
     };
     Ok((found, counts))
 }
@@ -544,6 +538,6 @@ fn clean<const STACK: usize>(
 /// How many strips (threads) the Delaunay phase of `n` points uses when `threads` may run.
 fn strips(n: usize, threads: usize) -> usize {
     threads
-        .min(n / crate::MIN_STRIP_POINTS)
-        .clamp(1, crate::MAX_THREADS)
+        .min(n / crate::options::MIN_STRIP_POINTS)
+        .clamp(1, crate::options::MAX_THREADS)
 }

@@ -26,11 +26,12 @@ use alloc::vec::Vec;
 use core::ops::RangeInclusive;
 
 use super::{check_mesh_facts, key, Facts, Violation};
-use crate::predicates::{orient, Orientation};
-use crate::{
-    triangulate, triangulate_with_regions, Domain, Error, Input, Mesh, Options, Quality, Quiet,
-    Steiner, Summary,
-};
+use crate::error::Error;
+use crate::geom::predicates::{orient, Orientation};
+use crate::input::Input;
+use crate::options::{Domain, Options, Quality};
+use crate::output::{Mesh, Steiner, Summary};
+use crate::triangulate::triangulate;
 
 /// Relative tolerance of the domain's area (refined against unrefined).
 pub const AREA_TOLERANCE: f64 = 1e-9;
@@ -148,7 +149,7 @@ impl QualityReport {
         if s.refined != self.refined {
             return bad("refined");
         }
-        if s.refined > quality.max_steiner {
+        if s.refined > quality.max_steiner.unwrap_or(usize::MAX) {
             return bad("refined > max_steiner");
         }
         if s.triangles != self.triangles {
@@ -183,7 +184,7 @@ impl QualityReport {
         {
             return bad("unexplained triangles below the criteria");
         }
-        if s.left_budget > 0 && quality.max_steiner == usize::MAX {
+        if s.left_budget > 0 && quality.max_steiner.is_none() {
             return bad("left_budget without a budget");
         }
         Ok(())
@@ -191,16 +192,18 @@ impl QualityReport {
 }
 
 /// The options of the same run without refinement.
-fn unrefined(options: &Options) -> Options {
+fn unrefined(options: &Options) -> Options<'static> {
     Options {
         quality: Quality::OFF,
         steiner_capacity: 0,
+        regions: true,
+        observer: None,
         ..*options
     }
 }
 
-/// Checks `mesh`, the result of `triangulate(input, options)` (or
-/// `triangulate_with_regions`) with refinement, against `input` triangulated without it
+/// Checks `mesh`, the result of `triangulate(input, options)` (with or without
+/// `regions`) with refinement, against `input` triangulated without it
 /// (the module documentation lists what is checked), and measures the criteria.
 pub fn check_quality(
     input: &Input,
@@ -209,8 +212,7 @@ pub fn check_quality(
 ) -> Result<QualityReport, QualityViolation> {
     let facts = check_mesh_facts(input, options, &mesh.triangles, &mesh.steiner)?;
     let base = unrefined(options);
-    let before =
-        triangulate_with_regions(input, &base, &mut Quiet).map_err(QualityViolation::Unrefined)?;
+    let before = triangulate(input, &base).map_err(QualityViolation::Unrefined)?;
     check_mesh_facts(input, &base, &before.triangles, &before.steiner)
         .map_err(QualityViolation::UnrefinedMesh)?;
     // The whole unrefined triangulation (the surface the heights come from).
@@ -409,12 +411,8 @@ pub fn check_quality(
 fn measure(facts: &Facts, options: &Options, mesh: &Mesh, mut r: QualityReport) -> QualityReport {
     let q = &options.quality;
     let pos = &facts.pos;
-    let bound = if q.min_angle > 0.0 { q.min_angle } else { 0.0 };
-    let max_area = if q.max_area > 0.0 {
-        q.max_area
-    } else {
-        f64::INFINITY
-    };
+    let bound = q.angle_bound();
+    let max_area = q.area_bound();
     let hull = |u: u32, v: u32| facts.hull.contains(&(u, v)) || facts.hull.contains(&(v, u));
     // Surely along a segment: a piece of its chain, or a hull edge; maybe: any edge within
     // rounding of a segment (a sliver's edge beside the chain, which the core may take for

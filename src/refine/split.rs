@@ -60,8 +60,8 @@ impl Refine<'_, '_> {
         let left = self.kept.get(tri(h));
         let right = self.kept.get(tri(self.mesh.twin(h)));
         let sides = [self.faces.of(tri(h)), self.faces.of(tri(self.mesh.twin(h)))];
-        let start = self.mesh.split_edge(h, w).ok_or(Error::CapacityExceeded {
-            what: "triangle arena (added points)",
+        let start = self.mesh.split_edge(h, w).ok_or(Error::Internal {
+            what: "triangle arena full (added points)",
         })?;
         let verts = Packed(self.coords);
         let start = legalize::<_, true>(&verts, self.mesh, start, w, 4);

@@ -1,0 +1,16 @@
+//! What the classification of clean topology (rings, nesting, the islet search) shares.
+
+use crate::input::Input;
+use crate::topo::bits::Bits;
+use crate::topo::mesh::Mesh;
+
+/// What phases 4 to 7 share.
+pub(crate) struct Ctx<'a, 'w> {
+    pub(crate) points: &'a [[f64; 2]],
+    pub(crate) input: &'a Input<'a>,
+    pub(crate) vinfo: &'a [u32],
+    pub(crate) mesh: &'a mut Mesh<'w>,
+    pub(crate) marks: &'a mut Bits<'w>,
+    /// The ring table (see [`ring_of`](crate::classify::rings::ring_of)).
+    pub(crate) table: &'a [[u32; 2]],
+}

@@ -1,0 +1,395 @@
+//! The one module that talks to `robust` (Shewchuk's adaptive exact predicates).
+//!
+//! Sign convention: [`orient`]`(a, b, c)` is [`Orientation::Ccw`] when `c` lies to the
+//! left of the directed line `a -> b` (the triangle `a, b, c` is counter-clockwise in a
+//! y-up frame); [`in_circle`]`(a, b, c, d)` is true when `d` lies strictly inside the
+//! circle through the counter-clockwise triangle `a, b, c`. Both are exact for every
+//! input whose coordinates are 0 or between [`crate::geom::predicates::MIN_COORDINATE`] and
+//! [`crate::geom::predicates::MAX_COORDINATE`] in magnitude: there no intermediate product of the
+//! expansions can overflow or underflow. No other module compares raw determinants.
+//!
+//! `orient` and `in_circle` inline the first stage of Shewchuk's adaptive tests (the
+//! float determinant against its forward error bound, with his constants). When that
+//! stage cannot decide and every coordinate is an integer below 2^29 in magnitude, the
+//! determinant is evaluated exactly in `i128`; otherwise `robust` decides.
+
+use robust::Coord;
+
+/// Smallest non-zero coordinate magnitude accepted: below it the exact predicates could
+/// underflow (2^-190).
+pub const MIN_COORDINATE: f64 = f64::from_bits((1023 - 190) << 52);
+/// Largest coordinate magnitude accepted: above it the exact predicates could overflow
+/// (2^250).
+pub const MAX_COORDINATE: f64 = f64::from_bits((1023 + 250) << 52);
+
+/// Side of a directed line a point lies on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Orientation {
+    /// Left of the line: counter-clockwise turn.
+    Ccw,
+    /// Right of the line: clockwise turn.
+    Cw,
+    /// On the line.
+    Collinear,
+}
+
+#[inline(always)]
+fn c(p: [f64; 2]) -> Coord<f64> {
+    Coord { x: p[0], y: p[1] }
+}
+
+/// Shewchuk's epsilon: half an ulp of 1 (2^-53).
+const EPSILON: f64 = f64::EPSILON / 2.0;
+/// Forward error bound of the float orientation determinant, relative to the sum of the
+/// magnitudes of its two products (Shewchuk 1997, `ccwerrboundA`).
+const CCW_BOUND: f64 = (3.0 + 16.0 * EPSILON) * EPSILON;
+/// Forward error bound of the float in-circle determinant, relative to its permanent
+/// (Shewchuk 1997, `iccerrboundA`).
+const ICC_BOUND: f64 = (10.0 + 96.0 * EPSILON) * EPSILON;
+
+/// Exact orientation of `c` relative to the directed line `a -> b`.
+///
+/// The float determinant decides when it is farther from zero than its error bound (the
+/// first, inlined stage of Shewchuk's adaptive test); otherwise `robust` decides exactly.
+#[inline(always)]
+pub fn orient(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Orientation {
+    let left = (a[0] - cc[0]) * (b[1] - cc[1]);
+    let right = (a[1] - cc[1]) * (b[0] - cc[0]);
+    let det = left - right;
+    let sum = (left + right).abs();
+    let d = if det.abs() > CCW_BOUND * sum {
+        det
+    } else {
+        orient_slow(a, b, cc, det, sum)
+    };
+    if d > 0.0 {
+        Orientation::Ccw
+    } else if d < 0.0 {
+        Orientation::Cw
+    } else {
+        Orientation::Collinear
+    }
+}
+
+/// Do segments `p q` and `r s` cross at a point inside both (exact)?
+pub fn segments_cross(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2]) -> bool {
+    let (o1, o2) = (orient(r, s, p), orient(r, s, q));
+    if o1 == Orientation::Collinear || o2 == Orientation::Collinear || o1 == o2 {
+        return false;
+    }
+    let (o3, o4) = (orient(p, q, r), orient(p, q, s));
+    o3 != Orientation::Collinear && o4 != Orientation::Collinear && o3 != o4
+}
+
+/// Twice the signed area of `a, b, c` (positive counter-clockwise), from `robust`'s
+/// adaptive evaluation: the sign is exact, and the magnitude is accurate to a few units in
+/// the last place except when the float evaluation nearly cancels (the adaptive stages
+/// then return a closer value). For intersection points, not for decisions.
+pub fn orient_value(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> f64 {
+    robust::orient2d(c(a), c(b), c(cc))
+}
+
+/// [`orient`] when the float filter cannot decide: exact in floats for small integers
+/// with a small permanent, else in `i128`, else by `robust`.
+#[inline(never)]
+fn orient_slow(a: [f64; 2], b: [f64; 2], cc: [f64; 2], det: f64, sum: f64) -> f64 {
+    if sum < EXACT && small_integers(&[a, b, cc]) {
+        det
+    } else if let Some(sign) = orient_small_integers(a, b, cc) {
+        sign
+    } else {
+        robust::orient2d(c(a), c(b), c(cc))
+    }
+}
+
+/// True when `d` is inside the circumcircle of the counter-clockwise triangle `a, b, c`:
+/// exact, and when the four points are cocircular decided by the symbolic perturbation of
+/// [`cocircular_inside`], so that no four points are ever cocircular and the (constrained)
+/// Delaunay triangulation is unique, whatever the insertion order or partition.
+#[inline(always)]
+pub fn in_circle(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> bool {
+    let (adx, ady) = (a[0] - d[0], a[1] - d[1]);
+    let (bdx, bdy) = (b[0] - d[0], b[1] - d[1]);
+    let (cdx, cdy) = (cc[0] - d[0], cc[1] - d[1]);
+    let (bc, cb) = (bdx * cdy, cdx * bdy);
+    let (ca, ac) = (cdx * ady, adx * cdy);
+    let (ab, ba) = (adx * bdy, bdx * ady);
+    let alift = adx * adx + ady * ady;
+    let blift = bdx * bdx + bdy * bdy;
+    let clift = cdx * cdx + cdy * cdy;
+    let det = alift * (bc - cb) + blift * (ca - ac) + clift * (ab - ba);
+    let permanent = (bc.abs() + cb.abs()) * alift
+        + (ca.abs() + ac.abs()) * blift
+        + (ab.abs() + ba.abs()) * clift;
+    if det.abs() > ICC_BOUND * permanent {
+        return det > 0.0;
+    }
+    in_circle_slow(a, b, cc, d, det, permanent)
+}
+
+/// [`in_circle`] when the float filter cannot decide (see [`orient_slow`]).
+#[inline(never)]
+fn in_circle_slow(
+    a: [f64; 2],
+    b: [f64; 2],
+    cc: [f64; 2],
+    d: [f64; 2],
+    det: f64,
+    permanent: f64,
+) -> bool {
+    let exact = if permanent < EXACT && small_integers(&[a, b, cc, d]) {
+        det
+    } else if let Some(sign) = in_circle_small_integers(a, b, cc, d) {
+        sign
+    } else {
+        robust::incircle(c(a), c(b), c(cc), c(d))
+    };
+    if exact != 0.0 {
+        return exact > 0.0;
+    }
+    cocircular_inside(a, b, cc, d)
+}
+
+/// The tie rule: is `d`, exactly on the circle through the counter-clockwise triangle
+/// `a, b, c`, inside it once the points are perturbed symbolically?
+///
+/// This is the perturbation of Devillers and Teillaud (*Perturbations and vertex removal
+/// in a 3D Delaunay triangulation*, SODA 2003) that CGAL's `Triangulation_2` applies
+/// (`side_of_oriented_circle` with `perturb`): each point's lifted height is raised by an
+/// infinitesimal that grows with its rank in lexicographic `(x, y)` order. The largest
+/// point's term dominates; its cofactor is the orientation of the other three, and when
+/// that is zero the next point's decides. It depends on the four coordinates alone, never
+/// on indices or insertion order, so every triangulation built with it is the same one.
+#[inline(never)]
+pub fn cocircular_inside(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> bool {
+    // Which point is largest, then second largest: an insertion sort of four indices.
+    let pts = [a, b, cc, d];
+    let mut rank = [0usize, 1, 2, 3];
+    for i in 1..4 {
+        let mut j = i;
+        while j > 0 && lex_less(pts[rank[j]], pts[rank[j - 1]]) {
+            rank.swap(j, j - 1);
+            j -= 1;
+        }
+    }
+    for &top in rank[1..].iter().rev() {
+        // The cofactor of the perturbation of `pts[top]`: the triangle with `d` in its
+        // place (for `d` itself, the triangle `a b c`, counter-clockwise: outside).
+        let o = match top {
+            3 => return false,
+            2 => orient(a, b, d),
+            1 => orient(a, d, cc),
+            _ => orient(d, b, cc),
+        };
+        if o != Orientation::Collinear {
+            return o == Orientation::Ccw;
+        }
+    }
+    false
+}
+
+/// Integers below this are exact in `f64`. With [`small_integers`] every difference,
+/// product and sum of a determinant is an integer no larger than its permanent, so a
+/// permanent below this makes the float determinant exact: the lattice's cocircular cells
+/// are decided without the `i128` path.
+const EXACT: f64 = (1u64 << 53) as f64;
+
+/// Below this magnitude an integral coordinate's differences are exact integers under
+/// 2^30, so the determinants below fit in `i128` without overflow.
+const SMALL: f64 = (1u64 << 29) as f64;
+
+/// Every coordinate an integer below [`SMALL`] in magnitude: then the float differences
+/// are exact and the determinants can be evaluated exactly in integers. This is the
+/// common case where the float filter fails: lattices, and survey data in integer units.
+#[inline]
+fn small_integers(ps: &[[f64; 2]]) -> bool {
+    ps.iter()
+        .flatten()
+        .all(|&v| v.abs() < SMALL && v == libm::trunc(v))
+}
+
+/// Exact orientation determinant's sign for small integer coordinates, else `None`.
+#[inline(never)]
+fn orient_small_integers(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Option<f64> {
+    if !small_integers(&[a, b, cc]) {
+        return None;
+    }
+    let i = |v: f64| v as i64 as i128;
+    let det = i(a[0] - cc[0]) * i(b[1] - cc[1]) - i(a[1] - cc[1]) * i(b[0] - cc[0]);
+    Some(det.signum() as f64)
+}
+
+/// Exact in-circle determinant's sign for small integer coordinates, else `None`.
+#[inline(never)]
+fn in_circle_small_integers(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> Option<f64> {
+    if !small_integers(&[a, b, cc, d]) {
+        return None;
+    }
+    let i = |v: f64| v as i64 as i128;
+    let (adx, ady) = (i(a[0] - d[0]), i(a[1] - d[1]));
+    let (bdx, bdy) = (i(b[0] - d[0]), i(b[1] - d[1]));
+    let (cdx, cdy) = (i(cc[0] - d[0]), i(cc[1] - d[1]));
+    let det = (adx * adx + ady * ady) * (bdx * cdy - cdx * bdy)
+        + (bdx * bdx + bdy * bdy) * (cdx * ady - adx * cdy)
+        + (cdx * cdx + cdy * cdy) * (adx * bdy - bdx * ady);
+    Some(det.signum() as f64)
+}
+
+/// Exact sign of the circle test: `> 0` inside, `0` cocircular, `< 0` outside.
+#[inline]
+pub fn circle_sign(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> i8 {
+    let v = in_circle_small_integers(a, b, cc, d)
+        .unwrap_or_else(|| robust::incircle(c(a), c(b), c(cc), c(d)));
+    if v > 0.0 {
+        1
+    } else if v < 0.0 {
+        -1
+    } else {
+        0
+    }
+}
+
+/// Lexicographic order on `(x, y)`: exact, used for extreme vertices and for ordering
+/// collinear points along a line.
+#[inline]
+pub fn lex_less(a: [f64; 2], b: [f64; 2]) -> bool {
+    a[0] < b[0] || (a[0] == b[0] && a[1] < b[1])
+}
+
+/// For `c` collinear with `a` and `b`: true when `c` lies strictly between them.
+#[inline]
+pub fn strictly_between(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> bool {
+    if a[0] != b[0] {
+        (a[0] < cc[0] && cc[0] < b[0]) || (b[0] < cc[0] && cc[0] < a[0])
+    } else {
+        (a[1] < cc[1] && cc[1] < b[1]) || (b[1] < cc[1] && cc[1] < a[1])
+    }
+}
+
+/// True when a coordinate is in the exact range of the predicates.
+#[inline]
+pub fn coordinate_ok(v: f64) -> bool {
+    let m = v.abs();
+    m == 0.0 || (MIN_COORDINATE..=MAX_COORDINATE).contains(&m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn orientation_signs() {
+        assert_eq!(orient([0.0, 0.0], [1.0, 0.0], [0.0, 1.0]), Orientation::Ccw);
+        assert_eq!(orient([0.0, 0.0], [1.0, 0.0], [0.0, -1.0]), Orientation::Cw);
+        assert_eq!(
+            orient([0.0, 0.0], [1.0, 1.0], [3.0, 3.0]),
+            Orientation::Collinear
+        );
+    }
+
+    #[test]
+    fn orientation_is_exact_near_degeneracy() {
+        // 0.1 + 0.2 style rounding: the naive determinant is wrong here.
+        let a = [0.5, 0.5];
+        let b = [12.0, 12.0];
+        let c = [24.0, 24.0 + f64::EPSILON * 32.0];
+        assert_eq!(orient(a, b, c), Orientation::Ccw);
+        assert_eq!(orient(a, b, [24.0, 24.0]), Orientation::Collinear);
+    }
+
+    #[test]
+    fn circle() {
+        let (a, b, c) = ([0.0, 0.0], [2.0, 0.0], [0.0, 2.0]);
+        assert!(in_circle(a, b, c, [1.0, 1.0]));
+        assert!(!in_circle(a, b, c, [2.0, 2.0])); // cocircular
+        assert_eq!(circle_sign(a, b, c, [2.0, 2.0]), 0);
+        assert!(!in_circle(a, b, c, [3.0, 3.0]));
+    }
+
+    /// Of the two diagonals of a cocircular quadrilateral, the tie rule makes exactly one
+    /// legal: both triangles on the other one see the fourth point inside.
+    #[test]
+    fn ties_pick_one_diagonal() {
+        let mut s = 99u64;
+        let mut r = |m: u64| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % m) as f64
+        };
+        let mut checked = 0;
+        for _ in 0..4000 {
+            // Four corners of an axis-parallel rectangle, or a rotated square: cocircular.
+            let (x, y, w, h) = (r(7) - 3.0, r(7) - 3.0, r(4) + 1.0, r(4) + 1.0);
+            let q = if r(2) == 0.0 {
+                [[x, y], [x + w, y], [x + w, y + h], [x, y + h]]
+            } else {
+                [[x, y], [x + w, y + w], [x, y + 2.0 * w], [x - w, y + w]]
+            };
+            assert_eq!(circle_sign(q[0], q[1], q[2], q[3]), 0);
+            // Diagonal q0-q2: triangles (q0 q1 q2) + q3 and (q0 q2 q3) + q1.
+            let flip02 = in_circle(q[0], q[1], q[2], q[3]);
+            assert_eq!(flip02, in_circle(q[0], q[2], q[3], q[1]), "{q:?}");
+            // Diagonal q1-q3: triangles (q1 q2 q3) + q0 and (q1 q3 q0) + q2.
+            let flip13 = in_circle(q[1], q[2], q[3], q[0]);
+            assert_eq!(flip13, in_circle(q[1], q[3], q[0], q[2]), "{q:?}");
+            assert_ne!(flip02, flip13, "{q:?}");
+            // Rotating a triangle's vertices does not change the answer.
+            assert_eq!(flip02, in_circle(q[1], q[2], q[0], q[3]), "{q:?}");
+            checked += 1;
+        }
+        assert_eq!(checked, 4000);
+    }
+
+    #[test]
+    fn between() {
+        assert!(strictly_between([0.0, 0.0], [2.0, 2.0], [1.0, 1.0]));
+        assert!(!strictly_between([0.0, 0.0], [2.0, 2.0], [2.0, 2.0]));
+        assert!(strictly_between([0.0, 3.0], [0.0, 1.0], [0.0, 2.0]));
+    }
+
+    #[test]
+    fn integer_path_agrees_with_robust() {
+        let mut s = 12345u64;
+        let mut r = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            ((s % 9) as f64 - 4.0) * if s.is_multiple_of(5) { 1e8 } else { 1.0 }
+        };
+        for _ in 0..20000 {
+            let p: [[f64; 2]; 4] = core::array::from_fn(|_| [r(), r()]);
+            let o = robust::orient2d(c(p[0]), c(p[1]), c(p[2]));
+            if let Some(x) = orient_small_integers(p[0], p[1], p[2]) {
+                assert_eq!(x, o.signum() * f64::from(o != 0.0), "{p:?}");
+            }
+            let ic = robust::incircle(c(p[0]), c(p[1]), c(p[2]), c(p[3]));
+            if let Some(x) = in_circle_small_integers(p[0], p[1], p[2], p[3]) {
+                assert_eq!(x, ic.signum() * f64::from(ic != 0.0), "{p:?}");
+            }
+            // The public tests, whichever path decides (float, exact float, i128, robust).
+            let want = if o > 0.0 {
+                Orientation::Ccw
+            } else if o < 0.0 {
+                Orientation::Cw
+            } else {
+                Orientation::Collinear
+            };
+            assert_eq!(orient(p[0], p[1], p[2]), want, "{p:?}");
+            if want == Orientation::Ccw {
+                let tie = ic == 0.0 && cocircular_inside(p[0], p[1], p[2], p[3]);
+                assert_eq!(in_circle(p[0], p[1], p[2], p[3]), ic > 0.0 || tie, "{p:?}");
+            }
+        }
+        assert!(orient_small_integers([0.5, 0.0], [1.0, 1.0], [2.0, 2.0]).is_none());
+        assert!(orient_small_integers([1e12, 0.0], [1.0, 1.0], [2.0, 2.0]).is_none());
+    }
+
+    #[test]
+    fn ranges() {
+        assert!(coordinate_ok(0.0));
+        assert!(coordinate_ok(6.0e6));
+        assert!(!coordinate_ok(1e300));
+        assert!(!coordinate_ok(1e-300));
+    }
+}
