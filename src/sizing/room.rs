@@ -14,8 +14,8 @@
 
 use crate::input::Input;
 #[cfg(feature = "alloc")]
-use crate::options::Crossings;
-use crate::options::{Options, Quality};
+use crate::options::{Crossings, Options};
+use crate::options::Quality;
 use crate::sizing::layout::MAX_POINTS;
 
 /// The room for added points [`crate::triangulate`] starts with: for the crossings
