@@ -8,11 +8,11 @@ use crate::geom::predicates::coordinate_ok;
 use crate::input::{Input, Polylines};
 use crate::options::DEFAULT_STACK;
 use crate::options::{Domain, Options};
-use crate::sizing::layout::Layout;
 use crate::topo::mesh::NONE;
 
-/// Checks `input` (see the module docs) for a workspace cut as `layout`.
-pub(crate) fn input(input: &Input<'_>, options: &Options, layout: &Layout) -> Result<(), Error> {
+/// Checks `input` and `options` (see the module docs) for a workspace of `ring_slots`
+/// ring slots.
+pub(crate) fn input(input: &Input<'_>, options: &Options, ring_slots: usize) -> Result<(), Error> {
     self::options(options)?;
     let n = input.points.len();
     for (i, p) in input.points.iter().enumerate() {
@@ -42,7 +42,7 @@ pub(crate) fn input(input: &Input<'_>, options: &Options, layout: &Layout) -> Re
         }
     }
     let n_rings = input.rings.len();
-    if n_rings > layout.ring_slots {
+    if n_rings > ring_slots {
         return Err(Error::Capacity {
             what: crate::error::Capacity::Rings,
         });

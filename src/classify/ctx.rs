@@ -14,3 +14,24 @@ pub(crate) struct Ctx<'a, 'w> {
     /// The ring table (see [`ring_of`](crate::classify::rings::ring_of)).
     pub(crate) table: &'a [[u32; 2]],
 }
+
+impl<'a, 'w> Ctx<'a, 'w> {
+    /// The classification's view of `input`'s triangulation, with the ring table `table`
+    /// (empty for hole seeds).
+    pub(crate) fn new(
+        input: &'a Input<'a>,
+        mesh: &'a mut Mesh<'w>,
+        vinfo: &'a [u32],
+        marks: &'a mut Bits<'w>,
+        table: &'a [[u32; 2]],
+    ) -> Self {
+        Ctx {
+            points: input.points,
+            input,
+            vinfo,
+            mesh,
+            marks,
+            table,
+        }
+    }
+}

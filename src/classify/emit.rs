@@ -7,6 +7,17 @@ use crate::output::Output;
 use crate::topo::bits::Bits;
 use crate::topo::mesh::Mesh;
 
+/// What a classification found, in triangles.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Found {
+    /// Of the convex hull, removed (outside the rings, or in islets).
+    pub(crate) removed: usize,
+    /// Inside islets (removed, or kept with a region id).
+    pub(crate) islets: usize,
+    /// Written to the output.
+    pub(crate) written: usize,
+}
+
 /// What to do with a face.
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Face {

@@ -7,7 +7,7 @@
 //! region rule is only a best effort); the output is then written from it.
 
 use crate::classify::emit::Face;
-use crate::classify::emit::{emit, room, Sink};
+use crate::classify::emit::{emit, room, Found, Sink};
 use crate::error::Error;
 use crate::output::Output;
 use crate::topo::bits::Bits;
@@ -105,13 +105,13 @@ impl<'w> Faces<'w> {
     }
 
     /// Writes every kept triangle of `kept` with its face's region and depth, in arena
-    /// order; returns (removed, islet triangles, written).
+    /// order; returns what it found.
     pub(crate) fn write(
         &self,
         mesh: &mut Mesh,
         kept: &Bits,
         out: &mut Sink,
-    ) -> Result<(usize, usize, usize), Error> {
+    ) -> Result<Found, Error> {
         let (mut removed, mut islets, mut written) = (0, 0, 0);
         let mut arrays: Option<&mut Output> = match out {
             Sink::Arrays(o) => Some(o),
@@ -143,7 +143,11 @@ impl<'w> Faces<'w> {
                 got: room,
             });
         }
-        Ok((removed, islets, written))
+        Ok(Found {
+            removed,
+            islets,
+            written,
+        })
     }
 }
 

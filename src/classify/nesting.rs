@@ -9,7 +9,8 @@
 //! only the triangles between `k` and its nearest ring to the left.
 
 use crate::classify::ctx::Ctx;
-use crate::classify::rings::{extreme, ring_of};
+use crate::classify::rings::ring_of;
+use crate::constrain::ring::extreme;
 use crate::constrain::segment;
 use crate::error::Error;
 use crate::geom::predicates::{orient, Orientation};
@@ -29,6 +30,12 @@ enum Reach {
 /// Flag of a `parent` word in [`nesting`] before it is resolved: the walk met the ring in
 /// the low bits from its inside.
 const INSIDE: u32 = 1 << 31;
+
+/// The ring words cut into `(depth, parent)`, one word per ring each.
+pub(crate) fn ring_words(words: &mut [u32], n_rings: usize) -> (&mut [u32], &mut [u32]) {
+    let (depth, rest) = words.split_at_mut(n_rings);
+    (depth, &mut rest[..n_rings])
+}
 
 /// Computes each ring's depth and parent (see the module docs, phase 5), in the two words
 /// per ring it returns them in.

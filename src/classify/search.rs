@@ -17,13 +17,15 @@
 
 use crate::build::delaunay;
 use crate::classify::ctx::Ctx;
-use crate::classify::emit::{check_room, emit_vertices, fill_face, write_land, Sink};
+use crate::classify::emit::{check_room, emit_vertices, fill_face, write_land, Found, Sink};
 use crate::classify::emit::{Face, LAND};
+use crate::classify::faces::Faces;
 use crate::classify::rings::{Pieces, SPLIT};
 use crate::error::Error;
 use crate::geom::verts::Verts;
 use crate::options::Options;
 use crate::output::{Observer, Phase};
+use crate::topo::arenas::Arenas;
 use crate::topo::bits::Bits;
 use crate::topo::flood::{flood, flood_unordered, for_each_hull_edge, mark_ghosts};
 use crate::topo::mesh::{tri, Mesh};
@@ -35,7 +37,7 @@ pub(crate) struct Depths<'a> {
     pub(crate) hull_is_domain: bool,
 }
 
-/// Phase 6 for the ring domains. Returns (removed, islet triangles, written).
+/// Phase 6 for the ring domains.
 pub(crate) fn search(
     ctx: &mut Ctx,
     spill: &mut Bits,
@@ -43,7 +45,7 @@ pub(crate) fn search(
     options: &Options,
     out: &mut Sink,
     observer: &dyn Observer,
-) -> Result<(usize, usize, usize), Error> {
+) -> Result<Found, Error> {
     let Depths {
         depth,
         parent,
@@ -126,7 +128,11 @@ pub(crate) fn search(
             what: "face count mismatch",
         });
     }
-    Ok((removed, islets, written))
+    Ok(Found {
+        removed,
+        islets,
+        written,
+    })
 }
 
 /// Where the islet search starts: both sides of every ring edge, then the exterior.
@@ -168,7 +174,7 @@ pub(crate) fn hole_seeds<P: Verts + ?Sized>(
     any_constraint: bool,
     out: &mut Sink,
     observer: &dyn Observer,
-) -> Result<(usize, usize, usize), Error> {
+) -> Result<Found, Error> {
     let keep = options.keep_islets;
     let stack = options.search_stack.get();
     let input = ctx.input;
@@ -234,25 +240,26 @@ pub(crate) fn hole_seeds<P: Verts + ?Sized>(
         }
     }
     written = write_land(mesh, marks, out, written);
-    Ok((removed, islets, written))
+    Ok(Found {
+        removed,
+        islets,
+        written,
+    })
 }
 
 /// [`hole_seeds`]'s classification recorded as faces, for refinement (see
 /// [`Faces`](crate::classify::faces::Faces)): the exterior (removed), each seed's face (an islet,
 /// removed, or kept as region `k + 1` at depth 1), and the land (the rest). Sets `kept`
-/// to the triangles of the output.
-#[allow(clippy::too_many_arguments)]
+/// (`a.kept`) to the triangles of the output.
 pub(crate) fn hole_seed_faces<P: Verts + ?Sized>(
     points: &P,
-    mesh: &Mesh,
-    marks: &mut Bits,
-    spill: &mut Bits,
+    a: &mut Arenas,
+    faces: &mut Faces,
     seeds: &[[f64; 2]],
     options: &Options,
     any_constraint: bool,
-    faces: &mut crate::classify::faces::Faces,
-    kept: &mut Bits,
 ) {
+    let (mesh, marks, spill, kept) = (&a.mesh, &mut a.marks, &mut a.spill, &mut a.kept);
     let stack = options.search_stack.get();
     marks.clear_all();
     mark_ghosts(mesh, marks);

@@ -30,13 +30,14 @@
 //! exactly the nesting parity, depth and region of [`search`](crate::classify::search).
 
 use crate::classify::emit::Face;
-use crate::classify::emit::{emit_vertices, fill_face, pack, room, Sink};
+use crate::classify::emit::{emit_vertices, fill_face, pack, room, Found, Sink};
 use crate::classify::faces::Faces;
 use crate::constrain::edges::{Edges, Full, Wind, NONE};
 use crate::constrain::segment::find_edge;
 use crate::error::Error;
 use crate::options::{Fill, Options, DEFAULT_STACK};
 use crate::output::{Observer, Phase};
+use crate::topo::arenas::Arenas as RunArenas;
 use crate::topo::bits::Bits;
 use crate::topo::flood::{flood, for_each_hull_edge, mark_ghosts};
 use crate::topo::mesh::{tri, Mesh, INNER};
@@ -55,8 +56,26 @@ pub(crate) struct Arenas<'a, 'w, 'f> {
     pub(crate) faces: Option<&'a mut Faces<'f>>,
 }
 
-/// Counts from the phase: (removed, islet triangles, written).
-pub(crate) type Counts = (usize, usize, usize);
+impl<'a, 'w, 'f> Arenas<'a, 'w, 'f> {
+    /// The phase's view of the run's arenas, with the edge table and, for refinement's
+    /// domain pass, the faces to record.
+    pub(crate) fn new(
+        a: &'a mut RunArenas<'w>,
+        edges: &'a mut Edges<'w>,
+        faces: Option<&'a mut Faces<'f>>,
+    ) -> Self {
+        Arenas {
+            mesh: &mut a.mesh,
+            vinfo: &*a.vinfo,
+            edges,
+            marks: &mut a.marks,
+            spill: &mut a.spill,
+            kept: &mut a.kept,
+            nonsimple: &a.rings[..a.n_rings],
+            faces,
+        }
+    }
+}
 
 fn wind_error(_: Full) -> Error {
     Error::Capacity {
@@ -119,7 +138,7 @@ pub(crate) fn regions(
     hull_is_domain: bool,
     out: &mut Sink,
     observer: &dyn Observer,
-) -> Result<Counts, Error> {
+) -> Result<Found, Error> {
     flag_ring_edges(a)?;
     let offset = i32::from(hull_is_domain);
     let keep = options.keep_islets;
@@ -204,7 +223,11 @@ pub(crate) fn regions(
             state.written
         }
     };
-    Ok((state.removed, state.islets, written))
+    Ok(Found {
+        removed: state.removed,
+        islets: state.islets,
+        written,
+    })
 }
 
 /// A ring edge whose far side waits to be flooded, with what the face that passed its

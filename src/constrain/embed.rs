@@ -3,13 +3,14 @@
 //! it is split at are marked while it is inserted); a crossing or an overlap names both
 //! segments, the earlier one found again by [`find_segment`].
 
-use crate::classify::rings::{ring_ccw, Chain};
 use crate::constrain::polyline::{Cursor, Effective};
+use crate::constrain::ring::{ring_ccw, Chain};
 use crate::constrain::segment::{self, Hit};
 use crate::error::{Error, Polyline, Segment};
 use crate::geom::predicates::{orient, Orientation};
 use crate::input::Input;
 use crate::output::Observer;
+use crate::topo::arenas::Arenas;
 use crate::topo::bits::Bits;
 use crate::topo::mesh::{Mesh, NONE};
 
@@ -27,6 +28,22 @@ pub(crate) struct Embed<'a, 'w> {
     pub(crate) splits: usize,
     /// Constraint edges made.
     pub(crate) constraint_edges: usize,
+}
+
+impl<'a, 'w> Embed<'a, 'w> {
+    /// The embedding of `input`'s polylines into the triangulation in `a`.
+    pub(crate) fn new(input: &'a Input<'a>, a: &'a mut Arenas<'w>) -> Self {
+        Embed {
+            input,
+            points: input.points,
+            mesh: &mut a.mesh,
+            vinfo: &mut *a.vinfo,
+            pairs: &mut *a.pairs,
+            marks: &mut a.marks,
+            splits: 0,
+            constraint_edges: 0,
+        }
+    }
 }
 
 impl Embed<'_, '_> {

@@ -6,5 +6,6 @@ pub(crate) mod edges;
 pub(crate) mod embed;
 pub(crate) mod polyline;
 pub(crate) mod resolve;
+pub(crate) mod ring;
 pub(crate) mod segment;
 pub(crate) mod steiner;

@@ -22,10 +22,10 @@
 //! nearer along it; a global step budget turns any remaining loop into a named error.
 
 use crate::build::delaunay::{locate, Loc};
-use crate::classify::rings::ring_ccw;
 use crate::constrain::edges::{Edges, Full, Tag, Wind, NONE};
 use crate::constrain::embed::hit_error;
 use crate::constrain::polyline::{segment_ends, Cursor, Effective};
+use crate::constrain::ring::ring_ccw;
 use crate::constrain::segment::{self, find_edge, Hit};
 use crate::constrain::steiner::{self, Placed};
 use crate::error::Error;
@@ -36,6 +36,7 @@ use crate::geom::predicates::{
 use crate::geom::verts::{Verts, WithAdded};
 use crate::input::Input;
 use crate::output::{Observer, Steiner};
+use crate::topo::arenas::Arenas;
 use crate::topo::bits::Bits;
 use crate::topo::mesh::Mesh;
 
@@ -127,6 +128,39 @@ fn table_error(f: Full) -> Error {
         Full::Winding => Error::Capacity {
             what: crate::error::Capacity::PiecesOnEdge,
         },
+    }
+}
+
+impl<'a, 'w> Resolve<'a, 'w> {
+    /// The embedding of `input`'s polylines with the edge table `edges` into the
+    /// triangulation in `a`, with room for the points crossings add in `added` (none when
+    /// `refuse`: a crossing is then an error).
+    pub(crate) fn new(
+        input: &'a Input<'a>,
+        a: &'a mut Arenas<'w>,
+        edges: &'a mut Edges<'w>,
+        added: &'a mut [Steiner],
+        refuse: bool,
+    ) -> Self {
+        let nonsimple = &mut a.rings[..a.n_rings];
+        nonsimple.fill(0);
+        let budget = 64 * (input.segment_entries() + added.len()) + 4096;
+        Resolve {
+            input,
+            mesh: &mut a.mesh,
+            vinfo: &mut *a.vinfo,
+            pairs: &mut *a.pairs,
+            edges,
+            added,
+            n_added: 0,
+            refuse,
+            marks: &mut a.marks,
+            nonsimple,
+            ring: NONE,
+            chain: heapless::Vec::new(),
+            counts: Counts::default(),
+            budget,
+        }
     }
 }
 

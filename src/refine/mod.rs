@@ -42,15 +42,19 @@ use crate::geom::intersect::dist2;
 use crate::geom::predicates::{in_circle, orient, Orientation};
 use crate::geom::verts::{pack, Packed, Verts, WithAdded};
 use crate::input::Input;
-use crate::options::{Placement, Quality};
+use crate::options::{Options, Placement};
 use crate::output::Steiner;
 use crate::refine::cavity::CAVITY;
+use crate::refine::criteria::{shortest, smallest_cos2, Criteria};
 use crate::refine::queue::{Pending, Queue, BUCKETS};
 use crate::refine::region::circumdisk;
+use crate::refine::region::encroaches;
+use crate::topo::arenas::Arenas;
 use crate::topo::bits::Bits;
 use crate::topo::mesh::{next, prev, tri, Mesh, GHOST};
 
 pub(crate) mod cavity;
+pub(crate) mod criteria;
 mod input_angle;
 pub(crate) mod placement;
 pub(crate) mod queue;
@@ -74,11 +78,6 @@ const NEAR_ULPS: f64 = 1.0 / (1u64 << 46) as f64;
 const NEXT_TO: f64 = 1.0 / (1u64 << 20) as f64;
 /// Steps of one walk before it gives up.
 const WALK: u32 = 1 << 16;
-/// How far the off-center goes of the distance at which the new triangle would meet the
-/// bound exactly: at 30 degrees its triangle gets 30.3 (Triangle uses 0.95). Nearer 1,
-/// rounding leaves the new triangle just below the bound and refinement runs away; 0.99
-/// needed 0.97 of the points 0.95 needs on the GSHHG coastlines.
-const OFF_FACTOR: f64 = 0.99;
 
 /// The mesh before refinement, for heights: a copy of its half-edges and `vinfo`, and
 /// per refinement point a half-edge of the copy near it (where a walk starts).
@@ -107,50 +106,6 @@ enum Bad {
     Area,
     /// Below the angle bound, but the input forces it.
     Input,
-}
-
-/// The criteria, prepared.
-#[derive(Clone, Copy)]
-pub(crate) struct Criteria {
-    /// `cos^2` of the angle bound (0 when off: nothing is below it).
-    cos2: f64,
-    max_area: f64,
-    /// `cos(2α)` squared, for the lens (negative: a diametral circle).
-    lens: f64,
-    /// Distance of the off-center from the shortest edge's midpoint, per unit of
-    /// half its length: `cot(α / 2)`.
-    off: f64,
-    /// Where a triangle below the bound gets its point.
-    placement: Placement,
-    /// The bound as the petal's points need it.
-    bound: placement::Bound,
-}
-
-impl Criteria {
-    pub(crate) fn new(q: &Quality) -> Criteria {
-        let min_angle = q.angle_bound();
-        let a = min_angle.to_radians();
-        let on = min_angle > 0.0;
-        let c = libm::cos(a);
-        let lens = if on && min_angle < 45.0 {
-            let c2 = libm::cos(2.0 * a);
-            c2 * c2
-        } else {
-            -1.0
-        };
-        Criteria {
-            cos2: if on { c * c } else { 2.0 },
-            max_area: q.area_bound(),
-            lens,
-            off: if on {
-                OFF_FACTOR / libm::tan(a / 2.0)
-            } else {
-                0.0
-            },
-            placement: q.placement,
-            bound: placement::Bound::new(c * c, lens),
-        }
-    }
 }
 
 /// The refinement's state.
@@ -205,36 +160,6 @@ fn internal() -> Error {
     }
 }
 
-/// Is `w` inside the diametral lens (or circle, `lens < 0`) of `u - v`?
-pub(crate) fn encroaches(pu: [f64; 2], pv: [f64; 2], pw: [f64; 2], lens: f64) -> bool {
-    let (a, b) = (
-        [pu[0] - pw[0], pu[1] - pw[1]],
-        [pv[0] - pw[0], pv[1] - pw[1]],
-    );
-    let dot = a[0] * b[0] + a[1] * b[1];
-    if dot >= 0.0 {
-        return false;
-    }
-    lens < 0.0 || dot * dot >= lens * (a[0] * a[0] + a[1] * a[1]) * (b[0] * b[0] + b[1] * b[1])
-}
-
-/// `cos^2` of the smallest angle of triangle `a b c` (the angle opposite its shortest
-/// edge, below 60 degrees, so its cosine is positive).
-pub(crate) fn smallest_cos2(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    let [p, q, r] = match shortest(a, b, c) {
-        0 => [a, b, c],
-        1 => [b, c, a],
-        _ => [c, a, b],
-    };
-    let (u, w) = ([p[0] - r[0], p[1] - r[1]], [q[0] - r[0], q[1] - r[1]]);
-    let dot = u[0] * w[0] + u[1] * w[1];
-    let l = (u[0] * u[0] + u[1] * u[1]) * (w[0] * w[0] + w[1] * w[1]);
-    if dot <= 0.0 || l == 0.0 {
-        return if l == 0.0 { 1.0 } else { 0.0 };
-    }
-    dot * dot / l
-}
-
 /// The smallest angle of triangle `a b c`, in radians.
 fn min_angle(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     let ang = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
@@ -249,6 +174,82 @@ fn is_segment(mesh: &Mesh, e: u32) -> bool {
     // A hull edge's other side is its ghost triangle, whose apex is the ghost vertex (one
     // word of the neighbour read, not three).
     mesh.is_constraint(e) || mesh.apex(mesh.twin(e)) == GHOST || mesh.is_ghost(tri(e))
+}
+
+impl<'a, 'w> Refine<'a, 'w> {
+    /// Refinement of the domain in `a` (classified into `faces`, the output's triangles
+    /// in `a.kept`) to `options.quality`, with `crossings` points added so far in `added`
+    /// (the points it adds follow them). With heights, a copy of the mesh before
+    /// refinement goes into refinement's words. Every vertex's coordinates are packed.
+    pub(crate) fn new(
+        input: &'a Input<'a>,
+        options: &Options,
+        a: &'a mut Arenas<'w>,
+        edges: &'a Edges<'w>,
+        faces: &'a mut Faces<'w>,
+        added: &'a mut [Steiner],
+        crossings: usize,
+    ) -> Self {
+        let q = &options.quality;
+        let words = &mut a.refine;
+        let tin = if words.tin.is_empty() {
+            None
+        } else {
+            let (he, rest) = words.tin.split_at_mut(2 * a.mesh.capacity());
+            let (tin_vinfo, hint) = rest.split_at_mut(a.vinfo.len());
+            let copy = a.mesh.copy_into(he.as_chunks_mut::<2>().0);
+            tin_vinfo.copy_from_slice(a.vinfo);
+            Some(Tin {
+                mesh: copy,
+                vinfo: &*tin_vinfo,
+                hint,
+            })
+        };
+        a.marks.clear_all();
+        a.spill.clear_all();
+        let allowed = q.max_steiner.unwrap_or(usize::MAX);
+        let room_points = allowed.min(added.len() - crossings);
+        let triangles = a.mesh.triangles as usize;
+        let n = input.points.len();
+        let (input_words, added_words) = words.coords.split_at_mut(n);
+        for (w, p) in input_words.iter_mut().zip(input.points) {
+            *w = pack(*p);
+        }
+        for (w, s) in added_words.iter_mut().zip(&added[..crossings]) {
+            *w = pack(s.point);
+        }
+        Refine {
+            input,
+            mesh: &mut a.mesh,
+            vinfo: &mut *a.vinfo,
+            edges,
+            added,
+            n_added: crossings,
+            first: crossings,
+            kept: &mut a.kept,
+            queue: Queue::new(&mut *words.queue),
+            faces,
+            seen: &mut a.spill,
+            shell: &mut *words.shell,
+            tin,
+            criteria: Criteria::new(q),
+            split_segments: q.split_segments,
+            allowed,
+            steps: room_points
+                .saturating_add(triangles)
+                .saturating_mul(64)
+                .saturating_add(4096),
+            encroached: Pending::new(&mut *words.pending),
+            out_of_budget: false,
+            base_exponent: 0,
+            region: crate::refine::region::Region::new(),
+            scale: input
+                .points
+                .iter()
+                .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs())),
+            coords: &mut *words.coords,
+        }
+    }
 }
 
 impl Refine<'_, '_> {
@@ -905,19 +906,6 @@ enum Walk {
     /// At segment half-edge `h` (its triangle on the walk's side).
     Blocked(u32),
     Lost,
-}
-
-/// Index (0, 1, 2) of the shortest edge of triangle `a b c` (edge `k` starts at vertex
-/// `k`).
-pub(crate) fn shortest(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> u32 {
-    let l = [dist2(a, b), dist2(b, c), dist2(c, a)];
-    if l[0] <= l[1] && l[0] <= l[2] {
-        0
-    } else if l[1] <= l[2] {
-        1
-    } else {
-        2
-    }
 }
 
 /// Is `m` strictly between `a` and `b` (along the larger coordinate difference)?

@@ -13,7 +13,6 @@
 //! meshes).
 
 use crate::geom::intersect::dist2;
-use crate::refine::encroaches;
 use crate::topo::mesh::{tri, Mesh};
 
 /// Triangles a region holds at most (a candidate whose cavity reaches past them is
@@ -258,6 +257,19 @@ impl Region {
         }
         Some(out)
     }
+}
+
+/// Is `w` inside the diametral lens (or circle, `lens < 0`) of `u - v`?
+pub(crate) fn encroaches(pu: [f64; 2], pv: [f64; 2], pw: [f64; 2], lens: f64) -> bool {
+    let (a, b) = (
+        [pu[0] - pw[0], pu[1] - pw[1]],
+        [pv[0] - pw[0], pv[1] - pw[1]],
+    );
+    let dot = a[0] * b[0] + a[1] * b[1];
+    if dot >= 0.0 {
+        return false;
+    }
+    lens < 0.0 || dot * dot >= lens * (a[0] * a[0] + a[1] * a[1]) * (b[0] * b[0] + b[1] * b[1])
 }
 
 #[cfg(test)]

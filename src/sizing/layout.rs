@@ -21,6 +21,9 @@ use crate::constrain::edges::EDGE_WORDS;
 use crate::error::Error;
 use crate::input::Input;
 use crate::options::{Crossings, Fill, Options};
+use crate::topo::arenas::{Arenas, RefineWords};
+use crate::topo::bits::Bits;
+use crate::topo::mesh::Mesh;
 
 /// Most points one triangulation accepts: `6n` half-edge indices must fit in 30 bits
 /// (the top 2 bits of `twin` hold the constraint flags).
@@ -219,21 +222,14 @@ impl Layout {
     }
 }
 
-/// The workspace cut into its arenas.
-pub(crate) struct Arenas<'w> {
-    pub half_edges: &'w mut [u32],
-    pub vinfo: &'w mut [u32],
-    pub scratch: &'w mut [u32],
-    pub marks: &'w mut [u32],
-    pub rings: &'w mut [u32],
-    /// The edge table (empty without the topology arenas).
-    pub edges: &'w mut [u32],
-    /// Refinement's words (empty without refinement).
-    pub refine: &'w mut [u32],
-}
-
 impl Layout {
-    pub fn split<'w>(&self, workspace: &'w mut [u32]) -> Result<Arenas<'w>, Error> {
+    /// Cuts `workspace` into the run's typed arenas (see the table above); `n_rings` is
+    /// the input's number of rings.
+    pub fn arenas<'w>(
+        &self,
+        workspace: &'w mut [u32],
+        n_rings: usize,
+    ) -> Result<Arenas<'w>, Error> {
         if workspace.len() < self.total {
             return Err(Error::WorkspaceTooSmall {
                 needed: self.total * 4,
@@ -247,15 +243,41 @@ impl Layout {
         let (rings, rest) = rest.split_at_mut(RING_WORDS * self.ring_slots);
         let (edges, rest) = rest.split_at_mut(EDGE_WORDS * self.edge_slots);
         let (refine, _) = rest.split_at_mut(self.refine);
+        // Three bit sets of one bit per triangle slot (the third with the topology
+        // arenas).
+        let bitset = (2 * self.half_edges / 6).div_ceil(32);
+        let (mark_words, rest) = marks.split_at_mut(bitset);
+        let (spill_words, kept_words) = rest.split_at_mut(bitset);
         Ok(Arenas {
-            half_edges,
+            mesh: Mesh::new(half_edges.as_chunks_mut::<2>().0),
             vinfo,
-            scratch,
-            marks,
+            pairs: scratch.as_chunks_mut::<2>().0,
+            marks: Bits(mark_words),
+            spill: Bits(spill_words),
+            kept: Bits(kept_words),
             rings,
+            n_rings,
             edges,
-            refine,
+            refine: self.refine_words(refine),
         })
+    }
+
+    /// Refinement's words, cut as [`Layout::with_refinement`] sized them.
+    fn refine_words<'w>(&self, words: &'w mut [u32]) -> RefineWords<'w> {
+        let (tin, rest) = words.split_at_mut(self.tin.min(words.len()));
+        let shell_words = if self.refine > 0 { self.steiner } else { 0 };
+        let (shell, rest) = rest.split_at_mut(shell_words);
+        let (queue, rest) = rest.split_at_mut(self.queue);
+        let (pending, rest) = rest.split_at_mut(self.pending);
+        let (coords, faces) = rest.split_at_mut(self.coords);
+        RefineWords {
+            tin,
+            shell,
+            queue,
+            pending,
+            coords: coords.as_chunks_mut::<4>().0,
+            faces,
+        }
     }
 }
 

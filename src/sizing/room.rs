@@ -13,9 +13,9 @@
 //! a refinement's workspace small.
 
 use crate::input::Input;
+use crate::options::Quality;
 #[cfg(feature = "alloc")]
 use crate::options::{Crossings, Options};
-use crate::options::Quality;
 use crate::sizing::layout::MAX_POINTS;
 
 /// The room for added points [`crate::triangulate`] starts with: for the crossings

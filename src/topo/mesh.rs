@@ -71,6 +71,17 @@ impl<'w> Mesh<'w> {
         Mesh { he, triangles: 0 }
     }
 
+    /// The arena as plain words, for the spatial sort and the strips' build before the
+    /// mesh holds a triangle.
+    pub fn words(&mut self) -> &mut [u32] {
+        self.he.as_flattened_mut()
+    }
+
+    /// Half-edge slots of the arena.
+    pub fn capacity(&self) -> usize {
+        self.he.len()
+    }
+
     /// A copy of this mesh in `he` (which must hold its half-edges).
     pub fn copy_into<'x>(&self, he: &'x mut [[u32; 2]]) -> Mesh<'x> {
         let used = 3 * self.triangles as usize;
