@@ -7,9 +7,9 @@ use core::fmt;
 /// Which input polyline an item belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Polyline {
-    /// Closed ring number `k` of [`crate::input::Input::rings`].
+    /// Closed ring number `k` of [`crate::Input::rings`].
     Ring(u32),
-    /// Open breakline number `k` of [`crate::input::Input::breaklines`].
+    /// Open breakline number `k` of [`crate::Input::breaklines`].
     Breakline(u32),
 }
 
@@ -87,7 +87,7 @@ pub enum Error {
     /// A coordinate is NaN or infinite.
     NonFiniteCoordinate { point: u32 },
     /// A coordinate's magnitude is outside the range where the predicates are exact
-    /// (0, or between [`crate::geom::predicates::MIN_COORDINATE`] and [`crate::geom::predicates::MAX_COORDINATE`]): of input
+    /// (0, or between [`crate::MIN_COORDINATE`] and [`crate::MAX_COORDINATE`]): of input
     /// point `point`, or, for `point = n + k` (`n` input points), of the crossing that
     /// would have been added point `k` (segments near the bottom of the range can cross
     /// below it).
@@ -131,13 +131,12 @@ pub enum Error {
     /// A broken internal invariant: a bug in islets, never the caller's fault (please
     /// report it with the input). `what` says which invariant.
     Internal { what: &'static str },
-    /// The run needs more added points than [`Options::steiner_capacity`] allows (or,
+    /// The run needs more added points than [`Options::steiner_capacity`](crate::Options::steiner_capacity) allows (or,
     /// for crossings, [`Options::crossing_capacity`]): at least `needed_at_least`, the
     /// crossings' and refinement's together (the run stops at the first point that does
     /// not fit, so the total may be higher).
     ///
-    /// [`Options::steiner_capacity`]: crate::options::Options::steiner_capacity
-    /// [`Options::crossing_capacity`]: crate::options::Options::crossing_capacity
+    /// [`Options::crossing_capacity`]: crate::Options::crossing_capacity
     SteinerCapacity {
         capacity: usize,
         needed_at_least: usize,

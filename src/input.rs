@@ -87,14 +87,14 @@ pub struct Input<'a> {
     /// The points `(x, y)`. A `z` rides along with the caller: it is never needed here.
     pub points: &'a [[f64; 2]],
     /// Closed rings (boundaries and islets), in any orientation; a repeated closing point
-    /// is allowed. Their roles come from nesting (see [`Domain`]).
+    /// is allowed. Their roles come from nesting (see [`Domain`](crate::Domain)).
     pub rings: Polylines<'a>,
     /// Open breaklines: constraint edges that do not bound a region.
     pub breaklines: Polylines<'a>,
-    /// Hole seed points, used only by [`Domain::HoleSeeds`].
+    /// Hole seed points, used only by [`Domain::HoleSeeds`](crate::Domain::HoleSeeds).
     pub hole_seeds: &'a [[f64; 2]],
     /// Heights, one per point, or empty. Only used to give added (Steiner) points a
-    /// height, interpolated along the constraint they lie on ([`Steiner::z`]).
+    /// height, interpolated along the constraint they lie on ([`Steiner::z`](crate::Steiner::z)).
     pub z: &'a [f64],
 }
 
@@ -108,12 +108,12 @@ impl<'a> Input<'a> {
     }
 
     /// Total number of polyline vertex entries (rings plus breaklines): the
-    /// `n_segments` argument of [`workspace_size`] for this input.
+    /// `n_segments` argument of [`sizing::workspace_bytes_bound`](crate::sizing::workspace_bytes_bound) for this input.
     pub fn segment_entries(&self) -> usize {
         self.rings.indices.len() + self.breaklines.indices.len()
     }
 
-    /// The segment with global number `id` ([`Steiner::segments`]): edge `i` of the ring
+    /// The segment with global number `id` ([`Steiner::segments`](crate::Steiner::segments)): edge `i` of the ring
     /// or breakline whose entry `id` is.
     pub fn segment(&self, id: u32) -> Option<Segment> {
         let id = id as usize;

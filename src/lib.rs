@@ -8,7 +8,7 @@
 //! crosses only non-constraint edges, and delete them or keep them with a region id.
 //!
 //! The core is `#![no_std]` and does not allocate inside the algorithm: every arena lives
-//! in one caller-provided workspace of [`workspace_size`] bytes ([`triangulate_into`]).
+//! in one caller-provided workspace of [`sizing::workspace_bytes`] bytes ([`triangulate_into`]).
 //! With the `alloc` feature (default), [`triangulate`] sizes that workspace once with a
 //! `Vec` and returns a [`Mesh`].
 //!

@@ -55,7 +55,7 @@ pub enum Crossings {
 /// Quality refinement: Delaunay refinement of the finished mesh until every triangle of
 /// the domain meets the criteria (docs/refinement.md). Off by default
 /// ([`Quality::OFF`]). Refinement adds points (numbered after the input's and the
-/// crossings', in [`Output::steiner`]), so it needs [`Options::steiner_capacity`].
+/// crossings', in [`Output::steiner`](crate::Output::steiner)), so it needs [`Options::steiner_capacity`](crate::Options::steiner_capacity).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Quality {
     /// Smallest angle every triangle should have, in degrees, above 0 and below 60;
@@ -66,11 +66,11 @@ pub struct Quality {
     /// Largest triangle area, positive and finite; `None`: no limit.
     pub max_area: Option<f64>,
     /// Most points refinement may add (`None`: no limit); when they run out, refinement
-    /// stops and [`Summary::left_budget`] counts the triangles still failing a criterion.
+    /// stops and [`Summary::left_budget`](crate::Summary::left_budget) counts the triangles still failing a criterion.
     pub max_steiner: Option<usize>,
     /// Split constraint segments (rings, breaklines, the hull as the domain's edge) where
     /// they are encroached; `false` keeps every input segment whole (Triangle's `-Y`), at
-    /// the cost of triangles left below the criteria ([`Summary::left_unsplit`]).
+    /// the cost of triangles left below the criteria ([`Summary::left_unsplit`](crate::Summary::left_unsplit)).
     pub split_segments: bool,
     /// Where a triangle below the angle bound gets its point (docs/refinement.md).
     pub placement: Placement,
@@ -139,11 +139,11 @@ impl Default for Quality {
 }
 
 /// With the `parallel` feature, each thread of the Delaunay phase triangulates a strip of at
-/// least this many points ([`Options::threads`]): fewer cost more in threads than they save.
+/// least this many points ([`Options::threads`](crate::Options::threads)): fewer cost more in threads than they save.
 pub const MIN_STRIP_POINTS: usize = 1024;
 
 /// With the `parallel` feature, the most threads the Delaunay phase starts, whatever
-/// [`Options::threads`] asks.
+/// [`Options::threads`](crate::Options::threads) asks.
 pub const MAX_THREADS: usize = 64;
 
 /// Capacity of the islet search stack ([`Options::search_stack`]), in entries of 4 bytes.
@@ -165,32 +165,29 @@ pub struct Options<'a> {
     pub keep_islets: bool,
     /// Region ids and depths for every kept triangle in delete mode too ([`Mesh`]'s
     /// `regions` and `depths`; land is region 0, its depth tells an island from the outer
-    /// land). In keep mode they are always given. [`triangulate_into`] writes them into
+    /// land). In keep mode they are always given. [`triangulate_into`](crate::triangulate_into) writes them into
     /// [`Output::regions`] and [`Output::depths`] whenever those are given.
     ///
-    /// [`Mesh`]: crate::output::Mesh
-    /// [`triangulate_into`]: crate::triangulate_into
-    /// [`Output::regions`]: crate::output::Output::regions
-    /// [`Output::depths`]: crate::output::Output::depths
+    /// [`Mesh`]: crate::Mesh
+    /// [`Output::regions`]: crate::Output::regions
+    /// [`Output::depths`]: crate::Output::depths
     pub regions: bool,
     /// The fill rule for regions.
     pub fill: Fill,
     /// Crossing constraints: resolved with added points, or refused.
     pub crossings: Crossings,
-    /// Most points [`triangulate_into`] may add (with [`Crossings::Resolve`] or
-    /// [`Options::quality`]), crossings and refinement together; the workspace
-    /// ([`sizing::workspace_words`]) and [`Output::steiner`] are sized for it. Running out
+    /// Most points [`triangulate_into`](crate::triangulate_into) may add (with [`Crossings::Resolve`] or
+    /// [`Options::quality`](crate::Options::quality)), crossings and refinement together; the workspace
+    /// ([`sizing::workspace_words`]) and [`Output::steiner`](crate::Output::steiner) are sized for it. Running out
     /// is [`Error::SteinerCapacity`]. [`triangulate`] sizes it itself
     /// ([`sizing::with_room`]).
     ///
-    /// [`triangulate_into`]: crate::triangulate_into
     /// [`triangulate`]: crate::triangulate
     /// [`sizing::workspace_words`]: crate::sizing::workspace_words
     /// [`sizing::with_room`]: crate::sizing::with_room
-    /// [`Output::steiner`]: crate::output::Output::steiner
-    /// [`Error::SteinerCapacity`]: crate::error::Error::SteinerCapacity
+    /// [`Error::SteinerCapacity`]: crate::Error::SteinerCapacity
     pub steiner_capacity: usize,
-    /// Of [`Options::steiner_capacity`], the most points crossings may add (with
+    /// Of [`Options::steiner_capacity`](crate::Options::steiner_capacity), the most points crossings may add (with
     /// [`Crossings::Resolve`]); `None`: all of it. Only these take room in the
     /// workspace's edge table (about 270 bytes each; docs/memory.md), so a refinement
     /// that expects few crossings needs far less workspace with a small value here.
@@ -198,7 +195,7 @@ pub struct Options<'a> {
     /// sizes it itself.
     ///
     /// [`triangulate`]: crate::triangulate
-    /// [`Error::SteinerCapacity`]: crate::error::Error::SteinerCapacity
+    /// [`Error::SteinerCapacity`]: crate::Error::SteinerCapacity
     pub crossing_capacity: Option<usize>,
     /// Quality refinement ([`Quality::OFF`]: none).
     pub quality: Quality,
@@ -207,15 +204,13 @@ pub struct Options<'a> {
     /// [`MIN_STRIP_POINTS`] points (at most [`MAX_THREADS`]) and without refinement (whose
     /// order follows the mesh's memory layout). Several threads allocate the strips'
     /// copies of the points (24 bytes per point) and a byte per triangle, also in
-    /// [`triangulate_into`]; on one thread `triangulate_into` allocates nothing, while
+    /// [`triangulate_into`](crate::triangulate_into); on one thread `triangulate_into` allocates nothing, while
     /// [`triangulate`] builds on a copy of the points in insertion order (from 65,536
-    /// points), the same mesh slot for slot. [`Summary::threads`] says how many ran. The
+    /// points), the same mesh slot for slot. [`Summary::threads`](crate::Summary::threads) says how many ran. The
     /// triangles are the same for any number of threads (docs/threads.md); only their
     /// order in the output differs.
     ///
-    /// [`triangulate_into`]: crate::triangulate_into
     /// [`triangulate`]: crate::triangulate
-    /// [`Summary::threads`]: crate::output::Summary::threads
     pub threads: Option<NonZeroUsize>,
     /// Entries of the islet search stack, at most [`DEFAULT_STACK`] (the default). The
     /// result is the same for every size; a small stack only costs rescans of the spill
@@ -254,11 +249,11 @@ impl Options<'_> {
 
     /// Tells the observer (if any) that `phase` starts.
     pub(crate) fn phase(&self, phase: Phase) {
-        self.observer().phase(phase);
+        self.observer_or_quiet().phase(phase);
     }
 
     /// The observer, or one that ignores everything.
-    pub(crate) fn observer(&self) -> &(dyn Observer + Sync) {
+    pub(crate) fn observer_or_quiet(&self) -> &(dyn Observer + Sync) {
         self.observer.unwrap_or(&Quiet)
     }
 }

@@ -15,17 +15,17 @@ pub struct Steiner {
     pub z: f64,
     /// The input segments it lies on, by global segment number: the entry index in
     /// `rings.indices` of the segment's first vertex, or `rings.indices.len()` plus the
-    /// entry index in `breaklines.indices` (see [`Input::segment`]). At a crossing, two
+    /// entry index in `breaklines.indices` (see [`Input::segment`](crate::Input::segment)). At a crossing, two
     /// (`segments[0]` was embedded first); a refinement point on a segment has
     /// `[segment, u32::MAX]`, one off the segments `[u32::MAX, u32::MAX]`.
     pub segments: [u32; 2],
 }
 
-/// Where [`triangulate_into`] writes its result. Triangle `i` is `triangles[i]`,
+/// Where [`triangulate_into`](crate::triangulate_into) writes its result. Triangle `i` is `triangles[i]`,
 /// counter-clockwise, by input point index; `regions[i]` is 0 for land and `k + 1` for
-/// a triangle inside islet ring `k` (hole seed `k` in [`Domain::HoleSeeds`]); `depths[i]`
+/// a triangle inside islet ring `k` (hole seed `k` in [`Domain::HoleSeeds`](crate::Domain::HoleSeeds)); `depths[i]`
 /// is the nesting depth of the region (0 for the outermost land). Arrays of at least
-/// [`max_triangles`] entries always suffice.
+/// [`sizing::max_triangles`](crate::sizing::max_triangles) entries always suffice.
 #[derive(Debug)]
 pub struct Output<'o> {
     /// Output triangles.
@@ -34,7 +34,7 @@ pub struct Output<'o> {
     pub regions: Option<&'o mut [u32]>,
     /// Nesting depth per triangle (optional).
     pub depths: Option<&'o mut [u32]>,
-    /// Added points, at least [`Options::steiner_capacity`] entries when that is not 0.
+    /// Added points, at least [`Options::steiner_capacity`](crate::Options::steiner_capacity) entries when that is not 0.
     pub steiner: Option<&'o mut [Steiner]>,
 }
 
@@ -93,12 +93,12 @@ pub struct Summary {
     /// forces it (README, "Quality meshing": two constraints meeting at a small angle).
     pub left_input_angle: usize,
     /// With refinement: output triangles still failing a criterion because
-    /// [`Quality::max_steiner`] ran out.
+    /// [`Quality::max_steiner`](crate::Quality::max_steiner) ran out.
     pub left_budget: usize,
     /// With refinement: output triangles still failing a criterion because a segment could
-    /// not be split ([`Quality::split_segments`] off, or too short to split in doubles).
+    /// not be split ([`Quality::split_segments`](crate::Quality::split_segments) off, or too short to split in doubles).
     pub left_unsplit: usize,
-    /// Threads the Delaunay phase ran on (see [`Options::threads`]).
+    /// Threads the Delaunay phase ran on (see [`Options::threads`](crate::Options::threads)).
     pub threads: usize,
 }
 
@@ -113,7 +113,7 @@ pub enum Phase {
     Constrain,
     /// Ring nesting and the islet search (the removed faces).
     Islets,
-    /// Quality refinement (only with [`Options::quality`]).
+    /// Quality refinement (only with [`Options::quality`](crate::Options::quality)).
     Refine,
     /// Writing the output triangles (in keep mode, flooding the kept faces as it writes).
     Output,
@@ -122,7 +122,7 @@ pub enum Phase {
 }
 
 /// Watches a triangulation's progress (for timing or a progress bar), given as
-/// [`Options::observer`](crate::options::Options::observer). It is shared (`&self`, `Sync`): keep
+/// [`Options::observer`](crate::Options::observer). It is shared (`&self`, `Sync`): keep
 /// its state in atomics or behind a lock.
 pub trait Observer {
     /// Called when `phase` starts.
@@ -131,9 +131,8 @@ pub trait Observer {
     fn progress(&self, _done: usize, _total: usize) {}
 }
 
-/// An observer that ignores everything (what runs without [`Options::observer`]).
+/// An observer that ignores everything (what runs without [`Options::observer`](crate::Options::observer)).
 ///
-/// [`Options::observer`]: crate::Options::observer
 pub(crate) struct Quiet;
 impl Observer for Quiet {}
 

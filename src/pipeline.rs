@@ -90,7 +90,7 @@ pub(crate) fn run(
     mut out: Sink<'_>,
     threads: usize,
 ) -> Result<Summary, Error> {
-    let observer = options.observer();
+    let observer = options.observer_or_quiet();
     options.phase(Phase::Validate);
     let layout = Layout::for_input(input, options)?;
     let added = out.take_added();
@@ -277,7 +277,7 @@ fn domain<'w>(
             options,
             hull_is_domain,
             &mut Sink::Domain,
-            quiet.observer(),
+            quiet.observer_or_quiet(),
         )?;
     }
     Ok(())

@@ -12,8 +12,8 @@
 //! Depth < 0 is outside (always removed), even depth is land (region 0), odd depth is an
 //! islet (region `r + 1` for its innermost ring `r`).
 //!
-//! [`Domain::Nesting`]: crate::options::Domain::Nesting
-//! [`Domain::ConvexHull`]: crate::options::Domain::ConvexHull
+//! [`Domain::Nesting`]: crate::Domain::Nesting
+//! [`Domain::ConvexHull`]: crate::Domain::ConvexHull
 
 use crate::build::delaunay;
 use crate::classify::ctx::Ctx;
@@ -165,7 +165,7 @@ impl Seeds<'_> {
     }
 }
 
-/// Phase 6 for [`Domain::HoleSeeds`](crate::options::Domain::HoleSeeds).
+/// Phase 6 for [`Domain::HoleSeeds`](crate::Domain::HoleSeeds).
 pub(crate) fn hole_seeds<P: Verts + ?Sized>(
     points: &P,
     ctx: &mut Ctx,

@@ -9,7 +9,7 @@
 //!
 //! A face (triangles connected across non-ring edges) has one pair of winding numbers
 //! `W`. The faces on the hull, outside every ring, have `W = 0` (plus one for the hull
-//! itself with [`Domain::ConvexHull`](crate::options::Domain)). Each face is flooded once, from a
+//! itself with [`Domain::ConvexHull`](crate::Domain)). Each face is flooded once, from a
 //! seed on the fixed stack of the islet search (`search::flood`, with its spill set), and
 //! every ring edge on its border passes `W` across to the neighbouring face through the
 //! edge's entry, whose slot waits on a second fixed stack (or, when that is full, is found

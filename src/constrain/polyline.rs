@@ -81,7 +81,7 @@ impl Iterator for Effective<'_> {
     }
 }
 
-/// The end vertices of input segment `id` (by global number, [`crate::output::Steiner::segments`]),
+/// The end vertices of input segment `id` (by global number, [`crate::Steiner::segments`]),
 /// through the duplicate mapping: its first vertex and the next distinct one along its
 /// polyline.
 pub(crate) fn segment_ends(

@@ -46,7 +46,7 @@ pub(crate) const SNAP: f64 = 1.0 / (1u64 << 42) as f64;
 const SNAP_ABS: f64 = 1.0 / (1u64 << 46) as f64;
 
 /// A crossing `x` in the predicates' exact range: as it is, or with a coordinate below
-/// [`crate::geom::predicates::MIN_COORDINATE`] moved to 0 or to `MIN_COORDINATE` (whichever is nearer) when
+/// [`crate::MIN_COORDINATE`] moved to 0 or to `MIN_COORDINATE` (whichever is nearer) when
 /// that moves it by at most [`SNAP_ABS`] of its other coordinate (no farther than a snap
 /// may). Else the coordinate that cannot be represented: the crossing of segments
 /// near the bottom of the range (of coordinates near `2^-190`) may lie below it.

@@ -306,8 +306,9 @@ fn cavity<P: Verts + ?Sized>(
     let (right, rest) = scratch.split_at_mut(nr);
     let left_from = rest.len() - nl;
     let left = &mut rest[left_from..];
-    let hr = solve(points, mesh, vinfo, right, left, &mut pool, end, a, true)?;
-    let hl = solve(points, mesh, vinfo, left, right, &mut pool, a, end, false)?;
+    let sides = [&*right, &*left];
+    let hr = solve(points, mesh, vinfo, sides, &mut pool, [end, a], true)?;
+    let hl = solve(points, mesh, vinfo, sides, &mut pool, [a, end], false)?;
     mesh.link(hr, hl);
     mesh.constrain(hr);
     Ok(end)
@@ -342,19 +343,21 @@ impl Pool {
 
 /// Triangulates the pseudo-polygon with base edge `x -> y` and chain edges `chain`
 /// (edge `i` runs from vertex `i` to vertex `i + 1`; vertex 0 is `y`, the last is `x`).
-/// Returns the base half-edge `x -> y` of the new triangles.
-#[allow(clippy::too_many_arguments)]
+/// The cavity's chains are `sides`, right then left; the chain is the right one when
+/// `chain_is_right`, and `base` is `[x, y]`. Returns the base half-edge `x -> y` of the
+/// new triangles.
 fn solve<P: Verts + ?Sized>(
     points: &P,
     mesh: &mut Mesh,
     vinfo: &mut [u32],
-    chain: &[[u32; 2]],
-    other: &[[u32; 2]],
+    sides: [&[[u32; 2]]; 2],
     pool: &mut Pool,
-    x: u32,
-    y: u32,
+    base: [u32; 2],
     chain_is_right: bool,
 ) -> Result<u32, Hit> {
+    let [x, y] = base;
+    let [right, left] = sides;
+    let chain = if chain_is_right { right } else { left };
     let q = chain.len();
     if q < 2 {
         return Err(Hit::Capacity);
@@ -367,11 +370,6 @@ fn solve<P: Verts + ?Sized>(
         } else {
             mesh.org(chain[i - 1][0])
         }
-    };
-    let (right, left) = if chain_is_right {
-        (chain, other)
-    } else {
-        (other, chain)
     };
     let mut stack: heapless::Vec<(u32, u32, u32), 64> = heapless::Vec::new();
     let mut current = Some((0u32, (q - 1) as u32, NONE));

@@ -4,8 +4,8 @@
 //! left of the directed line `a -> b` (the triangle `a, b, c` is counter-clockwise in a
 //! y-up frame); [`in_circle`]`(a, b, c, d)` is true when `d` lies strictly inside the
 //! circle through the counter-clockwise triangle `a, b, c`. Both are exact for every
-//! input whose coordinates are 0 or between [`crate::geom::predicates::MIN_COORDINATE`] and
-//! [`crate::geom::predicates::MAX_COORDINATE`] in magnitude: there no intermediate product of the
+//! input whose coordinates are 0 or between [`crate::MIN_COORDINATE`] and
+//! [`crate::MAX_COORDINATE`] in magnitude: there no intermediate product of the
 //! expansions can overflow or underflow. No other module compares raw determinants.
 //!
 //! `orient` and `in_circle` inline the first stage of Shewchuk's adaptive tests (the

@@ -589,7 +589,6 @@ impl Refine<'_, '_> {
                 mesh,
                 &at,
                 &|e| is_segment(mesh, e),
-                t,
                 e,
                 usual,
                 bound,
@@ -940,7 +939,7 @@ fn nudge(m: [f64; 2], ok: impl Fn([f64; 2]) -> bool) -> Option<[f64; 2]> {
 }
 
 /// Can `p` be a vertex: is each coordinate 0 or within the predicates' exact range
-/// (as `validate` asks of the input)? Near [`crate::geom::predicates::MIN_COORDINATE`] a computed point can
+/// (as `validate` asks of the input)? Near [`crate::MIN_COORDINATE`] a computed point can
 /// fall below it (a fuzzed input at 1e-57 did).
 fn representable(p: [f64; 2]) -> bool {
     p.iter().all(|&c| crate::geom::predicates::coordinate_ok(c))

@@ -1,6 +1,6 @@
 //! How much room for added points the entry points that allocate give a run: a first
 //! guess from the input ([`first_room`]), then, whenever a run reports
-//! [`crate::error::Error::SteinerCapacity`], the counted crossings if rings' crossings were
+//! [`crate::Error::SteinerCapacity`], the counted crossings if rings' crossings were
 //! guessed, else four times more ([`next_room`]). Callers of
 //! [`crate::triangulate_into`] who want the same sizing use these functions ([`first_room`],
 //! [`next_room`]).
@@ -98,7 +98,7 @@ pub fn crossing_guess(input: &Input<'_>, options: &Options) -> usize {
 }
 
 /// The room to try after a run of `input` with `options` ran out
-/// ([`crate::error::Error::SteinerCapacity`]): the counted crossing room
+/// ([`crate::Error::SteinerCapacity`]): the counted crossing room
 /// ([`crossing_capacity_for`]) when it is more than the run had (a guess, [`first_room`]),
 /// with refinement's part as it was; else four times more.
 #[cfg(feature = "alloc")]
@@ -144,7 +144,7 @@ pub fn refinement_estimate(input: &Input<'_>, quality: &Quality) -> usize {
     guess.min(MAX_POINTS)
 }
 
-/// The room to try after `tried` ran out ([`crate::error::Error::SteinerCapacity`]; the run stops at the
+/// The room to try after `tried` ran out ([`crate::Error::SteinerCapacity`]; the run stops at the
 /// first point that does not fit, so the total is not known): four times more, at most
 /// what [`MAX_POINTS`] leaves beside `n_points`; `None` when `tried` was that already.
 pub fn next_steiner_capacity(tried: usize, n_points: usize) -> Option<usize> {
@@ -154,7 +154,7 @@ pub fn next_steiner_capacity(tried: usize, n_points: usize) -> Option<usize> {
 }
 
 /// `options` with four times the room after a run with it ran out
-/// ([`crate::error::Error::SteinerCapacity`]): both [`Options::steiner_capacity`] (by
+/// ([`crate::Error::SteinerCapacity`]): both [`Options::steiner_capacity`] (by
 /// [`next_steiner_capacity`]) and [`Options::crossing_capacity`] (within the new total),
 /// since either part may have been the one; `None` when neither can grow.
 #[cfg(feature = "alloc")]

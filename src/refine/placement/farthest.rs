@@ -1,4 +1,4 @@
-//! The petal's point farthest from the triangle's surroundings ([`crate::options::Placement::Farthest`]):
+//! The petal's point farthest from the triangle's surroundings ([`crate::Placement::Farthest`]):
 //! among the usual point and five of the petal's arc ([`candidates`], every other one),
 //! the one whose nearest vertex, of the bad triangle's three corners and the three
 //! apexes across its edges, is farthest. That is Erten and Üngör's aim for a petal point
@@ -13,7 +13,7 @@
 //! out) insertion sees, as it does for the usual point: it splits the segments instead.
 //!
 //! On the inputs of `benches/run.sh` this adds 0.43 to 0.77 of Triangle `pq30`'s points
-//! (0.77 to 0.98 of [`crate::options::Placement::OffCenter`]'s) in fewer instructions than the
+//! (0.77 to 0.98 of [`crate::Placement::OffCenter`]'s) in fewer instructions than the
 //! off-centers: fewer points pay for the choice. The nine arc points of the petal's
 //! search give the same counts within 2% (australia_l 2,418 against 2,395 with five,
 //! lakes_n20000_k300 36,208 against 36,527; three give 2 to 3% more).

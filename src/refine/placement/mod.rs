@@ -34,7 +34,7 @@
 use crate::geom::intersect::dist2;
 use crate::geom::predicates::{coordinate_ok, in_circle};
 use crate::refine::region::{Around, Outcome, Region};
-use crate::topo::mesh::Mesh;
+use crate::topo::mesh::{tri, Mesh};
 
 mod farthest;
 pub(crate) use farthest::farthest;
@@ -105,19 +105,19 @@ pub(crate) fn candidates(
     core::iter::once(usual).chain(arc)
 }
 
-/// The point for triangle `t`, below the angle bound, whose shortest edge is half-edge
-/// `e` and whose usual point is `usual` (see the module docs); `region` is scratch.
-#[allow(clippy::too_many_arguments)]
+/// The point for the triangle of half-edge `e`, below the angle bound, whose shortest
+/// edge is `e` and whose usual point is `usual` (see the module docs); `region` is
+/// scratch.
 pub(crate) fn choose(
     mesh: &Mesh,
     at: &impl Fn(u32) -> [f64; 2],
     is_segment: &impl Fn(u32) -> bool,
-    t: u32,
     e: u32,
     usual: [f64; 2],
     bound: &Bound,
     region: &mut Region,
 ) -> [f64; 2] {
+    let t = tri(e);
     let b = 3 * t;
     let [pa, pb, pc] = [b, b + 1, b + 2].map(|h| at(mesh.org(h)));
     let (p, q) = (at(mesh.org(e)), at(mesh.dst(e)));
@@ -322,7 +322,7 @@ mod tests {
             let usual = [0.5, 0.99 * 0.5 * (2.0 + 3f64.sqrt())];
             let b = bound();
             let mut region = Region::new();
-            let x = choose(mesh, &at, &is_segment, t, e, usual, &b, &mut region);
+            let x = choose(mesh, &at, &is_segment, e, usual, &b, &mut region);
             let is_segment = hull(mesh);
             // Judged on a region holding every candidate's cavity.
             let around = Around {
