@@ -86,7 +86,7 @@ pub enum Placement {
     /// The point of its shortest edge's petal whose cavity makes the fewest new triangles
     /// below the bound, among 10 (after Erten and Üngör's locally optimal Steiner points):
     /// on the inputs of `benches/run.sh` 0.66 to 0.98 of [`Placement::OffCenter`]'s
-    /// points, in 1.2 to 1.5 times its time.
+    /// points, in 1.2 to 1.6 times its time (benches/RESULTS-refine.md).
     Petal,
     /// The point among its usual one and five of its shortest edge's petal that lies
     /// farthest from the six vertices around the triangle (its corners and the apexes

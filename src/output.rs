@@ -7,7 +7,7 @@
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Steiner {
-    /// Its coordinates: the exact intersection, rounded once (README, "Crossings").
+    /// Its coordinates: the exact intersection, rounded once (docs/topology.md, "Crossings").
     pub point: [f64; 2],
     /// Its height, or NaN without input z: at a crossing, interpolated along
     /// `segments[0]`'s piece; a refinement point lies on the surface of the mesh before
@@ -82,7 +82,7 @@ pub struct Summary {
     /// Constraint pieces laid over an existing constraint edge (overlaps merged).
     pub overlaps: usize,
     /// Added points where two constraints with different heights cross: the earlier
-    /// constraint's height is kept (README, "Crossings").
+    /// constraint's height is kept (docs/topology.md, "Crossings").
     pub z_conflicts: usize,
     /// Of `steiner`, the points added by quality refinement.
     pub refined: usize,
@@ -90,7 +90,7 @@ pub struct Summary {
     /// refinement).
     pub min_angle_deg: f64,
     /// With refinement: output triangles still below the angle bound because the input
-    /// forces it (README, "Quality meshing": two constraints meeting at a small angle).
+    /// forces it (docs/refinement.md: two constraints meeting at a small angle).
     pub left_input_angle: usize,
     /// With refinement: output triangles still failing a criterion because
     /// [`Quality::max_steiner`](crate::Quality::max_steiner) ran out.

@@ -260,7 +260,7 @@ pub(crate) fn check_mesh_facts(
     let hull = hull_edges(&v.pos, &v.rep);
     let bonus = i64::from(options.domain == Domain::ConvexHull);
     // Whether a face of winding numbers `(normalised, given)` is kept: inside the hull as
-    // the domain nothing is outside (README, "Fill rules").
+    // the domain nothing is outside (docs/topology.md, "Fill rules").
     let hull_domain = options.domain == Domain::ConvexHull;
     let kept = |(w, given): (i64, i64)| {
         (w != 0 || hull_domain)
@@ -1276,7 +1276,7 @@ mod tests {
     fn keep_mode_covers_the_hull_even_where_the_winding_number_is_0() {
         // A ring pinched at (2, 1): its left lobe counter-clockwise once normalised, its
         // right lobe clockwise, so with the hull the right lobe has winding number 0 (an
-        // islet, not outside: README, "Fill rules").
+        // islet, not outside: docs/topology.md, "Fill rules").
         let p = [
             [2.0, 1.0],
             [3.0, 0.0],

@@ -1,5 +1,5 @@
 //! The quality checker: a refined mesh against the same input triangulated without
-//! refinement (README, "Quality meshing"). It looks only at the input, the options and the
+//! refinement (docs/refinement.md). It looks only at the input, the options and the
 //! two outputs. [`check_quality`] checks, after everything [`super::check_mesh`] checks:
 //! 1. the crossings are the unrefined mesh's (bit for bit, first), every later added point
 //!    is a refinement point;

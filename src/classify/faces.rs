@@ -3,7 +3,7 @@
 //! or land). The domain pass records it ([`winding`](crate::classify::winding) with
 //! [`Sink::Domain`](crate::classify::emit::Sink)); refinement hands every new triangle the face
 //! of the triangle it replaced, so that region ids and depths stay exactly those of the
-//! unrefined mesh (a second classification could choose another ring where the README's
+//! unrefined mesh (a second classification could choose another ring where docs/topology.md's
 //! region rule is only a best effort); the output is then written from it.
 
 use crate::classify::emit::Face;

@@ -196,7 +196,7 @@ pub(crate) fn hole_seeds<P: Verts + ?Sized>(
         .unwrap_or(0)
         * 3;
     let mut islets = 0;
-    // Without a constraint nothing stops a seed: nothing is removed (README).
+    // Without a constraint nothing stops a seed: nothing is removed (docs/topology.md).
     let seeds = if any_constraint {
         input.hole_seeds
     } else {

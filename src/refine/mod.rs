@@ -19,8 +19,7 @@
 //!   encroach a segment of its cavity, those segments are split instead and the triangle
 //!   waits.
 //!
-//! Triangles are left alone when the input forces their small angle (README, "Quality
-//! meshing"; [`Refine::input_limited`]). Flips never cross a constraint, so a new point's
+//! Triangles are left alone when the input forces their small angle (docs/refinement.md; [`Refine::input_limited`]). Flips never cross a constraint, so a new point's
 //! star lies in the face of the triangle it split (or, on a segment, in the faces of both
 //! sides), whose face ([`Faces`]) and kept bit it takes.
 //!

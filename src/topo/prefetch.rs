@@ -1,9 +1,10 @@
 //! A software prefetch hint, the core's one `unsafe` block.
 //!
 //! The insertion order is known in advance (the Hilbert sort), but the coordinates are
-//! read in the caller's order: each point's first read would be a cache miss (about 14%
-//! of the Delaunay phase at 1e6 points, measured with `perf`). Hinting the point a few
-//! insertions ahead hides that latency.
+//! read in the caller's order: each point's first read would be a cache miss. Hinting the
+//! point a few insertions ahead hides that latency: when the hint came, it took
+//! `triangulate_into` at 1e6 points with 1,000 islets from 568 to 455 ms (CHANGELOG.md,
+//! 0.1.0).
 #![allow(unsafe_code)]
 
 /// Asks the CPU to bring `p`'s cache line in; no effect on the program's results.

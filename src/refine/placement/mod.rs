@@ -26,7 +26,7 @@
 //! one that leaves a triangle below the bound needs `sqrt 2 |p q|` (a point near others
 //! that fails anyway starts a cascade). With no candidate left, the usual point is taken.
 //! On the GSHHG coastlines and the lake district this adds 0.66 to 0.98 of the points the
-//! usual point alone adds (README, "Quality meshing"). More candidates buy little: 40,
+//! usual point alone adds (docs/refinement.md). More candidates buy little: 40,
 //! on three arcs across the whole petal, added 1 to 4% fewer points for 1.4 times the
 //! instructions (australia_l 2,139 points against 2,178, 84.9 million instructions
 //! against 60.0 million; lakes_n20000_k300 29,671 points against 30,897).
