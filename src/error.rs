@@ -25,6 +25,7 @@ pub struct Segment {
 /// A fixed capacity an input can outgrow ([`Error::Capacity`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[non_exhaustive]
+#[allow(missing_docs)] // the fields are named for what they hold
 pub enum Capacity {
     /// The workspace's size overflows the address space (too many polyline entries or
     /// added points).
@@ -32,8 +33,8 @@ pub enum Capacity {
     /// More rings than the workspace has slots for (one per three polyline entries), or
     /// than 2^30 - 2.
     Rings,
-    /// More than 64 rings meet at one point.
-    RingsAtPoint,
+    /// More than 64 rings meet at input point `point`.
+    RingsAtPoint { point: u32 },
     /// A winding number beyond 32767 (rings nested or stacked that deep).
     WindingNumber,
     /// More than 32767 ring pieces on one edge, or rings around one point.
@@ -41,35 +42,47 @@ pub enum Capacity {
     /// The edge table (constraint pieces and routes) is full: raise
     /// `Options::crossing_capacity` (or `steiner_capacity`).
     EdgeTable,
-    /// A segment's crossings need more than 64 pending pieces at once.
-    CrossingStack,
-    /// Crossing resolution did not settle within its step budget.
-    CrossingSteps,
-    /// A segment crosses more edges than the scratch arena holds.
-    SegmentCavity,
+    /// Segment `segment`'s crossings need more than 64 pending pieces at once.
+    CrossingStack { segment: Segment },
+    /// Crossing resolution did not settle within its step budget, at segment `segment`.
+    CrossingSteps { segment: Segment },
+    /// Segment `segment` crosses more edges than the scratch arena holds.
+    SegmentCavity { segment: Segment },
 }
 
 impl fmt::Display for Capacity {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Capacity::WorkspaceSize => {
-                "the workspace size overflows: too many polyline entries or added points"
+        match *self {
+            Capacity::WorkspaceSize => f.write_str(
+                "the workspace size overflows: too many polyline entries or added points",
+            ),
+            Capacity::Rings => f.write_str("more rings than the workspace has slots for"),
+            Capacity::RingsAtPoint { point } => {
+                write!(f, "more than 64 rings meet at point {point}")
             }
-            Capacity::Rings => "more rings than the workspace has slots for",
-            Capacity::RingsAtPoint => "more than 64 rings meet at one point",
             Capacity::WindingNumber => {
-                "a winding number beyond 32767 (rings nested or stacked that deep)"
+                f.write_str("a winding number beyond 32767 (rings nested or stacked that deep)")
             }
             Capacity::PiecesOnEdge => {
-                "more than 32767 ring pieces on one edge or rings around one point"
+                f.write_str("more than 32767 ring pieces on one edge or rings around one point")
             }
-            Capacity::EdgeTable => {
-                "the edge table of constraint pieces is full (raise the crossing capacity)"
+            Capacity::EdgeTable => f.write_str(
+                "the edge table of constraint pieces is full (raise the crossing capacity)",
+            ),
+            Capacity::CrossingStack { segment } => {
+                write!(f, "{segment} needs more than 64 pending crossing pieces")
             }
-            Capacity::CrossingStack => "a segment needs more than 64 pending crossing pieces",
-            Capacity::CrossingSteps => "crossing resolution did not settle within its step budget",
-            Capacity::SegmentCavity => "a segment crosses more edges than the scratch arena holds",
-        })
+            Capacity::CrossingSteps { segment } => write!(
+                f,
+                "crossing resolution did not settle within its step budget at {segment}"
+            ),
+            Capacity::SegmentCavity { segment } => {
+                write!(
+                    f,
+                    "{segment} crosses more edges than the scratch arena holds"
+                )
+            }
+        }
     }
 }
 

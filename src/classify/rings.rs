@@ -110,7 +110,7 @@ fn check_vertex(ctx: &Ctx, h0: u32) -> Result<(), Error> {
                 });
             } else if stack.push(r).is_err() {
                 return Err(Error::Capacity {
-                    what: crate::error::Capacity::RingsAtPoint,
+                    what: crate::error::Capacity::RingsAtPoint { point: v },
                 });
             }
         }

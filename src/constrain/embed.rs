@@ -259,7 +259,7 @@ pub(crate) fn hit_error(
         Hit::Cross(h) | Hit::Overlap(h) => h,
         _ => {
             return Error::Capacity {
-                what: crate::error::Capacity::SegmentCavity,
+                what: crate::error::Capacity::SegmentCavity { segment: seg },
             }
         }
     };

@@ -28,7 +28,7 @@ use crate::constrain::polyline::{segment_ends, Cursor, Effective};
 use crate::constrain::ring::ring_ccw;
 use crate::constrain::segment::{self, find_edge, Hit};
 use crate::constrain::steiner::{self, Placed};
-use crate::error::Error;
+use crate::error::{Capacity, Error, Segment};
 use crate::geom::intersect::{crossing, dist2, fraction, in_box, touching};
 use crate::geom::predicates::{
     coordinate_ok, orient, segments_cross, strictly_between, Orientation,
@@ -293,9 +293,8 @@ impl Resolve<'_, '_> {
     /// Lays segment `a -> b` with `tag`, resolving what it meets.
     fn segment(&mut self, a: u32, b: u32, tag: Tag) -> Result<(), Error> {
         let mut work: heapless::Vec<Item, ITEMS> = heapless::Vec::new();
-        let full = || Error::Capacity {
-            what: crate::error::Capacity::CrossingStack,
-        };
+        let input = self.input;
+        let full = || stack_full(input, tag);
         work.push(Item {
             from: a,
             to: b,
@@ -307,9 +306,12 @@ impl Resolve<'_, '_> {
             if item.from == item.to {
                 continue;
             }
-            self.budget = self.budget.checked_sub(1).ok_or(Error::Capacity {
-                what: crate::error::Capacity::CrossingSteps,
-            })?;
+            let Some(budget) = self.budget.checked_sub(1) else {
+                return Err(named(input, item.tag, |segment| Capacity::CrossingSteps {
+                    segment,
+                }));
+            };
+            self.budget = budget;
             self.item(item, &mut work)?;
         }
         Ok(())
@@ -318,9 +320,8 @@ impl Resolve<'_, '_> {
     /// One item: route it, or make its first piece, or resolve the crossing it meets.
     fn item(&mut self, it: Item, work: &mut heapless::Vec<Item, ITEMS>) -> Result<(), Error> {
         let (x, y) = (it.from, it.to);
-        let full = || Error::Capacity {
-            what: crate::error::Capacity::CrossingStack,
-        };
+        let input = self.input;
+        let full = || stack_full(input, it.tag);
         let push2 = |work: &mut heapless::Vec<Item, ITEMS>, first: Item, then: Item| {
             // `first` is handled first: pushed last.
             work.push(then).map_err(|_| full())?;
@@ -365,9 +366,9 @@ impl Resolve<'_, '_> {
                 Ok(())
             }
             Err(Hit::Cross(h)) => self.cross(h, it, work),
-            Err(_) => Err(Error::Capacity {
-                what: crate::error::Capacity::SegmentCavity,
-            }),
+            Err(_) => Err(named(self.input, it.tag, |segment| {
+                Capacity::SegmentCavity { segment }
+            })),
         }
     }
 
@@ -512,9 +513,8 @@ impl Resolve<'_, '_> {
             Some(w) => w,
             None => self.add_point(meet, sc, c, d, it)?,
         };
-        let full = || Error::Capacity {
-            what: crate::error::Capacity::CrossingStack,
-        };
+        let input = self.input;
+        let full = || stack_full(input, it.tag);
         // The item's part first onto the stack, so that the split edge's halves, pushed
         // on top, are laid before it goes on.
         if w == x || w == y {
@@ -555,9 +555,8 @@ impl Resolve<'_, '_> {
     ) -> Result<(), Error> {
         self.unconstrain(c, d);
         self.edges.set_route(sc, w);
-        let full = || Error::Capacity {
-            what: crate::error::Capacity::CrossingStack,
-        };
+        let input = self.input;
+        let full = || stack_full(input, ctag);
         work.push(Item {
             from: w,
             to: d,
@@ -662,6 +661,21 @@ impl Resolve<'_, '_> {
             }
         }
     }
+}
+
+/// The capacity error `what` at the input segment of `tag`.
+fn named(input: &Input, tag: Tag, what: impl FnOnce(Segment) -> Capacity) -> Error {
+    match input.segment(tag.segment) {
+        Some(segment) => Error::Capacity {
+            what: what(segment),
+        },
+        None => internal(),
+    }
+}
+
+/// The work stack of the segment of `tag` is full.
+fn stack_full(input: &Input, tag: Tag) -> Error {
+    named(input, tag, |segment| Capacity::CrossingStack { segment })
 }
 
 fn internal() -> Error {
