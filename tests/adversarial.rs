@@ -6,10 +6,12 @@
 //! this corpus; they assert the correct behaviour.
 
 use islets::predicates::{orient, Orientation};
+use islets::sizing::{
+    max_triangles, workspace_bytes, workspace_bytes_bound, workspace_words_bound, MAX_POINTS,
+};
 use islets::{
-    check::check, max_triangles, triangulate, triangulate_into, workspace_size, workspace_size_for,
-    workspace_words, Crossings, Domain, Error, Input, Mesh, Options, Output, Polyline, PolylineSet,
-    Polylines, Quiet, Segment, MAX_COORDINATE, MAX_POINTS, MIN_COORDINATE,
+    check::check, triangulate, triangulate_into, Crossings, Domain, Error, Input, Mesh, Options,
+    Output, Polyline, PolylineSet, Polylines, Segment, MAX_COORDINATE, MIN_COORDINATE,
 };
 
 const NESTING: Options = Options {
@@ -42,7 +44,7 @@ const SEEDS_KEEP: Options = Options {
     keep_islets: true,
     ..Options::DEFAULT
 };
-/// Crossings refused: no edge table, the workspace of `workspace_size`'s plain layout.
+/// Crossings refused: no edge table, the workspace of `workspace_bytes_bound`'s plain layout.
 const PLAIN: Options = Options {
     crossings: Crossings::Refuse,
     ..Options::DEFAULT
@@ -403,7 +405,7 @@ fn lattice_1000_by_1000() {
     assert_eq!(m.summary.vertices, k * k);
     assert_eq!(
         m.summary.workspace_bytes,
-        workspace_size_for(&input, &PLAIN).unwrap()
+        workspace_bytes(&input, &PLAIN).unwrap()
     );
 }
 
@@ -714,8 +716,8 @@ fn workspace_one_word_too_small() {
     p.extend(square(3.0, 3.0, 4.0));
     let rs = rings(&[&[0, 1, 2, 3], &[4, 5, 6, 7]]);
     let input = with(&p, &rs, none());
-    let words = workspace_words(p.len(), input.segment_entries()).unwrap();
-    assert_eq!(workspace_size(p.len(), 8).unwrap(), 4 * words);
+    let words = workspace_words_bound(p.len(), input.segment_entries()).unwrap();
+    assert_eq!(workspace_bytes_bound(p.len(), 8).unwrap(), 4 * words);
     let mut tris = vec![[0u32; 3]; max_triangles(p.len())];
     for (len, ok) in [(words, true), (words - 1, false), (0, false)] {
         let mut ws = vec![0u32; len];
@@ -725,7 +727,7 @@ fn workspace_one_word_too_small() {
             depths: None,
             steiner: None,
         };
-        let r = triangulate_into(&input, &NESTING, &mut ws, out, &mut Quiet);
+        let r = triangulate_into(&input, &NESTING, &mut ws, out);
         if ok {
             assert_eq!(r.unwrap().triangles, 8);
         } else {
@@ -746,7 +748,7 @@ fn output_arrays_too_small() {
     p.extend(square(3.0, 3.0, 4.0));
     let rs = rings(&[&[0, 1, 2, 3], &[4, 5, 6, 7]]);
     let input = with(&p, &rs, none());
-    let mut ws = vec![0u32; workspace_words(p.len(), 8).unwrap()];
+    let mut ws = vec![0u32; workspace_words_bound(p.len(), 8).unwrap()];
     // 8 land triangles (10 with the lake kept).
     for (o, needed) in [(NESTING, 8), (KEEP, 10)] {
         for cap in [needed, needed - 1, 0] {
@@ -757,7 +759,7 @@ fn output_arrays_too_small() {
                 depths: None,
                 steiner: None,
             };
-            let r = triangulate_into(&input, &o, &mut ws, out, &mut Quiet);
+            let r = triangulate_into(&input, &o, &mut ws, out);
             if cap == needed {
                 assert_eq!(r.unwrap().triangles, needed);
                 check(&input, &o, &tris).unwrap();
@@ -776,7 +778,7 @@ fn output_arrays_too_small() {
             steiner: None,
         };
         assert_eq!(
-            triangulate_into(&input, &o, &mut ws, out, &mut Quiet).unwrap_err(),
+            triangulate_into(&input, &o, &mut ws, out).unwrap_err(),
             Error::OutputTooSmall {
                 needed,
                 got: needed - 1
@@ -788,18 +790,18 @@ fn output_arrays_too_small() {
 #[test]
 fn counts_near_the_u32_limit() {
     assert_eq!(
-        workspace_size(MAX_POINTS + 1, 0).unwrap_err(),
+        workspace_bytes_bound(MAX_POINTS + 1, 0).unwrap_err(),
         Error::TooManyPoints {
             count: MAX_POINTS + 1,
             max: MAX_POINTS
         }
     );
     assert!(matches!(
-        workspace_size(usize::MAX, 0),
+        workspace_bytes_bound(usize::MAX, 0),
         Err(Error::TooManyPoints { .. })
     ));
     // The largest point count is sized without overflow: 60.25 bytes a point (+ 64).
-    let bytes = workspace_size(MAX_POINTS, 0).unwrap();
+    let bytes = workspace_bytes_bound(MAX_POINTS, 0).unwrap();
     assert!(
         (MAX_POINTS * 60..=MAX_POINTS * 61 + 64).contains(&bytes),
         "{bytes}"
@@ -814,17 +816,17 @@ fn counts_near_the_u32_limit() {
         isize::MAX as usize,
     ] {
         assert!(
-            matches!(workspace_size(10, s), Err(Error::CapacityExceeded { .. })),
+            matches!(workspace_bytes_bound(10, s), Err(Error::Capacity { .. })),
             "{s}"
         );
         assert!(matches!(
-            workspace_size(MAX_POINTS, s),
-            Err(Error::CapacityExceeded { .. })
+            workspace_bytes_bound(MAX_POINTS, s),
+            Err(Error::Capacity { .. })
         ));
     }
     // u32::MAX segment entries: large but representable.
     let s = u32::MAX as usize;
-    assert!(workspace_size(MAX_POINTS, s).unwrap() > 12 * s);
+    assert!(workspace_bytes_bound(MAX_POINTS, s).unwrap() > 12 * s);
     assert_eq!(max_triangles(MAX_POINTS), 2 * MAX_POINTS - 5);
     assert_eq!(max_triangles(0), 1);
     assert_eq!(max_triangles(3), 1);
@@ -859,10 +861,7 @@ fn ten_million_scattered_points() {
     assert_eq!(s.duplicates, 0);
     let h = hull_points(&p);
     assert_eq!(s.triangles, 2 * n - 2 - h);
-    assert_eq!(
-        s.workspace_bytes,
-        workspace_size_for(&input, &PLAIN).unwrap()
-    );
+    assert_eq!(s.workspace_bytes, workspace_bytes(&input, &PLAIN).unwrap());
     assert!(s.workspace_bytes <= 61 * n + 64);
     assert!(m.triangles.iter().flatten().all(|&v| (v as usize) < n));
     // Every triangle counter-clockwise (the full checker's hash maps would need several

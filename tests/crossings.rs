@@ -16,7 +16,13 @@ fn run(
         breaklines: b.as_polylines(),
         ..Input::points(points)
     };
-    islets::triangulate_with_regions(&input, options, &mut islets::Quiet)
+    islets::triangulate(
+        &input,
+        &Options {
+            regions: true,
+            ..*options
+        },
+    )
 }
 
 fn area(points: &[[f64; 2]], mesh: &islets::Mesh, pick: impl Fn(usize) -> bool) -> f64 {
@@ -166,7 +172,8 @@ fn the_same_ring_twice_cancels_under_even_odd() {
 /// never made; the run with room for one point fewer than needed succeeded.
 #[test]
 fn regression_a_crossing_at_a_vertex_with_no_room_left_is_that_vertex() {
-    use islets::{max_triangles, workspace_words_for, Output, Polylines, Quiet, Steiner};
+    use islets::sizing::{max_triangles, workspace_words};
+    use islets::{Output, Polylines, Steiner};
     let input = Input {
         points: &fuzzed::POINTS,
         rings: Polylines::new(&fuzzed::RINGS, &fuzzed::RING_STARTS),
@@ -187,10 +194,10 @@ fn regression_a_crossing_at_a_vertex_with_no_room_left_is_that_vertex() {
     let firmware = |capacity: usize| {
         let o = Options {
             steiner_capacity: capacity,
-            threads: 1,
+            threads: Some(std::num::NonZeroUsize::MIN),
             ..options
         };
-        let mut ws = vec![0u32; workspace_words_for(&input, &o).unwrap()];
+        let mut ws = vec![0u32; workspace_words(&input, &o).unwrap()];
         let mut tri = vec![[0u32; 3]; max_triangles(input.points.len() + capacity)];
         let mut st = vec![Steiner::default(); capacity];
         let out = Output {
@@ -199,7 +206,7 @@ fn regression_a_crossing_at_a_vertex_with_no_room_left_is_that_vertex() {
             depths: None,
             steiner: Some(&mut st[..]),
         };
-        islets::triangulate_into(&input, &o, &mut ws, out, &mut Quiet).map(|s| {
+        islets::triangulate_into(&input, &o, &mut ws, out).map(|s| {
             tri.truncate(s.triangles);
             (tri, s.steiner)
         })

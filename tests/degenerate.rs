@@ -15,7 +15,7 @@ fn run(c: &Case, o: Options) -> Result<islets::Mesh, Error> {
     Ok(m)
 }
 
-fn keep() -> Options {
+fn keep() -> Options<'static> {
     Options {
         domain: Domain::Nesting,
         keep_islets: true,

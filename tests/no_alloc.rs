@@ -1,6 +1,6 @@
 //! The no-alloc entry point allocates nothing: a counting global allocator sees zero
-//! allocations on this thread while `triangulate_into` runs (every phase, including the
-//! islet search and an error path).
+//! allocations on this thread while `triangulate_into` runs on one thread (every phase,
+//! including the islet search and an error path).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -36,6 +36,12 @@ static GLOBAL: Counting = Counting;
 fn allocations() -> usize {
     COUNT.with(|c| c.get())
 }
+
+/// The firmware path: the defaults on one thread.
+const FIRMWARE: islets::Options<'static> = islets::Options {
+    threads: Some(std::num::NonZeroUsize::MIN),
+    ..islets::Options::DEFAULT
+};
 
 #[test]
 fn triangulate_into_allocates_nothing() {
@@ -91,9 +97,9 @@ fn triangulate_into_allocates_nothing() {
         hole_seeds: &[],
         z: &[],
     };
-    let words = workspace_words(pts.len(), input.segment_entries()).unwrap();
+    let words = sizing::workspace_words_bound(pts.len(), input.segment_entries()).unwrap();
     let mut workspace = vec![0u32; words];
-    let cap = max_triangles(pts.len());
+    let cap = sizing::max_triangles(pts.len());
     let mut tris = vec![[0u32; 3]; cap];
     let mut regions = vec![0u32; cap];
     let mut depths = vec![0u32; cap];
@@ -101,7 +107,7 @@ fn triangulate_into_allocates_nothing() {
         let options = Options {
             domain: Domain::Nesting,
             keep_islets,
-            ..Options::DEFAULT
+            ..FIRMWARE
         };
         let before = allocations();
         let out = Output {
@@ -110,7 +116,7 @@ fn triangulate_into_allocates_nothing() {
             depths: Some(&mut depths),
             steiner: None,
         };
-        let summary = triangulate_into(&input, &options, &mut workspace, out, &mut Quiet).unwrap();
+        let summary = triangulate_into(&input, &options, &mut workspace, out).unwrap();
         let after = allocations();
         assert_eq!(after - before, 0, "allocations during triangulate_into");
         assert!(summary.islet_triangles > 0);
@@ -131,7 +137,7 @@ fn triangulate_into_allocates_nothing() {
         depths: None,
         steiner: None,
     };
-    let err = triangulate_into(&input, &Options::default(), small, out, &mut Quiet).unwrap_err();
+    let err = triangulate_into(&input, &FIRMWARE, small, out).unwrap_err();
     assert_eq!(allocations() - before, 0);
     assert_eq!(
         err,
@@ -173,7 +179,7 @@ fn resolving_crossings_allocates_nothing() {
         z: &[],
     };
     let m = 64;
-    let cap = max_triangles(pts.len() + m);
+    let cap = sizing::max_triangles(pts.len() + m);
     let mut tris = vec![[0u32; 3]; cap];
     let mut regions = vec![0u32; cap];
     let mut depths = vec![0u32; cap];
@@ -184,9 +190,9 @@ fn resolving_crossings_allocates_nothing() {
                 keep_islets,
                 fill,
                 steiner_capacity: m,
-                ..Options::DEFAULT
+                ..FIRMWARE
             };
-            let words = islets::workspace_words_for(&input, &options).unwrap();
+            let words = sizing::workspace_words(&input, &options).unwrap();
             let mut workspace = vec![0u32; words];
             let before = allocations();
             let out = Output {
@@ -195,8 +201,7 @@ fn resolving_crossings_allocates_nothing() {
                 depths: Some(&mut depths),
                 steiner: Some(&mut steiner),
             };
-            let summary =
-                triangulate_into(&input, &options, &mut workspace, out, &mut Quiet).unwrap();
+            let summary = triangulate_into(&input, &options, &mut workspace, out).unwrap();
             assert_eq!(
                 allocations() - before,
                 0,
@@ -212,9 +217,9 @@ fn resolving_crossings_allocates_nothing() {
     // Too little room for added points is a named error, and allocates nothing.
     let options = Options {
         steiner_capacity: 4,
-        ..Options::DEFAULT
+        ..FIRMWARE
     };
-    let mut workspace = vec![0u32; islets::workspace_words_for(&input, &options).unwrap()];
+    let mut workspace = vec![0u32; sizing::workspace_words(&input, &options).unwrap()];
     let before = allocations();
     let out = Output {
         triangles: &mut tris,
@@ -222,7 +227,7 @@ fn resolving_crossings_allocates_nothing() {
         depths: None,
         steiner: Some(&mut steiner[..4]),
     };
-    let err = triangulate_into(&input, &options, &mut workspace, out, &mut Quiet).unwrap_err();
+    let err = triangulate_into(&input, &options, &mut workspace, out).unwrap_err();
     assert_eq!(allocations() - before, 0);
     assert_eq!(
         err,
@@ -235,7 +240,7 @@ fn resolving_crossings_allocates_nothing() {
 
 /// Quality refinement inside the caller's memory: a lake with an island and a breakline,
 /// refined to 25 degrees with an area bound, heights given, delete and keep mode, sized
-/// by `steiner_capacity_for` and `workspace_words_for` (grown with
+/// by `sizing::steiner_capacity_for` and `sizing::workspace_words` (grown with
 /// `next_steiner_capacity` outside the count when the estimate is short).
 #[test]
 fn refinement_allocates_nothing() {
@@ -272,17 +277,17 @@ fn refinement_allocates_nothing() {
         let mut options = Options {
             keep_islets,
             quality: Quality {
-                max_area: 4.0,
+                max_area: Some(4.0),
                 ..Quality::angle(25.0)
             },
-            ..Options::DEFAULT
+            ..FIRMWARE
         };
-        options.steiner_capacity = steiner_capacity_for(&input, &options);
+        options.steiner_capacity = sizing::steiner_capacity_for(&input, &options);
         loop {
             let m = options.steiner_capacity;
-            let words = workspace_words_for(&input, &options).unwrap();
+            let words = sizing::workspace_words(&input, &options).unwrap();
             let mut workspace = vec![0u32; words];
-            let cap = max_triangles(pts.len() + m);
+            let cap = sizing::max_triangles(pts.len() + m);
             let mut tris = vec![[0u32; 3]; cap];
             let mut regions = vec![0u32; cap];
             let mut depths = vec![0u32; cap];
@@ -294,7 +299,7 @@ fn refinement_allocates_nothing() {
                 depths: Some(&mut depths),
                 steiner: Some(&mut steiner),
             };
-            let result = triangulate_into(&input, &options, &mut workspace, out, &mut Quiet);
+            let result = triangulate_into(&input, &options, &mut workspace, out);
             assert_eq!(
                 allocations() - before,
                 0,
@@ -302,7 +307,8 @@ fn refinement_allocates_nothing() {
             );
             match result {
                 Err(Error::SteinerCapacity { capacity, .. }) => {
-                    options.steiner_capacity = next_steiner_capacity(capacity, pts.len()).unwrap();
+                    options.steiner_capacity =
+                        sizing::next_steiner_capacity(capacity, pts.len()).unwrap();
                 }
                 Err(e) => panic!("{e}"),
                 Ok(summary) => {

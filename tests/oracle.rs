@@ -4,8 +4,9 @@
 
 mod common;
 use common::*;
-use islets::{check::check, triangulate, triangulate_with_stack, Domain, Options};
+use islets::{check::check, triangulate, Domain, Options};
 use proptest::prelude::*;
+use std::num::NonZeroUsize;
 
 /// Checks the depth and region of every triangle in keep mode, and that delete mode keeps
 /// exactly the even-depth ones, against the centroid oracle (no area check: a ring's first
@@ -170,7 +171,7 @@ proptest! {
         for keep_islets in [false, true] {
             let o = Options { domain: Domain::Nesting, keep_islets, ..Options::DEFAULT };
             let big = triangulate(&inp, &o).unwrap();
-            let one = triangulate_with_stack::<1>(&inp, &o).unwrap();
+            let one = triangulate(&inp, &Options { search_stack: NonZeroUsize::MIN, ..o }).unwrap();
             let mut a: Vec<_> = big.triangles.iter().zip(big.regions.iter().chain(std::iter::repeat(&0))).map(|(t, r)| (canonical(&[*t])[0], *r)).collect();
             let mut b: Vec<_> = one.triangles.iter().zip(one.regions.iter().chain(std::iter::repeat(&0))).map(|(t, r)| (canonical(&[*t])[0], *r)).collect();
             a.sort();

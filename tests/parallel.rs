@@ -9,6 +9,12 @@ mod common;
 use common::Rng;
 use islets::predicates::{in_circle, orient, Orientation};
 use islets::{triangulate, Crossings, Domain, Input, Options, PolylineSet, MIN_STRIP_POINTS};
+use std::num::NonZeroUsize;
+
+/// `threads` for `Options::threads`.
+fn on(threads: usize) -> Option<NonZeroUsize> {
+    Some(NonZeroUsize::new(threads).expect("at least one thread"))
+}
 
 /// The triangles as a sorted list, each rotated to start at its smallest vertex, with
 /// their region and depth.
@@ -31,11 +37,25 @@ fn canonical(m: &islets::Mesh) -> Vec<([u32; 3], u32, u32)> {
 /// Runs `input` with 1, 2, 3 and 4 threads and checks that the meshes agree and that
 /// the run with several threads did use them.
 fn same_for_any_threads(input: &Input<'_>, base: Options) -> islets::Mesh {
-    let one = triangulate(input, &Options { threads: 1, ..base }).unwrap();
+    let one = triangulate(
+        input,
+        &Options {
+            threads: on(1),
+            ..base
+        },
+    )
+    .unwrap();
     assert_eq!(one.summary.threads, 1);
     let want = canonical(&one);
     for threads in 2..=4 {
-        let m = triangulate(input, &Options { threads, ..base }).unwrap();
+        let m = triangulate(
+            input,
+            &Options {
+                threads: on(threads),
+                ..base
+            },
+        )
+        .unwrap();
         let strips = threads.min(input.points.len() / MIN_STRIP_POINTS);
         assert_eq!(m.summary.threads, strips.max(1), "threads {threads}");
         assert_eq!(canonical(&m), want, "threads {threads}");
@@ -49,7 +69,7 @@ fn same_for_any_threads(input: &Input<'_>, base: Options) -> islets::Mesh {
 /// The Delaunay triangulation of `pts` (no constraints) on up to `threads` threads.
 fn points_on(pts: &[[f64; 2]], threads: usize) -> islets::Mesh {
     let o = Options {
-        threads,
+        threads: on(threads),
         ..Options::DEFAULT
     };
     triangulate(&Input::points(pts), &o).unwrap()
@@ -257,7 +277,8 @@ fn small_and_degenerate_inputs_fall_back_to_one_thread() {
 /// (whose order follows the slots).
 #[test]
 fn the_copied_build_is_the_in_place_build_slot_for_slot() {
-    use islets::{max_triangles, workspace_words_for, Output, Quiet, Steiner};
+    use islets::sizing::{max_triangles, workspace_words};
+    use islets::{Output, Steiner};
     // Above the size from which one thread builds on a copy (65 536 points).
     let mut pts = scattered(70_000, 11);
     // Repeats (the first of each stays the representative) and a lattice patch.
@@ -272,17 +293,21 @@ fn the_copied_build_is_the_in_place_build_slot_for_slot() {
     }
     for quality in [islets::Quality::OFF, islets::Quality::angle(25.0)] {
         let options = Options {
-            threads: 1,
+            threads: on(1),
             quality,
             ..Options::DEFAULT
         };
         let input = Input::points(&pts);
-        let copied = islets::triangulate_with_regions(&input, &options, &mut Quiet).unwrap();
+        let with_regions = Options {
+            regions: true,
+            ..options
+        };
+        let copied = islets::triangulate(&input, &with_regions).unwrap();
         let o = Options {
             steiner_capacity: copied.steiner.len(),
             ..options
         };
-        let mut ws = vec![0u32; workspace_words_for(&input, &o).unwrap()];
+        let mut ws = vec![0u32; workspace_words(&input, &o).unwrap()];
         let mut tri = vec![[0u32; 3]; max_triangles(pts.len() + o.steiner_capacity)];
         let mut regions = vec![0u32; tri.len()];
         let mut st = vec![Steiner::default(); o.steiner_capacity];
@@ -292,7 +317,7 @@ fn the_copied_build_is_the_in_place_build_slot_for_slot() {
             depths: None,
             steiner: Some(&mut st[..]),
         };
-        let s = islets::triangulate_into(&input, &o, &mut ws, out, &mut Quiet).unwrap();
+        let s = islets::triangulate_into(&input, &o, &mut ws, out).unwrap();
         assert!(copied.summary.duplicates >= 300, "{:?}", copied.summary);
         assert_eq!(s.duplicates, copied.summary.duplicates);
         assert_eq!(&tri[..s.triangles], &copied.triangles[..], "{quality:?}");

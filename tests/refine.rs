@@ -11,10 +11,11 @@ mod common;
 use common::*;
 use islets::check::{check_mesh, check_quality, QualityReport};
 use islets::{
-    triangulate, triangulate_with_regions, triangulate_with_stack, Domain, Error, Fill, Input,
-    Mesh, Options, Placement, PolylineSet, Quality, Quiet, Steiner,
+    triangulate, Domain, Error, Fill, Input, Mesh, Options, Placement, PolylineSet, Quality,
+    Steiner,
 };
 use proptest::prelude::*;
+use std::num::NonZeroUsize;
 
 /// An input with hole seeds and heights.
 #[derive(Clone, Debug, Default)]
@@ -201,7 +202,7 @@ fn verify(t: &Terrain, o: &Options) -> Result<Option<(Mesh, QualityReport)>, Tes
     let s = &m.summary;
     prop_assert_eq!(s.steiner, m.steiner.len());
     prop_assert_eq!(s.triangles, m.triangles.len());
-    if o.quality.max_steiner == 0 {
+    if o.quality.max_steiner == Some(0) {
         // Nothing added; every triangle failing a criterion and not forced by the input
         // is left for the budget.
         prop_assert_eq!(s.refined, 0);
@@ -209,7 +210,11 @@ fn verify(t: &Terrain, o: &Options) -> Result<Option<(Mesh, QualityReport)>, Tes
         prop_assert!(report.unexplained == 0 || s.left_budget > 0, "{:?}", s);
     }
     // The same mesh whatever the islet search's stack capacity.
-    let one = triangulate_with_stack::<1>(&inp, o).map_err(|e| fail("stack 1", t, o, e))?;
+    let stack_1 = Options {
+        search_stack: NonZeroUsize::MIN,
+        ..*o
+    };
+    let one = triangulate(&inp, &stack_1).map_err(|e| fail("stack 1", t, o, e))?;
     prop_assert_eq!(
         canonical(&one.triangles),
         canonical(&m.triangles),
@@ -219,7 +224,11 @@ fn verify(t: &Terrain, o: &Options) -> Result<Option<(Mesh, QualityReport)>, Tes
     prop_assert_eq!(one.summary, m.summary, "stack 1 summary");
     // With regions in delete mode too: the same triangles, and each keeps the region and
     // depth of the unrefined triangle under its centroid.
-    let r = triangulate_with_regions(&inp, o, &mut Quiet).map_err(|e| fail("regions", t, o, e))?;
+    let regions = Options {
+        regions: true,
+        ..*o
+    };
+    let r = triangulate(&inp, &regions).map_err(|e| fail("regions", t, o, e))?;
     prop_assert_eq!(
         canonical(&r.triangles),
         canonical(&m.triangles),
@@ -242,15 +251,15 @@ fn verify(t: &Terrain, o: &Options) -> Result<Option<(Mesh, QualityReport)>, Tes
 fn exact_room(inp: &Input, o: &Options, r: &Mesh) -> Result<(), String> {
     let s = &r.summary;
     let at_crossings = s.steiner - s.refined;
-    let run = |crossing_capacity: usize| {
+    let run = |crossing_capacity: Option<usize>| {
         let o = Options {
             steiner_capacity: s.steiner,
             crossing_capacity,
-            threads: 1,
+            threads: Some(NonZeroUsize::MIN),
             ..*o
         };
-        let words = islets::workspace_words_for(inp, &o).map_err(|e| format!("{e:?}"))?;
-        let cap = islets::max_triangles(inp.points.len() + s.steiner);
+        let words = islets::sizing::workspace_words(inp, &o).map_err(|e| format!("{e:?}"))?;
+        let cap = islets::sizing::max_triangles(inp.points.len() + s.steiner);
         let (mut tris, mut regions, mut depths) = (vec![[0; 3]; cap], vec![0; cap], vec![0; cap]);
         let mut added = vec![Steiner::default(); s.steiner];
         let out = islets::Output {
@@ -260,13 +269,13 @@ fn exact_room(inp: &Input, o: &Options, r: &Mesh) -> Result<(), String> {
             steiner: Some(&mut added),
         };
         let mut ws = vec![0u32; words];
-        let got = islets::triangulate_into(inp, &o, &mut ws, out, &mut Quiet);
+        let got = islets::triangulate_into(inp, &o, &mut ws, out);
         Ok::<_, String>((got, tris, regions, added, words))
     };
     if s.steiner == 0 {
         return Ok(());
     }
-    let (got, tris, regions, added, words) = run(at_crossings.max(1))?;
+    let (got, tris, regions, added, words) = run(Some(at_crossings.max(1)))?;
     let summary = got.map_err(|e| format!("with the exact room: {e:?}"))?;
     let t = summary.triangles;
     if tris[..t] != r.triangles[..]
@@ -275,16 +284,16 @@ fn exact_room(inp: &Input, o: &Options, r: &Mesh) -> Result<(), String> {
     {
         return Err("another mesh with the exact room".into());
     }
-    let (.., all_words) = run(0)?;
+    let (.., all_words) = run(None)?;
     if at_crossings + 1 < s.steiner && words >= all_words {
         return Err(format!(
             "crossing room {at_crossings} of {}: {words} words, all of it {all_words}",
             s.steiner
         ));
     }
-    // (0 is all of the room.)
+    // (None is all of the room.)
     if at_crossings > 1 {
-        let (got, ..) = run(at_crossings - 1)?;
+        let (got, ..) = run(Some(at_crossings - 1))?;
         match got {
             Err(Error::SteinerCapacity { capacity, .. }) if capacity == at_crossings - 1 => {}
             other => return Err(format!("one point less of crossing room: {other:?}")),
@@ -370,11 +379,11 @@ proptest! {
         place in 0u8..4,
     ) {
         let t = terrain(seed, kind, heights);
-        let max_area = area.map_or(0.0, |k| bbox_area(&t.case.points) / f64::from(k));
+        let max_area = area.map(|k| bbox_area(&t.case.points) / f64::from(k));
         let quality = Quality {
-            min_angle: f64::from(angle),
+            min_angle: (angle > 0).then(|| f64::from(angle)),
             max_area,
-            max_steiner: budget.unwrap_or(usize::MAX),
+            max_steiner: budget,
             split_segments,
             placement: placement(place),
         };
@@ -405,14 +414,14 @@ proptest! {
         place in 0u8..4,
     ) {
         let t = shore_case(seed);
-        let max_area = area.map_or(0.0, |k| bbox_area(&t.case.points) / f64::from(k));
+        let max_area = area.map(|k| bbox_area(&t.case.points) / f64::from(k));
         let o = Options {
             domain: domain(dom),
             keep_islets,
             quality: Quality {
-                min_angle: f64::from(angle),
+                min_angle: (angle > 0).then(|| f64::from(angle)),
                 max_area,
-                max_steiner: budget.unwrap_or(usize::MAX),
+                max_steiner: budget,
                 split_segments,
                 placement: placement(place),
             },
@@ -429,7 +438,9 @@ proptest! {
     }
 }
 
-/// Bad criteria are a named error, before anything else is done.
+/// Bad criteria are a named error, before anything else is done: an angle bound outside
+/// (0, 60) (0 included: no angle criterion is `None`), an area bound that is not positive
+/// and finite (no area limit is `None`).
 #[test]
 fn bad_quality_values_are_refused() {
     let mut t = Terrain {
@@ -439,43 +450,68 @@ fn bad_quality_values_are_refused() {
     t.case.rings.clear();
     let sets = t.case.sets();
     let inp = t.input(&sets);
-    for q in [
-        Quality::angle(-1.0),
-        Quality::angle(60.0),
-        Quality::angle(75.0),
-        Quality::angle(f64::NAN),
-        Quality::angle(f64::INFINITY),
-        Quality {
-            max_area: -1.0,
-            ..Quality::angle(30.0)
-        },
-        Quality {
-            max_area: f64::NAN,
-            ..Quality::OFF
-        },
+    for (q, option) in [
+        (Quality::angle(-1.0), "quality.min_angle"),
+        (Quality::angle(0.0), "quality.min_angle"),
+        (Quality::angle(60.0), "quality.min_angle"),
+        (Quality::angle(75.0), "quality.min_angle"),
+        (Quality::angle(f64::NAN), "quality.min_angle"),
+        (Quality::angle(f64::INFINITY), "quality.min_angle"),
+        (
+            Quality {
+                max_area: Some(-1.0),
+                ..Quality::angle(30.0)
+            },
+            "quality.max_area",
+        ),
+        (
+            Quality {
+                max_area: Some(0.0),
+                ..Quality::angle(30.0)
+            },
+            "quality.max_area",
+        ),
+        (
+            Quality {
+                max_area: Some(f64::INFINITY),
+                ..Quality::angle(20.0)
+            },
+            "quality.max_area",
+        ),
+        (
+            Quality {
+                max_area: Some(f64::NAN),
+                ..Quality::OFF
+            },
+            "quality.max_area",
+        ),
     ] {
         let o = Options {
             quality: q,
             ..Options::DEFAULT
         };
         assert!(
-            matches!(triangulate(&inp, &o), Err(Error::InvalidQuality { .. })),
+            matches!(
+                triangulate(&inp, &o),
+                Err(Error::InvalidOption { option: got, .. }) if got == option
+            ),
             "{q:?}: {:?}",
             triangulate(&inp, &o).map(|m| m.summary)
         );
     }
-    // The edges of the valid range are fine.
+    // The edges of the valid range are fine: no angle criterion (what an angle of 0 was),
+    // 59.5 degrees, and no area limit (what an infinite area was).
     for q in [
-        Quality::angle(0.0),
+        Quality::OFF,
         Quality::angle(59.5),
         Quality {
-            max_area: f64::INFINITY,
+            max_area: None,
             ..Quality::angle(20.0)
         },
     ] {
         let o = Options {
             quality: Quality {
-                max_steiner: 200,
+                max_steiner: Some(200),
                 ..q
             },
             ..Options::DEFAULT
@@ -493,7 +529,7 @@ fn no_budget_adds_nothing() {
     let inp = t.input(&sets);
     let o = Options {
         quality: Quality {
-            max_steiner: 0,
+            max_steiner: Some(0),
             ..Quality::angle(30.0)
         },
         ..Options::DEFAULT
@@ -584,11 +620,11 @@ fn regression_refinement_keeps_every_region_of_nested_squares() {
     for quality in [
         Quality::angle(30.0),
         Quality {
-            max_steiner: 0,
+            max_steiner: Some(0),
             ..Quality::angle(30.0)
         },
         Quality {
-            max_area: 1.0,
+            max_area: Some(1.0),
             ..Quality::OFF
         },
     ] {
@@ -617,7 +653,7 @@ fn regression_zero_budget_keeps_the_unrefined_mesh() {
     };
     let o = Options {
         quality: Quality {
-            max_steiner: 0,
+            max_steiner: Some(0),
             ..Quality::angle(30.0)
         },
         ..Options::DEFAULT
@@ -741,7 +777,7 @@ fn regression_no_refinement_below_the_inputs_scale_near_the_origin() {
         domain: Domain::ConvexHull,
         keep_islets: true,
         quality: Quality {
-            max_area: bbox_area(&t.case.points) / 350.0,
+            max_area: Some(bbox_area(&t.case.points) / 350.0),
             ..Quality::angle(29.0)
         },
         ..Options::DEFAULT

@@ -9,8 +9,7 @@ use common::*;
 use islets::check::check_mesh;
 use islets::predicates::{lex_less, orient, Orientation};
 use islets::{
-    triangulate, triangulate_with_regions, Crossings, Domain, Error, Fill, Input, Mesh, Options,
-    PolylineSet, Quiet, Steiner,
+    triangulate, Crossings, Domain, Error, Fill, Input, Mesh, Options, PolylineSet, Steiner,
 };
 use proptest::prelude::*;
 
@@ -219,6 +218,14 @@ fn hull_area(points: &[[f64; 2]]) -> f64 {
         .sum::<f64>()
 }
 
+/// `o` with region ids and depths in delete mode too.
+fn with_regions<'a>(o: &Options<'a>) -> Options<'a> {
+    Options {
+        regions: true,
+        ..*o
+    }
+}
+
 fn fail<E: std::fmt::Debug>(what: &str, c: &Case, o: &Options, e: E) -> TestCaseError {
     TestCaseError::fail(format!("{what}: {e:?}\noptions: {o:?}\ncase: {c:?}"))
 }
@@ -228,7 +235,7 @@ fn fail<E: std::fmt::Debug>(what: &str, c: &Case, o: &Options, e: E) -> TestCase
 fn run(c: &Case, o: &Options) -> Result<Mesh, TestCaseError> {
     let sets = c.sets();
     let inp = input(c, &sets);
-    let m = triangulate_with_regions(&inp, o, &mut Quiet).map_err(|e| fail("error", c, o, e))?;
+    let m = triangulate(&inp, &with_regions(o)).map_err(|e| fail("error", c, o, e))?;
     check_mesh(&inp, o, &m.triangles, &m.steiner).map_err(|v| fail("checker", c, o, v))?;
     let plain = triangulate(&inp, o).map_err(|e| fail("plain error", c, o, e))?;
     prop_assert_eq!(canonical(&plain.triangles), canonical(&m.triangles));
@@ -643,8 +650,8 @@ proptest! {
             ] {
                 let o = Options { domain, keep_islets, ..Options::DEFAULT };
                 let refuse = Options { crossings: Crossings::Refuse, ..o };
-                let a = triangulate_with_regions(&inp, &o, &mut Quiet).map_err(|e| fail("resolve", &c, &o, e))?;
-                let b = triangulate_with_regions(&inp, &refuse, &mut Quiet).map_err(|e| fail("refuse", &c, &refuse, e))?;
+                let a = triangulate(&inp, &with_regions(&o)).map_err(|e| fail("resolve", &c, &o, e))?;
+                let b = triangulate(&inp, &with_regions(&refuse)).map_err(|e| fail("refuse", &c, &refuse, e))?;
                 prop_assert_eq!(&a.triangles, &b.triangles);
                 prop_assert_eq!(&a.regions, &b.regions);
                 prop_assert_eq!(&a.depths, &b.depths);
@@ -692,7 +699,7 @@ fn mesh(points: &[[f64; 2]], rings: &[&[u32]], lines: &[&[u32]], o: &Options) ->
         breaklines: b.as_polylines(),
         ..Input::points(points)
     };
-    let m = triangulate_with_regions(&inp, o, &mut Quiet)
+    let m = triangulate(&inp, &with_regions(o))
         .unwrap_or_else(|e| panic!("{e} for {points:?} {rings:?} {lines:?} {o:?}"));
     if let Err(v) = check_mesh(&inp, o, &m.triangles, &m.steiner) {
         panic!("checker: {v:?} for {points:?} {rings:?} {lines:?} {o:?}");
@@ -1014,10 +1021,11 @@ fn regression_the_points_added_are_the_capacity_needed() {
     let m = triangulate(&inp, &DELETE).unwrap();
     let o = Options {
         steiner_capacity: m.steiner.len(),
+        threads: Some(std::num::NonZeroUsize::MIN),
         ..DELETE
     };
-    let mut ws = vec![0u32; islets::workspace_words_for(&inp, &o).unwrap()];
-    let mut tri = vec![[0u32; 3]; islets::max_triangles(p.len() + m.steiner.len())];
+    let mut ws = vec![0u32; islets::sizing::workspace_words(&inp, &o).unwrap()];
+    let mut tri = vec![[0u32; 3]; islets::sizing::max_triangles(p.len() + m.steiner.len())];
     let mut added = vec![Steiner::default(); m.steiner.len()];
     let out = islets::Output {
         triangles: &mut tri,
@@ -1025,7 +1033,7 @@ fn regression_the_points_added_are_the_capacity_needed() {
         depths: None,
         steiner: Some(&mut added[..]),
     };
-    let s = islets::triangulate_into(&inp, &o, &mut ws, out, &mut Quiet).unwrap();
+    let s = islets::triangulate_into(&inp, &o, &mut ws, out).unwrap();
     assert_eq!(s.steiner, m.steiner.len());
     assert_eq!(bits(&added), bits(&m.steiner));
 }
