@@ -562,10 +562,10 @@ def threads_note(rows):
             ran.setdefault(int(t), []).append(r["spec"])
     counts = "; ".join(f"{t} on {', '.join(specs)}" for t, specs in sorted(ran.items())) or "—"
     return (f"threads: `{PEER_TITLE['islets_threads']}` is `islets::triangulate` with "
-            f"`Options {{ threads: {THREADS}, .. }}` (the core's feature `parallel`): the Delaunay phase "
+            f"`Options {{ threads: NonZeroUsize::new({THREADS}), .. }}` (the core's feature `parallel`): the Delaunay phase "
             "on vertical strips, one thread each, then a sequential merge; the constraints, the islet "
             "search and the output stay on one thread. Its ratio is to `islets`, which (like "
-            "`islets (no-alloc)`) runs with `threads: 1`; every other peer is single-threaded. `islets` "
+            "`islets (no-alloc)`) runs with `threads: NonZeroUsize::new(1)`; every other peer is single-threaded. `islets` "
             "(one thread, allocating) builds on a copy of the points in insertion order from 65 536 points, "
             "`islets (no-alloc)` in place (the same mesh). A strip has at least 1 024 points (`islets::MIN_STRIP_POINTS`), so "
             f"inputs below 2 048 points run on one thread in this column too. Threads that ran "
@@ -775,7 +775,7 @@ def write_report(path, args, info, started, elapsed, matrix, t1, refine=()):
                  "method on 2 to 5 islets (2.5 vs 4.5 ms ... 5.3 vs 8 ms). Here, on the `rand_nN_kK` inputs:")
         L.append("")
         L.append("- *islet search*: from the start of `Phase::Islets` to the start of `Phase::Output` in "
-                 "`islets::triangulate_observed` with `Domain::Nesting` (islets removed): the ring table, the "
+                 "`islets::triangulate` with an `Options::observer` and `Domain::Nesting` (islets removed): the ring table, the "
                  "ring checks, the nesting and the flood of the removed faces. *search + output* runs on to "
                  "`Phase::Done` and adds writing every kept triangle (one O(T) pass that the centroid "
                  "method, which only classifies, does not do).")

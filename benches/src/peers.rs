@@ -3,6 +3,8 @@
 //! the result is not timed either.
 
 use crate::format::BenchInput;
+use std::num::NonZeroUsize;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// What one timed run produced.
@@ -52,10 +54,11 @@ impl IsletsInput {
 }
 
 /// The default options (nesting parity, islets removed) with the Delaunay phase on one
-/// thread: with the feature `parallel` the default (`threads: 0`) would take every core.
-pub fn options_one_thread() -> islets::Options {
+/// thread: with the feature `parallel` the default (`threads: None`) would take every core,
+/// and `triangulate_into` would allocate the strips' copies.
+pub fn options_one_thread() -> islets::Options<'static> {
     islets::Options {
-        threads: 1,
+        threads: Some(NonZeroUsize::MIN),
         ..islets::Options::default()
     }
 }
@@ -66,7 +69,7 @@ pub fn options_one_thread() -> islets::Options {
 pub fn run_islets(inp: &IsletsInput, threads: usize) -> Result<Run, String> {
     let input = inp.input();
     let opts = islets::Options {
-        threads,
+        threads: Some(NonZeroUsize::new(threads).ok_or("threads: 0")?),
         ..options_one_thread()
     };
     let t = Instant::now();
@@ -103,7 +106,7 @@ pub fn refine_placement(peer: &str) -> Option<islets::Placement> {
 /// The options of the refinement rows: Triangle's domain (`Domain::HoleSeeds`: eaten from
 /// the hull and from each hole seed up to the constraints, as Triangle's `-p`) and its
 /// `-q30` (`Quality::angle(30.0)`), everything else default.
-pub fn refine_options(placement: islets::Placement) -> islets::Options {
+pub fn refine_options(placement: islets::Placement) -> islets::Options<'static> {
     islets::Options {
         domain: islets::Domain::HoleSeeds,
         quality: islets::Quality {
@@ -154,21 +157,26 @@ pub fn run_islets_refine(
 /// of `Phase::Delaunay`): more than once when its first guess of room for added points
 /// is too small and it starts again with four times more. Not timed.
 pub fn islets_attempts(inp: &IsletsInput) -> Result<usize, String> {
-    struct Count(usize);
+    struct Count(AtomicUsize);
     impl islets::Observer for Count {
-        fn phase(&mut self, phase: islets::Phase) {
-            self.0 += (phase == islets::Phase::Delaunay) as usize;
+        fn phase(&self, phase: islets::Phase) {
+            if phase == islets::Phase::Delaunay {
+                self.0.fetch_add(1, Ordering::Relaxed);
+            }
         }
     }
-    let mut count = Count(0);
-    islets::triangulate_observed(&inp.input(), &options_one_thread(), &mut count)
-        .map_err(|e| format!("{e:?}"))?;
-    Ok(count.0)
+    let count = Count(AtomicUsize::new(0));
+    let options = islets::Options {
+        observer: Some(&count),
+        ..options_one_thread()
+    };
+    islets::triangulate(&inp.input(), &options).map_err(|e| format!("{e:?}"))?;
+    Ok(count.0.into_inner())
 }
 
 /// Buffers for the no-alloc path, allocated (and touched) once, outside the timing.
 pub struct IntoBuffers {
-    pub options: islets::Options,
+    pub options: islets::Options<'static>,
     pub workspace: Vec<u32>,
     pub out: Vec<[u32; 3]>,
     pub steiner: Vec<islets::Steiner>,
@@ -179,13 +187,13 @@ impl IntoBuffers {
         let input = inp.input();
         let mut options = options_one_thread();
         let words = if input.breaklines.is_empty() {
-            islets::workspace_words(input.points.len(), input.segment_entries())
+            islets::sizing::workspace_words_bound(input.points.len(), input.segment_entries())
         } else {
             // Room for exactly the points this input needs, found by one untimed run
             // (a firmware caller would size it from its own bound on the crossings).
             let mesh = islets::triangulate(&input, &options).map_err(|e| format!("{e:?}"))?;
             options.steiner_capacity = mesh.steiner.len();
-            islets::workspace_words_for(&input, &options)
+            islets::sizing::workspace_words(&input, &options)
         }
         .map_err(|e| format!("{e:?}"))?;
         let cap = options.steiner_capacity;
@@ -193,13 +201,14 @@ impl IntoBuffers {
         Ok(IntoBuffers {
             options,
             workspace: vec![1u32; words],
-            out: vec![[1u32; 3]; islets::max_triangles(input.points.len() + cap)],
+            out: vec![[1u32; 3]; islets::sizing::max_triangles(input.points.len() + cap)],
             steiner: vec![islets::Steiner::default(); cap],
         })
     }
 }
 
-/// `islets::triangulate_into` in a preallocated workspace: no allocation at all.
+/// `islets::triangulate_into` in a preallocated workspace, on one thread
+/// ([`options_one_thread`]): no allocation at all.
 pub fn run_islets_into(inp: &IsletsInput, buf: &mut IntoBuffers) -> Result<Run, String> {
     let input = inp.input();
     let opts = buf.options;
@@ -210,7 +219,7 @@ pub fn run_islets_into(inp: &IsletsInput, buf: &mut IntoBuffers) -> Result<Run, 
         depths: None,
         steiner: (opts.steiner_capacity > 0).then_some(&mut buf.steiner[..]),
     };
-    let s = islets::triangulate_into(&input, &opts, &mut buf.workspace, out, &mut islets::Quiet)
+    let s = islets::triangulate_into(&input, &opts, &mut buf.workspace, out)
         .map_err(|e| format!("{e:?}"))?;
     let ms = ms_since(t);
     Ok(Run {

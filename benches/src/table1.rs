@@ -3,23 +3,26 @@
 
 use crate::format::BenchInput;
 use crate::peers::IsletsInput;
+use std::sync::Mutex;
 use std::time::Instant;
 
 /// Records when each phase starts.
 #[derive(Default)]
 pub struct PhaseClock {
-    pub at: Vec<(islets::Phase, Instant)>,
+    pub at: Mutex<Vec<(islets::Phase, Instant)>>,
 }
 
 impl islets::Observer for PhaseClock {
-    fn phase(&mut self, p: islets::Phase) {
-        self.at.push((p, Instant::now()));
+    fn phase(&self, p: islets::Phase) {
+        let now = Instant::now();
+        self.at.lock().unwrap().push((p, now));
     }
 }
 
 impl PhaseClock {
     fn when(&self, p: islets::Phase) -> Option<Instant> {
-        self.at.iter().find(|(q, _)| *q == p).map(|(_, t)| *t)
+        let at = self.at.lock().unwrap();
+        at.iter().find(|(q, _)| *q == p).map(|(_, t)| *t)
     }
     /// Milliseconds from the start of phase `a` to the start of phase `b`.
     pub fn between(&self, a: islets::Phase, b: islets::Phase) -> f64 {
@@ -105,12 +108,15 @@ pub struct Table1Row {
 pub fn run(b: &BenchInput) -> Result<Table1Row, String> {
     let inp = IsletsInput::new(b);
     let input = inp.input();
-    let mut clock = PhaseClock::default();
+    let clock = PhaseClock::default();
     // One thread, as the matrix's `islets` peer (the feature `parallel` is on).
     let one = crate::peers::options_one_thread();
+    let observed = islets::Options {
+        observer: Some(&clock),
+        ..one
+    };
     let t = Instant::now();
-    let mesh =
-        islets::triangulate_observed(&input, &one, &mut clock).map_err(|e| format!("{e:?}"))?;
+    let mesh = islets::triangulate(&input, &observed).map_err(|e| format!("{e:?}"))?;
     let total_ms = t.elapsed().as_secs_f64() * 1e3;
     use islets::Phase::*;
     let search_ms = clock.between(Islets, Output);
