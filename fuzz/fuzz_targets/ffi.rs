@@ -229,7 +229,7 @@ fuzz_target!(|data: &[u8]| {
     };
     let core_options = if f.null_options || bad_option {
         islets::Options {
-            threads: 1,
+            threads: Some(std::num::NonZeroUsize::MIN),
             ..islets::Options::default()
         }
     } else {
@@ -250,11 +250,14 @@ fuzz_target!(|data: &[u8]| {
             } else {
                 islets::Crossings::Resolve
             },
+            regions: false,
             steiner_capacity: f.options.steiner_capacity,
-            crossing_capacity: 0,
+            crossing_capacity: None,
             quality: islets::Quality::OFF,
             // `islets_triangulate` builds on one thread.
-            threads: 1,
+            threads: Some(std::num::NonZeroUsize::MIN),
+            search_stack: islets::Options::DEFAULT.search_stack,
+            observer: None,
         }
     };
     let core = islets::triangulate(&core_input, &core_options);

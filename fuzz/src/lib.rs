@@ -4,12 +4,13 @@
 
 use arbitrary::{Result, Unstructured};
 use islets::predicates::{orient, Orientation};
+use islets::sizing::{max_triangles, workspace_bytes, workspace_words};
 use islets::{
     check::{self, Violation},
-    max_triangles, triangulate, triangulate_into, workspace_size_for, workspace_words_for,
-    Crossings, Domain, Error, Fill, Input, Mesh, Options, Output, Polylines, Quality, Quiet,
-    Steiner,
+    triangulate, triangulate_into, Crossings, Domain, Error, Fill, Input, Mesh, Options, Output,
+    Polylines, Quality, Steiner,
 };
+use std::num::NonZeroUsize;
 
 /// Fails the current check with a message (the caller adds the input).
 macro_rules! fail {
@@ -54,7 +55,7 @@ pub struct Case {
     /// Heights: empty, or one per point.
     pub z: Vec<f64>,
     /// Options.
-    pub options: Options,
+    pub options: Options<'static>,
 }
 
 impl Case {
@@ -312,8 +313,8 @@ pub fn decode(u: &mut Unstructured) -> Result<Case> {
     })
 }
 
-/// Refinement one time in four: an angle bound of 0 to 35 degrees (now and then with a
-/// fraction), an area bound (a part of the points' bounding box) now and then, a small
+/// Refinement one time in four: an angle bound of 0 (none) to 35 degrees (now and then with
+/// a fraction), an area bound (a part of the points' bounding box) now and then, a small
 /// budget (always above 30 degrees or with an area bound, where the points refinement
 /// needs are not bounded by the input's features), segments split or not, and each
 /// placement (the off-centers half the time, the petal's or the farthest point, the
@@ -343,9 +344,9 @@ fn quality(u: &mut Unstructured, points: &[[f64; 2]]) -> Result<Quality> {
     }
     let bounded = max_area > 0.0 || min_angle > 30.0;
     let max_steiner = match u.int_in_range(0u8..=3)? {
-        0 if !bounded => usize::MAX,
-        1 => 0,
-        _ => usize::from(u.int_in_range(1u16..=256)?),
+        0 if !bounded => None,
+        1 => Some(0),
+        _ => Some(usize::from(u.int_in_range(1u16..=256)?)),
     };
     let split_segments = u.int_in_range(0u8..=3)? != 0;
     // Last; 0 (what an input that ends before it reads) is the off-centers, the default
@@ -356,9 +357,10 @@ fn quality(u: &mut Unstructured, points: &[[f64; 2]]) -> Result<Quality> {
         2 => islets::Placement::Farthest,
         _ => islets::Placement::OffCenter,
     };
+    // An angle of 0 and an area of 0 read as no criterion, as they meant before `Option`.
     Ok(Quality {
-        min_angle,
-        max_area,
+        min_angle: (min_angle > 0.0).then_some(min_angle),
+        max_area: (max_area > 0.0).then_some(max_area),
         max_steiner,
         split_segments,
         placement,
@@ -465,13 +467,13 @@ pub fn check_mesh(input: &Input, options: &Options, mesh: &Mesh) -> Checked {
         ensure_eq!(s.crossings, 0, "crossings resolved while refused");
     }
     // The workspace held at least the room for the points added, of which the crossings'
-    // for crossings (0 would be all of it).
+    // for crossings (at least 1, as when 0 meant all of it).
     let room = Options {
         steiner_capacity: s.steiner,
-        crossing_capacity: (s.steiner - s.refined).max(1),
+        crossing_capacity: Some((s.steiner - s.refined).max(1)),
         ..*options
     };
-    let least = workspace_size_for(input, &room).unwrap();
+    let least = workspace_bytes(input, &room).unwrap();
     ensure!(
         s.workspace_bytes >= least,
         "workspace_bytes {} < {least}",
@@ -518,7 +520,8 @@ pub fn check_error(input: &Input, e: &Error) -> Checked {
         Error::WorkspaceTooSmall { .. } | Error::OutputTooSmall { .. } => {
             fail!("triangulate sized its own buffers, yet: {e}")
         }
-        Error::CapacityExceeded { .. } if input.rings.len() < 64 => {
+        // (A broken invariant was a capacity error before it had a variant of its own.)
+        Error::Capacity { .. } | Error::Internal { .. } if input.rings.len() < 64 => {
             fail!("capacity exceeded with {} rings: {e}", input.rings.len())
         }
         _ => {}
@@ -529,9 +532,9 @@ pub fn check_error(input: &Input, e: &Error) -> Checked {
 /// What `triangulate_into` gave: triangles, added points, counts.
 type Into = (Vec<[u32; 3]>, Vec<Steiner>, islets::Summary);
 
-/// Runs `triangulate_into` with buffers of the given sizes: `words` of workspace, `cap`
-/// triangles, and `room` added points in the output (`options.steiner_capacity` is the
-/// capacity asked for).
+/// Runs `triangulate_into` on the firmware path (one thread, no allocation) with buffers
+/// of the given sizes: `words` of workspace, `cap` triangles, and `room` added points in
+/// the output (`options.steiner_capacity` is the capacity asked for).
 fn into(
     input: &Input,
     options: &Options,
@@ -548,7 +551,11 @@ fn into(
         depths: None,
         steiner: (room > 0).then_some(&mut added[..]),
     };
-    let s = triangulate_into(input, options, &mut ws, out, &mut Quiet)?;
+    let options = Options {
+        threads: Some(NonZeroUsize::MIN),
+        ..*options
+    };
+    let s = triangulate_into(input, &options, &mut ws, out)?;
     tri.truncate(s.triangles);
     added.truncate(s.steiner);
     Ok((tri, added, s))
@@ -601,7 +608,7 @@ fn core_checks(input: &Input, options: &Options) -> Checked {
         steiner_capacity: added,
         ..*options
     };
-    let Ok(words) = workspace_words_for(input, &exact_options) else {
+    let Ok(words) = workspace_words(input, &exact_options) else {
         return Ok(());
     };
     let cap = max_triangles(n + added);
@@ -678,7 +685,7 @@ fn core_checks(input: &Input, options: &Options) -> Checked {
             steiner_capacity: added - 1,
             ..*options
         };
-        let words = workspace_words_for(input, &less).unwrap();
+        let words = workspace_words(input, &less).unwrap();
         match into(input, &less, words, cap, added - 1) {
             Err(Error::SteinerCapacity {
                 capacity,
