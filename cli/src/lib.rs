@@ -6,6 +6,7 @@
 
 pub mod error;
 pub mod formats;
+pub mod names;
 pub mod run;
 pub mod terrain;
 pub mod tools;

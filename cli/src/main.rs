@@ -1,12 +1,15 @@
 //! `islets`: constrained Delaunay triangulation of terrain with islets, at the shell.
 
 use std::io::{IsTerminal, Write};
+use std::num::NonZeroUsize;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
+use islets::{Crossings, Fill, Placement};
 use islets_cli::formats::{self, poly, xyz, InFormat};
-use islets_cli::run::{self, CrossingRule, FillRule, Tin, Watch};
+use islets_cli::names;
+use islets_cli::run::{self, Tin, Watch};
 use islets_cli::tools::{self, Sample};
 use islets_cli::write::{self, OutFormat};
 use islets_cli::{CliError, Result, Terrain};
@@ -88,13 +91,15 @@ struct InputArgs {
     /// polygons unite; GeoJSON and WKT rings are oriented by role, exterior
     /// counter-clockwise and holes clockwise; .poly rings count as given)
     /// (e.g. `--fill winding`).
-    #[arg(long, value_enum, value_name = "RULE", default_value_t = FillRule::EvenOdd)]
-    fill: FillRule,
+    #[arg(long, value_parser = names::parser::<Fill>(), value_name = "RULE",
+          default_value_t = Fill::EvenOdd)]
+    fill: Fill,
     /// Crossing or overlapping constraints: `resolve` adds a point where two cross
     /// (written after the input's points in every output) and merges overlaps; `refuse`
     /// stops with an error naming both instead, adding no point (e.g. `--crossings refuse`).
-    #[arg(long, value_enum, value_name = "RULE", default_value_t = CrossingRule::Resolve)]
-    crossings: CrossingRule,
+    #[arg(long, value_parser = names::parser::<Crossings>(), value_name = "RULE",
+          default_value_t = Crossings::Resolve)]
+    crossings: Crossings,
     /// Threads for the Delaunay phase (0: every core; 1: one); the mesh is the same
     /// triangles for any count. One is used below two strips of 1 024 points, and with
     /// --quality (e.g. `--threads 1`).
@@ -104,9 +109,9 @@ struct InputArgs {
 
 impl InputArgs {
     /// The core's options for these arguments.
-    fn options(&self, keep_islets: bool) -> islets::Options {
+    fn options(&self, keep_islets: bool) -> islets::Options<'static> {
         islets::Options {
-            threads: self.threads,
+            threads: NonZeroUsize::new(self.threads),
             ..run::options_for(
                 self.convex_hull,
                 self.hole_seeds,
@@ -179,8 +184,8 @@ struct QualityArgs {
     /// `petal` (the point of the petal making the fewest new bad triangles: 0.85 to 0.99
     /// times farthest's points, in 1.1 to 1.6 times the time) (e.g. `--placement
     /// off-center`).
-    #[arg(long, value_enum, value_name = "HOW")]
-    placement: Option<run::PlacementRule>,
+    #[arg(long, value_parser = names::parser::<Placement>(), value_name = "HOW")]
+    placement: Option<Placement>,
 }
 
 impl QualityArgs {
@@ -205,16 +210,13 @@ impl QualityArgs {
             }
             return Ok(islets::Quality::OFF);
         }
+        // `--quality 0` sets no angle bound, `--max-area inf` no area limit.
         Ok(islets::Quality {
-            min_angle: self.quality.unwrap_or(0.0),
-            max_area: self.max_area.unwrap_or(0.0),
-            max_steiner: self.max_steiner.unwrap_or(usize::MAX),
+            min_angle: self.quality.filter(|&deg| deg > 0.0),
+            max_area: self.max_area.filter(|a| a.is_finite()),
+            max_steiner: self.max_steiner,
             split_segments: !self.no_split_segments,
-            placement: match self.placement.unwrap_or_default() {
-                run::PlacementRule::OffCenter => islets::Placement::OffCenter,
-                run::PlacementRule::Petal => islets::Placement::Petal,
-                run::PlacementRule::Farthest => islets::Placement::Farthest,
-            },
+            placement: self.placement.unwrap_or_default(),
         })
     }
 }
@@ -316,7 +318,7 @@ fn read_tin(a: &InputArgs, keep: bool, quiet: bool) -> Result<(Terrain, Tin)> {
     }
     let t = read_input(a)?;
     let options = a.options(keep);
-    let tin = run::triangulate(&t, &options, &mut bar(quiet))?;
+    let tin = run::triangulate(&t, &options, &bar(quiet))?;
     Ok((t, tin))
 }
 
@@ -353,7 +355,7 @@ fn triangulate(a: TriangulateArgs) -> Result<()> {
         quality,
         ..a.input.options(a.keep_islets)
     };
-    let tin = run::triangulate(&t, &options, &mut bar(a.quiet))?;
+    let tin = run::triangulate(&t, &options, &bar(a.quiet))?;
     for (path, format) in targets {
         let mut buf: Vec<u8> = Vec::new();
         write::write(&mut buf, format, &t, &tin, &options).map_err(CliError::new)?;
@@ -442,7 +444,7 @@ fn demo(a: DemoArgs) -> Result<()> {
         Err(CliError::new("the demo lists its vertices"))
     })?;
     let options = run::options(false, false, false);
-    let tin = run::triangulate(&t, &options, &mut bar(a.quiet))?;
+    let tin = run::triangulate(&t, &options, &bar(a.quiet))?;
     std::fs::create_dir_all(&a.dir).map_err(|e| CliError::io(&a.dir.to_string_lossy(), &e))?;
     for (file, format) in [("demo.svg", OutFormat::Svg), ("demo.obj", OutFormat::Obj)] {
         let path = a.dir.join(file);

@@ -1,6 +1,7 @@
 //! Running the core on a [`Terrain`]: the phase timer and progress bar (an
 //! [`islets::Observer`]), the error message that names file items, and the stats.
 
+use std::sync::{Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -48,10 +49,11 @@ pub struct Timings {
     pub total_ms: f64,
 }
 
-/// Times the phases and drives an optional progress bar.
+/// Times the phases and drives an optional progress bar. The core shares it between
+/// threads (`Options::observer`), so the marks sit behind a lock.
 pub struct Watch {
     start: Instant,
-    marks: Vec<(Phase, Instant)>,
+    marks: Mutex<Vec<(Phase, Instant)>>,
     bar: Option<ProgressBar>,
 }
 
@@ -69,21 +71,21 @@ impl Watch {
         });
         Watch {
             start: Instant::now(),
-            marks: Vec::new(),
+            marks: Mutex::new(Vec::new()),
             bar,
         }
     }
 
     /// The time of each phase, from the marks so far.
     pub fn timings(&self) -> Timings {
+        let marks = self.marks();
         let ms = |d: Duration| d.as_secs_f64() * 1e3;
         let span = |p: Phase| {
-            let i = self.marks.iter().position(|m| m.0 == p)?;
-            let end = self.marks.get(i + 1).map_or_else(Instant::now, |m| m.1);
-            Some(ms(end - self.marks[i].1))
+            let i = marks.iter().position(|m| m.0 == p)?;
+            let end = marks.get(i + 1).map_or_else(Instant::now, |m| m.1);
+            Some(ms(end - marks[i].1))
         };
-        let end = self
-            .marks
+        let end = marks
             .iter()
             .find(|m| m.0 == Phase::Done)
             .map_or_else(Instant::now, |m| m.1);
@@ -98,6 +100,12 @@ impl Watch {
         }
     }
 
+    /// The marks so far (a panic that poisoned the lock left them whole: each is pushed
+    /// in one step).
+    fn marks(&self) -> MutexGuard<'_, Vec<(Phase, Instant)>> {
+        self.marks.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
     /// Removes the progress bar.
     pub fn finish(&self) {
         if let Some(b) = &self.bar {
@@ -107,15 +115,15 @@ impl Watch {
 }
 
 impl Observer for Watch {
-    fn phase(&mut self, phase: Phase) {
-        self.marks.push((phase, Instant::now()));
+    fn phase(&self, phase: Phase) {
+        self.marks().push((phase, Instant::now()));
         if let Some(b) = &self.bar {
             b.set_message(format!("{phase:?}").to_lowercase());
             b.set_position(0);
         }
     }
 
-    fn progress(&mut self, done: usize, total: usize) {
+    fn progress(&self, done: usize, total: usize) {
         if let Some(b) = &self.bar {
             b.set_length(total as u64);
             b.set_position(done as u64);
@@ -143,68 +151,15 @@ impl Tin {
     }
 }
 
-/// `--fill`: which points are inside the rings (README, "Islet semantics").
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
-pub enum FillRule {
-    /// Land inside an odd number of rings; ring orientation does not matter.
-    #[default]
-    EvenOdd,
-    /// Land where the rings' winding numbers sum to more than 0, orientation as given
-    /// (GeoJSON and WKT rings are oriented by their role: exteriors counter-clockwise,
-    /// holes clockwise): overlapping polygons unite.
-    Winding,
-}
-
-/// `--placement`: where refinement puts a bad triangle's point (`islets::Placement`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
-pub enum PlacementRule {
-    /// Of its usual point and five of its shortest edge's petal, the one farthest from
-    /// the six vertices around it (its corners and the apexes across its edges).
-    #[default]
-    Farthest,
-    /// Its circumcenter, or its off-center when that is nearer its shortest edge.
-    OffCenter,
-    /// The point of its shortest edge's petal making the fewest new bad triangles.
-    Petal,
-}
-
-/// `--crossings`: what to do where constraints cross or overlap.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
-pub enum CrossingRule {
-    /// Add a point at each crossing, merge overlaps, accept pinched rings.
-    #[default]
-    Resolve,
-    /// Stop with the named error instead (no point is added).
-    Refuse,
-}
-
-impl From<FillRule> for Fill {
-    fn from(f: FillRule) -> Fill {
-        match f {
-            FillRule::EvenOdd => Fill::EvenOdd,
-            FillRule::Winding => Fill::Winding,
-        }
-    }
-}
-
-impl From<CrossingRule> for Crossings {
-    fn from(c: CrossingRule) -> Crossings {
-        match c {
-            CrossingRule::Resolve => Crossings::Resolve,
-            CrossingRule::Refuse => Crossings::Refuse,
-        }
-    }
-}
-
 /// The domain chosen on the command line, with the default fill rule (even-odd) and
 /// crossings resolved.
-pub fn options(convex_hull: bool, hole_seeds: bool, keep_islets: bool) -> Options {
+pub fn options(convex_hull: bool, hole_seeds: bool, keep_islets: bool) -> Options<'static> {
     options_for(
         convex_hull,
         hole_seeds,
         keep_islets,
-        FillRule::default(),
-        CrossingRule::default(),
+        Fill::default(),
+        Crossings::default(),
     )
 }
 
@@ -213,9 +168,9 @@ pub fn options_for(
     convex_hull: bool,
     hole_seeds: bool,
     keep_islets: bool,
-    fill: FillRule,
-    crossings: CrossingRule,
-) -> Options {
+    fill: Fill,
+    crossings: Crossings,
+) -> Options<'static> {
     Options {
         domain: if hole_seeds {
             Domain::HoleSeeds
@@ -225,8 +180,8 @@ pub fn options_for(
             Domain::Nesting
         },
         keep_islets,
-        fill: fill.into(),
-        crossings: crossings.into(),
+        fill,
+        crossings,
         ..Options::DEFAULT
     }
 }
@@ -257,11 +212,17 @@ pub fn parse_max_area(text: &str) -> Result<f64, String> {
     Ok(a)
 }
 
-/// Triangulates `t`, asking the core for regions and depths in every mode.
-pub fn triangulate(t: &Terrain, options: &Options, watch: &mut Watch) -> Result<Tin, CliError> {
+/// Triangulates `t`, asking the core for regions and depths in every mode, with `watch`
+/// as the observer.
+pub fn triangulate(t: &Terrain, options: &Options, watch: &Watch) -> Result<Tin, CliError> {
     let (rings, breaklines) = t.polyline_sets();
     let input = t.input(&rings, &breaklines);
-    let result = islets::triangulate_with_regions(&input, options, watch).map(|m| Tin {
+    let options = Options {
+        regions: true,
+        observer: Some(watch),
+        ..*options
+    };
+    let result = islets::triangulate(&input, &options).map(|m| Tin {
         triangles: m.triangles,
         regions: m.regions,
         depths: m.depths,

@@ -28,9 +28,8 @@ use std::path::Path;
 use std::time::Duration;
 
 use common::{data_dir, files_with, islets, temp_dir};
-use islets::Options;
+use islets::{Crossings, Fill, Options};
 use islets_cli::formats::{self, poly};
-use islets_cli::run::{CrossingRule, FillRule};
 use islets_cli::terrain::key;
 use islets_cli::Terrain;
 use serde_json::Value;
@@ -187,7 +186,7 @@ fn check_mesh(
     if nodes.points.len() < t.points.len() || nodes.points[..t.points.len()] != t.points[..] {
         return Err("the .node does not start with the input points".into());
     }
-    let tin = islets_cli::run::triangulate(t, options, &mut islets_cli::run::Watch::new(false))
+    let tin = islets_cli::run::triangulate(t, options, &islets_cli::run::Watch::new(false))
         .map_err(|e| format!("the library fails where the binary did not: {e}"))?;
     let added = &nodes.points[t.points.len()..];
     let same = added.len() == tin.steiner.len()
@@ -213,7 +212,7 @@ fn run_one(
     file: &Path,
     rel: &str,
     hole_seeds: bool,
-    crossings: CrossingRule,
+    crossings: Crossings,
     tmp: &Path,
     expect: Option<(usize, &str)>,
 ) -> Outcome {
@@ -235,7 +234,7 @@ fn run_one(
     if hole_seeds {
         args.push("--hole-seeds");
     }
-    if crossings == CrossingRule::Refuse {
+    if crossings == Crossings::Refuse {
         args.extend(["--crossings", "refuse"]);
     }
     let run = islets(&args, Some(dir), Duration::from_secs(120));
@@ -272,8 +271,7 @@ fn run_one(
         Ok(x) => x,
         Err(e) => return Outcome::failed("bad .ele", format!("written .ele unreadable: {e}")),
     };
-    let options =
-        islets_cli::run::options_for(false, hole_seeds, false, FillRule::EvenOdd, crossings);
+    let options = islets_cli::run::options_for(false, hole_seeds, false, Fill::EvenOdd, crossings);
     let n = tris.len();
     let added = nodes.points.len() - t.points.len().min(nodes.points.len());
     let mut out = Outcome {
@@ -391,7 +389,7 @@ fn every_data_file() {
             .map(|t| !t.rings.is_empty())
             .unwrap_or(false);
         let exp = expected(&rel, stem, has_rings, &manifests, &reference);
-        let main = run_one(&dir, file, &rel, false, CrossingRule::Resolve, &tmp, exp);
+        let main = run_one(&dir, file, &rel, false, Crossings::Resolve, &tmp, exp);
         if main.cell.starts_with("ok") {
             ok += 1;
             checked += usize::from(main.fail.is_none());
@@ -406,7 +404,7 @@ fn every_data_file() {
         };
         let added = main.stats.as_ref().map(counts).unwrap_or_default();
         // The same run with crossings refused.
-        let old = run_one(&dir, file, &rel, false, CrossingRule::Refuse, &tmp, None);
+        let old = run_one(&dir, file, &rel, false, Crossings::Refuse, &tmp, None);
         let mut row_fail: Vec<String> = Vec::new();
         row_fail.extend(main.fail.iter().map(|f| format!("{rel}: {f}")));
         match (&old.error, &old.stats, &main.stats) {
@@ -453,7 +451,7 @@ fn every_data_file() {
                 file,
                 &rel,
                 true,
-                CrossingRule::Resolve,
+                Crossings::Resolve,
                 &tmp,
                 Some((t, "Triangle")),
             )),

@@ -30,7 +30,7 @@ fn every_corpus_file_refines_and_passes_the_checkers() {
         let options = Options {
             domain: corpus_domain(&t),
             quality: Quality {
-                max_steiner: 20_000,
+                max_steiner: Some(20_000),
                 ..Quality::angle(30.0)
             },
             ..Options::DEFAULT

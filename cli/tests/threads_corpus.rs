@@ -5,6 +5,8 @@
 
 mod common;
 
+use std::num::NonZeroUsize;
+
 use common::{corpus_domain, data_dir, files_with};
 use islets::{triangulate, Options, MIN_STRIP_POINTS};
 
@@ -39,7 +41,7 @@ fn every_corpus_file_gives_the_same_mesh_for_any_thread_count() {
         let options = Options {
             domain: corpus_domain(&t),
             keep_islets: true,
-            threads: 1,
+            threads: NonZeroUsize::new(1),
             ..Options::DEFAULT
         };
         let Ok(one) = triangulate(&input, &options) else {
@@ -47,7 +49,11 @@ fn every_corpus_file_gives_the_same_mesh_for_any_thread_count() {
         };
         let want = canonical(&one);
         for threads in [2, 3] {
-            match triangulate(&input, &Options { threads, ..options }) {
+            let several = Options {
+                threads: NonZeroUsize::new(threads),
+                ..options
+            };
+            match triangulate(&input, &several) {
                 Ok(m) if canonical(&m) == want => {
                     if m.summary.threads > 1 && threads == 2 {
                         parallel.push(name.clone());
