@@ -35,7 +35,7 @@ cargo fmt --manifest-path "$MANIFEST" --check
 step "cargo clippy"
 cargo clippy "${CARGO_FLAGS[@]}" --all-targets --quiet -- -D warnings
 
-step "cargo test (status names against islets-ffi)"
+step "cargo test (status names against include/islets.h)"
 cargo test "${CARGO_FLAGS[@]}" --quiet
 
 step "pytest"

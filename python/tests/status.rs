@@ -1,19 +1,42 @@
 //! `src/status.rs` (the C status name of each core error, raised as
-//! `IsletsError.status`) against the C ABI's own mapping: every error is provoked by a
-//! real input, through the core and through `islets-ffi`, and the names must agree.
+//! `IsletsError.status`) against the C ABI's header: every core error is provoked by a
+//! real input, and the name the table gives it must be a status of `islets_status` in
+//! `include/islets.h`; every input and size status of the header (2xx, 3xx) must be
+//! reached. The binding does not link the C ABI (`islets-ffi`): the header is the
+//! contract the names follow.
 //! Run by `python/ci.sh` (`cargo test --manifest-path python/Cargo.toml`).
 
 #[path = "../src/status.rs"]
 mod status;
 
-use std::ffi::CStr;
-use std::mem::MaybeUninit;
+use std::collections::BTreeMap;
+use std::num::NonZeroUsize;
 
-use islets::{Crossings, Domain, Error, Input, Options, Output, PolylineSet, Quiet};
-use islets_ffi::{
-    islets_error_detail, islets_input, islets_mesh, islets_mesh_free, islets_options,
-    islets_status, islets_status_str, islets_summary,
-};
+use islets::sizing::{self, MAX_POINTS};
+use islets::{Crossings, Domain, Error, Input, Options, Output, PolylineSet, DEFAULT_STACK};
+
+/// The statuses of `enum islets_status` in `include/islets.h`: name to number.
+fn header_statuses() -> BTreeMap<String, u32> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../include/islets.h");
+    let text = std::fs::read_to_string(path).expect("include/islets.h");
+    let body = text
+        .split_once("enum islets_status")
+        .and_then(|(_, rest)| rest.split_once("};"))
+        .map(|(body, _)| body)
+        .expect("enum islets_status in the header");
+    let statuses: BTreeMap<String, u32> = body
+        .lines()
+        .filter_map(|line| {
+            let (name, value) = line.trim().trim_end_matches(',').split_once(" = ")?;
+            Some((
+                name.starts_with("ISLETS_").then_some(name)?.to_string(),
+                value.parse().ok()?,
+            ))
+        })
+        .collect();
+    assert!(statuses.len() > 30, "{statuses:?}");
+    statuses
+}
 
 #[derive(Default)]
 struct Case {
@@ -41,7 +64,7 @@ impl Case {
         ]
     }
 
-    fn options(&self) -> Options {
+    fn options(&self) -> Options<'static> {
         Options {
             domain: if self.hole_seeds {
                 Domain::HoleSeeds
@@ -49,14 +72,14 @@ impl Case {
                 Domain::Nesting
             },
             keep_islets: false,
-            // The C ABI refuses crossings: the same errors from the core.
+            // Crossings refused: the named errors, not added points.
             crossings: Crossings::Refuse,
             ..Options::DEFAULT
         }
     }
 
-    /// The core's error and the C ABI's status for this input.
-    fn both(&self) -> (Error, islets_status) {
+    /// The core's error for this input.
+    fn error(&self) -> Error {
         let rings = PolylineSet::from_slices(&self.rings);
         let lines = PolylineSet::from_slices(&self.breaklines);
         let ring_starts = self.ring_starts.clone().unwrap_or(rings.starts.clone());
@@ -67,45 +90,13 @@ impl Case {
             hole_seeds: &self.seeds,
             z: &[],
         };
-        let core = islets::triangulate(&input, &self.options()).unwrap_err();
-        let c_in = islets_input {
-            points_xy: self.points.as_ptr().cast(),
-            n_points: self.points.len(),
-            ring_indices: rings.indices.as_ptr(),
-            n_ring_indices: rings.indices.len(),
-            ring_starts: ring_starts.as_ptr(),
-            n_ring_starts: ring_starts.len(),
-            breakline_indices: lines.indices.as_ptr(),
-            n_breakline_indices: lines.indices.len(),
-            breakline_starts: lines.starts.as_ptr(),
-            n_breakline_starts: lines.starts.len(),
-            hole_seeds_xy: self.seeds.as_ptr().cast(),
-            n_hole_seeds: self.seeds.len(),
-            z: std::ptr::null(),
-        };
-        let c_opts = islets_options {
-            domain: u32::from(self.hole_seeds) * islets_ffi::ISLETS_DOMAIN_HOLE_SEEDS,
-            keep_islets: 0,
-            fill: islets_ffi::ISLETS_FILL_EVEN_ODD,
-            crossings: islets_ffi::ISLETS_CROSSINGS_REFUSE,
-            ..islets_options::default()
-        };
-        let mut mesh: *mut islets_mesh = std::ptr::null_mut();
-        let mut detail = MaybeUninit::<islets_error_detail>::uninit();
-        // SAFETY: every array pointer is valid for its length (they borrow live `Vec`s),
-        // and the out-pointers are valid for one write.
-        let s = unsafe {
-            islets_ffi::islets_triangulate(&c_in, &c_opts, &mut mesh, detail.as_mut_ptr())
-        };
-        // SAFETY: NULL (on failure) or the mesh just returned.
-        unsafe { islets_mesh_free(mesh) };
-        (core, s)
+        islets::triangulate(&input, &self.options()).unwrap_err()
     }
 }
 
-/// The core's error and the C ABI's status for two crossing breaklines on the firmware
-/// path with a Steiner capacity of 0.
-fn steiner_capacity_both() -> (Error, islets_status) {
+/// The core's error for two crossing breaklines on the firmware path with a Steiner
+/// capacity of 0.
+fn steiner_capacity_error() -> Error {
     let pts = [[0.0, 0.0], [2.0, 2.0], [0.0, 2.0], [2.0, 0.0]];
     let lines = [0u32, 1, 2, 3];
     let starts = [0u32, 2, 4];
@@ -114,79 +105,33 @@ fn steiner_capacity_both() -> (Error, islets_status) {
         ..Input::points(&pts)
     };
     let opts = Options::default();
-    let words = islets::workspace_words_for(&input, &opts).unwrap();
+    let words = sizing::workspace_words(&input, &opts).unwrap();
     let mut ws = vec![0u32; words];
     let mut tris = vec![[0u32; 3]; 8];
-    let core = islets::triangulate_into(
-        &input,
-        &opts,
-        &mut ws,
-        Output::triangles(&mut tris),
-        &mut Quiet,
-    )
-    .unwrap_err();
-    let c_in = islets_input {
-        points_xy: pts.as_ptr().cast(),
-        n_points: pts.len(),
-        ring_indices: std::ptr::null(),
-        n_ring_indices: 0,
-        ring_starts: std::ptr::null(),
-        n_ring_starts: 0,
-        breakline_indices: lines.as_ptr(),
-        n_breakline_indices: lines.len(),
-        breakline_starts: starts.as_ptr(),
-        n_breakline_starts: starts.len(),
-        hole_seeds_xy: std::ptr::null(),
-        n_hole_seeds: 0,
-        z: std::ptr::null(),
-    };
-    let mut summary = MaybeUninit::<islets_summary>::uninit();
-    let mut detail = MaybeUninit::<islets_error_detail>::uninit();
-    // SAFETY: the input borrows `pts`, `lines` and `starts`; `ws` and `tris` are valid for
-    // writes of their lengths and do not overlap; the out-pointers are valid for one write.
-    let s = unsafe {
-        islets_ffi::islets_triangulate_into(
-            &c_in,
-            std::ptr::null(),
-            ws.as_mut_ptr().cast(),
-            ws.len() * 4,
-            tris.as_mut_ptr(),
-            tris.len(),
-            std::ptr::null_mut(),
-            0,
-            std::ptr::null_mut(),
-            0,
-            std::ptr::null_mut(),
-            0,
-            summary.as_mut_ptr(),
-            detail.as_mut_ptr(),
-        )
-    };
-    (core, s)
+    islets::triangulate_into(&input, &opts, &mut ws, Output::triangles(&mut tris)).unwrap_err()
 }
 
-fn name(s: islets_status) -> String {
-    format!("{s:?}")
-}
-
-/// Every status of the C ABI whose number says "invalid input" (2xx) or "too small"
-/// (3xx): the statuses a core error can map to.
-fn ffi_error_statuses() -> usize {
-    (200..400u32)
-        .filter(|&s| {
-            // SAFETY: `islets_status_str` returns a static NUL-terminated string.
-            let text = unsafe { CStr::from_ptr(islets_status_str(s)) };
-            text != c"unknown status value"
-        })
-        .count()
+/// The statuses of the header whose number says "invalid input" (2xx) or "too small"
+/// (3xx): the statuses a core error about its input can map to.
+fn input_statuses(header: &BTreeMap<String, u32>) -> Vec<String> {
+    header
+        .iter()
+        .filter(|(_, &n)| (200..400).contains(&n))
+        .map(|(name, _)| name.clone())
+        .collect()
 }
 
 #[test]
 fn every_core_error_has_the_c_abi_status_name() {
+    let header = header_statuses();
     let mut checked: Vec<String> = Vec::new();
-    let mut check = |core: Error, ffi: islets_status| {
-        assert_eq!(status::name(&core), name(ffi), "{core:?}");
-        checked.push(name(ffi));
+    let mut check = |core: Error| {
+        let name = status::name(&core);
+        assert!(
+            header.contains_key(name),
+            "{core:?}: {name} is not in the header"
+        );
+        checked.push(name.to_string());
     };
     let base = |pts: &[[f64; 2]]| Case {
         points: pts.to_vec(),
@@ -194,51 +139,51 @@ fn every_core_error_has_the_c_abi_status_name() {
     };
     let tri = [[0.0, 0.0], [4.0, 0.0], [0.0, 4.0], [4.0, 4.0]];
 
-    let (e, s) = base(&tri[..2]).both();
+    let e = base(&tri[..2]).error();
     assert!(matches!(e, Error::TooFewPoints { .. }));
-    check(e, s);
-    let (e, s) = base(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]]).both();
+    check(e);
+    let e = base(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]]).error();
     assert_eq!(e, Error::AllCollinear);
-    check(e, s);
-    let (e, s) = base(&[[0.0, 0.0], [1.0, 0.0], [f64::NAN, 1.0]]).both();
+    check(e);
+    let e = base(&[[0.0, 0.0], [1.0, 0.0], [f64::NAN, 1.0]]).error();
     assert!(matches!(e, Error::NonFiniteCoordinate { point: 2 }));
-    check(e, s);
-    let (e, s) = base(&[[0.0, 0.0], [1.0, 0.0], [1e300, 1.0]]).both();
+    check(e);
+    let e = base(&[[0.0, 0.0], [1.0, 0.0], [1e300, 1.0]]).error();
     assert!(matches!(e, Error::CoordinateOutOfRange { point: 2, .. }));
-    check(e, s);
+    check(e);
 
     let mut c = base(&tri);
     c.rings = vec![vec![0, 1, 3, 2]];
     c.seeds = vec![[f64::NAN, 1.0]];
     c.hole_seeds = true;
-    let (e, s) = c.both();
+    let e = c.error();
     assert!(matches!(e, Error::BadHoleSeed { seed: 0 }));
-    check(e, s);
+    check(e);
 
     let mut c = base(&tri);
     c.rings = vec![vec![0, 1, 3, 2]];
     c.ring_starts = Some(vec![0, 9]);
-    let (e, s) = c.both();
+    let e = c.error();
     assert!(matches!(e, Error::BadPolylineStarts { .. }));
-    check(e, s);
+    check(e);
 
     let mut c = base(&tri);
     c.rings = vec![vec![0, 1, 9]];
-    let (e, s) = c.both();
+    let e = c.error();
     assert!(matches!(e, Error::PointIndexOutOfRange { index: 9, .. }));
-    check(e, s);
+    check(e);
 
     let mut c = base(&tri);
     c.rings = vec![vec![0, 1, 0]];
-    let (e, s) = c.both();
+    let e = c.error();
     assert!(matches!(e, Error::RingTooShort { ring: 0, .. }));
-    check(e, s);
+    check(e);
 
     let mut c = base(&tri);
     c.breaklines = vec![vec![2, 2]];
-    let (e, s) = c.both();
+    let e = c.error();
     assert!(matches!(e, Error::BreaklineTooShort { breakline: 0 }));
-    check(e, s);
+    check(e);
 
     // A figure eight through one point.
     let mut c = Case::default();
@@ -247,24 +192,24 @@ fn every_core_error_has_the_c_abi_status_name() {
     let m = c.add([20.0, 5.0]);
     let n = c.add([20.0, 0.0]);
     c.rings = vec![vec![a[0], a[1], a[2], m, n, a[1], a[3]]];
-    let (e, s) = c.both();
+    let e = c.error();
     assert!(
         matches!(e, Error::RingSelfTouching { ring: 0, .. }),
         "{e:?}"
     );
-    check(e, s);
+    check(e);
 
     let mut c = Case::default();
     let a = c.square(0.0, 0.0, 10.0, 10.0);
     let b = c.square(5.0, 5.0, 15.0, 15.0);
     c.rings = vec![a.clone(), b];
-    let (e, s) = c.both();
+    let e = c.error();
     assert!(matches!(e, Error::ConstraintsCross { .. }), "{e:?}");
-    check(e, s);
+    check(e);
     c.rings = vec![a.clone(), a];
-    let (e, s) = c.both();
+    let e = c.error();
     assert!(matches!(e, Error::ConstraintsOverlap { .. }), "{e:?}");
-    check(e, s);
+    check(e);
 
     // Two squares whose edges cross exactly at two scattered points.
     let mut c = Case::default();
@@ -274,30 +219,15 @@ fn every_core_error_has_the_c_abi_status_name() {
     let a = c.square(0.0, 0.0, 10.0, 10.0);
     let b = c.square(5.0, -5.0, 15.0, 5.0);
     c.rings = vec![outer, a, b];
-    let (e, s) = c.both();
+    let e = c.error();
     assert!(matches!(e, Error::RingsCross { .. }), "{e:?}");
-    check(e, s);
+    check(e);
 
     // Sizes: the workspace and the output arrays of the firmware path.
     let pts = tri.to_vec();
     let input = Input::points(&pts);
     let opts = Options::default();
-    let words = islets::workspace_words(pts.len(), 0).unwrap();
-    let c_in = islets_input {
-        points_xy: pts.as_ptr().cast(),
-        n_points: pts.len(),
-        ring_indices: std::ptr::null(),
-        n_ring_indices: 0,
-        ring_starts: std::ptr::null(),
-        n_ring_starts: 0,
-        breakline_indices: std::ptr::null(),
-        n_breakline_indices: 0,
-        breakline_starts: std::ptr::null(),
-        n_breakline_starts: 0,
-        hole_seeds_xy: std::ptr::null(),
-        n_hole_seeds: 0,
-        z: std::ptr::null(),
-    };
+    let words = sizing::workspace_words_bound(pts.len(), 0).unwrap();
     let into = |ws_words: usize, cap: usize| {
         let mut ws = vec![0u32; ws_words];
         let mut tris = vec![[0u32; 3]; cap];
@@ -307,57 +237,33 @@ fn every_core_error_has_the_c_abi_status_name() {
             depths: None,
             steiner: None,
         };
-        let core = islets::triangulate_into(&input, &opts, &mut ws, out, &mut Quiet).unwrap_err();
-        let mut summary = MaybeUninit::<islets_summary>::uninit();
-        let mut detail = MaybeUninit::<islets_error_detail>::uninit();
-        // SAFETY: the input borrows `pts`; `ws` and `tris` are valid for writes of their
-        // lengths and do not overlap; the out-pointers are valid for one write.
-        let s = unsafe {
-            islets_ffi::islets_triangulate_into(
-                &c_in,
-                std::ptr::null(),
-                ws.as_mut_ptr().cast(),
-                ws.len() * 4,
-                tris.as_mut_ptr(),
-                tris.len(),
-                std::ptr::null_mut(),
-                0,
-                std::ptr::null_mut(),
-                0,
-                std::ptr::null_mut(),
-                0,
-                summary.as_mut_ptr(),
-                detail.as_mut_ptr(),
-            )
-        };
-        (core, s)
+        islets::triangulate_into(&input, &opts, &mut ws, out).unwrap_err()
     };
-    let (e, s) = into(words - 1, 8);
+    let e = into(words - 1, 8);
     assert!(matches!(e, Error::WorkspaceTooSmall { .. }), "{e:?}");
-    check(e, s);
-    let (e, s) = into(words, 1);
+    check(e);
+    let e = into(words, 1);
     assert!(matches!(e, Error::OutputTooSmall { .. }), "{e:?}");
-    check(e, s);
+    check(e);
 
     // Two crossing breaklines with no room for the added point.
-    let (e, s) = steiner_capacity_both();
+    let e = steiner_capacity_error();
     assert!(matches!(e, Error::SteinerCapacity { .. }), "{e:?}");
-    check(e, s);
+    check(e);
 
-    let mut bytes = 0usize;
-    let e = islets::workspace_size(10, usize::MAX).unwrap_err();
-    assert!(matches!(e, Error::CapacityExceeded { .. }), "{e:?}");
-    // SAFETY: `bytes` is valid for one write.
-    let s = unsafe { islets_ffi::islets_workspace_size(10, usize::MAX, &mut bytes) };
-    check(e, s);
-    let e = islets::workspace_size(islets::MAX_POINTS + 1, 0).unwrap_err();
+    let e = sizing::workspace_bytes_bound(10, usize::MAX).unwrap_err();
+    assert!(matches!(e, Error::Capacity { .. }), "{e:?}");
+    check(e);
+    let e = sizing::workspace_bytes_bound(MAX_POINTS + 1, 0).unwrap_err();
     assert!(matches!(e, Error::TooManyPoints { .. }), "{e:?}");
-    // SAFETY: as above.
-    let s = unsafe { islets_ffi::islets_workspace_size(islets::MAX_POINTS + 1, 0, &mut bytes) };
-    check(e, s);
+    check(e);
 
-    // A refinement criterion out of range: the core's error and the C ABI's status.
-    for (min_angle, max_area) in [(75.0, 0.0), (f64::NAN, 0.0), (30.0, -1.0)] {
+    // A refinement criterion out of range: the C ABI's status for a quality criterion.
+    for (min_angle, max_area) in [
+        (Some(75.0), None),
+        (Some(f64::NAN), None),
+        (Some(30.0), Some(-1.0)),
+    ] {
         let pts = [[0.0, 0.0], [4.0, 0.0], [0.0, 4.0], [4.0, 4.0]];
         let quality = islets::Quality {
             min_angle,
@@ -369,68 +275,68 @@ fn every_core_error_has_the_c_abi_status_name() {
             ..Options::DEFAULT
         };
         let e = islets::triangulate(&Input::points(&pts), &opts).unwrap_err();
-        assert!(matches!(e, Error::InvalidQuality { .. }), "{e:?}");
-        let c_in = islets_input {
-            points_xy: pts.as_ptr().cast(),
-            n_points: pts.len(),
-            ring_indices: std::ptr::null(),
-            n_ring_indices: 0,
-            ring_starts: std::ptr::null(),
-            n_ring_starts: 0,
-            breakline_indices: std::ptr::null(),
-            n_breakline_indices: 0,
-            breakline_starts: std::ptr::null(),
-            n_breakline_starts: 0,
-            hole_seeds_xy: std::ptr::null(),
-            n_hole_seeds: 0,
-            z: std::ptr::null(),
-        };
-        let c_opts = islets_options {
-            min_angle,
-            max_area,
-            ..islets_options::default()
-        };
-        let mut mesh: *mut islets_mesh = std::ptr::null_mut();
-        // SAFETY: the input borrows `pts`; `mesh` is valid for one write; no detail.
-        let s = unsafe {
-            islets_ffi::islets_triangulate(&c_in, &c_opts, &mut mesh, std::ptr::null_mut())
-        };
-        // SAFETY: NULL (on failure) or the mesh just returned.
-        unsafe { islets_mesh_free(mesh) };
-        assert_eq!(status::name(&e), name(s), "{e:?}");
-        assert_eq!(name(s), status::INVALID_QUALITY);
+        assert!(
+            matches!(e, Error::InvalidOption { option, .. } if option.starts_with("quality.")),
+            "{e:?}"
+        );
+        assert!(header.contains_key(status::name(&e)), "{e:?}");
+        assert_eq!(status::name(&e), status::INVALID_QUALITY, "{e:?}");
     }
+    // Any other option out of range: the C ABI's status for an option.
+    let pts = [[0.0, 0.0], [4.0, 0.0], [0.0, 4.0]];
+    let opts = Options {
+        search_stack: NonZeroUsize::new(DEFAULT_STACK + 1).unwrap(),
+        ..Options::DEFAULT
+    };
+    let e = islets::triangulate(&Input::points(&pts), &opts).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::InvalidOption {
+                option: "search_stack",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert!(header.contains_key(status::name(&e)), "{e:?}");
+    assert_eq!(status::name(&e), status::INVALID_OPTION, "{e:?}");
+
+    // No input reaches a broken invariant (a bug), which the C ABI has no status for.
+    let e = Error::Internal { what: "a test" };
+    assert!(header.contains_key(status::name(&e)), "{e:?}");
+    assert_eq!(status::name(&e), status::UNKNOWN_ERROR, "{e:?}");
 
     // No known input reaches it (a zero-area ring overlaps itself first): by name.
-    check(
-        Error::RingDegenerate { ring: 0 },
-        islets_status::ISLETS_RING_DEGENERATE,
-    );
+    let e = Error::RingDegenerate { ring: 0 };
+    assert_eq!(status::name(&e), "ISLETS_RING_DEGENERATE");
+    check(e);
 
     checked.sort();
     checked.dedup();
     assert_eq!(
-        checked.len(),
-        ffi_error_statuses(),
-        "a 2xx/3xx status of the C ABI is not covered here: {checked:?}"
+        checked,
+        input_statuses(&header_statuses()),
+        "a 2xx/3xx status of the C ABI is not covered here, or one is not 2xx/3xx"
     );
 }
 
 #[test]
 fn the_binding_statuses_are_c_abi_names() {
-    use islets_status::*;
-    assert_eq!(status::BAD_ARGUMENT, name(ISLETS_BAD_ARGUMENT));
-    assert_eq!(status::INVALID_OPTION, name(ISLETS_INVALID_OPTION));
-    assert_eq!(status::INVALID_QUALITY, name(ISLETS_INVALID_QUALITY));
-    assert_eq!(
+    let header = header_statuses();
+    for name in [
+        status::BAD_ARGUMENT,
+        status::INVALID_OPTION,
+        status::INVALID_QUALITY,
         status::POINT_INDEX_OUT_OF_RANGE,
-        name(ISLETS_POINT_INDEX_OUT_OF_RANGE)
-    );
-    assert_eq!(
         status::BAD_POLYLINE_STARTS,
-        name(ISLETS_BAD_POLYLINE_STARTS)
-    );
-    assert_eq!(status::PANIC, name(ISLETS_PANIC));
-    assert_eq!(status::OUT_OF_MEMORY, name(ISLETS_OUT_OF_MEMORY));
-    assert_eq!(status::UNKNOWN_ERROR, name(ISLETS_UNKNOWN_ERROR));
+        status::PANIC,
+        status::OUT_OF_MEMORY,
+        status::UNKNOWN_ERROR,
+    ] {
+        assert!(header.contains_key(name), "{name} is not in the header");
+    }
+    assert_eq!(header[status::BAD_ARGUMENT] / 100, 1);
+    assert_eq!(header[status::POINT_INDEX_OUT_OF_RANGE] / 100, 2);
+    assert_eq!(header[status::PANIC] / 100, 9);
 }
