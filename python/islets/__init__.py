@@ -38,18 +38,22 @@ __all__ = [
 ]
 __version__ = "0.4.0"
 
-#: The accepted values of ``domain`` (see the README's "Islet semantics").
-DOMAINS = ("nesting", "convex-hull", "hole-seeds")
+# The names below are the core's (its enums' ``ALL``); the core reads them (``FromStr``,
+# which also takes ``_`` for ``-``: ``"hole_seeds"``).
+
+#: The accepted values of ``domain`` (see the README's "Islet semantics"):
+#: ``("nesting", "convex-hull", "hole-seeds")``.
+DOMAINS: Tuple[str, ...] = _native.DOMAINS
 #: The accepted values of ``fill`` (see the README's "Islet semantics"): ``"even-odd"``
 #: (land inside an odd number of rings, orientation ignored) and ``"winding"`` (land where
 #: the rings' winding numbers sum to more than 0, orientation as given).
-FILLS = ("even-odd", "winding")
+FILLS: Tuple[str, ...] = _native.FILLS
 #: The accepted values of ``crossings``: ``"resolve"`` (a point is added where
 #: constraints cross, overlaps are merged) and ``"refuse"`` (the named error instead).
-CROSSINGS = ("resolve", "refuse")
-# The accepted values of ``placement`` (``islets::Placement``): ``"farthest"`` (the
-# default, what ``None`` means), ``"off-center"`` and ``"petal"``.
-_PLACEMENTS = ("farthest", "off-center", "petal")
+CROSSINGS: Tuple[str, ...] = _native.CROSSINGS
+# The accepted values of ``placement`` (``islets::Placement``): ``"off-center"``,
+# ``"petal"`` and ``"farthest"`` (the default, what ``None`` means).
+_PLACEMENTS: Tuple[str, ...] = _native.PLACEMENTS
 
 _U32 = 2**32
 
@@ -398,6 +402,18 @@ def _checked_u32(
     return np.ascontiguousarray(flat, dtype=np.uint32)
 
 
+def _option(option: str, value: Any, names: Tuple[str, ...]) -> str:
+    """The named ``option``'s ``value`` in the core's spelling, or ``IsletsError``
+    (``ISLETS_INVALID_OPTION``): for a name the core does not know, its message."""
+    if not isinstance(value, str):
+        raise _bad(
+            f"{option} {value!r} is not one of {', '.join(map(repr, names))}",
+            _native.INVALID_OPTION,
+            option=option,
+        )
+    return _native.parse_option(option, value)
+
+
 def _real(value: Any) -> Optional[float]:
     """``value`` as a float when it is a real number (not a bool), else None."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
@@ -407,12 +423,13 @@ def _real(value: Any) -> Optional[float]:
 
 def _quality(
     quality: Any, max_area: Any, max_steiner: Any, split_segments: Any, placement: Any = None
-) -> Tuple[float, float, Optional[int], bool, str]:
+) -> Tuple[Optional[float], Optional[float], Optional[int], bool, Optional[str]]:
     """The refinement arguments checked: ``(min_angle, max_area, max_steiner,
-    split_segments, placement)`` for the core (0 means no criterion; ``placement`` is one
-    of ``_PLACEMENTS``, ``None`` given being the first), or ``IsletsError`` (a ValueError, status
+    split_segments, placement)`` for the core (``None``: no criterion, so ``quality=0``
+    and an infinite ``max_area`` are ``None``; ``placement`` is one of ``_PLACEMENTS``, or
+    ``None`` for the core's default), or ``IsletsError`` (a ValueError, status
     ``ISLETS_INVALID_QUALITY`` or ``ISLETS_INVALID_OPTION``) naming the argument."""
-    min_angle = 0.0
+    min_angle = None
     if quality is not None:
         q = _real(quality)
         if q is None or not (0.0 <= q < 60.0):
@@ -422,8 +439,8 @@ def _quality(
                 _native.INVALID_QUALITY,
                 option="quality",
             )
-        min_angle = q
-    area = 0.0
+        min_angle = q if q > 0.0 else None
+    area = None
     if max_area is not None:
         a = _real(max_area)
         if a is None or not a > 0.0:
@@ -432,7 +449,7 @@ def _quality(
                 _native.INVALID_QUALITY,
                 option="max_area",
             )
-        area = a
+        area = a if a < float("inf") else None
     budget = None
     if max_steiner is not None:
         if isinstance(max_steiner, (bool, np.bool_)) or not isinstance(
@@ -450,12 +467,8 @@ def _quality(
             _native.INVALID_OPTION,
             option="split_segments",
         )
-    if placement is not None and (not isinstance(placement, str) or placement not in _PLACEMENTS):
-        raise _bad(
-            f"placement must be 'farthest', 'off-center' or 'petal', got {placement!r}",
-            _native.INVALID_OPTION,
-            option="placement",
-        )
+    if placement is not None:
+        placement = _option("placement", placement, _PLACEMENTS)
     refining = quality is not None or max_area is not None
     if not refining and (max_steiner is not None or not split_segments or placement is not None):
         name = (
@@ -468,7 +481,7 @@ def _quality(
             _native.INVALID_OPTION,
             option=name,
         )
-    return min_angle, area, budget, bool(split_segments), placement or _PLACEMENTS[0]
+    return min_angle, area, budget, bool(split_segments), placement
 
 
 def triangulate(
@@ -559,24 +572,9 @@ def triangulate(
             ``crossings="refuse"``, ...), naming the item at fault. The arrays passed in
             must not be changed by another thread during the call.
     """
-    if not isinstance(fill, str) or fill not in FILLS:
-        raise _bad(
-            f"fill {fill!r} is not one of {', '.join(map(repr, FILLS))}",
-            _native.INVALID_OPTION,
-            option="fill",
-        )
-    if not isinstance(crossings, str) or crossings not in CROSSINGS:
-        raise _bad(
-            f"crossings {crossings!r} is not one of {', '.join(map(repr, CROSSINGS))}",
-            _native.INVALID_OPTION,
-            option="crossings",
-        )
-    if not isinstance(domain, str):
-        raise _bad(
-            f"domain {domain!r} is not one of {', '.join(map(repr, DOMAINS))}",
-            _native.INVALID_OPTION,
-            option="domain",
-        )
+    fill = _option("fill", fill, FILLS)
+    crossings = _option("crossings", crossings, CROSSINGS)
+    domain = _option("domain", domain, DOMAINS)
     if not isinstance(keep_islets, (bool, np.bool_)):
         raise _bad(
             f"keep_islets must be True or False, got {keep_islets!r}",

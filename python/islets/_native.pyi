@@ -15,6 +15,10 @@ INVALID_QUALITY: str
 POINT_INDEX_OUT_OF_RANGE: str
 BAD_POLYLINE_STARTS: str
 MAX_POINTS: int
+DOMAINS: Tuple[str, ...]
+FILLS: Tuple[str, ...]
+CROSSINGS: Tuple[str, ...]
+PLACEMENTS: Tuple[str, ...]
 
 def triangulate(
     points: npt.NDArray[np.float64],
@@ -28,12 +32,12 @@ def triangulate(
     keep_islets: bool,
     fill: str,
     crossings: str,
-    min_angle: float = ...,
-    max_area: float = ...,
+    min_angle: Optional[float] = ...,
+    max_area: Optional[float] = ...,
     max_steiner: Optional[int] = ...,
     split_segments: bool = ...,
     threads: int = ...,
-    petal: bool = ...,
+    placement: Optional[str] = ...,
 ) -> Tuple[
     npt.NDArray[np.uint32],
     npt.NDArray[np.uint32],
@@ -76,6 +80,11 @@ def min_angle_deg(
 
 def check_point_count(n: int) -> None:
     """Raises IsletsError (ISLETS_TOO_MANY_POINTS) above MAX_POINTS."""
+
+def parse_option(option: str, value: str) -> str:
+    """``value`` of the named ``option`` (``"domain"``, ``"fill"``, ``"crossings"``,
+    ``"placement"``) in the core's spelling; raises IsletsError
+    (ISLETS_INVALID_OPTION, the core's message) for a name it does not know."""
 
 def _panic_for_test() -> None:
     """Panics inside Rust; raises IsletsError (status ISLETS_PANIC)."""

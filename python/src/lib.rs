@@ -14,11 +14,14 @@
 mod status;
 
 use std::alloc::{alloc_zeroed, Layout};
+use std::num::NonZeroUsize;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::str::FromStr;
 
+use islets::sizing::{self, MAX_POINTS};
 use islets::{
-    Crossings, Domain, Error, Fill, Input, Options, Output, Polyline, Polylines, Segment, Steiner,
-    Summary,
+    Crossings, Domain, Error, Fill, Input, Options, Output, ParseError, Placement, Polyline,
+    Polylines, Segment, Steiner, Summary,
 };
 use islets_cli::run::{Timings, Tin, Watch};
 use islets_cli::tools::{self, Sample};
@@ -26,7 +29,7 @@ use numpy::{
     PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PyTuple};
 
 /// A failure on its way to Python: message, status name and the items at fault.
 struct Failure {
@@ -40,7 +43,7 @@ enum Item {
     Int(u64),
     Float(f64),
     Bool(bool),
-    Text(&'static str),
+    Text(String),
     Segment(Segment),
 }
 
@@ -113,20 +116,20 @@ impl Failure {
             Error::WorkspaceTooSmall { needed, got } | Error::OutputTooSmall { needed, got } => {
                 f.with("needed", z(needed)).with("got", z(got))
             }
-            Error::CapacityExceeded { what } => f.with("what", Text(what)),
+            Error::Capacity { what } => f.with("what", Text(what.to_string())),
             Error::SteinerCapacity {
                 capacity,
                 needed_at_least,
             } => f
                 .with("capacity", z(capacity))
                 .with("needed_at_least", z(needed_at_least)),
-            // The Python argument of the criterion the core names first.
-            Error::InvalidQuality { what } => f.with(
+            // The Python argument of the option (`quality` sets `quality.min_angle`).
+            Error::InvalidOption { option, .. } => f.with(
                 "option",
-                Text(if what.starts_with("max_area") {
-                    "max_area"
-                } else {
-                    "quality"
+                Text(match option {
+                    "quality.min_angle" => "quality".into(),
+                    "quality.max_area" => "max_area".into(),
+                    other => other.into(),
                 }),
             ),
             _ => f,
@@ -254,54 +257,22 @@ fn xy<'a>(a: &'a PyReadonlyArray2<'_, f64>, name: &str) -> Result<&'a [[f64; 2]]
     Ok(pairs)
 }
 
-fn domain_of(name: &str) -> Result<Domain, Failure> {
-    match name {
-        "nesting" => Ok(Domain::Nesting),
-        "convex-hull" => Ok(Domain::ConvexHull),
-        "hole-seeds" => Ok(Domain::HoleSeeds),
-        other => Err(Failure::new(
-            status::INVALID_OPTION,
-            format!("domain '{other}' is not one of 'nesting', 'convex-hull', 'hole-seeds'"),
-        )
-        .with("option", Item::Text("domain"))),
-    }
+/// `value` read by the core's `FromStr` as the `option` argument; a name it does not know
+/// is an `INVALID_OPTION` failure with the core's message (`ParseError`).
+fn parse<T: FromStr<Err = ParseError>>(value: &str, option: &str) -> Result<T, Failure> {
+    value.parse().map_err(|e: ParseError| {
+        Failure::new(status::INVALID_OPTION, e.to_string())
+            .with("option", Item::Text(option.into()))
+    })
 }
 
-fn fill_of(name: &str) -> Result<Fill, Failure> {
-    match name {
-        "even-odd" => Ok(Fill::EvenOdd),
-        "winding" => Ok(Fill::Winding),
-        other => Err(Failure::new(
-            status::INVALID_OPTION,
-            format!("fill '{other}' is not one of 'even-odd', 'winding'"),
-        )
-        .with("option", Item::Text("fill"))),
-    }
-}
-
-fn crossings_of(name: &str) -> Result<Crossings, Failure> {
-    match name {
-        "resolve" => Ok(Crossings::Resolve),
-        "refuse" => Ok(Crossings::Refuse),
-        other => Err(Failure::new(
-            status::INVALID_OPTION,
-            format!("crossings '{other}' is not one of 'resolve', 'refuse'"),
-        )
-        .with("option", Item::Text("crossings"))),
-    }
-}
-
-fn placement_of(name: &str) -> Result<islets::Placement, Failure> {
-    match name {
-        "off-center" => Ok(islets::Placement::OffCenter),
-        "petal" => Ok(islets::Placement::Petal),
-        "farthest" => Ok(islets::Placement::Farthest),
-        other => Err(Failure::new(
-            status::INVALID_OPTION,
-            format!("placement '{other}' is not one of 'farthest', 'off-center', 'petal'"),
-        )
-        .with("option", Item::Text("placement"))),
-    }
+/// A named option's value in the core's spelling (`Display`): `"hole_seeds"` as
+/// `"hole-seeds"`.
+fn canonical<T: FromStr<Err = ParseError> + std::fmt::Display>(
+    value: &str,
+    option: &str,
+) -> Result<String, Failure> {
+    Ok(parse::<T>(value, option)?.to_string())
 }
 
 /// What one triangulation gives back, before it becomes numpy arrays.
@@ -314,57 +285,50 @@ struct Result3 {
     timings: Timings,
 }
 
-/// The same work as `islets::triangulate_with_regions` (what the CLI runs), timed by the
-/// CLI's own phase watch, with fallible allocation of the workspace and the outputs.
-/// Room for added points starts at `islets::sized`; a run that runs out
-/// (`Error::SteinerCapacity`) is repeated with `islets::next_room_for`, as
-/// `islets::triangulate` does.
-fn run(input: &Input<'_>, options: &Options) -> Result<Result3, Failure> {
-    let mut opts = islets::sized(input, options);
-    loop {
-        match run_once(input, &opts) {
-            Err(RunError::Core(e @ Error::SteinerCapacity { .. })) => {
-                match islets::next_room_for(input, &opts) {
-                    Some(grown) => opts = grown,
-                    None => return Err(Failure::from_error(&e)),
-                }
-            }
-            Err(RunError::Core(e)) => return Err(Failure::from_error(&e)),
-            Err(RunError::Other(f)) => return Err(f),
-            Ok(r) => return Ok(r),
-        }
-    }
-}
-
-/// Why one run failed: the core's error (which may ask for more room), or anything else.
-enum RunError {
-    Core(Error),
-    Other(Failure),
-}
-
-impl From<Failure> for RunError {
-    fn from(f: Failure) -> Self {
-        RunError::Other(f)
-    }
-}
-
-/// One run with `options.steiner_capacity` room for added points.
-fn run_once(input: &Input<'_>, options: &Options) -> Result<Result3, RunError> {
-    let mut watch = Watch::new(false);
+/// The same work as `islets::triangulate` with `options.regions` (what the CLI runs),
+/// timed by the CLI's own phase watch, with fallible allocation of the workspace and the
+/// outputs. The room for added points is the core's (`sizing::with_room`: a run that runs
+/// out is repeated with more).
+fn run(input: &Input<'_>, options: &Options<'_>) -> Result<Result3, Failure> {
     let n = input.points.len();
-    if n > islets::MAX_POINTS {
-        return Err(RunError::Core(Error::TooManyPoints {
+    if n > MAX_POINTS {
+        let e = Error::TooManyPoints {
             count: n,
-            max: islets::MAX_POINTS,
-        }));
+            max: MAX_POINTS,
+        };
+        return Err(Failure::from_error(&e));
     }
-    let words = islets::workspace_words_for(input, options).map_err(RunError::Core)?;
-    let cap = islets::max_triangles(n.saturating_add(options.steiner_capacity));
-    let mut workspace = zeroed::<u32>(words)?;
-    let mut triangles = zeroed::<[u32; 3]>(cap)?;
-    let mut regions = zeroed::<u32>(cap)?;
-    let mut depths = zeroed::<u32>(cap)?;
-    let mut steiner = zeroed::<Steiner>(options.steiner_capacity)?;
+    // A core error ends the loop or asks for more room; any other failure ends it as a
+    // result of its own.
+    match sizing::with_room(input, options, |sized| run_once(input, sized)) {
+        Ok(r) => r,
+        Err(e) => Err(Failure::from_error(&e)),
+    }
+}
+
+/// One run with the room for added points of `options`, watched from its start: the
+/// core's error, or the result (a failure to allocate among them).
+fn run_once(input: &Input<'_>, options: &Options<'_>) -> Result<Result<Result3, Failure>, Error> {
+    let words = sizing::workspace_words(input, options)?;
+    let watch = Watch::new(false);
+    let options = Options {
+        observer: Some(&watch),
+        ..*options
+    };
+    let cap = sizing::max_triangles(input.points.len().saturating_add(options.steiner_capacity));
+    let buffers = || -> Result<_, Failure> {
+        Ok((
+            zeroed::<u32>(words)?,
+            zeroed::<[u32; 3]>(cap)?,
+            zeroed::<u32>(cap)?,
+            zeroed::<u32>(cap)?,
+            zeroed::<Steiner>(options.steiner_capacity)?,
+        ))
+    };
+    let (mut workspace, mut triangles, mut regions, mut depths, mut steiner) = match buffers() {
+        Ok(b) => b,
+        Err(f) => return Ok(Err(f)),
+    };
     let out = Output {
         triangles: &mut triangles,
         regions: Some(&mut regions),
@@ -373,8 +337,7 @@ fn run_once(input: &Input<'_>, options: &Options) -> Result<Result3, RunError> {
     };
     // The Delaunay phase on up to `options.threads` threads (the core's feature
     // `parallel`); one below two strips of `MIN_STRIP_POINTS` and with refinement.
-    let summary = islets::triangulate_into_threads(input, options, &mut workspace, out, &mut watch)
-        .map_err(RunError::Core)?;
+    let summary = islets::triangulate_into(input, &options, &mut workspace, out)?;
     drop(workspace);
     let m = summary.triangles;
     for v in [&mut regions, &mut depths] {
@@ -386,14 +349,14 @@ fn run_once(input: &Input<'_>, options: &Options) -> Result<Result3, RunError> {
     steiner.truncate(summary.steiner);
     steiner.shrink_to_fit();
     watch.finish();
-    Ok(Result3 {
+    Ok(Ok(Result3 {
         triangles,
         regions,
         depths,
         steiner,
         summary,
         timings: watch.timings(),
-    })
+    }))
 }
 
 /// `(m, 3)` `uint32` from a `Vec` of triangles, without a copy.
@@ -453,7 +416,7 @@ fn steiner_arrays<'py>(
 /// summary dict, steiner)`, `steiner` as [`steiner_arrays`] gives it. Raises
 /// `islets.IsletsError`.
 #[pyfunction]
-#[pyo3(signature = (points, z, ring_indices, ring_starts, breakline_indices, breakline_starts, hole_seeds, domain, keep_islets, fill, crossings, min_angle=0.0, max_area=0.0, max_steiner=None, split_segments=true, threads=0, placement="farthest"))]
+#[pyo3(signature = (points, z, ring_indices, ring_starts, breakline_indices, breakline_starts, hole_seeds, domain, keep_islets, fill, crossings, min_angle=None, max_area=None, max_steiner=None, split_segments=true, threads=0, placement=None))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn triangulate<'py>(
     py: Python<'py>,
@@ -468,12 +431,12 @@ fn triangulate<'py>(
     keep_islets: bool,
     fill: &str,
     crossings: &str,
-    min_angle: f64,
-    max_area: f64,
+    min_angle: Option<f64>,
+    max_area: Option<f64>,
     max_steiner: Option<usize>,
     split_segments: bool,
     threads: usize,
-    placement: &str,
+    placement: Option<&str>,
 ) -> PyResult<(
     Bound<'py, PyArray2<u32>>,
     Bound<'py, PyArray1<u32>>,
@@ -481,7 +444,7 @@ fn triangulate<'py>(
     Bound<'py, PyDict>,
     SteinerArrays<'py>,
 )> {
-    let borrowed = || -> Result<(Input<'_>, Options), Failure> {
+    let borrowed = || -> Result<(Input<'_>, Options<'static>), Failure> {
         let points = xy(&points, "points")?;
         let z = contiguous(&z, "z")?;
         if !z.is_empty() && z.len() != points.len() {
@@ -504,18 +467,21 @@ fn triangulate<'py>(
             z,
         };
         let options = Options {
-            domain: domain_of(domain)?,
+            domain: parse(domain, "domain")?,
             keep_islets,
-            fill: fill_of(fill)?,
-            crossings: crossings_of(crossings)?,
+            fill: parse(fill, "fill")?,
+            crossings: parse(crossings, "crossings")?,
             quality: islets::Quality {
                 min_angle,
                 max_area,
-                max_steiner: max_steiner.unwrap_or(usize::MAX),
+                max_steiner,
                 split_segments,
-                placement: placement_of(placement)?,
+                placement: match placement {
+                    Some(p) => parse(p, "placement")?,
+                    None => Placement::default(),
+                },
             },
-            threads,
+            threads: NonZeroUsize::new(threads),
             ..Options::DEFAULT
         };
         Ok((input, options))
@@ -541,7 +507,7 @@ fn summary_dict<'py>(
     s: &Summary,
     t: &Timings,
     input: &Input<'_>,
-    options: &Options,
+    options: &Options<'_>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let round = |x: f64| (x * 1000.0).round() / 1000.0;
@@ -720,14 +686,38 @@ fn min_angle_deg<'py>(
 /// checked before a huge array is copied into the layout the core needs.
 #[pyfunction]
 fn check_point_count(py: Python<'_>, n: usize) -> PyResult<()> {
-    if n > islets::MAX_POINTS {
+    if n > MAX_POINTS {
         let e = Error::TooManyPoints {
             count: n,
-            max: islets::MAX_POINTS,
+            max: MAX_POINTS,
         };
         return Err(Failure::from_error(&e).into_py(py));
     }
     Ok(())
+}
+
+/// The name of `value` for the named `option` ("domain", "fill", "crossings" or
+/// "placement") as the core reads it and spells it: `"hole_seeds"` gives `"hole-seeds"`.
+/// Raises `islets.IsletsError` (`ISLETS_INVALID_OPTION`, the core's message) for a name
+/// it does not know.
+#[pyfunction]
+fn parse_option(py: Python<'_>, option: &str, value: &str) -> PyResult<String> {
+    match option {
+        "domain" => canonical::<Domain>(value, option),
+        "fill" => canonical::<Fill>(value, option),
+        "crossings" => canonical::<Crossings>(value, option),
+        "placement" => canonical::<Placement>(value, option),
+        _ => Err(Failure::new(
+            status::BAD_ARGUMENT,
+            format!("{option} is not a named option"),
+        )),
+    }
+    .map_err(|f| f.into_py(py))
+}
+
+/// The names of a core enum's values, in its order (`ALL`).
+fn names<T: Copy + std::fmt::Display, const N: usize>(all: [T; N]) -> Vec<String> {
+    all.iter().map(T::to_string).collect()
 }
 
 /// Raises the `IsletsError` of a caught panic (for the test that no panic crosses).
@@ -746,12 +736,18 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(contours, m)?)?;
     m.add_function(wrap_pyfunction!(min_angle_deg, m)?)?;
     m.add_function(wrap_pyfunction!(check_point_count, m)?)?;
+    m.add_function(wrap_pyfunction!(parse_option, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add("BAD_ARGUMENT", status::BAD_ARGUMENT)?;
     m.add("INVALID_OPTION", status::INVALID_OPTION)?;
     m.add("INVALID_QUALITY", status::INVALID_QUALITY)?;
     m.add("POINT_INDEX_OUT_OF_RANGE", status::POINT_INDEX_OUT_OF_RANGE)?;
     m.add("BAD_POLYLINE_STARTS", status::BAD_POLYLINE_STARTS)?;
-    m.add("MAX_POINTS", islets::MAX_POINTS)?;
+    m.add("MAX_POINTS", MAX_POINTS)?;
+    let py = m.py();
+    m.add("DOMAINS", PyTuple::new(py, names(Domain::ALL))?)?;
+    m.add("FILLS", PyTuple::new(py, names(Fill::ALL))?)?;
+    m.add("CROSSINGS", PyTuple::new(py, names(Crossings::ALL))?)?;
+    m.add("PLACEMENTS", PyTuple::new(py, names(Placement::ALL))?)?;
     Ok(())
 }

@@ -160,12 +160,12 @@ def test_bad_hole_seed():
 
 
 def test_bad_options():
-    raises("ISLETS_INVALID_OPTION", "domain 'inside' is not one of", SQ, domain="inside")
+    raises("ISLETS_INVALID_OPTION", r"unknown domain 'inside' \(expected nesting, convex-hull or hole-seeds\)", SQ, domain="inside")
     raises("ISLETS_INVALID_OPTION", "domain 3 is not one of", SQ, domain=3)
-    e = raises("ISLETS_INVALID_OPTION", "fill 'non-zero' is not one of 'even-odd', 'winding'", SQ, fill="non-zero")
+    e = raises("ISLETS_INVALID_OPTION", r"unknown fill rule 'non-zero' \(expected even-odd or winding\)", SQ, fill="non-zero")
     assert e.detail == {"option": "fill"}
     raises("ISLETS_INVALID_OPTION", "fill 1 is not one of", SQ, fill=1)
-    e = raises("ISLETS_INVALID_OPTION", "crossings 'ignore' is not one of 'resolve', 'refuse'", SQ, crossings="ignore")
+    e = raises("ISLETS_INVALID_OPTION", r"unknown crossings 'ignore' \(expected resolve or refuse\)", SQ, crossings="ignore")
     assert e.detail == {"option": "crossings"}
     raises("ISLETS_INVALID_OPTION", "holes are only used with domain='hole-seeds'", SQ, holes=[[1, 1]])
     raises("ISLETS_INVALID_OPTION", "keep_islets must be True or False", SQ, keep_islets="yes")

@@ -226,21 +226,24 @@ def test_bad_values_are_value_errors_naming_the_argument(kwargs, option, status)
 
 
 def test_the_core_check_names_the_argument_too():
-    # Past the Python checks (the native call directly): the core's InvalidQuality.
+    # Past the Python checks (the native call directly): the core's InvalidOption.
     from islets import _native
 
     empty = np.zeros(0, dtype=np.uint32)
     args = (POINTS, np.zeros(0), empty, empty, empty, empty, np.zeros((0, 2)),
             "nesting", False, "even-odd", "resolve")
-    for kwargs, option in [(dict(min_angle=70.0), "quality"), (dict(max_area=-1.0), "max_area")]:
+    for kwargs, option, core in [
+        (dict(min_angle=70.0), "quality", "quality.min_angle"),
+        (dict(max_area=-1.0), "max_area", "quality.max_area"),
+    ]:
         with pytest.raises(IsletsError) as info:
             _native.triangulate(*args, **kwargs)
         assert info.value.status == "ISLETS_INVALID_QUALITY"
         assert info.value.detail == {"option": option}
-        assert "invalid quality option" in str(info.value)
+        assert f"option {core} is out of its range" in str(info.value)
     # The native side names a placement it does not know, too.
     with pytest.raises(IsletsError) as info:
         _native.triangulate(*args, min_angle=30.0, placement="middle")
     assert info.value.status == "ISLETS_INVALID_OPTION"
     assert info.value.detail == {"option": "placement"}
-    assert "'farthest', 'off-center', 'petal'" in str(info.value)
+    assert "unknown placement 'middle' (expected off-center, petal or farthest)" in str(info.value)
