@@ -206,7 +206,6 @@ fn check_mesh(
 }
 
 /// Runs one file in one domain (`--crossings` as `crossings`).
-#[allow(clippy::too_many_arguments)]
 fn run_one(
     dir: &Path,
     file: &Path,

@@ -595,7 +595,6 @@ fn z_of<'a>(z: &'a PyReadonlyArray1<'_, f64>, n: usize) -> Result<&'a [f64], Fai
 /// Linear interpolation of `z` at `(x[i], y[i])`: NaN outside every triangle and inside
 /// a kept islet triangle (a region other than 0).
 #[pyfunction]
-#[allow(clippy::too_many_arguments)]
 fn interpolate<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
