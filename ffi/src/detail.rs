@@ -229,9 +229,10 @@ impl Failure {
             Error::RingsCross { .. } => ISLETS_RINGS_CROSS,
             Error::WorkspaceTooSmall { .. } => ISLETS_WORKSPACE_TOO_SMALL,
             Error::OutputTooSmall { .. } => ISLETS_OUTPUT_TOO_SMALL,
-            Error::CapacityExceeded { .. } => ISLETS_CAPACITY_EXCEEDED,
+            Error::Capacity { .. } => ISLETS_CAPACITY_EXCEEDED,
             Error::SteinerCapacity { .. } => ISLETS_STEINER_CAPACITY,
-            Error::InvalidQuality { .. } => ISLETS_INVALID_QUALITY,
+            Error::InvalidOption { .. } => ISLETS_INVALID_OPTION,
+            Error::Internal { .. } => ISLETS_INTERNAL,
             _ => ISLETS_UNKNOWN_ERROR,
         };
         let mut f = Failure::new(status);
@@ -310,15 +311,12 @@ impl Failure {
                 d.needed = needed_at_least;
                 d.got = capacity;
             }
-            Error::InvalidQuality { what } => {
-                // The core names the criterion first ("min_angle must be ..."); the C
-                // field of the same name is the argument at fault.
-                let field = if what.starts_with("max_area") {
-                    c"options->max_area"
-                } else {
-                    c"options->min_angle"
-                };
+            Error::InvalidOption { option, value } => {
+                // The core names the Rust field ("quality.min_angle"); the C field of the
+                // same meaning is the argument at fault.
+                let field = c_option(option);
                 d.argument = field.as_ptr();
+                d.value = value;
                 let name = field.to_str().unwrap_or("options");
                 f.message(format_args!("{name}: {e}"));
                 return f;
@@ -437,6 +435,21 @@ impl Failure {
     }
 }
 
+/// The `islets_options` field of a core option's name (`Error::InvalidOption`).
+fn c_option(option: &str) -> &'static CStr {
+    match option {
+        "quality.min_angle" => c"options->min_angle",
+        "quality.max_area" => c"options->max_area",
+        "quality.max_steiner" => c"options->max_steiner",
+        "quality.placement" => c"options->placement",
+        "search_stack" => c"options->search_stack",
+        "threads" => c"options->threads",
+        "steiner_capacity" => c"options->steiner_capacity",
+        "crossing_capacity" => c"options->crossing_capacity",
+        _ => c"options",
+    }
+}
+
 /// Writes UTF-8 into a C char buffer, leaving room for the NUL, truncating silently at
 /// a character boundary.
 struct MessageWriter<'b> {
@@ -507,28 +520,52 @@ mod tests {
     }
 
     #[test]
-    fn invalid_quality_names_the_option_field() {
-        for (what, field) in [
-            (
-                "min_angle must be at least 0 and below 60 degrees",
-                c"options->min_angle",
-            ),
-            (
-                "max_area must be 0 (no limit), positive or infinite",
-                c"options->max_area",
-            ),
+    fn an_invalid_option_names_the_c_field() {
+        for (option, field) in [
+            ("quality.min_angle", c"options->min_angle"),
+            ("quality.max_area", c"options->max_area"),
+            ("search_stack", c"options->search_stack"),
+            ("threads", c"options->threads"),
+            ("crossing_capacity", c"options->crossing_capacity"),
+            ("something new", c"options"),
         ] {
-            let f = Failure::from_error(&Error::InvalidQuality { what });
-            assert_eq!(f.status(), ISLETS_INVALID_QUALITY);
-            assert_eq!(f.detail.status, ISLETS_INVALID_QUALITY as u32);
+            let e = Error::InvalidOption {
+                option,
+                value: 75.0,
+            };
+            let f = Failure::from_error(&e);
+            assert_eq!(f.status(), ISLETS_INVALID_OPTION);
+            assert_eq!(f.detail.status, ISLETS_INVALID_OPTION as u32);
+            assert_eq!(f.detail.value, 75.0);
             // SAFETY: `argument` is a static NUL-terminated name.
             assert_eq!(unsafe { CStr::from_ptr(f.detail.argument) }, field);
             let want = format!(
-                "{}: invalid quality option: {what}",
+                "{}: option {option} is out of its range: 75",
                 field.to_str().unwrap()
             );
             assert_eq!(text(&f), want);
         }
+    }
+
+    #[test]
+    fn a_capacity_and_a_broken_invariant_have_their_statuses_and_messages() {
+        let f = Failure::from_error(&Error::Capacity {
+            what: islets::Capacity::EdgeTable,
+        });
+        assert_eq!(f.status(), ISLETS_CAPACITY_EXCEEDED);
+        assert_eq!(
+            text(&f),
+            "capacity exceeded: the edge table of constraint pieces is full (raise the \
+             crossing capacity)"
+        );
+        let f = Failure::from_error(&Error::Internal { what: "a test" });
+        assert_eq!(f.status(), ISLETS_INTERNAL);
+        assert!(
+            text(&f).starts_with("internal error (a bug in islets"),
+            "{}",
+            text(&f)
+        );
+        assert!(text(&f).ends_with(": a test"), "{}", text(&f));
     }
 
     #[test]

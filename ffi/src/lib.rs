@@ -16,18 +16,18 @@
 //! * no panic crosses the boundary: every entry point runs under `catch_unwind` and a
 //!   caught panic is `ISLETS_PANIC`.
 //!
-//! Two ways to triangulate:
-//! * the firmware path, [`islets_triangulate_into`]: everything in caller memory (a
-//!   workspace of [`islets_workspace_size_for`] bytes, output arrays and room for added
-//!   points), no allocator call;
-//! * the desktop path, [`islets_triangulate`]: an opaque `islets_mesh` handle owning its
-//!   arrays, read through accessors and released with [`islets_mesh_free`];
-//!   [`islets_triangulate_threads`] runs its Delaunay phase on several threads (the
-//!   core's feature `parallel`), [`islets_mesh_threads`] says how many ran.
+//! * the structs that grow (`islets_input`, `islets_options`, `islets_output`,
+//!   `islets_summary`) begin with `size_t struct_size`, which the caller sets with the
+//!   header's `islets_*_init` (module `sized`: the library reads and writes only what the
+//!   caller's header has).
 //!
-//! [`islets_triangulate_refined`] and [`islets_triangulate_into_refined`] take
-//! refinement's choices beyond `islets_options` ([`islets_refinement`]: where the points
-//! go), in a struct of their own as the ABI policy asks under one SONAME.
+//! Two ways to triangulate, with the same options (placement and threads among them):
+//! * the firmware path, [`islets_triangulate_into`]: everything in caller memory (a
+//!   workspace of [`islets_workspace_size`] bytes, the arrays of an `islets_output`), no
+//!   allocator call with `threads` 1;
+//! * the desktop path, [`islets_triangulate`]: an opaque `islets_mesh` handle owning its
+//!   arrays, read through accessors and released with [`islets_mesh_free`], sized by the
+//!   core's one retry loop (`islets::sizing::with_room`).
 #![deny(unsafe_op_in_unsafe_fn)]
 #![deny(clippy::undocumented_unsafe_blocks)]
 #![warn(missing_docs)]
@@ -39,7 +39,7 @@ mod detail;
 mod firmware;
 mod input;
 mod mesh;
-mod refinement;
+mod sized;
 mod status;
 mod steiner;
 mod validate;
@@ -52,30 +52,33 @@ pub use detail::{
     ISLETS_POLYLINE_BREAKLINE, ISLETS_POLYLINE_NONE, ISLETS_POLYLINE_RING,
 };
 pub use firmware::{
-    islets_max_triangles, islets_summary, islets_triangulate_into, islets_triangulate_into_refined,
-    islets_workspace_size, islets_workspace_size_for, ISLETS_MAX_POINTS,
+    islets_max_triangles, islets_output, islets_summary, islets_triangulate_into,
+    islets_workspace_bound, islets_workspace_size, ISLETS_MAX_POINTS, ISLETS_OUTPUT_MIN_SIZE,
+    ISLETS_SUMMARY_MIN_SIZE,
 };
 pub use input::{
     islets_input, islets_options, ISLETS_CROSSINGS_REFUSE, ISLETS_CROSSINGS_RESOLVE,
-    ISLETS_DOMAIN_CONVEX_HULL, ISLETS_DOMAIN_HOLE_SEEDS, ISLETS_DOMAIN_NESTING,
-    ISLETS_FILL_EVEN_ODD, ISLETS_FILL_WINDING,
+    ISLETS_DEFAULT_STACK, ISLETS_DOMAIN_CONVEX_HULL, ISLETS_DOMAIN_HOLE_SEEDS,
+    ISLETS_DOMAIN_NESTING, ISLETS_FILL_EVEN_ODD, ISLETS_FILL_WINDING, ISLETS_INPUT_MIN_SIZE,
+    ISLETS_OPTIONS_MIN_SIZE, ISLETS_PLACEMENT_FARTHEST, ISLETS_PLACEMENT_OFF_CENTER,
+    ISLETS_PLACEMENT_PETAL,
 };
 pub use mesh::{
     islets_mesh, islets_mesh_depths, islets_mesh_free, islets_mesh_regions, islets_mesh_steiner,
-    islets_mesh_steiner_count, islets_mesh_summary, islets_mesh_threads,
-    islets_mesh_triangle_count, islets_mesh_triangles, islets_triangulate,
-    islets_triangulate_refined, islets_triangulate_threads,
+    islets_mesh_steiner_count, islets_mesh_summary, islets_mesh_triangle_count,
+    islets_mesh_triangles, islets_triangulate,
 };
-pub use refinement::{
-    islets_refinement, ISLETS_PLACEMENT_FARTHEST, ISLETS_PLACEMENT_OFF_CENTER,
-    ISLETS_PLACEMENT_PETAL,
-};
+pub use sized::ISLETS_STRUCT_SIZE_MAX;
 pub use status::{islets_status, islets_status_str};
 pub use steiner::islets_steiner;
 pub use validate::islets_validate;
 
 use detail::Failure;
 use status::islets_status::*;
+
+/// The ABI's major version: the SONAME is `libislets.so.3`. It changes only with a
+/// break (README, "ABI policy"); the `ISLETS_VERSION_*` numbers are the crate's.
+pub const ISLETS_ABI_MAJOR: u32 = 3;
 
 /// Major version of the library this header belongs to.
 pub const ISLETS_VERSION_MAJOR: u32 = 0;
@@ -147,6 +150,22 @@ mod tests {
         // SAFETY: `islets_version` returns a static NUL-terminated string.
         let s = unsafe { CStr::from_ptr(islets_version()) };
         assert_eq!(s.to_str().unwrap(), env!("CARGO_PKG_VERSION"));
+    }
+
+    #[test]
+    fn the_abi_major_is_the_sonames() {
+        // ffi/Cargo.toml, [package.metadata.capi.library] version: its major is the SONAME.
+        let toml = include_str!("../Cargo.toml");
+        let library = toml
+            .split("[package.metadata.capi.library]")
+            .nth(1)
+            .unwrap();
+        let version = library
+            .lines()
+            .find_map(|l| l.strip_prefix("version = \""))
+            .unwrap();
+        let major = version.split('.').next().unwrap();
+        assert_eq!(major.parse::<u32>().unwrap(), ISLETS_ABI_MAJOR);
     }
 
     #[test]

@@ -10,13 +10,13 @@ use core::ffi::{c_char, CStr};
 /// an error. The numbers are part of the ABI and never change:
 ///
 /// * 1xx: the call itself is wrong (NULL pointer, misaligned or overlapping buffer,
-///   invalid option value, size overflow);
+///   invalid option value, a struct_size not set, size overflow);
 /// * 2xx: the input is invalid (the core names the item at fault in
 ///   `islets_error_detail`);
 /// * 3xx: a buffer or capacity is too small;
 /// * 4xx: `islets_validate` found a broken invariant in the given triangles;
-/// * 9xx: internal failures (a caught panic, out of memory, an error unknown to this
-///   version of the ABI).
+/// * 9xx: internal failures (a caught panic, out of memory, a broken invariant, an error
+///   unknown to this version of the ABI).
 #[allow(non_camel_case_types)]
 #[repr(u32)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -33,15 +33,23 @@ pub enum islets_status {
     /// overlap (an output buffer or the workspace overlapping any other buffer).
     ISLETS_BAD_ARGUMENT = 102,
     /// An `islets_options` field has an invalid value (`domain` not one of
-    /// `ISLETS_DOMAIN_*`, `keep_islets` neither 0 nor 1, `fill` not one of
-    /// `ISLETS_FILL_*`, `crossings` not one of `ISLETS_CROSSINGS_*`, `steiner_capacity`
-    /// above `ISLETS_MAX_POINTS - n_points`, `no_split_segments` neither 0 nor 1);
-    /// `argument` names the field.
+    /// `ISLETS_DOMAIN_*`, `keep_islets`, `regions` or `no_split_segments` neither 0 nor 1,
+    /// `fill` not one of `ISLETS_FILL_*`, `crossings` not one of `ISLETS_CROSSINGS_*`,
+    /// `placement` not one of `ISLETS_PLACEMENT_*`, `steiner_capacity` above
+    /// `ISLETS_MAX_POINTS - n_points`, `search_stack` above `ISLETS_DEFAULT_STACK`,
+    /// `min_angle` neither 0 nor above 0 and below 60 degrees, `max_area` negative or
+    /// NaN); `argument` names the field (`"options->min_angle"`), `value` holds it when it
+    /// is a number. (ABI 2's `ISLETS_INVALID_QUALITY`, 104, for `min_angle` and
+    /// `max_area`, is this status now; 104 is not used again.)
     ISLETS_INVALID_OPTION = 103,
-    /// A quality refinement criterion of `islets_options` is out of range: `min_angle`
-    /// not at least 0 and below 60 degrees (or NaN), `max_area` negative or NaN;
-    /// `argument` names the field (`"options->min_angle"`, `"options->max_area"`).
-    ISLETS_INVALID_QUALITY = 104,
+    /// A struct's `struct_size` is not one this library accepts: 0 or below the struct's
+    /// `ISLETS_*_MIN_SIZE` (the struct was not initialised: `islets_options_init` and its
+    /// siblings set it), above `ISLETS_STRUCT_SIZE_MAX`, or larger than this library's
+    /// struct with a non-zero byte past it (a newer header's field that this library does
+    /// not know was set). `argument` names the field (`"options->struct_size"`), `got` is
+    /// the size given, `needed` the smallest size accepted (for a newer header's struct:
+    /// this library's size).
+    ISLETS_STRUCT_SIZE = 105,
 
     /// More points than `ISLETS_MAX_POINTS`.
     ISLETS_TOO_MANY_POINTS = 200,
@@ -82,11 +90,13 @@ pub enum islets_status {
     /// An output array is too short (`needed`, `got` in triangles; for the `steiner`
     /// array, in added points).
     ISLETS_OUTPUT_TOO_SMALL = 301,
-    /// A fixed internal capacity was exhausted (`message` says which).
+    /// A fixed capacity was exhausted: the workspace's size overflows, too many rings, a
+    /// winding number too deep, the edge table full (raise `crossing_capacity`)...
+    /// (`message` says which).
     ISLETS_CAPACITY_EXCEEDED = 302,
-    /// Resolving the crossings needs more added points than
-    /// `islets_options.steiner_capacity` (`needed`: at least that many, `got`: the
-    /// capacity given).
+    /// The run needs more added points, crossings' and refinement's together, than
+    /// `islets_options.steiner_capacity` (or, for the crossings, `crossing_capacity`)
+    /// gives (`needed`: at least that many, `got`: the capacity given).
     ISLETS_STEINER_CAPACITY = 303,
 
     /// `islets_validate`: a triangle refers to a missing, repeated or duplicate point
@@ -113,13 +123,16 @@ pub enum islets_status {
     ISLETS_PANIC = 900,
     /// The handle API could not allocate memory (`needed` bytes).
     ISLETS_OUT_OF_MEMORY = 901,
+    /// A broken internal invariant: a bug in islets, never the caller's fault (`message`
+    /// says which; please report it with the input).
+    ISLETS_INTERNAL = 902,
     /// The core reported an error this version of the ABI does not know.
     ISLETS_UNKNOWN_ERROR = 999,
 }
 
 /// Every status, in numeric order (for tests).
 #[cfg(test)]
-pub const ALL: [islets_status; 36] = {
+pub const ALL: [islets_status; 37] = {
     use islets_status::*;
     [
         ISLETS_OK,
@@ -127,7 +140,7 @@ pub const ALL: [islets_status; 36] = {
         ISLETS_MISALIGNED,
         ISLETS_BAD_ARGUMENT,
         ISLETS_INVALID_OPTION,
-        ISLETS_INVALID_QUALITY,
+        ISLETS_STRUCT_SIZE,
         ISLETS_TOO_MANY_POINTS,
         ISLETS_TOO_FEW_POINTS,
         ISLETS_ALL_COLLINEAR,
@@ -157,6 +170,7 @@ pub const ALL: [islets_status; 36] = {
         ISLETS_INVALID_HULL_NOT_COVERED,
         ISLETS_PANIC,
         ISLETS_OUT_OF_MEMORY,
+        ISLETS_INTERNAL,
         ISLETS_UNKNOWN_ERROR,
     ]
 };
@@ -169,7 +183,7 @@ pub(crate) fn describe(status: u32) -> &'static CStr {
         101 => c"a pointer is misaligned for its type",
         102 => c"an argument is out of range or buffers overlap",
         103 => c"an option has an invalid value",
-        104 => c"a quality refinement option is out of range",
+        105 => c"a struct_size is not one this library accepts",
         200 => c"too many points",
         201 => c"fewer than 3 distinct points",
         202 => c"all points are collinear",
@@ -199,6 +213,7 @@ pub(crate) fn describe(status: u32) -> &'static CStr {
         407 => c"invalid mesh: convex hull not covered",
         900 => c"internal error: a panic was caught",
         901 => c"out of memory",
+        902 => c"internal error: a broken invariant",
         999 => c"unknown error",
         _ => c"unknown status value",
     }
