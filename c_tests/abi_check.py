@@ -13,7 +13,12 @@ enumerator and constant macro with its value, and the size, alignment and every 
 The policy it enforces (README, "ABI policy"): under one SONAME the ABI only grows.
 A line of the snapshot that is missing or different now is a break: it needs the next
 SONAME (the ABI major in ffi/Cargo.toml, [package.metadata.capi.library] version).
-Lines that are new are additions: allowed, and recorded with --update.
+Lines that are new are additions: allowed, and recorded with --update. A struct that
+begins with `size_t struct_size` may grow at its end (its size line may grow, its
+alignment stays), with every new field at or after its previous size: a new field inside
+the old size (in its padding) is a break, since an older library could not tell it was
+set. The header's static inline functions (the islets_*_init set-ups) are compiled into
+the caller: they are API, not ABI, and are left out.
 The ISLETS_VERSION_* macros are the crate version, not the ABI, and are left out.
 """
 
@@ -54,6 +59,7 @@ def strip_comments(text):
 def parse(header):
     """(functions, enumerators, macros, structs {name: [(type, field)]}) of the header."""
     code = strip_comments(header)
+    code = re.sub(r"^static inline [^{;]*\{.*?^\}", "", code, flags=re.M | re.S)
     functions = []
     for m in re.finditer(r"^([a-z][\w \*]*?\bislets_\w+\([^;]*\));", code, re.M):
         functions.append(" ".join(m.group(1).split()).replace("( ", "(").replace(" )", ")"))
@@ -69,6 +75,10 @@ def parse(header):
         for decl in m.group(2).split(";"):
             decl = " ".join(decl.split())
             if not decl:
+                continue
+            p = re.match(r"(.*?)\(\*(\w+)\)(\[\w+\])$", decl)  # a pointer to an array
+            if p:
+                fields.append((f"{p.group(1).strip()} (*){p.group(3)}", p.group(2)))
                 continue
             f = re.match(r"(.*?)(\w+)(\[\w+\])?$", decl)
             if not f:
@@ -111,6 +121,31 @@ def is_layout(line):
     return line.startswith(("struct ", "field "))
 
 
+STRUCT = re.compile(r"^struct (\w+) size (\d+) align (\d+)$")
+FIELD = re.compile(r"^field (\w+)\.(\w+) \(.*\) offset (\d+) size (\d+)$")
+
+
+def grown(old, now):
+    """The lines of `old` missing from `now` that are growth of a struct with a leading
+    struct_size (its size line, grown at its end), and the breaks such growth hides: new
+    fields inside a grown struct's old size."""
+    extensible = {m.group(1) for m in map(FIELD.match, now)
+                  if m and m.group(2) == "struct_size" and m.group(3) == "0"}
+    sizes_now = {m.group(1): (int(m.group(2)), m.group(3)) for m in map(STRUCT.match, now) if m}
+    allowed, breaks = set(), []
+    for line in old:
+        m = STRUCT.match(line)
+        if not m or line in now or m.group(1) not in extensible:
+            continue
+        name, size, align = m.group(1), int(m.group(2)), m.group(3)
+        if name in sizes_now and sizes_now[name][0] >= size and sizes_now[name][1] == align:
+            allowed.add(line)
+            for f in map(FIELD.match, now):
+                if f and f.group(1) == name and f.group(0) not in old and int(f.group(3)) < size:
+                    breaks.append(f"{f.group(0)} (inside the old size {size} of {name})")
+    return allowed, breaks
+
+
 def main():
     update = sys.argv[1:] == ["--update"]
     if update and HEADER != os.path.join(ROOT, "include", "islets.h"):
@@ -124,10 +159,16 @@ def main():
         print(f"abi_check: layouts are recorded for {LAYOUT_TARGET}; comparing the rest only")
         now, old = [l for l in now if not is_layout(l)], [l for l in old if not is_layout(l)]
     same_soname = [l for l in old if l.startswith("soname ")] == [now[0]]
-    gone = [l for l in old if l not in now and not l.startswith("soname ")]
+    allowed, hidden = grown(old, now)
+    gone = [l for l in old if l not in now and not l.startswith("soname ") and l not in allowed]
     added = [l for l in now if l not in old]
     for l in gone:
         print(f"  changed or removed: {l}")
+    for l in hidden:
+        print(f"  new field inside a struct's old size: {l}")
+    gone += hidden
+    for l in sorted(allowed):
+        print(f"  grown at its end: {l}")
     for l in added:
         print(f"  new: {l}")
     if gone and same_soname:
@@ -142,7 +183,7 @@ def main():
             f.write("\n".join(now) + "\n")
         print(f"abi_check: wrote {os.path.relpath(SNAPSHOT, ROOT)} ({len(now)} lines)")
         return 0
-    if gone or added:
+    if gone or added or allowed:
         print("abi_check: include/islets.h differs from c_tests/abi.txt: run "
               "c_tests/abi_check.py --update and commit the snapshot")
         return 1

@@ -34,18 +34,32 @@ step "header is fresh"
 step "ABI matches c_tests/abi.txt"
 python3 "$root/c_tests/abi_check.py"; record abi $?
 
-step "ABI check catches a break (a status renumbered, a field appended, under one SONAME)"
+step "ABI check catches a break (a status renumbered, a field inserted, a fixed struct grown, under one SONAME) and takes a struct grown at its end"
 rc=0
+abi_edit() { # abi_edit SED_EDIT: prints abi_check's verdict on the edited header
+    sed "$1" "$root/include/islets.h" > "$build/abi_edited.h"
+    ISLETS_ABI_HEADER="$build/abi_edited.h" python3 "$root/c_tests/abi_check.py"
+}
 for edit in 's/ISLETS_PANIC = 900/ISLETS_PANIC = 905/' \
-    's/^    size_t steiner_capacity;/    size_t steiner_capacity;\n    uint32_t extra;/'; do
-    sed "$edit" "$root/include/islets.h" > "$build/abi_broken.h"
-    out="$(ISLETS_ABI_HEADER="$build/abi_broken.h" python3 "$root/c_tests/abi_check.py")"
+    's/^    size_t steiner_capacity;/    size_t steiner_capacity;\n    uint32_t extra;\n    uint32_t extra2;/' \
+    's/^    char message\[ISLETS_MESSAGE_BYTES\];/    char message[ISLETS_MESSAGE_BYTES];\n    size_t extra;/'; do
+    out="$(abi_edit "$edit")"
     if [ $? -ne 0 ] && grep -q "broke under the same SONAME" <<< "$out"; then
         echo "caught: $edit"
     else
         echo "not caught: $edit"; rc=1
     fi
 done
+# islets_options grown at its end (after its last field), as the policy allows: an
+# addition to record with --update, not a break.
+edit='s/^    size_t crossing_capacity;/    size_t crossing_capacity;\n    size_t extra;/'
+out="$(abi_edit "$edit")"
+if [ $? -ne 0 ] && grep -q "grown at its end: struct islets_options" <<< "$out" &&
+    ! grep -q "broke under the same SONAME" <<< "$out"; then
+    echo "an addition: $edit"
+else
+    echo "not taken as an addition: $edit"; echo "$out"; rc=1
+fi
 record abi_break_caught $rc
 
 CFLAGS="-std=c99 -Wall -Wextra -Werror -pedantic -I$root/include"

@@ -8,6 +8,15 @@
  *    islets_error_detail * is filled only on failure and names the item at fault;
  *  - every pointer is checked for NULL and alignment; an array pointer may be NULL
  *    exactly when its length is 0; islets_mesh_free(NULL) is a no-op;
+ *  - the structs that grow without a new SONAME (islets_input, islets_options,
+ *    islets_output, islets_summary) begin with size_t struct_size: set it with
+ *    islets_*_init (at the end of this header), which zeroes the struct and sets
+ *    struct_size to sizeof as this header declares it. Every field's 0 is its default.
+ *    The library reads or writes only the bytes below struct_size; fields past it take
+ *    their defaults; bytes past the library's own struct (a newer header's fields) must
+ *    be 0 in what the caller fills in, and are written as 0 in the summary; a
+ *    struct_size below the struct's ISLETS_*_MIN_SIZE (0 among them) or above
+ *    ISLETS_STRUCT_SIZE_MAX is ISLETS_STRUCT_SIZE;
  *  - the library never frees what it did not allocate and keeps no pointer into the
  *    caller's input after a call returns;
  *  - no panic or abort crosses the boundary: an internal failure is ISLETS_PANIC, and
@@ -15,8 +24,9 @@
  *  - there is no global state: every function may be called from any thread, on
  *    distinct buffers (a mesh handle may be read from several threads at once).
  *
- * Two ways to triangulate: islets_triangulate_into (all memory from the caller, no
- * allocator call: for firmware) and islets_triangulate (an islets_mesh handle).
+ * Two ways to triangulate, with the same options: islets_triangulate_into (all memory
+ * from the caller, no allocator call with options->threads 1: for firmware) and
+ * islets_triangulate (an islets_mesh handle).
  */
 
 #ifndef ISLETS_H
@@ -26,6 +36,12 @@
 
 #include <stddef.h>
 #include <stdint.h>
+
+/**
+ * The ABI's major version: the SONAME is `libislets.so.3`. It changes only with a
+ * break (README, "ABI policy"); the `ISLETS_VERSION_*` numbers are the crate's.
+ */
+#define ISLETS_ABI_MAJOR 3
 
 /**
  * Major version of the library this header belongs to.
@@ -68,10 +84,22 @@
 #define ISLETS_MESSAGE_BYTES 192
 
 /**
- * Most points one triangulation accepts (`islets_workspace_size` and the triangulate
+ * Most points one triangulation accepts (`islets_workspace_bound` and the triangulate
  * calls fail with `ISLETS_TOO_MANY_POINTS` above it).
  */
 #define ISLETS_MAX_POINTS (((1 << 30) / 6) - 1)
+
+/**
+ * The smallest `islets_output.struct_size` accepted: the whole struct of ABI 3.0.
+ */
+#define ISLETS_OUTPUT_MIN_SIZE 72
+
+/**
+ * The smallest `islets_summary.struct_size` accepted: the struct up to and including
+ * `left_unsplit`, the counts of `libislets.so.2`'s `islets_summary`; `threads`, new in
+ * ABI 3, is written only when `struct_size` covers it, as every field appended later.
+ */
+#define ISLETS_SUMMARY_MIN_SIZE 160
 
 /**
  * `islets_options.domain`: regions by nesting parity (the default).
@@ -116,47 +144,71 @@
 #define ISLETS_CROSSINGS_REFUSE 1
 
 /**
- * `islets_refinement.placement`: a triangle below the angle bound gets its
- * circumcenter, or its off-center when that is nearer its shortest edge, as Triangle
- * (the C default, and what `islets_triangulate` and `islets_triangulate_into` do: 0
- * keeps the meaning it had in islets 0.3 under `libislets.so.2`, while the Rust, CLI
- * and Python default became `ISLETS_PLACEMENT_FARTHEST`'s point in islets 0.4).
+ * `islets_options.placement`: a triangle below the angle bound gets, of its usual point
+ * (the circumcenter or off-center, as `ISLETS_PLACEMENT_OFF_CENTER`) and five points of
+ * its shortest edge's petal, the one farthest from the six vertices around it (its
+ * corners and the apexes across its edges): on the GSHHG coastlines and a lake district
+ * 0.77 to 0.98 of the off-center's added points (0.43 to 0.77 of Triangle `pq30`'s), in
+ * fewer instructions (README, "Quality refinement"). The default, as in Rust, the CLI and
+ * Python: the only placement that meets issue #13's targets against Triangle on every
+ * input of `benches/run.sh`. It needs no more workspace than the off-center.
  */
-#define ISLETS_PLACEMENT_OFF_CENTER 0
+#define ISLETS_PLACEMENT_FARTHEST 0
 
 /**
- * `islets_refinement.placement`: the point of its shortest edge's petal whose cavity
- * makes the fewest new triangles below the bound, among 10 (after Erten and Üngör's
- * locally optimal Steiner points): on the GSHHG coastlines and a lake district 0.66 to
- * 0.98 of the off-center's added points, in 1.2 to 1.5 times its time (README,
- * "Quality refinement"). It needs no more workspace than the off-center.
+ * `islets_options.placement`: a triangle below the angle bound gets its circumcenter,
+ * or its off-center when that is nearer its shortest edge, as Triangle does (the C
+ * default under `libislets.so.2`, where it was 0).
  */
-#define ISLETS_PLACEMENT_PETAL 1
+#define ISLETS_PLACEMENT_OFF_CENTER 1
 
 /**
- * `islets_refinement.placement`: of its usual point (the circumcenter or off-center, as
- * `ISLETS_PLACEMENT_OFF_CENTER`) and five points of its shortest edge's petal, the one
- * farthest from the six vertices around the triangle (its corners and the apexes across
- * its edges): on the GSHHG coastlines and a lake district 0.77 to 0.98 of the
- * off-center's added points, in fewer instructions (README, "Quality refinement"). It
- * needs no more workspace than the off-center. The recommended choice: the default of
- * the other bindings, and the one that adds at most 0.85 of Triangle `pq30`'s points on
- * every input of `benches/run.sh`.
+ * `islets_options.placement`: the point of its shortest edge's petal whose cavity makes
+ * the fewest new triangles below the bound, among 10 (after Erten and Üngör's locally
+ * optimal Steiner points): on the GSHHG coastlines and a lake district 0.66 to 0.98 of
+ * the off-center's added points, in 1.2 to 1.5 times its time (README, "Quality
+ * refinement"). It needs no more workspace than the off-center.
  */
-#define ISLETS_PLACEMENT_FARTHEST 2
+#define ISLETS_PLACEMENT_PETAL 2
+
+/**
+ * The most entries of the islet search stack (`islets_options.search_stack`), and its
+ * default.
+ */
+#define ISLETS_DEFAULT_STACK 1024
+
+/**
+ * The smallest `islets_input.struct_size` accepted: the whole struct of ABI 3.0.
+ */
+#define ISLETS_INPUT_MIN_SIZE 112
+
+/**
+ * The smallest `islets_options.struct_size` accepted: the struct up to and including
+ * `threads`, what `libislets.so.2` could be told (its `islets_options`, the placement
+ * of its `islets_refinement` and the threads of `islets_triangulate_threads`). The
+ * fields after it, new in ABI 3, take their defaults when `struct_size` stops before
+ * them, as every field appended later will.
+ */
+#define ISLETS_OPTIONS_MIN_SIZE 72
+
+/**
+ * The largest `struct_size` accepted: a larger value is taken for a struct that was never
+ * initialised, and its memory is not read.
+ */
+#define ISLETS_STRUCT_SIZE_MAX 4096
 
 /**
  * The result of every fallible `islets_*` call. `ISLETS_OK` is 0; every other value is
  * an error. The numbers are part of the ABI and never change:
  *
  * * 1xx: the call itself is wrong (NULL pointer, misaligned or overlapping buffer,
- *   invalid option value, size overflow);
+ *   invalid option value, a struct_size not set, size overflow);
  * * 2xx: the input is invalid (the core names the item at fault in
  *   `islets_error_detail`);
  * * 3xx: a buffer or capacity is too small;
  * * 4xx: `islets_validate` found a broken invariant in the given triangles;
- * * 9xx: internal failures (a caught panic, out of memory, an error unknown to this
- *   version of the ABI).
+ * * 9xx: internal failures (a caught panic, out of memory, a broken invariant, an error
+ *   unknown to this version of the ABI).
  */
 enum islets_status
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -183,18 +235,26 @@ enum islets_status
     ISLETS_BAD_ARGUMENT = 102,
     /**
      * An `islets_options` field has an invalid value (`domain` not one of
-     * `ISLETS_DOMAIN_*`, `keep_islets` neither 0 nor 1, `fill` not one of
-     * `ISLETS_FILL_*`, `crossings` not one of `ISLETS_CROSSINGS_*`, `steiner_capacity`
-     * above `ISLETS_MAX_POINTS - n_points`, `no_split_segments` neither 0 nor 1);
-     * `argument` names the field.
+     * `ISLETS_DOMAIN_*`, `keep_islets`, `regions` or `no_split_segments` neither 0 nor 1,
+     * `fill` not one of `ISLETS_FILL_*`, `crossings` not one of `ISLETS_CROSSINGS_*`,
+     * `placement` not one of `ISLETS_PLACEMENT_*`, `steiner_capacity` above
+     * `ISLETS_MAX_POINTS - n_points`, `search_stack` above `ISLETS_DEFAULT_STACK`,
+     * `min_angle` neither 0 nor above 0 and below 60 degrees, `max_area` negative or
+     * NaN); `argument` names the field (`"options->min_angle"`), `value` holds it when it
+     * is a number. (ABI 2's `ISLETS_INVALID_QUALITY`, 104, for `min_angle` and
+     * `max_area`, is this status now; 104 is not used again.)
      */
     ISLETS_INVALID_OPTION = 103,
     /**
-     * A quality refinement criterion of `islets_options` is out of range: `min_angle`
-     * not at least 0 and below 60 degrees (or NaN), `max_area` negative or NaN;
-     * `argument` names the field (`"options->min_angle"`, `"options->max_area"`).
+     * A struct's `struct_size` is not one this library accepts: 0 or below the struct's
+     * `ISLETS_*_MIN_SIZE` (the struct was not initialised: `islets_options_init` and its
+     * siblings set it), above `ISLETS_STRUCT_SIZE_MAX`, or larger than this library's
+     * struct with a non-zero byte past it (a newer header's field that this library does
+     * not know was set). `argument` names the field (`"options->struct_size"`), `got` is
+     * the size given, `needed` the smallest size accepted (for a newer header's struct:
+     * this library's size).
      */
-    ISLETS_INVALID_QUALITY = 104,
+    ISLETS_STRUCT_SIZE = 105,
     /**
      * More points than `ISLETS_MAX_POINTS`.
      */
@@ -268,13 +328,15 @@ enum islets_status
      */
     ISLETS_OUTPUT_TOO_SMALL = 301,
     /**
-     * A fixed internal capacity was exhausted (`message` says which).
+     * A fixed capacity was exhausted: the workspace's size overflows, too many rings, a
+     * winding number too deep, the edge table full (raise `crossing_capacity`)...
+     * (`message` says which).
      */
     ISLETS_CAPACITY_EXCEEDED = 302,
     /**
-     * Resolving the crossings needs more added points than
-     * `islets_options.steiner_capacity` (`needed`: at least that many, `got`: the
-     * capacity given).
+     * The run needs more added points, crossings' and refinement's together, than
+     * `islets_options.steiner_capacity` (or, for the crossings, `crossing_capacity`)
+     * gives (`needed`: at least that many, `got`: the capacity given).
      */
     ISLETS_STEINER_CAPACITY = 303,
     /**
@@ -321,6 +383,11 @@ enum islets_status
      */
     ISLETS_OUT_OF_MEMORY = 901,
     /**
+     * A broken internal invariant: a bug in islets, never the caller's fault (`message`
+     * says which; please report it with the input).
+     */
+    ISLETS_INTERNAL = 902,
+    /**
      * The core reported an error this version of the ABI does not know.
      */
     ISLETS_UNKNOWN_ERROR = 999,
@@ -334,279 +401,12 @@ typedef uint32_t islets_status;
 #endif // __cplusplus
 
 /**
- * A triangulation owned by the library: triangles, region ids, depths, added points
- * and counts. Opaque: created by `islets_triangulate` or `islets_triangulate_threads`,
- * read through the `islets_mesh_*` accessors, released by `islets_mesh_free`. It keeps
- * no pointer into the caller's input.
+ * A triangulation owned by the library: triangles, region ids and depths (in keep mode,
+ * or with `islets_options.regions`), added points and counts. Opaque: created by
+ * `islets_triangulate`, read through the `islets_mesh_*` accessors, released by
+ * `islets_mesh_free`. It keeps no pointer into the caller's input.
  */
 typedef struct islets_mesh islets_mesh;
-
-/**
- * What to triangulate. Input only: the caller owns every array, which must stay valid
- * and unchanged during the call; the library reads them and keeps no pointer after the
- * call returns (not even in an `islets_mesh`). A zero-initialised struct is a valid,
- * empty input (which fails with `ISLETS_TOO_FEW_POINTS`).
- *
- * An array pointer may be NULL exactly when its length is 0. Polylines (rings,
- * breaklines) are in compressed form: polyline `k` is
- * `indices[starts[k] .. starts[k + 1]]`, so `starts` has one more entry than there are
- * polylines, begins with 0 and ends with the number of indices; `n_*_starts == 0` means
- * no polylines.
- */
-typedef struct islets_input {
-    /**
-     * Input: the points, interleaved `x0, y0, x1, y1, ...`: `2 * n_points` doubles,
-     * 8-byte aligned. Triangles refer to points by their index here.
-     */
-    const double *points_xy;
-    /**
-     * Input: the number of points (not of doubles).
-     */
-    size_t n_points;
-    /**
-     * Input: point indices of all rings (closed; a repeated closing point is allowed;
-     * any orientation).
-     */
-    const uint32_t *ring_indices;
-    /**
-     * Input: the number of entries of `ring_indices`.
-     */
-    size_t n_ring_indices;
-    /**
-     * Input: where each ring starts in `ring_indices`, plus the end.
-     */
-    const uint32_t *ring_starts;
-    /**
-     * Input: the number of entries of `ring_starts` (rings + 1, or 0 for none).
-     */
-    size_t n_ring_starts;
-    /**
-     * Input: point indices of all breaklines (open polylines, constraint edges that
-     * bound no region).
-     */
-    const uint32_t *breakline_indices;
-    /**
-     * Input: the number of entries of `breakline_indices`.
-     */
-    size_t n_breakline_indices;
-    /**
-     * Input: where each breakline starts in `breakline_indices`, plus the end.
-     */
-    const uint32_t *breakline_starts;
-    /**
-     * Input: the number of entries of `breakline_starts` (breaklines + 1, or 0).
-     */
-    size_t n_breakline_starts;
-    /**
-     * Input: hole seed points, interleaved `x, y` (`2 * n_hole_seeds` doubles), used
-     * only with `ISLETS_DOMAIN_HOLE_SEEDS`.
-     */
-    const double *hole_seeds_xy;
-    /**
-     * Input: the number of hole seeds (not of doubles).
-     */
-    size_t n_hole_seeds;
-    /**
-     * Input: heights, one per point (`n_points` doubles, 8-byte aligned), or NULL for
-     * none. Only used to give added (Steiner) points a height, interpolated along the
-     * constraint they lie on; without it their `z` is NaN.
-     */
-    const double *z;
-} islets_input;
-
-/**
- * How to triangulate. Input only, owned by the caller. Every field is checked: a value
- * out of range gives `ISLETS_INVALID_OPTION` (`ISLETS_INVALID_QUALITY` for `min_angle`
- * and `max_area`), naming the field in `islets_error_detail.argument`. A
- * zero-initialised struct (`islets_options o = {0};`, or a NULL pointer) means the
- * defaults: nesting domain, islets removed, even-odd fill, crossings resolved, no room
- * for added points on the firmware path, no quality refinement. Every field added to
- * this struct has a zero value meaning what the library did before it existed
- * (README, "ABI policy"), so code that zero-initialises the struct and sets only the
- * fields it knows keeps its meaning when rebuilt against a newer header.
- */
-typedef struct islets_options {
-    /**
-     * Input: which triangles make up the domain: `ISLETS_DOMAIN_NESTING` (0),
-     * `ISLETS_DOMAIN_CONVEX_HULL` (1) or `ISLETS_DOMAIN_HOLE_SEEDS` (2).
-     */
-    uint32_t domain;
-    /**
-     * Input: 1 keeps islet triangles (each with its region id), 0 removes them.
-     */
-    uint32_t keep_islets;
-    /**
-     * Input: the fill rule: `ISLETS_FILL_EVEN_ODD` (0) or `ISLETS_FILL_WINDING` (1).
-     */
-    uint32_t fill;
-    /**
-     * Input: what to do where constraint segments cross: `ISLETS_CROSSINGS_RESOLVE` (0)
-     * or `ISLETS_CROSSINGS_REFUSE` (1).
-     */
-    uint32_t crossings;
-    /**
-     * Input: the most points `islets_triangulate_into` may add where constraints cross
-     * (with `ISLETS_CROSSINGS_RESOLVE`); the workspace (`islets_workspace_size_for`), the
-     * `steiner` array and the triangle arrays (`islets_max_triangles(n_points +
-     * steiner_capacity)`) are sized for it, and running out is
-     * `ISLETS_STEINER_CAPACITY`. At most `ISLETS_MAX_POINTS - n_points`. Ignored by
-     * `islets_triangulate`, which sizes it itself, and by `islets_validate`. With quality
-     * refinement (`min_angle` or `max_area`) it is the room for the crossings' and the
-     * refinement's added points together, also with `ISLETS_CROSSINGS_REFUSE`.
-     */
-    size_t steiner_capacity;
-    /**
-     * Input: quality refinement: the smallest angle every triangle of the domain should
-     * have, in degrees, at least 0 and below 60 (else `ISLETS_INVALID_QUALITY`); 0 (the
-     * default) turns the angle criterion off. Met up to 30 except where two
-     * constraints meet at a smaller angle (`islets_summary.left_input_angle`); 30 is
-     * Triangle's `-q`. Refinement adds points (after the crossings' ones, see
-     * `islets_steiner`) and needs room for them: `steiner_capacity` on the firmware path.
-     */
-    double min_angle;
-    /**
-     * Input: quality refinement: the largest triangle area; 0 (the default) or infinity
-     * means no limit; negative or NaN is `ISLETS_INVALID_QUALITY`.
-     */
-    double max_area;
-    /**
-     * Input: quality refinement: the most points refinement may add; when they run out
-     * refinement stops and `islets_summary.left_budget` counts the triangles still
-     * failing a criterion. 0 (the default) or `SIZE_MAX` means no limit.
-     */
-    size_t max_steiner;
-    /**
-     * Input: quality refinement: 1 keeps every constraint segment (rings, breaklines,
-     * the hull as the domain's edge) whole (Triangle's `-Y`), at the cost of triangles
-     * left below the criteria (`islets_summary.left_unsplit`); 0 (the default) splits
-     * segments where they are encroached.
-     */
-    uint32_t no_split_segments;
-} islets_options;
-
-/**
- * A point the library added: where two constraint segments cross, or by quality
- * refinement (`islets_options.min_angle`, `max_area`; after the crossings' points).
- * Output only. Added point `k` is vertex `n_points + k` of the output triangles.
- */
-typedef struct islets_steiner {
-    /**
-     * x: at a crossing, of the exact intersection, rounded once to a double.
-     */
-    double x;
-    /**
-     * y: at a crossing, of the exact intersection, rounded once to a double.
-     */
-    double y;
-    /**
-     * The height, or NaN when `islets_input.z` is NULL: at a crossing, interpolated
-     * along `segment0` (the constraint embedded first); a refinement point's lies on the
-     * surface of the mesh before refinement.
-     */
-    double z;
-    /**
-     * The first input segment the point lies on, by global segment number: the entry
-     * index in `ring_indices` of the segment's first vertex, or `n_ring_indices` plus
-     * the entry index in `breakline_indices`. `ISLETS_NO_INDEX` for a refinement point
-     * on no input segment (inside the domain, or on a convex-hull edge that is no input
-     * segment).
-     */
-    uint32_t segment0;
-    /**
-     * The second input segment the point lies on (numbered as `segment0`) at a crossing;
-     * `ISLETS_NO_INDEX` for a refinement point.
-     */
-    uint32_t segment1;
-} islets_steiner;
-
-/**
- * Counts from one triangulation. Output only, owned by the caller.
- */
-typedef struct islets_summary {
-    /**
-     * Input points.
-     */
-    size_t points;
-    /**
-     * Distinct points in the triangulation.
-     */
-    size_t vertices;
-    /**
-     * Points merged into an equal earlier point (triangles use the first one).
-     */
-    size_t duplicates;
-    /**
-     * Triangles written.
-     */
-    size_t triangles;
-    /**
-     * Triangles of the convex hull removed (outside the rings, or in islets).
-     */
-    size_t removed;
-    /**
-     * Triangles inside islets (removed, or kept with a region id).
-     */
-    size_t islet_triangles;
-    /**
-     * Constraint edges in the mesh (after splitting at points lying on them).
-     */
-    size_t constraint_edges;
-    /**
-     * Times a constraint segment was split at a point lying on it.
-     */
-    size_t splits;
-    /**
-     * Rings.
-     */
-    size_t rings;
-    /**
-     * Workspace bytes used.
-     */
-    size_t workspace_bytes;
-    /**
-     * Points added, where constraints cross and by quality refinement (vertices
-     * `points` and up, the crossings' first).
-     */
-    size_t steiner;
-    /**
-     * Crossings resolved: pairs of constraint pieces that crossed.
-     */
-    size_t crossings;
-    /**
-     * Constraint pieces laid over an existing constraint edge (overlaps merged).
-     */
-    size_t overlaps;
-    /**
-     * Added points where two constraints of different heights cross (the height of the
-     * one embedded first is kept).
-     */
-    size_t z_conflicts;
-    /**
-     * Of `steiner`, the points added by quality refinement (the last `refined` ones).
-     */
-    size_t refined;
-    /**
-     * With quality refinement: the smallest angle of any output triangle, in degrees;
-     * 0 without refinement.
-     */
-    double min_angle_deg;
-    /**
-     * With quality refinement: output triangles still below `min_angle` because the
-     * input forces it (two constraints meeting at a smaller angle).
-     */
-    size_t left_input_angle;
-    /**
-     * With quality refinement: output triangles still failing a criterion because
-     * `max_steiner` ran out.
-     */
-    size_t left_budget;
-    /**
-     * With quality refinement: output triangles still failing a criterion because a
-     * segment could not be split (`no_split_segments`, or too short to split in
-     * doubles).
-     */
-    size_t left_unsplit;
-} islets_summary;
 
 /**
  * A polyline, or one edge of it, named in an error. Output only.
@@ -699,21 +499,398 @@ typedef struct islets_error_detail {
 } islets_error_detail;
 
 /**
- * How quality refinement places its points. Input only, owned by the caller. A
- * zero-initialised struct, or a NULL pointer, means the defaults (what
- * `islets_triangulate` does). Every field is checked: a value out of range gives
- * `ISLETS_INVALID_OPTION` naming it in `islets_error_detail.argument`.
+ * What to triangulate. Input only: the caller owns every array, which must stay valid
+ * and unchanged during the call; the library reads them and keeps no pointer after the
+ * call returns (not even in an `islets_mesh`). Set it up with `islets_input_init`
+ * (`struct_size` and every other field 0: an empty input, which fails with
+ * `ISLETS_TOO_FEW_POINTS`), then set the arrays.
+ *
+ * An array pointer may be NULL exactly when its length is 0. Polylines (rings,
+ * breaklines) are in compressed form: polyline `k` is
+ * `indices[starts[k] .. starts[k + 1]]`, so `starts` has one more entry than there are
+ * polylines, begins with 0 and ends with the number of indices; `n_*_starts == 0` means
+ * no polylines.
  */
-typedef struct islets_refinement {
+typedef struct islets_input {
     /**
-     * Input: where a triangle below the angle bound gets its point:
-     * `ISLETS_PLACEMENT_OFF_CENTER` (0), `ISLETS_PLACEMENT_PETAL` (1) or
-     * `ISLETS_PLACEMENT_FARTHEST` (2). The petal and the farthest point need the angle
-     * criterion or the area one (`islets_options.min_angle` or `max_area`), else
-     * `ISLETS_INVALID_OPTION`, as a choice that would do nothing.
+     * Input: `sizeof(islets_input)` as the caller's header declares it (set by
+     * `islets_input_init`), at least `ISLETS_INPUT_MIN_SIZE`; the library reads only the
+     * bytes below it, and refuses non-zero bytes past its own struct
+     * (`ISLETS_STRUCT_SIZE`).
+     */
+    size_t struct_size;
+    /**
+     * Input: the points, interleaved `x0, y0, x1, y1, ...`: `2 * n_points` doubles,
+     * 8-byte aligned. Triangles refer to points by their index here.
+     */
+    const double *points_xy;
+    /**
+     * Input: the number of points (not of doubles).
+     */
+    size_t n_points;
+    /**
+     * Input: point indices of all rings (closed; a repeated closing point is allowed;
+     * any orientation).
+     */
+    const uint32_t *ring_indices;
+    /**
+     * Input: the number of entries of `ring_indices`.
+     */
+    size_t n_ring_indices;
+    /**
+     * Input: where each ring starts in `ring_indices`, plus the end.
+     */
+    const uint32_t *ring_starts;
+    /**
+     * Input: the number of entries of `ring_starts` (rings + 1, or 0 for none).
+     */
+    size_t n_ring_starts;
+    /**
+     * Input: point indices of all breaklines (open polylines, constraint edges that
+     * bound no region).
+     */
+    const uint32_t *breakline_indices;
+    /**
+     * Input: the number of entries of `breakline_indices`.
+     */
+    size_t n_breakline_indices;
+    /**
+     * Input: where each breakline starts in `breakline_indices`, plus the end.
+     */
+    const uint32_t *breakline_starts;
+    /**
+     * Input: the number of entries of `breakline_starts` (breaklines + 1, or 0).
+     */
+    size_t n_breakline_starts;
+    /**
+     * Input: hole seed points, interleaved `x, y` (`2 * n_hole_seeds` doubles), used
+     * only with `ISLETS_DOMAIN_HOLE_SEEDS`.
+     */
+    const double *hole_seeds_xy;
+    /**
+     * Input: the number of hole seeds (not of doubles).
+     */
+    size_t n_hole_seeds;
+    /**
+     * Input: heights, one per point (`n_points` doubles, 8-byte aligned), or NULL for
+     * none. Only used to give added (Steiner) points a height, interpolated along the
+     * constraint they lie on; without it their `z` is NaN.
+     */
+    const double *z;
+} islets_input;
+
+/**
+ * How to triangulate. Input only, owned by the caller. Set it up with
+ * `islets_options_init`, which sets `struct_size` and every other field to 0: each
+ * field's 0 is its default (nesting domain, islets removed, even-odd fill, crossings
+ * resolved, no room for added points on the firmware path, no quality refinement, the
+ * farthest point's placement, every core, the full search stack), so a zeroed struct
+ * with `struct_size` set is the defaults; NULL options are the defaults too. Every
+ * field is checked: a value out of range gives `ISLETS_INVALID_OPTION`, naming the
+ * field in `islets_error_detail.argument`.
+ */
+typedef struct islets_options {
+    /**
+     * Input: `sizeof(islets_options)` as the caller's header declares it (set by
+     * `islets_options_init`), at least `ISLETS_OPTIONS_MIN_SIZE`; the fields past it take
+     * their defaults, and non-zero bytes past the library's own struct are refused
+     * (`ISLETS_STRUCT_SIZE`).
+     */
+    size_t struct_size;
+    /**
+     * Input: which triangles make up the domain: `ISLETS_DOMAIN_NESTING` (0),
+     * `ISLETS_DOMAIN_CONVEX_HULL` (1) or `ISLETS_DOMAIN_HOLE_SEEDS` (2).
+     */
+    uint32_t domain;
+    /**
+     * Input: 1 keeps islet triangles (each with its region id), 0 removes them.
+     */
+    uint32_t keep_islets;
+    /**
+     * Input: the fill rule: `ISLETS_FILL_EVEN_ODD` (0) or `ISLETS_FILL_WINDING` (1).
+     */
+    uint32_t fill;
+    /**
+     * Input: what to do where constraint segments cross: `ISLETS_CROSSINGS_RESOLVE` (0)
+     * or `ISLETS_CROSSINGS_REFUSE` (1).
+     */
+    uint32_t crossings;
+    /**
+     * Input: the most points `islets_triangulate_into` may add, where constraints cross
+     * (with `ISLETS_CROSSINGS_RESOLVE`) and by quality refinement (`min_angle` or
+     * `max_area`, also with `ISLETS_CROSSINGS_REFUSE`) together; the workspace
+     * (`islets_workspace_size`), `islets_output.steiner` and the triangle arrays
+     * (`islets_max_triangles(n_points + steiner_capacity)`) are sized for it, and running
+     * out is `ISLETS_STEINER_CAPACITY`. At most `ISLETS_MAX_POINTS - n_points`. Ignored
+     * by `islets_triangulate`, which sizes it itself, and by `islets_validate`.
+     */
+    size_t steiner_capacity;
+    /**
+     * Input: quality refinement: the smallest angle every triangle of the domain should
+     * have, in degrees, above 0 and below 60 (else `ISLETS_INVALID_OPTION`); 0 (the
+     * default) turns the angle criterion off. Met up to 30 except where two
+     * constraints meet at a smaller angle (`islets_summary.left_input_angle`); 30 is
+     * Triangle's `-q`. Refinement adds points (after the crossings' ones, see
+     * `islets_steiner`) and needs room for them: `steiner_capacity` on the firmware path.
+     */
+    double min_angle;
+    /**
+     * Input: quality refinement: the largest triangle area; 0 (the default) or infinity
+     * means no limit; negative or NaN is `ISLETS_INVALID_OPTION`.
+     */
+    double max_area;
+    /**
+     * Input: quality refinement: the most points refinement may add; when they run out
+     * refinement stops and `islets_summary.left_budget` counts the triangles still
+     * failing a criterion. 0 (the default) or `SIZE_MAX` means no limit.
+     */
+    size_t max_steiner;
+    /**
+     * Input: quality refinement: 1 keeps every constraint segment (rings, breaklines,
+     * the hull as the domain's edge) whole (Triangle's `-Y`), at the cost of triangles
+     * left below the criteria (`islets_summary.left_unsplit`); 0 (the default) splits
+     * segments where they are encroached.
+     */
+    uint32_t no_split_segments;
+    /**
+     * Input: quality refinement: where a triangle below the angle bound gets its point:
+     * `ISLETS_PLACEMENT_FARTHEST` (0, the default), `ISLETS_PLACEMENT_OFF_CENTER` (1) or
+     * `ISLETS_PLACEMENT_PETAL` (2). Without a criterion (`min_angle` and `max_area` 0)
+     * nothing is refined, whatever it says.
      */
     uint32_t placement;
-} islets_refinement;
+    /**
+     * Input: the most threads for the Delaunay phase; 0 (the default) for every core the
+     * machine reports. Several threads are used only for inputs of at least `2 * 1024`
+     * points (each thread triangulates a strip of at least 1024; at most 64 run) and
+     * without quality refinement; `islets_summary.threads` says how many ran. The
+     * triangles, regions and depths are the same for any `threads`, in another order.
+     * Other than 1, the library may call the allocator, on the firmware path too
+     * (`islets_triangulate_into`: the strips' copies of the points, about 24 bytes per
+     * point, and a byte per triangle; asking the machine for its cores); 1 never does.
+     */
+    size_t threads;
+    /**
+     * Input: 1 gives region ids and depths in delete mode too (`keep_islets` 0): from
+     * `islets_mesh_regions` and `islets_mesh_depths` (the land is region 0; its depth
+     * tells an island, 2, from the outer land, 0). 0 (the default): only in keep mode,
+     * and in delete mode those accessors return NULL. `islets_triangulate_into` writes
+     * them into `islets_output.regions` and `depths` whenever those are given, whatever
+     * this field says. New in ABI 3 (optional: see `ISLETS_OPTIONS_MIN_SIZE`).
+     */
+    uint32_t regions;
+    /**
+     * Input: entries of the islet search stack, at most `ISLETS_DEFAULT_STACK`; 0 (the
+     * default) for `ISLETS_DEFAULT_STACK`. The result is the same for every size: a
+     * smaller stack only costs rescans (for tests of that path). New in ABI 3
+     * (optional).
+     */
+    uint32_t search_stack;
+    /**
+     * Input: of `steiner_capacity`, the most points crossings may add (with
+     * `ISLETS_CROSSINGS_RESOLVE`); 0 (the default) for all of it. Only these take room in
+     * the workspace's edge table (about 270 bytes each), so a refinement that expects
+     * few crossings needs far less workspace with a small value here. Running out is
+     * `ISLETS_STEINER_CAPACITY` with this capacity. Ignored by `islets_triangulate`,
+     * which sizes it itself. New in ABI 3 (optional).
+     */
+    size_t crossing_capacity;
+} islets_options;
+
+/**
+ * A point the library added: where two constraint segments cross, or by quality
+ * refinement (`islets_options.min_angle`, `max_area`; after the crossings' points).
+ * Output only. Added point `k` is vertex `n_points + k` of the output triangles.
+ */
+typedef struct islets_steiner {
+    /**
+     * x: at a crossing, of the exact intersection, rounded once to a double.
+     */
+    double x;
+    /**
+     * y: at a crossing, of the exact intersection, rounded once to a double.
+     */
+    double y;
+    /**
+     * The height, or NaN when `islets_input.z` is NULL: at a crossing, interpolated
+     * along `segment0` (the constraint embedded first); a refinement point's lies on the
+     * surface of the mesh before refinement.
+     */
+    double z;
+    /**
+     * The first input segment the point lies on, by global segment number: the entry
+     * index in `ring_indices` of the segment's first vertex, or `n_ring_indices` plus
+     * the entry index in `breakline_indices`. `ISLETS_NO_INDEX` for a refinement point
+     * on no input segment (inside the domain, or on a convex-hull edge that is no input
+     * segment).
+     */
+    uint32_t segment0;
+    /**
+     * The second input segment the point lies on (numbered as `segment0`) at a crossing;
+     * `ISLETS_NO_INDEX` for a refinement point.
+     */
+    uint32_t segment1;
+} islets_steiner;
+
+/**
+ * Where `islets_triangulate_into` writes its result: arrays owned by the caller, each
+ * with its capacity in elements. Input only (the library writes the arrays, never the
+ * struct). Set it up with `islets_output_init` (`struct_size` and every other field 0:
+ * no array), then set the arrays. An array pointer may be NULL exactly when its
+ * capacity is 0. No array may overlap another, the workspace or the input (checked:
+ * `ISLETS_BAD_ARGUMENT`), or be used by another thread during the call.
+ */
+typedef struct islets_output {
+    /**
+     * Input: `sizeof(islets_output)` as the caller's header declares it (set by
+     * `islets_output_init`), at least `ISLETS_OUTPUT_MIN_SIZE`; non-zero bytes past the
+     * library's own struct are refused (`ISLETS_STRUCT_SIZE`).
+     */
+    size_t struct_size;
+    /**
+     * Output: the triangles, counter-clockwise, by vertex: input point index (a
+     * duplicate point is replaced by its first occurrence), or `n_points + k` for added
+     * point `k`. An array of `islets_max_triangles(n_points +
+     * options->steiner_capacity)` always suffices; with NULL/0 the call fails with
+     * `ISLETS_OUTPUT_TOO_SMALL` and `detail->needed` is the exact count.
+     */
+    uint32_t (*triangles)[3];
+    /**
+     * Input: the capacity of `triangles`, in triangles (`3 * triangles_cap` `uint32_t`).
+     */
+    size_t triangles_cap;
+    /**
+     * Output (optional, NULL/0 for none): per triangle, its region id: 0 for land and
+     * `k + 1` inside islet ring `k` (hole seed `k` with `ISLETS_DOMAIN_HOLE_SEEDS`).
+     */
+    uint32_t *regions;
+    /**
+     * Input: the capacity of `regions`, at least the triangle count when given.
+     */
+    size_t regions_cap;
+    /**
+     * Output (optional, NULL/0 for none): per triangle, the nesting depth of its region
+     * (0 for the outermost land, 1 for an islet, 2 for an island in it...).
+     */
+    uint32_t *depths;
+    /**
+     * Input: the capacity of `depths`, at least the triangle count when given.
+     */
+    size_t depths_cap;
+    /**
+     * Output: the added points (`summary->steiner` of them are written, the crossings'
+     * first, then the refinement's), at least `options->steiner_capacity` entries when
+     * the run may add points (crossings resolved, or quality refinement; else
+     * `ISLETS_OUTPUT_TOO_SMALL`, `detail->needed` that capacity); NULL/0 when it is 0.
+     */
+    struct islets_steiner *steiner;
+    /**
+     * Input: the capacity of `steiner`, in added points.
+     */
+    size_t steiner_cap;
+} islets_output;
+
+/**
+ * Counts from one triangulation. Owned by the caller, who sets `struct_size` (with
+ * `islets_summary_init`); the library writes the counts below it on success.
+ */
+typedef struct islets_summary {
+    /**
+     * Input: `sizeof(islets_summary)` as the caller's header declares it (set by
+     * `islets_summary_init`), at least `ISLETS_SUMMARY_MIN_SIZE`. The library writes the
+     * fields below it (never `struct_size` itself), and zeros past its own struct.
+     */
+    size_t struct_size;
+    /**
+     * Input points.
+     */
+    size_t points;
+    /**
+     * Distinct points in the triangulation.
+     */
+    size_t vertices;
+    /**
+     * Points merged into an equal earlier point (triangles use the first one).
+     */
+    size_t duplicates;
+    /**
+     * Triangles written.
+     */
+    size_t triangles;
+    /**
+     * Triangles of the convex hull removed (outside the rings, or in islets).
+     */
+    size_t removed;
+    /**
+     * Triangles inside islets (removed, or kept with a region id).
+     */
+    size_t islet_triangles;
+    /**
+     * Constraint edges in the mesh (after splitting at points lying on them).
+     */
+    size_t constraint_edges;
+    /**
+     * Times a constraint segment was split at a point lying on it.
+     */
+    size_t splits;
+    /**
+     * Rings.
+     */
+    size_t rings;
+    /**
+     * Workspace bytes used.
+     */
+    size_t workspace_bytes;
+    /**
+     * Points added, where constraints cross and by quality refinement (vertices
+     * `points` and up, the crossings' first).
+     */
+    size_t steiner;
+    /**
+     * Crossings resolved: pairs of constraint pieces that crossed.
+     */
+    size_t crossings;
+    /**
+     * Constraint pieces laid over an existing constraint edge (overlaps merged).
+     */
+    size_t overlaps;
+    /**
+     * Added points where two constraints of different heights cross (the height of the
+     * one embedded first is kept).
+     */
+    size_t z_conflicts;
+    /**
+     * Of `steiner`, the points added by quality refinement (the last `refined` ones).
+     */
+    size_t refined;
+    /**
+     * With quality refinement: the smallest angle of any output triangle, in degrees;
+     * 0 without refinement.
+     */
+    double min_angle_deg;
+    /**
+     * With quality refinement: output triangles still below `min_angle` because the
+     * input forces it (two constraints meeting at a smaller angle).
+     */
+    size_t left_input_angle;
+    /**
+     * With quality refinement: output triangles still failing a criterion because
+     * `max_steiner` ran out.
+     */
+    size_t left_budget;
+    /**
+     * With quality refinement: output triangles still failing a criterion because a
+     * segment could not be split (`no_split_segments`, or too short to split in
+     * doubles).
+     */
+    size_t left_unsplit;
+    /**
+     * Threads the Delaunay phase ran on (see `islets_options.threads`): at most the
+     * threads asked, fewer for a small input, with refinement, or for points that do not
+     * split into strips. New in ABI 3 (written only when `struct_size` covers it).
+     */
+    size_t threads;
+} islets_summary;
 
 #ifdef __cplusplus
 extern "C" {
@@ -733,11 +910,14 @@ extern "C" {
 const char *islets_version(void);
 
 /**
- * Computes the exact workspace size in bytes for `n_points` points and
- * `n_segment_entries` polyline vertex entries (`n_ring_indices + n_breakline_indices`
- * of the input) with the default options (crossings resolved, `steiner_capacity` 0);
- * enough for `ISLETS_CROSSINGS_REFUSE` too. With a `steiner_capacity`, use
- * `islets_workspace_size_for`.
+ * Computes the workspace size in bytes for `n_points` points and `n_segment_entries`
+ * polyline vertex entries (`n_ring_indices + n_breakline_indices` of the input) with the
+ * default options (crossings resolved, `steiner_capacity` 0), before the input is known:
+ * exact for those options, enough for `ISLETS_CROSSINGS_REFUSE` too. With room for added
+ * points or quality refinement, use `islets_workspace_size`.
+ *
+ * * `out_bytes`: required, receives the size;
+ * * `out_detail`: optional, filled on failure.
  *
  * # Returns
  * `ISLETS_OK` and `*out_bytes` set; `ISLETS_NULL_ARGUMENT` or `ISLETS_MISALIGNED` for a
@@ -746,33 +926,43 @@ const char *islets_version(void);
  * success.
  *
  * # Safety
- * `out_bytes` must be NULL or valid for writing one `size_t`.
+ * `out_bytes` must be NULL or valid for writing one `size_t`; `out_detail` NULL or valid
+ * for one write.
  */
-islets_status islets_workspace_size(size_t n_points, size_t n_segment_entries, size_t *out_bytes);
+islets_status islets_workspace_bound(size_t n_points,
+                                     size_t n_segment_entries,
+                                     size_t *out_bytes,
+                                     struct islets_error_detail *out_detail);
 
 /**
  * Computes the exact workspace size in bytes that `islets_triangulate_into` needs for
- * `input` with `options` (its `crossings`, `steiner_capacity` and quality refinement
- * included: refinement needs room of its own). Only the
- * sizes of `input` matter (`n_points`, `n_ring_indices + n_breakline_indices`); its
- * arrays are checked as by `islets_triangulate_into` but their contents are not read.
+ * `input` with `options` (its `crossings`, `steiner_capacity`, `crossing_capacity` and
+ * quality refinement included: refinement needs room of its own; the same for every
+ * placement and thread count). Only the sizes of `input` matter (`n_points`,
+ * `n_ring_indices + n_breakline_indices`, the rings); its arrays are checked as by
+ * `islets_triangulate_into` but their contents are not read.
+ *
+ * * `input`: required; `options`: NULL for the defaults;
+ * * `out_bytes`: required, receives the size;
+ * * `out_detail`: optional, filled on failure.
  *
  * # Returns
  * `ISLETS_OK` and `*out_bytes` set; `ISLETS_NULL_ARGUMENT`, `ISLETS_MISALIGNED` or
- * `ISLETS_BAD_ARGUMENT` for a bad pointer or length; `ISLETS_INVALID_OPTION` or
- * `ISLETS_INVALID_QUALITY` for a bad option value; `ISLETS_TOO_MANY_POINTS` above
- * `ISLETS_MAX_POINTS`;
- * `ISLETS_CAPACITY_EXCEEDED` when the size overflows. `*out_bytes` is written only on
- * success.
+ * `ISLETS_BAD_ARGUMENT` for a bad pointer or length; `ISLETS_STRUCT_SIZE` for a bad
+ * `struct_size`; `ISLETS_INVALID_OPTION` for a bad option value;
+ * `ISLETS_TOO_MANY_POINTS` above `ISLETS_MAX_POINTS`; `ISLETS_CAPACITY_EXCEEDED` when
+ * the size overflows. `*out_bytes` is written only on success.
  *
  * # Safety
- * `input` must be NULL or point to an `islets_input` whose arrays are valid for their
- * lengths; `options` NULL or valid for reading; `out_bytes` NULL or valid for writing
- * one `size_t`.
+ * `input` must be NULL or point to an `islets_input` readable for its `struct_size`
+ * whose arrays are valid for their lengths; `options` NULL or readable for its
+ * `struct_size`; `out_bytes` NULL or valid for writing one `size_t`; `out_detail` NULL
+ * or valid for one write.
  */
-islets_status islets_workspace_size_for(const struct islets_input *input,
-                                        const struct islets_options *options,
-                                        size_t *out_bytes);
+islets_status islets_workspace_size(const struct islets_input *input,
+                                    const struct islets_options *options,
+                                    size_t *out_bytes,
+                                    struct islets_error_detail *out_detail);
 
 /**
  * Computes a triangle capacity that always suffices for `n_points` vertices (`2n - 5`
@@ -789,108 +979,63 @@ islets_status islets_workspace_size_for(const struct islets_input *input,
 islets_status islets_max_triangles(size_t n_points, size_t *out_triangles);
 
 /**
- * Triangulates `input` entirely in caller memory, without calling the allocator.
+ * Triangulates `input` entirely in caller memory: the firmware path. With
+ * `options->threads` 1 (or a library built without threads) it never calls the
+ * allocator; other thread counts may (see `islets_options.threads`).
  *
- * Phases: check every argument (NULL, alignment, overlap, options); zero the workspace
- * and the output arrays; run the core's `triangulate_into`; write `*out_summary`.
+ * Phases: check every argument (NULL, alignment, `struct_size`, overlap, options); zero
+ * the workspace and the output arrays; triangulate; write `*out_summary`.
  *
+ * * `input`: required; `options`: NULL for the defaults;
  * * `workspace`, `workspace_bytes`: scratch memory of at least
- *   `islets_workspace_size_for(input, options)` bytes, 4-byte aligned, owned by the
+ *   `islets_workspace_size(input, options)` bytes, 4-byte aligned, owned by the
  *   caller; its content after the call is meaningless. NULL/0 is allowed and fails with
  *   `ISLETS_WORKSPACE_TOO_SMALL`, `detail->needed` giving the size.
- * * `triangles`, `triangles_cap`: the output triangles, counter-clockwise, by vertex:
- *   input point index (a duplicate point is replaced by its first occurrence), or
- *   `n_points + k` for added point `k`. An array of
- *   `islets_max_triangles(n_points + options->steiner_capacity)` always suffices; with
- *   NULL/0 the call fails with `ISLETS_OUTPUT_TOO_SMALL` and `detail->needed` is the
- *   exact count.
- * * `regions`, `regions_cap` (optional, NULL/0 for none): per triangle, 0 for land and
- *   `k + 1` inside islet ring `k` (hole seed `k` with `ISLETS_DOMAIN_HOLE_SEEDS`).
- * * `depths`, `depths_cap` (optional, NULL/0 for none): per triangle, the nesting depth
- *   of its region (0 for the outermost land, 1 for an islet, 2 for an island in it...).
- * * `steiner`, `steiner_cap`: the added points (`out_summary->steiner` of them are
- *   written, the crossings' first, then the refinement's), at least
- *   `options->steiner_capacity` entries (else `ISLETS_OUTPUT_TOO_SMALL`,
- *   `detail->needed` that capacity); NULL/0 when it is 0. With crossings resolved and
- *   more crossings than the capacity allows, or quality refinement that needs more
- *   points than the capacity leaves (and `options->max_steiner` allows), the call fails
- *   with `ISLETS_STEINER_CAPACITY` (`detail->needed`: at least that many); a run
- *   stopped by `options->max_steiner` succeeds and counts what is left in
- *   `out_summary->left_budget`.
- * * `out_summary`: required, receives the counts (`out_summary->triangles` is the number
- *   of triangles written).
+ * * `output`: required, the arrays to write (`islets_output`). With crossings resolved
+ *   and more crossings than `options->steiner_capacity` (or `crossing_capacity`)
+ *   allows, or quality refinement that needs more points than the capacity leaves (and
+ *   `options->max_steiner` allows), the call fails with `ISLETS_STEINER_CAPACITY`
+ *   (`detail->needed`: at least that many); a run stopped by `options->max_steiner`
+ *   succeeds and counts what is left in `out_summary->left_budget`.
+ * * `out_summary`: required, with its `struct_size` set; receives the counts
+ *   (`out_summary->triangles` is the number of triangles written).
  * * `out_detail`: optional, filled on failure.
  *
  * # Returns
  * `ISLETS_OK`, or a 1xx status for a bad argument, a 2xx status for an invalid input,
  * `ISLETS_WORKSPACE_TOO_SMALL` / `ISLETS_OUTPUT_TOO_SMALL` / `ISLETS_CAPACITY_EXCEEDED`
- * / `ISLETS_STEINER_CAPACITY`, or `ISLETS_PANIC`. On failure `*out_summary` is
- * untouched but the output arrays and the workspace may have been written (their
- * content is then unspecified).
+ * / `ISLETS_STEINER_CAPACITY`, or a 9xx status. On failure `*out_summary` is untouched
+ * but the output arrays and the workspace may have been written (their content is then
+ * unspecified).
  *
  * # Safety
- * `input` must be NULL or point to an `islets_input` whose arrays are valid for their
- * lengths; `options` NULL or valid; each output array NULL or valid for writes of its
- * capacity in elements (`3 * triangles_cap` `uint32_t` for `triangles`); `workspace`
- * NULL or valid for writes of `workspace_bytes` bytes; no output array or the
- * workspace may overlap another buffer (this is checked) or be used by another thread
- * during the call; `out_summary` and `out_detail` NULL or valid for one write.
+ * `input` must be NULL or point to an `islets_input` readable for its `struct_size`
+ * whose arrays are valid for their lengths; `options` NULL or readable for its
+ * `struct_size`; `output` NULL or readable for its `struct_size`, each of its arrays NULL
+ * or valid for writes of its capacity in elements (`3 * triangles_cap` `uint32_t` for
+ * `triangles`); `workspace` NULL or valid for writes of `workspace_bytes` bytes; no
+ * output array or the workspace may overlap another buffer (this is checked) or be used
+ * by another thread during the call; `out_summary` NULL or valid for reading and
+ * writing its `struct_size` bytes; `out_detail` NULL or valid for one write.
  */
 islets_status islets_triangulate_into(const struct islets_input *input,
                                       const struct islets_options *options,
                                       void *workspace,
                                       size_t workspace_bytes,
-                                      uint32_t (*triangles)[3],
-                                      size_t triangles_cap,
-                                      uint32_t *regions,
-                                      size_t regions_cap,
-                                      uint32_t *depths,
-                                      size_t depths_cap,
-                                      struct islets_steiner *steiner,
-                                      size_t steiner_cap,
+                                      const struct islets_output *output,
                                       struct islets_summary *out_summary,
                                       struct islets_error_detail *out_detail);
 
 /**
- * As `islets_triangulate_into` (the same workspace, arrays, room for added points and
- * errors, no allocator call), with refinement's points placed as `refinement` says
- * (NULL, or a zero-initialised struct: as `islets_triangulate_into`). The workspace is
- * `islets_workspace_size_for`'s with any placement.
- *
- * * `refinement`: NULL for the defaults; every other parameter as
- *   `islets_triangulate_into`'s.
- *
- * # Returns
- * As `islets_triangulate_into` (a bad `refinement` field is `ISLETS_INVALID_OPTION`).
- *
- * # Safety
- * As `islets_triangulate_into`, and `refinement` NULL or valid.
- */
-islets_status islets_triangulate_into_refined(const struct islets_input *input,
-                                              const struct islets_options *options,
-                                              const struct islets_refinement *refinement,
-                                              void *workspace,
-                                              size_t workspace_bytes,
-                                              uint32_t (*triangles)[3],
-                                              size_t triangles_cap,
-                                              uint32_t *regions,
-                                              size_t regions_cap,
-                                              uint32_t *depths,
-                                              size_t depths_cap,
-                                              struct islets_steiner *steiner,
-                                              size_t steiner_cap,
-                                              struct islets_summary *out_summary,
-                                              struct islets_error_detail *out_detail);
-
-/**
  * Triangulates `input` into a new mesh owned by the library (the desktop path: it
  * allocates the workspace and the arrays itself and frees the workspace before
- * returning). Region ids and depths are always computed: see `islets_mesh_regions`.
- * The room for added points is sized here (`options->steiner_capacity` is ignored): a
- * first guess (the crossings counted up front, plus `options->max_steiner` or an
- * estimate for quality refinement), and another run with four times more room when the
- * crossings or the refinement need it. The Delaunay phase runs on one thread
- * (`islets_triangulate_threads` runs it on several).
+ * returning). Region ids and depths come with `options->keep_islets` or
+ * `options->regions` (see `islets_mesh_regions`). The room for added points is sized
+ * here (`options->steiner_capacity` and `crossing_capacity` are ignored): a first guess
+ * (the crossings, counted or guessed, plus `options->max_steiner` or an estimate for
+ * quality refinement), and another run with more room when the crossings or the
+ * refinement need it. The Delaunay phase runs on up to `options->threads` threads
+ * (0, the default: every core); `islets_summary.threads` says how many ran.
  *
  * * `input`: required; `options`: NULL for the defaults;
  * * `out_mesh`: required; on success `*out_mesh` receives the new mesh, which the
@@ -903,72 +1048,15 @@ islets_status islets_triangulate_into_refined(const struct islets_input *input,
  * `ISLETS_OUT_OF_MEMORY`).
  *
  * # Safety
- * `input` must be NULL or point to an `islets_input` whose arrays are valid for their
- * lengths; `options` NULL or valid; `out_mesh` and `out_detail` NULL or valid for one
- * write.
+ * `input` must be NULL or point to an `islets_input` readable for its `struct_size`
+ * whose arrays are valid for their lengths (and not modified by another thread during
+ * the call); `options` NULL or readable for its `struct_size`; `out_mesh` and
+ * `out_detail` NULL or valid for one write.
  */
 islets_status islets_triangulate(const struct islets_input *input,
                                  const struct islets_options *options,
                                  struct islets_mesh **out_mesh,
                                  struct islets_error_detail *out_detail);
-
-/**
- * As `islets_triangulate` (the same room for added points, the same errors, the same
- * ownership of the new mesh), with the Delaunay phase on up to `threads` threads: 0 for
- * every core the machine reports, 1 for one (`islets_triangulate`). Several threads are
- * used only for inputs of at least `2 * 1024` points (each thread triangulates a strip
- * of at least 1024; at most 64 run) and without quality refinement;
- * `islets_mesh_threads` says how many ran. The mesh has the same triangles, regions and depths for any `threads`, in
- * another order. Besides the workspace it allocates about 24 bytes per point and a byte
- * per triangle; should that fail, it builds on one thread.
- *
- * * `input`: required; `options`: NULL for the defaults;
- * * `threads`: the most threads for the Delaunay phase; 0: every core;
- * * `out_mesh`: required; on success `*out_mesh` receives the new mesh, which the
- *   caller owns and must release with `islets_mesh_free`; on failure it is untouched
- *   and nothing stays allocated;
- * * `out_detail`: optional, filled on failure.
- *
- * # Returns
- * `ISLETS_OK`, or the status of the failure (as `islets_triangulate`).
- *
- * # Safety
- * `input` must be NULL or point to an `islets_input` whose arrays are valid for their
- * lengths (and not modified by another thread during the call); `options` NULL or
- * valid; `out_mesh` and `out_detail` NULL or valid for one write.
- */
-islets_status islets_triangulate_threads(const struct islets_input *input,
-                                         const struct islets_options *options,
-                                         size_t threads,
-                                         struct islets_mesh **out_mesh,
-                                         struct islets_error_detail *out_detail);
-
-/**
- * As `islets_triangulate_threads` (the same room for added points, the same errors, the
- * same ownership of the new mesh), with refinement's points placed as `refinement`
- * says (NULL, or a zero-initialised struct: as `islets_triangulate_threads`).
- *
- * * `input`: required; `options`: NULL for the defaults; `refinement`: NULL for the
- *   defaults;
- * * `threads`: the most threads for the Delaunay phase; 0: every core;
- * * `out_mesh`: required; on success `*out_mesh` receives the new mesh, which the
- *   caller owns and must release with `islets_mesh_free`; on failure it is untouched
- *   and nothing stays allocated;
- * * `out_detail`: optional, filled on failure.
- *
- * # Returns
- * `ISLETS_OK`, or the status of the failure (as `islets_triangulate`; a bad
- * `refinement` field is `ISLETS_INVALID_OPTION`).
- *
- * # Safety
- * As `islets_triangulate_threads`, and `refinement` NULL or valid.
- */
-islets_status islets_triangulate_refined(const struct islets_input *input,
-                                         const struct islets_options *options,
-                                         const struct islets_refinement *refinement,
-                                         size_t threads,
-                                         struct islets_mesh **out_mesh,
-                                         struct islets_error_detail *out_detail);
 
 /**
  * Returns the number of triangles of `mesh`.
@@ -977,8 +1065,7 @@ islets_status islets_triangulate_refined(const struct islets_input *input,
  * The count, or 0 when `mesh` is NULL.
  *
  * # Safety
- * `mesh` must be NULL or a live mesh from `islets_triangulate` or
- * `islets_triangulate_threads`.
+ * `mesh` must be NULL or a live mesh from `islets_triangulate`.
  */
 size_t islets_mesh_triangle_count(const struct islets_mesh *mesh);
 
@@ -992,8 +1079,7 @@ size_t islets_mesh_triangle_count(const struct islets_mesh *mesh);
  * is NULL or has no triangle.
  *
  * # Safety
- * `mesh` must be NULL or a live mesh from `islets_triangulate` or
- * `islets_triangulate_threads`.
+ * `mesh` must be NULL or a live mesh from `islets_triangulate`.
  */
 const uint32_t *islets_mesh_triangles(const struct islets_mesh *mesh);
 
@@ -1004,11 +1090,11 @@ const uint32_t *islets_mesh_triangles(const struct islets_mesh *mesh);
  *
  * # Returns
  * `islets_mesh_triangle_count(mesh)` values owned by the mesh, valid until
- * `islets_mesh_free(mesh)`; NULL when `mesh` is NULL or has no triangle.
+ * `islets_mesh_free(mesh)`; NULL when `mesh` is NULL or has no triangle, and for a mesh
+ * in delete mode without `islets_options.regions`.
  *
  * # Safety
- * `mesh` must be NULL or a live mesh from `islets_triangulate` or
- * `islets_triangulate_threads`.
+ * `mesh` must be NULL or a live mesh from `islets_triangulate`.
  */
 const uint32_t *islets_mesh_regions(const struct islets_mesh *mesh);
 
@@ -1018,11 +1104,11 @@ const uint32_t *islets_mesh_regions(const struct islets_mesh *mesh);
  *
  * # Returns
  * `islets_mesh_triangle_count(mesh)` values owned by the mesh, valid until
- * `islets_mesh_free(mesh)`; NULL when `mesh` is NULL or has no triangle.
+ * `islets_mesh_free(mesh)`; NULL when `mesh` is NULL or has no triangle, and for a mesh
+ * in delete mode without `islets_options.regions`.
  *
  * # Safety
- * `mesh` must be NULL or a live mesh from `islets_triangulate` or
- * `islets_triangulate_threads`.
+ * `mesh` must be NULL or a live mesh from `islets_triangulate`.
  */
 const uint32_t *islets_mesh_depths(const struct islets_mesh *mesh);
 
@@ -1034,8 +1120,7 @@ const uint32_t *islets_mesh_depths(const struct islets_mesh *mesh);
  * The count, or 0 when `mesh` is NULL.
  *
  * # Safety
- * `mesh` must be NULL or a live mesh from `islets_triangulate` or
- * `islets_triangulate_threads`.
+ * `mesh` must be NULL or a live mesh from `islets_triangulate`.
  */
 size_t islets_mesh_steiner_count(const struct islets_mesh *mesh);
 
@@ -1048,40 +1133,25 @@ size_t islets_mesh_steiner_count(const struct islets_mesh *mesh);
  * `islets_mesh_free(mesh)`; NULL when `mesh` is NULL or has no added point.
  *
  * # Safety
- * `mesh` must be NULL or a live mesh from `islets_triangulate` or
- * `islets_triangulate_threads`.
+ * `mesh` must be NULL or a live mesh from `islets_triangulate`.
  */
 const struct islets_steiner *islets_mesh_steiner(const struct islets_mesh *mesh);
 
 /**
- * Copies the counts of `mesh` into `*out_summary`.
+ * Copies the counts of `mesh` into `*out_summary`, whose `struct_size` the caller has
+ * set (`islets_summary_init`): the fields below it.
  *
  * # Returns
  * `ISLETS_OK`; `ISLETS_NULL_ARGUMENT` when `mesh` or `out_summary` is NULL;
- * `ISLETS_MISALIGNED` for a misaligned pointer. `*out_summary` is written only on
- * success.
+ * `ISLETS_MISALIGNED` for a misaligned pointer; `ISLETS_STRUCT_SIZE` for a bad
+ * `out_summary->struct_size`. `*out_summary` is written only on success.
  *
  * # Safety
- * `mesh` must be NULL or a live mesh from `islets_triangulate` or
- * `islets_triangulate_threads`; `out_summary` NULL or valid for one write.
+ * `mesh` must be NULL or a live mesh from `islets_triangulate`; `out_summary` NULL or
+ * valid for reading and writing its `struct_size` bytes.
  */
 islets_status islets_mesh_summary(const struct islets_mesh *mesh,
                                   struct islets_summary *out_summary);
-
-/**
- * Returns the number of threads the Delaunay phase of `mesh` ran on: 1 for a mesh from
- * `islets_triangulate`, at most the `threads` asked of `islets_triangulate_threads`
- * (fewer for a small input, with refinement, for points that do not split into strips,
- * or when the strips' memory ran out).
- *
- * # Returns
- * The count (at least 1), or 0 when `mesh` is NULL.
- *
- * # Safety
- * `mesh` must be NULL or a live mesh from `islets_triangulate` or
- * `islets_triangulate_threads`.
- */
-size_t islets_mesh_threads(const struct islets_mesh *mesh);
 
 /**
  * Releases `mesh` and every array it owns. `islets_mesh_free(NULL)` does nothing.
@@ -1090,8 +1160,7 @@ size_t islets_mesh_threads(const struct islets_mesh *mesh);
  * Nothing: releasing cannot fail.
  *
  * # Safety
- * `mesh` must be NULL or a live mesh from `islets_triangulate` or
- * `islets_triangulate_threads`, not used again after this call (pointers from the
+ * `mesh` must be NULL or a live mesh from `islets_triangulate`, not used again after this call (pointers from the
  * accessors become dangling).
  */
 void islets_mesh_free(struct islets_mesh *mesh);
@@ -1150,3 +1219,77 @@ islets_status islets_validate(const struct islets_input *input,
 #endif  // __cplusplus
 
 #endif  /* ISLETS_H */
+
+#ifndef ISLETS_H_INIT
+#define ISLETS_H_INIT
+/* The struct set-ups: compiled into the caller, so that struct_size is sizeof as the
+ * caller's header declares it (a library function would write its own, larger struct). */
+
+/**
+ * Sets up `o`: every byte 0 (every field's default), `struct_size` this header's
+ * `sizeof(islets_input)`.
+ *
+ * # Returns
+ * Nothing.
+ *
+ * # Safety
+ * `o` must point to a writable `islets_input`.
+ */
+static inline void islets_input_init(islets_input *o) {
+    unsigned char *b = (unsigned char *)o;
+    size_t i;
+    for (i = 0; i < sizeof *o; i++) b[i] = 0;
+    o->struct_size = sizeof *o;
+}
+
+/**
+ * Sets up `o`: every byte 0 (every field's default: see `islets_options`),
+ * `struct_size` this header's `sizeof(islets_options)`.
+ *
+ * # Returns
+ * Nothing.
+ *
+ * # Safety
+ * `o` must point to a writable `islets_options`.
+ */
+static inline void islets_options_init(islets_options *o) {
+    unsigned char *b = (unsigned char *)o;
+    size_t i;
+    for (i = 0; i < sizeof *o; i++) b[i] = 0;
+    o->struct_size = sizeof *o;
+}
+
+/**
+ * Sets up `o`: every byte 0 (no array), `struct_size` this header's
+ * `sizeof(islets_output)`.
+ *
+ * # Returns
+ * Nothing.
+ *
+ * # Safety
+ * `o` must point to a writable `islets_output`.
+ */
+static inline void islets_output_init(islets_output *o) {
+    unsigned char *b = (unsigned char *)o;
+    size_t i;
+    for (i = 0; i < sizeof *o; i++) b[i] = 0;
+    o->struct_size = sizeof *o;
+}
+
+/**
+ * Sets up `o` for a call to write: every byte 0, `struct_size` this header's
+ * `sizeof(islets_summary)`.
+ *
+ * # Returns
+ * Nothing.
+ *
+ * # Safety
+ * `o` must point to a writable `islets_summary`.
+ */
+static inline void islets_summary_init(islets_summary *o) {
+    unsigned char *b = (unsigned char *)o;
+    size_t i;
+    for (i = 0; i < sizeof *o; i++) b[i] = 0;
+    o->struct_size = sizeof *o;
+}
+#endif /* ISLETS_H_INIT */
