@@ -113,7 +113,7 @@ struct CInput {
     Csr rings, bls;
     islets_input in;
     explicit CInput(const Case& c) : rings(c.rings), bls(c.breaklines) {
-        in = islets_input();
+        islets_input_init(&in);
         in.points_xy = c.xy.data();
         in.n_points = c.n();
         in.ring_indices = rings.idx.data();
@@ -158,9 +158,11 @@ static IsletsResult run_islets(const Case& c, bool keep, uint32_t domain = ISLET
     CInput ci(c);
     // Crossings refused, as CGAL's plain CDT here: crossing or overlapping constraints
     // stay an error on both sides.
-    islets_options opt = islets_options();
+    islets_options opt;
+    islets_options_init(&opt);
     opt.domain = domain;
     opt.keep_islets = keep ? 1u : 0u;
+    opt.regions = 1;  // depths in delete mode too
     opt.crossings = ISLETS_CROSSINGS_REFUSE;
     islets_mesh* mesh = nullptr;
     islets_error_detail d;
@@ -185,8 +187,8 @@ static IsletsResult run_islets(const Case& c, bool keep, uint32_t domain = ISLET
 static bool run_firmware(const Case& c, std::vector<Tri>& out, std::string& why) {
     CInput ci(c);
     size_t bytes = 0, cap = 0;
-    if (islets_workspace_size(c.n(), ci.in.n_ring_indices + ci.in.n_breakline_indices, &bytes) !=
-            ISLETS_OK ||
+    if (islets_workspace_bound(c.n(), ci.in.n_ring_indices + ci.in.n_breakline_indices, &bytes,
+                               nullptr) != ISLETS_OK ||
         islets_max_triangles(c.n(), &cap) != ISLETS_OK) {
         why = "size queries failed";
         return false;
@@ -194,10 +196,13 @@ static bool run_firmware(const Case& c, std::vector<Tri>& out, std::string& why)
     std::vector<uint32_t> ws(bytes / 4 + 1);
     std::vector<uint32_t> tris(3 * cap);
     islets_summary sum;
+    islets_summary_init(&sum);
+    islets_output o;
+    islets_output_init(&o);
+    o.triangles = reinterpret_cast<uint32_t(*)[3]>(tris.data());
+    o.triangles_cap = cap;
     islets_error_detail d;
-    islets_status s = islets_triangulate_into(&ci.in, nullptr, ws.data(), bytes,
-                                              reinterpret_cast<uint32_t(*)[3]>(tris.data()), cap,
-                                              nullptr, 0, nullptr, 0, nullptr, 0, &sum, &d);
+    islets_status s = islets_triangulate_into(&ci.in, nullptr, ws.data(), bytes, &o, &sum, &d);
     if (s != ISLETS_OK) {
         why = std::string("islets_triangulate_into: ") + d.message;
         return false;
@@ -485,7 +490,8 @@ static void check_case(const Case& c) {
     IsletsResult hr = run_islets(c, false, ISLETS_DOMAIN_HOLE_SEEDS);
     if (hr.status != ISLETS_OK) return fail(c, "hole seeds: islets error " + hr.message);
     {
-        islets_options hopt = islets_options();
+        islets_options hopt;
+        islets_options_init(&hopt);
         hopt.domain = ISLETS_DOMAIN_HOLE_SEEDS;
         hopt.crossings = ISLETS_CROSSINGS_REFUSE;
         if (islets_validate(&ci.in, &hopt, reinterpret_cast<const uint32_t(*)[3]>(hr.tris.data()),

@@ -6,6 +6,7 @@
  * Prints one line per failed check and a final "N passed, N failed"; exits 1 on failure.
  */
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,7 +23,7 @@ static const uint32_t SQUARE_RING_STARTS[] = {0, 4, 8};
 
 static islets_input square_input(void) {
     islets_input in;
-    memset(&in, 0, sizeof in);
+    islets_input_init(&in);
     in.points_xy = SQUARE_XY;
     in.n_points = 8;
     in.ring_indices = SQUARE_RING_INDICES;
@@ -41,7 +42,7 @@ static const uint32_t CROSS_BL_STARTS[] = {0, 2, 4};
 
 static islets_input cross_input(void) {
     islets_input in;
-    memset(&in, 0, sizeof in);
+    islets_input_init(&in);
     in.points_xy = CROSS_XY;
     in.n_points = 4;
     in.breakline_indices = CROSS_BL;
@@ -53,17 +54,17 @@ static islets_input cross_input(void) {
 
 static islets_input points_input(const double *xy, size_t n) {
     islets_input in;
-    memset(&in, 0, sizeof in);
+    islets_input_init(&in);
     in.points_xy = xy;
     in.n_points = n;
     return in;
 }
 
 /* Options with every other field 0 (the defaults: even-odd fill, crossings resolved, no
- * room for added points). A brace initialiser would have to name every field. */
+ * room for added points, the farthest point's placement, every core). */
 static islets_options options(uint32_t domain, uint32_t keep_islets) {
     islets_options o;
-    memset(&o, 0, sizeof o);
+    islets_options_init(&o);
     o.domain = domain;
     o.keep_islets = keep_islets;
     return o;
@@ -77,6 +78,25 @@ static islets_options refusing(void) {
 }
 
 static void fill_detail(islets_error_detail *d) { memset(d, 0xAB, sizeof *d); }
+
+/* islets_triangulate_into with the arrays of an islets_output given one by one. */
+static islets_status into(const islets_input *in, const islets_options *opt, void *ws,
+                          size_t ws_bytes, uint32_t (*tris)[3], size_t tris_cap,
+                          uint32_t *regions, size_t regions_cap, uint32_t *depths,
+                          size_t depths_cap, islets_steiner *steiner, size_t steiner_cap,
+                          islets_summary *sum, islets_error_detail *d) {
+    islets_output out;
+    islets_output_init(&out);
+    out.triangles = tris;
+    out.triangles_cap = tris_cap;
+    out.regions = regions;
+    out.regions_cap = regions_cap;
+    out.depths = depths;
+    out.depths_cap = depths_cap;
+    out.steiner = steiner;
+    out.steiner_cap = steiner_cap;
+    return islets_triangulate_into(in, opt, ws, ws_bytes, &out, sum, d);
+}
 
 static int detail_untouched(const islets_error_detail *d) {
     const unsigned char *b = (const unsigned char *)d;
@@ -146,7 +166,7 @@ static void test_version_and_status_strings(void) {
     char want[64];
     static const uint32_t all[] = {
         ISLETS_OK, ISLETS_NULL_ARGUMENT, ISLETS_MISALIGNED, ISLETS_BAD_ARGUMENT,
-        ISLETS_INVALID_OPTION, ISLETS_INVALID_QUALITY, ISLETS_TOO_MANY_POINTS,
+        ISLETS_INVALID_OPTION, ISLETS_STRUCT_SIZE, ISLETS_TOO_MANY_POINTS,
         ISLETS_TOO_FEW_POINTS,
         ISLETS_ALL_COLLINEAR, ISLETS_NON_FINITE_COORDINATE, ISLETS_COORDINATE_OUT_OF_RANGE,
         ISLETS_BAD_HOLE_SEED, ISLETS_BAD_POLYLINE_STARTS, ISLETS_POINT_INDEX_OUT_OF_RANGE,
@@ -158,7 +178,7 @@ static void test_version_and_status_strings(void) {
         ISLETS_INVALID_EDGE_USED_TWICE, ISLETS_INVALID_NOT_DELAUNAY,
         ISLETS_INVALID_MISSING_RING_EDGE, ISLETS_INVALID_MISSING_BREAKLINE,
         ISLETS_INVALID_STRAY_BOUNDARY, ISLETS_INVALID_HULL_NOT_COVERED, ISLETS_PANIC,
-        ISLETS_OUT_OF_MEMORY, ISLETS_UNKNOWN_ERROR};
+        ISLETS_OUT_OF_MEMORY, ISLETS_INTERNAL, ISLETS_UNKNOWN_ERROR};
     size_t n = sizeof all / sizeof all[0], i, j;
     const char *unknown = islets_status_str(123456u);
 
@@ -171,7 +191,10 @@ static void test_version_and_status_strings(void) {
     /* Never renumbered: a few spot checks of the ABI numbers. */
     CHECK(ISLETS_OK == 0 && ISLETS_NULL_ARGUMENT == 100 && ISLETS_TOO_MANY_POINTS == 200);
     CHECK(ISLETS_WORKSPACE_TOO_SMALL == 300 && ISLETS_INVALID_VERTEX == 400);
-    CHECK(ISLETS_STEINER_CAPACITY == 303 && ISLETS_INVALID_QUALITY == 104);
+    CHECK(ISLETS_STEINER_CAPACITY == 303 && ISLETS_INVALID_OPTION == 103);
+    /* New in ABI 3: 104 (ABI 2's ISLETS_INVALID_QUALITY) is not used again. */
+    CHECK(ISLETS_STRUCT_SIZE == 105 && ISLETS_INTERNAL == 902 && ISLETS_ABI_MAJOR == 3);
+    CHECK(islets_status_str(104u) == unknown);
     CHECK(ISLETS_FILL_EVEN_ODD == 0 && ISLETS_FILL_WINDING == 1);
     CHECK(ISLETS_CROSSINGS_RESOLVE == 0 && ISLETS_CROSSINGS_REFUSE == 1);
     CHECK(ISLETS_PANIC == 900 && ISLETS_UNKNOWN_ERROR == 999);
@@ -191,16 +214,17 @@ static void test_sizes(void) {
         char c[3 * sizeof(size_t)];
     } buf;
 
-    CHECK_STATUS(islets_workspace_size(8, 8, &bytes), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_bound(8, 8, &bytes, NULL), ISLETS_OK);
     CHECK(bytes > 0 && bytes % 4 == 0);
-    CHECK_STATUS(islets_workspace_size(8, 8, NULL), ISLETS_NULL_ARGUMENT);
-    CHECK_STATUS(islets_workspace_size(8, 8, (size_t *)(void *)(buf.c + 1)), ISLETS_MISALIGNED);
+    CHECK_STATUS(islets_workspace_bound(8, 8, NULL, NULL), ISLETS_NULL_ARGUMENT);
+    CHECK_STATUS(islets_workspace_bound(8, 8, (size_t *)(void *)(buf.c + 1), NULL),
+                 ISLETS_MISALIGNED);
     bytes = 777;
-    CHECK_STATUS(islets_workspace_size(ISLETS_MAX_POINTS + 1, 0, &bytes),
+    CHECK_STATUS(islets_workspace_bound(ISLETS_MAX_POINTS + 1, 0, &bytes, NULL),
                  ISLETS_TOO_MANY_POINTS);
-    CHECK_STATUS(islets_workspace_size(10, SIZE_MAX, &bytes), ISLETS_CAPACITY_EXCEEDED);
+    CHECK_STATUS(islets_workspace_bound(10, SIZE_MAX, &bytes, NULL), ISLETS_CAPACITY_EXCEEDED);
     CHECK(bytes == 777); /* outputs written only on success */
-    CHECK_STATUS(islets_workspace_size(ISLETS_MAX_POINTS, 0, &bytes), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_bound(ISLETS_MAX_POINTS, 0, &bytes, NULL), ISLETS_OK);
     CHECK(bytes > (size_t)ISLETS_MAX_POINTS * 60);
 
     CHECK_STATUS(islets_max_triangles(8, &tris), ISLETS_OK);
@@ -230,13 +254,14 @@ static void test_firmware_path(void) {
         char c[20 * sizeof(double)];
     } mis;
     islets_input bad;
+    islets_summary_init(&sum);
 
-    CHECK_STATUS(islets_workspace_size(8, 8, &ws_bytes), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_bound(8, 8, &ws_bytes, NULL), ISLETS_OK);
     CHECK(ws_bytes <= sizeof g_ws);
 
     fill_detail(&d);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 64,
-                                         g_depths, 64, NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 64,
+                      g_depths, 64, NULL, 0, &sum, &d),
                  ISLETS_OK);
     CHECK(detail_untouched(&d)); /* the detail is written only on failure */
     CHECK(sum.triangles == 8 && sum.removed == 2 && sum.points == 8 && sum.vertices == 8);
@@ -251,15 +276,15 @@ static void test_firmware_path(void) {
                  ISLETS_OK);
 
     /* NULL options mean the defaults; regions and depths are optional. */
-    CHECK_STATUS(islets_triangulate_into(&in, NULL, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, NULL),
+    CHECK_STATUS(into(&in, NULL, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, NULL),
                  ISLETS_OK);
     CHECK(sum.triangles == 8);
 
     /* keep_islets: the lake's 2 triangles come back with region 2 (ring 1) and depth 1. */
     opt.keep_islets = 1;
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 64,
-                                         g_depths, 64, NULL, 0, &sum, NULL),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 64,
+                      g_depths, 64, NULL, 0, &sum, NULL),
                  ISLETS_OK);
     CHECK(sum.triangles == 10 && sum.islet_triangles == 2);
     {
@@ -279,57 +304,58 @@ static void test_firmware_path(void) {
     /* Size queries through NULL/0. */
     fill_detail(&d);
     memset(&untouched, 0x5A, sizeof untouched);
+    untouched.struct_size = sizeof untouched;
     sum = untouched;
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, NULL, 0, g_tris, 64, NULL, 0, NULL, 0, NULL, 0,
-                                         &sum, &d),
+    CHECK_STATUS(into(&in, &opt, NULL, 0, g_tris, 64, NULL, 0, NULL, 0, NULL, 0,
+                      &sum, &d),
                  ISLETS_WORKSPACE_TOO_SMALL);
     CHECK(d.status == ISLETS_WORKSPACE_TOO_SMALL && d.needed == ws_bytes && d.got == 0);
     CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes - 4, g_tris, 64, NULL, 0, NULL,
-                                         0, NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes - 4, g_tris, 64, NULL, 0, NULL,
+                      0, NULL, 0, &sum, &d),
                  ISLETS_WORKSPACE_TOO_SMALL);
     CHECK(d.needed == ws_bytes && d.got == ws_bytes - 4);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, NULL, 0, NULL, 0, NULL, 0, NULL,
-                                         0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, NULL, 0, NULL, 0, NULL, 0, NULL,
+                      0, &sum, &d),
                  ISLETS_OUTPUT_TOO_SMALL);
     CHECK(d.needed == 8 && d.got == 0);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 7, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 7, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, &d),
                  ISLETS_OUTPUT_TOO_SMALL);
     CHECK(d.needed == 8 && d.got == 7);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 3, NULL,
-                                         0, NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 3, NULL,
+                      0, NULL, 0, &sum, &d),
                  ISLETS_OUTPUT_TOO_SMALL);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, g_depths,
-                                         5, NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, g_depths,
+                      5, NULL, 0, &sum, &d),
                  ISLETS_OUTPUT_TOO_SMALL);
     CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
 
     /* NULL arguments. */
-    CHECK_STATUS(islets_triangulate_into(NULL, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, &d),
+    CHECK_STATUS(into(NULL, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, &d),
                  ISLETS_NULL_ARGUMENT);
     CHECK(d.argument != NULL && strcmp(d.argument, "input") == 0);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, NULL, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, NULL, &d),
                  ISLETS_NULL_ARGUMENT);
     CHECK(strcmp(d.argument, "out_summary") == 0);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, NULL, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, NULL, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, &d),
                  ISLETS_NULL_ARGUMENT);
     CHECK(strcmp(d.argument, "workspace") == 0);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, NULL, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, NULL, 64, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, &d),
                  ISLETS_NULL_ARGUMENT);
-    CHECK(strcmp(d.argument, "triangles") == 0);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 64, NULL, 0,
-                                         NULL, 0, &sum, &d),
+    CHECK(strcmp(d.argument, "output->triangles") == 0);
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 64, NULL, 0,
+                      NULL, 0, &sum, &d),
                  ISLETS_NULL_ARGUMENT);
-    CHECK(strcmp(d.argument, "regions") == 0);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 64,
-                                         NULL, 0, &sum, &d),
+    CHECK(strcmp(d.argument, "output->regions") == 0);
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 64,
+                      NULL, 0, &sum, &d),
                  ISLETS_NULL_ARGUMENT);
-    CHECK(strcmp(d.argument, "depths") == 0);
+    CHECK(strcmp(d.argument, "output->depths") == 0);
     {
         static const char *names[] = {"input->points_xy", "input->ring_indices",
                                       "input->ring_starts", "input->breakline_indices",
@@ -345,8 +371,8 @@ static void test_firmware_path(void) {
             case 4: bad.n_breakline_starts = 2; break;
             default: bad.n_hole_seeds = 1; break;
             }
-            CHECK_STATUS(islets_triangulate_into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0,
-                                                 NULL, 0, NULL, 0, &sum, &d),
+            CHECK_STATUS(into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0,
+                              NULL, 0, NULL, 0, &sum, &d),
                          ISLETS_NULL_ARGUMENT);
             CHECK(d.argument != NULL && strcmp(d.argument, names[k]) == 0);
             CHECK(expect_failure(&bad, NULL, ISLETS_NULL_ARGUMENT, __LINE__).argument != NULL);
@@ -359,35 +385,35 @@ static void test_firmware_path(void) {
     memcpy(mis.c + 1, SQUARE_XY, sizeof SQUARE_XY);
     bad = square_input();
     bad.points_xy = (const double *)(void *)(mis.c + 1);
-    CHECK_STATUS(islets_triangulate_into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, &d),
                  ISLETS_MISALIGNED);
     CHECK(strcmp(d.argument, "input->points_xy") == 0);
     bad = square_input();
     bad.ring_indices = (const uint32_t *)(const void *)((const char *)SQUARE_RING_INDICES + 2);
     bad.n_ring_indices = 4;
-    CHECK_STATUS(islets_triangulate_into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, &d),
                  ISLETS_MISALIGNED);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, (char *)g_ws + 1, ws_bytes, g_tris, 64, NULL, 0,
-                                         NULL, 0, NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, (char *)g_ws + 1, ws_bytes, g_tris, 64, NULL, 0,
+                      NULL, 0, NULL, 0, &sum, &d),
                  ISLETS_MISALIGNED);
     CHECK(strcmp(d.argument, "workspace") == 0);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes,
-                                         (uint32_t(*)[3])(void *)((char *)g_tris + 2), 60, NULL, 0,
-                                         NULL, 0, NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes,
+                      (uint32_t(*)[3])(void *)((char *)g_tris + 2), 60, NULL, 0,
+                      NULL, 0, NULL, 0, &sum, &d),
                  ISLETS_MISALIGNED);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, (islets_summary *)(void *)((char *)&mis + 4), &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, (islets_summary *)(void *)((char *)&mis + 4), &d),
                  ISLETS_MISALIGNED);
 
     /* Overlapping buffers. */
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, (uint32_t(*)[3])g_ws, 16, NULL,
-                                         0, NULL, 0, NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, (uint32_t(*)[3])g_ws, 16, NULL,
+                      0, NULL, 0, NULL, 0, &sum, &d),
                  ISLETS_BAD_ARGUMENT);
     CHECK(strstr(d.message, "overlaps") != NULL);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_tris[0], 64, NULL,
-                                         0, NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_tris[0], 64, NULL,
+                      0, NULL, 0, &sum, &d),
                  ISLETS_BAD_ARGUMENT);
     {
         /* An output on top of the input points. */
@@ -395,39 +421,39 @@ static void test_firmware_path(void) {
         islets_input alias = square_input();
         memcpy(pts, SQUARE_XY, sizeof SQUARE_XY);
         alias.points_xy = pts;
-        CHECK_STATUS(islets_triangulate_into(&alias, &opt, g_ws, ws_bytes, g_tris, 64,
-                                             (uint32_t *)(void *)pts, 8, NULL, 0, NULL, 0, &sum, &d),
+        CHECK_STATUS(into(&alias, &opt, g_ws, ws_bytes, g_tris, 64,
+                          (uint32_t *)(void *)pts, 8, NULL, 0, NULL, 0, &sum, &d),
                      ISLETS_BAD_ARGUMENT);
         CHECK(memcmp(pts, SQUARE_XY, sizeof SQUARE_XY) == 0); /* nothing was zeroed */
     }
     /* A byte size that overflows the address space. */
     bad = square_input();
     bad.n_ring_indices = SIZE_MAX / 2;
-    CHECK_STATUS(islets_triangulate_into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&bad, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, &d),
                  ISLETS_BAD_ARGUMENT);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, SIZE_MAX / 4, NULL, 0,
-                                         NULL, 0, NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, SIZE_MAX / 4, NULL, 0,
+                      NULL, 0, NULL, 0, &sum, &d),
                  ISLETS_BAD_ARGUMENT);
 
     /* Invalid option values. */
     opt.domain = 3;
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, &d),
                  ISLETS_INVALID_OPTION);
     CHECK(strcmp(d.argument, "options->domain") == 0);
     opt.domain = ISLETS_DOMAIN_NESTING;
     opt.keep_islets = 2;
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, &d),
                  ISLETS_INVALID_OPTION);
     CHECK(strcmp(d.argument, "options->keep_islets") == 0);
     CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
 
     /* Too many points: the count is checked before any pointer is used. */
     bad = points_input(SQUARE_XY, (size_t)ISLETS_MAX_POINTS + 1);
-    CHECK_STATUS(islets_triangulate_into(&bad, NULL, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&bad, NULL, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, &d),
                  ISLETS_TOO_MANY_POINTS);
     CHECK(d.needed == ISLETS_MAX_POINTS && d.got == (size_t)ISLETS_MAX_POINTS + 1);
 }
@@ -445,6 +471,7 @@ static void test_handle_path(void) {
         void *p[2];
         char c[2 * sizeof(void *)];
     } mis;
+    islets_summary_init(&sum);
 
     fill_detail(&d);
     CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
@@ -452,18 +479,34 @@ static void test_handle_path(void) {
     n = islets_mesh_triangle_count(mesh);
     CHECK(n == 8);
     tris = islets_mesh_triangles(mesh);
-    CHECK(tris != NULL && islets_mesh_regions(mesh) != NULL && islets_mesh_depths(mesh) != NULL);
+    /* Delete mode: region ids and depths only with options.regions (ABI 3). */
+    CHECK(tris != NULL && islets_mesh_regions(mesh) == NULL && islets_mesh_depths(mesh) == NULL);
+    {
+        islets_options with = opt;
+        islets_mesh *r = NULL;
+        with.regions = 1;
+        CHECK_STATUS(islets_triangulate(&in, &with, &r, &d), ISLETS_OK);
+        CHECK(islets_mesh_triangle_count(r) == n && islets_mesh_triangles(r) != NULL);
+        CHECK(islets_mesh_regions(r) != NULL && islets_mesh_depths(r) != NULL);
+        for (i = 0; i < n && islets_mesh_regions(r) && islets_mesh_depths(r); i++) {
+            CHECK(islets_mesh_regions(r)[i] == 0 && islets_mesh_depths(r)[i] == 0);
+        }
+        islets_mesh_free(r);
+        with.regions = 2;
+        expect_failure(&in, &with, ISLETS_INVALID_OPTION, __LINE__);
+    }
     CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
-    CHECK(sum.triangles == n && sum.removed == 2 && sum.rings == 2);
+    CHECK(sum.triangles == n && sum.removed == 2 && sum.rings == 2 && sum.threads == 1);
+    CHECK(sum.struct_size == sizeof sum); /* the caller's, never written */
     CHECK_STATUS(islets_mesh_summary(mesh, NULL), ISLETS_NULL_ARGUMENT);
     CHECK_STATUS(islets_mesh_summary(mesh, (islets_summary *)(void *)(mis.c + 1)),
                  ISLETS_MISALIGNED);
     CHECK_STATUS(islets_validate(&in, &opt, (const uint32_t(*)[3])tris, n, &d), ISLETS_OK);
 
     /* The same triangles as the firmware path. */
-    CHECK_STATUS(islets_workspace_size(8, 8, &ws_bytes), ISLETS_OK);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, NULL),
+    CHECK_STATUS(islets_workspace_bound(8, 8, &ws_bytes, NULL), ISLETS_OK);
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, NULL),
                  ISLETS_OK);
     CHECK(sum.triangles == n);
     if (sum.triangles == n) {
@@ -552,13 +595,16 @@ static void test_nesting_and_domains(void) {
     islets_mesh_free(mesh);
 
     opt.keep_islets = 0;
+    opt.regions = 1; /* depths in delete mode too */
     CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, NULL), ISLETS_OK);
     CHECK(islets_mesh_triangle_count(mesh) == 10);
-    for (i = 0; i < islets_mesh_triangle_count(mesh); i++) {
+    CHECK(islets_mesh_depths(mesh) != NULL);
+    for (i = 0; islets_mesh_depths(mesh) && i < islets_mesh_triangle_count(mesh); i++) {
         CHECK(islets_mesh_depths(mesh)[i] == 0 || islets_mesh_depths(mesh)[i] == 2);
     }
     islets_mesh_free(mesh);
 
+    opt.regions = 0;
     /* Convex hull domain: the outer square becomes an islet (removed), its inside too. */
     opt.domain = ISLETS_DOMAIN_CONVEX_HULL;
     CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, NULL), ISLETS_OK);
@@ -872,39 +918,39 @@ static void test_workspace_size_for(void) {
         char c[3 * sizeof(size_t)];
     } buf;
 
-    CHECK_STATUS(islets_workspace_size(8, 8, &plain), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_bound(8, 8, &plain, NULL), ISLETS_OK);
     /* NULL options and zeroed options are the defaults: the same as the plain size. */
-    CHECK_STATUS(islets_workspace_size_for(&in, NULL, &bytes), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_size(&in, NULL, &bytes, NULL), ISLETS_OK);
     CHECK(bytes == plain);
-    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &bytes), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_size(&in, &opt, &bytes, NULL), ISLETS_OK);
     CHECK(bytes == plain);
     /* Room for added points takes more; refusing crossings needs no more. */
     opt.steiner_capacity = 4;
-    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &room), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_size(&in, &opt, &room, NULL), ISLETS_OK);
     CHECK(room > plain && room % 4 == 0);
     opt.crossings = ISLETS_CROSSINGS_REFUSE;
-    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &refused), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_size(&in, &opt, &refused, NULL), ISLETS_OK);
     CHECK(refused <= plain);
     opt = options(ISLETS_DOMAIN_NESTING, 0);
 
     /* Failures leave *out_bytes alone. */
     bytes = 777;
-    CHECK_STATUS(islets_workspace_size_for(NULL, &opt, &bytes), ISLETS_NULL_ARGUMENT);
-    CHECK_STATUS(islets_workspace_size_for(&in, &opt, NULL), ISLETS_NULL_ARGUMENT);
-    CHECK_STATUS(islets_workspace_size_for(&in, &opt, (size_t *)(void *)(buf.c + 1)),
+    CHECK_STATUS(islets_workspace_size(NULL, &opt, &bytes, NULL), ISLETS_NULL_ARGUMENT);
+    CHECK_STATUS(islets_workspace_size(&in, &opt, NULL, NULL), ISLETS_NULL_ARGUMENT);
+    CHECK_STATUS(islets_workspace_size(&in, &opt, (size_t *)(void *)(buf.c + 1), NULL),
                  ISLETS_MISALIGNED);
     opt.fill = 5;
-    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &bytes), ISLETS_INVALID_OPTION);
+    CHECK_STATUS(islets_workspace_size(&in, &opt, &bytes, NULL), ISLETS_INVALID_OPTION);
     opt = options(ISLETS_DOMAIN_NESTING, 0);
     bad = square_input();
     bad.ring_indices = NULL;
-    CHECK_STATUS(islets_workspace_size_for(&bad, &opt, &bytes), ISLETS_NULL_ARGUMENT);
+    CHECK_STATUS(islets_workspace_size(&bad, &opt, &bytes, NULL), ISLETS_NULL_ARGUMENT);
     bad = points_input(SQUARE_XY, (size_t)ISLETS_MAX_POINTS + 1);
-    CHECK_STATUS(islets_workspace_size_for(&bad, NULL, &bytes), ISLETS_TOO_MANY_POINTS);
+    CHECK_STATUS(islets_workspace_size(&bad, NULL, &bytes, NULL), ISLETS_TOO_MANY_POINTS);
     CHECK(bytes == 777);
     /* The most room the point limit leaves is still a size (nothing is allocated). */
     opt.steiner_capacity = (size_t)ISLETS_MAX_POINTS - 8;
-    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &bytes), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_size(&in, &opt, &bytes, NULL), ISLETS_OK);
     CHECK(bytes > (size_t)ISLETS_MAX_POINTS * 60);
 }
 
@@ -912,16 +958,20 @@ static void test_workspace_size_for(void) {
 static void test_options(void) {
     static const char *fields[] = {"options->fill", "options->fill", "options->crossings",
                                    "options->crossings", "options->steiner_capacity",
-                                   "options->steiner_capacity"};
+                                   "options->steiner_capacity", "options->placement",
+                                   "options->placement", "options->regions",
+                                   "options->search_stack", "options->search_stack"};
     islets_input in = square_input();
     islets_summary sum, untouched;
     islets_error_detail d;
     size_t ws_bytes = 0, bytes = 777;
     int k;
+    islets_summary_init(&sum);
 
-    CHECK_STATUS(islets_workspace_size(8, 8, &ws_bytes), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_bound(8, 8, &ws_bytes, NULL), ISLETS_OK);
     memset(&untouched, 0x5A, sizeof untouched);
-    for (k = 0; k < 6; k++) {
+    untouched.struct_size = sizeof untouched;
+    for (k = 0; k < 11; k++) {
         islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
         switch (k) {
         case 0: opt.fill = 2; break;
@@ -929,20 +979,25 @@ static void test_options(void) {
         case 2: opt.crossings = 2; break;
         case 3: opt.crossings = UINT32_MAX; break;
         case 4: opt.steiner_capacity = (size_t)ISLETS_MAX_POINTS - 7; break; /* 8 points */
-        default: opt.steiner_capacity = SIZE_MAX; break;
+        case 5: opt.steiner_capacity = SIZE_MAX; break;
+        case 6: opt.placement = 3; break;
+        case 7: opt.placement = UINT32_MAX; break;
+        case 8: opt.regions = 2; break;
+        case 9: opt.search_stack = ISLETS_DEFAULT_STACK + 1; break;
+        default: opt.search_stack = UINT32_MAX; break;
         }
         d = expect_failure(&in, &opt, ISLETS_INVALID_OPTION, __LINE__);
         CHECK(d.argument != NULL && strcmp(d.argument, fields[k]) == 0);
         CHECK(strncmp(d.message, fields[k], strlen(fields[k])) == 0);
         sum = untouched;
-        CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL,
-                                             0, NULL, 0, &sum, &d),
+        CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL,
+                          0, NULL, 0, &sum, &d),
                      ISLETS_INVALID_OPTION);
         CHECK(d.argument != NULL && strcmp(d.argument, fields[k]) == 0);
         CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
         CHECK_STATUS(islets_validate(&in, &opt, NULL, 0, &d), ISLETS_INVALID_OPTION);
         CHECK(d.argument != NULL && strcmp(d.argument, fields[k]) == 0);
-        CHECK_STATUS(islets_workspace_size_for(&in, &opt, &bytes), ISLETS_INVALID_OPTION);
+        CHECK_STATUS(islets_workspace_size(&in, &opt, &bytes, NULL), ISLETS_INVALID_OPTION);
         CHECK(bytes == 777);
     }
     {
@@ -950,11 +1005,24 @@ static void test_options(void) {
         islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
         opt.crossings = ISLETS_CROSSINGS_REFUSE;
         opt.steiner_capacity = 3; /* ignored when crossings are refused */
-        CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL,
-                                             0, NULL, 0, &sum, &d),
+        CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL,
+                          0, NULL, 0, &sum, &d),
                      ISLETS_OK);
         CHECK(sum.triangles == 8 && sum.steiner == 0 && sum.crossings == 0);
         CHECK(sum.overlaps == 0 && sum.z_conflicts == 0);
+        /* The fields new in ABI 3, each at a value other than its default. */
+        opt.placement = ISLETS_PLACEMENT_PETAL;
+        opt.threads = 2;
+        opt.regions = 1;
+        opt.search_stack = 1;
+        opt.crossing_capacity = 1;
+        CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, g_regions, 64, NULL, 0, NULL, 0,
+                          &sum, &d),
+                     ISLETS_OK);
+        CHECK(sum.triangles == 8 && sum.threads == 1); /* one strip: one thread */
+        opt.search_stack = ISLETS_DEFAULT_STACK;
+        CHECK_STATUS(islets_validate(&in, &opt, (const uint32_t(*)[3])g_tris, sum.triangles, &d),
+                     ISLETS_OK);
         opt.fill = ISLETS_FILL_WINDING;
         opt.crossings = ISLETS_CROSSINGS_RESOLVE;
         opt.steiner_capacity = 0;
@@ -972,9 +1040,11 @@ static void test_winding_fill(void) {
     size_t i, n;
 
     opt.fill = ISLETS_FILL_WINDING;
+    opt.regions = 1; /* depths in delete mode too */
     CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, NULL), ISLETS_OK);
     n = islets_mesh_triangle_count(mesh);
     CHECK(n == 10);
+    CHECK(islets_mesh_depths(mesh) != NULL && islets_mesh_regions(mesh) != NULL);
     for (i = 0; i < n && islets_mesh_depths(mesh) != NULL; i++) {
         const uint32_t *t = islets_mesh_triangles(mesh) + 3 * i;
         int in_lake = t[0] >= 4 && t[1] >= 4 && t[2] >= 4;
@@ -1009,6 +1079,7 @@ static void test_z(void) {
         double d[9];
         char c[9 * sizeof(double)];
     } mis;
+    islets_summary_init(&sum);
 
     in.z = z;
     CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
@@ -1017,9 +1088,9 @@ static void test_z(void) {
     CHECK(sum.z_conflicts == 0 && sum.steiner == 0);
     islets_mesh_free(mesh);
 
-    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, &d),
+    CHECK_STATUS(islets_workspace_size(&in, &opt, &ws_bytes, NULL), ISLETS_OK);
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, &d),
                  ISLETS_OK);
     CHECK(sum.triangles == 8);
 
@@ -1032,9 +1103,9 @@ static void test_z(void) {
         double zz[8];
         memcpy(zz, z, sizeof z);
         in.z = zz;
-        CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64,
-                                             (uint32_t *)(void *)zz, 8, NULL, 0, NULL, 0, &sum,
-                                             &d),
+        CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64,
+                          (uint32_t *)(void *)zz, 8, NULL, 0, NULL, 0, &sum,
+                          &d),
                      ISLETS_BAD_ARGUMENT);
         CHECK(strstr(d.message, "input->z") != NULL);
         CHECK(memcmp(zz, z, sizeof z) == 0); /* nothing was zeroed */
@@ -1077,7 +1148,7 @@ static void test_crossings_handle(void) {
     islets_error_detail d;
     const islets_steiner *p;
 
-    memset(&sum, 0, sizeof sum);
+    islets_summary_init(&sum);
     CHECK_STATUS(islets_triangulate(&in, NULL, &mesh, &d), ISLETS_OK);
     CHECK(islets_mesh_steiner_count(mesh) == 1);
     p = islets_mesh_steiner(mesh);
@@ -1119,48 +1190,49 @@ static void test_crossings_firmware(void) {
         islets_steiner s[2];
         char c[2 * sizeof(islets_steiner)];
     } mis;
+    islets_summary_init(&sum);
 
     opt.steiner_capacity = 1;
-    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_size(&in, &opt, &ws_bytes, NULL), ISLETS_OK);
     CHECK(ws_bytes <= sizeof g_ws);
     CHECK_STATUS(islets_max_triangles(4 + opt.steiner_capacity, &cap), ISLETS_OK);
     CHECK(cap == 5);
 
     /* Argument checks of the steiner array (no crossing needs resolving for these). */
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, cap, NULL, 0, NULL, 0,
-                                         NULL, 1, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, cap, NULL, 0, NULL, 0,
+                      NULL, 1, &sum, &d),
                  ISLETS_NULL_ARGUMENT);
-    CHECK(d.argument != NULL && strcmp(d.argument, "steiner") == 0);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, cap, NULL, 0, NULL, 0,
-                                         (islets_steiner *)(void *)(mis.c + 4), 1, &sum, &d),
+    CHECK(d.argument != NULL && strcmp(d.argument, "output->steiner") == 0);
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, cap, NULL, 0, NULL, 0,
+                      (islets_steiner *)(void *)(mis.c + 4), 1, &sum, &d),
                  ISLETS_MISALIGNED);
-    CHECK(d.argument != NULL && strcmp(d.argument, "steiner") == 0);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, cap, NULL, 0, NULL, 0,
-                                         (islets_steiner *)(void *)g_ws, 1, &sum, &d),
+    CHECK(d.argument != NULL && strcmp(d.argument, "output->steiner") == 0);
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, cap, NULL, 0, NULL, 0,
+                      (islets_steiner *)(void *)g_ws, 1, &sum, &d),
                  ISLETS_BAD_ARGUMENT);
     CHECK(strstr(d.message, "overlaps") != NULL);
     /* Shorter than the capacity. */
     opt.steiner_capacity = 3;
-    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         pts, 2, &sum, &d),
+    CHECK_STATUS(islets_workspace_size(&in, &opt, &ws_bytes, NULL), ISLETS_OK);
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      pts, 2, &sum, &d),
                  ISLETS_OUTPUT_TOO_SMALL);
     CHECK(d.needed == 3 && d.got == 2 && strstr(d.message, "steiner") != NULL);
     /* Refused crossings ignore the capacity and report the crossing. */
     opt.crossings = ISLETS_CROSSINGS_REFUSE;
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
-                                         NULL, 0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, 64, NULL, 0, NULL, 0,
+                      NULL, 0, &sum, &d),
                  ISLETS_CONSTRAINTS_CROSS);
 
     /* Resolved: one added point, written into the caller's array. */
     opt = options(ISLETS_DOMAIN_NESTING, 0);
     opt.steiner_capacity = 1;
     in.z = CROSS_Z;
-    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws_bytes), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_size(&in, &opt, &ws_bytes, NULL), ISLETS_OK);
     memset(pts, 0xAB, sizeof pts);
-    memset(&sum, 0, sizeof sum);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, cap, g_regions, cap,
-                                         NULL, 0, pts, 1, &sum, &d),
+    islets_summary_init(&sum);
+    CHECK_STATUS(into(&in, &opt, g_ws, ws_bytes, g_tris, cap, g_regions, cap,
+                      NULL, 0, pts, 1, &sum, &d),
                  ISLETS_OK);
     CHECK(sum.steiner == 1 && sum.crossings == 1 && sum.z_conflicts == 1 && sum.points == 4);
     CHECK(pts[0].x == 1 && pts[0].y == 1 && pts[0].z == 1);
@@ -1169,11 +1241,11 @@ static void test_crossings_firmware(void) {
 
     /* No room: ISLETS_STEINER_CAPACITY with what was needed and what was given. */
     opt.steiner_capacity = 0;
-    CHECK_STATUS(islets_workspace_size_for(&in, &opt, &ws0), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_size(&in, &opt, &ws0, NULL), ISLETS_OK);
     CHECK(ws0 < ws_bytes);
     fill_detail(&d);
-    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws0, g_tris, cap, NULL, 0, NULL, 0, NULL,
-                                         0, &sum, &d),
+    CHECK_STATUS(into(&in, &opt, g_ws, ws0, g_tris, cap, NULL, 0, NULL, 0, NULL,
+                      0, &sum, &d),
                  ISLETS_STEINER_CAPACITY);
     CHECK(d.status == ISLETS_STEINER_CAPACITY && d.needed >= 1 && d.got == 0);
 }
@@ -1191,7 +1263,7 @@ static const uint32_t Q_STARTS[] = {0, 5, 9};
 
 static islets_input quality_input(void) {
     islets_input in;
-    memset(&in, 0, sizeof in);
+    islets_input_init(&in);
     in.points_xy = Q_XY;
     in.n_points = 13;
     in.ring_indices = Q_RINGS;
@@ -1311,7 +1383,7 @@ typedef struct fw_buffers {
 static int fw_alloc(const islets_input *in, const islets_options *opt, size_t room,
                     fw_buffers *b) {
     memset(b, 0, sizeof *b);
-    CHECK_STATUS(islets_workspace_size_for(in, opt, &b->ws_bytes), ISLETS_OK);
+    CHECK_STATUS(islets_workspace_size(in, opt, &b->ws_bytes, NULL), ISLETS_OK);
     CHECK_STATUS(islets_max_triangles(in->n_points + room, &b->cap), ISLETS_OK);
     b->ws = malloc(b->ws_bytes);
     b->tris = malloc(b->cap * sizeof *b->tris);
@@ -1334,6 +1406,12 @@ static void test_quality(void) {
     islets_error_detail d;
     size_t n_tris, n_added, i, limited;
     const islets_steiner *added;
+    islets_summary_init(&sum);
+    /* The off-center, the C default under libislets.so.2 that these expectations were
+     * written for: with it, every triangle left below 30 degrees has both edges at its
+     * small angle on segments (below). The default placement, the farthest point, is
+     * test_placement's. */
+    opt.placement = ISLETS_PLACEMENT_OFF_CENTER;
 
     /* Without refinement: no added point, and the summary's quality fields are 0. */
     CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
@@ -1436,14 +1514,15 @@ static void test_quality(void) {
         size_t room = sum.steiner;
         islets_summary fw;
         fw_buffers b;
+        islets_summary_init(&fw);
         CHECK_STATUS(islets_triangulate(&in, &opt, &mesh, &d), ISLETS_OK);
         CHECK_STATUS(islets_mesh_summary(mesh, &sum), ISLETS_OK);
         room = sum.steiner;
         opt.steiner_capacity = room;
         opt.crossings = ISLETS_CROSSINGS_REFUSE; /* the room is for refinement too */
         if (fw_alloc(&in, &opt, room, &b)) {
-            CHECK_STATUS(islets_triangulate_into(&in, &opt, b.ws, b.ws_bytes, b.tris, b.cap,
-                                                 NULL, 0, NULL, 0, b.pts, room, &fw, &d),
+            CHECK_STATUS(into(&in, &opt, b.ws, b.ws_bytes, b.tris, b.cap,
+                              NULL, 0, NULL, 0, b.pts, room, &fw, &d),
                          ISLETS_OK);
             CHECK(fw.triangles == sum.triangles && fw.refined == sum.refined);
             CHECK(fw.min_angle_deg == sum.min_angle_deg);
@@ -1451,15 +1530,15 @@ static void test_quality(void) {
             CHECK(memcmp(b.pts, islets_mesh_steiner(mesh), fw.steiner * sizeof *b.pts) == 0);
             /* The steiner array must have room for the capacity, also with crossings
              * refused when refinement is on. */
-            CHECK_STATUS(islets_triangulate_into(&in, &opt, b.ws, b.ws_bytes, b.tris, b.cap,
-                                                 NULL, 0, NULL, 0, b.pts, room - 1, &fw, &d),
+            CHECK_STATUS(into(&in, &opt, b.ws, b.ws_bytes, b.tris, b.cap,
+                              NULL, 0, NULL, 0, b.pts, room - 1, &fw, &d),
                          ISLETS_OUTPUT_TOO_SMALL);
             /* One point short of the room refinement needs. */
             opt.steiner_capacity = room - 1;
-            CHECK_STATUS(islets_workspace_size_for(&in, &opt, &b.ws_bytes), ISLETS_OK);
+            CHECK_STATUS(islets_workspace_size(&in, &opt, &b.ws_bytes, NULL), ISLETS_OK);
             fill_detail(&d);
-            CHECK_STATUS(islets_triangulate_into(&in, &opt, b.ws, b.ws_bytes, b.tris, b.cap,
-                                                 NULL, 0, NULL, 0, b.pts, room - 1, &fw, &d),
+            CHECK_STATUS(into(&in, &opt, b.ws, b.ws_bytes, b.tris, b.cap,
+                              NULL, 0, NULL, 0, b.pts, room - 1, &fw, &d),
                          ISLETS_STEINER_CAPACITY);
             CHECK(d.got == room - 1 && d.needed >= room);
         }
@@ -1488,10 +1567,10 @@ static void test_quality(void) {
             } else {
                 opt.max_area = NAN;
             }
-            d = expect_failure(&in, &opt, ISLETS_INVALID_QUALITY, __LINE__);
+            d = expect_failure(&in, &opt, ISLETS_INVALID_OPTION, __LINE__);
             CHECK(d.argument != NULL && strcmp(d.argument, fields[k]) == 0);
             CHECK(strncmp(d.message, fields[k], strlen(fields[k])) == 0);
-            CHECK_STATUS(islets_workspace_size_for(&in, &opt, &bytes), ISLETS_INVALID_QUALITY);
+            CHECK_STATUS(islets_workspace_size(&in, &opt, &bytes, NULL), ISLETS_INVALID_OPTION);
             CHECK(bytes == 777);
         }
         opt = options(ISLETS_DOMAIN_NESTING, 0);
@@ -1539,48 +1618,58 @@ static islets_input placement_input(void) {
     return in;
 }
 
-/* A refusal of `refinement` by islets_triangulate_refined and, in a workspace of
- * islets_workspace_size_for's size, islets_triangulate_into_refined:
- * ISLETS_INVALID_OPTION naming refinement->placement, with `message` (after the field's
- * name) as the detail's message, and no mesh. The detail is read only when the status
- * is the one expected (it is written only on failure). */
+/* The name of a placement value, for messages. */
+static const char *placement_name(uint32_t placement) {
+    switch (placement) {
+    case ISLETS_PLACEMENT_FARTHEST: return "farthest";
+    case ISLETS_PLACEMENT_OFF_CENTER: return "off-center";
+    case ISLETS_PLACEMENT_PETAL: return "petal";
+    default: return "bad";
+    }
+}
+
+/* A refusal of `opt` (its placement out of range) by islets_triangulate,
+ * islets_workspace_size and islets_triangulate_into (in the fixed workspace):
+ * ISLETS_INVALID_OPTION naming options->placement, with `message` (after the field's name)
+ * as the detail's message, and no mesh. The detail is read only when the status is the
+ * one expected (it is written only on failure). */
 static void expect_placement_refused(const islets_input *in, const islets_options *opt,
-                                     const islets_refinement *r, const char *message) {
-    static const char field[] = "refinement->placement";
+                                     const char *message) {
+    static const char field[] = "options->placement";
     char want[ISLETS_MESSAGE_BYTES];
     islets_error_detail d;
     islets_mesh *mesh = NULL;
     islets_status st;
     int path;
     snprintf(want, sizeof want, "%s: %s", field, message);
-    for (path = 0; path < 2; path++) {
+    for (path = 0; path < 3; path++) {
         fill_detail(&d);
         if (path == 0) {
-            st = islets_triangulate_refined(in, opt, r, 1, &mesh, &d);
+            st = islets_triangulate(in, opt, &mesh, &d);
             CHECK(mesh == NULL);
             islets_mesh_free(mesh);
             mesh = NULL;
+        } else if (path == 1) {
+            size_t bytes = 777;
+            st = islets_workspace_size(in, opt, &bytes, &d);
+            CHECK(bytes == 777);
         } else {
             islets_summary fw;
-            fw_buffers b;
-            if (!fw_alloc(in, opt, 0, &b)) {
-                fw_free(&b);
-                continue;
-            }
             memset(&fw, 0x5A, sizeof fw);
-            st = islets_triangulate_into_refined(in, opt, r, b.ws, b.ws_bytes, b.tris, b.cap,
-                                                 NULL, 0, NULL, 0, NULL, 0, &fw, &d);
+            fw.struct_size = sizeof fw;
+            st = into(in, opt, g_ws, sizeof g_ws, g_tris, 64, NULL, 0, NULL, 0, NULL, 0, &fw,
+                      &d);
             /* The summary is written only on success. */
             CHECK(fw.triangles == (size_t)0x5A5A5A5A5A5A5A5Aull);
-            fw_free(&b);
         }
         CHECK_STATUS(st, ISLETS_INVALID_OPTION);
         if (st != ISLETS_INVALID_OPTION) {
-            printf("  placement %u, path %d: not refused\n", (unsigned)r->placement, path);
+            printf("  placement %u, path %d: not refused\n", (unsigned)opt->placement, path);
             continue;
         }
         CHECK(d.status == (uint32_t)ISLETS_INVALID_OPTION);
         CHECK(d.argument != NULL && strcmp(d.argument, field) == 0);
+        CHECK(d.value == (double)opt->placement);
         CHECK(strcmp(d.message, want) == 0);
         if (strcmp(d.message, want) != 0) {
             printf("  message \"%s\", expected \"%s\"\n", d.message, want);
@@ -1588,22 +1677,23 @@ static void expect_placement_refused(const islets_input *in, const islets_option
     }
 }
 
-/* `r`'s placement on both paths, refined to 30 degrees as `opt` says (`plain` is
- * islets_triangulate's mesh, `sum` its summary): the same criteria met as the
- * off-center meets them, with other points, and islets_triangulate_into_refined the
- * handle's mesh in exactly the handle's room. Returns the handle's mesh (NULL on
- * failure), its summary in *out. */
+/* `placement` on both paths, refined to 30 degrees as `opt` says (`plain` is the default
+ * placement's mesh, `sum` its summary): the same criteria met as the default meets them,
+ * with other points, and islets_triangulate_into the handle's mesh in exactly the
+ * handle's room. Returns the handle's mesh (NULL on failure), its summary in *out. */
 static islets_mesh *check_placement(const islets_input *in, islets_options opt,
-                                    const islets_refinement *r, const char *name,
-                                    const islets_mesh *plain, const islets_summary *sum,
-                                    islets_summary *out) {
+                                    uint32_t placement, const islets_mesh *plain,
+                                    const islets_summary *sum, islets_summary *out) {
+    const char *name = placement_name(placement);
     islets_mesh *mesh = NULL;
     islets_error_detail d;
     size_t n_tris, room;
     islets_summary fw;
     fw_buffers b;
-    memset(out, 0, sizeof *out);
-    CHECK_STATUS(islets_triangulate_refined(in, &opt, r, 1, &mesh, &d), ISLETS_OK);
+    islets_summary_init(out);
+    islets_summary_init(&fw);
+    opt.placement = placement;
+    CHECK_STATUS(islets_triangulate(in, &opt, &mesh, &d), ISLETS_OK);
     if (mesh == NULL) {
         printf("FAIL: %s placement: %s\n", name, d.message);
         return NULL;
@@ -1612,6 +1702,7 @@ static islets_mesh *check_placement(const islets_input *in, islets_options opt,
     n_tris = islets_mesh_triangle_count(mesh);
     CHECK(n_tris == out->triangles);
     CHECK(out->refined > 0 && out->refined == out->steiner && out->left_budget == 0);
+    CHECK(out->threads == 1); /* refinement runs on one thread */
     check_refined(in, islets_mesh_triangles(mesh), n_tris, islets_mesh_steiner(mesh),
                   islets_mesh_steiner_count(mesh), out, 30, 0, out->left_unsplit);
     CHECK(out->steiner != sum->steiner ||
@@ -1622,9 +1713,8 @@ static islets_mesh *check_placement(const islets_input *in, islets_options opt,
     room = out->steiner;
     opt.steiner_capacity = room;
     if (fw_alloc(in, &opt, room, &b)) {
-        CHECK_STATUS(islets_triangulate_into_refined(in, &opt, r, b.ws, b.ws_bytes, b.tris,
-                                                     b.cap, NULL, 0, NULL, 0, b.pts, room,
-                                                     &fw, &d),
+        CHECK_STATUS(into(in, &opt, b.ws, b.ws_bytes, b.tris, b.cap, NULL, 0, NULL, 0, b.pts,
+                          room, &fw, &d),
                      ISLETS_OK);
         CHECK(fw.triangles == n_tris && fw.steiner == room && fw.refined == out->refined);
         CHECK(fw.left_input_angle == out->left_input_angle && fw.left_budget == 0);
@@ -1633,21 +1723,21 @@ static islets_mesh *check_placement(const islets_input *in, islets_options opt,
         CHECK(memcmp(b.pts, islets_mesh_steiner(mesh), fw.steiner * sizeof *b.pts) == 0);
         check_refined(in, &b.tris[0][0], fw.triangles, b.pts, fw.steiner, &fw, 30, 0,
                       fw.left_unsplit);
-        /* NULL: islets_triangulate_into's placement. */
-        CHECK_STATUS(islets_triangulate_into_refined(in, &opt, NULL, b.ws, b.ws_bytes, b.tris,
-                                                     b.cap, NULL, 0, NULL, 0, b.pts, room,
-                                                     &fw, &d),
+        /* The default placement in the same room. */
+        opt.placement = ISLETS_PLACEMENT_FARTHEST;
+        CHECK_STATUS(into(in, &opt, b.ws, b.ws_bytes, b.tris, b.cap, NULL, 0, NULL, 0, b.pts,
+                          room, &fw, &d),
                      room >= sum->steiner ? ISLETS_OK : ISLETS_STEINER_CAPACITY);
+        opt.placement = placement;
     }
     fw_free(&b);
-    /* One point short of the room: out of room, as with the off-center. */
+    /* One point short of the room: out of room, as with the default. */
     if (room > 0) {
         opt.steiner_capacity = room - 1;
         if (fw_alloc(in, &opt, room - 1, &b)) {
             fill_detail(&d);
-            CHECK_STATUS(islets_triangulate_into_refined(in, &opt, r, b.ws, b.ws_bytes, b.tris,
-                                                         b.cap, NULL, 0, NULL, 0, b.pts,
-                                                         room - 1, &fw, &d),
+            CHECK_STATUS(into(in, &opt, b.ws, b.ws_bytes, b.tris, b.cap, NULL, 0, NULL, 0,
+                              b.pts, room - 1, &fw, &d),
                          ISLETS_STEINER_CAPACITY);
         }
         fw_free(&b);
@@ -1658,23 +1748,21 @@ static islets_mesh *check_placement(const islets_input *in, islets_options opt,
 static void test_placement(void) {
     islets_input in = placement_input();
     islets_options opt = options(ISLETS_DOMAIN_NESTING, 0);
-    islets_refinement petal, farthest, zero, bad;
-    islets_mesh *plain = NULL, *same = NULL, *pmesh, *fmesh;
-    islets_summary sum, psum, fsum;
+    islets_mesh *plain = NULL, *same = NULL, *pmesh, *omesh;
+    islets_summary sum, psum, osum;
     islets_error_detail d;
-    memset(&zero, 0, sizeof zero);
-    memset(&petal, 0, sizeof petal);
-    petal.placement = ISLETS_PLACEMENT_PETAL;
-    memset(&farthest, 0, sizeof farthest);
-    farthest.placement = ISLETS_PLACEMENT_FARTHEST;
-    /* The values are the ABI's (c_tests/abi.txt): 0 stays the default. */
-    CHECK(ISLETS_PLACEMENT_OFF_CENTER == 0 && ISLETS_PLACEMENT_PETAL == 1 &&
-          ISLETS_PLACEMENT_FARTHEST == 2);
+    islets_summary_init(&sum);
+    /* The values are the ABI's (c_tests/abi.txt): 0, the default, is the farthest point
+     * (ABI 3; under libislets.so.2, 0 was the off-center). */
+    CHECK(ISLETS_PLACEMENT_FARTHEST == 0 && ISLETS_PLACEMENT_OFF_CENTER == 1 &&
+          ISLETS_PLACEMENT_PETAL == 2);
+    CHECK(opt.placement == ISLETS_PLACEMENT_FARTHEST); /* islets_options_init's */
     opt.min_angle = 30;
 
-    /* A zero-initialised refinement (or NULL) is islets_triangulate's mesh. */
+    /* The default placement is the farthest point: the same mesh as asking for it. */
     CHECK_STATUS(islets_triangulate(&in, &opt, &plain, &d), ISLETS_OK);
-    CHECK_STATUS(islets_triangulate_refined(&in, &opt, &zero, 1, &same, &d), ISLETS_OK);
+    opt.placement = ISLETS_PLACEMENT_FARTHEST;
+    CHECK_STATUS(islets_triangulate(&in, &opt, &same, &d), ISLETS_OK);
     if (plain == NULL || same == NULL) {
         printf("FAIL: placement: %s\n", d.message);
         islets_mesh_free(plain);
@@ -1688,43 +1776,44 @@ static void test_placement(void) {
                  sum.triangles * 3 * sizeof(uint32_t)) == 0);
     islets_mesh_free(same);
     same = NULL;
-    CHECK_STATUS(islets_triangulate_refined(&in, &opt, NULL, 1, &same, &d), ISLETS_OK);
-    CHECK(same != NULL && islets_mesh_steiner_count(same) == sum.steiner);
+    /* NULL options are no refinement: nothing added. */
+    CHECK_STATUS(islets_triangulate(&in, NULL, &same, &d), ISLETS_OK);
+    CHECK(same != NULL && islets_mesh_steiner_count(same) == 0);
     islets_mesh_free(same);
     same = NULL;
 
-    /* The petal and the farthest point: the same criteria met, with other points, on
-     * both paths; and each its own choice (two placements giving one mesh would mean
-     * one of them is not the one asked for). */
-    pmesh = check_placement(&in, opt, &petal, "petal", plain, &sum, &psum);
-    fmesh = check_placement(&in, opt, &farthest, "farthest", plain, &sum, &fsum);
-    if (pmesh != NULL && fmesh != NULL) {
-        CHECK(fsum.steiner != psum.steiner ||
-              memcmp(islets_mesh_steiner(fmesh), islets_mesh_steiner(pmesh),
+    /* The petal and the off-center: the same criteria met, with other points, on both
+     * paths; and each its own choice (two placements giving one mesh would mean one of
+     * them is not the one asked for). */
+    pmesh = check_placement(&in, opt, ISLETS_PLACEMENT_PETAL, plain, &sum, &psum);
+    omesh = check_placement(&in, opt, ISLETS_PLACEMENT_OFF_CENTER, plain, &sum, &osum);
+    if (pmesh != NULL && omesh != NULL) {
+        CHECK(osum.steiner != psum.steiner ||
+              memcmp(islets_mesh_steiner(omesh), islets_mesh_steiner(pmesh),
                      psum.steiner * sizeof(islets_steiner)) != 0);
     }
     islets_mesh_free(pmesh);
-    islets_mesh_free(fmesh);
+    islets_mesh_free(omesh);
 
-    /* An area bound alone is quality refinement too: both are accepted, and with no
-     * angle bound no triangle is below it, so both give the off-center's mesh. */
+    /* An area bound alone is quality refinement too: every placement is accepted, and
+     * with no angle bound no triangle is below it, so all give the default's mesh. */
     {
-        const islets_refinement *rs[2];
+        static const uint32_t rs[2] = {ISLETS_PLACEMENT_PETAL, ISLETS_PLACEMENT_OFF_CENTER};
         int k;
         islets_mesh *area = NULL;
         islets_summary asum;
-        rs[0] = &petal;
-        rs[1] = &farthest;
+        islets_summary_init(&asum);
         opt.min_angle = 0;
         opt.max_area = 0.5;
+        opt.placement = ISLETS_PLACEMENT_FARTHEST;
         CHECK_STATUS(islets_triangulate(&in, &opt, &area, &d), ISLETS_OK);
         if (area != NULL) {
             CHECK_STATUS(islets_mesh_summary(area, &asum), ISLETS_OK);
             CHECK(asum.refined > 0);
             for (k = 0; k < 2; k++) {
                 same = NULL;
-                CHECK_STATUS(islets_triangulate_refined(&in, &opt, rs[k], 1, &same, &d),
-                             ISLETS_OK);
+                opt.placement = rs[k];
+                CHECK_STATUS(islets_triangulate(&in, &opt, &same, &d), ISLETS_OK);
                 CHECK(same != NULL && islets_mesh_triangle_count(same) == asum.triangles &&
                       islets_mesh_steiner_count(same) == asum.steiner);
                 if (same != NULL && islets_mesh_triangle_count(same) == asum.triangles) {
@@ -1739,38 +1828,352 @@ static void test_placement(void) {
         opt.min_angle = 30;
     }
 
-    /* The first value past the last placement, and the petal or the farthest point
-     * without a criterion, name the field, on both paths. */
-    memset(&bad, 0, sizeof bad);
-    bad.placement = 3;
-    expect_placement_refused(&in, &opt, &bad, "3 is not 0 (off-center), 1 (petal) or 2 (farthest)");
-    bad.placement = UINT32_MAX;
-    expect_placement_refused(&in, &opt, &bad,
-                             "4294967295 is not 0 (off-center), 1 (petal) or 2 (farthest)");
+    /* The first value past the last placement, and the largest, name the field, on every
+     * path, with or without a criterion. */
+    opt.placement = 3;
+    expect_placement_refused(&in, &opt, "3 is not 0 (farthest), 1 (off-center) or 2 (petal)");
+    opt.placement = UINT32_MAX;
+    expect_placement_refused(&in, &opt,
+                             "4294967295 is not 0 (farthest), 1 (off-center) or 2 (petal)");
     opt.min_angle = 0;
-    expect_placement_refused(&in, &opt, &petal,
-                             "1 (petal) needs quality refinement: options->min_angle or "
-                             "options->max_area");
-    expect_placement_refused(&in, &opt, &farthest,
-                             "2 (farthest) needs quality refinement: options->min_angle or "
-                             "options->max_area");
+    opt.placement = 3;
+    expect_placement_refused(&in, &opt, "3 is not 0 (farthest), 1 (off-center) or 2 (petal)");
     /* The bad value is refused before the workspace is looked at. */
     {
         islets_summary fw;
         uint32_t tri[8][3];
-        bad.placement = 3;
+        islets_summary_init(&fw);
         fill_detail(&d);
-        CHECK_STATUS(islets_triangulate_into_refined(&in, &opt, &bad, NULL, 0, tri, 8, NULL, 0,
-                                                     NULL, 0, NULL, 0, &fw, &d),
+        CHECK_STATUS(into(&in, &opt, NULL, 0, tri, 8, NULL, 0, NULL, 0, NULL, 0, &fw, &d),
                      ISLETS_INVALID_OPTION);
         CHECK(d.status == (uint32_t)ISLETS_INVALID_OPTION && d.argument != NULL &&
-              strcmp(d.argument, "refinement->placement") == 0);
+              strcmp(d.argument, "options->placement") == 0);
     }
-    /* Without a criterion the off-center (0) is still accepted: nothing to refine. */
-    CHECK_STATUS(islets_triangulate_refined(&in, &opt, &zero, 1, &same, &d), ISLETS_OK);
-    CHECK(same != NULL && islets_mesh_steiner_count(same) == 0);
-    islets_mesh_free(same);
+    /* Without a criterion every placement is accepted (as in Rust and Python, where the
+     * placement is a part of the quality settings): nothing to refine, no point added,
+     * the unrefined mesh. (Under libislets.so.2 the petal and the farthest point without
+     * a criterion were ISLETS_INVALID_OPTION.) */
+    {
+        static const uint32_t all[3] = {ISLETS_PLACEMENT_FARTHEST, ISLETS_PLACEMENT_OFF_CENTER,
+                                        ISLETS_PLACEMENT_PETAL};
+        islets_mesh *none = NULL;
+        int k;
+        CHECK_STATUS(islets_triangulate(&in, NULL, &none, &d), ISLETS_OK);
+        for (k = 0; k < 3 && none != NULL; k++) {
+            same = NULL;
+            opt.placement = all[k];
+            CHECK_STATUS(islets_triangulate(&in, &opt, &same, &d), ISLETS_OK);
+            CHECK(same != NULL && islets_mesh_steiner_count(same) == 0);
+            CHECK(islets_mesh_triangle_count(same) == islets_mesh_triangle_count(none));
+            if (same != NULL &&
+                islets_mesh_triangle_count(same) == islets_mesh_triangle_count(none)) {
+                CHECK(memcmp(islets_mesh_triangles(same), islets_mesh_triangles(none),
+                             islets_mesh_triangle_count(none) * 3 * sizeof(uint32_t)) == 0);
+            }
+            islets_mesh_free(same);
+        }
+        islets_mesh_free(none);
+    }
     islets_mesh_free(plain);
+}
+
+/* Expects `st` to be ISLETS_STRUCT_SIZE naming `field`, with `got` in the detail. */
+static void expect_struct_size(islets_status st, const islets_error_detail *d,
+                               const char *field, size_t got, int line) {
+    if (st != ISLETS_STRUCT_SIZE) {
+        failed++;
+        printf("FAIL line %d: status %u (%s), expected ISLETS_STRUCT_SIZE for %s\n", line,
+               (unsigned)st, islets_status_str(st), field);
+        return;
+    }
+    passed++;
+    CHECK(d->status == (uint32_t)ISLETS_STRUCT_SIZE);
+    CHECK(d->argument != NULL && strcmp(d->argument, field) == 0);
+    CHECK(strncmp(d->message, field, strlen(field)) == 0);
+    CHECK(d->got == got);
+    if (d->argument == NULL || strcmp(d->argument, field) != 0 || d->got != got) {
+        printf("  line %d: argument %s, got %zu, message %s\n", line,
+               d->argument ? d->argument : "(null)", d->got, d->message);
+    }
+}
+
+/* struct_size (ABI 3): every struct that grows is checked, by every call that takes it;
+ * an older header's struct gets the defaults past its end; a newer header's is accepted
+ * when its unknown bytes are 0. */
+static void test_struct_size(void) {
+    static const size_t bad_sizes[] = {0, 8, ISLETS_OPTIONS_MIN_SIZE - 1,
+                                       ISLETS_STRUCT_SIZE_MAX + 1, SIZE_MAX};
+    islets_input in = square_input(), bad_in;
+    islets_options opt = options(ISLETS_DOMAIN_NESTING, 0), bad_opt;
+    islets_output out;
+    islets_summary sum, untouched;
+    islets_error_detail d;
+    islets_mesh *mesh = NULL, *sentinel = (islets_mesh *)&d;
+    size_t ws_bytes = 0, bytes = 777, i;
+    islets_status st;
+
+    islets_summary_init(&sum);
+    islets_output_init(&out);
+    out.triangles = g_tris;
+    out.triangles_cap = 64;
+    CHECK(in.struct_size == sizeof(islets_input) && opt.struct_size == sizeof(islets_options));
+    CHECK(out.struct_size == sizeof(islets_output) && sum.struct_size == sizeof(islets_summary));
+    CHECK(sizeof(islets_input) == ISLETS_INPUT_MIN_SIZE);
+    CHECK(sizeof(islets_output) == ISLETS_OUTPUT_MIN_SIZE);
+    CHECK(ISLETS_OPTIONS_MIN_SIZE == offsetof(islets_options, threads) + sizeof(size_t));
+    CHECK(ISLETS_SUMMARY_MIN_SIZE == offsetof(islets_summary, left_unsplit) + sizeof(size_t));
+    CHECK_STATUS(islets_workspace_size(&in, &opt, &ws_bytes, &d), ISLETS_OK);
+    CHECK(ws_bytes <= sizeof g_ws);
+    CHECK_STATUS(islets_triangulate_into(&in, &opt, g_ws, ws_bytes, &out, &sum, &d), ISLETS_OK);
+    CHECK(sum.triangles == 8);
+
+    /* Too small (0: never set), too large (never set either): refused, naming the field,
+     * by every call, before anything is read or written. */
+    for (i = 0; i < sizeof bad_sizes / sizeof bad_sizes[0]; i++) {
+        size_t z = bad_sizes[i];
+        bad_opt = opt;
+        bad_opt.struct_size = z;
+        fill_detail(&d);
+        mesh = sentinel;
+        st = islets_triangulate(&in, &bad_opt, &mesh, &d);
+        expect_struct_size(st, &d, "options->struct_size", z, __LINE__);
+        CHECK(mesh == sentinel);
+        if (z < ISLETS_OPTIONS_MIN_SIZE) {
+            CHECK(d.needed == ISLETS_OPTIONS_MIN_SIZE && strstr(d.message, "below") != NULL);
+        } else {
+            CHECK(strstr(d.message, "ISLETS_STRUCT_SIZE_MAX") != NULL);
+        }
+        st = islets_workspace_size(&in, &bad_opt, &bytes, &d);
+        expect_struct_size(st, &d, "options->struct_size", z, __LINE__);
+        CHECK(bytes == 777);
+        untouched = sum;
+        st = islets_triangulate_into(&in, &bad_opt, g_ws, ws_bytes, &out, &sum, &d);
+        expect_struct_size(st, &d, "options->struct_size", z, __LINE__);
+        CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
+        st = islets_validate(&in, &bad_opt, NULL, 0, &d);
+        expect_struct_size(st, &d, "options->struct_size", z, __LINE__);
+
+        bad_in = in;
+        bad_in.struct_size = z;
+        st = islets_triangulate(&bad_in, &opt, &mesh, &d);
+        expect_struct_size(st, &d, "input->struct_size", z, __LINE__);
+        CHECK(mesh == sentinel);
+        st = islets_workspace_size(&bad_in, NULL, &bytes, &d);
+        expect_struct_size(st, &d, "input->struct_size", z, __LINE__);
+        st = islets_triangulate_into(&bad_in, NULL, g_ws, ws_bytes, &out, &sum, &d);
+        expect_struct_size(st, &d, "input->struct_size", z, __LINE__);
+        st = islets_validate(&bad_in, NULL, NULL, 0, &d);
+        expect_struct_size(st, &d, "input->struct_size", z, __LINE__);
+        if (z < ISLETS_INPUT_MIN_SIZE) {
+            CHECK(d.needed == ISLETS_INPUT_MIN_SIZE);
+        }
+
+        {
+            islets_output bad_out = out;
+            bad_out.struct_size = z;
+            st = islets_triangulate_into(&in, NULL, g_ws, ws_bytes, &bad_out, &sum, &d);
+            expect_struct_size(st, &d, "output->struct_size", z, __LINE__);
+            CHECK(memcmp(&sum, &untouched, sizeof sum) == 0);
+        }
+        if (z < ISLETS_SUMMARY_MIN_SIZE || z > ISLETS_STRUCT_SIZE_MAX) {
+            islets_summary bad_sum = sum;
+            bad_sum.struct_size = z;
+            untouched = bad_sum;
+            st = islets_triangulate_into(&in, NULL, g_ws, ws_bytes, &out, &bad_sum, &d);
+            expect_struct_size(st, &d, "out_summary->struct_size", z, __LINE__);
+            CHECK(memcmp(&bad_sum, &untouched, sizeof bad_sum) == 0);
+        }
+    }
+    /* A struct that was never initialised: its first bytes are garbage. */
+    memset(&bad_opt, 0xAB, sizeof bad_opt);
+    st = islets_triangulate(&in, &bad_opt, &mesh, &d);
+    expect_struct_size(st, &d, "options->struct_size", bad_opt.struct_size, __LINE__);
+    /* NULL is still the defaults for options, and an error for the others. */
+    CHECK_STATUS(islets_triangulate_into(&in, NULL, g_ws, ws_bytes, NULL, &sum, &d),
+                 ISLETS_NULL_ARGUMENT);
+    CHECK(d.argument != NULL && strcmp(d.argument, "output") == 0);
+    {
+        union {
+            islets_output o;
+            char c[sizeof(islets_output) + 8];
+        } mis;
+        memcpy(mis.c + 4, &out, sizeof out);
+        CHECK_STATUS(islets_triangulate_into(&in, NULL, g_ws, ws_bytes,
+                                             (const islets_output *)(void *)(mis.c + 4), &sum,
+                                             &d),
+                     ISLETS_MISALIGNED);
+        CHECK(d.argument != NULL && strcmp(d.argument, "output") == 0);
+    }
+
+    /* An older header's options: struct_size ends at `threads` (ISLETS_OPTIONS_MIN_SIZE),
+     * and the fields after it (regions, search_stack, crossing_capacity) take their
+     * defaults whatever the memory past it holds (here values that would be refused). */
+    {
+        islets_options old = options(ISLETS_DOMAIN_NESTING, 0);
+        islets_mesh *m = NULL;
+        old.struct_size = offsetof(islets_options, threads) + sizeof old.threads;
+        old.threads = 1;
+        old.regions = 7;
+        old.search_stack = UINT32_MAX;
+        old.crossing_capacity = SIZE_MAX;
+        fill_detail(&d);
+        CHECK_STATUS(islets_triangulate(&in, &old, &m, &d), ISLETS_OK);
+        CHECK(m != NULL && islets_mesh_triangle_count(m) == 8);
+        CHECK(islets_mesh_regions(m) == NULL); /* regions: 0, the default */
+        islets_mesh_free(m);
+        CHECK_STATUS(islets_workspace_size(&in, &old, &bytes, &d), ISLETS_OK);
+        CHECK(bytes == ws_bytes);
+        CHECK_STATUS(islets_triangulate_into(&in, &old, g_ws, ws_bytes, &out, &sum, &d),
+                     ISLETS_OK);
+        CHECK(sum.triangles == 8);
+        CHECK_STATUS(islets_validate(&in, &old, (const uint32_t(*)[3])g_tris, 8, &d), ISLETS_OK);
+        /* The same fields inside the caller's struct_size are read, and refused. */
+        old.struct_size = sizeof old;
+        CHECK_STATUS(islets_triangulate(&in, &old, &m, &d), ISLETS_INVALID_OPTION);
+        CHECK(d.argument != NULL && strcmp(d.argument, "options->regions") == 0);
+    }
+    /* An older header's summary: struct_size ends at left_unsplit; `threads`, past it, is
+     * not written (the caller's memory there keeps what it held). */
+    {
+        islets_summary old;
+        islets_mesh *m = NULL;
+        memset(&old, 0x5A, sizeof old);
+        old.struct_size = ISLETS_SUMMARY_MIN_SIZE;
+        CHECK_STATUS(islets_triangulate_into(&in, NULL, g_ws, ws_bytes, &out, &old, &d),
+                     ISLETS_OK);
+        CHECK(old.struct_size == ISLETS_SUMMARY_MIN_SIZE && old.triangles == 8);
+        CHECK(old.left_unsplit == 0 && old.threads == (size_t)0x5A5A5A5A5A5A5A5Aull);
+        CHECK_STATUS(islets_triangulate(&in, NULL, &m, &d), ISLETS_OK);
+        memset(&old, 0x5A, sizeof old);
+        old.struct_size = ISLETS_SUMMARY_MIN_SIZE;
+        CHECK_STATUS(islets_mesh_summary(m, &old), ISLETS_OK);
+        CHECK(old.triangles == 8 && old.threads == (size_t)0x5A5A5A5A5A5A5A5Aull);
+        old.struct_size = 0;
+        CHECK_STATUS(islets_mesh_summary(m, &old), ISLETS_STRUCT_SIZE);
+        old.struct_size = ISLETS_STRUCT_SIZE_MAX + 1;
+        CHECK_STATUS(islets_mesh_summary(m, &old), ISLETS_STRUCT_SIZE);
+        islets_mesh_free(m);
+    }
+    /* A newer header's structs: larger, with fields this library does not know. Zero
+     * (their defaults): accepted and, in the summary, written as zeros; anything else in
+     * what the caller fills in: refused. */
+    {
+        struct {
+            islets_options o;
+            uint64_t newer[3];
+        } big_opt;
+        struct {
+            islets_input i;
+            uint64_t newer[2];
+        } big_in;
+        struct {
+            islets_output o;
+            uint64_t newer[2];
+        } big_out;
+        struct {
+            islets_summary s;
+            uint64_t newer[4];
+        } big_sum;
+        islets_mesh *m = NULL;
+        memset(&big_opt, 0, sizeof big_opt);
+        big_opt.o = opt;
+        big_opt.o.struct_size = sizeof big_opt;
+        memset(&big_in, 0, sizeof big_in);
+        big_in.i = in;
+        big_in.i.struct_size = sizeof big_in;
+        memset(&big_out, 0, sizeof big_out);
+        big_out.o = out;
+        big_out.o.struct_size = sizeof big_out;
+        memset(&big_sum, 0xAB, sizeof big_sum);
+        big_sum.s.struct_size = sizeof big_sum;
+        CHECK_STATUS(islets_triangulate_into(&big_in.i, &big_opt.o, g_ws, ws_bytes, &big_out.o,
+                                             &big_sum.s, &d),
+                     ISLETS_OK);
+        CHECK(big_sum.s.struct_size == sizeof big_sum && big_sum.s.triangles == 8);
+        CHECK(big_sum.newer[0] == 0 && big_sum.newer[1] == 0 && big_sum.newer[2] == 0 &&
+              big_sum.newer[3] == 0);
+        CHECK_STATUS(islets_triangulate(&big_in.i, &big_opt.o, &m, &d), ISLETS_OK);
+        memset(&big_sum, 0xAB, sizeof big_sum);
+        big_sum.s.struct_size = sizeof big_sum;
+        CHECK_STATUS(islets_mesh_summary(m, &big_sum.s), ISLETS_OK);
+        CHECK(big_sum.s.triangles == 8 && big_sum.newer[3] == 0);
+        islets_mesh_free(m);
+        CHECK_STATUS(islets_workspace_size(&big_in.i, &big_opt.o, &bytes, &d), ISLETS_OK);
+        CHECK(bytes == ws_bytes);
+
+        big_opt.newer[2] = 1; /* a field a newer header set */
+        st = islets_triangulate(&in, &big_opt.o, &m, &d);
+        expect_struct_size(st, &d, "options->struct_size", sizeof big_opt, __LINE__);
+        CHECK(strstr(d.message, "newer") != NULL && d.needed == sizeof(islets_options));
+        st = islets_workspace_size(&in, &big_opt.o, &bytes, &d);
+        expect_struct_size(st, &d, "options->struct_size", sizeof big_opt, __LINE__);
+        big_opt.newer[2] = 0;
+        big_in.newer[0] = (uint64_t)1 << 40;
+        st = islets_triangulate(&big_in.i, &big_opt.o, &m, &d);
+        expect_struct_size(st, &d, "input->struct_size", sizeof big_in, __LINE__);
+        big_in.newer[0] = 0;
+        big_out.newer[1] = 3;
+        st = islets_triangulate_into(&big_in.i, &big_opt.o, g_ws, ws_bytes, &big_out.o,
+                                     &big_sum.s, &d);
+        expect_struct_size(st, &d, "output->struct_size", sizeof big_out, __LINE__);
+    }
+}
+
+/* Whatever the option values, every call returns a status: no panic (ISLETS_PANIC), no
+ * broken invariant (ISLETS_INTERNAL), no abort, and each failure names a field. */
+static void test_no_panic(void) {
+    static const double angles[] = {0, -1, 15, 25, 30, 60, 75, NAN, INFINITY};
+    static const double areas[] = {0, -1, 0.05, 0.5, 3, INFINITY, NAN};
+    islets_input in = square_input(), cross = cross_input();
+    uint64_t state = 2026;
+    int k;
+    for (k = 0; k < 200; k++) {
+        islets_options o = options(ISLETS_DOMAIN_NESTING, 0);
+        islets_mesh *mesh = NULL;
+        islets_error_detail d;
+        islets_summary sum;
+        const islets_input *use = k % 2 ? &in : &cross;
+        size_t bytes = 0;
+        islets_status s;
+#define RAND(n) ((state = state * 6364136223846793005ull + 1442695040888963407ull), \
+                 (uint32_t)((state >> 33) % (n)))
+        o.domain = RAND(4);
+        o.keep_islets = RAND(3);
+        o.fill = RAND(3);
+        o.crossings = RAND(3);
+        o.steiner_capacity = RAND(24);
+        o.min_angle = angles[RAND(9)];
+        o.max_area = areas[RAND(7)];
+        o.max_steiner = RAND(40);
+        o.no_split_segments = RAND(3);
+        o.placement = RAND(4);
+        o.threads = RAND(4);
+        o.regions = RAND(3);
+        o.search_stack = RAND(3) == 0 ? RAND(2000) : 0;
+        o.crossing_capacity = RAND(4);
+#undef RAND
+        islets_summary_init(&sum);
+        s = islets_triangulate(use, &o, &mesh, &d);
+        CHECK(s < 900);
+        if (s != ISLETS_OK) {
+            CHECK(d.status == (uint32_t)s && strlen(d.message) > 0);
+            CHECK(s != ISLETS_INVALID_OPTION || (d.argument != NULL &&
+                                                 strncmp(d.argument, "options->", 9) == 0));
+        }
+        islets_mesh_free(mesh);
+        s = islets_workspace_size(use, &o, &bytes, &d);
+        CHECK(s < 900);
+        if (s == ISLETS_OK && bytes <= sizeof g_ws) {
+            static islets_steiner pts[24];
+            s = into(use, &o, g_ws, bytes, g_tris, 64, g_regions, 64, g_depths, 64, pts, 24,
+                     &sum, &d);
+            CHECK(s < 900);
+            if (s >= 900) {
+                printf("  case %d: %s\n", k, d.message);
+            }
+        }
+        CHECK(islets_validate(use, &o, NULL, 0, &d) < 900);
+    }
 }
 
 int main(void) {
@@ -1791,6 +2194,8 @@ int main(void) {
     test_crossings_firmware();
     test_quality();
     test_placement();
+    test_struct_size();
+    test_no_panic();
     printf("%d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;
 }

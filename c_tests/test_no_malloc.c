@@ -1,12 +1,13 @@
 /*
- * test_no_malloc.c: proves that the firmware path (islets_workspace_size,
- * islets_workspace_size_for, islets_max_triangles, islets_triangulate_into,
- * islets_triangulate_into_refined) never calls
- * the allocator, on success and on failure, with crossings refused and resolved (added
- * points written into the caller's islets_steiner array), and refined with each
- * placement (off-center, petal, farthest). Linked with -Wl,--wrap=malloc,--wrap=calloc,... so that every
- * allocator call made by libislets.a goes through the counting wrappers below. As a
- * control, the handle API (islets_triangulate) must be seen allocating.
+ * test_no_malloc.c: proves that the firmware path (islets_workspace_bound,
+ * islets_workspace_size, islets_max_triangles, islets_triangulate_into with
+ * options.threads 1) never calls the allocator, on success and on failure (a bad
+ * struct_size among them), with crossings refused and resolved (added points written into
+ * the caller's islets_steiner array), and refined with each placement (the farthest
+ * point, the default; the off-center; the petal). Linked with
+ * -Wl,--wrap=malloc,--wrap=calloc,... so that every allocator call made by libislets.a
+ * goes through the counting wrappers below. As a control, the handle API
+ * (islets_triangulate) must be seen allocating.
  */
 #include <stdint.h>
 #include <stdio.h>
@@ -75,6 +76,22 @@ static uint64_t lcg(uint64_t *s) {
 }
 
 static int failures;
+
+/* The output arrays of the calls below, in one islets_output. */
+static islets_output arrays(uint32_t (*tris)[3], size_t cap, uint32_t *regions, uint32_t *depths,
+                            size_t regions_cap, islets_steiner *steiner, size_t steiner_cap) {
+    islets_output o;
+    islets_output_init(&o);
+    o.triangles = tris;
+    o.triangles_cap = cap;
+    o.regions = regions;
+    o.regions_cap = regions ? regions_cap : 0;
+    o.depths = depths;
+    o.depths_cap = depths ? regions_cap : 0;
+    o.steiner = steiner;
+    o.steiner_cap = steiner_cap;
+    return o;
+}
 #define CHECK(cond)                                                                 \
     do {                                                                            \
         if (!(cond)) {                                                              \
@@ -92,16 +109,25 @@ int main(void) {
     islets_options opt;
     islets_summary sum, sum2, sum3;
     islets_error_detail detail, detail3, detail4;
-    islets_status st[14];
+    islets_status st[17];
     size_t ws_bytes4 = 0;
     islets_summary sum4, sum5, sum6;
     islets_error_detail detail5, detail6, detail7;
-    islets_refinement petal, farthest;
+    islets_output out;
     islets_mesh *mesh = NULL;
 
-    memset(&opt, 0, sizeof opt);
+    islets_options_init(&opt);
     opt.domain = ISLETS_DOMAIN_NESTING;
     opt.keep_islets = 1;
+    /* One thread: the firmware path then never calls the allocator (other counts may,
+     * for the strips' copies and to ask the machine for its cores). */
+    opt.threads = 1;
+    islets_summary_init(&sum);
+    islets_summary_init(&sum2);
+    islets_summary_init(&sum3);
+    islets_summary_init(&sum4);
+    islets_summary_init(&sum5);
+    islets_summary_init(&sum6);
     /* Outer square 0..100, GRID x GRID islets of side 4, random points elsewhere. */
     g_ring_starts[nr++] = 0;
     {
@@ -135,7 +161,7 @@ int main(void) {
         g_xy[2 * n + 1] = 0.5 + (double)(lcg(&seed) % 99000) / 1000.0 + 1e-7 * (double)(n % 7);
         n++;
     }
-    memset(&in, 0, sizeof in);
+    islets_input_init(&in);
     in.points_xy = g_xy;
     in.n_points = n;
     in.ring_indices = g_ring_idx;
@@ -144,17 +170,25 @@ int main(void) {
     in.n_ring_starts = nr;
 
     calls = 0;
-    st[0] = islets_workspace_size(n, r, &ws_bytes);
+    st[0] = islets_workspace_bound(n, r, &ws_bytes, &detail);
     st[1] = islets_max_triangles(n, &cap);
-    st[2] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, cap, g_regions, cap,
-                                    g_depths, cap, NULL, 0, &sum, &detail);
+    out = arrays(g_tris, cap, g_regions, g_depths, cap, NULL, 0);
+    st[2] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes, &out, &sum, &detail);
     /* Failure paths must not allocate either. */
-    st[3] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes / 2, g_tris, cap, NULL, 0, NULL, 0,
-                                    NULL, 0, &sum, &detail);
-    st[4] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes, g_tris, 10, NULL, 0, NULL, 0, NULL,
-                                    0, &sum, &detail);
-    st[5] = islets_triangulate_into(NULL, &opt, g_ws, ws_bytes, g_tris, cap, NULL, 0, NULL, 0, NULL,
-                                    0, &sum, &detail);
+    out = arrays(g_tris, cap, NULL, NULL, 0, NULL, 0);
+    st[3] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes / 2, &out, &sum, &detail);
+    out = arrays(g_tris, 10, NULL, NULL, 0, NULL, 0);
+    st[4] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes, &out, &sum, &detail);
+    out = arrays(g_tris, cap, NULL, NULL, 0, NULL, 0);
+    st[5] = islets_triangulate_into(NULL, &opt, g_ws, ws_bytes, &out, &sum, &detail);
+    /* A struct_size not set, in the options and in the summary. */
+    opt.struct_size = 0;
+    st[14] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes, &out, &sum, &detail);
+    opt.struct_size = sizeof opt;
+    sum.struct_size = 0;
+    st[15] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes, &out, &sum, &detail);
+    sum.struct_size = sizeof sum;
+    st[16] = islets_workspace_size(&in, &opt, &ws_bytes2, &detail);
     /* A breakline crossing 10 islets, 2 edges each: refused, an input error found deep in
      * the run; resolved, 20 added points. */
     g_bl_idx[0] = 3; /* outer corner (0, 100) */
@@ -166,25 +200,25 @@ int main(void) {
     in.breakline_starts = g_bl_starts;
     in.n_breakline_starts = 2;
     opt.crossings = ISLETS_CROSSINGS_REFUSE;
-    st[6] = islets_workspace_size_for(&in, &opt, &ws_bytes2);
+    st[6] = islets_workspace_size(&in, &opt, &ws_bytes2, &detail);
     if (st[6] == ISLETS_OK) {
-        st[6] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes2, g_tris, cap, NULL, 0, NULL, 0,
-                                        NULL, 0, &sum2, &detail);
+        out = arrays(g_tris, cap, NULL, NULL, 0, NULL, 0);
+        st[6] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes2, &out, &sum2, &detail);
     }
     opt.crossings = ISLETS_CROSSINGS_RESOLVE;
     opt.steiner_capacity = NSTEINER;
-    st[8] = islets_workspace_size_for(&in, &opt, &ws_bytes3);
+    st[8] = islets_workspace_size(&in, &opt, &ws_bytes3, &detail3);
     st[9] = islets_max_triangles(n + NSTEINER, &cap3);
     if (st[8] == ISLETS_OK && st[9] == ISLETS_OK && ws_bytes3 <= sizeof g_ws) {
-        st[8] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes3, g_tris, cap3, g_regions, cap3,
-                                        g_depths, cap3, g_steiner, NSTEINER, &sum3, &detail3);
+        out = arrays(g_tris, cap3, g_regions, g_depths, cap3, g_steiner, NSTEINER);
+        st[8] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes3, &out, &sum3, &detail3);
     }
     /* Too little room: a failure found deep in the run. */
     opt.steiner_capacity = 10;
-    st[10] = islets_workspace_size_for(&in, &opt, &ws_bytes2);
+    st[10] = islets_workspace_size(&in, &opt, &ws_bytes2, &detail4);
     if (st[10] == ISLETS_OK) {
-        st[10] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes2, g_tris, cap3, NULL, 0, NULL,
-                                         0, g_steiner, 10, &sum2, &detail4);
+        out = arrays(g_tris, cap3, NULL, NULL, 0, g_steiner, 10);
+        st[10] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes2, &out, &sum2, &detail4);
     }
     opt.steiner_capacity = 0;
     in.breakline_indices = NULL;
@@ -195,29 +229,27 @@ int main(void) {
     opt.min_angle = 20;
     opt.max_steiner = NSTEINER;
     opt.steiner_capacity = NSTEINER;
-    st[11] = islets_workspace_size_for(&in, &opt, &ws_bytes4);
+    /* The off-center's points. */
+    opt.placement = ISLETS_PLACEMENT_OFF_CENTER;
+    st[11] = islets_workspace_size(&in, &opt, &ws_bytes4, &detail5);
     if (st[11] == ISLETS_OK && ws_bytes4 <= sizeof g_ws) {
-        st[11] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes4, g_tris, cap3, g_regions,
-                                         cap3, g_depths, cap3, g_refined, NSTEINER, &sum4,
-                                         &detail5);
+        out = arrays(g_tris, cap3, g_regions, g_depths, cap3, g_refined, NSTEINER);
+        st[11] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes4, &out, &sum4, &detail5);
     }
-    /* The same with the petal's points (islets_refinement), in the same room. */
-    memset(&petal, 0, sizeof petal);
-    petal.placement = ISLETS_PLACEMENT_PETAL;
+    /* The same with the petal's points, in the same room. */
+    opt.placement = ISLETS_PLACEMENT_PETAL;
     st[12] = ISLETS_BAD_ARGUMENT;
     if (st[11] == ISLETS_OK) {
-        st[12] = islets_triangulate_into_refined(&in, &opt, &petal, g_ws, ws_bytes4, g_tris, cap3,
-                                                 g_regions, cap3, g_depths, cap3, g_refined,
-                                                 NSTEINER, &sum5, &detail6);
+        out = arrays(g_tris, cap3, g_regions, g_depths, cap3, g_refined, NSTEINER);
+        st[12] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes4, &out, &sum5, &detail6);
     }
-    /* And with the farthest point (ISLETS_PLACEMENT_FARTHEST), in the same room. */
-    memset(&farthest, 0, sizeof farthest);
-    farthest.placement = ISLETS_PLACEMENT_FARTHEST;
+    /* And with the farthest point (ISLETS_PLACEMENT_FARTHEST, the default), in the same
+     * room. */
+    opt.placement = ISLETS_PLACEMENT_FARTHEST;
     st[13] = ISLETS_BAD_ARGUMENT;
     if (st[11] == ISLETS_OK) {
-        st[13] = islets_triangulate_into_refined(&in, &opt, &farthest, g_ws, ws_bytes4, g_tris,
-                                                 cap3, g_regions, cap3, g_depths, cap3,
-                                                 g_refined, NSTEINER, &sum6, &detail7);
+        out = arrays(g_tris, cap3, g_regions, g_depths, cap3, g_refined, NSTEINER);
+        st[13] = islets_triangulate_into(&in, &opt, g_ws, ws_bytes4, &out, &sum6, &detail7);
     }
     opt.min_angle = 0;
     opt.max_steiner = 0;
@@ -228,9 +260,11 @@ int main(void) {
     CHECK(st[0] == ISLETS_OK && st[1] == ISLETS_OK);
     CHECK(ws_bytes <= sizeof g_ws && cap <= sizeof g_tris / sizeof g_tris[0]);
     CHECK(st[2] == ISLETS_OK);
+    CHECK(st[2] != ISLETS_OK || sum.threads == 1);
     CHECK(st[3] == ISLETS_WORKSPACE_TOO_SMALL);
     CHECK(st[4] == ISLETS_OUTPUT_TOO_SMALL);
     CHECK(st[5] == ISLETS_NULL_ARGUMENT);
+    CHECK(st[14] == ISLETS_STRUCT_SIZE && st[15] == ISLETS_STRUCT_SIZE && st[16] == ISLETS_OK);
     CHECK(st[6] == ISLETS_CONSTRAINTS_CROSS);
     if (st[6] != ISLETS_CONSTRAINTS_CROSS) {
         printf("  crossing breakline: status %u (%s)\n", (unsigned)st[6], detail.message);

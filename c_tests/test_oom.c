@@ -44,7 +44,7 @@ int main(void) {
         return 1;
     }
 
-    memset(&in, 0, sizeof in);
+    islets_input_init(&in);
     in.points_xy = (const double *)xy;
     in.n_points = n;
     mesh = sentinel;
@@ -68,7 +68,7 @@ int main(void) {
     {
         static const double sq[] = {0, 0, 1, 0, 1, 1, 0, 1, 0.5, 0.25};
         islets_input small;
-        memset(&small, 0, sizeof small);
+        islets_input_init(&small);
         small.points_xy = sq;
         small.n_points = 5;
         mesh = NULL;

@@ -1,10 +1,11 @@
 /*
- * test_threads.c: islets_triangulate_threads and islets_mesh_threads. On 120 000 random
- * points, alone and with rings (land, four lakes, an island in one of them; kept with
- * their region ids), the mesh on 2 threads (and on 0: every core, and on SIZE_MAX) is
- * the same set of triangles, regions and depths as on 1 thread and as islets_triangulate's,
- * and islets_mesh_threads reports the threads that ran. Quality refinement runs on one
- * thread. NULL arguments and a bad option fail as in islets_triangulate.
+ * test_threads.c: islets_options.threads and islets_summary.threads, on both paths. On
+ * 120 000 random points, alone and with rings (land, four lakes, an island in one of
+ * them; kept with their region ids), the mesh on 2 threads (and on 0: every core, the
+ * default, and on SIZE_MAX) is the same set of triangles, regions and depths as on 1
+ * thread and as islets_triangulate_into's, and islets_summary.threads reports the threads
+ * that ran. Quality refinement runs on one thread. NULL arguments and a bad option fail as
+ * with one thread.
  * Built -std=c99 -Wall -Wextra -Werror -pedantic and run under ASan/UBSan (run.sh).
  *
  * Prints one line per failed check and a final "N passed, N failed"; exits 1 on failure.
@@ -84,7 +85,7 @@ static void make_points(void) {
 
 static islets_input scattered_input(void) {
     islets_input in;
-    memset(&in, 0, sizeof in);
+    islets_input_init(&in);
     in.points_xy = g_xy;
     in.n_points = N_SCATTERED;
     return in;
@@ -92,7 +93,7 @@ static islets_input scattered_input(void) {
 
 static islets_input ring_input(void) {
     islets_input in;
-    memset(&in, 0, sizeof in);
+    islets_input_init(&in);
     in.points_xy = g_xy;
     in.n_points = N_POINTS;
     in.ring_indices = g_rings;
@@ -151,12 +152,33 @@ static tri *canonical(const islets_mesh *mesh, size_t *n_out) {
     return out;
 }
 
-/* Runs islets_triangulate_threads(in, opt, threads); NULL (and a failed check) on error. */
+/* `opt` (NULL: the defaults) with `threads`. */
+static islets_options with_threads(const islets_options *opt, size_t threads) {
+    islets_options o;
+    if (opt) {
+        o = *opt;
+    } else {
+        islets_options_init(&o);
+    }
+    o.threads = threads;
+    return o;
+}
+
+/* The threads the Delaunay phase of `mesh` ran on (islets_summary.threads); 0 when the
+ * summary cannot be read. */
+static size_t mesh_threads(const islets_mesh *mesh) {
+    islets_summary sum;
+    islets_summary_init(&sum);
+    return islets_mesh_summary(mesh, &sum) == ISLETS_OK ? sum.threads : 0;
+}
+
+/* Runs islets_triangulate(in, opt with `threads`); NULL (and a failed check) on error. */
 static islets_mesh *run_threads(const islets_input *in, const islets_options *opt,
                                 size_t threads, int line) {
     islets_mesh *mesh = NULL;
     islets_error_detail d;
-    islets_status s = islets_triangulate_threads(in, opt, threads, &mesh, &d);
+    islets_options o = with_threads(opt, threads);
+    islets_status s = islets_triangulate(in, &o, &mesh, &d);
     if (s != ISLETS_OK || !mesh) {
         failed++;
         printf("FAIL line %d: threads %zu: %s: %s\n", line, threads, islets_status_str(s),
@@ -174,10 +196,11 @@ static void expect_same(const islets_mesh *mesh, const tri *want, size_t n, size
     tri *got = mesh ? canonical(mesh, &got_n) : NULL;
     islets_summary sum;
     int same = got && want && got_n == n && memcmp(got, want, n * sizeof *got) == 0;
-    if (!same || islets_mesh_threads(mesh) != threads) {
+    islets_summary_init(&sum);
+    if (!same || mesh_threads(mesh) != threads) {
         failed++;
         printf("FAIL line %d: %zu triangles (want %zu), %s, %zu threads (want %zu)\n", line,
-               got_n, n, same ? "the same" : "different", islets_mesh_threads(mesh), threads);
+               got_n, n, same ? "the same" : "different", mesh_threads(mesh), threads);
     } else {
         passed++;
     }
@@ -185,14 +208,80 @@ static void expect_same(const islets_mesh *mesh, const tri *want, size_t n, size
     free(got);
 }
 
-/* One input on 1, 2, 0 (every core) and SIZE_MAX threads, and by islets_triangulate. */
+/* The firmware path on `threads` threads: the same set of triangles as `want` (n of
+ * them), regions and depths, and the summary's threads `ran` (0: at least 1 and at most
+ * `strips`). */
+static void firmware_same(const islets_input *in, const islets_options *opt, size_t threads,
+                          const tri *want, size_t n, size_t ran, size_t strips, int line) {
+    islets_options o = with_threads(opt, threads);
+    islets_output out;
+    islets_summary sum;
+    islets_error_detail d;
+    size_t bytes = 0, cap = 0, i;
+    void *ws;
+    tri *got;
+    islets_output_init(&out);
+    islets_summary_init(&sum);
+    CHECK_STATUS(islets_workspace_size(in, &o, &bytes, &d), ISLETS_OK);
+    CHECK_STATUS(islets_max_triangles(in->n_points, &cap), ISLETS_OK);
+    ws = malloc(bytes);
+    out.triangles = (uint32_t(*)[3])malloc(cap * sizeof *out.triangles);
+    out.regions = (uint32_t *)malloc(cap * sizeof *out.regions);
+    out.depths = (uint32_t *)malloc(cap * sizeof *out.depths);
+    out.triangles_cap = out.regions_cap = out.depths_cap = cap;
+    got = (tri *)malloc(cap * sizeof *got);
+    if (ws && out.triangles && out.regions && out.depths && got) {
+        islets_status s = islets_triangulate_into(in, &o, ws, bytes, &out, &sum, &d);
+        CHECK_STATUS(s, ISLETS_OK);
+        for (i = 0; s == ISLETS_OK && i < sum.triangles; i++) {
+            uint32_t a = out.triangles[i][0], b = out.triangles[i][1], c = out.triangles[i][2];
+            while (a > b || a > c) {
+                uint32_t x = a;
+                a = b;
+                b = c;
+                c = x;
+            }
+            got[i].v[0] = a;
+            got[i].v[1] = b;
+            got[i].v[2] = c;
+            got[i].region = out.regions[i];
+            got[i].depth = out.depths[i];
+        }
+        qsort(got, sum.triangles, sizeof *got, cmp_tri);
+        if (s != ISLETS_OK || sum.triangles != n || memcmp(got, want, n * sizeof *got) != 0 ||
+            (ran ? sum.threads != ran : sum.threads < 1 || sum.threads > strips)) {
+            failed++;
+            printf("FAIL line %d: firmware path, %zu threads asked: %zu triangles (want %zu), "
+                   "%zu threads ran (want %zu)\n",
+                   line, threads, sum.triangles, n, sum.threads, ran);
+        } else {
+            passed++;
+        }
+    } else {
+        CHECK(0); /* out of memory */
+    }
+    free(ws);
+    free(out.triangles);
+    free(out.regions);
+    free(out.depths);
+    free(got);
+}
+
+/* One input on 1, 2, 0 (every core) and SIZE_MAX threads, by islets_triangulate and by
+ * islets_triangulate_into. */
 static void same_for_any_threads(const islets_input *in, const islets_options *opt,
                                  size_t n_points) {
     size_t n = 0, strips = n_points / 1024 < 64 ? n_points / 1024 : 64;
-    islets_mesh *one = run_threads(in, opt, 1, __LINE__), *m;
-    tri *want = one ? canonical(one, &n) : NULL;
+    islets_options regions = with_threads(opt, 1);
+    islets_mesh *one, *m;
+    tri *want;
+    /* Delete mode: regions and depths too, to compare them. */
+    regions.regions = 1;
+    one = run_threads(in, &regions, 1, __LINE__);
+    want = one ? canonical(one, &n) : NULL;
+    opt = &regions;
     CHECK(want != NULL && n > n_points);
-    CHECK(islets_mesh_threads(one) == 1);
+    CHECK(mesh_threads(one) == 1);
 
     m = run_threads(in, opt, 2, __LINE__);
     expect_same(m, want, n, 2, __LINE__);
@@ -200,8 +289,8 @@ static void same_for_any_threads(const islets_input *in, const islets_options *o
 
     /* 0: every core the machine reports (at least 1; at most `strips`). */
     m = run_threads(in, opt, 0, __LINE__);
-    CHECK(islets_mesh_threads(m) >= 1 && islets_mesh_threads(m) <= strips);
-    expect_same(m, want, n, islets_mesh_threads(m), __LINE__);
+    CHECK(mesh_threads(m) >= 1 && mesh_threads(m) <= strips);
+    expect_same(m, want, n, mesh_threads(m), __LINE__);
     islets_mesh_free(m);
 
     /* Far more threads than allowed: MAX_THREADS (64), each with a strip of at least
@@ -210,11 +299,27 @@ static void same_for_any_threads(const islets_input *in, const islets_options *o
     expect_same(m, want, n, strips, __LINE__);
     islets_mesh_free(m);
 
-    /* islets_triangulate: one thread, the same mesh. */
-    m = NULL;
-    CHECK_STATUS(islets_triangulate(in, opt, &m, NULL), ISLETS_OK);
-    expect_same(m, want, n, 1, __LINE__);
-    islets_mesh_free(m);
+    /* The default options' threads (0: every core), the same mesh. */
+    {
+        islets_options d;
+        islets_options_init(&d);
+        d.keep_islets = opt->keep_islets;
+        d.regions = 1;
+        CHECK(d.threads == 0);
+        m = NULL;
+        CHECK_STATUS(islets_triangulate(in, &d, &m, NULL), ISLETS_OK);
+        CHECK(mesh_threads(m) >= 1 && mesh_threads(m) <= strips);
+        expect_same(m, want, n, mesh_threads(m), __LINE__);
+        islets_mesh_free(m);
+    }
+
+    /* The firmware path honours the threads too, with the same triangles. */
+    if (want != NULL) {
+        firmware_same(in, opt, 1, want, n, 1, strips, __LINE__);
+        firmware_same(in, opt, 2, want, n, 2, strips, __LINE__);
+        firmware_same(in, opt, 0, want, n, 0, strips, __LINE__);
+        firmware_same(in, opt, SIZE_MAX, want, n, strips, strips, __LINE__);
+    }
 
     islets_mesh_free(one);
     free(want);
@@ -222,7 +327,7 @@ static void same_for_any_threads(const islets_input *in, const islets_options *o
 
 static islets_options keep_islets(void) {
     islets_options o;
-    memset(&o, 0, sizeof o);
+    islets_options_init(&o);
     o.keep_islets = 1;
     return o;
 }
@@ -247,7 +352,7 @@ static void test_rings(void) {
         island += islets_mesh_depths(m)[i] == 2;
     }
     CHECK(lake > 1000 && island > 100);
-    CHECK(islets_mesh_threads(m) == 2);
+    CHECK(mesh_threads(m) == 2);
     islets_mesh_free(m);
 }
 
@@ -256,11 +361,11 @@ static void test_quality_is_one_thread(void) {
     islets_input in = ring_input();
     islets_options o;
     islets_mesh *m;
-    memset(&o, 0, sizeof o);
+    islets_options_init(&o);
     o.min_angle = 20;
     o.max_steiner = 200;
     m = run_threads(&in, &o, 2, __LINE__);
-    CHECK(m != NULL && islets_mesh_threads(m) == 1);
+    CHECK(m != NULL && mesh_threads(m) == 1);
     islets_mesh_free(m);
 }
 
@@ -272,24 +377,29 @@ static void test_small_and_errors(void) {
     islets_options o;
     islets_error_detail d;
     islets_mesh *mesh = NULL, *sentinel = (islets_mesh *)&d;
-    memset(&in, 0, sizeof in);
+    islets_summary sum;
+    islets_options two = with_threads(NULL, 2), zero = with_threads(NULL, 0);
+    islets_input_init(&in);
+    islets_summary_init(&sum);
     in.points_xy = xy, in.n_points = 8;
     in.ring_indices = rings, in.n_ring_indices = 8;
     in.ring_starts = starts, in.n_ring_starts = 3;
-    CHECK_STATUS(islets_triangulate_threads(&in, NULL, 2, &mesh, NULL), ISLETS_OK);
-    CHECK(islets_mesh_triangle_count(mesh) == 8 && islets_mesh_threads(mesh) == 1);
+    CHECK_STATUS(islets_triangulate(&in, &two, &mesh, NULL), ISLETS_OK);
+    CHECK(islets_mesh_triangle_count(mesh) == 8 && mesh_threads(mesh) == 1);
     islets_mesh_free(mesh);
 
-    CHECK(islets_mesh_threads(NULL) == 0);
-    CHECK_STATUS(islets_triangulate_threads(NULL, NULL, 2, &mesh, &d), ISLETS_NULL_ARGUMENT);
+    CHECK(mesh_threads(NULL) == 0);
+    CHECK_STATUS(islets_mesh_summary(NULL, &sum), ISLETS_NULL_ARGUMENT);
+    CHECK_STATUS(islets_triangulate(NULL, &two, &mesh, &d), ISLETS_NULL_ARGUMENT);
     CHECK(strcmp(d.argument, "input") == 0);
-    CHECK_STATUS(islets_triangulate_threads(&in, NULL, 2, NULL, &d), ISLETS_NULL_ARGUMENT);
+    CHECK_STATUS(islets_triangulate(&in, &two, NULL, &d), ISLETS_NULL_ARGUMENT);
     CHECK(strcmp(d.argument, "out_mesh") == 0);
-    CHECK_STATUS(islets_triangulate_threads(NULL, NULL, 0, NULL, NULL), ISLETS_NULL_ARGUMENT);
-    memset(&o, 0, sizeof o);
+    CHECK_STATUS(islets_triangulate(NULL, &zero, NULL, NULL), ISLETS_NULL_ARGUMENT);
+    islets_options_init(&o);
+    o.threads = 2;
     o.domain = 7;
     mesh = sentinel;
-    CHECK_STATUS(islets_triangulate_threads(&in, &o, 2, &mesh, &d), ISLETS_INVALID_OPTION);
+    CHECK_STATUS(islets_triangulate(&in, &o, &mesh, &d), ISLETS_INVALID_OPTION);
     CHECK(mesh == sentinel && d.status == (uint32_t)ISLETS_INVALID_OPTION);
     CHECK(strcmp(d.argument, "options->domain") == 0);
 }
