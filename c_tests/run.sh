@@ -80,7 +80,7 @@ gcc $CFLAGS -O2 -g "$root/c_tests/test_api.c" "$lib/libislets.a" $native \
         "$build/test_api"
 record test_api_valgrind $?
 
-step "test_threads under ASan/UBSan (static lib): islets_triangulate_threads on 120 000 points"
+step "test_threads under ASan/UBSan (static lib): options.threads on 120 000 points, both paths"
 gcc $CFLAGS -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined \
     -fno-omit-frame-pointer "$root/c_tests/test_threads.c" "$lib/libislets.a" $native \
     -o "$build/test_threads_asan" &&

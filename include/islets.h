@@ -476,7 +476,9 @@ typedef struct islets_error_detail {
     /**
      * What was needed: bytes of workspace, triangles of output, the point limit
      * (`ISLETS_TOO_MANY_POINTS`), 3 distinct points or ring vertices, or the expected
-     * triangle count (`ISLETS_INVALID_HULL_NOT_COVERED`), bytes (`ISLETS_OUT_OF_MEMORY`).
+     * triangle count (`ISLETS_INVALID_HULL_NOT_COVERED`), bytes (`ISLETS_OUT_OF_MEMORY`),
+     * the smallest `struct_size` accepted, or for a newer header's struct this library's
+     * size (`ISLETS_STRUCT_SIZE`).
      */
     size_t needed;
     /**
@@ -484,7 +486,8 @@ typedef struct islets_error_detail {
      */
     size_t got;
     /**
-     * The offending coordinate value (`ISLETS_COORDINATE_OUT_OF_RANGE`).
+     * The offending coordinate value (`ISLETS_COORDINATE_OUT_OF_RANGE`), or the option
+     * value out of range (`ISLETS_INVALID_OPTION`, when it is a number).
      */
     double value;
     /**
@@ -1201,12 +1204,14 @@ const char *islets_status_str(uint32_t status);
  * # Returns
  * `ISLETS_OK` when every invariant holds; a 4xx status naming the first broken
  * invariant; `ISLETS_BAD_POLYLINE_STARTS` or `ISLETS_POINT_INDEX_OUT_OF_RANGE` for
- * malformed polylines; a 1xx status for a bad argument.
+ * malformed polylines; a 1xx status for a bad argument (`ISLETS_STRUCT_SIZE` for a bad
+ * `struct_size`).
  *
  * # Safety
- * `input` must be NULL or point to an `islets_input` whose arrays are valid for their
- * lengths; `options` NULL or valid; `triangles` NULL or valid for reading
- * `n_triangles` triangles; `out_detail` NULL or valid for one write.
+ * `input` must be NULL or point to an `islets_input` readable for its `struct_size`
+ * whose arrays are valid for their lengths; `options` NULL or readable for its
+ * `struct_size`; `triangles` NULL or valid for reading `n_triangles` triangles;
+ * `out_detail` NULL or valid for one write.
  */
 islets_status islets_validate(const struct islets_input *input,
                               const struct islets_options *options,

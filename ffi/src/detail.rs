@@ -107,11 +107,14 @@ pub struct islets_error_detail {
     pub to: u32,
     /// What was needed: bytes of workspace, triangles of output, the point limit
     /// (`ISLETS_TOO_MANY_POINTS`), 3 distinct points or ring vertices, or the expected
-    /// triangle count (`ISLETS_INVALID_HULL_NOT_COVERED`), bytes (`ISLETS_OUT_OF_MEMORY`).
+    /// triangle count (`ISLETS_INVALID_HULL_NOT_COVERED`), bytes (`ISLETS_OUT_OF_MEMORY`),
+    /// the smallest `struct_size` accepted, or for a newer header's struct this library's
+    /// size (`ISLETS_STRUCT_SIZE`).
     pub needed: usize,
     /// What was given, in the same unit as `needed`.
     pub got: usize,
-    /// The offending coordinate value (`ISLETS_COORDINATE_OUT_OF_RANGE`).
+    /// The offending coordinate value (`ISLETS_COORDINATE_OUT_OF_RANGE`), or the option
+    /// value out of range (`ISLETS_INVALID_OPTION`, when it is a number).
     pub value: f64,
     /// For 1xx statuses, a static NUL-terminated name of the argument at fault (for
     /// example `"input->points_xy"`); otherwise NULL. Never to be freed.

@@ -71,12 +71,14 @@ fn polylines_in_range(set: &Polylines, breaklines: bool, n: usize) -> Result<(),
 /// # Returns
 /// `ISLETS_OK` when every invariant holds; a 4xx status naming the first broken
 /// invariant; `ISLETS_BAD_POLYLINE_STARTS` or `ISLETS_POINT_INDEX_OUT_OF_RANGE` for
-/// malformed polylines; a 1xx status for a bad argument.
+/// malformed polylines; a 1xx status for a bad argument (`ISLETS_STRUCT_SIZE` for a bad
+/// `struct_size`).
 ///
 /// # Safety
-/// `input` must be NULL or point to an `islets_input` whose arrays are valid for their
-/// lengths; `options` NULL or valid; `triangles` NULL or valid for reading
-/// `n_triangles` triangles; `out_detail` NULL or valid for one write.
+/// `input` must be NULL or point to an `islets_input` readable for its `struct_size`
+/// whose arrays are valid for their lengths; `options` NULL or readable for its
+/// `struct_size`; `triangles` NULL or valid for reading `n_triangles` triangles;
+/// `out_detail` NULL or valid for one write.
 #[no_mangle]
 pub unsafe extern "C" fn islets_validate(
     input: *const islets_input,
