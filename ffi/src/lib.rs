@@ -14,8 +14,7 @@
 //! * values from C arrive as integers and are converted (never transmuted into a Rust
 //!   enum or `bool`);
 //! * no panic crosses the boundary: every entry point runs under `catch_unwind` and a
-//!   caught panic is `ISLETS_PANIC`.
-//!
+//!   caught panic is `ISLETS_PANIC`;
 //! * the structs that grow (`islets_input`, `islets_options`, `islets_output`,
 //!   `islets_summary`) begin with `size_t struct_size`, which the caller sets with the
 //!   header's `islets_*_init` (module `sized`: the library reads and writes only what the
