@@ -6,6 +6,7 @@ use core::fmt;
 use core::num::NonZeroUsize;
 use core::str::FromStr;
 
+use crate::error::Error;
 use crate::output::{Observer, Phase, Quiet};
 
 /// Which triangles make up the domain.
@@ -80,8 +81,7 @@ pub struct Quality {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Placement {
     /// Its circumcenter, or its off-center (Üngör) when that is nearer its shortest edge,
-    /// as Triangle does (the default of islets 0.3, and still what the C ABI's 0 means
-    /// under `libislets.so.2`).
+    /// as Triangle does (the default of islets 0.3; `ISLETS_PLACEMENT_OFF_CENTER` in C).
     OffCenter,
     /// The point of its shortest edge's petal whose cavity makes the fewest new triangles
     /// below the bound, among 10 (after Erten and Üngör's locally optimal Steiner points):
@@ -237,6 +237,37 @@ impl Options<'_> {
         search_stack: NonZeroUsize::new(DEFAULT_STACK).unwrap(),
         observer: None,
     };
+
+    /// Checks the options' ranges: `quality.min_angle` above 0 and below 60,
+    /// `quality.max_area` positive and finite, `search_stack` at most [`DEFAULT_STACK`].
+    /// Both entry points and [`sizing::workspace_words`](crate::sizing::workspace_words)
+    /// check this first.
+    pub fn check(&self) -> Result<(), Error> {
+        let q = &self.quality;
+        if let Some(angle) = q.min_angle {
+            if !(angle > 0.0 && angle < 60.0) {
+                return Err(Error::InvalidOption {
+                    option: "quality.min_angle",
+                    value: angle,
+                });
+            }
+        }
+        if let Some(area) = q.max_area {
+            if !(area > 0.0 && area.is_finite()) {
+                return Err(Error::InvalidOption {
+                    option: "quality.max_area",
+                    value: area,
+                });
+            }
+        }
+        if self.search_stack.get() > DEFAULT_STACK {
+            return Err(Error::InvalidOption {
+                option: "search_stack",
+                value: self.search_stack.get() as f64,
+            });
+        }
+        Ok(())
+    }
 
     /// The options without the observer: for comparing, copying across threads, or
     /// keeping beyond the observer's lifetime.
@@ -492,6 +523,59 @@ mod tests {
         );
         assert!("Nesting".parse::<Domain>().is_err(), "names are lower case");
         assert!("even-odd ".parse::<Fill>().is_err());
+    }
+
+    #[test]
+    fn check_names_the_option_out_of_its_range() {
+        let bad = [
+            (Quality::angle(0.0), "quality.min_angle"),
+            (Quality::angle(60.0), "quality.min_angle"),
+            (Quality::angle(f64::NAN), "quality.min_angle"),
+            (
+                Quality {
+                    max_area: Some(0.0),
+                    ..Quality::OFF
+                },
+                "quality.max_area",
+            ),
+            (
+                Quality {
+                    max_area: Some(f64::INFINITY),
+                    ..Quality::OFF
+                },
+                "quality.max_area",
+            ),
+        ];
+        for (quality, name) in bad {
+            let o = Options {
+                quality,
+                ..Options::DEFAULT
+            };
+            match o.check() {
+                Err(Error::InvalidOption { option, .. }) => assert_eq!(option, name),
+                r => panic!("{quality:?}: {r:?}"),
+            }
+        }
+        let deep = Options {
+            search_stack: NonZeroUsize::new(DEFAULT_STACK + 1).unwrap(),
+            ..Options::DEFAULT
+        };
+        assert!(matches!(
+            deep.check(),
+            Err(Error::InvalidOption {
+                option: "search_stack",
+                ..
+            })
+        ));
+        assert_eq!(
+            Options {
+                quality: Quality::angle(30.0),
+                ..Options::DEFAULT
+            }
+            .check(),
+            Ok(())
+        );
+        assert_eq!(Options::DEFAULT.check(), Ok(()));
     }
 
     #[test]

@@ -6,14 +6,13 @@
 use crate::error::{Error, Polyline};
 use crate::geom::predicates::coordinate_ok;
 use crate::input::{Input, Polylines};
-use crate::options::DEFAULT_STACK;
 use crate::options::{Domain, Options};
 use crate::topo::mesh::NONE;
 
 /// Checks `input` and `options` (see the module docs) for a workspace of `ring_slots`
 /// ring slots.
 pub(crate) fn input(input: &Input<'_>, options: &Options, ring_slots: usize) -> Result<(), Error> {
-    self::options(options)?;
+    options.check()?;
     let n = input.points.len();
     for (i, p) in input.points.iter().enumerate() {
         if !p[0].is_finite() || !p[1].is_finite() {
@@ -126,34 +125,6 @@ fn polylines(set: &Polylines, breaklines: bool, n: usize) -> Result<(), Error> {
                 distinct,
             });
         }
-    }
-    Ok(())
-}
-
-/// Checks the refinement criteria (see [`Quality`]) and the search stack.
-pub(crate) fn options(options: &Options) -> Result<(), Error> {
-    let q = &options.quality;
-    if let Some(angle) = q.min_angle {
-        if !(angle > 0.0 && angle < 60.0) {
-            return Err(Error::InvalidOption {
-                option: "quality.min_angle",
-                value: angle,
-            });
-        }
-    }
-    if let Some(area) = q.max_area {
-        if !(area > 0.0 && area.is_finite()) {
-            return Err(Error::InvalidOption {
-                option: "quality.max_area",
-                value: area,
-            });
-        }
-    }
-    if options.search_stack.get() > DEFAULT_STACK {
-        return Err(Error::InvalidOption {
-            option: "search_stack",
-            value: options.search_stack.get() as f64,
-        });
     }
     Ok(())
 }

@@ -28,6 +28,7 @@ pub use room::{next_steiner_capacity, refinement_estimate};
 /// Words (`u32`) of workspace [`triangulate_into`](crate::triangulate_into) needs for
 /// `input` with `options`. Exact: it uses all of it.
 pub fn workspace_words(input: &Input<'_>, options: &Options<'_>) -> Result<usize, Error> {
+    options.check()?;
     Ok(layout::Layout::for_input(input, options)?.total)
 }
 
