@@ -72,7 +72,7 @@ cc $CFLAGS c_tests/downstream/main.c $(pkg-config --static --cflags islets) \
 needs_islets_so "$build/pc_static" no
 expect_output "$build/pc_static"
 
-echo "=== CMake: find_package(islets 0.4), islets::islets and islets::islets_static"
+echo "=== CMake: find_package(islets 0.5), islets::islets and islets::islets_static"
 cmake -S c_tests/downstream -B "$build/cmake" -DCMAKE_PREFIX_PATH="$prefix" \
     -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_FLAGS="$CFLAGS" > "$build/cmake.log" ||
     { cat "$build/cmake.log"; fail "cmake configure"; }

@@ -51,7 +51,7 @@
 /**
  * Minor version of the library this header belongs to.
  */
-#define ISLETS_VERSION_MINOR 4
+#define ISLETS_VERSION_MINOR 5
 
 /**
  * Patch version of the library this header belongs to.

@@ -82,7 +82,7 @@ pub const ISLETS_ABI_MAJOR: u32 = 3;
 /// Major version of the library this header belongs to.
 pub const ISLETS_VERSION_MAJOR: u32 = 0;
 /// Minor version of the library this header belongs to.
-pub const ISLETS_VERSION_MINOR: u32 = 4;
+pub const ISLETS_VERSION_MINOR: u32 = 5;
 /// Patch version of the library this header belongs to.
 pub const ISLETS_VERSION_PATCH: u32 = 0;
 
