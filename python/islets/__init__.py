@@ -421,6 +421,12 @@ def _real(value: Any) -> Optional[float]:
     return float(value)
 
 
+def _option_detail(option: str, value: Optional[float]) -> Dict[str, Any]:
+    """The detail of an option out of range: the argument, and its value when it is a
+    number (as the core's ``InvalidOption`` and the C ABI's ``value``)."""
+    return {"option": option} if value is None else {"option": option, "value": value}
+
+
 def _quality(
     quality: Any, max_area: Any, max_steiner: Any, split_segments: Any, placement: Any = None
 ) -> Tuple[Optional[float], Optional[float], Optional[int], bool, Optional[str]]:
@@ -428,7 +434,8 @@ def _quality(
     split_segments, placement)`` for the core (``None``: no criterion, so ``quality=0``
     and an infinite ``max_area`` are ``None``; ``placement`` is one of ``_PLACEMENTS``, or
     ``None`` for the core's default), or ``IsletsError`` (a ValueError, status
-    ``ISLETS_INVALID_QUALITY`` or ``ISLETS_INVALID_OPTION``) naming the argument."""
+    ``ISLETS_INVALID_OPTION``) naming the argument, and for a criterion out of range the
+    number it was (``value``), as the C ABI's detail does."""
     min_angle = None
     if quality is not None:
         q = _real(quality)
@@ -436,8 +443,8 @@ def _quality(
             raise _bad(
                 f"quality must be a smallest angle in degrees, at least 0 and below 60, "
                 f"got {quality!r}",
-                _native.INVALID_QUALITY,
-                option="quality",
+                _native.INVALID_OPTION,
+                **_option_detail("quality", q),
             )
         min_angle = q if q > 0.0 else None
     area = None
@@ -446,8 +453,8 @@ def _quality(
         if a is None or not a > 0.0:
             raise _bad(
                 f"max_area must be a positive number, got {max_area!r}",
-                _native.INVALID_QUALITY,
-                option="max_area",
+                _native.INVALID_OPTION,
+                **_option_detail("max_area", a),
             )
         area = a if a < float("inf") else None
     budget = None

@@ -11,7 +11,6 @@ import numpy.typing as npt
 
 BAD_ARGUMENT: str
 INVALID_OPTION: str
-INVALID_QUALITY: str
 POINT_INDEX_OUT_OF_RANGE: str
 BAD_POLYLINE_STARTS: str
 MAX_POINTS: int

@@ -123,15 +123,11 @@ impl Failure {
             } => f
                 .with("capacity", z(capacity))
                 .with("needed_at_least", z(needed_at_least)),
-            // The Python argument of the option (`quality` sets `quality.min_angle`).
-            Error::InvalidOption { option, .. } => f.with(
-                "option",
-                Text(match option {
-                    "quality.min_angle" => "quality".into(),
-                    "quality.max_area" => "max_area".into(),
-                    other => other.into(),
-                }),
-            ),
+            // As the C ABI's detail: the argument at fault, here the Python one
+            // (`quality` sets `quality.min_angle`), and the value it held.
+            Error::InvalidOption { option, value } => f
+                .with("option", Text(status::python_option(option).into()))
+                .with("value", Float(value)),
             _ => f,
         }
     }
@@ -739,7 +735,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add("BAD_ARGUMENT", status::BAD_ARGUMENT)?;
     m.add("INVALID_OPTION", status::INVALID_OPTION)?;
-    m.add("INVALID_QUALITY", status::INVALID_QUALITY)?;
     m.add("POINT_INDEX_OUT_OF_RANGE", status::POINT_INDEX_OUT_OF_RANGE)?;
     m.add("BAD_POLYLINE_STARTS", status::BAD_POLYLINE_STARTS)?;
     m.add("MAX_POINTS", MAX_POINTS)?;

@@ -1,9 +1,11 @@
 //! `src/status.rs` (the C status name of each core error, raised as
-//! `IsletsError.status`) against the C ABI's header: every core error is provoked by a
-//! real input, and the name the table gives it must be a status of `islets_status` in
-//! `include/islets.h`; every input and size status of the header (2xx, 3xx) must be
-//! reached. The binding does not link the C ABI (`islets-ffi`): the header is the
-//! contract the names follow.
+//! `IsletsError.status`) against the C ABI: every core error is provoked by a real input,
+//! and the name the table gives it must be a status of `islets_status` in
+//! `include/islets.h`, and the very status the C ABI's `Failure::from_error`
+//! (`ffi/src/detail.rs`) gives the same error; every input and size status of the header
+//! (2xx, 3xx) and every error of the C table must be reached. The binding does not link
+//! the C ABI (`islets-ffi`): the header and the C table, read as text, are the contract
+//! the names follow.
 //! Run by `python/ci.sh` (`cargo test --manifest-path python/Cargo.toml`).
 
 #[path = "../src/status.rs"]
@@ -36,6 +38,45 @@ fn header_statuses() -> BTreeMap<String, u32> {
         .collect();
     assert!(statuses.len() > 30, "{statuses:?}");
     statuses
+}
+
+/// The C ABI's status of each core error: the match of `Failure::from_error` in
+/// `ffi/src/detail.rs`, core variant name (`"_"`: any other) to status name.
+fn c_statuses() -> BTreeMap<String, String> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../ffi/src/detail.rs");
+    let text = std::fs::read_to_string(path).expect("ffi/src/detail.rs");
+    let body = text
+        .split_once("pub fn from_error(")
+        .and_then(|(_, rest)| rest.split_once("let status = match e {"))
+        .and_then(|(_, rest)| rest.split_once("};"))
+        .map(|(body, _)| body)
+        .expect("the status match of Failure::from_error in ffi/src/detail.rs");
+    let table: BTreeMap<String, String> = body
+        .lines()
+        .filter_map(|line| {
+            let (arm, status) = line.trim().trim_end_matches(',').split_once(" => ")?;
+            let variant = match arm.strip_prefix("Error::") {
+                Some(v) => v.split([' ', '{']).next()?.to_string(),
+                None if arm == "_" => arm.to_string(),
+                None => return None,
+            };
+            Some((
+                variant,
+                status.starts_with("ISLETS_").then_some(status)?.to_string(),
+            ))
+        })
+        .collect();
+    assert!(table.len() > 20, "{table:?}");
+    assert_eq!(table["_"], "ISLETS_UNKNOWN_ERROR", "{table:?}");
+    table
+}
+
+/// The name of a core error's variant (`TooFewPoints`).
+fn variant(e: &Error) -> String {
+    format!("{e:?}")
+        .chars()
+        .take_while(char::is_ascii_alphanumeric)
+        .collect()
 }
 
 #[derive(Default)]
@@ -124,13 +165,26 @@ fn input_statuses(header: &BTreeMap<String, u32>) -> Vec<String> {
 #[test]
 fn every_core_error_has_the_c_abi_status_name() {
     let header = header_statuses();
-    let mut checked: Vec<String> = Vec::new();
-    let mut check = |core: Error| {
-        let name = status::name(&core);
+    let c_table = c_statuses();
+    let mut variants: Vec<String> = Vec::new();
+    // The name is the header's and the C ABI's for the same error.
+    let mut same_as_c = |core: &Error| {
+        let name = status::name(core);
         assert!(
             header.contains_key(name),
             "{core:?}: {name} is not in the header"
         );
+        let v = variant(core);
+        let want = c_table
+            .get(&v)
+            .unwrap_or_else(|| panic!("{v} is not in the C table"));
+        assert_eq!(name, want, "{core:?}: the C ABI reports {want}");
+        variants.push(v);
+        name
+    };
+    let mut checked: Vec<String> = Vec::new();
+    let mut check = |core: Error| {
+        let name = same_as_c(&core);
         checked.push(name.to_string());
     };
     let base = |pts: &[[f64; 2]]| Case {
@@ -258,11 +312,12 @@ fn every_core_error_has_the_c_abi_status_name() {
     assert!(matches!(e, Error::TooManyPoints { .. }), "{e:?}");
     check(e);
 
-    // A refinement criterion out of range: the C ABI's status for a quality criterion.
-    for (min_angle, max_area) in [
-        (Some(75.0), None),
-        (Some(f64::NAN), None),
-        (Some(30.0), Some(-1.0)),
+    // A refinement criterion out of range: ABI 3's status for any option (ABI 2's
+    // ISLETS_INVALID_QUALITY is gone), the Python argument as the detail's option.
+    for (min_angle, max_area, argument) in [
+        (Some(75.0), None, "quality"),
+        (Some(f64::NAN), None, "quality"),
+        (Some(30.0), Some(-1.0), "max_area"),
     ] {
         let pts = [[0.0, 0.0], [4.0, 0.0], [0.0, 4.0], [4.0, 4.0]];
         let quality = islets::Quality {
@@ -275,12 +330,12 @@ fn every_core_error_has_the_c_abi_status_name() {
             ..Options::DEFAULT
         };
         let e = islets::triangulate(&Input::points(&pts), &opts).unwrap_err();
-        assert!(
-            matches!(e, Error::InvalidOption { option, .. } if option.starts_with("quality.")),
-            "{e:?}"
-        );
-        assert!(header.contains_key(status::name(&e)), "{e:?}");
-        assert_eq!(status::name(&e), status::INVALID_QUALITY, "{e:?}");
+        let Error::InvalidOption { option, .. } = e else {
+            panic!("{e:?}")
+        };
+        assert!(option.starts_with("quality."), "{e:?}");
+        assert_eq!(status::python_option(option), argument, "{e:?}");
+        assert_eq!(same_as_c(&e), status::INVALID_OPTION, "{e:?}");
     }
     // Any other option out of range: the C ABI's status for an option.
     let pts = [[0.0, 0.0], [4.0, 0.0], [0.0, 4.0]];
@@ -299,18 +354,27 @@ fn every_core_error_has_the_c_abi_status_name() {
         ),
         "{e:?}"
     );
-    assert!(header.contains_key(status::name(&e)), "{e:?}");
-    assert_eq!(status::name(&e), status::INVALID_OPTION, "{e:?}");
+    // No argument of islets.triangulate sets it: the core's name.
+    assert_eq!(status::python_option("search_stack"), "search_stack");
+    assert_eq!(same_as_c(&e), status::INVALID_OPTION, "{e:?}");
 
-    // No input reaches a broken invariant (a bug), which the C ABI has no status for.
+    // No input reaches a broken invariant (a bug): by hand, ABI 3's status of its own.
     let e = Error::Internal { what: "a test" };
-    assert!(header.contains_key(status::name(&e)), "{e:?}");
-    assert_eq!(status::name(&e), status::UNKNOWN_ERROR, "{e:?}");
+    assert_eq!(same_as_c(&e), status::INTERNAL, "{e:?}");
 
     // No known input reaches it (a zero-area ring overlaps itself first): by name.
     let e = Error::RingDegenerate { ring: 0 };
     assert_eq!(status::name(&e), "ISLETS_RING_DEGENERATE");
-    check(e);
+    checked.push(same_as_c(&e).to_string());
+
+    // Every error of the C table is reached here (any other is ISLETS_UNKNOWN_ERROR).
+    variants.sort();
+    variants.dedup();
+    let c_variants: Vec<String> = c_table.keys().filter(|v| *v != "_").cloned().collect();
+    assert_eq!(
+        variants, c_variants,
+        "a core error of the C table is not covered here"
+    );
 
     checked.sort();
     checked.dedup();
@@ -327,16 +391,37 @@ fn the_binding_statuses_are_c_abi_names() {
     for name in [
         status::BAD_ARGUMENT,
         status::INVALID_OPTION,
-        status::INVALID_QUALITY,
         status::POINT_INDEX_OUT_OF_RANGE,
         status::BAD_POLYLINE_STARTS,
+        status::CAPACITY_EXCEEDED,
         status::PANIC,
         status::OUT_OF_MEMORY,
+        status::INTERNAL,
         status::UNKNOWN_ERROR,
     ] {
         assert!(header.contains_key(name), "{name} is not in the header");
     }
     assert_eq!(header[status::BAD_ARGUMENT] / 100, 1);
+    assert_eq!(header[status::INVALID_OPTION], 103);
     assert_eq!(header[status::POINT_INDEX_OUT_OF_RANGE] / 100, 2);
+    assert_eq!(header[status::CAPACITY_EXCEEDED] / 100, 3);
     assert_eq!(header[status::PANIC] / 100, 9);
+    assert_eq!(header[status::OUT_OF_MEMORY] / 100, 9);
+    assert_eq!(header[status::INTERNAL], 902);
+    assert_eq!(header[status::UNKNOWN_ERROR], 999);
+}
+
+#[test]
+fn the_retired_quality_status_is_not_in_the_header() {
+    // ABI 3: ISLETS_INVALID_QUALITY (104) is ISLETS_INVALID_OPTION now, and 104 is never
+    // used again.
+    let header = header_statuses();
+    assert!(!header.contains_key("ISLETS_INVALID_QUALITY"), "{header:?}");
+    assert!(!header.values().any(|&n| n == 104), "{header:?}");
+    let src = include_str!("../src/status.rs");
+    let code: String = src
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .collect();
+    assert!(!code.contains("ISLETS_INVALID_QUALITY"));
 }

@@ -191,59 +191,87 @@ def test_from_shapely_passes_quality():
     assert abs(sum(t.area for t in mesh.to_shapely()) - land.area) < 1e-9
 
 
+NAN = float("nan")
+
+
 @pytest.mark.parametrize(
-    "kwargs, option, status",
+    "kwargs, option, value",
     [
-        (dict(quality=-1), "quality", "ISLETS_INVALID_QUALITY"),
-        (dict(quality=60), "quality", "ISLETS_INVALID_QUALITY"),
-        (dict(quality=75.0), "quality", "ISLETS_INVALID_QUALITY"),
-        (dict(quality=float("nan")), "quality", "ISLETS_INVALID_QUALITY"),
-        (dict(quality="30"), "quality", "ISLETS_INVALID_QUALITY"),
-        (dict(quality=True), "quality", "ISLETS_INVALID_QUALITY"),
-        (dict(max_area=0), "max_area", "ISLETS_INVALID_QUALITY"),
-        (dict(max_area=-2.5), "max_area", "ISLETS_INVALID_QUALITY"),
-        (dict(max_area=float("nan")), "max_area", "ISLETS_INVALID_QUALITY"),
-        (dict(quality=30, max_steiner=-1), "max_steiner", "ISLETS_INVALID_OPTION"),
-        (dict(quality=30, max_steiner=2.5), "max_steiner", "ISLETS_INVALID_OPTION"),
-        (dict(quality=30, split_segments="no"), "split_segments", "ISLETS_INVALID_OPTION"),
-        (dict(max_steiner=5), "max_steiner", "ISLETS_INVALID_OPTION"),
-        (dict(split_segments=False), "split_segments", "ISLETS_INVALID_OPTION"),
-        (dict(quality=30, placement="middle"), "placement", "ISLETS_INVALID_OPTION"),
-        (dict(quality=30, placement="Farthest"), "placement", "ISLETS_INVALID_OPTION"),
-        (dict(quality=30, placement=2), "placement", "ISLETS_INVALID_OPTION"),
-        (dict(placement="petal"), "placement", "ISLETS_INVALID_OPTION"),
-        (dict(placement="farthest"), "placement", "ISLETS_INVALID_OPTION"),
-        (dict(placement="off-center"), "placement", "ISLETS_INVALID_OPTION"),
+        # A criterion out of range: its value in the detail too, as the C ABI's
+        # ISLETS_INVALID_OPTION gives it (`value`) when it is a number.
+        (dict(quality=-1), "quality", -1.0),
+        (dict(quality=60), "quality", 60.0),
+        (dict(quality=75.0), "quality", 75.0),
+        (dict(quality=NAN), "quality", NAN),
+        (dict(quality="30"), "quality", None),
+        (dict(quality=True), "quality", None),
+        (dict(max_area=0), "max_area", 0.0),
+        (dict(max_area=-2.5), "max_area", -2.5),
+        (dict(max_area=NAN), "max_area", NAN),
+        (dict(max_area="1"), "max_area", None),
+        (dict(quality=30, max_steiner=-1), "max_steiner", None),
+        (dict(quality=30, max_steiner=2.5), "max_steiner", None),
+        (dict(quality=30, split_segments="no"), "split_segments", None),
+        (dict(max_steiner=5), "max_steiner", None),
+        (dict(split_segments=False), "split_segments", None),
+        (dict(quality=30, placement="middle"), "placement", None),
+        (dict(quality=30, placement="Farthest"), "placement", None),
+        (dict(quality=30, placement=2), "placement", None),
+        (dict(placement="petal"), "placement", None),
+        (dict(placement="farthest"), "placement", None),
+        (dict(placement="off-center"), "placement", None),
     ],
 )
-def test_bad_values_are_value_errors_naming_the_argument(kwargs, option, status):
+def test_bad_values_are_value_errors_naming_the_argument(kwargs, option, value):
     with pytest.raises(ValueError, match=option) as info:
         islets.triangulate(POINTS, rings=RINGS, **kwargs)
     e = info.value
     assert isinstance(e, IsletsError)
-    assert e.status == status, (e.status, str(e))
-    assert e.detail == {"option": option}
+    # ABI 3: every option out of range is ISLETS_INVALID_OPTION (ISLETS_INVALID_QUALITY
+    # is gone).
+    assert e.status == "ISLETS_INVALID_OPTION", (e.status, str(e))
+    assert e.detail.pop("option") == option
+    if value is None:
+        assert e.detail == {}
+    else:
+        got = e.detail.pop("value")
+        assert e.detail == {}
+        assert type(got) is float
+        assert got == value or (math.isnan(got) and math.isnan(value))
 
 
-def test_the_core_check_names_the_argument_too():
-    # Past the Python checks (the native call directly): the core's InvalidOption.
+def native(options, points=POINTS):
+    """``_native.triangulate`` called directly, past the Python checks."""
     from islets import _native
 
     empty = np.zeros(0, dtype=np.uint32)
-    args = (POINTS, np.zeros(0), empty, empty, empty, empty, np.zeros((0, 2)),
-            "nesting", False, "even-odd", "resolve")
-    for kwargs, option, core in [
-        (dict(min_angle=70.0), "quality", "quality.min_angle"),
-        (dict(max_area=-1.0), "max_area", "quality.max_area"),
+    return _native.triangulate(
+        points, np.zeros(0), empty, empty, empty, empty, np.zeros((0, 2)),
+        "nesting", False, "even-odd", "resolve", **options,
+    )
+
+
+def test_the_core_check_names_the_argument_too():
+    # Past the Python checks (the native call directly): the core's InvalidOption, with
+    # the status, argument and value the C ABI reports for it.
+    for options, option, core, value in [
+        (dict(min_angle=70.0), "quality", "quality.min_angle", 70.0),
+        (dict(max_area=-1.0), "max_area", "quality.max_area", -1.0),
     ]:
         with pytest.raises(IsletsError) as info:
-            _native.triangulate(*args, **kwargs)
-        assert info.value.status == "ISLETS_INVALID_QUALITY"
-        assert info.value.detail == {"option": option}
+            native(options)
+        assert info.value.status == "ISLETS_INVALID_OPTION"
+        assert info.value.detail == {"option": option, "value": value}
         assert f"option {core} is out of its range" in str(info.value)
+    with pytest.raises(IsletsError) as info:
+        native(dict(min_angle=NAN))
+    assert info.value.status == "ISLETS_INVALID_OPTION"
+    assert info.value.detail["option"] == "quality"
+    assert math.isnan(info.value.detail["value"])
     # The native side names a placement it does not know, too.
     with pytest.raises(IsletsError) as info:
-        _native.triangulate(*args, min_angle=30.0, placement="middle")
+        native(dict(min_angle=30.0, placement="middle"))
     assert info.value.status == "ISLETS_INVALID_OPTION"
     assert info.value.detail == {"option": "placement"}
     assert "unknown placement 'middle' (expected off-center, petal or farthest)" in str(info.value)
+
