@@ -613,25 +613,21 @@ def triangulate(
             )
         seeds, _ = _points(holes, "holes", allow_z=False)
     zin = np.zeros(0) if z is None else np.ascontiguousarray(z, dtype=np.float64)
-    triangles, regions, depths, summary, added = _native.triangulate(
-        xy,
-        zin,
-        ring_idx,
-        ring_st,
-        line_idx,
-        line_st,
-        seeds,
-        domain,
-        bool(keep_islets),
-        fill,
-        crossings,
-        min_angle,
-        area,
-        budget,
-        split,
+    options = {
+        "domain": domain,
+        "keep_islets": bool(keep_islets),
+        "fill": fill,
+        "crossings": crossings,
+        "min_angle": min_angle,
+        "max_area": area,
+        "max_steiner": budget,
+        "split_segments": split,
         # More threads than strips of 32768 points never run: the clamp changes nothing.
-        min(int(threads), _native.MAX_POINTS),
-        placement,
+        "threads": min(int(threads), _native.MAX_POINTS),
+        "placement": placement,
+    }
+    triangles, regions, depths, summary, added = _native.triangulate(
+        xy, zin, (ring_idx, ring_st), (line_idx, line_st), seeds, options
     )
     steiner = Steiner(*added)
     if len(steiner):

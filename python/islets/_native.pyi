@@ -22,21 +22,10 @@ PLACEMENTS: Tuple[str, ...]
 def triangulate(
     points: npt.NDArray[np.float64],
     z: npt.NDArray[np.float64],
-    ring_indices: npt.NDArray[np.uint32],
-    ring_starts: npt.NDArray[np.uint32],
-    breakline_indices: npt.NDArray[np.uint32],
-    breakline_starts: npt.NDArray[np.uint32],
+    rings: Tuple[npt.NDArray[np.uint32], npt.NDArray[np.uint32]],
+    breaklines: Tuple[npt.NDArray[np.uint32], npt.NDArray[np.uint32]],
     hole_seeds: npt.NDArray[np.float64],
-    domain: str,
-    keep_islets: bool,
-    fill: str,
-    crossings: str,
-    min_angle: Optional[float] = ...,
-    max_area: Optional[float] = ...,
-    max_steiner: Optional[int] = ...,
-    split_segments: bool = ...,
-    threads: int = ...,
-    placement: Optional[str] = ...,
+    options: Dict[str, Any],
 ) -> Tuple[
     npt.NDArray[np.uint32],
     npt.NDArray[np.uint32],
@@ -51,7 +40,11 @@ def triangulate(
 ]:
     """Triangulates (GIL released): ``(triangles (m, 3), regions (m,), depths (m,),
     summary, (steiner points (k, 2), steiner z (k,), steiner segments (k, 2),
-    sources))``. ``z`` is empty or one per point."""
+    sources))``. ``z`` is empty or one per point; ``rings`` and ``breaklines`` are
+    ``(indices, starts)``. ``options``, exactly typed: ``domain``, ``keep_islets``,
+    ``fill`` and ``crossings`` (required), ``min_angle``, ``max_area``, ``max_steiner``,
+    ``placement`` (default None), ``split_segments`` (default True) and ``threads``
+    (default 0); another key raises IsletsError (ISLETS_BAD_ARGUMENT)."""
 
 def interpolate(
     points: npt.NDArray[np.float64],

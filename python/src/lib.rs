@@ -406,40 +406,120 @@ fn steiner_arrays<'py>(
     ))
 }
 
-/// Triangulates; the arguments are exactly typed by `islets.triangulate`.
-///
-/// Returns `(triangles (m, 3) uint32, regions (m,) uint32, depths (m,) uint32,
-/// summary dict, steiner)`, `steiner` as [`steiner_arrays`] gives it. Raises
-/// `islets.IsletsError`.
-#[pyfunction]
-#[pyo3(signature = (points, z, ring_indices, ring_starts, breakline_indices, breakline_starts, hole_seeds, domain, keep_islets, fill, crossings, min_angle=None, max_area=None, max_steiner=None, split_segments=true, threads=0, placement=None))]
-#[allow(clippy::too_many_arguments, clippy::type_complexity)]
-fn triangulate<'py>(
-    py: Python<'py>,
-    points: PyReadonlyArray2<'py, f64>,
-    z: PyReadonlyArray1<'py, f64>,
-    ring_indices: PyReadonlyArray1<'py, u32>,
-    ring_starts: PyReadonlyArray1<'py, u32>,
-    breakline_indices: PyReadonlyArray1<'py, u32>,
-    breakline_starts: PyReadonlyArray1<'py, u32>,
-    hole_seeds: PyReadonlyArray2<'py, f64>,
-    domain: &str,
+/// The options of one triangulation: the dict `islets.triangulate` builds, keyed by the
+/// names below (`domain`, `keep_islets`, `fill` and `crossings` required, the others
+/// with the defaults of `islets.triangulate`), values exactly typed.
+#[derive(FromPyObject)]
+struct TriangulateOptions {
+    #[pyo3(item)]
+    domain: String,
+    #[pyo3(item)]
     keep_islets: bool,
-    fill: &str,
-    crossings: &str,
+    #[pyo3(item)]
+    fill: String,
+    #[pyo3(item)]
+    crossings: String,
+    #[pyo3(item, default)]
     min_angle: Option<f64>,
+    #[pyo3(item, default)]
     max_area: Option<f64>,
+    #[pyo3(item, default)]
     max_steiner: Option<usize>,
+    #[pyo3(item, default = true)]
     split_segments: bool,
+    #[pyo3(item, default)]
     threads: usize,
-    placement: Option<&str>,
-) -> PyResult<(
+    #[pyo3(item, default)]
+    placement: Option<String>,
+}
+
+impl TriangulateOptions {
+    /// The keys of the dict, every one of them.
+    const KEYS: [&'static str; 10] = [
+        "domain",
+        "keep_islets",
+        "fill",
+        "crossings",
+        "min_angle",
+        "max_area",
+        "max_steiner",
+        "split_segments",
+        "threads",
+        "placement",
+    ];
+
+    /// The dict read, a key it does not know a `BAD_ARGUMENT` failure (a misspelt key
+    /// would otherwise be a default silently).
+    fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
+        for key in d.keys() {
+            let known = key
+                .extract::<String>()
+                .is_ok_and(|k| Self::KEYS.contains(&k.as_str()));
+            if !known {
+                let f = Failure::new(
+                    status::BAD_ARGUMENT,
+                    format!("{key} is not an option of the native triangulate"),
+                );
+                return Err(f.into_py(d.py()));
+            }
+        }
+        d.extract()
+    }
+
+    /// The core's options; a name it does not know an `INVALID_OPTION` failure.
+    fn core(&self) -> Result<Options<'static>, Failure> {
+        Ok(Options {
+            domain: parse(&self.domain, "domain")?,
+            keep_islets: self.keep_islets,
+            fill: parse(&self.fill, "fill")?,
+            crossings: parse(&self.crossings, "crossings")?,
+            quality: islets::Quality {
+                min_angle: self.min_angle,
+                max_area: self.max_area,
+                max_steiner: self.max_steiner,
+                split_segments: self.split_segments,
+                placement: match &self.placement {
+                    Some(p) => parse(p, "placement")?,
+                    None => Placement::default(),
+                },
+            },
+            threads: NonZeroUsize::new(self.threads),
+            ..Options::DEFAULT
+        })
+    }
+}
+
+/// A polyline set as the Python side passes it: `(indices, starts)`, `uint32`.
+type PolylineArrays<'py> = (PyReadonlyArray1<'py, u32>, PyReadonlyArray1<'py, u32>);
+
+/// What `triangulate` returns: `(triangles (m, 3) uint32, regions (m,) uint32, depths
+/// (m,) uint32, summary dict, steiner)`, `steiner` as [`steiner_arrays`] gives it.
+type Triangulation<'py> = (
     Bound<'py, PyArray2<u32>>,
     Bound<'py, PyArray1<u32>>,
     Bound<'py, PyArray1<u32>>,
     Bound<'py, PyDict>,
     SteinerArrays<'py>,
-)> {
+);
+
+/// Triangulates; the arguments are exactly typed by `islets.triangulate`: the points,
+/// their z (empty or one per point), the rings and the breaklines as `(indices, starts)`,
+/// the hole seeds and the options (a dict, [`TriangulateOptions`]).
+///
+/// Returns a [`Triangulation`]. Raises `islets.IsletsError`.
+#[pyfunction]
+fn triangulate<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'py, f64>,
+    z: PyReadonlyArray1<'py, f64>,
+    rings: PolylineArrays<'py>,
+    breaklines: PolylineArrays<'py>,
+    hole_seeds: PyReadonlyArray2<'py, f64>,
+    options: &Bound<'py, PyDict>,
+) -> PyResult<Triangulation<'py>> {
+    let options = TriangulateOptions::from_dict(options)?;
+    let (ring_indices, ring_starts) = &rings;
+    let (breakline_indices, breakline_starts) = &breaklines;
     let borrowed = || -> Result<(Input<'_>, Options<'static>), Failure> {
         let points = xy(&points, "points")?;
         let z = contiguous(&z, "z")?;
@@ -452,35 +532,17 @@ fn triangulate<'py>(
         let input = Input {
             points,
             rings: Polylines::new(
-                contiguous(&ring_indices, "ring indices")?,
-                contiguous(&ring_starts, "ring starts")?,
+                contiguous(ring_indices, "ring indices")?,
+                contiguous(ring_starts, "ring starts")?,
             ),
             breaklines: Polylines::new(
-                contiguous(&breakline_indices, "breakline indices")?,
-                contiguous(&breakline_starts, "breakline starts")?,
+                contiguous(breakline_indices, "breakline indices")?,
+                contiguous(breakline_starts, "breakline starts")?,
             ),
             hole_seeds: xy(&hole_seeds, "holes")?,
             z,
         };
-        let options = Options {
-            domain: parse(domain, "domain")?,
-            keep_islets,
-            fill: parse(fill, "fill")?,
-            crossings: parse(crossings, "crossings")?,
-            quality: islets::Quality {
-                min_angle,
-                max_area,
-                max_steiner,
-                split_segments,
-                placement: match placement {
-                    Some(p) => parse(p, "placement")?,
-                    None => Placement::default(),
-                },
-            },
-            threads: NonZeroUsize::new(threads),
-            ..Options::DEFAULT
-        };
-        Ok((input, options))
+        Ok((input, options.core()?))
     };
     let (input, options) = borrowed().map_err(|f| f.into_py(py))?;
     let r = detached(py, || run(&input, &options))?;

@@ -245,9 +245,10 @@ def native(options, points=POINTS):
     from islets import _native
 
     empty = np.zeros(0, dtype=np.uint32)
+    base = dict(domain="nesting", keep_islets=False, fill="even-odd", crossings="resolve")
     return _native.triangulate(
-        points, np.zeros(0), empty, empty, empty, empty, np.zeros((0, 2)),
-        "nesting", False, "even-odd", "resolve", **options,
+        points, np.zeros(0), (empty, empty), (empty, empty), np.zeros((0, 2)),
+        {**base, **options},
     )
 
 
@@ -275,3 +276,15 @@ def test_the_core_check_names_the_argument_too():
     assert info.value.detail == {"option": "placement"}
     assert "unknown placement 'middle' (expected off-center, petal or farthest)" in str(info.value)
 
+
+def test_the_native_options_are_one_dict_of_known_keys():
+    # The four required keys alone: the other options take islets.triangulate's
+    # defaults (no refinement, split segments, every core).
+    triangles, regions, depths, summary, steiner = native({})
+    assert len(triangles) == summary["triangles"] > 0 and summary["refined"] == 0
+    mesh = islets.triangulate(POINTS)
+    assert len(mesh) == len(triangles)
+    # A key the native side does not know is an error, never a default silently.
+    with pytest.raises(IsletsError, match="min_angel") as info:
+        native(dict(min_angel=30.0))
+    assert info.value.status == "ISLETS_BAD_ARGUMENT"

@@ -36,8 +36,9 @@ def test_another_thread_runs_python_during_the_call(rng):
         while counter[0] == 0:
             time.sleep(1e-3)
         before = counter[0]
+        options = dict(domain="nesting", keep_islets=False, fill="even-odd", crossings="resolve")
         tri, _, _, summary, _ = _native.triangulate(
-            pts, np.zeros(0), empty, empty, empty, empty, seeds, "nesting", False, "even-odd", "resolve"
+            pts, np.zeros(0), (empty, empty), (empty, empty), seeds, options
         )
         during = counter[0] - before
     finally:
