@@ -36,7 +36,7 @@ __all__ = [
     "FILLS",
     "CROSSINGS",
 ]
-__version__ = "0.4.0"
+__version__ = "0.5.0"
 
 # The names below are the core's (its enums' ``ALL``); the core reads them (``FromStr``,
 # which also takes ``_`` for ``-``: ``"hole_seeds"``).
