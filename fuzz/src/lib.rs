@@ -492,9 +492,16 @@ pub fn check_mesh(input: &Input, options: &Options, mesh: &Mesh) -> Checked {
             input.z.len()
         );
     }
-    if options.keep_islets {
+    if options.keep_islets || options.regions {
         ensure_eq!(mesh.regions.len(), s.triangles, "regions");
         ensure_eq!(mesh.depths.len(), s.triangles, "depths");
+        // Delete mode keeps land only.
+        if !options.keep_islets {
+            ensure!(
+                mesh.regions.iter().all(|&r| r == 0),
+                "an islet region in delete mode"
+            );
+        }
         // Even-odd: land is where the winding number W is odd, at depth |W| - 1 (even);
         // an islet at odd depth, or at depth 0 where W = 0 inside the hull as domain.
         if options.fill == Fill::EvenOdd {
@@ -800,9 +807,14 @@ pub fn run_terrain(opt: u8, read: islets_cli::Result<islets_cli::Terrain>) {
 }
 
 fn cli_checks(t: &islets_cli::Terrain, input: &Input, options: &Options) -> Checked {
-    let mut watch = islets_cli::run::Watch::new(false);
-    match islets_cli::run::triangulate(t, options, &mut watch) {
+    let watch = islets_cli::run::Watch::new(false);
+    match islets_cli::run::triangulate(t, options, &watch) {
         Ok(tin) => {
+            // The CLI asks for regions and depths in delete mode too.
+            let options = &Options {
+                regions: true,
+                ..*options
+            };
             let mesh = Mesh {
                 triangles: tin.triangles,
                 regions: tin.regions,
