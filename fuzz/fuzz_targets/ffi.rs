@@ -2,8 +2,10 @@
 //! (some NULL with a non-zero length, some misaligned, some overlapping, bad option
 //! values, and now and then a `struct_size` other than the header's): no panic, the
 //! documented status for each misuse, the desktop and firmware paths agree with each
-//! other and with the core (the firmware path with a small room for added points may
-//! run out of it: `ISLETS_STEINER_CAPACITY`), and every mesh without added points passes
+//! other (triangle for triangle in the same order when both ask for the same arrays with
+//! the default search stack, as under ABI 2; as sets otherwise) and with the core (the
+//! firmware path with a small room for added points may run out of it:
+//! `ISLETS_STEINER_CAPACITY`), and every mesh without added points passes
 //! `islets_validate`.
 //!
 //! Under ABI 2 both paths also ran through `islets_triangulate_refined` and
@@ -238,6 +240,9 @@ struct Ffi {
     null_options: bool,
     misuse: Misuse,
     sizes: Sizes,
+    /// The firmware path writes regions and depths also when the desktop path has none
+    /// (delete mode without `regions`).
+    fw_regions: bool,
 }
 
 fn flat(p: &[[f64; 2]]) -> Vec<f64> {
@@ -358,6 +363,7 @@ fn decode(u: &mut Unstructured) -> Result<Ffi> {
         null_options,
         misuse,
         sizes,
+        fw_regions: u.arbitrary()?,
     })
 }
 
@@ -538,6 +544,8 @@ fuzz_target!(|data: &[u8]| {
     };
     let args_ok = refusal.is_none();
     let with_regions = seen.keep_islets == 1 || seen.regions == 1;
+    // The islet search stack of ABI 2, the only one it had.
+    let default_stack = seen.search_stack == 0 || seen.search_stack == ISLETS_DEFAULT_STACK;
 
     // The desktop path.
     let mut mesh: *mut islets_mesh = ptr::null_mut();
@@ -793,6 +801,8 @@ fuzz_target!(|data: &[u8]| {
         f.sizes
             .summary
             .accepted(ISLETS_SUMMARY_MIN_SIZE, size_of::<islets_summary>(), false);
+    // Regions and depths as the desktop path has them, or also in delete mode.
+    let fw_regions = with_regions || f.fw_regions;
     for short in [0usize, 1] {
         let words = (ws_bytes / 4).saturating_sub(short);
         let mut ws = vec![0u32; words.max(1)];
@@ -811,10 +821,18 @@ fuzz_target!(|data: &[u8]| {
                 struct_size: 0,
                 triangles: tri_ptr,
                 triangles_cap: tri_cap,
-                regions: regions.as_mut_ptr(),
-                regions_cap: cap,
-                depths: depths.as_mut_ptr(),
-                depths_cap: cap,
+                regions: if fw_regions {
+                    regions.as_mut_ptr()
+                } else {
+                    ptr::null_mut()
+                },
+                regions_cap: if fw_regions { cap } else { 0 },
+                depths: if fw_regions {
+                    depths.as_mut_ptr()
+                } else {
+                    ptr::null_mut()
+                },
+                depths_cap: if fw_regions { cap } else { 0 },
                 steiner: added.as_mut_ptr(),
                 steiner_cap: room,
             },
@@ -889,10 +907,38 @@ fuzz_target!(|data: &[u8]| {
                 check_written(&summary, f.sizes.summary, &want, "islets_triangulate_into");
                 let t = summary.value.triangles;
                 tris.truncate(t);
-                assert_eq!(tris, desktop_tris, "firmware and desktop triangles differ");
-                if with_regions {
-                    assert_eq!(regions[..t], desktop_regions, "regions differ");
-                    assert_eq!(depths[..t], desktop_depths, "depths differ");
+                if fw_regions && !with_regions {
+                    // Delete mode: land only.
+                    assert!(
+                        regions[..t].iter().all(|&r| r == 0),
+                        "an islet region in delete mode"
+                    );
+                }
+                if default_stack && fw_regions == with_regions {
+                    // The same arrays asked for, as under ABI 2 (where both paths always
+                    // asked for regions): the same triangles in the same order.
+                    assert_eq!(tris, desktop_tris, "firmware and desktop triangles differ");
+                    if with_regions {
+                        assert_eq!(regions[..t], desktop_regions, "regions differ");
+                        assert_eq!(depths[..t], desktop_depths, "depths differ");
+                    }
+                } else if with_regions {
+                    // A smaller islet search stack rescans its spill set, in an order
+                    // the workspace's layout (the room for added points) may change: the
+                    // same triangles, regions and depths, perhaps in another order.
+                    assert_eq!(
+                        tagged(&tris, &regions[..t], &depths[..t]),
+                        tagged(&desktop_tris, &desktop_regions, &desktop_depths),
+                        "firmware and desktop triangles, regions or depths differ"
+                    );
+                } else {
+                    // So may a smaller stack, and regions written where the desktop path
+                    // wrote none.
+                    assert_eq!(
+                        islets_fuzz::sorted(tris.iter().copied()),
+                        islets_fuzz::sorted(desktop_tris.iter().copied()),
+                        "firmware and desktop triangles differ"
+                    );
                 }
                 added.truncate(summary.value.steiner);
                 let bits = |s: &[islets_steiner]| -> Vec<([u64; 3], [u32; 2])> {
