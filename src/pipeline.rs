@@ -28,7 +28,7 @@ use crate::error::Error;
 use crate::geom::verts::WithAdded;
 use crate::input::Input;
 use crate::options::{Crossings, Domain, Fill, Options, MAX_THREADS, MIN_STRIP_POINTS};
-use crate::output::{Observer, Phase, Steiner, Summary};
+use crate::output::{Observer, Phase, Quiet, Steiner, Summary};
 use crate::refine::{Refine, Report};
 use crate::sizing::layout::{self, Layout};
 use crate::topo::arenas::Arenas;
@@ -269,7 +269,6 @@ fn domain<'w>(
         };
         hole_seed_faces(&verts, a, faces, input.hole_seeds, options, any_constraint);
     } else {
-        let quiet = options.without_observer();
         let mut arenas = winding::Arenas::new(a, edges, Some(faces));
         let hull_is_domain = options.domain == Domain::ConvexHull || input.rings.is_empty();
         winding::regions(
@@ -277,7 +276,7 @@ fn domain<'w>(
             options,
             hull_is_domain,
             &mut Sink::Domain,
-            quiet.observer_or_quiet(),
+            &Quiet,
         )?;
     }
     Ok(())
