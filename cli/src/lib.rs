@@ -4,6 +4,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod crs;
 pub mod error;
 pub mod formats;
 pub mod names;

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 use islets::{Crossings, Fill, Placement};
-use islets_cli::formats::{self, poly, xyz, InFormat};
+use islets_cli::formats::{self, poly, xyz, Filter, InFormat, Returns};
 use islets_cli::names;
 use islets_cli::run::{self, Tin, Watch};
 use islets_cli::tools::{self, Sample};
@@ -16,6 +16,13 @@ use islets_cli::{CliError, Result, Terrain};
 
 /// The demo input, compiled in: Africa with its lakes and the islands in them (GSHHG).
 const DEMO: &str = include_str!("../data/africa_l.poly");
+
+/// What `islets demo` writes.
+const DEMO_OUTPUTS: &[(&str, OutFormat)] = &[
+    ("demo.svg", OutFormat::Svg),
+    ("demo.obj", OutFormat::Obj),
+    ("demo.html", OutFormat::Html),
+];
 
 #[derive(Parser)]
 #[command(
@@ -61,15 +68,15 @@ enum Command {
     )]
     Contours(ContoursArgs),
     /// Triangulate the bundled example (Africa's lakes and the islands in them, GSHHG) and
-    /// write demo.svg and demo.obj.
+    /// write demo.svg, demo.obj and demo.html (a 3-D view).
     #[command(after_help = "Example:\n  cargo run --release -p islets-cli -- demo --dir /tmp")]
     Demo(DemoArgs),
 }
 
 #[derive(Args)]
 struct InputArgs {
-    /// Input: .poly or .node (Triangle), .geojson/.json, .wkt, .xyz/.txt or .csv points
-    /// (e.g. `lake.poly`, `survey.xyz`).
+    /// Input: .poly or .node (Triangle), .geojson/.json, .wkt, .xyz/.txt or .csv points,
+    /// .las/.laz LiDAR, .xml LandXML (e.g. `lake.poly`, `survey.xyz`, `ground.laz`).
     input: String,
     /// Input format, when the extension does not tell (e.g. `--from geojson`).
     #[arg(long, value_enum, value_name = "FORMAT")]
@@ -105,9 +112,25 @@ struct InputArgs {
     /// --quality (e.g. `--threads 1`).
     #[arg(long, value_name = "N", default_value_t = 0)]
     threads: usize,
+    /// LAS/LAZ input: keep only the points of these ASPRS classes, 0 to 255 (e.g.
+    /// `--classes 2,9` for ground and water).
+    #[arg(long, value_name = "LIST", value_parser = formats::parse_classes)]
+    classes: Option<Vec<u8>>,
+    /// LAS/LAZ input: keep `all` returns, or only the `first` or `last` of each pulse
+    /// (e.g. `--returns last`).
+    #[arg(long, value_enum, value_name = "WHICH", default_value_t = Returns::All)]
+    returns: Returns,
 }
 
 impl InputArgs {
+    /// The point filter of `--classes` and `--returns`.
+    fn filter(&self) -> Filter {
+        Filter {
+            classes: self.classes.clone(),
+            returns: self.returns,
+        }
+    }
+
     /// The core's options for these arguments.
     fn options(&self, keep_islets: bool) -> islets::Options<'static> {
         islets::Options {
@@ -132,9 +155,14 @@ struct TriangulateArgs {
     #[arg(long)]
     keep_islets: bool,
     /// Output file; repeat it, each extension picks its format: .ele .node (Triangle),
-    /// .obj .ply (3-D TIN), .geojson, .svg (e.g. `--out tin.ele --out tin.node --out tin.svg`).
+    /// .obj .ply (3-D TIN), .geojson, .svg, .xml (LandXML), .tif (GeoTIFF DEM, with
+    /// --cell), .glb (glTF), .html (3-D view) (e.g. `--out tin.ele --out tin.node --out tin.svg`).
+    /// Beside a .ele, .node, .obj or .ply, a .prj holds the input's CRS when it has one.
     #[arg(long, value_name = "FILE")]
     out: Vec<String>,
+    /// Cell size of a GeoTIFF DEM (--out dem.tif), in the input's units (e.g. `--cell 0.5`).
+    #[arg(long, value_name = "SIZE", value_parser = run::parse_cell)]
+    cell: Option<f64>,
     /// Output format for every --out, whatever its extension; with no --out, the mesh
     /// goes to stdout (e.g. `--to obj`).
     #[arg(long, value_enum, value_name = "FORMAT")]
@@ -263,7 +291,7 @@ struct ContoursArgs {
 
 #[derive(Args)]
 struct DemoArgs {
-    /// Where to write demo.svg and demo.obj (default: the current directory).
+    /// Where to write demo.svg, demo.obj and demo.html (default: the current directory).
     #[arg(long, value_name = "DIR", default_value = ".")]
     dir: PathBuf,
     /// No progress bar and no summary.
@@ -294,9 +322,17 @@ fn bar(quiet: bool) -> Watch {
 
 /// Reads the input (and `--rings`).
 fn read_input(a: &InputArgs) -> Result<Terrain> {
-    let mut t = formats::read(&a.input, a.from)?;
+    let mut t = formats::read_with(&a.input, a.from, &a.filter())?;
     if let Some(r) = &a.rings {
         let rings = formats::read(r, None)?;
+        if let (Some(mine), Some(theirs)) = (&t.crs, &rings.crs) {
+            if !mine.same(theirs) {
+                return Err(CliError::new(format!(
+                    "{} is in {mine} but {r} is in {theirs}; give both in one CRS",
+                    t.name
+                )));
+            }
+        }
         t.merge(&rings);
     }
     Ok(t)
@@ -322,6 +358,38 @@ fn read_tin(a: &InputArgs, keep: bool, quiet: bool) -> Result<(Terrain, Tin)> {
     Ok((t, tin))
 }
 
+/// Writes the mesh in `format` to `path` (stdout when `None`), streaming; and a `.prj`
+/// beside an output that cannot hold the CRS itself.
+fn write_mesh(
+    path: Option<&str>,
+    format: OutFormat,
+    t: &Terrain,
+    tin: &Tin,
+    settings: &write::Settings,
+) -> Result<()> {
+    let name = path.unwrap_or("stdout");
+    let failed = |e: std::io::Error| CliError::io(name, &e);
+    match path {
+        Some(p) => {
+            let file = std::fs::File::create(p).map_err(failed)?;
+            let mut w = std::io::BufWriter::new(file);
+            write::write(&mut w, format, t, tin, settings).map_err(failed)?;
+            w.flush().map_err(failed)?;
+            if let (Some(crs), true) = (&t.crs, format.needs_prj()) {
+                let prj = Path::new(p).with_extension("prj");
+                std::fs::write(&prj, crs.prj())
+                    .map_err(|e| CliError::io(&prj.to_string_lossy(), &e))?;
+            }
+        }
+        None => {
+            let mut w = std::io::BufWriter::new(std::io::stdout().lock());
+            write::write(&mut w, format, t, tin, settings).map_err(failed)?;
+            w.flush().map_err(failed)?;
+        }
+    }
+    Ok(())
+}
+
 fn write_file(path: Option<&str>, bytes: &[u8]) -> Result<()> {
     match path {
         Some(p) => std::fs::write(p, bytes).map_err(|e| CliError::io(p, &e)),
@@ -338,7 +406,8 @@ fn triangulate(a: TriangulateArgs) -> Result<()> {
             Some(f) => f,
             None => OutFormat::from_path(path).ok_or_else(|| {
                 CliError::new(format!(
-                    "{path}: unknown output format; use .ele .node .obj .ply .geojson .svg, or --to"
+                    "{path}: unknown output format; use .ele .node .obj .ply .geojson .svg .xml \
+                     .tif .glb .html, or --to"
                 ))
             })?,
         };
@@ -349,6 +418,17 @@ fn triangulate(a: TriangulateArgs) -> Result<()> {
             targets.push((None, f));
         }
     }
+    let rasters = targets.iter().any(|(_, f)| *f == OutFormat::Geotiff);
+    if rasters && a.cell.is_none() {
+        return Err(CliError::new(
+            "a GeoTIFF DEM needs its cell size: give --cell SIZE (e.g. `--cell 1`)",
+        ));
+    }
+    if !rasters && a.cell.is_some() {
+        return Err(CliError::new(
+            "--cell sets the cell size of a GeoTIFF DEM: give --out FILE.tif too",
+        ));
+    }
     let quality = a.quality.quality()?;
     let t = read_input(&a.input)?;
     let options = islets::Options {
@@ -356,10 +436,12 @@ fn triangulate(a: TriangulateArgs) -> Result<()> {
         ..a.input.options(a.keep_islets)
     };
     let tin = run::triangulate(&t, &options, &bar(a.quiet))?;
+    let settings = write::Settings {
+        cell: a.cell,
+        ..write::Settings::of(&options)
+    };
     for (path, format) in targets {
-        let mut buf: Vec<u8> = Vec::new();
-        write::write(&mut buf, format, &t, &tin, &options).map_err(CliError::new)?;
-        write_file(path, &buf)?;
+        write_mesh(path, format, &t, &tin, &settings)?;
     }
     if a.stats {
         eprintln!("{}", run::stats_json(&t, &options, &tin));
@@ -446,24 +528,24 @@ fn demo(a: DemoArgs) -> Result<()> {
     let options = run::options(false, false, false);
     let tin = run::triangulate(&t, &options, &bar(a.quiet))?;
     std::fs::create_dir_all(&a.dir).map_err(|e| CliError::io(&a.dir.to_string_lossy(), &e))?;
-    for (file, format) in [("demo.svg", OutFormat::Svg), ("demo.obj", OutFormat::Obj)] {
+    let settings = write::Settings::of(&options);
+    for (file, format) in DEMO_OUTPUTS {
         let path = a.dir.join(file);
-        let mut buf = Vec::new();
-        write::write(&mut buf, format, &t, &tin, &options).map_err(CliError::new)?;
-        write_file(Some(&path.to_string_lossy()), &buf)?;
+        write_mesh(Some(&path.to_string_lossy()), *format, &t, &tin, &settings)?;
     }
     if !a.quiet {
         let s = &tin.summary;
         eprintln!(
             "Africa (GSHHG, low resolution): {} points, {} rings, {} triangles in lakes removed, {} triangles \
-             in {:.1} ms\nwrote {} and {}",
+             in {:.1} ms\nwrote {}, {} and {}",
             s.points,
             s.rings,
             s.islet_triangles,
             s.triangles,
             tin.timings.total_ms,
             a.dir.join("demo.svg").display(),
-            a.dir.join("demo.obj").display()
+            a.dir.join("demo.obj").display(),
+            a.dir.join("demo.html").display()
         );
     }
     Ok(())

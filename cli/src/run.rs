@@ -186,6 +186,16 @@ pub fn options_for(
     }
 }
 
+/// `--cell SIZE`: a positive, finite cell size.
+pub fn parse_cell(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(c) if c.is_finite() && c > 0.0 => Ok(c),
+        _ => Err(format!(
+            "the cell size must be a positive number, not {text:?}"
+        )),
+    }
+}
+
 /// `--quality DEG`: a smallest angle in degrees, at least 0 and below 60.
 pub fn parse_min_angle(text: &str) -> Result<f64, String> {
     let deg: f64 = text

@@ -8,6 +8,20 @@ use std::collections::{HashMap, VecDeque};
 
 use islets::{Input, PolylineSet};
 
+use crate::crs::Crs;
+
+/// How many points of one ASPRS class a LAS file held, and how many of them the filters
+/// (`--classes`, `--returns`) kept.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ClassCount {
+    /// The ASPRS class (2 ground, 9 water, ...).
+    pub class: u8,
+    /// Points of this class in the file.
+    pub read: u64,
+    /// Of those, the points kept.
+    pub kept: u64,
+}
+
 /// Where one edge of a polyline came from.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct EdgeRef {
@@ -60,6 +74,10 @@ pub struct Terrain {
     pub hole_lines: Vec<usize>,
     /// Zero-length segments that were dropped (they constrain nothing).
     pub dropped_segments: usize,
+    /// The coordinate reference system, when the file names one.
+    pub crs: Option<Crs>,
+    /// Per ASPRS class, the points read and kept (LAS input; empty for other formats).
+    pub classes: Vec<ClassCount>,
 }
 
 impl Terrain {
@@ -153,6 +171,9 @@ impl Terrain {
         }
         self.hole_seeds.extend_from_slice(&other.hole_seeds);
         self.hole_lines.extend_from_slice(&other.hole_lines);
+        if self.crs.is_none() {
+            self.crs = other.crs.clone();
+        }
     }
 }
 

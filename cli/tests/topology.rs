@@ -577,7 +577,8 @@ fn every_writer_numbers_added_points_after_the_input() {
     let write = |t: &islets_cli::Terrain, tin: &islets_cli::run::Tin, f| {
         let mut buf = Vec::new();
         let o = islets_cli::run::options(false, false, true);
-        islets_cli::write::write(&mut buf, f, t, tin, &o).expect("write");
+        islets_cli::write::write(&mut buf, f, t, tin, &islets_cli::write::Settings::of(&o))
+            .expect("write");
         String::from_utf8(buf).expect("utf-8")
     };
     let out = |tin: &islets_cli::run::Tin, f| write(&t, tin, f);

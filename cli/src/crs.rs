@@ -1,0 +1,120 @@
+//! The coordinate reference system of a terrain, carried from the inputs that name one
+//! (GeoJSON, LAS, LandXML) to the outputs that can hold one.
+
+use std::fmt;
+
+/// A coordinate reference system: its WKT when a file gives it, and its EPSG code when
+/// one is known (given by the file, or read from the WKT's outermost `AUTHORITY` / `ID`).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Crs {
+    /// The WKT (1 or 2), as the file gave it.
+    pub wkt: Option<String>,
+    /// The EPSG code.
+    pub epsg: Option<u32>,
+}
+
+impl Crs {
+    /// The CRS with EPSG code `code` and no WKT.
+    pub fn epsg(code: u32) -> Self {
+        Crs {
+            wkt: None,
+            epsg: Some(code),
+        }
+    }
+
+    /// The CRS a WKT describes; its EPSG code is the WKT's own last `AUTHORITY["EPSG",..]`
+    /// or `ID["EPSG",..]`, which in a well-formed WKT names the whole CRS.
+    pub fn from_wkt(wkt: &str) -> Self {
+        Crs {
+            wkt: Some(wkt.trim().to_string()),
+            epsg: epsg_of_wkt(wkt),
+        }
+    }
+
+    /// The OGC URN, e.g. `urn:ogc:def:crs:EPSG::25832`, when the EPSG code is known.
+    pub fn urn(&self) -> Option<String> {
+        self.epsg.map(|c| format!("urn:ogc:def:crs:EPSG::{c}"))
+    }
+
+    /// The text of a `.prj` file: the WKT, or `EPSG:code` when only the code is known
+    /// (which pyproj's `CRS.from_user_input` and GDAL's `SetFromUserInput` read).
+    pub fn prj(&self) -> String {
+        match (&self.wkt, self.epsg) {
+            (Some(w), _) => w.clone(),
+            (None, Some(c)) => format!("EPSG:{c}"),
+            (None, None) => String::new(),
+        }
+    }
+
+    /// Whether the two name the same system: equal EPSG codes when both have one, else
+    /// equal WKT.
+    pub fn same(&self, other: &Crs) -> bool {
+        match (self.epsg, other.epsg) {
+            (Some(a), Some(b)) => a == b,
+            _ => self.wkt.is_some() && self.wkt == other.wkt,
+        }
+    }
+}
+
+impl fmt::Display for Crs {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.epsg, &self.wkt) {
+            (Some(c), _) => write!(f, "EPSG:{c}"),
+            (None, Some(w)) => {
+                let name: String = w.chars().take(60).collect();
+                write!(f, "the CRS {name}...")
+            }
+            (None, None) => f.write_str("no CRS"),
+        }
+    }
+}
+
+/// The EPSG code of the last `AUTHORITY["EPSG","n"]` or `ID["EPSG",n]` in `wkt` (the
+/// outermost object's identifier comes last in WKT 1 and WKT 2).
+fn epsg_of_wkt(wkt: &str) -> Option<u32> {
+    let upper = wkt.to_ascii_uppercase();
+    let mut best: Option<(usize, u32)> = None;
+    for key in ["AUTHORITY[", "ID["] {
+        let mut from = 0;
+        while let Some(i) = upper[from..].find(key) {
+            let at = from + i;
+            from = at + key.len();
+            // A key is a word of its own: `ID[` must not be the tail of `GRID[` etc.
+            let word_start = at == 0 || !upper.as_bytes()[at - 1].is_ascii_alphanumeric();
+            if !word_start {
+                continue;
+            }
+            let rest = &upper[from..];
+            let end = rest.find(']').unwrap_or(rest.len());
+            let args: Vec<&str> = rest[..end]
+                .split(',')
+                .map(|s| s.trim().trim_matches('"'))
+                .collect();
+            if args.len() >= 2 && args[0] == "EPSG" {
+                if let Ok(code) = args[1].parse::<u32>() {
+                    if best.is_none_or(|(b, _)| at > b) {
+                        best = Some((at, code));
+                    }
+                }
+            }
+        }
+    }
+    best.map(|(_, c)| c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn epsg_code_of_the_outermost_object() {
+        let wkt1 = r#"PROJCS["ETRS89 / UTM zone 32N",GEOGCS["ETRS89",AUTHORITY["EPSG","4258"]],UNIT["metre",1,AUTHORITY["EPSG","9001"]],AUTHORITY["EPSG","25832"]]"#;
+        assert_eq!(Crs::from_wkt(wkt1).epsg, Some(25832));
+        let wkt2 = r#"PROJCRS["WGS 84 / UTM zone 33N",BASEGEOGCRS["WGS 84",ID["EPSG",4326]],ID["EPSG",32633]]"#;
+        assert_eq!(Crs::from_wkt(wkt2).epsg, Some(32633));
+        assert_eq!(Crs::from_wkt(r#"LOCAL_CS["site grid"]"#).epsg, None);
+        assert_eq!(Crs::epsg(25832).prj(), "EPSG:25832");
+        assert!(Crs::epsg(4326).same(&Crs::from_wkt(r#"GEOGCS["x",ID["EPSG",4326]]"#)));
+        assert!(!Crs::epsg(4326).same(&Crs::epsg(4258)));
+    }
+}
