@@ -8,6 +8,6 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let filter = islets_cli::formats::Filter::default();
-    let read = islets_cli::formats::las::read_from("fuzz.las", std::io::Cursor::new(rest), &filter);
+    let read = islets_cli::formats::las::read_from("fuzz.las", std::io::Cursor::new(rest.to_vec()), &filter);
     islets_fuzz::run_terrain(opt, read);
 });

@@ -13,7 +13,7 @@ pub fn read(path: &str, filter: &Filter) -> Result<Terrain> {
 }
 
 /// Reads the points of a LAS or LAZ stream (named `name` in messages) that `filter` keeps.
-pub fn read_from<R: Read + Seek + Send + std::fmt::Debug + 'static>(
+pub fn read_from<R: Read + Seek + Send + Sync + 'static>(
     name: &str,
     _source: R,
     _filter: &Filter,
