@@ -31,6 +31,22 @@ impl Crs {
         }
     }
 
+    /// The CRS that a name of GeoJSON's (2008) `crs` member or of a user gives:
+    /// `urn:ogc:def:crs:EPSG::25832`, `EPSG:25832`, or OGC's `CRS84` (longitude, latitude
+    /// on WGS 84, taken as EPSG 4326 with x the longitude). `None` for any other name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        let n = name.trim();
+        let upper = n.to_ascii_uppercase();
+        if upper.ends_with(":CRS84") || upper == "CRS84" {
+            return Some(Crs::epsg(4326));
+        }
+        let code = upper
+            .strip_prefix("URN:OGC:DEF:CRS:EPSG:")
+            .map(|rest| rest.rsplit(':').next().unwrap_or(""))
+            .or_else(|| upper.strip_prefix("EPSG:"))?;
+        code.parse::<u32>().ok().filter(|&c| c > 0).map(Crs::epsg)
+    }
+
     /// The OGC URN, e.g. `urn:ogc:def:crs:EPSG::25832`, when the EPSG code is known.
     pub fn urn(&self) -> Option<String> {
         self.epsg.map(|c| format!("urn:ogc:def:crs:EPSG::{c}"))
@@ -116,5 +132,20 @@ mod tests {
         assert_eq!(Crs::epsg(25832).prj(), "EPSG:25832");
         assert!(Crs::epsg(4326).same(&Crs::from_wkt(r#"GEOGCS["x",ID["EPSG",4326]]"#)));
         assert!(!Crs::epsg(4326).same(&Crs::epsg(4258)));
+        assert_eq!(
+            Crs::from_name("urn:ogc:def:crs:EPSG::25832"),
+            Some(Crs::epsg(25832))
+        );
+        assert_eq!(
+            Crs::from_name("urn:ogc:def:crs:EPSG:6.6:2056"),
+            Some(Crs::epsg(2056))
+        );
+        assert_eq!(Crs::from_name("EPSG:4258"), Some(Crs::epsg(4258)));
+        assert_eq!(
+            Crs::from_name("urn:ogc:def:crs:OGC:1.3:CRS84"),
+            Some(Crs::epsg(4326))
+        );
+        assert_eq!(Crs::from_name("site grid"), None);
+        assert_eq!(Crs::from_name("EPSG:x"), None);
     }
 }

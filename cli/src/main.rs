@@ -375,7 +375,7 @@ fn write_mesh(
             let mut w = std::io::BufWriter::new(file);
             write::write(&mut w, format, t, tin, settings).map_err(failed)?;
             w.flush().map_err(failed)?;
-            if let (Some(crs), true) = (&t.crs, format.needs_prj()) {
+            if let Some(crs) = t.crs.as_ref().filter(|c| format.needs_prj(c)) {
                 let prj = Path::new(p).with_extension("prj");
                 std::fs::write(&prj, crs.prj())
                     .map_err(|e| CliError::io(&prj.to_string_lossy(), &e))?;

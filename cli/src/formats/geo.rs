@@ -15,6 +15,7 @@ use geojson::{GeoJson, Geometry, GeometryValue};
 
 use islets::predicates::{lex_less, orient, Orientation};
 
+use crate::crs::Crs;
 use crate::error::{CliError, Result};
 use crate::terrain::{key, Origin, Terrain};
 
@@ -200,8 +201,9 @@ fn geojson_geometry(b: &mut Builder, g: &Geometry, what: &str) -> Result<()> {
 /// Reads GeoJSON (a geometry, a feature or a feature collection).
 pub fn read_geojson(name: &str, text: &str) -> Result<Terrain> {
     // serde_json first, for the line of a syntax error.
-    serde_json::from_str::<serde_json::Value>(text)
+    let value = serde_json::from_str::<serde_json::Value>(text)
         .map_err(|e| CliError::at(name, e.line().max(1), format!("invalid JSON: {e}")))?;
+    let crs = geojson_crs(name, &value)?;
     let gj = text
         .parse::<GeoJson>()
         .map_err(|e| CliError::file(name, format!("invalid GeoJSON: {e}")))?;
@@ -221,7 +223,40 @@ pub fn read_geojson(name: &str, text: &str) -> Result<Terrain> {
             }
         }
     }
+    b.t.crs = crs;
     Ok(b.t)
+}
+
+/// The CRS of GeoJSON's top-level `crs` member (GeoJSON 2008, which RFC 7946 dropped but
+/// GDAL and QGIS still read and write): `{"type": "name", "properties": {"name":
+/// "urn:ogc:def:crs:EPSG::25832"}}`. `None` when there is no member (RFC 7946 files say
+/// WGS 84 by that, but many carry projected coordinates without saying so, so no CRS is
+/// assumed); an error for a member that names no EPSG code.
+fn geojson_crs(name: &str, value: &serde_json::Value) -> Result<Option<Crs>> {
+    let Some(member) = value.get("crs") else {
+        return Ok(None);
+    };
+    if member.is_null() {
+        return Ok(None);
+    }
+    let named = member
+        .get("properties")
+        .and_then(|p| p.get("name"))
+        .and_then(|n| n.as_str());
+    match (member.get("type").and_then(|t| t.as_str()), named) {
+        (Some("name"), Some(n)) => Crs::from_name(n).map(Some).ok_or_else(|| {
+            CliError::file(
+                name,
+                format!(
+                    "crs: {n:?} names no EPSG code (give e.g. \"urn:ogc:def:crs:EPSG::25832\")"
+                ),
+            )
+        }),
+        _ => Err(CliError::file(
+            name,
+            "crs: only a named CRS is read ({\"type\": \"name\", \"properties\": {\"name\": \"urn:ogc:def:crs:EPSG::25832\"}})",
+        )),
+    }
 }
 
 fn wkt_coord(c: &wkt::types::Coord<f64>) -> Vec<f64> {

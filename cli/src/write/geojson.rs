@@ -15,7 +15,9 @@ fn jnum(x: f64) -> String {
     }
 }
 
-/// GeoJSON: one Polygon feature per triangle (3-D positions when the input has z), with
+/// GeoJSON: with the CRS as GeoJSON 2008's named `crs` member when its EPSG code is
+/// known (GDAL, QGIS and geopandas read it; a CRS known only by its WKT goes to a `.prj`
+/// beside the file instead); one Polygon feature per triangle (3-D positions when the input has z), with
 /// properties `region`, `depth` and the three vertex numbers (an added point is numbered
 /// after the input's, as in the `.node`).
 pub fn geojson(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
@@ -29,7 +31,13 @@ pub fn geojson(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
             format!("[{},{}]", jnum(p[0]), jnum(p[1]))
         }
     };
-    writeln!(w, "{{\"type\":\"FeatureCollection\",\"features\":[")?;
+    match t.crs.as_ref().and_then(|c| c.urn()) {
+        Some(urn) => writeln!(
+            w,
+            "{{\"type\":\"FeatureCollection\",\"crs\":{{\"type\":\"name\",\"properties\":{{\"name\":\"{urn}\"}}}},\"features\":["
+        )?,
+        None => writeln!(w, "{{\"type\":\"FeatureCollection\",\"features\":[")?,
+    }
     for (i, tri) in tin.triangles.iter().enumerate() {
         let r = tin.regions.get(i).copied().unwrap_or(0);
         let d = tin.depths.get(i).copied().unwrap_or(0);

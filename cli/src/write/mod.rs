@@ -118,13 +118,14 @@ pub enum OutFormat {
 }
 
 impl OutFormat {
-    /// Whether the CRS goes to a `.prj` beside the file, the format having no place of
-    /// its own for it.
-    pub fn needs_prj(self) -> bool {
-        matches!(
-            self,
-            OutFormat::Ele | OutFormat::Node | OutFormat::Obj | OutFormat::Ply
-        )
+    /// Whether `crs` goes to a `.prj` beside the file, the format having no place of its
+    /// own for it (GeoJSON holds an EPSG code but not a WKT; an SVG is only a picture).
+    pub fn needs_prj(self, crs: &crate::crs::Crs) -> bool {
+        match self {
+            OutFormat::Ele | OutFormat::Node | OutFormat::Obj | OutFormat::Ply => true,
+            OutFormat::Geojson => crs.epsg.is_none(),
+            _ => false,
+        }
     }
 
     /// The format an extension names.
