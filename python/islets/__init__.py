@@ -19,6 +19,7 @@ bad input raises :class:`IsletsError`, a ``ValueError`` that carries the C statu
 
 from __future__ import annotations
 
+import os
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
@@ -138,6 +139,7 @@ class Mesh:
         "crs",
         "steiner",
         "_summary",
+        "_source",
     )
 
     def __init__(
@@ -150,6 +152,7 @@ class Mesh:
         summary: Dict[str, Any],
         crs: Any = None,
         steiner: Optional[Steiner] = None,
+        source: Optional[Tuple[Any, Any, int, bool]] = None,
     ) -> None:
         self.triangles = triangles
         self.points = points
@@ -159,6 +162,9 @@ class Mesh:
         self.crs = crs
         self.steiner = Steiner() if steiner is None else steiner
         self._summary = summary
+        # The rings and breaklines (flat indices, starts), the number of input points
+        # and keep_islets: what `write` needs beyond the arrays.
+        self._source = source
 
     @property
     def summary(self) -> Dict[str, Any]:
@@ -213,6 +219,44 @@ class Mesh:
             {"region": self.regions, "depth": self.depths},
             geometry=self.to_shapely(),
             crs=crs if crs is not None else self.crs,
+        )
+
+    def write(self, path: Any, *, cell: Optional[float] = None) -> None:
+        """Writes the mesh to ``path`` in the format its extension names, as the command
+        line's ``--out`` does: ``.ele``, ``.node`` (Triangle), ``.obj``, ``.ply``,
+        ``.geojson``, ``.svg``, ``.xml`` (LandXML), ``.tif`` (a GeoTIFF DEM: give
+        ``cell``, the cell size), ``.glb`` (glTF) or ``.html`` (a 3-D view). The CRS
+        (:attr:`crs`: a pyproj CRS, or anything ``pyproj.CRS.from_user_input`` takes)
+        goes into the formats that hold one, and to a ``.prj`` beside the others.
+
+        Raises:
+            IsletsError: for an unknown extension or a bad ``cell``.
+            OSError: when the file cannot be written.
+        """
+        ring_flat, line_flat, n_input, keep = self._source or (
+            (np.zeros(0, np.uint32), np.zeros(0, np.uint32)),
+            (np.zeros(0, np.uint32), np.zeros(0, np.uint32)),
+            int(self.points.shape[0]) - len(self.steiner),
+            bool(np.any(self.regions != 0)),
+        )
+        z = np.zeros(0) if self.z is None else np.ascontiguousarray(self.z, np.float64)
+        wkt, epsg = _crs_parts(self.crs)
+        if cell is not None:
+            try:
+                cell = float(cell)
+            except (TypeError, ValueError) as e:
+                raise _bad(f"cell must be a number: {e}") from e
+        _native.write_mesh(
+            os.fspath(path),
+            (
+                np.ascontiguousarray(self.points, np.float64),
+                z,
+                np.ascontiguousarray(self.triangles, np.uint32),
+                np.ascontiguousarray(self.regions, np.uint32),
+                np.ascontiguousarray(self.depths, np.uint32),
+            ),
+            (ring_flat, line_flat, n_input),
+            (keep, wkt, epsg, cell),
         )
 
     def _z(self) -> np.ndarray:
@@ -270,6 +314,30 @@ class Mesh:
             interval,
             base,
         )
+
+
+def _crs_parts(crs: Any) -> Tuple[Optional[str], Optional[int]]:
+    """The WKT and EPSG code of ``crs`` (via pyproj when it is installed, as it is with
+    geopandas; without it, an ``int`` is an EPSG code and a ``str`` a WKT or a name such
+    as ``"EPSG:25832"``)."""
+    if crs is None:
+        return None, None
+    try:
+        import pyproj
+    except ImportError:
+        if isinstance(crs, (int, np.integer)):
+            return None, int(crs)
+        if isinstance(crs, str):
+            text = crs.strip()
+            if text.upper().startswith("EPSG:") and text[5:].isdigit():
+                return None, int(text[5:])
+            return text, None
+        raise _bad(f"crs {crs!r} needs pyproj to be read")
+    try:
+        c = pyproj.CRS.from_user_input(crs)
+    except pyproj.exceptions.CRSError as e:
+        raise _bad(f"crs {crs!r} is not a coordinate reference system: {e}") from e
+    return c.to_wkt(), c.to_epsg()
 
 
 def _bad(message: str, status: str = _native.BAD_ARGUMENT, **detail: Any) -> IsletsError:
@@ -629,12 +697,16 @@ def triangulate(
     triangles, regions, depths, summary, added = _native.triangulate(
         xy, zin, (ring_idx, ring_st), (line_idx, line_st), seeds, options
     )
+    n_input = int(xy.shape[0])
     steiner = Steiner(*added)
     if len(steiner):
         xy = np.concatenate([xy, steiner.points])
         if z is not None:
             z = np.concatenate([z, steiner.z])
-    return Mesh(triangles, xy, z, regions, depths, summary, steiner=steiner)
+    source = ((ring_idx, ring_st), (line_idx, line_st), n_input, bool(keep_islets))
+    return Mesh(
+        triangles, xy, z, regions, depths, summary, steiner=steiner, source=source
+    )
 
 
 from ._shapely import from_shapely  # noqa: E402  (it needs triangulate)

@@ -1,5 +1,6 @@
 """Type stubs of the ``islets`` package (the implementation is ``__init__.py``)."""
 
+import os
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -48,6 +49,7 @@ class Mesh:
         summary: Dict[str, Any],
         crs: Any = ...,
         steiner: Optional[Steiner] = ...,
+        source: Optional[Tuple[Any, Any, int, bool]] = ...,
     ) -> None: ...
     @property
     def summary(self) -> Dict[str, Any]: ...
@@ -56,6 +58,7 @@ class Mesh:
     def to_geopandas(self, crs: Any = ...) -> Any: ...
     def interpolate(self, x: npt.ArrayLike, y: npt.ArrayLike) -> Union[float, npt.NDArray[np.float64]]: ...
     def contours(self, interval: float, base: float = ...) -> List[Tuple[float, npt.NDArray[np.float64]]]: ...
+    def write(self, path: Union[str, "os.PathLike[str]"], *, cell: Optional[float] = ...) -> None: ...
 
 def triangulate(
     points: npt.ArrayLike,

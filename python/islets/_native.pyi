@@ -56,6 +56,24 @@ def interpolate(
 ) -> npt.NDArray[np.float64]:
     """z at ``(x[i], y[i])``; NaN outside and in kept islet triangles (region > 0)."""
 
+def write_mesh(
+    path: str,
+    mesh: Tuple[
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.uint32],
+        npt.NDArray[np.uint32],
+        npt.NDArray[np.uint32],
+    ],
+    constraints: Tuple[
+        Tuple[npt.NDArray[np.uint32], npt.NDArray[np.uint32]],
+        Tuple[npt.NDArray[np.uint32], npt.NDArray[np.uint32]],
+        int,
+    ],
+    settings: Tuple[bool, Optional[str], Optional[int], Optional[float]],
+) -> None:
+    """Writes the mesh in the format the extension of ``path`` names."""
+
 def contours(
     points: npt.NDArray[np.float64],
     z: npt.NDArray[np.float64],

@@ -12,6 +12,7 @@
 #![deny(clippy::undocumented_unsafe_blocks)]
 
 mod status;
+mod write;
 
 use std::alloc::{alloc_zeroed, Layout};
 use std::num::NonZeroUsize;
@@ -791,6 +792,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(triangulate, m)?)?;
     m.add_function(wrap_pyfunction!(interpolate, m)?)?;
     m.add_function(wrap_pyfunction!(contours, m)?)?;
+    m.add_function(wrap_pyfunction!(write::write_mesh, m)?)?;
     m.add_function(wrap_pyfunction!(min_angle_deg, m)?)?;
     m.add_function(wrap_pyfunction!(check_point_count, m)?)?;
     m.add_function(wrap_pyfunction!(parse_option, m)?)?;
