@@ -120,9 +120,9 @@ def test_glb_validates_and_reads_back(tmp_path, keep):
     assert err.max() <= 2.0**-17
     # _REGION and _DEPTH are exact on every corner of every triangle.
     for name, column in [("_REGION", 3), ("_DEPTH", 4)]:
-        values = np.asarray(mesh.vertex_attributes[name])
+        values = np.asarray(mesh.vertex_attributes[name]).reshape(-1)
         assert np.all(values[mesh.faces] == faces[:, column : column + 1])
-    assert set(np.asarray(mesh.vertex_attributes["_REGION"])) == set(faces[:, 3])
+    assert set(np.asarray(mesh.vertex_attributes["_REGION"]).reshape(-1)) == set(faces[:, 3])
     # Faces keep their corners' order and point up.
     assert np.all(mesh.face_normals[:, 1] > 0)
     n = mesh.vertex_normals
