@@ -30,7 +30,7 @@ fn site(x0: f64, y0: f64) -> Terrain {
             .wrapping_add(1442695040888963407);
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
-    let mut add = |t: &mut Terrain, x: f64, y: f64, dz: f64| {
+    let add = |t: &mut Terrain, x: f64, y: f64, dz: f64| {
         t.push_point([x0 + x, y0 + y], Some(height(x, y) + dz), 0)
     };
     let outline: Vec<u32> = [

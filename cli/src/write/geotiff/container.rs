@@ -17,7 +17,7 @@ use crate::crs::Crs;
 /// The side of a tile, in cells.
 pub const TILE: usize = 256;
 
-/// GeoTIFF's code for a user-defined coordinate system.
+/// GeoTIFF's code for a user-defined coordinate system (never written: see [`geokeys`]).
 const USER_DEFINED: u16 = 32767;
 
 /// EPSG codes known to be geographic 2-D systems (latitude and longitude): WGS 84,
@@ -69,10 +69,12 @@ impl Model {
 }
 
 /// The GeoKeyDirectoryTag's shorts and the GeoAsciiParamsTag's text for `crs`: always
-/// GTRasterTypeGeoKey = PixelIsArea; with a CRS, GTModelTypeGeoKey and the
-/// ProjectedCSTypeGeoKey or GeographicTypeGeoKey (the EPSG code, or user-defined when
-/// there is none), and with a WKT, GTCitationGeoKey holding it (non-ASCII characters and
-/// `|` replaced by `?`).
+/// GTRasterTypeGeoKey = PixelIsArea; with an EPSG code (that a geokey holds: below
+/// 65536, not 32767), GTModelTypeGeoKey and the ProjectedCSTypeGeoKey or
+/// GeographicTypeGeoKey ([`Model::of`]); with a WKT, GTCitationGeoKey holding it
+/// (non-ASCII characters and `|` replaced by `?`). A CRS without a code gets no model
+/// type: a user-defined system without its parameters makes readers invent one (GDAL
+/// reads an "unknown" geographic system), so it is left to the citation.
 pub fn geokeys(crs: Option<&Crs>) -> (Vec<u16>, String) {
     // (key, location, count, value)
     let mut keys: Vec<[u16; 4]> = vec![[1025, 0, 1, 1]];
@@ -80,11 +82,19 @@ pub fn geokeys(crs: Option<&Crs>) -> (Vec<u16>, String) {
     if let Some(crs) = crs {
         let code = |c: Option<u32>| {
             c.and_then(|c| u16::try_from(c).ok())
-                .unwrap_or(USER_DEFINED)
+                .filter(|&c| c != USER_DEFINED)
         };
         match Model::of(crs) {
-            Model::Projected(c) => keys.extend([[1024, 0, 1, 1], [3072, 0, 1, code(c)]]),
-            Model::Geographic(c) => keys.extend([[1024, 0, 1, 2], [2048, 0, 1, code(c)]]),
+            Model::Projected(c) => {
+                if let Some(c) = code(c) {
+                    keys.extend([[1024, 0, 1, 1], [3072, 0, 1, c]]);
+                }
+            }
+            Model::Geographic(c) => {
+                if let Some(c) = code(c) {
+                    keys.extend([[1024, 0, 1, 2], [2048, 0, 1, c]]);
+                }
+            }
             Model::Other => {}
         }
         if let Some(wkt) = &crs.wkt {
@@ -146,7 +156,7 @@ fn tiles(grid: &Grid, values: &[f32]) -> io::Result<Vec<Vec<u8>>> {
                 }
             }
             let mut packed = Vec::new();
-            Deflate::with_level(DeflateLevel::Balanced).write_to(&mut packed, &raw)?;
+            Deflate::with_level(DeflateLevel::Fast).write_to(&mut packed, &raw)?;
             out.push(packed);
         }
     }
@@ -243,6 +253,13 @@ mod tests {
         assert_eq!(keys[3], 2);
         assert_eq!(&keys[8..12], &[1026, 34737, ascii.len() as u16, 0]);
         assert_eq!(ascii, "LOCAL_CS[\"site\"]|");
+        // A projected WKT without a code: the citation only, no model type.
+        let (keys, ascii) = geokeys(Some(&Crs::from_wkt(r#"PROJCS["x",GEOGCS["y"]]"#)));
+        assert_eq!(keys, vec![1, 1, 0, 2, 1025, 0, 1, 1, 1026, 34737, 24, 0]);
+        assert_eq!(ascii.len(), 24);
+        // With a code, the model and the code beside the citation.
+        let utm = Crs::from_wkt(r#"PROJCS["x",AUTHORITY["EPSG","25832"]]"#);
+        assert_eq!(geokeys(Some(&utm)).0[3], 4);
         assert_eq!(geokeys(None).0, vec![1, 1, 0, 1, 1025, 0, 1, 1]);
         assert_eq!(nodata_text().parse::<f32>(), Ok(f32::MIN));
     }
