@@ -85,37 +85,49 @@ impl fmt::Display for Crs {
     }
 }
 
-/// The EPSG code of the last `AUTHORITY["EPSG","n"]` or `ID["EPSG",n]` in `wkt` (the
-/// outermost object's identifier comes last in WKT 1 and WKT 2).
+/// The EPSG code of the outermost object's own `AUTHORITY["EPSG","n"]` (WKT 1) or
+/// `ID["EPSG",n]` (WKT 2): the one directly inside its brackets. An inner object's
+/// identifier (a datum's, a projection method's) names only that part, so a WKT whose
+/// outermost object has none has no code.
 fn epsg_of_wkt(wkt: &str) -> Option<u32> {
-    let upper = wkt.to_ascii_uppercase();
-    let mut best: Option<(usize, u32)> = None;
-    for key in ["AUTHORITY[", "ID["] {
-        let mut from = 0;
-        while let Some(i) = upper[from..].find(key) {
-            let at = from + i;
-            from = at + key.len();
-            // A key is a word of its own: `ID[` must not be the tail of `GRID[` etc.
-            let word_start = at == 0 || !upper.as_bytes()[at - 1].is_ascii_alphanumeric();
-            if !word_start {
-                continue;
-            }
-            let rest = &upper[from..];
-            let end = rest.find(']').unwrap_or(rest.len());
-            let args: Vec<&str> = rest[..end]
-                .split(',')
-                .map(|s| s.trim().trim_matches('"'))
-                .collect();
-            if args.len() >= 2 && args[0] == "EPSG" {
-                if let Ok(code) = args[1].parse::<u32>() {
-                    if best.is_none_or(|(b, _)| at > b) {
-                        best = Some((at, code));
-                    }
-                }
+    let bytes = wkt.as_bytes();
+    let (mut depth, mut quoted) = (0usize, false);
+    let mut found = None;
+    let mut i = 0;
+    while i < bytes.len() {
+        let c = bytes[i];
+        if quoted {
+            quoted = c != b'"';
+        } else if c == b'"' {
+            quoted = true;
+        } else if c == b'[' || c == b'(' {
+            depth += 1;
+        } else if c == b']' || c == b')' {
+            depth = depth.saturating_sub(1);
+        } else if depth == 1 && (i == 0 || !bytes[i - 1].is_ascii_alphanumeric()) {
+            if let Some(code) = identifier_at(&wkt[i..]) {
+                found = Some(code);
             }
         }
+        i += 1;
     }
-    best.map(|(_, c)| c)
+    found
+}
+
+/// The EPSG code of an `AUTHORITY["EPSG", "n"]` or `ID["EPSG", n]` at the start of `s`.
+fn identifier_at(s: &str) -> Option<u32> {
+    let upper = s.get(..s.len().min(10))?.to_ascii_uppercase();
+    let skip = ["AUTHORITY", "ID"]
+        .iter()
+        .find(|k| upper.starts_with(*k) && upper[k.len()..].trim_start().starts_with(['[', '(']))?
+        .len();
+    let rest = s[skip..].trim_start();
+    let body = &rest[1..rest.find([']', ')'])?];
+    let mut args = body.split(',').map(|a| a.trim().trim_matches('"'));
+    if !args.next()?.eq_ignore_ascii_case("EPSG") {
+        return None;
+    }
+    args.next()?.parse::<u32>().ok()
 }
 
 #[cfg(test)]
@@ -129,6 +141,12 @@ mod tests {
         let wkt2 = r#"PROJCRS["WGS 84 / UTM zone 33N",BASEGEOGCRS["WGS 84",ID["EPSG",4326]],ID["EPSG",32633]]"#;
         assert_eq!(Crs::from_wkt(wkt2).epsg, Some(32633));
         assert_eq!(Crs::from_wkt(r#"LOCAL_CS["site grid"]"#).epsg, None);
+        // An inner identifier (the projection method's) is not the CRS's.
+        let inner = r#"PROJCRS["x",BASEGEOGCRS["WGS 84",ID["EPSG",4326]],CONVERSION["tm",METHOD["Transverse Mercator",ID["EPSG",9807]]]]"#;
+        assert_eq!(Crs::from_wkt(inner).epsg, None);
+        // Brackets in a quoted name do not count.
+        let quoted = r#"GEOGCS["a [b] (c",AUTHORITY["EPSG","4258"]]"#;
+        assert_eq!(Crs::from_wkt(quoted).epsg, Some(4258));
         assert_eq!(Crs::epsg(25832).prj(), "EPSG:25832");
         assert!(Crs::epsg(4326).same(&Crs::from_wkt(r#"GEOGCS["x",ID["EPSG",4326]]"#)));
         assert!(!Crs::epsg(4326).same(&Crs::epsg(4258)));
