@@ -116,9 +116,9 @@ def test_africa_dem_against_interpolate(tmp_path):
 
 
 def test_crs_and_georeferencing_of_the_committed_samples():
-    """No input format carries a CRS to the command line yet, so the CRS is checked on the
-    writer's own output for a Rust-built terrain with `Terrain.crs` set (cli/tests/raster.rs,
-    `committed_crs_samples_are_current`, keeps these files current)."""
+    """A projected and a geographic CRS, on the writer's own output for a Rust-built
+    terrain with `Terrain.crs` set (cli/tests/raster.rs, `committed_crs_samples_are_current`,
+    keeps these files current)."""
     for code, x0, y0 in [(25832, 500_000.0, 5_700_000.0), (4326, -50.0, -50.0)]:
         with rasterio.open(HERE / "data" / f"raster-epsg{code}.tif") as src:
             assert src.crs is not None and src.crs.to_epsg() == code
@@ -132,6 +132,30 @@ def test_crs_and_georeferencing_of_the_committed_samples():
             # The cut-off north-east corner and the lake are nodata; the rest has z.
             assert band.mask[0, -1] and not band.mask[-1, 0]
             assert 370 < band.min() < band.max() < 450
+
+
+def test_crs_of_a_geojson_input_reaches_the_dem(tmp_path):
+    """The real route: a GeoJSON input's named `crs` member, through the command line."""
+    ring = [[500000 + x, 5700000 + y, height(x, y)] for x, y in [(0, 0), (60, 0), (60, 40), (0, 40)]]
+    doc = {
+        "type": "FeatureCollection",
+        "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::25832"}},
+        "features": [
+            {
+                "type": "Feature",
+                "properties": {},
+                "geometry": {"type": "Polygon", "coordinates": [ring + [ring[0]]]},
+            }
+        ],
+    }
+    src_path = tmp_path / "site.geojson"
+    src_path.write_text(json.dumps(doc))
+    islets("triangulate", src_path, "--out", tmp_path / "dem.tif", "--cell", "2")
+    with rasterio.open(tmp_path / "dem.tif") as src:
+        assert src.crs is not None and src.crs.to_epsg() == 25832
+        assert not src.crs.is_geographic
+        assert (src.transform.c, src.transform.f) == (500000.0, 5700040.0)
+        assert (src.width, src.height) == (30, 20)
 
 
 def site(tmp_path):
