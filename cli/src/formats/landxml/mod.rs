@@ -176,7 +176,7 @@ impl<'a> Parser<'a> {
             }
         }
         if let Some(&(tag, line)) = self.stack.last() {
-            let end = self.lines.at(self.text.len());
+            let end = self.lines.at(self.text.trim_end().len());
             return Err(self.err(
                 end,
                 format!(
