@@ -24,6 +24,7 @@ runs_for() {
         core) echo 3000 ;;
         ffi) echo 12000 ;;
         poly) echo 45000 ;;
+        landxml) echo 50000 ;;
         *) echo 120000 ;;
     esac
 }
