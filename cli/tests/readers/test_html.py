@@ -1,0 +1,188 @@
+"""The 3-D HTML view in Debian's Chromium (headless, WebGL on SwiftShader), driven by
+view_check.mjs through playwright-core: the page loads with no console error and no
+request, shows terrain, and its drag, slider and wheel change the picture.
+
+ISLETS_UPDATE_SCREENSHOT=1 makes the demo test write its screenshot to
+docs/images/view.png."""
+
+import json
+import math
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from conftest import DATA, HERE, ROOT, islets
+
+SCRIPT = HERE / "view_check.mjs"
+SCREENSHOT = ROOT / "docs" / "images" / "view.png"
+
+
+def view(page: Path, *flags) -> dict:
+    """What view_check.mjs saw on `page`."""
+    p = subprocess.run(
+        ["node", str(SCRIPT), str(page), *map(str, flags)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        cwd=HERE,
+    )
+    assert p.returncode == 0, p.stderr
+    return json.loads(p.stdout)
+
+
+def assert_clean(seen: dict):
+    assert seen["ready"], seen["failure"]
+    assert seen["errors"] == []
+    assert seen["failed"] == []
+    assert seen["remote"] == []
+
+
+def assert_controls(seen: dict):
+    """A drag and the wheel change the picture; zooming in fills more of the view."""
+    assert seen["drag"]["difference"] > 0.02
+    wheel = seen["wheel"]
+    assert wheel["distAfter"] < wheel["distBefore"]
+    assert wheel["difference"] > 0.02
+    assert wheel["coverageAfter"] > wheel["coverageBefore"]
+
+
+def hill_and_lake(path: Path, with_z: bool = True):
+    """A 1 km square of survey points on a hill (z 5-125 m) with a round lake at 8 m in
+    the low corner, as GeoJSON: the square and the lake (a hole) as a polygon, the
+    points as a MultiPoint."""
+
+    def height(x, y):
+        return 5 + 20 * x / 1000 + 100 * math.exp(-((x - 650) ** 2 + (y - 600) ** 2) / 50_000)
+
+    lake_c, lake_r = (250.0, 280.0), 130.0
+    n = 41
+    points = []
+    for i in range(n):
+        for j in range(n):
+            x, y = 1000 * i / (n - 1), 1000 * j / (n - 1)
+            if 0 < i < n - 1 and 0 < j < n - 1 and math.dist((x, y), lake_c) > lake_r + 12:
+                points.append([x, y, height(x, y)])
+    outer = [[0, 0], [1000, 0], [1000, 1000], [0, 1000], [0, 0]]
+    outer = [[x, y, height(x, y)] for x, y in outer]
+    lake = []
+    for k in range(32):
+        a = 2 * math.pi * k / 32
+        lake.append([lake_c[0] + lake_r * math.cos(a), lake_c[1] + lake_r * math.sin(a), 8.0])
+    lake.append(lake[0])
+    strip = (lambda c: c) if with_z else (lambda c: c[:2])
+    doc = {
+        "type": "FeatureCollection",
+        "features": [
+            {
+                "type": "Feature",
+                "properties": {},
+                "geometry": {
+                    "type": "Polygon",
+                    "coordinates": [[strip(c) for c in outer], [strip(c) for c in lake]],
+                },
+            },
+            {
+                "type": "Feature",
+                "properties": {},
+                "geometry": {"type": "MultiPoint", "coordinates": [strip(c) for c in points]},
+            },
+        ],
+    }
+    path.write_text(json.dumps(doc))
+
+
+def test_africa_loads_shows_terrain_and_answers_drag_and_wheel(tmp_path):
+    page = tmp_path / "africa.html"
+    islets("triangulate", DATA / "africa_l.poly", "--out", page)
+    seen = view(page)
+    assert_clean(seen)
+    assert seen["webgl"] == 2
+    assert seen["coverage"] >= 1 / 3
+    # The lakes are there as water although their triangles were removed.
+    assert seen["colours"]["water"] > 0.002
+    assert "319 rings" in seen["legend"]
+    assert "africa_l.poly" in seen["legend"]
+    assert_controls(seen)
+    # No z: nothing to exaggerate, and the page says so.
+    assert seen["sliderDisabled"]
+    assert "no relief" in seen["legend"]
+
+
+def test_demo_page_and_its_screenshot(tmp_path):
+    islets("demo", "--dir", tmp_path, "--quiet")
+    page = tmp_path / "demo.html"
+    shot = tmp_path / "view.png"
+    seen = view(page, "--shot", shot)
+    assert_clean(seen)
+    assert seen["coverage"] >= 1 / 3
+    assert seen["colours"]["water"] > 0.002
+    assert_controls(seen)
+    assert 10_000 < seen["shotBytes"] <= 150_000
+    if os.environ.get("ISLETS_UPDATE_SCREENSHOT") == "1":
+        SCREENSHOT.write_bytes(shot.read_bytes())
+
+
+@pytest.mark.parametrize("keep", [False, True])
+def test_hill_with_a_lake_in_hypsometric_colours(tmp_path, keep):
+    src = tmp_path / "hill.geojson"
+    hill_and_lake(src)
+    page = tmp_path / "hill.html"
+    islets("triangulate", src, "--out", page, *(["--keep-islets"] if keep else []))
+    seen = view(page)
+    assert_clean(seen)
+    assert seen["coverage"] >= 1 / 3
+    c = seen["colours"]
+    # Low green, high tan/brown, and the lake.
+    assert c["green"] > 0.02, c
+    assert c["brown"] > 0.02, c
+    assert c["water"] > 0.01, c
+    assert_controls(seen)
+    assert not seen["sliderDisabled"]
+    slider = seen["slider"]
+    assert slider["after"] > slider["before"]
+    assert slider["difference"] > 0.02
+    assert "height" in seen["legend"]
+
+
+def test_webgl1_fallback_draws_the_same_kind_of_picture(tmp_path):
+    src = tmp_path / "hill.geojson"
+    hill_and_lake(src)
+    page = tmp_path / "hill.html"
+    islets("triangulate", src, "--out", page)
+    seen = view(page, "--webgl1")
+    assert_clean(seen)
+    assert seen["webgl"] == 1
+    assert seen["coverage"] >= 1 / 3
+    assert seen["colours"]["brown"] > 0.02
+    assert_controls(seen)
+
+
+def test_flat_mesh_without_z_and_islets(tmp_path):
+    src = tmp_path / "flat.geojson"
+    hill_and_lake(src, with_z=False)
+    page = tmp_path / "flat.html"
+    islets("triangulate", src, "--out", page)
+    seen = view(page)
+    assert_clean(seen)
+    assert seen["coverage"] >= 1 / 3
+    assert seen["colours"]["water"] > 0.01
+    assert seen["colours"]["brown"] < 0.001
+    assert seen["sliderDisabled"]
+    assert_controls(seen)
+
+
+def test_two_triangles(tmp_path):
+    src = tmp_path / "square.xyz"
+    src.write_text("0 0 1\n10 0 2\n10 10 3\n0 10 2\n")
+    page = tmp_path / "square.html"
+    islets("triangulate", src, "--out", page)
+    meta = json.loads(page.read_text().split('id="meta">')[1].split("</script>")[0])
+    assert meta["triangles"] == 2
+    assert meta["vertices"] == 4
+    seen = view(page)
+    assert_clean(seen)
+    assert seen["coverage"] >= 1 / 3
+    assert "2 triangles" in seen["legend"]
+    assert_controls(seen)
