@@ -159,8 +159,7 @@ mod tests {
         out
     }
 
-    const ALPHABET_INDEX: &str =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const ALPHABET_INDEX: &str = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 
     fn check(keep: bool, water: &str) {
         let p = page(keep);
@@ -199,7 +198,10 @@ mod tests {
                 ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])) / 2.0
             })
             .sum();
-        assert_eq!(area, 16.0, "land and water cover the square once, counter-clockwise");
+        assert_eq!(
+            area, 16.0,
+            "land and water cover the square once, counter-clockwise"
+        );
     }
 
     #[test]

@@ -121,6 +121,7 @@ def test_demo_page_and_its_screenshot(tmp_path):
     assert_controls(seen)
     assert 10_000 < seen["shotBytes"] <= 150_000
     if os.environ.get("ISLETS_UPDATE_SCREENSHOT") == "1":
+        SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
         SCREENSHOT.write_bytes(shot.read_bytes())
 
 
