@@ -430,12 +430,15 @@ fn triangulate(a: TriangulateArgs) -> Result<()> {
         ));
     }
     let quality = a.quality.quality()?;
+    let reading = std::time::Instant::now();
     let t = read_input(&a.input)?;
+    let read_ms = reading.elapsed().as_secs_f64() * 1e3;
     let options = islets::Options {
         quality,
         ..a.input.options(a.keep_islets)
     };
-    let tin = run::triangulate(&t, &options, &bar(a.quiet))?;
+    let mut tin = run::triangulate(&t, &options, &bar(a.quiet))?;
+    tin.timings.read_ms = read_ms;
     let settings = write::Settings {
         cell: a.cell,
         ..write::Settings::of(&options)

@@ -47,6 +47,8 @@ pub struct Timings {
     pub output_ms: f64,
     /// All of it.
     pub total_ms: f64,
+    /// Reading the input files (set by the caller that reads them; not in `total_ms`).
+    pub read_ms: f64,
 }
 
 /// Times the phases and drives an optional progress bar. The core shares it between
@@ -97,6 +99,7 @@ impl Watch {
             refine_ms: span(Phase::Refine).unwrap_or(0.0),
             output_ms: span(Phase::Output).unwrap_or(0.0),
             total_ms: ms(end - self.start),
+            read_ms: 0.0,
         }
     }
 
@@ -361,7 +364,7 @@ pub fn stats_json(t: &Terrain, options: &Options, tin: &Tin) -> serde_json::Valu
     let s = &tin.summary;
     let t_ms = &tin.timings;
     let round = |x: f64| (x * 1000.0).round() / 1000.0;
-    serde_json::json!({
+    let mut stats = serde_json::json!({
         "file": t.name,
         "points": s.points,
         "vertices": s.vertices,
@@ -393,6 +396,20 @@ pub fn stats_json(t: &Terrain, options: &Options, tin: &Tin) -> serde_json::Valu
         "refine_ms": round(t_ms.refine_ms),
         "output_ms": round(t_ms.output_ms),
         "total_ms": round(t_ms.total_ms),
+        "read_ms": round(t_ms.read_ms),
         "min_angle_deg": islets::metrics::min_angle_deg(&tin.points(t), &tin.triangles),
-    })
+    });
+    // LAS input: points read and kept per ASPRS class.
+    if !t.classes.is_empty() {
+        let classes: serde_json::Map<String, serde_json::Value> = t
+            .classes
+            .iter()
+            .map(|c| {
+                let counts = serde_json::json!({"read": c.read, "kept": c.kept});
+                (c.class.to_string(), counts)
+            })
+            .collect();
+        stats["classes"] = serde_json::Value::Object(classes);
+    }
+    stats
 }

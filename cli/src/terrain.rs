@@ -148,7 +148,8 @@ impl Terrain {
                     i
                 }
                 None => {
-                    let i = self.push_point(*p, (!z.is_nan()).then_some(z), other.lines[j]);
+                    let line = other.lines.get(j).copied().unwrap_or(0);
+                    let i = self.push_point(*p, (!z.is_nan()).then_some(z), line);
                     at.insert(key(*p), i);
                     i
                 }

@@ -1,0 +1,246 @@
+//! Checks of a LAS or LAZ file's layout against its length, made before the `las` crate
+//! reads it: that crate trusts the sizes a header gives and would allocate what a
+//! garbled header asks for (an extended VLR of 2^60 bytes, a LAZ chunk table of 2^32
+//! entries), or read the bytes after the last point as points.
+
+use std::io::{Read, Seek, SeekFrom};
+
+use las::raw;
+
+use crate::error::{CliError, Result};
+
+/// Where things are in the file, from the raw header, once they fit in its length.
+#[derive(Clone, Copy, Debug)]
+pub struct Layout {
+    /// The file's length in bytes.
+    pub len: u64,
+    /// Where the point records start.
+    pub offset_to_point_data: u64,
+    /// Bytes per point record (uncompressed).
+    pub record_len: u64,
+    /// Whether the points are LAZ-compressed (bit 7 of the format byte).
+    pub compressed: bool,
+}
+
+/// A problem with the header, worded `NAME: header: ...`.
+pub fn header_error(name: &str, msg: impl std::fmt::Display) -> CliError {
+    CliError::file(name, format!("header: {msg}"))
+}
+
+/// Reads the raw header at the start of `source` and checks that its offsets and sizes
+/// fit in the file; leaves `source` at its start.
+pub fn layout<R: Read + Seek>(name: &str, source: &mut R) -> Result<Layout> {
+    let io = |e: std::io::Error| CliError::io(name, &e);
+    let len = source.seek(SeekFrom::End(0)).map_err(io)?;
+    source.seek(SeekFrom::Start(0)).map_err(io)?;
+    let raw = raw::Header::read_from(&mut *source).map_err(|e| {
+        if len < 4 || !matches!(e, las::Error::InvalidFileSignature(_)) {
+            header_error(name, format!("{e} (the file has {len} bytes)"))
+        } else {
+            header_error(name, format!("{e}: this is not a LAS or LAZ file"))
+        }
+    })?;
+    let offset = u64::from(raw.offset_to_point_data);
+    if offset > len {
+        return Err(header_error(
+            name,
+            format!("the point data starts at byte {offset}, past the end of the file ({len} bytes)"),
+        ));
+    }
+    let record_len = u64::from(raw.point_data_record_length);
+    if let Some(large) = &raw.large_file {
+        let end = large
+            .number_of_point_records
+            .checked_mul(record_len)
+            .and_then(|b| b.checked_add(offset));
+        if end.is_none() {
+            return Err(header_error(
+                name,
+                format!(
+                    "{} points of {record_len} bytes are more than any file holds",
+                    large.number_of_point_records
+                ),
+            ));
+        }
+    }
+    if let Some(evlr) = &raw.evlr {
+        check_evlrs(name, source, len, evlr)?;
+    }
+    source.seek(SeekFrom::Start(0)).map_err(io)?;
+    Ok(Layout {
+        len,
+        offset_to_point_data: offset,
+        record_len,
+        compressed: raw.point_data_record_format & 0x80 != 0,
+    })
+}
+
+/// Checks that each extended VLR (LAS 1.4) lies inside the file: its 60-byte header and
+/// the length that header gives.
+fn check_evlrs<R: Read + Seek>(
+    name: &str,
+    source: &mut R,
+    len: u64,
+    evlr: &raw::header::Evlr,
+) -> Result<()> {
+    let mut at = evlr.start_of_first_evlr;
+    for k in 0..evlr.number_of_evlrs {
+        let past = |what: String| {
+            header_error(
+                name,
+                format!("extended VLR {k} at byte {at}: {what} (the file has {len} bytes)"),
+            )
+        };
+        if at.checked_add(60).is_none_or(|end| end > len) {
+            return Err(past("its header runs past the end of the file".into()));
+        }
+        // The record length is the u64 after the reserved u16, the 16-byte user id and
+        // the u16 record id.
+        source
+            .seek(SeekFrom::Start(at + 20))
+            .map_err(|e| CliError::io(name, &e))?;
+        let mut b = [0u8; 8];
+        source
+            .read_exact(&mut b)
+            .map_err(|e| CliError::io(name, &e))?;
+        let data = u64::from_le_bytes(b);
+        match (at + 60).checked_add(data) {
+            Some(end) if end <= len => at = end,
+            _ => {
+                return Err(past(format!(
+                    "its {data} bytes of data run past the end of the file"
+                )))
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Checks that an uncompressed file holds the `n` points its header counts.
+pub fn points_fit(name: &str, layout: &Layout, n: u64) -> Result<()> {
+    let Layout {
+        len,
+        offset_to_point_data: offset,
+        record_len,
+        ..
+    } = *layout;
+    let held = if record_len == 0 {
+        n
+    } else {
+        (len - offset) / record_len
+    };
+    if held < n {
+        return Err(CliError::file(
+            name,
+            format!(
+                "point {held}: the file ends inside it or before it: the header counts {n} \
+                 points of {record_len} bytes from byte {offset}, the file has {len} bytes \
+                 ({held} whole points)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Checks a LAZ file's chunk table against the `n` points its header counts: a table
+/// too long for the file, chunks that end past it, or fewer points in the chunks than
+/// the header counts are errors. A file without a chunk table (a writer that could not
+/// seek back) passes when its chunks have a fixed size, as the decompressor reads it.
+/// Leaves `source` at its start.
+pub fn laz_chunks<R: Read + Seek>(
+    name: &str,
+    source: &mut R,
+    layout: &Layout,
+    vlr: &laz::LazVlr,
+    n: u64,
+) -> Result<()> {
+    let io = |e: std::io::Error| CliError::io(name, &e);
+    let laz_error = |msg: String| CliError::file(name, format!("LAZ chunk table: {msg}"));
+    let Some(table_at) = chunk_table_offset(source, layout).map_err(io)? else {
+        source.seek(SeekFrom::Start(0)).map_err(io)?;
+        return if vlr.uses_variable_size_chunks() {
+            Err(laz_error(
+                "missing; chunks of variable size cannot be read without it".into(),
+            ))
+        } else {
+            Ok(())
+        };
+    };
+    // Each entry is at least one compressed chunk, which stores its first point whole
+    // (20 bytes or more): a count beyond that is garbage, and laz would allocate it.
+    source
+        .seek(SeekFrom::Start(table_at.saturating_add(4)))
+        .map_err(io)?;
+    let mut b = [0u8; 4];
+    source
+        .read_exact(&mut b)
+        .map_err(|_| laz_error(format!("byte {table_at} is past the end of the file")))?;
+    let chunks = u64::from(u32::from_le_bytes(b));
+    if chunks.saturating_mul(20) > layout.len {
+        return Err(laz_error(format!(
+            "{chunks} chunks cannot fit in a file of {} bytes",
+            layout.len
+        )));
+    }
+    source
+        .seek(SeekFrom::Start(layout.offset_to_point_data))
+        .map_err(io)?;
+    let table = laz::laszip::ChunkTable::read_from(&mut *source, vlr)
+        .map_err(|e| laz_error(e.to_string()))?;
+    source.seek(SeekFrom::Start(0)).map_err(io)?;
+    let bytes: u64 = table
+        .as_ref()
+        .iter()
+        .fold(0u64, |s, e| s.saturating_add(e.byte_count));
+    let data_start = layout.offset_to_point_data + 8;
+    if data_start.saturating_add(bytes) > layout.len {
+        return Err(laz_error(format!(
+            "its {} chunks hold {bytes} bytes from byte {data_start}, past the end of the \
+             file ({} bytes)",
+            table.len(),
+            layout.len
+        )));
+    }
+    let held = if vlr.uses_variable_size_chunks() {
+        table
+            .as_ref()
+            .iter()
+            .fold(0u64, |s, e| s.saturating_add(e.point_count))
+    } else {
+        (table.len() as u64).saturating_mul(u64::from(vlr.chunk_size()))
+    };
+    if held < n {
+        return Err(CliError::file(
+            name,
+            format!(
+                "point {held}: not in the file: the header counts {n} points, the LAZ \
+                 chunk table {held}"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Where the chunk table starts: the i64 at the start of the point data, or (when the
+/// writer could not update it) the last 8 bytes of the file, as LASzip writes them;
+/// `None` when neither points past the point data.
+fn chunk_table_offset<R: Read + Seek>(
+    source: &mut R,
+    layout: &Layout,
+) -> std::io::Result<Option<u64>> {
+    let start = layout.offset_to_point_data;
+    if start.saturating_add(8) > layout.len {
+        return Ok(None);
+    }
+    let mut read_i64 = |at: SeekFrom| -> std::io::Result<i64> {
+        source.seek(at)?;
+        let mut b = [0u8; 8];
+        source.read_exact(&mut b)?;
+        Ok(i64::from_le_bytes(b))
+    };
+    let past = |o: i64| u64::try_from(o).ok().filter(|&o| o > start);
+    if let Some(o) = past(read_i64(SeekFrom::Start(start))?) {
+        return Ok(Some(o));
+    }
+    Ok(past(read_i64(SeekFrom::End(-8))?))
+}
