@@ -33,18 +33,31 @@ pub fn layout<R: Read + Seek>(name: &str, source: &mut R) -> Result<Layout> {
     let io = |e: std::io::Error| CliError::io(name, &e);
     let len = source.seek(SeekFrom::End(0)).map_err(io)?;
     source.seek(SeekFrom::Start(0)).map_err(io)?;
-    let raw = raw::Header::read_from(&mut *source).map_err(|e| {
-        if len < 4 || !matches!(e, las::Error::InvalidFileSignature(_)) {
-            header_error(name, format!("{e} (the file has {len} bytes)"))
-        } else {
+    let raw = raw::Header::read_from(&mut *source).map_err(|e| match e {
+        las::Error::InvalidFileSignature(_) => {
             header_error(name, format!("{e}: this is not a LAS or LAZ file"))
         }
+        las::Error::Io(ref io) if io.kind() == std::io::ErrorKind::UnexpectedEof => header_error(
+            name,
+            format!("the file ends inside the header ({len} bytes)"),
+        ),
+        _ => header_error(name, e),
     })?;
+    // Bit 7 (and in old LAZ files bit 6) marks compression; the rest is the format.
+    let format = raw.point_data_record_format & 0x3f;
+    if format > 10 {
+        return Err(header_error(
+            name,
+            format!("point format {format} is not one of LAS's formats 0-10"),
+        ));
+    }
     let offset = u64::from(raw.offset_to_point_data);
     if offset > len {
         return Err(header_error(
             name,
-            format!("the point data starts at byte {offset}, past the end of the file ({len} bytes)"),
+            format!(
+                "the point data starts at byte {offset}, past the end of the file ({len} bytes)"
+            ),
         ));
     }
     let record_len = u64::from(raw.point_data_record_length);
@@ -156,6 +169,16 @@ pub fn laz_chunks<R: Read + Seek>(
 ) -> Result<()> {
     let io = |e: std::io::Error| CliError::io(name, &e);
     let laz_error = |msg: String| CliError::file(name, format!("LAZ chunk table: {msg}"));
+    if vlr.items_size() != layout.record_len {
+        return Err(header_error(
+            name,
+            format!(
+                "LAZ: the compressed records have {} bytes, the header says {}",
+                vlr.items_size(),
+                layout.record_len
+            ),
+        ));
+    }
     let Some(table_at) = chunk_table_offset(source, layout).map_err(io)? else {
         source.seek(SeekFrom::Start(0)).map_err(io)?;
         return if vlr.uses_variable_size_chunks() {
@@ -185,8 +208,12 @@ pub fn laz_chunks<R: Read + Seek>(
     source
         .seek(SeekFrom::Start(layout.offset_to_point_data))
         .map_err(io)?;
-    let table = laz::laszip::ChunkTable::read_from(&mut *source, vlr)
-        .map_err(|e| laz_error(e.to_string()))?;
+    let table = laz::laszip::ChunkTable::read_from(&mut *source, vlr).map_err(|e| match e {
+        laz::LasZipError::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => {
+            laz_error("the file ends inside it".into())
+        }
+        e => laz_error(e.to_string()),
+    })?;
     source.seek(SeekFrom::Start(0)).map_err(io)?;
     let bytes: u64 = table
         .as_ref()

@@ -142,7 +142,10 @@ impl Chunks {
         if got == 0 {
             return Err(CliError::file(
                 &self.name,
-                format!("point {first}: not in the file (the header counts {})", self.total),
+                format!(
+                    "point {first}: not in the file (the header counts {})",
+                    self.total
+                ),
             ));
         }
         self.next += got;

@@ -23,7 +23,11 @@ pub const CHUNK: usize = 1 << 16;
 /// Reads the points of the LAS or LAZ file at `path` that `filter` keeps.
 pub fn read(path: &str, filter: &Filter) -> Result<Terrain> {
     let file = std::fs::File::open(path).map_err(|e| CliError::io(path, &e))?;
-    read_from(path, std::io::BufReader::with_capacity(1 << 20, file), filter)
+    read_from(
+        path,
+        std::io::BufReader::with_capacity(1 << 20, file),
+        filter,
+    )
 }
 
 /// Reads the points of a LAS or LAZ stream (named `name` in messages) that `filter` keeps.
