@@ -73,6 +73,10 @@ enum Command {
     Demo(DemoArgs),
 }
 
+/// The classes of `--classes`, parsed whole by [`formats::parse_classes`] (a `Vec` by
+/// another name: clap's derive would take `Option<Vec<u8>>` for a list of `u8` values).
+type ClassList = Vec<u8>;
+
 #[derive(Args)]
 struct InputArgs {
     /// Input: .poly or .node (Triangle), .geojson/.json, .wkt, .xyz/.txt or .csv points,
@@ -115,7 +119,7 @@ struct InputArgs {
     /// LAS/LAZ input: keep only the points of these ASPRS classes, 0 to 255 (e.g.
     /// `--classes 2,9` for ground and water).
     #[arg(long, value_name = "LIST", value_parser = formats::parse_classes)]
-    classes: Option<Vec<u8>>,
+    classes: Option<ClassList>,
     /// LAS/LAZ input: keep `all` returns, or only the `first` or `last` of each pulse
     /// (e.g. `--returns last`).
     #[arg(long, value_enum, value_name = "WHICH", default_value_t = Returns::All)]
