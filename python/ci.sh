@@ -14,7 +14,8 @@ step() { printf '\n== %s (%ss)\n' "$1" "$SECONDS"; }
 step "venv and test dependencies"
 "$PY" -m venv "$VENV"
 "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --no-input \
-    maturin==1.16.0 numpy==2.4.6 shapely==2.2.0 geopandas==1.2.1 pytest==9.2.0
+    maturin==1.16.0 numpy==2.4.6 shapely==2.2.0 geopandas==1.2.1 pytest==9.2.0 \
+    laspy==2.7.0 lazrs==0.8.2
 
 step "wheel (maturin build --release)"
 rm -rf target/wheels

@@ -242,13 +242,16 @@ fn geokeys(keys: &[(u16, u16)]) -> Vlr {
     projection_vlr(34735, words.iter().flat_map(|w| w.to_le_bytes()).collect())
 }
 
+/// VLRs, extended VLRs, the EPSG code they name, whether they give a WKT.
+type CrsCase = (Vec<Vlr>, Vec<Vlr>, Option<u32>, bool);
+
 #[test]
 fn crs_from_wkt_and_geokeys() {
     let recs = records(10);
     let wkt = r#"PROJCS["ETRS89 / UTM zone 32N",GEOGCS["ETRS89",AUTHORITY["EPSG","4258"]],AUTHORITY["EPSG","25832"]]"#;
     let mut wkt_bytes = wkt.as_bytes().to_vec();
     wkt_bytes.push(0);
-    let cases: Vec<(Vec<Vlr>, Vec<Vlr>, Option<u32>, bool)> = vec![
+    let cases: Vec<CrsCase> = vec![
         // WKT wins over GeoKeys.
         (
             vec![

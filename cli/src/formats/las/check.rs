@@ -137,11 +137,9 @@ pub fn points_fit(name: &str, layout: &Layout, n: u64) -> Result<()> {
         record_len,
         ..
     } = *layout;
-    let held = if record_len == 0 {
-        n
-    } else {
-        (len - offset) / record_len
-    };
+    // `layout` checked that the point data starts inside the file; a record length of
+    // 0 (which the `las` crate refuses later) holds any count.
+    let held = (len - offset).checked_div(record_len).unwrap_or(n);
     if held < n {
         return Err(CliError::file(
             name,
