@@ -24,6 +24,7 @@ runs_for() {
         core) echo 3000 ;;
         ffi) echo 12000 ;;
         poly) echo 45000 ;;
+        las) echo 3000 ;;
         *) echo 120000 ;;
     esac
 }

@@ -382,8 +382,20 @@ fn laz_counts_beyond_the_chunks_are_named() {
     // One chunk of at most 50 000 points.
     let e = read(count(200_000), &all()).expect_err("count");
     assert!(e.starts_with("f.las: point 50000: not in the file"), "{e}");
+    let e = read(count(u32::MAX), &all()).expect_err("count");
+    assert!(e.starts_with("f.las: header: 4294967295 points in "), "{e}");
     let e = read(count(21), &all()).expect_err("count");
     assert!(e.starts_with("f.las: points 0-20: "), "{e}");
+}
+
+#[test]
+fn a_layer_longer_than_its_chunk_is_refused() {
+    let bytes = file(6, true, &records(20), vec![], vec![]);
+    let offset = u32::from_le_bytes([bytes[96], bytes[97], bytes[98], bytes[99]]) as usize;
+    // After the chunk table's offset, the first point (30 bytes) and the point count.
+    let at = offset + 8 + 30 + 4;
+    let e = read(patched(&bytes, at, &u32::MAX.to_le_bytes()), &all()).expect_err("layer");
+    assert!(e.starts_with("f.las: LAZ chunk 0: its layers have "), "{e}");
 }
 
 #[test]

@@ -153,8 +153,15 @@ pub fn points_fit(name: &str, layout: &Layout, n: u64) -> Result<()> {
     Ok(())
 }
 
-/// Checks a LAZ file's chunk table against the `n` points its header counts: a table
-/// too long for the file, chunks that end past it, or fewer points in the chunks than
+/// The most points a byte of LAZ data can hold, for [`laz_chunks`]: LASzip compresses a
+/// million identical points to about 140 points a byte (lazrs 0.8, formats 0-7), and
+/// surveys to well under one; ten times the identical points' density is taken as the
+/// bound beyond which a count is garbage (which the decompressor would otherwise try to
+/// fill, point after point, from a few bytes).
+pub const LAZ_POINTS_PER_BYTE: u64 = 1_000;
+
+/// Checks a LAZ file's chunk table against the `n` points its header counts: a count
+/// beyond [`LAZ_POINTS_PER_BYTE`], a table too long for the file, chunks that end past it, or fewer points in the chunks than
 /// the header counts are errors. A file without a chunk table (a writer that could not
 /// seek back) passes when its chunks have a fixed size, as the decompressor reads it.
 /// Leaves `source` at its start.
@@ -167,6 +174,16 @@ pub fn laz_chunks<R: Read + Seek>(
 ) -> Result<()> {
     let io = |e: std::io::Error| CliError::io(name, &e);
     let laz_error = |msg: String| CliError::file(name, format!("LAZ chunk table: {msg}"));
+    let data = layout.len - layout.offset_to_point_data;
+    if n > data.saturating_mul(LAZ_POINTS_PER_BYTE) {
+        return Err(header_error(
+            name,
+            format!(
+                "{n} points in {data} bytes of LAZ data: more than {LAZ_POINTS_PER_BYTE} \
+                 a byte, which compression does not reach; the count is corrupt"
+            ),
+        ));
+    }
     if vlr.items_size() != layout.record_len {
         return Err(header_error(
             name,
@@ -177,11 +194,16 @@ pub fn laz_chunks<R: Read + Seek>(
             ),
         ));
     }
+    let layers = layer_count(vlr);
     let Some(table_at) = chunk_table_offset(source, layout).map_err(io)? else {
         source.seek(SeekFrom::Start(0)).map_err(io)?;
         return if vlr.uses_variable_size_chunks() {
             Err(laz_error(
                 "missing; chunks of variable size cannot be read without it".into(),
+            ))
+        } else if layers.is_some() {
+            Err(laz_error(
+                "missing; the layered chunks of formats 6-10 are checked against it".into(),
             ))
         } else {
             Ok(())
@@ -226,6 +248,9 @@ pub fn laz_chunks<R: Read + Seek>(
             layout.len
         )));
     }
+    if let Some(k) = layers {
+        check_layers(name, source, layout, &table, k)?;
+    }
     let held = if vlr.uses_variable_size_chunks() {
         table
             .as_ref()
@@ -242,6 +267,68 @@ pub fn laz_chunks<R: Read + Seek>(
                  chunk table {held}"
             ),
         ));
+    }
+    Ok(())
+}
+
+/// The number of layers of each chunk (the point fields compressed apart, LAZ of point
+/// formats 6-10), `None` when the items are not layered.
+fn layer_count(vlr: &laz::LazVlr) -> Option<u64> {
+    use laz::LazItemType as T;
+    let mut layered = false;
+    let mut n = 0u64;
+    for item in vlr.items() {
+        n += match item.item_type() {
+            T::Point14 => 9,
+            T::RGB14 | T::WavePacket14 => 1,
+            T::RGBNIR14 => 2,
+            T::Byte14(bytes) => u64::from(bytes),
+            _ => continue,
+        };
+        layered = true;
+    }
+    layered.then_some(n)
+}
+
+/// Checks that the layers of each layered chunk fit in the chunk, as the chunk table
+/// gives its length: the decompressor allocates each layer's size before it reads it.
+/// A chunk holds its first point whole, the u32 point count, one u32 size per layer and
+/// then the layers.
+fn check_layers<R: Read + Seek>(
+    name: &str,
+    source: &mut R,
+    layout: &Layout,
+    table: &laz::laszip::ChunkTable,
+    layers: u64,
+) -> Result<()> {
+    let io = |e: std::io::Error| CliError::io(name, &e);
+    let mut start = layout.offset_to_point_data + 8;
+    for (k, entry) in table.as_ref().iter().enumerate() {
+        let bad = |msg: String| CliError::file(name, format!("LAZ chunk {k}: {msg}"));
+        let sizes_at = start + layout.record_len + 4;
+        let head = layout.record_len + 4 + 4 * layers;
+        if head > entry.byte_count {
+            return Err(bad(format!(
+                "{} bytes, too few for its first point and {layers} layer sizes",
+                entry.byte_count
+            )));
+        }
+        source.seek(SeekFrom::Start(sizes_at)).map_err(io)?;
+        let mut total = 0u64;
+        for _ in 0..layers {
+            let mut b = [0u8; 4];
+            source
+                .read_exact(&mut b)
+                .map_err(|_| bad("the file ends inside its layer sizes".into()))?;
+            total += u64::from(u32::from_le_bytes(b));
+        }
+        if head + total > entry.byte_count {
+            return Err(bad(format!(
+                "its layers have {total} bytes, more than the chunk's {}",
+                entry.byte_count
+            )));
+        }
+        start += entry.byte_count;
     }
     Ok(())
 }
