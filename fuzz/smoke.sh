@@ -24,7 +24,7 @@ runs_for() {
         core) echo 3000 ;;
         ffi) echo 12000 ;;
         poly) echo 45000 ;;
-        las) echo 3000 ;;
+        las) echo 14000 ;;
         *) echo 120000 ;;
     esac
 }
