@@ -113,14 +113,14 @@ def test_contours_lie_on_their_level(rng):
 
 def test_summary_has_the_cli_stats_keys():
     """The keys of `--stats` (cli/src/run.rs, stats_json) that apply to an in-memory
-    input: all but the file name and the reader's dropped segments."""
+    input: all but the file name, the reader's dropped segments and its time (`read_ms`)."""
     src = (ROOT / "cli" / "src" / "run.rs").read_text()
     body = src[src.index("pub fn stats_json") :]
     body = body[: body.index("\n}\n")]
     cli_keys = set(re.findall(r'^\s*"(\w+)":', body, flags=re.M))
     assert "total_ms" in cli_keys and "min_angle_deg" in cli_keys
     mesh = islets.triangulate(SQUARE_WITH_LAKE, rings=RINGS)
-    assert set(mesh.summary) == cli_keys - {"file", "dropped_zero_length_segments"}
+    assert set(mesh.summary) == cli_keys - {"file", "dropped_zero_length_segments", "read_ms"}
     assert mesh.summary["total_ms"] >= mesh.summary["delaunay_ms"] >= 0
 
 
