@@ -25,6 +25,7 @@ runs_for() {
         ffi) echo 12000 ;;
         poly) echo 45000 ;;
         landxml) echo 50000 ;;
+        las) echo 14000 ;;
         *) echo 120000 ;;
     esac
 }

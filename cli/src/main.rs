@@ -73,6 +73,10 @@ enum Command {
     Demo(DemoArgs),
 }
 
+/// The classes of `--classes`, parsed whole by [`formats::parse_classes`] (a `Vec` by
+/// another name: clap's derive would take `Option<Vec<u8>>` for a list of `u8` values).
+type ClassList = Vec<u8>;
+
 #[derive(Args)]
 struct InputArgs {
     /// Input: .poly or .node (Triangle), .geojson/.json, .wkt, .xyz/.txt or .csv points,
@@ -115,7 +119,7 @@ struct InputArgs {
     /// LAS/LAZ input: keep only the points of these ASPRS classes, 0 to 255 (e.g.
     /// `--classes 2,9` for ground and water).
     #[arg(long, value_name = "LIST", value_parser = formats::parse_classes)]
-    classes: Option<Vec<u8>>,
+    classes: Option<ClassList>,
     /// LAS/LAZ input: keep `all` returns, or only the `first` or `last` of each pulse
     /// (e.g. `--returns last`).
     #[arg(long, value_enum, value_name = "WHICH", default_value_t = Returns::All)]
@@ -430,12 +434,15 @@ fn triangulate(a: TriangulateArgs) -> Result<()> {
         ));
     }
     let quality = a.quality.quality()?;
+    let reading = std::time::Instant::now();
     let t = read_input(&a.input)?;
+    let read_ms = reading.elapsed().as_secs_f64() * 1e3;
     let options = islets::Options {
         quality,
         ..a.input.options(a.keep_islets)
     };
-    let tin = run::triangulate(&t, &options, &bar(a.quiet))?;
+    let mut tin = run::triangulate(&t, &options, &bar(a.quiet))?;
+    tin.timings.read_ms = read_ms;
     let settings = write::Settings {
         cell: a.cell,
         ..write::Settings::of(&options)
