@@ -67,6 +67,11 @@ enum Command {
         islets contours --interval 0.5 --base 0.25 tin.ele --out c.geojson"
     )]
     Contours(ContoursArgs),
+    /// Read an input as `triangulate` would, without triangulating; print what it holds
+    /// as JSON (counts, bounding box, z range, CRS, LAS classes, time to read).
+    #[command(after_help = "Examples:\n  islets info ground.laz\n  \
+        islets info survey.laz --classes 2,9 --returns last\n  islets info site.xml")]
+    Info(InfoArgs),
     /// Triangulate the bundled example (Africa's lakes and the islands in them, GSHHG) and
     /// write demo.svg, demo.obj and demo.html (a 3-D view).
     #[command(after_help = "Example:\n  cargo run --release -p islets-cli -- demo --dir /tmp")]
@@ -294,6 +299,12 @@ struct ContoursArgs {
 }
 
 #[derive(Args)]
+struct InfoArgs {
+    #[command(flatten)]
+    input: InputArgs,
+}
+
+#[derive(Args)]
 struct DemoArgs {
     /// Where to write demo.svg, demo.obj and demo.html (default: the current directory).
     #[arg(long, value_name = "DIR", default_value = ".")]
@@ -309,6 +320,7 @@ fn main() -> ExitCode {
         Command::Triangulate(a) => triangulate(a),
         Command::Interpolate(a) => interpolate(a),
         Command::Contours(a) => contours(a),
+        Command::Info(a) => info(a),
         Command::Demo(a) => demo(a),
     };
     match result {
@@ -525,6 +537,15 @@ fn contours(a: ContoursArgs) -> Result<()> {
         eprintln!("{}: {} contour lines", t.name, lines.len());
     }
     Ok(())
+}
+
+fn info(a: InfoArgs) -> Result<()> {
+    let reading = std::time::Instant::now();
+    let t = read_input(&a.input)?;
+    let read_ms = reading.elapsed().as_secs_f64() * 1e3;
+    let mut text = run::info_json(&t, read_ms).to_string();
+    text.push('\n');
+    write_file(None, text.as_bytes())
 }
 
 fn demo(a: DemoArgs) -> Result<()> {

@@ -400,16 +400,66 @@ pub fn stats_json(t: &Terrain, options: &Options, tin: &Tin) -> serde_json::Valu
         "min_angle_deg": islets::metrics::min_angle_deg(&tin.points(t), &tin.triangles),
     });
     // LAS input: points read and kept per ASPRS class.
-    if !t.classes.is_empty() {
-        let classes: serde_json::Map<String, serde_json::Value> = t
-            .classes
-            .iter()
-            .map(|c| {
-                let counts = serde_json::json!({"read": c.read, "kept": c.kept});
-                (c.class.to_string(), counts)
-            })
-            .collect();
-        stats["classes"] = serde_json::Value::Object(classes);
+    if let Some(classes) = classes_json(t) {
+        stats["classes"] = classes;
     }
     stats
+}
+
+/// Points read and kept per ASPRS class (`{"2": {"read": n, "kept": m}, ...}`), for LAS
+/// input only.
+fn classes_json(t: &Terrain) -> Option<serde_json::Value> {
+    if t.classes.is_empty() {
+        return None;
+    }
+    let classes: serde_json::Map<String, serde_json::Value> = t
+        .classes
+        .iter()
+        .map(|c| {
+            let counts = serde_json::json!({"read": c.read, "kept": c.kept});
+            (c.class.to_string(), counts)
+        })
+        .collect();
+    Some(serde_json::Value::Object(classes))
+}
+
+/// The `islets info` object: what a file holds, read as `triangulate` reads it, without
+/// triangulating: counts, the bounding box, the z range, the CRS, the LAS classes and
+/// the time to read it.
+pub fn info_json(t: &Terrain, read_ms: f64) -> serde_json::Value {
+    let mut bbox = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for p in &t.points {
+        bbox = [
+            bbox[0].min(p[0]),
+            bbox[1].min(p[1]),
+            bbox[2].max(p[0]),
+            bbox[3].max(p[1]),
+        ];
+    }
+    let z = t.z.iter().filter(|v| !v.is_nan());
+    let (zmin, zmax) = z.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+        (a.min(v), b.max(v))
+    });
+    let finite = |v: f64| v.is_finite().then_some(v);
+    let mut info = serde_json::json!({
+        "file": t.name,
+        "points": t.points.len(),
+        "has_z": t.has_z,
+        "rings": t.rings.len(),
+        "breaklines": t.breaklines.len(),
+        "hole_seeds": t.hole_seeds.len(),
+        "bbox": if t.points.is_empty() { serde_json::Value::Null } else { serde_json::json!(bbox) },
+        "z_range": if t.has_z { serde_json::json!([finite(zmin), finite(zmax)]) } else { serde_json::Value::Null },
+        "crs": t.crs.as_ref().map(|c| serde_json::json!({"epsg": c.epsg, "wkt": c.wkt})),
+        "read_ms": (read_ms * 1000.0).round() / 1000.0,
+    });
+    if let Some(classes) = classes_json(t) {
+        info["classes"] = classes;
+    }
+    info
 }

@@ -171,6 +171,26 @@ def test_public_samples(tmp_path, sample):
     check_prj(node.with_suffix(".prj"), las)
 
 
+@pytest.mark.parametrize("sample", SAMPLES, ids=lambda s: s.name)
+def test_info_says_what_laspy_reads(sample):
+    """`islets info` reads without triangulating: its counts, box, z range, classes and
+    CRS against laspy's, with and without a class filter."""
+    las = laspy.read(str(sample))
+    info = json.loads(islets("info", sample).stdout)
+    x, y, z = (np.asarray(a) for a in (las.x, las.y, las.z))
+    assert info["points"] == len(x) and info["has_z"]
+    assert info["bbox"] == [x.min(), y.min(), x.max(), y.max()]
+    assert info["z_range"] == [z.min(), z.max()]
+    assert info["crs"]["epsg"] == las.header.parse_crs().to_epsg()
+    cls = np.asarray(las.classification)
+    assert {k: v["read"] for k, v in info["classes"].items()} == {
+        str(c): int((cls == c).sum()) for c in np.unique(cls)
+    }
+    ground = json.loads(islets("info", sample, "--classes", "2").stdout)
+    assert ground["points"] == int((cls == 2).sum())
+    assert ground["classes"]["2"]["kept"] == ground["points"]
+
+
 def one_error_naming(p, path):
     assert p.returncode == 1, p.stderr
     assert "panicked" not in p.stderr

@@ -17,8 +17,11 @@ use super::{Filter, Returns};
 use crate::error::{CliError, Result};
 use crate::terrain::{ClassCount, Terrain};
 
-/// Points per chunk read.
-pub const CHUNK: usize = 1 << 16;
+/// Points per chunk read: 2^20, about 20 of LAZ's usual 50,000-point chunks, so that
+/// the `las` crate's parallel decompressor has chunks to share out between the cores
+/// (reading 1e7 LAZ points took as long as at 2^16 without it); about 60 MB of records
+/// and points in flight.
+pub const CHUNK: usize = 1 << 20;
 
 /// Reads the points of the LAS or LAZ file at `path` that `filter` keeps.
 pub fn read(path: &str, filter: &Filter) -> Result<Terrain> {
