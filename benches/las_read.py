@@ -9,8 +9,9 @@ and the release binary (`cargo build --release -p islets-cli`):
 writes N points (default 1e7) as LAS and LAZ (point format 1, LAS 1.2) into a temporary
 directory, then prints for each file islets' `read_ms` and `total_ms` (the
 triangulation's phases, reading excluded), laspy.read's time and the ratio of the two
-reading times. The best of three runs of each is printed. Nothing is written to the
-repository.
+reading times (the best of three runs of each); then the two as whole commands, `islets
+info FILE` against a Python process reading FILE with laspy, taken in turn, with the
+median of the pairwise ratios. Nothing is written to the repository.
 """
 
 import json
@@ -68,6 +69,25 @@ def laspy_ms(path):
     return best
 
 
+def whole_commands(path):
+    """Medians of RUNS paired runs of two whole commands, taken in turn: `islets info
+    FILE` (read, nothing else) and a Python process that imports laspy and reads FILE
+    (its start-up and import included: what a user running it pays). Returns the two
+    medians in ms and the median of the pairwise ratios."""
+    a_cmd = [BIN, "info", str(path)]
+    b_cmd = [sys.executable, "-c", "import sys, laspy; laspy.read(sys.argv[1])", str(path)]
+    a, b = [], []
+    for _ in range(RUNS + 1):
+        for cmd, out in [(a_cmd, a), (b_cmd, b)]:
+            t0 = time.perf_counter()
+            subprocess.run(cmd, capture_output=True, check=True)
+            out.append((time.perf_counter() - t0) * 1e3)
+    # The first pair warms the page cache.
+    a, b = a[1:], b[1:]
+    ratios = sorted(x / y for x, y in zip(a, b))
+    return sorted(a)[len(a) // 2], sorted(b)[len(b) // 2], ratios[len(ratios) // 2]
+
+
 def main():
     n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 10_000_000
     with tempfile.TemporaryDirectory() as tmp:
@@ -83,6 +103,9 @@ def main():
             print(f"  islets read_ms {read_ms:.0f}  total_ms {total_ms:.0f}")
             print(f"  laspy.read     {lp:.0f} ms")
             print(f"  ratio islets/laspy (reading) {read_ms / lp:.2f}")
+            a, b, r = whole_commands(path)
+            print(f"  whole commands: islets info {a:.0f} ms, python + laspy.read {b:.0f} ms,"
+                  f" ratio {r:.2f} (median of {RUNS} pairs)")
             path.unlink()
 
 

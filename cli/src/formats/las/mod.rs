@@ -17,11 +17,14 @@ use super::{Filter, Returns};
 use crate::error::{CliError, Result};
 use crate::terrain::{ClassCount, Terrain};
 
-/// Points per chunk read: 2^20, about 20 of LAZ's usual 50,000-point chunks, so that
-/// the `las` crate's parallel decompressor has chunks to share out between the cores
-/// (reading 1e7 LAZ points took as long as at 2^16 without it); about 60 MB of records
-/// and points in flight.
-pub const CHUNK: usize = 1 << 20;
+/// Points per chunk read from a LAS file: 2^16 (about 2 MB of records, which stay in
+/// cache).
+pub const CHUNK: usize = 1 << 16;
+
+/// Points per chunk read from a LAZ file: 2^20, about 20 of LAZ's usual 50,000-point
+/// chunks, so that the `las` crate's parallel decompressor has chunks to share out
+/// between the cores (about 60 MB of records and points in flight).
+pub const LAZ_CHUNK: usize = 1 << 20;
 
 /// Reads the points of the LAS or LAZ file at `path` that `filter` keeps.
 pub fn read(path: &str, filter: &Filter) -> Result<Terrain> {
@@ -60,7 +63,12 @@ pub fn read_from<R: Read + Seek + Send + Sync + 'static>(
     t.z.reserve(expect);
     let mut read = [0u64; 256];
     let mut kept = [0u64; 256];
-    while let Some(c) = chunks.next_chunk(CHUNK)? {
+    let max = if chunks.header().point_format().is_compressed {
+        LAZ_CHUNK
+    } else {
+        CHUNK
+    };
+    while let Some(c) = chunks.next_chunk(max)? {
         for (i, p) in c.xyz.iter().enumerate() {
             let (class, rn, nr) = (c.class[i], c.return_number[i], c.number_of_returns[i]);
             read[usize::from(class)] += 1;
