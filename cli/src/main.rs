@@ -181,8 +181,9 @@ struct TriangulateArgs {
     /// Print one JSON object on stderr: counts (with `steiner` points added, `crossings`,
     /// `overlaps` merged and `z_conflicts`; with refinement `refined` and the triangles
     /// left below the criteria, `left_input_angle`, `left_budget`, `left_unsplit`), ms
-    /// per phase, `threads` of the Delaunay phase, workspace bytes, smallest angle
-    /// (`min_angle_deg`).
+    /// per phase (`read_ms`: reading the input), `threads` of the Delaunay phase,
+    /// workspace bytes, smallest angle (`min_angle_deg`); for LAS input the points read
+    /// and kept per class (`classes`).
     #[arg(long)]
     stats: bool,
     /// No progress bar and no notes on stderr.
