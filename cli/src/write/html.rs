@@ -1,9 +1,10 @@
 //! The 3-D HTML view: one self-contained page (no network) drawing the TIN with WebGL,
 //! coloured by height, islets as water, rings and breaklines as lines.
 //!
-//! The page is `view/view.html` with `view/view.css` and `view/view.js` put in, and the
-//! mesh embedded as base64 in `<script type="application/octet-stream">` elements:
-//! float32 x, y, z per vertex relative to the middle of the bounding box, uint32
+//! The page is `view/view.html` with `view/view.css` and the script put in (`view/lod.js`,
+//! the coarse mesh drawn while a big view moves, then `view/view.js`), and the mesh
+//! embedded as base64 in `<script type="application/octet-stream">` elements: float32
+//! x, y, z per vertex relative to the middle of the bounding box, uint32
 //! triangles (land, then water), uint32 segments (rings, then breaklines); little-endian.
 //! A JSON element holds the name, counts, origin and ranges. Everything is streamed to
 //! the writer. When the islet triangles were removed, the water is the mesh's closed
@@ -24,6 +25,7 @@ use crate::terrain::Terrain;
 
 const PAGE: &str = include_str!("view/view.html");
 const STYLE: &str = include_str!("view/view.css");
+const LOD_SCRIPT: &str = include_str!("view/lod.js");
 const SCRIPT: &str = include_str!("view/view.js");
 
 /// Writes the page for `tin` over `t`.
@@ -39,7 +41,10 @@ pub fn write(w: &mut dyn Write, t: &Terrain, tin: &Tin) -> io::Result<()> {
         match &after[..end] {
             "TITLE" => w.write_all(html_text(&format!("islets: {}", t.name)).as_bytes())?,
             "STYLE" => w.write_all(STYLE.as_bytes())?,
-            "SCRIPT" => w.write_all(SCRIPT.as_bytes())?,
+            "SCRIPT" => {
+                w.write_all(LOD_SCRIPT.as_bytes())?;
+                w.write_all(SCRIPT.as_bytes())?
+            }
             "META" => w.write_all(meta(t, tin, &mesh).as_bytes())?,
             "POSITIONS" => positions(w, &mesh)?,
             "TRIANGLES" => words(w, mesh.triangles.iter().flatten())?,
@@ -165,6 +170,8 @@ mod tests {
         let p = page(keep);
         assert!(!p.contains("@@"));
         assert!(!p.contains("http"), "the page names nothing on the network");
+        let lod = p.find("const isletsLod").unwrap();
+        assert!(lod < p.find("isletsLod.coarseMesh(").unwrap(), "lod.js comes first");
         let meta: serde_json::Value = serde_json::from_str(element(&p, "meta")).unwrap();
         assert_eq!(meta["water"], water);
         assert_eq!(meta["landTriangles"], 8);

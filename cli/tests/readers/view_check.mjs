@@ -1,13 +1,16 @@
 // Opens an islets HTML view in Debian's Chromium (headless, WebGL on SwiftShader), works
 // its controls and prints what it saw as one JSON object: console errors, requests that
 // failed or left the machine, the share of the canvas that is not background, how much
-// a drag, the slider and the wheel changed the picture, and colour classes. The checks
-// themselves are in test_html.py.
+// a drag, the slider and the wheel changed the picture, and colour classes; for the level
+// of detail, what the frames of a drag drew and how the picture after it compares with a
+// full and a coarse frame drawn from the same view. The checks themselves are in
+// test_html.py.
 //
 //   node view_check.mjs PAGE.html [--webgl1] [--shot FILE.png] [--bench FRAMES]
 //
 // --webgl1 hides WebGL2 from the page (its fallback); --shot writes a screenshot of the
-// view with its legend (900x560); --bench also times FRAMES frames and the load.
+// view with its legend (900x560); --bench also times FRAMES frames of the full mesh and
+// of the coarse one, the frames of a drag, and the load.
 import { chromium } from "playwright-core";
 import { mkdtempSync, rmSync, writeFileSync, statSync } from "node:fs";
 import { tmpdir } from "node:os";
@@ -105,6 +108,19 @@ function coverage(img, bg) {
   return n / (img.width * img.height);
 }
 
+// Share of pixels that differ at all, and the largest difference in a channel.
+function exactDifference(a, b) {
+  if (a.width !== b.width || a.height !== b.height) return { share: 1, max: 255 };
+  let n = 0, max = 0;
+  for (let i = 0; i < a.px.length; i += 4) {
+    let d = 0;
+    for (let k = 0; k < 3; k++) d = Math.max(d, Math.abs(a.px[i + k] - b.px[i + k]));
+    if (d > 0) n++;
+    max = Math.max(max, d);
+  }
+  return { share: n / (a.width * a.height), max };
+}
+
 // Share of pixels that differ by more than 16/255 in some channel.
 function difference(a, b) {
   if (a.width !== b.width || a.height !== b.height) return 1;
@@ -167,7 +183,7 @@ async function main() {
     await page.waitForFunction(() => window.isletsView && (window.isletsView.ready || document.getElementById("failure").hidden === false), null, { timeout: 300000 });
     const view = await page.evaluate(() => {
       const s = window.isletsView;
-      return { ready: s.ready, webgl: s.webgl, timing: s.timing, frames: s.frames };
+      return { ready: s.ready, webgl: s.webgl, timing: s.timing, frames: s.frames, lod: s.lod };
     });
     Object.assign(out, view);
     out.failure = await page.locator("#failure").textContent();
@@ -202,7 +218,13 @@ async function main() {
     out.coverage = coverage(first, bg);
     out.colours = colours(first);
 
+    const drawing = () => page.evaluate(() => {
+      const s = window.isletsView;
+      return { coarseFrames: s.coarseFrames, fullFrames: s.fullFrames, drawn: s.drawn,
+        attribute: document.getElementById("view").dataset.lod };
+    });
     let n = await frames();
+    const beforeDrag = await drawing();
     await page.mouse.move(480, 300);
     await page.mouse.down();
     for (let i = 1; i <= 10; i++) await page.mouse.move(480 + 18 * i, 300 + 4 * i);
@@ -210,6 +232,35 @@ async function main() {
     await waitFrames(page, n);
     const dragged = await shot();
     out.drag = { difference: difference(first, dragged), coverage: coverage(dragged, bg) };
+    // The same view drawn again now, of the full mesh, then of the coarse one.
+    const afterDrag = await drawing();
+    await page.evaluate(() => window.isletsView.draw(false));
+    await waitFrames(page, 0);
+    const full = await shot();
+    await page.evaluate(() => window.isletsView.draw(true));
+    await waitFrames(page, 0);
+    const coarseDrawn = await drawing();
+    const coarse = await shot();
+    await page.evaluate(() => window.isletsView.draw(false));
+    await waitFrames(page, 0);
+    out.lodDrag = {
+      coarseFrames: afterDrag.coarseFrames - beforeDrag.coarseFrames,
+      fullFrames: afterDrag.fullFrames - beforeDrag.fullFrames,
+      drawnAfter: afterDrag.drawn,
+      attributeBefore: beforeDrag.attribute,
+      attributeAfter: afterDrag.attribute,
+      versusFull: exactDifference(dragged, full),
+      coarse: {
+        drawn: coarseDrawn.drawn,
+        attribute: coarseDrawn.attribute,
+        versusFull: exactDifference(full, coarse),
+        difference: difference(full, coarse),
+        coverage: coverage(coarse, bg),
+        colours: colours(coarse),
+      },
+      coverageFull: coverage(full, bg),
+      coloursFull: colours(full),
+    };
 
     n = await frames();
     out.sliderDisabled = await page.locator("#exag").isDisabled();
@@ -245,8 +296,33 @@ async function main() {
     if (opts.bench > 0) {
       out.bench = {
         fileBytes: statSync(opts.page).size,
-        frameMs: await page.evaluate((k) => window.isletsView.bench(k), opts.bench),
+        frameMs: await page.evaluate((k) => window.isletsView.bench(k, false), opts.bench),
+        coarseFrameMs: await page.evaluate((k) => window.isletsView.bench(k, true), opts.bench),
         frames: opts.bench,
+        heapBytes: await page.evaluate(() => performance.memory ? performance.memory.usedJSHeapSize : null),
+      };
+      await waitFrames(page, 0);
+      // A drag of 2*FRAMES moves, each waited for until its frame is drawn and finished.
+      const drag = [];
+      await page.mouse.move(300, 300);
+      await page.mouse.down();
+      for (let i = 1; i <= 2 * opts.bench; i++) {
+        const k = await frames();
+        const t0 = Date.now();
+        await page.mouse.move(300 + 12 * i, 300);
+        await page.waitForFunction((c) => window.isletsView.frames > c, k, { timeout: 60000 });
+        await page.evaluate(() => window.isletsView.finish());
+        drag.push(Date.now() - t0);
+      }
+      await page.mouse.up();
+      const k = await frames();
+      await waitFrames(page, k);
+      drag.sort((a, b) => a - b);
+      out.bench.dragFrameMs = {
+        median: drag[drag.length >> 1],
+        max: drag[drag.length - 1],
+        min: drag[0],
+        drawn: (await drawing()).drawn,
       };
     }
   } finally {
@@ -256,9 +332,11 @@ async function main() {
   return out;
 }
 
-// Waits until the page drew a frame after `count` frames, and the next one is shown.
+// Waits until the page drew a frame after `count` frames and is no longer moving (its
+// full frame, when it has a coarse one, asked for), and the next frame is shown.
 async function waitFrames(page, count) {
-  await page.waitForFunction((k) => window.isletsView.frames > k, count, { timeout: 60000 });
+  await page.waitForFunction((k) => window.isletsView.frames > k && !window.isletsView.moving,
+    count, { timeout: 60000 });
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 }
 

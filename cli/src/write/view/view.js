@@ -1,7 +1,9 @@
 // The islets 3-D view: reads the mesh embedded in the page and draws it with WebGL
 // (WebGL2, or WebGL1 with OES_element_index_uint and OES_standard_derivatives). One draw
 // call for the triangles, two for the lines; a frame is drawn only when something
-// changed (requestAnimationFrame on input), and a frame allocates nothing.
+// changed (requestAnimationFrame on input), and a frame allocates nothing. Above
+// LOD_THRESHOLD triangles a coarse mesh (lod.js) is drawn while the view moves, and the
+// full mesh once input has been idle for IDLE_MS.
 "use strict";
 (function () {
   const start = performance.now();
@@ -23,6 +25,9 @@
   ];
   const FOV_Y = (40 * Math.PI) / 180;
   const LIGHT = normalize3([-0.5, 0.6, 0.75]);
+  const LOD_THRESHOLD = 200000;
+  const LOD_TARGET = 100000;
+  const IDLE_MS = 200;
 
   const meta = JSON.parse(document.getElementById("meta").textContent);
   const canvas = document.getElementById("view");
@@ -185,6 +190,35 @@ void main() {
   const triangleBuffer = buffer(gl.ELEMENT_ARRAY_BUFFER, triangles);
   const segmentBuffer = buffer(gl.ELEMENT_ARRAY_BUFFER, segments);
   const nTriangleIndices = triangles.length;
+  state.timing.uploadMs = performance.now() - start - state.timing.decodeMs;
+
+  // The coarse mesh, when the full one is big.
+  let coarseBuffer = null;
+  let nCoarseIndices = 0;
+  state.lod = null;
+  if (nTriangleIndices / 3 > LOD_THRESHOLD) {
+    const c = isletsLod.coarseMesh(positions, triangles, meta.landVertices,
+      segments, meta.min, meta.max, LOD_TARGET);
+    // Not worth it when the clustering could not halve the mesh.
+    if (c.triangles.length * 2 <= nTriangleIndices) {
+      coarseBuffer = buffer(gl.ELEMENT_ARRAY_BUFFER, c.triangles);
+      nCoarseIndices = c.triangles.length;
+    }
+    state.lod = {
+      threshold: LOD_THRESHOLD,
+      idleMs: IDLE_MS,
+      used: coarseBuffer !== null,
+      fullTriangles: nTriangleIndices / 3,
+      coarseTriangles: c.triangles.length / 3,
+      cell: c.cell,
+      clusters: c.clusters,
+      pinned: c.pinned,
+      trials: c.trials,
+      scratchBytes: c.scratchBytes,
+      bufferBytes: coarseBuffer ? c.triangles.byteLength : 0,
+    };
+    state.timing.lodMs = c.ms;
+  }
   const nRingIndices = meta.ringSegments * 2;
   const nBreaklineIndices = segments.length - nRingIndices;
   const hasRelief = meta.hasZ && meta.max[2] > meta.min[2];
@@ -194,7 +228,6 @@ void main() {
   gl.enable(gl.DEPTH_TEST);
   gl.polygonOffset(1, 1);
   gl.clearColor(BACKGROUND[0], BACKGROUND[1], BACKGROUND[2], 1);
-  state.timing.uploadMs = performance.now() - start - state.timing.decodeMs;
 
   // The vertical exaggeration: by default relief shows as 10% to 50% of the extent.
   const extent = Math.max(meta.max[0] - meta.min[0], meta.max[1] - meta.min[1]) || 1;
@@ -315,8 +348,17 @@ void main() {
     mvp[12] = px * tr; mvp[13] = py * tq; mvp[14] = a * tb + c; mvp[15] = -tb;
   }
 
-  function draw() {
+  // Frames drawn by mesh, and what the last one drew.
+  state.coarseFrames = 0;
+  state.fullFrames = 0;
+  state.drawn = 0;
+  state.drewCoarse = false;
+  canvas.dataset.lod = "full";
+
+  // Draws a frame: the coarse mesh when `coarse` and there is one, else the full one.
+  function draw(coarse) {
     const t0 = performance.now();
+    const useCoarse = coarse === true && coarseBuffer !== null;
     matrices();
     gl.viewport(0, 0, canvas.width, canvas.height);
     gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
@@ -324,8 +366,9 @@ void main() {
     gl.uniform1f(u.uExag, exag);
     gl.uniform4f(u.uLine, 0, 0, 0, 0);
     gl.enable(gl.POLYGON_OFFSET_FILL);
-    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, triangleBuffer);
-    gl.drawElements(gl.TRIANGLES, nTriangleIndices, gl.UNSIGNED_INT, 0);
+    const n = useCoarse ? nCoarseIndices : nTriangleIndices;
+    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, useCoarse ? coarseBuffer : triangleBuffer);
+    gl.drawElements(gl.TRIANGLES, n, gl.UNSIGNED_INT, 0);
     gl.disable(gl.POLYGON_OFFSET_FILL);
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, segmentBuffer);
     if (nRingIndices > 0) {
@@ -337,19 +380,53 @@ void main() {
       gl.drawElements(gl.LINES, nBreaklineIndices, gl.UNSIGNED_INT, nRingIndices * 4);
     }
     state.frames++;
+    if (useCoarse) state.coarseFrames++;
+    else state.fullFrames++;
+    state.drawn = n / 3;
+    if (useCoarse !== state.drewCoarse) {
+      state.drewCoarse = useCoarse;
+      canvas.dataset.lod = useCoarse ? "coarse" : "full";
+    }
     state.timing.lastDrawMs = performance.now() - t0;
   }
 
+  // While the view moves (`moving`) frames draw the coarse mesh; `idle` ends that once
+  // no input came for IDLE_MS and no frame is waiting, and asks for a full frame.
   let pending = false;
+  let moving = false;
+  let lastInput = 0;
+  let idleTimer = 0;
+  state.moving = false;
   function frame() {
     pending = false;
-    draw();
+    draw(moving);
   }
   function redraw() {
     if (!pending) {
       pending = true;
       requestAnimationFrame(frame);
     }
+  }
+  function idle() {
+    idleTimer = 0;
+    const wait = lastInput + IDLE_MS - performance.now();
+    if (wait > 0 || pending) {
+      idleTimer = setTimeout(idle, Math.max(wait, 20));
+      return;
+    }
+    moving = false;
+    state.moving = false;
+    redraw();
+  }
+  // A redraw for input that moves the view.
+  function moved() {
+    if (coarseBuffer !== null) {
+      lastInput = performance.now();
+      moving = true;
+      state.moving = true;
+      if (!idleTimer) idleTimer = setTimeout(idle, IDLE_MS);
+    }
+    redraw();
   }
 
   function resize() {
@@ -388,7 +465,7 @@ void main() {
       cam.yaw -= dx * 0.006;
       cam.pitch = Math.min(Math.max(cam.pitch + dy * 0.006, 0.05), 1.5607);
     }
-    redraw();
+    moved();
   });
   const endDrag = () => {
     drag = null;
@@ -403,23 +480,23 @@ void main() {
     const f = Math.exp(ev.deltaY * lines * 0.0015);
     cam.dist = Math.min(Math.max(cam.dist * f, cam.fitDist * 0.01), cam.fitDist * 20);
     untouched = false;
-    redraw();
+    moved();
   }, { passive: false });
   canvas.addEventListener("dblclick", () => {
     untouched = true;
     fit();
-    redraw();
+    moved();
   });
   slider.addEventListener("input", () => {
     exag = sliderExag();
     state.exaggeration = exag;
     showExag();
-    redraw();
+    moved();
   });
   window.addEventListener("resize", () => {
     if (resize()) {
       if (untouched) fit();
-      redraw();
+      moved();
     }
   });
 
@@ -481,13 +558,14 @@ void main() {
     showExag();
   }
 
-  // Times n frames turning once around, each waited for (a one-pixel read).
-  state.bench = function (n) {
+  // Times n frames turning once around, each waited for (a one-pixel read); of the
+  // coarse mesh when `coarse`.
+  state.bench = function (n, coarse) {
     const yaw = cam.yaw;
     const t0 = performance.now();
     for (let i = 0; i < n; i++) {
       cam.yaw = yaw + (2 * Math.PI * (i + 1)) / n;
-      draw();
+      draw(coarse);
       gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
     }
     cam.yaw = yaw;
@@ -496,10 +574,14 @@ void main() {
   };
 
   state.redraw = redraw;
+  // Draws one frame now, of the coarse mesh when `coarse` (for tests); waits for the
+  // frames drawn so far to be finished (a one-pixel read).
+  state.draw = (coarse) => draw(coarse);
+  state.finish = () => gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
   legend();
   resize();
   fit();
-  draw();
+  draw(false);
   gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
   state.exaggeration = exag;
   state.timing.firstFrameMs = performance.now();
