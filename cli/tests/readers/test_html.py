@@ -220,8 +220,8 @@ def test_two_triangles(tmp_path):
 
 
 def test_level_of_detail_above_the_threshold(tmp_path):
-    """150,000 random points (300,130 triangles, above the threshold of 200,000): the
-    page builds a coarse mesh of about 100,000 triangles, a drag draws it, and once the
+    """150,000 random points (300,130 triangles, above the threshold of 150,000): the
+    page builds a coarse mesh of about 50,000 triangles, a drag draws it, and once the
     input is idle the full mesh is drawn again, the same picture as a full frame drawn
     afresh from that view, pixel for pixel (the same draw call with the same state on
     the same rasteriser, so no tolerance)."""
@@ -237,7 +237,8 @@ def test_level_of_detail_above_the_threshold(tmp_path):
     assert lod["used"]
     assert lod["fullTriangles"] == triangles
     assert lod["threshold"] < triangles
-    assert 70_000 <= lod["coarseTriangles"] <= 130_000, lod
+    assert 0.7 * lod["target"] <= lod["coarseTriangles"] <= 1.3 * lod["target"], lod
+    assert lod["coarseTriangles"] * 4 < triangles
     # The lake's ring and water vertices keep their own clusters.
     assert lod["pinned"] > 0
     d = seen["lodDrag"]

@@ -29,6 +29,8 @@ const CHROMIUM_FLAGS = [
   // WebGL without a GPU: ANGLE on SwiftShader, which Chromium asks to allow explicitly.
   "--use-angle=swiftshader",
   "--enable-unsafe-swiftshader",
+  // performance.memory to the byte, for --bench.
+  "--enable-precise-memory-info",
 ];
 
 function parseArgs(argv) {
@@ -302,6 +304,7 @@ async function main() {
         heapBytes: await page.evaluate(() => performance.memory ? performance.memory.usedJSHeapSize : null),
       };
       await waitFrames(page, 0);
+      await page.evaluate(() => window.isletsView.finish());
       // A drag of 2*FRAMES moves, each waited for until its frame is drawn and finished.
       const drag = [];
       await page.mouse.move(300, 300);
@@ -315,8 +318,8 @@ async function main() {
         drag.push(Date.now() - t0);
       }
       await page.mouse.up();
-      const k = await frames();
-      await waitFrames(page, k);
+      await waitFrames(page, 0);
+      out.bench.dragFrameMsInOrder = drag.slice();
       drag.sort((a, b) => a - b);
       out.bench.dragFrameMs = {
         median: drag[drag.length >> 1],

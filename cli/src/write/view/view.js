@@ -25,8 +25,8 @@
   ];
   const FOV_Y = (40 * Math.PI) / 180;
   const LIGHT = normalize3([-0.5, 0.6, 0.75]);
-  const LOD_THRESHOLD = 200000;
-  const LOD_TARGET = 100000;
+  const LOD_THRESHOLD = 150000;
+  const LOD_TARGET = 50000;
   const IDLE_MS = 200;
 
   const meta = JSON.parse(document.getElementById("meta").textContent);
@@ -206,6 +206,7 @@ void main() {
     }
     state.lod = {
       threshold: LOD_THRESHOLD,
+      target: LOD_TARGET,
       idleMs: IDLE_MS,
       used: coarseBuffer !== null,
       fullTriangles: nTriangleIndices / 3,
