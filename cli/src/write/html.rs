@@ -171,7 +171,10 @@ mod tests {
         assert!(!p.contains("@@"));
         assert!(!p.contains("http"), "the page names nothing on the network");
         let lod = p.find("const isletsLod").unwrap();
-        assert!(lod < p.find("isletsLod.coarseMesh(").unwrap(), "lod.js comes first");
+        assert!(
+            lod < p.find("isletsLod.coarseMesh(").unwrap(),
+            "lod.js comes first"
+        );
         let meta: serde_json::Value = serde_json::from_str(element(&p, "meta")).unwrap();
         assert_eq!(meta["water"], water);
         assert_eq!(meta["landTriangles"], 8);
