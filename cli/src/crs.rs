@@ -104,8 +104,12 @@ fn epsg_of_wkt(wkt: &str) -> Option<u32> {
             depth += 1;
         } else if c == b']' || c == b')' {
             depth = depth.saturating_sub(1);
-        } else if depth == 1 && (i == 0 || !bytes[i - 1].is_ascii_alphanumeric()) {
-            if let Some(code) = identifier_at(&wkt[i..]) {
+        } else if depth == 1
+            && c.is_ascii_alphabetic()
+            && (i == 0 || !bytes[i - 1].is_ascii_alphanumeric())
+        {
+            // An ASCII letter starts a character, so `i` is a boundary of `wkt`.
+            if let Some(code) = wkt.get(i..).and_then(identifier_at) {
                 found = Some(code);
             }
         }
@@ -144,6 +148,9 @@ mod tests {
         // An inner identifier (the projection method's) is not the CRS's.
         let inner = r#"PROJCRS["x",BASEGEOGCRS["WGS 84",ID["EPSG",4326]],CONVERSION["tm",METHOD["Transverse Mercator",ID["EPSG",9807]]]]"#;
         assert_eq!(Crs::from_wkt(inner).epsg, None);
+        // Text that is not ASCII (a degree sign next to a keyword) is no trouble.
+        let unicode = "GEOGCS[\"x\",UNIT[\"°\",1],°ID[\"EPSG\",4326],AUTHORITY[\"EPSG\",\"4258\"]]";
+        assert_eq!(Crs::from_wkt(unicode).epsg, Some(4258));
         // Brackets in a quoted name do not count.
         let quoted = r#"GEOGCS["a [b] (c",AUTHORITY["EPSG","4258"]]"#;
         assert_eq!(Crs::from_wkt(quoted).epsg, Some(4258));

@@ -171,7 +171,7 @@ pub fn laz_chunks<R: Read + Seek>(
     layout: &Layout,
     vlr: &laz::LazVlr,
     n: u64,
-) -> Result<()> {
+) -> Result<Parallel> {
     let io = |e: std::io::Error| CliError::io(name, &e);
     let laz_error = |msg: String| CliError::file(name, format!("LAZ chunk table: {msg}"));
     let data = layout.len - layout.offset_to_point_data;
@@ -206,7 +206,7 @@ pub fn laz_chunks<R: Read + Seek>(
                 "missing; the layered chunks of formats 6-10 are checked against it".into(),
             ))
         } else {
-            Ok(())
+            Ok(Parallel::No)
         };
     };
     // Each entry is at least one compressed chunk, which stores its first point whole
@@ -268,8 +268,41 @@ pub fn laz_chunks<R: Read + Seek>(
             ),
         ));
     }
-    Ok(())
+    // The parallel decompressor sizes its buffers by the largest chunk's point count
+    // before it reads a byte: only chunks whose records fit in `PARALLEL_CHUNK_BYTES`
+    // go to it (a garbled chunk size of 2^31 had it allocate 58 GB).
+    let largest = if vlr.uses_variable_size_chunks() {
+        table
+            .as_ref()
+            .iter()
+            .map(|e| e.point_count)
+            .max()
+            .unwrap_or(0)
+    } else {
+        u64::from(vlr.chunk_size())
+    };
+    Ok(
+        if largest.saturating_mul(layout.record_len) <= PARALLEL_CHUNK_BYTES {
+            Parallel::Yes
+        } else {
+            Parallel::No
+        },
+    )
 }
+
+/// Whether a LAZ file may be decompressed by the `las` crate's parallel decompressor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Parallel {
+    /// Yes: its chunk table was read and checked, and its largest chunk's records fit in
+    /// [`PARALLEL_CHUNK_BYTES`].
+    Yes,
+    /// No: the sequential decompressor reads it (no table, or a chunk too large).
+    No,
+}
+
+/// The most bytes of records in one LAZ chunk for the parallel decompressor (LASzip's
+/// default chunk is 50,000 points, 1.7 MB at most).
+pub const PARALLEL_CHUNK_BYTES: u64 = 64 << 20;
 
 /// The number of layers of each chunk (the point fields compressed apart, LAZ of point
 /// formats 6-10), `None` when the items are not layered.

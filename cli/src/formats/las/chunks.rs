@@ -4,7 +4,7 @@
 
 use std::io::{Read, Seek};
 
-use las::{PointData, PointDataBuilder, Reader};
+use las::{LazParallelism, PointData, PointDataBuilder, Reader, ReaderOptions};
 
 use super::check::{self, Layout};
 use crate::crs::Crs;
@@ -69,18 +69,25 @@ impl Chunks {
         let header = las::Header::new(&mut source).map_err(|e| check::header_error(name, e))?;
         let total = header.number_of_points();
         let crs = super::crs::of_header(name, &header)?;
+        let mut parallel = check::Parallel::No;
         if layout.compressed {
             let vlr = header
                 .laz_vlr()
                 .map_err(|e| check::header_error(name, format!("LAZ: {e}")))?;
-            check::laz_chunks(name, &mut source, &layout, &vlr, total)?;
+            parallel = check::laz_chunks(name, &mut source, &layout, &vlr, total)?;
         } else {
             check::points_fit(name, &layout, total)?;
         }
         source
             .seek(std::io::SeekFrom::Start(0))
             .map_err(|e| CliError::io(name, &e))?;
-        let reader = Reader::new(source).map_err(|e| check::header_error(name, e))?;
+        let laz = match parallel {
+            check::Parallel::Yes => LazParallelism::Yes,
+            check::Parallel::No => LazParallelism::No,
+        };
+        let options = ReaderOptions::default().with_laz_parallelism(laz);
+        let reader =
+            Reader::with_options(source, options).map_err(|e| check::header_error(name, e))?;
         let records = PointDataBuilder::new().for_header(reader.header()).build();
         Ok(Chunks {
             name: name.to_string(),
