@@ -337,6 +337,13 @@ fn bar(quiet: bool) -> Watch {
     Watch::new(!quiet && std::io::stderr().is_terminal())
 }
 
+/// Reads the input (and `--rings`), and the milliseconds it took.
+fn read_timed(a: &InputArgs) -> Result<(Terrain, f64)> {
+    let reading = std::time::Instant::now();
+    let t = read_input(a)?;
+    Ok((t, reading.elapsed().as_secs_f64() * 1e3))
+}
+
 /// Reads the input (and `--rings`).
 fn read_input(a: &InputArgs) -> Result<Terrain> {
     let mut t = formats::read_with(&a.input, a.from, &a.filter())?;
@@ -384,27 +391,17 @@ fn write_mesh(
     tin: &Tin,
     settings: &write::Settings,
 ) -> Result<()> {
-    let name = path.unwrap_or("stdout");
-    let failed = |e: std::io::Error| CliError::io(name, &e);
     match path {
         Some(p) => {
-            let file = std::fs::File::create(p).map_err(failed)?;
-            let mut w = std::io::BufWriter::new(file);
-            write::write(&mut w, format, t, tin, settings).map_err(failed)?;
-            w.flush().map_err(failed)?;
-            if let Some(crs) = t.crs.as_ref().filter(|c| format.needs_prj(c)) {
-                let prj = Path::new(p).with_extension("prj");
-                std::fs::write(&prj, crs.prj())
-                    .map_err(|e| CliError::io(&prj.to_string_lossy(), &e))?;
-            }
+            write::to_file(Path::new(p), format, t, tin, settings).map_err(|e| CliError::io(p, &e))
         }
         None => {
+            let failed = |e: std::io::Error| CliError::io("stdout", &e);
             let mut w = std::io::BufWriter::new(std::io::stdout().lock());
             write::write(&mut w, format, t, tin, settings).map_err(failed)?;
-            w.flush().map_err(failed)?;
+            w.flush().map_err(failed)
         }
     }
-    Ok(())
 }
 
 fn write_file(path: Option<&str>, bytes: &[u8]) -> Result<()> {
@@ -423,8 +420,8 @@ fn triangulate(a: TriangulateArgs) -> Result<()> {
             Some(f) => f,
             None => OutFormat::from_path(path).ok_or_else(|| {
                 CliError::new(format!(
-                    "{path}: unknown output format; use .ele .node .obj .ply .geojson .svg .xml \
-                     .tif .glb .html, or --to"
+                    "{path}: unknown output format; use {}, or --to",
+                    OutFormat::EXTENSIONS
                 ))
             })?,
         };
@@ -447,9 +444,7 @@ fn triangulate(a: TriangulateArgs) -> Result<()> {
         ));
     }
     let quality = a.quality.quality()?;
-    let reading = std::time::Instant::now();
-    let t = read_input(&a.input)?;
-    let read_ms = reading.elapsed().as_secs_f64() * 1e3;
+    let (t, read_ms) = read_timed(&a.input)?;
     let options = islets::Options {
         quality,
         ..a.input.options(a.keep_islets)
@@ -541,9 +536,7 @@ fn contours(a: ContoursArgs) -> Result<()> {
 }
 
 fn info(a: InfoArgs) -> Result<()> {
-    let reading = std::time::Instant::now();
-    let t = read_input(&a.input)?;
-    let read_ms = reading.elapsed().as_secs_f64() * 1e3;
+    let (t, read_ms) = read_timed(&a.input)?;
     let mut text = run::info_json(&t, read_ms).to_string();
     text.push('\n');
     write_file(None, text.as_bytes())

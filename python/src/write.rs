@@ -93,8 +93,8 @@ pub fn write_mesh<'py>(
             Failure::new(
                 status::BAD_ARGUMENT,
                 format!(
-                    "{path}: unknown output format; use .ele .node .obj .ply .geojson .svg \
-                     .xml .tif .glb .html"
+                    "{path}: unknown output format; use {}",
+                    OutFormat::EXTENSIONS
                 ),
             )
         })?;
@@ -160,25 +160,13 @@ pub fn write_mesh<'py>(
             ..Tin::default()
         };
         let settings = Settings { keep_islets, cell };
-        Ok(write_file(path, format, &t, &tin, &settings))
+        Ok(write::to_file(
+            std::path::Path::new(path),
+            format,
+            &t,
+            &tin,
+            &settings,
+        ))
     })?;
     written.map_err(|e| PyOSError::new_err(format!("{path}: {e}")))
-}
-
-/// Writes the file (and a `.prj` beside it when the format cannot hold the CRS).
-fn write_file(
-    path: &str,
-    format: OutFormat,
-    t: &Terrain,
-    tin: &Tin,
-    settings: &Settings,
-) -> std::io::Result<()> {
-    use std::io::Write as _;
-    let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
-    write::write(&mut w, format, t, tin, settings)?;
-    w.flush()?;
-    if let Some(crs) = t.crs.as_ref().filter(|c| format.needs_prj(c)) {
-        std::fs::write(std::path::Path::new(path).with_extension("prj"), crs.prj())?;
-    }
-    Ok(())
 }

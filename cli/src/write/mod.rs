@@ -118,6 +118,9 @@ pub enum OutFormat {
 }
 
 impl OutFormat {
+    /// The extensions [`OutFormat::from_path`] knows, for messages.
+    pub const EXTENSIONS: &'static str = ".ele .node .obj .ply .geojson .svg .xml .tif .glb .html";
+
     /// Whether `crs` goes to a `.prj` beside the file, the format having no place of its
     /// own for it (GeoJSON holds an EPSG code but not a WKT; an SVG is only a picture).
     pub fn needs_prj(self, crs: &crate::crs::Crs) -> bool {
@@ -148,6 +151,27 @@ impl OutFormat {
             _ => return None,
         })
     }
+}
+
+/// Writes the mesh in `format` to the file `path`, streaming, and beside it a `.prj`
+/// with the CRS when the format cannot hold it ([`OutFormat::needs_prj`]). An error
+/// while writing the `.prj` names it.
+pub fn to_file(
+    path: &std::path::Path,
+    format: OutFormat,
+    t: &Terrain,
+    tin: &Tin,
+    settings: &Settings,
+) -> io::Result<()> {
+    let mut w = io::BufWriter::new(std::fs::File::create(path)?);
+    write(&mut w, format, t, tin, settings)?;
+    w.flush()?;
+    if let Some(crs) = t.crs.as_ref().filter(|c| format.needs_prj(c)) {
+        let prj = path.with_extension("prj");
+        std::fs::write(&prj, crs.prj())
+            .map_err(|e| io::Error::new(e.kind(), format!("{}: {e}", prj.display())))?;
+    }
+    Ok(())
 }
 
 /// Writes the mesh in `format`.
