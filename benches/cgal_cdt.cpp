@@ -1,9 +1,11 @@
 // CGAL peer: Constrained_Delaunay_triangulation_2 with the
-// Exact_predicates_inexact_constructions_kernel, and nesting-parity domain marking as in
-// CGAL's polygon_triangulation example (mark_domains). Reads an ISLB0001 file (see
-// src/format.rs), then times, REPS times: insert all points (range insert, spatially
-// sorted by CGAL), insert every ring edge as a constraint, mark domains, count the
-// in-domain faces. Prints one JSON object.
+// Exact_predicates_inexact_constructions_kernel and No_constraint_intersection_tag (rings
+// never cross), and nesting-parity domain marking as in CGAL's polygon_triangulation
+// example (mark_domains; CGAL 5.5 has no mark_domain_in_triangulation), written with
+// std::vector stacks. Reads an ISLB0001 file (see src/format.rs), then times, REPS times:
+// insert all points (range insert of (point, index) pairs, spatially sorted by CGAL),
+// insert every ring edge as a constraint on vertex handles, mark domains and count the
+// in-domain faces. Prints one JSON object. Built with -O3 -DNDEBUG -DCGAL_NDEBUG (run.sh).
 //
 // An ISLB0002 file also has breaklines, which may cross: then the triangulation is
 // CGAL's with intersections (Exact_predicates_tag: exact predicates, and each crossing
@@ -24,20 +26,17 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <list>
 #include <string>
 #include <vector>
 
 struct FaceInfo {
   int nesting_level = -1;
-  bool in_domain() const { return nesting_level % 2 == 1; }
 };
 
 // With breaklines: which of the face's edges are ring edges (bit i: edge i).
 struct FaceInfoRings {
   int nesting_level = -1;
   unsigned char ring = 0;
-  bool in_domain() const { return nesting_level % 2 == 1; }
 };
 
 typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
@@ -45,7 +44,9 @@ typedef CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, K> Vb;
 typedef CGAL::Triangulation_face_base_with_info_2<FaceInfo, K> Fbb;
 typedef CGAL::Constrained_triangulation_face_base_2<K, Fbb> Fb;
 typedef CGAL::Triangulation_data_structure_2<Vb, Fb> Tds;
-typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds> CDT;
+// Rings only: no two constraints cross or overlap, which No_constraint_intersection_tag
+// promises (CGAL throws Intersection_of_constraints_exception if an input breaks it).
+typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag> CDT;
 typedef CDT::Point Point;
 typedef CDT::Face_handle Face_handle;
 
@@ -58,41 +59,50 @@ typedef CGAL::Constrained_Delaunay_triangulation_2<K, TdsX, CGAL::Exact_predicat
 static bool boundary(const CDT& ct, const CDT::Edge& e) { return ct.is_constrained(e); }
 static bool boundary(const CDTX&, const CDTX::Edge& e) { return (e.first->info().ring >> e.second) & 1; }
 
+// Nesting-parity domain marking, a flood over faces with two std::vector stacks: `cur`
+// holds the faces of the current nesting level still to visit, `next` the faces met
+// across a region boundary, which start the next level. Each face gets its level when it
+// is pushed (so none is pushed twice); the infinite faces are all level 0 (infinite edges
+// are never constrained), so the odd faces, counted here, are all finite. No reset pass:
+// every face of a fresh triangulation is constructed with level -1 (FaceInfo's default;
+// Compact_container constructs reused slots anew) and nothing else writes it.
+// Same levels as CGAL's polygon_triangulation example (a std::list queue per region and
+// a std::list of border edges), without a list node per face.
 template <class CDT>
-static void mark_domains(CDT& ct, typename CDT::Face_handle start, int index,
-                         std::list<typename CDT::Edge>& border) {
+static std::size_t mark_domains(CDT& ct) {
   typedef typename CDT::Face_handle Face_handle;
-  if (start->info().nesting_level != -1) return;
-  std::list<Face_handle> queue;
-  queue.push_back(start);
-  while (!queue.empty()) {
-    Face_handle fh = queue.front();
-    queue.pop_front();
-    if (fh->info().nesting_level == -1) {
-      fh->info().nesting_level = index;
+  std::vector<Face_handle> cur, next;
+  std::size_t odd = 0;
+  int level = 0;
+  Face_handle inf = ct.infinite_face();
+  inf->info().nesting_level = 0;
+  cur.push_back(inf);
+  while (!cur.empty()) {
+    while (!cur.empty()) {
+      Face_handle fh = cur.back();
+      cur.pop_back();
       for (int i = 0; i < 3; i++) {
-        typename CDT::Edge e(fh, i);
         Face_handle n = fh->neighbor(i);
-        if (n->info().nesting_level == -1) {
-          if (boundary(ct, e)) border.push_back(e);
-          else queue.push_back(n);
+        if (n->info().nesting_level != -1) continue;
+        if (boundary(ct, typename CDT::Edge(fh, i))) {
+          next.push_back(n);
+        } else {
+          n->info().nesting_level = level;
+          odd += level & 1;
+          cur.push_back(n);
         }
       }
     }
+    level++;
+    for (Face_handle n : next)
+      if (n->info().nesting_level == -1) {
+        n->info().nesting_level = level;
+        odd += level & 1;
+        cur.push_back(n);
+      }
+    next.clear();
   }
-}
-
-template <class CDT>
-static void mark_domains(CDT& cdt) {
-  for (typename CDT::Face_handle f : cdt.all_face_handles()) f->info().nesting_level = -1;
-  std::list<typename CDT::Edge> border;
-  mark_domains(cdt, cdt.infinite_face(), 0, border);
-  while (!border.empty()) {
-    typename CDT::Edge e = border.front();
-    border.pop_front();
-    typename CDT::Face_handle n = e.first->neighbor(e.second);
-    if (n->info().nesting_level == -1) mark_domains(cdt, n, e.first->info().nesting_level + 1, border);
-  }
+  return odd;
 }
 
 static long status_kb(const char* key) {
@@ -143,9 +153,7 @@ static int run(const char* path, const std::vector<std::pair<Point, std::uint32_
     if (segs.empty()) {
       count = cdt->number_of_faces();
     } else {
-      mark_domains(*cdt);
-      for (auto fh : cdt->finite_face_handles())
-        if (fh->info().in_domain()) count++;
+      count = mark_domains(*cdt);
     }
     auto t1 = std::chrono::steady_clock::now();
     times.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
