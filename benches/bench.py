@@ -23,13 +23,14 @@ TARGET = os.path.join(HERE, "target")
 INPUTS = os.path.join(TARGET, "inputs")
 BIN = os.path.join(TARGET, "release", "islets-bench")
 CGAL = os.path.join(TARGET, "cgal_cdt")
+TRIANGLE_C = os.path.join(TARGET, "triangle_peer")
 VENV_PY = os.path.join(HERE, "venv", "bin", "python")
 GSHHG_FILES = ["baltic_islands_l", "australia_l", "africa_l", "world_c", "north_america_l"]
 SEED = 1
 # Bump when a generator changes, so cached inputs are rebuilt.
 GEN_VERSION = 1
 
-PEERS = ["islets", "islets_threads", "islets_into", "cgal", "triangle", "spade", "cdt"]
+PEERS = ["islets", "islets_threads", "islets_into", "cgal", "triangle_c", "triangle", "spade", "cdt"]
 # The threads of the islets_threads peer (islets-bench's THREADS); every other peer runs
 # on one (islets and islets_into with `Options::threads` 1).
 THREADS = 2
@@ -38,7 +39,9 @@ PEER_TITLE = {
     "islets_threads": f"islets ({THREADS} threads)",
     "islets_into": "islets (no-alloc)",
     "cgal": "CGAL 5.5",
-    "triangle": "Triangle",
+    "triangle_c": "Triangle (C)",
+    "triangle": "Triangle (PyPI)",
+    "cdt_refine": "CDT (pythoncdt)",
     "spade": "spade",
     "cdt": "cdt",
 }
@@ -117,6 +120,8 @@ def table1_specs(quick):
 def peer_cmd(peer, path, reps):
     if peer == "cgal":
         return [CGAL, path, str(reps)]
+    if peer == "triangle_c":
+        return [TRIANGLE_C, path, str(reps)]
     if peer == "triangle":
         return [VENV_PY, os.path.join(HERE, "peer_triangle.py"), path, str(reps)]
     return [BIN, "run", peer, path, str(reps)]
@@ -245,6 +250,8 @@ def machine_info():
         "cgal": sh("dpkg-query -W -f='${Version}' libcgal-dev"),
         "triangle": sh(f"{shlex.quote(VENV_PY)} -m pip show triangle 2>/dev/null | sed -n 's/^Version: //p'"),
         "numpy": sh(f"{shlex.quote(VENV_PY)} -c 'import numpy; print(numpy.__version__)'"),
+        "pythoncdt": sh(f"{shlex.quote(VENV_PY)} -m pip show pythoncdt 2>/dev/null | sed -n 's/^Version: //p'"),
+        "gcc": sh("gcc --version | head -1"),
         "crates": sh(f"grep -A1 -E '^name = \"(spade|cdt)\"' {shlex.quote(os.path.join(HERE, 'Cargo.lock'))} | "
                      "sed -n 's/^name = \"\\(.*\\)\"/\\1/p;s/^version = \"\\(.*\\)\"/\\1/p' | paste -sd' '"),
         "islets_commit": sh(f"git -C {shlex.quote(ROOT)} log -1 --format='%h %cs %s'"),
@@ -318,7 +325,10 @@ def run_refine(specs, args):
                 log(f"  {spec.name:28} {'triangle':14} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
                     f"steiner={out['steiner']}  below={out['below']}  min={out['min_angle']:.3g}")
             row["peers"]["triangle"] = out
-            # islets runs after it, with the matrix's timeout rule; every placement.
+            for peer in REFINE_OTHER_PEERS:
+                if not (rnd and "error" in row["peers"][peer]):
+                    row["peers"][peer] = run_refine_peer(spec, path, reps, peer, args, row["peers"].get(peer))
+            # islets runs after them, with the matrix's timeout rule; every placement.
             timeout = args.timeout
             if "wall_s" in out:
                 timeout = min(args.timeout, max(args.min_timeout, 10 * out["wall_s"]))
@@ -329,6 +339,40 @@ def run_refine(specs, args):
                                                        row["peers"].get(peer))
         rows.append(row)
     return rows
+
+
+# The other refinement peers, run after Triangle (PyPI) in each round: Triangle's C library
+# with `pq30zQ` (triangle_peer.c, its mesh measured by peer_triangle.py like islets'), and
+# artem-ogre/CDT's `refine_triangles` through PyPI `pythoncdt` (peer_cdt_refine.py).
+REFINE_OTHER_PEERS = ["triangle_c", "cdt_refine"]
+# The Triangle the refinement tables compare islets with: the C library, at its best.
+REFINE_REF = "triangle_c"
+
+
+def run_refine_peer(spec, path, reps, peer, args, before=None):
+    """One of REFINE_OTHER_PEERS on one input, with the quality of its last mesh by
+    peer_triangle.py's `quality`; `before` is its result from the earlier rounds (`pooled`)."""
+    q = f"q{REFINE_BOUND:g}"
+    mesh = None
+    if peer == "triangle_c":
+        mesh = os.path.join(INPUTS, spec.name + ".tri.islm")
+        out, err = run_json([TRIANGLE_C, path, str(reps), q, mesh], args.timeout)
+        if not err:
+            m, err = run_json([VENV_PY, os.path.join(HERE, "peer_triangle.py"), "measure", mesh], args.timeout)
+            if not err:
+                m.pop("wall_s", None)
+                out.update({k: v for k, v in m.items() if k not in ("mesh", "triangles", "vertices")})
+    else:
+        out, err = run_json([VENV_PY, os.path.join(HERE, "peer_cdt_refine.py"), path, str(reps), q], args.timeout)
+    if mesh and os.path.exists(mesh):
+        os.remove(mesh)
+    if err:
+        log(f"  {spec.name:28} {peer:14} ERROR {err}")
+        return {"error": err}
+    out = pooled(before, out)
+    log(f"  {spec.name:28} {peer:14} {out['median_ms']:10.2f} ms  T={out['triangles']}  "
+        f"steiner={out['steiner']}  below={out['below']}  min={out['min_angle']:.3g}")
+    return out
 
 
 def run_islets_refine(spec, path, reps, timeout, row, peer, args, before=None):
@@ -419,6 +463,27 @@ def matrix_tables(rows, peers):
         cells.append(same)
         lines.append("| " + " | ".join(cells) + " |")
     return lines, notes
+
+
+def fastest_peer_lines(rows):
+    """For each rand row: the fastest peer other than islets' own whose triangle count is
+    CGAL's, and islets' margin over it on one thread and on THREADS (its time over islets')."""
+    out = []
+    for r in rows:
+        if r["group"] != "matrix":
+            continue
+        ps = r["peers"]
+        t_cgal = ps.get("cgal", {}).get("triangles")
+        times = [(v["median_ms"], p) for p, v in ps.items()
+                 if not p.startswith("islets") and "median_ms" in v and v["triangles"] == t_cgal]
+        if not times:
+            continue
+        ms, p = min(times)
+        margins = [f"{fmt_ratio(ms / ps[i]['median_ms'])} ({PEER_TITLE[i]}, {fmt_ms(ps[i]['median_ms'])} ms)"
+                   for i in ("islets", "islets_threads") if "median_ms" in ps.get(i, {})]
+        out.append(f"{r['spec']}: {PEER_TITLE[p]}, {fmt_ms(ms)} ms; islets' margin over it "
+                   + (", ".join(margins) if margins else "—"))
+    return out
 
 
 def rings_count(r):
@@ -543,12 +608,16 @@ def run_notes(rows, peers):
         ran = sorted({PEER_TITLE[p] for r in big for p, v in r["peers"].items() if "triangles" in v})
         notes.append(f"4e6 points: every peer was run ({', '.join(ran)} finished), 3 runs each; nothing was "
                      "limited for memory (the largest peak is in the memory table).")
-    notes.append("Triangle's time includes the PyPI wrapper's copies between numpy and Triangle's C arrays (in and "
-                 "out), which are part of its call.")
-    notes.append("CGAL inserts the points by its range insert (spatial sort), then each ring edge by "
-                 "`insert_constraint` on vertex handles, then runs `mark_domains` as in its polygon_triangulation "
-                 "example (`std::list` queues). spade uses `bulk_load_cdt` and a nesting-parity flood written "
-                 "here (spade has none).")
+    notes.append("Triangle (C) is Triangle 1.6's C library built from source with `-O3` and called directly "
+                 "(`triangle_peer.c`, `triangulate(\"pzQ\", ...)` with the hole seeds); Triangle (PyPI) is the "
+                 "same library through PyPI `triangle`, its time including the wrapper's copies between numpy "
+                 "and Triangle's C arrays (in and out), which are part of its call. Each peer's configuration "
+                 "is in benches/README.md.")
+    notes.append("CGAL inserts the points by its range insert of (point, index) pairs (spatial sort), then each "
+                 "ring edge by `insert_constraint` on vertex handles (`No_constraint_intersection_tag` on rings "
+                 "only, `Exact_predicates_tag` with breaklines), then marks domains by nesting parity as its "
+                 "polygon_triangulation example does, in one flood over `std::vector` stacks. spade uses "
+                 "`bulk_load_cdt` and a nesting-parity flood written here (spade has none).")
     return notes
 
 
@@ -624,6 +693,13 @@ def matrix_section(L, args, matrix, peers):
     L.append("")
     lines, notes = matrix_tables(matrix, peers)
     L += lines
+    fastest = fastest_peer_lines(matrix)
+    if fastest:
+        L.append("")
+        L.append("The fastest tuned peer of each `rand` row (of those whose triangle count is CGAL's), and "
+                 "islets' margin over it (that peer's time over islets'):")
+        L.append("")
+        L += [f"- {f}" for f in fastest]
     if notes:
         L.append("")
         L.append("Triangle counts that differ from CGAL's:")
@@ -649,6 +725,45 @@ def fmt_angle(x):
     return "—" if x is None else f"{x:.3g}"
 
 
+def refine_ref(r):
+    """A refinement row's Triangle: the C library's result (REFINE_REF), or the PyPI
+    wrapper's if the C one did not run."""
+    t = r["peers"].get(REFINE_REF, {})
+    return t if "steiner" in t else r["peers"].get("triangle", {})
+
+
+def refine_peers_table(rows):
+    """Every refinement peer on every row: points added, triangles below the bound, the
+    smallest angle, the time and its ratio to islets' default placement."""
+    peers = [REFINE_REF, "triangle", "cdt_refine"]
+    base_peer = "islets_refine_farthest"
+    head = ["input", f"islets ({PLACEMENT_TITLE[base_peer]})"] + [PEER_TITLE[p] for p in peers]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        base = r["peers"].get(base_peer, {}).get("median_ms")
+        tri_area = refine_ref(r).get("area")
+        cells = [r["spec"]]
+        for p in [base_peer] + peers:
+            v = r["peers"].get(p, {})
+            if "steiner" not in v:
+                cells.append(v.get("error", "—"))
+                continue
+            c = (f"{int(v['steiner'])} pts, {v['below']} <{REFINE_BOUND:g}°, min {fmt_angle(v['min_angle'])}°, "
+                 f"{fmt_ms(v['median_ms'])} ms")
+            if p != base_peer and base:
+                c += f" ({fmt_ratio(v['median_ms'] / base)})"
+            if p == "cdt_refine" and tri_area and "area" in v:
+                d = abs(v["area"] - tri_area) / abs(tri_area)
+                if d > 1e-9:
+                    c += f", area differs from Triangle's by {d:.1e}"
+            cells.append(c)
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+PLACEMENT_TITLE = {"islets_refine_farthest": "`Placement::Farthest`"}
+
+
 def refine_table(rows, peer="islets_refine"):
     head = ["input", "points", "segments", "hole seeds",
             "Steiner islets", "Steiner Triangle", "Steiner islets/Triangle",
@@ -657,7 +772,7 @@ def refine_table(rows, peer="islets_refine"):
             "first call islets/Triangle", "islets left input/budget/unsplit", "area rel. diff"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
-        i, t = r["peers"].get(peer, {}), r["peers"].get("triangle", {})
+        i, t = r["peers"].get(peer, {}), refine_ref(r)
         cells = [r["spec"], str(r["points"]), str(r["segments"]), str(r["seeds"])]
 
         def both(key, fmt=str):
@@ -686,13 +801,14 @@ def refine_section(L, args, rows):
     L.append("## Quality refinement: islets `Quality::angle(30.0)` against Triangle `pq30`")
     L.append("")
     L.append("Both peers run in their own process on the same binary input file (read before timing): the "
-             "points, the ring segments and the hole seeds. Triangle: PyPI `triangle`, switches `pq30Q`, "
+             "points, the ring segments and the hole seeds. Triangle: its C library called directly "
+             "(`triangle_peer.c`, `triangulate(\"pq30zQ\", ...)`, see README.md), "
              "with the file's hole seeds (`-p` eats from the convex hull and from each seed up to the "
-             "segments). islets: `islets::triangulate` with `Options { domain: Domain::HoleSeeds, quality: "
+             "segments); the PyPI wrapper's figures (the same mesh) are in the peers' table at the end. islets: `islets::triangulate` with `Options { domain: Domain::HoleSeeds, quality: "
              "Quality { placement, ..Quality::angle(30.0) }, ..Default }`, once with each placement "
              "(`islets-bench run islets_refine`, `islets_refine_petal` and `islets_refine_farthest`), and the same hole seeds as `Input::hole_seeds` (with no "
              "seeds, as on the Baltic file, both only eat from the hull). Times are the in-process call "
-             "only (Triangle's includes the wrapper's numpy copies), medians of " + runs_text(args)
+             "only, medians of " + runs_text(args)
              + ", in milliseconds. *first call*: the ratio of the medians of each process's first call "
              "alone (cold caches, and memory fresh from the kernel, as for a program that meshes once; "
              "one call per process, so a noisy figure, and not one of the targets below).")
@@ -727,7 +843,7 @@ def refine_section(L, args, rows):
         L += refine_table(rows, peer)
         tgt = []
         for r in rows:
-            i, t = r["peers"].get(peer, {}), r["peers"].get("triangle", {})
+            i, t = r["peers"].get(peer, {}), refine_ref(r)
             if "steiner" not in i or "steiner" not in t:
                 continue
             miss = []
@@ -743,6 +859,20 @@ def refine_section(L, args, rows):
             L.append("Issue #13's targets (no more triangles below 30° than Triangle, at most 0.85x its "
                      "Steiner points, no slower), row by row: " + ". ".join(tgt) + ".")
         L.append("")
+    L.append("### Every refinement peer")
+    L.append("")
+    L.append(f"Points added, triangles below {REFINE_BOUND:g}°, smallest angle and time of each peer, the "
+             "ratio being the peer's time over islets' (default placement). Triangle (PyPI): "
+             "`triangle.triangulate(data, \"pq30Q\")`, its time including the wrapper's numpy copies. "
+             "CDT: artem-ogre/CDT through PyPI `pythoncdt`, `refine_triangles` with "
+             f"`RefinementCriterion.SMALLEST_ANGLE` at {REFINE_BOUND:g}° after "
+             "`collect_outer_triangles_and_holes` (nesting parity: CDT takes no hole seeds, so its domain "
+             "is checked against Triangle's by area, and a cell says so when they differ), then "
+             "`finalize_triangulation` (`peer_cdt_refine.py`); its mesh is read back after timing and "
+             "measured by the same `quality` function.")
+    L.append("")
+    L += refine_peers_table(rows)
+    L.append("")
 
 
 def write_report(path, args, info, started, elapsed, matrix, t1, refine=()):
@@ -761,8 +891,10 @@ def write_report(path, args, info, started, elapsed, matrix, t1, refine=()):
     core = f" (core `src/` last changed at `{info['core_commit']}`)" if info.get("core_commit") else ""
     L.append(f"- islets at `{info['islets_commit']}`{core}, {info['rustc']}, release, `lto = true`, "
              f"`codegen-units = 1`, no `target-cpu`")
-    L.append(f"- peers: CGAL {info['cgal']} (g++ `-O3 -DNDEBUG`, {info['gxx']}), "
-             f"Triangle via PyPI `triangle` {info['triangle']} (numpy {info['numpy']}), crates {info['crates']}")
+    L.append(f"- peers: CGAL {info['cgal']} (g++ `-O3 -DNDEBUG -DCGAL_NDEBUG`, {info['gxx']}), "
+             f"Triangle 1.6 from source (gcc `-O3 -DTRILIBRARY -DNO_TIMER -DREDUCED`, {info.get('gcc', '?')}) "
+             f"and via PyPI `triangle` {info['triangle']} (numpy {info['numpy']}), crates {info['crates']}, "
+             f"PyPI `pythoncdt` {info.get('pythoncdt', '?')} (refinement); configurations in benches/README.md")
     if matrix:
         matrix_section(L, args, matrix, peers)
     if refine:
@@ -874,6 +1006,10 @@ def main():
             if "error" in r["peers"].get("islets", {}) and r["peers"]["islets"]["error"] != "skipped"]
     bad += [f"table1 {r['spec']}: {r['error']}" for r in t1 if "error" in r]
     for r in refine:
+        tc, tp = r["peers"].get("triangle_c", {}), r["peers"].get("triangle", {})
+        if "steiner" in tc and "steiner" in tp and (tc["steiner"], tc["triangles"]) != (tp["steiner"], tp["triangles"]):
+            bad.append(f"{r['spec']}: Triangle (C) added {tc['steiner']} points and made {tc['triangles']} "
+                       f"triangles, Triangle (PyPI) {tp['steiner']} and {tp['triangles']}")
         for peer in REFINE_PEERS:
             i = r["peers"][peer]
             if "error" in i:
