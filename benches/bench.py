@@ -326,8 +326,10 @@ def run_refine(specs, args):
                     f"steiner={out['steiner']}  below={out['below']}  min={out['min_angle']:.3g}")
             row["peers"]["triangle"] = out
             for peer in REFINE_OTHER_PEERS:
-                if not (rnd and "error" in row["peers"][peer]):
-                    row["peers"][peer] = run_refine_peer(spec, path, reps, peer, args, row["peers"].get(peer))
+                if rnd and ("error" in row["peers"][peer] or (args.quick and peer in REFINE_QUICK_ONCE)):
+                    continue
+                n = 1 if args.quick and peer in REFINE_QUICK_ONCE else reps
+                row["peers"][peer] = run_refine_peer(spec, path, n, peer, args, row["peers"].get(peer))
             # islets runs after them, with the matrix's timeout rule; every placement.
             timeout = args.timeout
             if "wall_s" in out:
@@ -345,6 +347,9 @@ def run_refine(specs, args):
 # with `pq30zQ` (triangle_peer.c, its mesh measured by peer_triangle.py like islets'), and
 # artem-ogre/CDT's `refine_triangles` through PyPI `pythoncdt` (peer_cdt_refine.py).
 REFINE_OTHER_PEERS = ["triangle_c", "cdt_refine"]
+# Peers that run one call in the first round only in --quick mode: CDT's refinement takes
+# seconds where the others take milliseconds (4 s on africa_l, 26 s on north_america_l).
+REFINE_QUICK_ONCE = {"cdt_refine"}
 # The Triangle the refinement tables compare islets with: the C library, at its best.
 REFINE_REF = "triangle_c"
 
@@ -869,7 +874,9 @@ def refine_section(L, args, rows):
              "`collect_outer_triangles_and_holes` (nesting parity: CDT takes no hole seeds, so its domain "
              "is checked against Triangle's by area, and a cell says so when they differ), then "
              "`finalize_triangulation` (`peer_cdt_refine.py`); its mesh is read back after timing and "
-             "measured by the same `quality` function.")
+             "measured by the same `quality` function."
+             + (" In quick mode CDT runs one call per input, in the first round only (its calls take seconds)."
+                if args.quick else ""))
     L.append("")
     L += refine_peers_table(rows)
     L.append("")
