@@ -144,6 +144,13 @@ pub enum Error {
     /// A broken internal invariant: a bug in islets, never the caller's fault (please
     /// report it with the input). `what` says which invariant.
     Internal { what: &'static str },
+    /// An option asks for a stage this build left out: `option` names the field
+    /// (`"fill"`, `"quality"`), `feature` the cargo feature of the core that has it
+    /// (`"resolve"`, `"refine"`; README, "Features").
+    FeatureOff {
+        option: &'static str,
+        feature: &'static str,
+    },
     /// The run needs more added points than [`Options::steiner_capacity`](crate::Options::steiner_capacity) allows (or,
     /// for crossings, [`Options::crossing_capacity`]): at least `needed_at_least`, the
     /// crossings' and refinement's together (the run stops at the first point that does
@@ -252,6 +259,10 @@ impl fmt::Display for Error {
             Internal { what } => write!(
                 f,
                 "internal error (a bug in islets, please report it with the input): {what}"
+            ),
+            FeatureOff { option, feature } => write!(
+                f,
+                "option {option} needs feature \"{feature}\" of islets, which this build leaves out"
             ),
             SteinerCapacity {
                 capacity,

@@ -46,6 +46,7 @@ mod classify;
 mod constrain;
 mod geom;
 mod pipeline;
+#[cfg(feature = "refine")]
 mod refine;
 pub mod sizing;
 mod topo;

@@ -122,11 +122,13 @@ impl Quality {
     }
 
     /// The angle bound in degrees, 0 without one (the criteria's form).
+    #[cfg(any(feature = "refine", feature = "check"))]
     pub(crate) fn angle_bound(&self) -> f64 {
         self.min_angle.unwrap_or(0.0)
     }
 
     /// The area bound, infinity without one (the criteria's form).
+    #[cfg(any(feature = "refine", feature = "check"))]
     pub(crate) fn area_bound(&self) -> f64 {
         self.max_area.unwrap_or(f64::INFINITY)
     }
@@ -243,6 +245,7 @@ impl Options<'_> {
     /// Both entry points and [`sizing::workspace_words`](crate::sizing::workspace_words)
     /// check this first.
     pub fn check(&self) -> Result<(), Error> {
+        self.check_features()?;
         let q = &self.quality;
         if let Some(angle) = q.min_angle {
             if !(angle > 0.0 && angle < 60.0) {
@@ -267,6 +270,30 @@ impl Options<'_> {
             });
         }
         Ok(())
+    }
+
+    /// The options a stage left out of this build would serve ([`Error::FeatureOff`]):
+    /// the winding rule without feature `resolve`, a quality without `refine`. Without
+    /// `resolve`, [`Crossings::Resolve`] refuses crossings as [`Crossings::Refuse`] does.
+    fn check_features(&self) -> Result<(), Error> {
+        if !cfg!(feature = "resolve") && self.fill == Fill::Winding {
+            return Err(Error::FeatureOff {
+                option: "fill",
+                feature: "resolve",
+            });
+        }
+        if !cfg!(feature = "refine") && self.quality.is_on() {
+            return Err(Error::FeatureOff {
+                option: "quality",
+                feature: "refine",
+            });
+        }
+        Ok(())
+    }
+
+    /// Are crossings resolved? [`Crossings::Resolve`] in a build with feature `resolve`.
+    pub(crate) fn resolves(&self) -> bool {
+        cfg!(feature = "resolve") && self.crossings == Crossings::Resolve
     }
 
     /// The options without the observer: for comparing, copying across threads, or

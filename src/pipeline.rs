@@ -18,19 +18,35 @@
 use crate::build::{delaunay, validate};
 use crate::classify::ctx::Ctx;
 use crate::classify::emit::{Found, Sink};
+#[cfg(feature = "resolve")]
 use crate::classify::faces::Faces;
-use crate::classify::search::{hole_seed_faces, hole_seeds, search, Depths};
-use crate::classify::{nesting, rings, winding};
-use crate::constrain::edges::Edges;
+#[cfg(feature = "refine")]
+use crate::classify::search::hole_seed_faces;
+use crate::classify::search::{hole_seeds, search, Depths};
+#[cfg(feature = "resolve")]
+use crate::classify::winding;
+use crate::classify::{nesting, rings};
 use crate::constrain::embed::Embed;
-use crate::constrain::resolve::{Counts, Resolve};
+use crate::constrain::Counts;
+#[cfg(feature = "resolve")]
+use crate::constrain::{edges::Edges, resolve::Resolve};
 use crate::error::Error;
+#[cfg(feature = "resolve")]
 use crate::geom::verts::WithAdded;
 use crate::input::Input;
-use crate::options::{Crossings, Domain, Fill, Options, MAX_THREADS, MIN_STRIP_POINTS};
-use crate::output::{Observer, Phase, Quiet, Steiner, Summary};
+#[cfg(feature = "resolve")]
+use crate::options::Fill;
+use crate::options::{Domain, Options, MAX_THREADS, MIN_STRIP_POINTS};
+#[cfg(feature = "refine")]
+use crate::output::Quiet;
+#[cfg(feature = "resolve")]
+use crate::output::Steiner;
+use crate::output::{Observer, Phase, Summary};
+#[cfg(feature = "refine")]
 use crate::refine::{Refine, Report};
-use crate::sizing::layout::{self, Layout};
+#[cfg(feature = "resolve")]
+use crate::sizing::layout;
+use crate::sizing::layout::Layout;
 use crate::topo::arenas::Arenas;
 
 /// [`run`]'s `threads` for the firmware path: one thread, and nothing allocated. Any
@@ -53,8 +69,9 @@ struct Run<'l> {
 }
 
 impl Run<'_> {
-    /// The summary of the run, from what each stage found.
-    fn summary(&self, found: Found, counts: Counts, steiner: usize, r: Report) -> Summary {
+    /// The summary of the run, from what each stage found (refinement's part in
+    /// `refined`).
+    fn summary(&self, found: Found, counts: Counts, steiner: usize) -> Summary {
         Summary {
             points: self.points,
             vertices: self.built.vertices + steiner,
@@ -70,12 +87,8 @@ impl Run<'_> {
             crossings: counts.crossings,
             overlaps: counts.overlaps,
             z_conflicts: counts.z_conflicts,
-            refined: r.added,
-            min_angle_deg: r.min_angle_deg,
-            left_input_angle: r.left_input_angle,
-            left_budget: r.left_budget,
-            left_unsplit: r.left_unsplit,
             threads: self.threads,
+            ..Summary::default()
         }
     }
 }
@@ -116,7 +129,34 @@ pub(crate) fn run(
 
     options.phase(Phase::Constrain);
     a.marks.clear_all();
-    let resolving = layout::topology(options) && options.crossings == Crossings::Resolve;
+    #[cfg(not(feature = "resolve"))]
+    {
+        // Without the edge table every run is the fast path's: `Options::check` refuses
+        // the winding rule and refinement, and crossings are refused.
+        let _ = added;
+        let (found, counts) = clean(input, options, &mut a, &mut out, observer)?;
+        options.phase(Phase::Done);
+        Ok(run.summary(found, counts, 0))
+    }
+    #[cfg(feature = "resolve")]
+    with_edge_table(input, options, &run, a, added, out, observer)
+}
+
+/// Stages 3 to 7 of a run that may need the edge table (feature `resolve`): the fast
+/// path first where it can serve, then the edge table's embedding, refinement and the
+/// winding rule's classification. `added` is the room for added points.
+#[cfg(feature = "resolve")]
+fn with_edge_table(
+    input: &Input<'_>,
+    options: &Options,
+    run: &Run,
+    mut a: Arenas,
+    added: &mut [Steiner],
+    mut out: Sink<'_>,
+    observer: &dyn Observer,
+) -> Result<Summary, Error> {
+    let layout = run.layout;
+    let resolving = layout::topology(options) && options.resolves();
     let refining = options.quality.is_on();
     if options.fill == Fill::EvenOdd {
         // Refinement starts from the mesh the same run without it makes (so that its
@@ -135,7 +175,7 @@ pub(crate) fn run(
         match fast {
             Ok(Some((found, counts))) => {
                 options.phase(Phase::Done);
-                return Ok(run.summary(found, counts, 0, Report::default()));
+                return Ok(run.summary(found, counts, 0));
             }
             Err(e) if !resolving || !messy(&e) => return Err(e),
             // Start again with the edge table, from the same Delaunay triangulation.
@@ -154,10 +194,14 @@ pub(crate) fn run(
     );
     resolve.rings(observer)?;
     resolve.breaklines()?;
+    #[cfg_attr(not(feature = "refine"), allow(unused_mut))]
     let (counts, mut steiner) = (resolve.counts, resolve.n_added);
 
+    #[cfg(feature = "refine")]
     let mut report = Report::default();
+    #[cfg_attr(not(feature = "refine"), allow(unused_mut))]
     let mut faces = Faces::new(core::mem::take(&mut a.refine.faces));
+    #[cfg(feature = "refine")]
     if refining {
         options.phase(Phase::Islets);
         domain(
@@ -208,7 +252,23 @@ pub(crate) fn run(
         winding::regions(&mut arenas, options, hull_is_domain, &mut out, observer)?
     };
     options.phase(Phase::Done);
-    Ok(run.summary(found, counts, steiner, report))
+    let summary = run.summary(found, counts, steiner);
+    #[cfg(feature = "refine")]
+    let summary = refined(summary, report);
+    Ok(summary)
+}
+
+/// `summary` with what refinement reports.
+#[cfg(feature = "refine")]
+fn refined(summary: Summary, r: Report) -> Summary {
+    Summary {
+        refined: r.added,
+        min_angle_deg: r.min_angle_deg,
+        left_input_angle: r.left_input_angle,
+        left_budget: r.left_budget,
+        left_unsplit: r.left_unsplit,
+        ..summary
+    }
 }
 
 /// Stage 2: sorts and triangulates every point into `a.mesh`, on up to `threads` threads
@@ -252,6 +312,7 @@ fn triangulate_points(
 /// Stages 5 and 6 for refinement: the triangles the output will hold, as `a.kept` bits,
 /// and the faces they make, without writing anything. `added` are the points added so
 /// far.
+#[cfg(feature = "refine")]
 fn domain<'w>(
     input: &Input,
     options: &Options,
@@ -283,6 +344,7 @@ fn domain<'w>(
 }
 
 /// Errors the edge table resolves: the fast path stops at them and the run starts again.
+#[cfg(feature = "resolve")]
 fn messy(e: &Error) -> bool {
     matches!(
         e,

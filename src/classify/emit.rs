@@ -52,6 +52,7 @@ pub(crate) enum Sink<'o> {
     Packed(&'o mut [crate::output::Steiner]),
     /// Nothing written: the classification only marks the kept triangles (the domain
     /// that refinement works in).
+    #[cfg_attr(not(feature = "refine"), allow(dead_code))]
     Domain,
 }
 
@@ -132,6 +133,7 @@ pub(crate) fn emit_vertices(mesh: &Mesh, out: &mut Output, i: usize, t: u32) {
 }
 
 /// Writes triangle `t` as output number `i`, with the region and depth of `face`.
+#[cfg_attr(not(feature = "resolve"), allow(dead_code))]
 pub(crate) fn emit(mesh: &Mesh, out: &mut Output, i: usize, t: u32, face: Face) {
     emit_vertices(mesh, out, i, t);
     fill_face(out, i..i + 1, face);

@@ -5,6 +5,8 @@
 //! of the triangle it replaced, so that region ids and depths stay exactly those of the
 //! unrefined mesh (a second classification could choose another ring where docs/topology.md's
 //! region rule is only a best effort); the output is then written from it.
+// Without feature `refine` only the sizing reads this file (`words_for`).
+#![cfg_attr(not(feature = "refine"), allow(dead_code))]
 
 use crate::classify::emit::Face;
 use crate::classify::emit::{emit, room, Found, Sink};

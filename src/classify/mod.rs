@@ -9,4 +9,5 @@ pub(crate) mod faces;
 pub(crate) mod nesting;
 pub(crate) mod rings;
 pub(crate) mod search;
+#[cfg(feature = "resolve")]
 pub(crate) mod winding;

@@ -19,12 +19,14 @@ use crate::build::delaunay;
 use crate::classify::ctx::Ctx;
 use crate::classify::emit::{check_room, emit_vertices, fill_face, write_land, Found, Sink};
 use crate::classify::emit::{Face, LAND};
+#[cfg(feature = "refine")]
 use crate::classify::faces::Faces;
 use crate::classify::rings::{Pieces, SPLIT};
 use crate::error::Error;
 use crate::geom::verts::Verts;
 use crate::options::Options;
 use crate::output::{Observer, Phase};
+#[cfg(feature = "refine")]
 use crate::topo::arenas::Arenas;
 use crate::topo::bits::Bits;
 use crate::topo::flood::{flood, flood_unordered, for_each_hull_edge, mark_ghosts};
@@ -251,6 +253,7 @@ pub(crate) fn hole_seeds<P: Verts + ?Sized>(
 /// [`Faces`](crate::classify::faces::Faces)): the exterior (removed), each seed's face (an islet,
 /// removed, or kept as region `k + 1` at depth 1), and the land (the rest). Sets `kept`
 /// (`a.kept`) to the triangles of the output.
+#[cfg(feature = "refine")]
 pub(crate) fn hole_seed_faces<P: Verts + ?Sized>(
     points: &P,
     a: &mut Arenas,

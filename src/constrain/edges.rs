@@ -16,6 +16,8 @@
 //! | 6 | the first input segment laid here (`Steiner::segments`), or [`NONE`] |
 //! | 7 | once [`KNOWN`]: the winding numbers on the left of `u -> v`, packed as word 4 |
 //! | 8 | as word 5, for the right of `u -> v` |
+// Without feature `resolve` only the sizing reads this file (`EDGE_WORDS`).
+#![cfg_attr(not(feature = "resolve"), allow(dead_code))]
 
 /// Words per edge table entry.
 pub(crate) const EDGE_WORDS: usize = 9;

@@ -84,6 +84,7 @@ impl Iterator for Effective<'_> {
 /// The end vertices of input segment `id` (by global number, [`crate::Steiner::segments`]),
 /// through the duplicate mapping: its first vertex and the next distinct one along its
 /// polyline.
+#[cfg_attr(not(feature = "resolve"), allow(dead_code))]
 pub(crate) fn segment_ends(
     input: &crate::input::Input,
     vinfo: &[u32],

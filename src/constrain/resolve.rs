@@ -28,6 +28,7 @@ use crate::constrain::polyline::{segment_ends, Cursor, Effective};
 use crate::constrain::ring::ring_ccw;
 use crate::constrain::segment::{self, find_edge, Hit};
 use crate::constrain::steiner::{self, Placed};
+use crate::constrain::Counts;
 use crate::error::{Capacity, Error, Segment};
 use crate::geom::intersect::{crossing, dist2, fraction, in_box, touching};
 use crate::geom::predicates::{
@@ -83,16 +84,6 @@ struct Item {
     to: u32,
     tag: Tag,
     partner: u32,
-}
-
-/// Counts for the summary.
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct Counts {
-    pub(crate) splits: usize,
-    pub(crate) constraint_edges: usize,
-    pub(crate) crossings: usize,
-    pub(crate) overlaps: usize,
-    pub(crate) z_conflicts: usize,
 }
 
 /// The embedding's state.

@@ -1,7 +1,9 @@
 //! Geometry: the exact predicates, exact intersections in double-double, and the vertex
 //! coordinates every stage reads through.
 
+#[cfg(feature = "resolve")]
 pub(crate) mod dd;
+#[cfg(feature = "resolve")]
 pub(crate) mod intersect;
 pub mod predicates;
 pub(crate) mod verts;

@@ -20,6 +20,7 @@ impl Verts for [[f64; 2]] {
 
 /// The input points followed by the added points made so far.
 #[derive(Clone, Copy)]
+#[cfg_attr(not(feature = "resolve"), allow(dead_code))]
 pub(crate) struct WithAdded<'a> {
     pub(crate) input: &'a [[f64; 2]],
     pub(crate) added: &'a [Steiner],
@@ -28,6 +29,7 @@ pub(crate) struct WithAdded<'a> {
 impl WithAdded<'_> {
     /// Height of vertex `v`: the input's `z` (NaN where there is none), or the added
     /// point's.
+    #[cfg_attr(not(feature = "resolve"), allow(dead_code))]
     pub(crate) fn z(&self, input_z: &[f64], v: u32) -> f64 {
         match (v as usize).checked_sub(self.input.len()) {
             None => input_z.get(v as usize).copied().unwrap_or(f64::NAN),
@@ -54,10 +56,12 @@ impl Verts for WithAdded<'_> {
 /// mispredicts often (australia_l refined: a sixth of the mispredicted branches in
 /// callgrind's branch simulation; with this array the call takes 0.86 of the time).
 #[derive(Clone, Copy)]
+#[cfg_attr(not(feature = "refine"), allow(dead_code))]
 pub(crate) struct Packed<'a>(pub(crate) &'a [[u32; 4]]);
 
 /// The words of point `p` in a [`Packed`] array.
 #[inline(always)]
+#[cfg_attr(not(feature = "refine"), allow(dead_code))]
 pub(crate) fn pack(p: [f64; 2]) -> [u32; 4] {
     let (x, y) = (p[0].to_bits(), p[1].to_bits());
     [x as u32, (x >> 32) as u32, y as u32, (y >> 32) as u32]

@@ -20,7 +20,7 @@
 use crate::constrain::edges::EDGE_WORDS;
 use crate::error::Error;
 use crate::input::Input;
-use crate::options::{Crossings, Fill, Options};
+use crate::options::{Fill, Options};
 use crate::topo::arenas::{Arenas, RefineWords};
 use crate::topo::bits::Bits;
 use crate::topo::mesh::Mesh;
@@ -38,17 +38,16 @@ const SCRATCH_SLACK: usize = 8;
 pub(crate) const RING_WORDS: usize = 2;
 
 /// Does the run need the topology arenas (the edge table, the kept bits, room for added
-/// points)? With crossings resolved, or the winding rule.
+/// points)? With crossings resolved, or the winding rule (never without feature
+/// `resolve`: [`Options::resolves`]).
 pub(crate) fn topology(options: &Options) -> bool {
-    options.crossings == Crossings::Resolve
-        || options.fill == Fill::Winding
-        || options.quality.is_on()
+    options.resolves() || options.fill == Fill::Winding || options.quality.is_on()
 }
 
 /// The added points the workspace has room for: [`Options::steiner_capacity`] when
 /// crossings are resolved or the mesh is refined, else none.
 pub(crate) fn steiner_room(options: &Options) -> usize {
-    if options.crossings == Crossings::Resolve || options.quality.is_on() {
+    if options.resolves() || options.quality.is_on() {
         options.steiner_capacity
     } else {
         0
@@ -60,10 +59,10 @@ pub(crate) fn steiner_room(options: &Options) -> usize {
 /// entries; refinement's points do not.
 pub(crate) fn crossing_room(options: &Options) -> usize {
     let m = steiner_room(options);
-    match (options.crossings, options.crossing_capacity) {
-        (Crossings::Refuse, _) => 0,
-        (Crossings::Resolve, None) => m,
-        (Crossings::Resolve, Some(c)) => c.min(m),
+    match (options.resolves(), options.crossing_capacity) {
+        (false, _) => 0,
+        (true, None) => m,
+        (true, Some(c)) => c.min(m),
     }
 }
 
@@ -93,6 +92,7 @@ pub(crate) struct Layout {
     /// Added points the arenas have room for.
     pub steiner: usize,
     /// Of `steiner`, the points crossings may add ([`crossing_room`]).
+    #[cfg_attr(not(feature = "resolve"), allow(dead_code))]
     pub crossings: usize,
     /// Edge table entries (0 without the topology arenas).
     pub edge_slots: usize,
@@ -115,6 +115,8 @@ pub(crate) struct Layout {
 impl Layout {
     /// The layout for `input` with `options`.
     pub fn for_input(input: &Input, options: &Options) -> Result<Layout, Error> {
+        // First the options' own checks (also of the features this build has).
+        options.check()?;
         let topo = topology(options);
         let (m, c) = (steiner_room(options), crossing_room(options));
         let layout = Layout::new(input.points.len(), input.segment_entries(), m, c, topo)?;
@@ -139,9 +141,13 @@ impl Layout {
         } else {
             0
         };
-        self.queue = crate::refine::queue::words_for(2 * self.n.max(3));
+        // (Without feature `refine` no run refines: `Options::check`.)
+        #[cfg(feature = "refine")]
+        {
+            self.queue = crate::refine::queue::words_for(2 * self.n.max(3));
+            self.pending = crate::refine::queue::pending_words(6 * self.n.max(3));
+        }
         self.faces = crate::classify::faces::words_for(2 * self.n.max(3));
-        self.pending = crate::refine::queue::pending_words(6 * self.n.max(3));
         self.coords = self.n.checked_mul(4).ok_or(too_many)?;
         self.refine = self
             .tin

@@ -13,9 +13,9 @@
 //! a refinement's workspace small.
 
 use crate::input::Input;
-use crate::options::Quality;
 #[cfg(feature = "alloc")]
-use crate::options::{Crossings, Options};
+use crate::options::Options;
+use crate::options::Quality;
 use crate::sizing::layout::MAX_POINTS;
 
 /// The room for added points [`crate::triangulate`] starts with: for the crossings
@@ -48,7 +48,7 @@ fn with_refinement(input: &Input<'_>, options: &Options, crossings: usize) -> us
 /// [`crossing_guess`].
 #[cfg(feature = "alloc")]
 pub fn crossing_capacity_for(input: &Input<'_>, options: &Options) -> usize {
-    if options.crossings == Crossings::Refuse {
+    if !options.resolves() {
         return 0;
     }
     match crate::sizing::estimate::crossings(input) {
@@ -91,7 +91,7 @@ fn with_crossings<'a>(input: &Input<'_>, options: &Options<'a>, crossings: usize
 /// gives when counting would cost too much.
 #[cfg(feature = "alloc")]
 pub fn crossing_guess(input: &Input<'_>, options: &Options) -> usize {
-    if options.crossings == Crossings::Refuse {
+    if !options.resolves() {
         return 0;
     }
     (256 + input.segment_entries() / 16).min(MAX_POINTS.saturating_sub(input.points.len()))

@@ -10,6 +10,7 @@ use crate::topo::bits::Bits;
 use crate::topo::mesh::Mesh;
 
 /// Every arena of one run (the table of `sizing/layout.rs` gives their sizes).
+#[cfg_attr(not(feature = "resolve"), allow(dead_code))]
 pub(crate) struct Arenas<'w> {
     /// The half-edge mesh (before the triangulation, the spatial sort's scratch).
     pub(crate) mesh: Mesh<'w>,
@@ -35,6 +36,7 @@ pub(crate) struct Arenas<'w> {
 }
 
 /// Refinement's arenas, as words its stages build their structures over.
+#[cfg_attr(not(feature = "refine"), allow(dead_code))]
 pub(crate) struct RefineWords<'w> {
     /// The copy of the mesh before refinement, for heights (empty without heights).
     pub(crate) tin: &'w mut [u32],

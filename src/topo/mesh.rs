@@ -66,6 +66,8 @@ pub struct Mesh<'w> {
     pub triangles: u32,
 }
 
+// (Without features `resolve` and `refine` their methods are unused.)
+#[cfg_attr(not(feature = "refine"), allow(dead_code))]
 impl<'w> Mesh<'w> {
     pub fn new(he: &'w mut [[u32; 2]]) -> Self {
         Mesh { he, triangles: 0 }
