@@ -98,6 +98,13 @@ pub const RADIX_MIN: usize = 1024;
 /// Largest radix digit, in bits: its counters (`2^12` words a pass) stay in L1/L2.
 const DIGIT_MAX: u32 = 12;
 
+/// Sorts pairs of words by the first, then the second, as one `u64` comparison: the
+/// one instance of the slice sort in the core (the ring table sorts with it too), since
+/// each instance costs about 6 KiB of code.
+pub(crate) fn sort_pairs(pairs: &mut [[u32; 2]]) {
+    pairs.sort_unstable_by_key(|p| u64::from(p[0]) << 32 | u64::from(p[1]));
+}
+
 /// Fills `pairs[i] = [key, i]` for every point (its [`round`], then its Hilbert index) and
 /// sorts them by key, then index.
 /// `temp` is the radix sort's second buffer and counters (the half-edge arena, not yet in
@@ -150,7 +157,7 @@ pub fn hilbert_sort(points: &[[f64; 2]], pairs: &mut [[u32; 2]], temp: &mut [u32
         first[i] = [key, i as u32];
     }
     if !radix_ok {
-        pairs[..n].sort_unstable();
+        sort_pairs(&mut pairs[..n]);
         return;
     }
     // All passes' counts in one read of the keys, then one scatter per pass.

@@ -49,7 +49,7 @@ pub(crate) fn table<'p>(
     }
     let table = &mut pairs[..len];
     // By half-edge, then ring (two rings may share one), as one u64 comparison.
-    table.sort_unstable_by_key(|p| u64::from(p[0]) << 32 | u64::from(p[1]));
+    crate::build::sort::sort_pairs(table);
     Ok(table)
 }
 

@@ -3,6 +3,7 @@
 
 #[cfg(feature = "resolve")]
 pub(crate) mod dd;
+pub(crate) mod exact;
 #[cfg(feature = "resolve")]
 pub(crate) mod intersect;
 pub mod predicates;

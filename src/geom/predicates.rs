@@ -1,4 +1,6 @@
-//! The one module that talks to `robust` (Shewchuk's adaptive exact predicates).
+//! The exact predicates: float filters, then exact stages of their own
+//! ([`exact`](crate::geom::exact)); `robust` (Shewchuk's adaptive predicates) only for
+//! [`orient_value`]'s accurate value.
 //!
 //! Sign convention: [`orient`]`(a, b, c)` is [`Orientation::Ccw`] when `c` lies to the
 //! left of the directed line `a -> b` (the triangle `a, b, c` is counter-clockwise in a
@@ -11,8 +13,10 @@
 //! `orient` and `in_circle` inline the first stage of Shewchuk's adaptive tests (the
 //! float determinant against its forward error bound, with his constants). When that
 //! stage cannot decide and every coordinate is an integer below 2^29 in magnitude, the
-//! determinant is evaluated exactly in `i128`; otherwise `robust` decides.
+//! determinant is evaluated exactly in `i128`; otherwise in fixed-point integers as wide
+//! as the coordinates need ([`exact`](crate::geom::exact)).
 
+use crate::geom::exact;
 use robust::Coord;
 
 /// Smallest non-zero coordinate magnitude accepted: below it the exact predicates could
@@ -90,7 +94,7 @@ pub fn orient_value(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> f64 {
 }
 
 /// [`orient`] when the float filter cannot decide: exact in floats for small integers
-/// with a small permanent, else in `i128`, else by `robust`.
+/// with a small permanent, else in `i128`, else in [`exact`]'s integers.
 #[inline(never)]
 fn orient_slow(a: [f64; 2], b: [f64; 2], cc: [f64; 2], det: f64, sum: f64) -> f64 {
     if sum < EXACT && small_integers(&[a, b, cc]) {
@@ -98,7 +102,8 @@ fn orient_slow(a: [f64; 2], b: [f64; 2], cc: [f64; 2], det: f64, sum: f64) -> f6
     } else if let Some(sign) = orient_small_integers(a, b, cc) {
         sign
     } else {
-        robust::orient2d(c(a), c(b), c(cc))
+        // (Outside the range, where nothing is exact, the float determinant.)
+        exact::orient_sign(a, b, cc).unwrap_or(det)
     }
 }
 
@@ -142,7 +147,7 @@ fn in_circle_slow(
     } else if let Some(sign) = in_circle_small_integers(a, b, cc, d) {
         sign
     } else {
-        robust::incircle(c(a), c(b), c(cc), c(d))
+        exact::in_circle_sign(a, b, cc, d).unwrap_or(det)
     };
     if exact != 0.0 {
         return exact > 0.0;
@@ -235,11 +240,13 @@ fn in_circle_small_integers(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2])
     Some(det.signum() as f64)
 }
 
-/// Exact sign of the circle test: `> 0` inside, `0` cocircular, `< 0` outside.
+/// Exact sign of the circle test: `> 0` inside, `0` cocircular, `< 0` outside (for
+/// coordinates in the range; outside it, where nothing is exact, 0).
 #[inline]
 pub fn circle_sign(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> i8 {
     let v = in_circle_small_integers(a, b, cc, d)
-        .unwrap_or_else(|| robust::incircle(c(a), c(b), c(cc), c(d)));
+        .or_else(|| exact::in_circle_sign(a, b, cc, d))
+        .unwrap_or(0.0);
     if v > 0.0 {
         1
     } else if v < 0.0 {
