@@ -151,6 +151,7 @@ fn triangulate_into_allocates_nothing() {
 /// Crossings resolved inside the caller's memory: a ring crossed by another ring and by
 /// breaklines, both fill rules, delete and keep mode, and the capacity error.
 #[test]
+#[cfg(feature = "resolve")]
 fn resolving_crossings_allocates_nothing() {
     use islets::*;
     let pts = [
@@ -243,6 +244,7 @@ fn resolving_crossings_allocates_nothing() {
 /// by `sizing::steiner_capacity_for` and `sizing::workspace_words` (grown with
 /// `next_steiner_capacity` outside the count when the estimate is short).
 #[test]
+#[cfg(feature = "refine")]
 fn refinement_allocates_nothing() {
     use islets::*;
     let pts = [

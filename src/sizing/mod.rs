@@ -39,10 +39,11 @@ pub fn workspace_bytes(input: &Input<'_>, options: &Options<'_>) -> Result<usize
 
 /// Words of workspace for `n_points` points and `n_segment_entries` polyline vertex
 /// entries ([`Input::segment_entries`]) with the default [`Options`]: crossings resolved
-/// with no room for added points. For a buffer sized before the input is known; for other
-/// options use [`workspace_words`].
+/// with no room for added points (without feature `resolve`, refused: no edge table). For
+/// a buffer sized before the input is known; for other options use [`workspace_words`].
 pub fn workspace_words_bound(n_points: usize, n_segment_entries: usize) -> Result<usize, Error> {
-    Ok(layout::Layout::new(n_points, n_segment_entries, 0, 0, true)?.total)
+    let topology = layout::topology(&Options::DEFAULT);
+    Ok(layout::Layout::new(n_points, n_segment_entries, 0, 0, topology)?.total)
 }
 
 /// [`workspace_words_bound`] in bytes.
