@@ -1,5 +1,5 @@
 //! The exact predicates: float filters, then exact stages of their own
-//! ([`exact`](crate::geom::exact)); `robust` (Shewchuk's adaptive predicates) only for
+//! (`geom/exact.rs`); `robust` (Shewchuk's adaptive predicates) only for
 //! [`orient_value`]'s accurate value.
 //!
 //! Sign convention: [`orient`]`(a, b, c)` is [`Orientation::Ccw`] when `c` lies to the
@@ -14,7 +14,7 @@
 //! float determinant against its forward error bound, with his constants). When that
 //! stage cannot decide and every coordinate is an integer below 2^29 in magnitude, the
 //! determinant is evaluated exactly in `i128`; otherwise in fixed-point integers as wide
-//! as the coordinates need ([`exact`](crate::geom::exact)).
+//! as the coordinates need (`geom/exact.rs`).
 
 use crate::geom::exact;
 use robust::Coord;
