@@ -130,7 +130,7 @@ pub(crate) fn run(
                 .and_then(|()| embed.breaklines())
                 .map(|()| None)
         } else {
-            clean(input, options, &mut a, &mut out, observer).map(Some)
+            clean(input, options, &mut a, &mut out, threads, observer).map(Some)
         };
         match fast {
             Ok(Some((found, counts))) => {
@@ -193,6 +193,7 @@ pub(crate) fn run(
     } else if options.domain == Domain::HoleSeeds {
         let any = counts.constraint_edges > 0;
         let mut ctx = Ctx::new(input, &mut a.mesh, a.vinfo, &mut a.marks, &[]);
+        ctx.workers = workers(threads);
         hole_seeds(
             &verts,
             &mut ctx,
@@ -301,6 +302,7 @@ fn clean(
     options: &Options,
     a: &mut Arenas,
     out: &mut Sink,
+    threads: usize,
     observer: &dyn Observer,
 ) -> Result<(Found, Counts), Error> {
     let n_rings = input.rings.len();
@@ -327,10 +329,12 @@ fn clean(
     let found = if options.domain == Domain::HoleSeeds {
         let any = counts.constraint_edges > 0;
         let mut ctx = Ctx::new(input, mesh, vinfo, marks, &[]);
+        ctx.workers = workers(threads);
         hole_seeds(input.points, &mut ctx, spill, options, any, out, observer)?
     } else {
         let table = rings::table(input, input.points, vinfo, mesh, pairs)?;
         let mut ctx = Ctx::new(input, mesh, vinfo, marks, table);
+        ctx.workers = workers(threads);
         rings::check_crossings(&mut ctx)?;
         let (depth, parent) = nesting::ring_words(ring_words, n_rings);
         nesting::nesting(&ctx, depth, parent)?;
@@ -343,6 +347,11 @@ fn clean(
         search(&mut ctx, spill, depths, options, out, observer)?
     };
     Ok((found, counts))
+}
+
+/// How many threads the phases after the Delaunay one may use, from [`run`]'s `threads`.
+fn workers(threads: usize) -> usize {
+    threads.clamp(1, MAX_THREADS)
 }
 
 /// How many strips (threads) the Delaunay phase of `n` points uses when `threads` may run.

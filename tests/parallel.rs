@@ -330,3 +330,60 @@ fn the_copied_build_is_the_in_place_build_slot_for_slot() {
         assert_eq!(bits(&st[..s.steiner]), bits(&copied.steiner), "{quality:?}");
     }
 }
+
+/// Many lakes with islands (the clean fast path, no crossings): the phases after the
+/// Delaunay one on threads (the nesting walks, the land pass) give the same mesh, its
+/// regions and depths, as one thread, in delete and keep mode and with hole seeds.
+#[test]
+fn many_islets_on_the_fast_path() {
+    let mut pts = scattered(150_000, 21);
+    let mut rings: Vec<Vec<u32>> = Vec::new();
+    let mut seeds = Vec::new();
+    let mut ring = |pts: &mut Vec<[f64; 2]>, c: [f64; 2], r: f64, k: usize| {
+        let first = pts.len() as u32;
+        for i in 0..k {
+            let a = i as f64 / k as f64 * std::f64::consts::TAU;
+            pts.push([c[0] + r * a.cos(), c[1] + r * a.sin()]);
+        }
+        rings.push((first..first + k as u32).collect());
+    };
+    ring(&mut pts, [500.0, 500.0], 499.0, 600);
+    // A 24 x 24 grid of lakes of radius 9 (cells of 28), each with an island of radius 4.
+    for i in 0..24 {
+        for j in 0..24 {
+            let c = [
+                500.0 + (i as f64 - 11.5) * 28.0,
+                500.0 + (j as f64 - 11.5) * 28.0,
+            ];
+            ring(&mut pts, c, 9.0, 10 + (i + j) % 7);
+            ring(&mut pts, c, 4.0, 8);
+            seeds.push([c[0] + 6.5, c[1]]);
+        }
+    }
+    let ring_refs: Vec<&[u32]> = rings.iter().map(|r| r.as_slice()).collect();
+    let rs = PolylineSet::from_slices(&ring_refs);
+    let input = Input {
+        rings: rs.as_polylines(),
+        hole_seeds: &seeds,
+        ..Input::points(&pts)
+    };
+    for (domain, keep_islets, regions) in [
+        (Domain::Nesting, false, false),
+        (Domain::Nesting, false, true),
+        (Domain::Nesting, true, true),
+        (Domain::HoleSeeds, false, false),
+    ] {
+        let o = Options {
+            domain,
+            keep_islets,
+            regions,
+            ..Options::DEFAULT
+        };
+        let m = same_for_any_threads(&input, o);
+        assert!(m.summary.islet_triangles > 0, "{domain:?}");
+        if keep_islets {
+            assert!(m.regions.iter().any(|&r| r > 1), "{domain:?}");
+            assert!(m.depths.contains(&2), "{domain:?}");
+        }
+    }
+}

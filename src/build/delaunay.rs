@@ -18,7 +18,7 @@
 //! every edge locally Delaunay (exact `incircle`), every point either a vertex or marked as
 //! the duplicate of one in `vinfo`.
 
-use crate::build::sort::hilbert_sort;
+use crate::build::sort::{hilbert_sort, Points};
 use crate::error::Error;
 use crate::geom::predicates::{in_circle, orient, Orientation};
 use crate::geom::verts::Verts;
@@ -49,8 +49,8 @@ fn pt<P: Verts + ?Sized>(points: &P, v: u32) -> [f64; 2] {
 /// Triangles fill the arena from the front, two per inserted point, so while point `k` of
 /// the order is inserted the mesh uses at most `12k` words, and the order's unread part
 /// starts at word `12n - n + k`: the two never meet.
-pub fn sort_order(points: &[[f64; 2]], arena: &mut [u32]) {
-    let n = points.len();
+pub fn sort_order<P: Points + ?Sized>(points: &P, arena: &mut [u32]) {
+    let n = points.count();
     let len = arena.len();
     debug_assert!(len >= 12 * n.max(3));
     let (front, temp) = arena.split_at_mut(2 * n);

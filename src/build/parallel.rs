@@ -41,6 +41,7 @@
 //! triangulation is small.
 
 use crate::build::delaunay::{self, Built, DUP};
+use crate::build::sort::Picked;
 use crate::geom::predicates::lex_less;
 use crate::output::Quiet;
 use crate::topo::mesh::{next, tri, Mesh, GHOST, NONE};
@@ -288,7 +289,8 @@ fn classify(strip: &mut Strip, mesh: &Mesh, pts: &[[f64; 2]], ids: &[u32], lo: f
 
 /// Strip `j`'s points (`keys` cut the plane) copied in insertion order, with their input
 /// indices, the order sorted into the last `n` words of `region` and left there as
-/// `0, 1, ..., n - 1` ([`in_insertion_order`]).
+/// `0, 1, ..., n - 1` ([`in_insertion_order`]). The sort reads the points through the
+/// strip's input indices ([`Picked`]): the points are copied once, in insertion order.
 fn strip_in_order(
     points: &[[f64; 2]],
     keys: &[[f64; 2]],
@@ -296,18 +298,11 @@ fn strip_in_order(
     region: &mut [u32],
 ) -> Option<(Vec<[f64; 2]>, Vec<u32>)> {
     let n = region.len() / 12;
-    let mut pts: Vec<[f64; 2]> = try_vec(n)?;
     let mut ids: Vec<u32> = try_vec(n)?;
-    for (i, &p) in points.iter().enumerate() {
-        if strip_of(keys, p) == j {
-            pts.push(p);
-            ids.push(i as u32);
-        }
-    }
-    delaunay::sort_order(&pts, region);
-    // The copy in input order served the sort; the one in insertion order replaces it.
-    drop(pts);
+    ids.extend((0..points.len() as u32).filter(|&i| strip_of(keys, points[i as usize]) == j));
+    delaunay::sort_order(&Picked { points, ids: &ids }, region);
     let order = &mut region[11 * n..12 * n];
+    // The strip's ids in insertion order, over its ids in input order.
     let mut sorted: Vec<u32> = try_vec(n)?;
     sorted.extend(order.iter().map(|&k| ids[k as usize]));
     drop(ids);
@@ -360,12 +355,17 @@ fn inside_strip(p: [[f64; 2]; 3], lo: f64, hi: f64) -> bool {
         return false;
     }
     let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
-    let ux = (cy * b2 - by * c2) / d;
-    let uy = (bx * c2 - cx * b2) / d;
-    let radius = libm::sqrt(ux * ux + uy * uy);
+    let inv = 1.0 / d;
+    let ux = (cy * b2 - by * c2) * inv;
+    let uy = (bx * c2 - cx * b2) * inv;
+    let radius2 = ux * ux + uy * uy;
     let centre = p[0][0] + ux;
-    let margin = MARGIN * (radius + centre.abs() + p[0][0].abs());
-    centre - radius - margin > lo && centre + radius + margin < hi
+    // The disk is inside when each side's distance, less the relative margin of the
+    // coordinates, exceeds the radius grown by the margin: compared squared, no root.
+    let slack = MARGIN * (centre.abs() + p[0][0].abs());
+    let grown = radius2 * (1.0 + MARGIN) * (1.0 + MARGIN);
+    let (left, right) = (centre - lo - slack, hi - centre - slack);
+    left > 0.0 && right > 0.0 && left * left > grown && right * right > grown
 }
 
 /// An empty vector with room for `n` items, or `None` when that allocation fails.
@@ -480,7 +480,7 @@ fn border_triangles(
         .collect();
     let pts: Vec<[f64; 2]> = ids.iter().map(|&v| points[v as usize]).collect();
     let mut arena = vec![0u32; 12 * pts.len().max(3)];
-    delaunay::sort_order(&pts, &mut arena);
+    delaunay::sort_order(&pts[..], &mut arena);
     let mut vinfo = vec![0u32; pts.len()];
     let (half_edges, _) = arena.as_chunks_mut::<2>();
     let mut mesh = Mesh::new(half_edges);

@@ -91,6 +91,43 @@ fn round(p: [f64; 2]) -> u32 {
     last - (h.trailing_zeros() / 2).min(last)
 }
 
+/// The points a sort orders, by their index `0 .. count()`.
+pub trait Points {
+    fn count(&self) -> usize;
+    fn point(&self, i: usize) -> [f64; 2];
+}
+
+impl Points for [[f64; 2]] {
+    #[inline(always)]
+    fn count(&self) -> usize {
+        self.len()
+    }
+    #[inline(always)]
+    fn point(&self, i: usize) -> [f64; 2] {
+        self[i]
+    }
+}
+
+/// The points of `ids` in `points`, as a strip of them without a copy: point `i` is
+/// `points[ids[i]]` (the parallel build's strips).
+#[cfg(feature = "parallel")]
+pub struct Picked<'a> {
+    pub points: &'a [[f64; 2]],
+    pub ids: &'a [u32],
+}
+
+#[cfg(feature = "parallel")]
+impl Points for Picked<'_> {
+    #[inline(always)]
+    fn count(&self) -> usize {
+        self.ids.len()
+    }
+    #[inline(always)]
+    fn point(&self, i: usize) -> [f64; 2] {
+        self.points[self.ids[i] as usize]
+    }
+}
+
 /// Fewer points than this are sorted by comparison: the radix passes' fixed costs (and
 /// their counters, which live in the second buffer) do not pay off.
 pub const RADIX_MIN: usize = 1024;
@@ -105,13 +142,14 @@ const DIGIT_MAX: u32 = 12;
 /// `2n + 3 * 2^12` words, the pairs are radix sorted, otherwise sorted by comparison, to
 /// the same order. The grid has about 16 cells per point (`2^bits` a side): a finer grid
 /// buys no locality and costs radix passes.
-pub fn hilbert_sort(points: &[[f64; 2]], pairs: &mut [[u32; 2]], temp: &mut [u32]) {
-    let n = points.len();
+pub fn hilbert_sort<P: Points + ?Sized>(points: &P, pairs: &mut [[u32; 2]], temp: &mut [u32]) {
+    let n = points.count();
     let log2n = usize::BITS - n.max(1).leading_zeros();
     let bits = (log2n.div_ceil(2) + 2).clamp(1, CURVE_BITS_MAX);
     let cells = ((1u32 << bits) - 1) as f64;
     let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-    for p in points {
+    for i in 0..n {
+        let p = points.point(i);
         x0 = x0.min(p[0]);
         y0 = y0.min(p[1]);
         x1 = x1.max(p[0]);
@@ -142,12 +180,13 @@ pub fn hilbert_sort(points: &[[f64; 2]], pairs: &mut [[u32; 2]], temp: &mut [u32
     } else {
         (&mut pairs[..n], &mut temp_pairs[..])
     };
-    for (i, p) in points.iter().enumerate() {
+    for (i, pair) in first.iter_mut().enumerate().take(n) {
+        let p = points.point(i);
         let qx = ((p[0] - x0) * sx).clamp(0.0, cells) as u32;
         let qy = ((p[1] - y0) * sy).clamp(0.0, cells) as u32;
         let curve = hilbert16(qx << (16 - bits), qy << (16 - bits)) >> (32 - curve_bits);
-        let key = round(*p) << curve_bits | curve;
-        first[i] = [key, i as u32];
+        let key = round(p) << curve_bits | curve;
+        *pair = [key, i as u32];
     }
     if !radix_ok {
         pairs[..n].sort_unstable();
@@ -251,7 +290,7 @@ mod tests {
     fn sort_keeps_every_index() {
         let pts: [[f64; 2]; 5] = [[0.0, 0.0], [5.0, 5.0], [1.0, 0.0], [0.0, 1.0], [5.0, 4.0]];
         let mut pairs = [[0u32; 2]; 5];
-        hilbert_sort(&pts, &mut pairs, &mut []);
+        hilbert_sort(&pts[..], &mut pairs, &mut []);
         let mut idx: [u32; 5] = core::array::from_fn(|i| pairs[i][1]);
         idx.sort();
         assert_eq!(idx, [0, 1, 2, 3, 4]);
@@ -283,9 +322,9 @@ mod tests {
                 .collect();
             let mut pairs = vec![[0u32; 2]; n];
             let mut temp = vec![0u32; 12 * n];
-            hilbert_sort(&pts, &mut pairs, &mut temp);
+            hilbert_sort(&pts[..], &mut pairs, &mut temp);
             let mut expected = vec![[0u32; 2]; n];
-            hilbert_sort(&pts, &mut expected, &mut []);
+            hilbert_sort(&pts[..], &mut expected, &mut []);
             assert_eq!(pairs, expected, "n = {n}");
             assert!(expected.windows(2).all(|w| w[0] < w[1]));
         }

@@ -13,6 +13,9 @@ pub(crate) struct Ctx<'a, 'w> {
     pub(crate) marks: &'a mut Bits<'w>,
     /// The ring table (see [`ring_of`](crate::classify::rings::ring_of)).
     pub(crate) table: &'a [[u32; 2]],
+    /// Threads the passes that can use them may run on (1 by default; feature
+    /// `parallel`).
+    pub(crate) workers: usize,
 }
 
 impl<'a, 'w> Ctx<'a, 'w> {
@@ -32,6 +35,7 @@ impl<'a, 'w> Ctx<'a, 'w> {
             mesh,
             marks,
             table,
+            workers: 1,
         }
     }
 }

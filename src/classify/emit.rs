@@ -80,8 +80,30 @@ impl<'o> Sink<'o> {
 }
 
 /// The last pass: every triangle no flood has marked, as land, in arena order from
-/// output number `written`. Returns the new count.
-pub(crate) fn write_land(mesh: &mut Mesh, marks: &Bits, out: &mut Sink, written: usize) -> usize {
+/// output number `written`, on up to `workers` threads (feature `parallel`; the same
+/// output). Returns the new count.
+pub(crate) fn write_land(
+    mesh: &mut Mesh,
+    marks: &Bits,
+    out: &mut Sink,
+    written: usize,
+    workers: usize,
+) -> Result<usize, Error> {
+    #[cfg(feature = "parallel")]
+    if workers > 1 && mesh.triangles >= crate::classify::land::MIN_TRIANGLES {
+        return crate::classify::land::write(mesh, marks.0, out, written, workers).ok_or(
+            Error::Internal {
+                what: "a thread of the land pass failed",
+            },
+        );
+    }
+    #[cfg(not(feature = "parallel"))]
+    let _ = workers;
+    Ok(land_in_order(mesh, marks, out, written))
+}
+
+/// [`write_land`] on the calling thread.
+fn land_in_order(mesh: &mut Mesh, marks: &Bits, out: &mut Sink, written: usize) -> usize {
     let land = marks.indices(false, mesh.triangles);
     match out {
         Sink::Arrays(o) => written + write_face(mesh, o, written, land, LAND),
@@ -216,7 +238,7 @@ mod tests {
             .collect();
         let mut he = vec![[0u32; 2]; 6 * n];
         let mut vinfo = vec![0u32; n];
-        delaunay::sort_order(&pts, he.as_flattened_mut());
+        delaunay::sort_order(&pts[..], he.as_flattened_mut());
         let mut mesh = Mesh::new(&mut he);
         delaunay::build(&pts, &mut mesh, &mut vinfo, &crate::output::Quiet).unwrap();
         let slots = mesh.triangles as usize;
@@ -238,7 +260,7 @@ mod tests {
             crate::topo::flood::mark_ghosts(&mesh, &mut marks);
             let want = reference(&mesh, &marks);
             let before = 5;
-            for faces in [false, true] {
+            for (workers, faces) in WORKERS.iter().flat_map(|&w| [(w, false), (w, true)]) {
                 let (mut tris, mut regions, mut depths) = (
                     vec![[9; 3]; slots + 8],
                     vec![9; slots + 8],
@@ -250,7 +272,7 @@ mod tests {
                     depths: faces.then_some(&mut depths[..]),
                     steiner: None,
                 });
-                let end = write_land(&mut mesh, &marks, &mut out, before);
+                let end = land_pass(&mut mesh, &marks, &mut out, before, workers);
                 assert_eq!(end, before + want.len());
                 assert_eq!(&tris[before..end], &want[..]);
                 assert!(tris[..before]
@@ -264,11 +286,34 @@ mod tests {
                     assert!(a[before..end].iter().all(|&x| x == land));
                 }
             }
-            let mut copy = vec![[0u32; 2]; 6 * n];
-            let mut packed = mesh.copy_into(&mut copy);
-            let count = write_land(&mut packed, &marks, &mut Sink::Packed(&mut []), 0);
-            assert_eq!(count, want.len());
-            assert_eq!(&copy.as_flattened()[..3 * count], want.as_flattened());
+            for &workers in WORKERS {
+                let mut copy = vec![[0u32; 2]; 6 * n];
+                let mut packed = mesh.copy_into(&mut copy);
+                let count = land_pass(&mut packed, &marks, &mut Sink::Packed(&mut []), 0, workers);
+                assert_eq!(count, want.len());
+                assert_eq!(&copy.as_flattened()[..3 * count], want.as_flattened());
+            }
         }
+    }
+
+    /// The thread counts the land pass is tested with.
+    #[cfg(feature = "parallel")]
+    const WORKERS: &[usize] = &[1, 2, 3, 5];
+    #[cfg(not(feature = "parallel"))]
+    const WORKERS: &[usize] = &[1];
+
+    /// The land pass on `workers` threads, below the size where it would use one.
+    fn land_pass(
+        mesh: &mut Mesh,
+        marks: &Bits,
+        out: &mut Sink,
+        written: usize,
+        workers: usize,
+    ) -> usize {
+        #[cfg(feature = "parallel")]
+        if workers > 1 {
+            return crate::classify::land::write(mesh, marks.0, out, written, workers).unwrap();
+        }
+        write_land(mesh, marks, out, written, workers).unwrap()
     }
 }

@@ -40,40 +40,8 @@ pub(crate) fn ring_words(words: &mut [u32], n_rings: usize) -> (&mut [u32], &mut
 /// Computes each ring's depth and parent (see the module docs, phase 5), in the two words
 /// per ring it returns them in.
 pub(crate) fn nesting(ctx: &Ctx, depth: &mut [u32], parent: &mut [u32]) -> Result<(), Error> {
-    let points = ctx.points;
     let n_rings = depth.len();
-    // The walks: `parent[k]` = the ring met (with INSIDE), or NONE for the hull.
-    for k in 0..n_rings {
-        let raw = ctx.input.rings.get(k).unwrap_or(&[]);
-        let (v, a, b) =
-            extreme(points, raw, ctx.vinfo).ok_or(Error::RingDegenerate { ring: k as u32 })?;
-        // The counter-clockwise-most of the two neighbours.
-        let w = if orient(points[v as usize], points[a as usize], points[b as usize])
-            == Orientation::Ccw
-        {
-            b
-        } else {
-            a
-        };
-        let h0 = segment::along(points, ctx.mesh, ctx.vinfo, v, w).ok_or(Error::Internal {
-            what: "ring chain lost",
-        })?;
-        parent[k] = match walk_left(ctx, v, h0) {
-            Reach::Outside => NONE,
-            Reach::Ring(NONE, _) => {
-                return Err(Error::Internal {
-                    what: "ring nesting: ring edge missing from the table",
-                })
-            }
-            Reach::Ring(j, _) if j as usize >= n_rings || j as usize == k => {
-                return Err(Error::Internal {
-                    what: "ring nesting order",
-                })
-            }
-            Reach::Ring(j, inside) => j | if inside { INSIDE } else { 0 },
-        };
-        depth[k] = NOT_DONE;
-    }
+    walks(ctx, 0, depth, parent)?;
     // Resolve: a ring met from the inside is the parent, one met from the outside is a
     // sibling. The ring met has a smaller extreme vertex, so following the links always
     // ends; the path down is kept by reversing the links (no stack), then resolved on
@@ -129,6 +97,79 @@ pub(crate) fn nesting(ctx: &Ctx, depth: &mut [u32], parent: &mut [u32]) -> Resul
             link = u | (reversed & INSIDE);
             (u, back) = (back, reversed & !INSIDE);
         }
+    }
+    Ok(())
+}
+
+/// Below this many rings a second thread for the walks costs more than it saves.
+#[cfg(feature = "parallel")]
+const PARALLEL_RINGS: usize = 256;
+
+/// The walks of rings `first ..` (as many as `depth` holds), on up to `ctx.workers`
+/// threads (feature `parallel`): `parent[k]` is the ring met (with [`INSIDE`]) or
+/// [`NONE`] for the hull, `depth[k]` is [`NOT_DONE`]. The walks only read the mesh, and
+/// each ring's words are its own, so the rings are cut into runs, one a thread; the first
+/// error in ring order is the one returned, as on one thread.
+fn walks(ctx: &Ctx, first: usize, depth: &mut [u32], parent: &mut [u32]) -> Result<(), Error> {
+    #[cfg(feature = "parallel")]
+    if ctx.workers > 1 && depth.len() >= PARALLEL_RINGS {
+        let run = depth.len().div_ceil(ctx.workers);
+        let jobs: std::vec::Vec<_> = depth
+            .chunks_mut(run)
+            .zip(parent.chunks_mut(run))
+            .enumerate()
+            .map(|(i, (d, p))| (first + i * run, d, p))
+            .collect();
+        let results =
+            crate::topo::threads::run_each(jobs, |(at, d, p)| walks_in_order(ctx, at, d, p))
+                .ok_or(Error::Internal {
+                    what: "a thread of the nesting walks failed",
+                })?;
+        return results.into_iter().collect();
+    }
+    walks_in_order(ctx, first, depth, parent)
+}
+
+/// [`walks`] on the calling thread.
+fn walks_in_order(
+    ctx: &Ctx,
+    first: usize,
+    depth: &mut [u32],
+    parent: &mut [u32],
+) -> Result<(), Error> {
+    let points = ctx.points;
+    let n_rings = ctx.input.rings.len();
+    for (i, (d, p)) in depth.iter_mut().zip(parent.iter_mut()).enumerate() {
+        let k = first + i;
+        let raw = ctx.input.rings.get(k).unwrap_or(&[]);
+        let (v, a, b) =
+            extreme(points, raw, ctx.vinfo).ok_or(Error::RingDegenerate { ring: k as u32 })?;
+        // The counter-clockwise-most of the two neighbours.
+        let w = if orient(points[v as usize], points[a as usize], points[b as usize])
+            == Orientation::Ccw
+        {
+            b
+        } else {
+            a
+        };
+        let h0 = segment::along(points, ctx.mesh, ctx.vinfo, v, w).ok_or(Error::Internal {
+            what: "ring chain lost",
+        })?;
+        *p = match walk_left(ctx, v, h0) {
+            Reach::Outside => NONE,
+            Reach::Ring(NONE, _) => {
+                return Err(Error::Internal {
+                    what: "ring nesting: ring edge missing from the table",
+                })
+            }
+            Reach::Ring(j, _) if j as usize >= n_rings || j as usize == k => {
+                return Err(Error::Internal {
+                    what: "ring nesting order",
+                })
+            }
+            Reach::Ring(j, inside) => j | if inside { INSIDE } else { 0 },
+        };
+        *d = NOT_DONE;
     }
     Ok(())
 }

@@ -79,6 +79,7 @@ pub(crate) fn search(
         mesh,
         marks,
         table,
+        workers,
         ..
     } = ctx;
     let seeds = Seeds {
@@ -122,7 +123,7 @@ pub(crate) fn search(
             }
         });
     }
-    written = write_land(mesh, marks, out, written);
+    written = write_land(mesh, marks, out, written, *workers)?;
     if written != kept {
         return Err(Error::Internal {
             what: "face count mismatch",
@@ -178,7 +179,12 @@ pub(crate) fn hole_seeds<P: Verts + ?Sized>(
     let keep = options.keep_islets;
     let stack = options.search_stack.get();
     let input = ctx.input;
-    let Ctx { mesh, marks, .. } = ctx;
+    let Ctx {
+        mesh,
+        marks,
+        workers,
+        ..
+    } = ctx;
     marks.clear_all();
     let ghosts = mark_ghosts(mesh, marks);
     let stop = |m: &Mesh, e: u32| m.is_constraint(e);
@@ -239,7 +245,7 @@ pub(crate) fn hole_seeds<P: Verts + ?Sized>(
             fill_face(out, first..written, face);
         }
     }
-    written = write_land(mesh, marks, out, written);
+    written = write_land(mesh, marks, out, written, *workers)?;
     Ok(Found {
         removed,
         islets,

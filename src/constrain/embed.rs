@@ -3,6 +3,7 @@
 //! it is split at are marked while it is inserted); a crossing or an overlap names both
 //! segments, the earlier one found again by [`find_segment`].
 
+use crate::build::delaunay::DUP;
 use crate::constrain::polyline::{Cursor, Effective};
 use crate::constrain::ring::{ring_ccw, Chain};
 use crate::constrain::segment::{self, Hit};
@@ -12,7 +13,8 @@ use crate::input::Input;
 use crate::output::Observer;
 use crate::topo::arenas::Arenas;
 use crate::topo::bits::Bits;
-use crate::topo::mesh::{Mesh, NONE};
+use crate::topo::mesh::{tri, Mesh, NONE};
+use crate::topo::prefetch;
 
 /// The embedding's state: the mesh and arenas it works in, and what it added so far.
 pub(crate) struct Embed<'a, 'w> {
@@ -86,6 +88,7 @@ impl Embed<'_, '_> {
                 break;
             }
             self.marks.set(v);
+            self.prefetch_ahead(k, pos as usize);
             if let Some(from) = last {
                 result = self.ring_edge(k, from, v, &mut counts);
                 if result.is_err() {
@@ -117,6 +120,32 @@ impl Embed<'_, '_> {
         result?;
         ring_ccw(self.points, raw, self.vinfo).ok_or(Error::RingDegenerate { ring: k as u32 })?;
         Ok(())
+    }
+
+    /// Hints the CPU to fetch what the edges a few ahead of ring `k`'s vertex at `pos`
+    /// will read first (their start vertex's `vinfo` word, and a step later the triangle
+    /// it names), reading on into ring `k + 1`: ring vertices are scattered over the
+    /// arena, and each edge's first read would be a cache miss. No effect on the result.
+    #[inline(always)]
+    fn prefetch_ahead(&self, k: usize, pos: usize) {
+        /// How many vertices ahead the triangle, and twice that the `vinfo` word.
+        const AHEAD: usize = 3;
+        let rings = self.input.rings;
+        let vertex = |d: usize| {
+            let raw = rings.get(k)?;
+            match raw.get(pos + d) {
+                Some(&v) => Some(v),
+                None => rings.get(k + 1)?.get(pos + d - raw.len()).copied(),
+            }
+        };
+        if let Some(v) = vertex(2 * AHEAD) {
+            if let Some(info) = self.vinfo.get(v as usize) {
+                prefetch::read(info);
+            }
+        }
+        if let Some(&info) = vertex(AHEAD).and_then(|v| self.vinfo.get(v as usize)) {
+            self.mesh.prefetch(tri(info & !DUP));
+        }
     }
 
     /// Inserts ring `ring`'s edge from `from = (input position, vertex)` to `to`, refusing

@@ -28,13 +28,7 @@ impl Bits<'_> {
     /// The indices below `len` whose bit is `value`, in increasing order, found a word at
     /// a time (a word with none costs one test).
     pub(crate) fn indices(&self, value: bool, len: u32) -> Indices<'_> {
-        Indices {
-            words: self.0.iter(),
-            flip: if value { 0 } else { u32::MAX },
-            word: 0,
-            base: 0u32.wrapping_sub(32),
-            len,
-        }
+        Indices::new(self.0, value, 0, len)
     }
     pub(crate) fn clear_all(&mut self) {
         self.0.iter_mut().for_each(|w| *w = 0);
@@ -80,6 +74,39 @@ pub(crate) struct Indices<'a> {
     len: u32,
 }
 
+impl<'a> Indices<'a> {
+    /// The indices from `32 * first` and below `len` whose bit in `words` is `value`.
+    pub(crate) fn new(words: &'a [u32], value: bool, first: usize, len: u32) -> Self {
+        Indices {
+            words: words.get(first..).unwrap_or_default().iter(),
+            flip: if value { 0 } else { u32::MAX },
+            word: 0,
+            base: ((first as u32) << 5).wrapping_sub(32),
+            len,
+        }
+    }
+}
+
+/// How many of the indices from `32 * first` and below `len` have their bit in `words`
+/// clear: a popcount a word.
+#[cfg_attr(not(feature = "parallel"), allow(dead_code))]
+pub(crate) fn count_clear(words: &[u32], first: usize, len: u32) -> usize {
+    let last = (len as usize).div_ceil(32);
+    let end = last.min(words.len());
+    let mut count: usize = words
+        .get(first..end)
+        .unwrap_or_default()
+        .iter()
+        .map(|w| w.count_zeros() as usize)
+        .sum();
+    // The bits of the last word at and past `len` are not indices.
+    if end == last && end > first && !len.is_multiple_of(32) {
+        let tail = words[end - 1] | (u32::MAX << (len % 32));
+        count -= words[end - 1].count_zeros() as usize - tail.count_zeros() as usize;
+    }
+    count
+}
+
 impl Iterator for Indices<'_> {
     type Item = u32;
 
@@ -101,6 +128,36 @@ impl Iterator for Indices<'_> {
 #[cfg(test)]
 mod tests {
     use super::Bits;
+
+    #[test]
+    fn indices_and_counts_from_a_word_on() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut words = [0u32; 6];
+        for round in 0..100 {
+            for w in words.iter_mut() {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                *w = if round % 3 == 0 {
+                    u32::MAX
+                } else {
+                    seed as u32
+                };
+            }
+            let bits = Bits(&mut words);
+            for first in 0..7 {
+                for len in [0u32, 5, 32, 63, 64, 65, 150, 191, 192, 500] {
+                    let want: std::vec::Vec<u32> = ((32 * first as u32)..len.min(192))
+                        .filter(|&i| !bits.get(i))
+                        .collect();
+                    let got: std::vec::Vec<u32> =
+                        super::Indices::new(bits.0, false, first, len).collect();
+                    assert_eq!(got, want, "first {first} len {len}");
+                    assert_eq!(super::count_clear(bits.0, first, len), want.len());
+                }
+            }
+        }
+    }
 
     #[test]
     fn indices_are_the_bits_with_the_value_below_the_length() {

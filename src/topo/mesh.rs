@@ -92,6 +92,26 @@ impl<'w> Mesh<'w> {
         }
     }
 
+    /// The triangles in use cut at the ids `cuts` (increasing, at most `triangles`) into
+    /// meshes of their own, each numbering its triangles from 0: for passes that read or
+    /// rewrite each part on its own (the parallel land pass), which follow no twin.
+    #[cfg(feature = "parallel")]
+    pub fn parts(&mut self, cuts: &[u32]) -> std::vec::Vec<Mesh<'_>> {
+        let mut parts = std::vec::Vec::with_capacity(cuts.len() + 1);
+        let mut rest: &mut [[u32; 2]] = &mut self.he[..3 * self.triangles as usize];
+        let mut start = 0u32;
+        for &cut in cuts.iter().chain(core::iter::once(&self.triangles)) {
+            let (part, tail) = core::mem::take(&mut rest).split_at_mut(3 * (cut - start) as usize);
+            parts.push(Mesh {
+                he: part,
+                triangles: cut - start,
+            });
+            rest = tail;
+            start = cut;
+        }
+        parts
+    }
+
     /// Entry `k` of the insertion order of `n` points, kept in the arena's last `n` words
     /// (see `delaunay::sort_order`) until the triangles fill them.
     #[inline(always)]

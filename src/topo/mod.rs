@@ -6,3 +6,5 @@ pub(crate) mod bits;
 pub(crate) mod flood;
 pub(crate) mod mesh;
 pub(crate) mod prefetch;
+#[cfg(feature = "parallel")]
+pub(crate) mod threads;
