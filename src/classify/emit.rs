@@ -4,7 +4,7 @@
 
 use crate::error::Error;
 use crate::output::Output;
-use crate::topo::bits::Bits;
+use crate::topo::bits::{clear_runs, Bits};
 use crate::topo::mesh::Mesh;
 
 /// What a classification found, in triangles.
@@ -104,35 +104,55 @@ pub(crate) fn write_land(
 
 /// [`write_land`] on the calling thread.
 fn land_in_order(mesh: &mut Mesh, marks: &Bits, out: &mut Sink, written: usize) -> usize {
-    let land = marks.indices(false, mesh.triangles);
+    let total = mesh.triangles;
     match out {
-        Sink::Arrays(o) => written + write_face(mesh, o, written, land, LAND),
+        Sink::Arrays(o) => {
+            let slots = o.triangles.get_mut(written..).unwrap_or_default();
+            let n = write_land_runs(mesh, marks.0, 0, total, slots);
+            fill_face(o, written..written + n, LAND);
+            written + n
+        }
         Sink::Domain => written,
         Sink::Packed(_) => {
             debug_assert_eq!(written, 0);
-            pack(mesh, land)
+            pack_land_runs(mesh, marks.0, 0, total)
         }
     }
 }
 
-/// Writes triangles `ts` (of one face) as output numbers `first, first + 1, ...`: their
-/// vertices, then the face's region and depth over the whole run at once. Returns how many
-/// were written (fewer than `ts` holds only when the arrays are full).
-pub(crate) fn write_face(
+/// Writes the vertices of the triangles `a .. b` whose bit in `marks` is clear (`a` a
+/// multiple of 32) into `slots`, in order, a run of consecutive ones at a time; returns
+/// how many (fewer than there are only when `slots` is full).
+pub(crate) fn write_land_runs(
     mesh: &Mesh,
-    out: &mut Output,
-    first: usize,
-    ts: impl Iterator<Item = u32>,
-    face: Face,
+    marks: &[u32],
+    a: u32,
+    b: u32,
+    slots: &mut [[u32; 3]],
 ) -> usize {
-    let slots = out.triangles.get_mut(first..).unwrap_or_default();
-    let mut n = 0;
-    for (slot, t) in slots.iter_mut().zip(ts) {
-        *slot = mesh.vertices(t);
-        n += 1;
+    let mut i = 0;
+    for (s, e) in clear_runs(marks, a as usize / 32, b) {
+        let count = ((e - s) as usize).min(slots.len() - i);
+        mesh.write_run(s, &mut slots[i..i + count]);
+        i += count;
+        if i == slots.len() {
+            break;
+        }
     }
-    fill_face(out, first..first + n, face);
-    n
+    i
+}
+
+/// Packs the triangles `a .. b` whose bit in `marks` is clear over the front of `part`,
+/// the mesh of those triangles numbered from `a` (a multiple of 32), a run at a time
+/// ([`Mesh::pack_run`]); returns how many.
+pub(crate) fn pack_land_runs(part: &mut Mesh, marks: &[u32], a: u32, b: u32) -> usize {
+    let mut i = 0;
+    for (s, e) in clear_runs(marks, a as usize / 32, b) {
+        let count = (e - s) as usize;
+        part.pack_run(i, s - a, count);
+        i += count;
+    }
+    i
 }
 
 /// Gives output triangles `run` (written by [`emit_vertices`]) the region and depth of

@@ -10,8 +10,8 @@
 //! the count before it, so each move goes down and lands below the next run's words.
 //! The output is the sequential one, word for word.
 
-use crate::classify::emit::{fill_face, Sink, LAND};
-use crate::topo::bits::{count_clear, Indices};
+use crate::classify::emit::{fill_face, pack_land_runs, write_land_runs, Sink, LAND};
+use crate::topo::bits::count_clear;
 use crate::topo::mesh::Mesh;
 use crate::topo::threads::run_each;
 use std::vec::Vec;
@@ -57,10 +57,7 @@ pub(crate) fn write(
             }
             let mesh = &*mesh;
             run_each(jobs, |(a, b, slice)| {
-                let ts = Indices::new(marks, false, a as usize / 32, b);
-                for (slot, t) in slice.iter_mut().zip(ts) {
-                    *slot = mesh.vertices(t);
-                }
+                write_land_runs(mesh, marks, a, b, slice)
             })?;
             fill_face(o, written..written + land, LAND);
             Some(written + land)
@@ -68,11 +65,8 @@ pub(crate) fn write(
         Sink::Packed(_) => {
             let jobs: Vec<_> = mesh.parts(&cuts).into_iter().zip(&starts).collect();
             run_each(jobs, |(mut part, &a)| {
-                let len = part.triangles;
-                let ts = Indices::new(marks, false, a as usize / 32, a + len);
-                for (i, t) in ts.enumerate() {
-                    part.pack(i, t - a);
-                }
+                let b = a + part.triangles;
+                pack_land_runs(&mut part, marks, a, b)
             })?;
             let words = mesh.words();
             let mut to = 0;

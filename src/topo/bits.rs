@@ -87,6 +87,80 @@ impl<'a> Indices<'a> {
     }
 }
 
+/// The runs of consecutive indices from `32 * first` and below `len` whose bit in
+/// `words` is clear, as `(start, end)`, increasing and maximal: a marks pass copies
+/// whole runs (most words of land are all clear) rather than going index by index.
+pub(crate) fn clear_runs(words: &[u32], first: usize, len: u32) -> ClearRuns<'_> {
+    ClearRuns {
+        words: words.get(first..).unwrap_or_default().iter().enumerate(),
+        first,
+        mask: 0,
+        base: 0,
+        len,
+        pending: None,
+    }
+}
+
+/// The iterator of [`clear_runs`].
+pub(crate) struct ClearRuns<'a> {
+    words: core::iter::Enumerate<core::slice::Iter<'a, u32>>,
+    first: usize,
+    /// The current word's clear bits not reported yet, as set bits.
+    mask: u32,
+    /// The index of the current word's bit 0.
+    base: u32,
+    len: u32,
+    /// The run found last, reported once the next one does not extend it.
+    pending: Option<(u32, u32)>,
+}
+
+impl Iterator for ClearRuns<'_> {
+    type Item = (u32, u32);
+
+    fn next(&mut self) -> Option<(u32, u32)> {
+        loop {
+            if self.mask == 0 {
+                let Some((i, &w)) = self.words.next() else {
+                    return self.pending.take();
+                };
+                self.base = ((self.first + i) as u32) << 5;
+                if self.base >= self.len {
+                    self.words = [].iter().enumerate();
+                    return self.pending.take();
+                }
+                let left = self.len - self.base;
+                self.mask = if left < 32 {
+                    !w & ((1 << left) - 1)
+                } else {
+                    !w
+                };
+                if self.mask == 0 {
+                    if let Some(p) = self.pending.take() {
+                        return Some(p);
+                    }
+                    continue;
+                }
+            }
+            let from = self.mask.trailing_zeros();
+            let ones = (self.mask >> from).trailing_ones();
+            self.mask = if from + ones >= 32 {
+                0
+            } else {
+                self.mask & !(((1 << ones) - 1) << from)
+            };
+            let (start, end) = (self.base + from, self.base + from + ones);
+            match self.pending {
+                Some((s, e)) if e == start => self.pending = Some((s, end)),
+                Some(p) => {
+                    self.pending = Some((start, end));
+                    return Some(p);
+                }
+                None => self.pending = Some((start, end)),
+            }
+        }
+    }
+}
+
 /// How many of the indices from `32 * first` and below `len` have their bit in `words`
 /// clear: a popcount a word.
 #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
@@ -134,14 +208,17 @@ mod tests {
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut words = [0u32; 6];
         for round in 0..100 {
-            for w in words.iter_mut() {
+            for (i, w) in words.iter_mut().enumerate() {
                 seed ^= seed << 13;
                 seed ^= seed >> 7;
                 seed ^= seed << 17;
-                *w = if round % 3 == 0 {
-                    u32::MAX
-                } else {
-                    seed as u32
+                *w = match (round % 4, (seed >> 40) % 3) {
+                    (0, _) => u32::MAX,
+                    // Runs across whole words of land, and ending at a word's edges.
+                    (1, 0) | (2, _) if i % 2 == 0 => 0,
+                    (1, 1) => 1 << 31,
+                    (1, _) => 1,
+                    _ => seed as u32,
                 };
             }
             let bits = Bits(&mut words);
@@ -153,6 +230,13 @@ mod tests {
                     let got: std::vec::Vec<u32> =
                         super::Indices::new(bits.0, false, first, len).collect();
                     assert_eq!(got, want, "first {first} len {len}");
+                    let runs: std::vec::Vec<(u32, u32)> =
+                        super::clear_runs(bits.0, first, len).collect();
+                    let flat: std::vec::Vec<u32> = runs.iter().flat_map(|&(s, e)| s..e).collect();
+                    assert_eq!(flat, want, "runs: first {first} len {len}");
+                    // Maximal: no run is empty or touches the next.
+                    assert!(runs.iter().all(|&(s, e)| s < e));
+                    assert!(runs.windows(2).all(|w| w[0].1 < w[1].0));
                     assert_eq!(super::count_clear(bits.0, first, len), want.len());
                 }
             }

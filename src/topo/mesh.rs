@@ -132,6 +132,38 @@ impl<'w> Mesh<'w> {
         words[3 * i..3 * i + 3].copy_from_slice(&tri);
     }
 
+    /// [`pack`](Self::pack) of the run of triangles `s .. s + count` as output triangles
+    /// `i .. i + count` (`i <= s`), one bounds check for the run: each triangle is read
+    /// before a later one's words are written, as in `pack`.
+    #[inline]
+    pub fn pack_run(&mut self, i: usize, s: u32, count: usize) {
+        let s = s as usize;
+        debug_assert!(i <= s);
+        let words = self.he.as_flattened_mut();
+        let Some(words) = words.get_mut(..6 * (s + count)) else {
+            return;
+        };
+        for j in 0..count {
+            let src = 6 * (s + j);
+            let tri = [words[src], words[src + 2], words[src + 4]];
+            let dst = 3 * (i + j);
+            words[dst..dst + 3].copy_from_slice(&tri);
+        }
+    }
+
+    /// The vertices of the run of triangles `s .. s + out.len()` into `out`, in order.
+    #[inline]
+    pub fn write_run(&self, s: u32, out: &mut [[u32; 3]]) {
+        let (triangles, _) = self.he.as_chunks::<3>();
+        let s = s as usize;
+        let Some(run) = triangles.get(s..s + out.len()) else {
+            return;
+        };
+        for (slot, [a, b, c]) in out.iter_mut().zip(run) {
+            *slot = [a[0], b[0], c[0]];
+        }
+    }
+
     /// The vertices of triangle `t`, counter-clockwise: the origins of `3t, 3t+1, 3t+2`
     /// (one bounds check for the three).
     #[inline(always)]
