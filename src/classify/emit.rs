@@ -4,7 +4,7 @@
 
 use crate::error::Error;
 use crate::output::Output;
-use crate::topo::bits::Bits;
+use crate::topo::bits::{clear_runs, Bits};
 use crate::topo::mesh::Mesh;
 
 /// What a classification found, in triangles.
@@ -81,37 +81,79 @@ impl<'o> Sink<'o> {
 }
 
 /// The last pass: every triangle no flood has marked, as land, in arena order from
-/// output number `written`. Returns the new count.
-pub(crate) fn write_land(mesh: &mut Mesh, marks: &Bits, out: &mut Sink, written: usize) -> usize {
-    let land = marks.indices(false, mesh.triangles);
+/// output number `written`, on up to `workers` threads (feature `parallel`; the same
+/// output). Returns the new count.
+pub(crate) fn write_land(
+    mesh: &mut Mesh,
+    marks: &Bits,
+    out: &mut Sink,
+    written: usize,
+    workers: usize,
+) -> Result<usize, Error> {
+    #[cfg(feature = "parallel")]
+    if workers > 1 && mesh.triangles >= crate::classify::land::MIN_TRIANGLES {
+        return crate::classify::land::write(mesh, marks.0, out, written, workers).ok_or(
+            Error::Internal {
+                what: "a thread of the land pass failed",
+            },
+        );
+    }
+    #[cfg(not(feature = "parallel"))]
+    let _ = workers;
+    Ok(land_in_order(mesh, marks, out, written))
+}
+
+/// [`write_land`] on the calling thread.
+fn land_in_order(mesh: &mut Mesh, marks: &Bits, out: &mut Sink, written: usize) -> usize {
+    let total = mesh.triangles;
     match out {
-        Sink::Arrays(o) => written + write_face(mesh, o, written, land, LAND),
+        Sink::Arrays(o) => {
+            let slots = o.triangles.get_mut(written..).unwrap_or_default();
+            let n = write_land_runs(mesh, marks.0, 0, total, slots);
+            fill_face(o, written..written + n, LAND);
+            written + n
+        }
         Sink::Domain => written,
         Sink::Packed(_) => {
             debug_assert_eq!(written, 0);
-            pack(mesh, land)
+            pack_land_runs(mesh, marks.0, 0, total)
         }
     }
 }
 
-/// Writes triangles `ts` (of one face) as output numbers `first, first + 1, ...`: their
-/// vertices, then the face's region and depth over the whole run at once. Returns how many
-/// were written (fewer than `ts` holds only when the arrays are full).
-pub(crate) fn write_face(
+/// Writes the vertices of the triangles `a .. b` whose bit in `marks` is clear (`a` a
+/// multiple of 32) into `slots`, in order, a run of consecutive ones at a time; returns
+/// how many (fewer than there are only when `slots` is full).
+pub(crate) fn write_land_runs(
     mesh: &Mesh,
-    out: &mut Output,
-    first: usize,
-    ts: impl Iterator<Item = u32>,
-    face: Face,
+    marks: &[u32],
+    a: u32,
+    b: u32,
+    slots: &mut [[u32; 3]],
 ) -> usize {
-    let slots = out.triangles.get_mut(first..).unwrap_or_default();
-    let mut n = 0;
-    for (slot, t) in slots.iter_mut().zip(ts) {
-        *slot = mesh.vertices(t);
-        n += 1;
+    let mut i = 0;
+    for (s, e) in clear_runs(marks, a as usize / 32, b) {
+        let count = ((e - s) as usize).min(slots.len() - i);
+        mesh.write_run(s, &mut slots[i..i + count]);
+        i += count;
+        if i == slots.len() {
+            break;
+        }
     }
-    fill_face(out, first..first + n, face);
-    n
+    i
+}
+
+/// Packs the triangles `a .. b` whose bit in `marks` is clear over the front of `part`,
+/// the mesh of those triangles numbered from `a` (a multiple of 32), a run at a time
+/// ([`Mesh::pack_run`]); returns how many.
+pub(crate) fn pack_land_runs(part: &mut Mesh, marks: &[u32], a: u32, b: u32) -> usize {
+    let mut i = 0;
+    for (s, e) in clear_runs(marks, a as usize / 32, b) {
+        let count = (e - s) as usize;
+        part.pack_run(i, s - a, count);
+        i += count;
+    }
+    i
 }
 
 /// Gives output triangles `run` (written by [`emit_vertices`]) the region and depth of
@@ -218,7 +260,7 @@ mod tests {
             .collect();
         let mut he = vec![[0u32; 2]; 6 * n];
         let mut vinfo = vec![0u32; n];
-        delaunay::sort_order(&pts, he.as_flattened_mut());
+        delaunay::sort_order(&pts[..], he.as_flattened_mut());
         let mut mesh = Mesh::new(&mut he);
         delaunay::build(&pts, &mut mesh, &mut vinfo, &crate::output::Quiet).unwrap();
         let slots = mesh.triangles as usize;
@@ -240,7 +282,7 @@ mod tests {
             crate::topo::flood::mark_ghosts(&mesh, &mut marks);
             let want = reference(&mesh, &marks);
             let before = 5;
-            for faces in [false, true] {
+            for (workers, faces) in WORKERS.iter().flat_map(|&w| [(w, false), (w, true)]) {
                 let (mut tris, mut regions, mut depths) = (
                     vec![[9; 3]; slots + 8],
                     vec![9; slots + 8],
@@ -252,7 +294,7 @@ mod tests {
                     depths: faces.then_some(&mut depths[..]),
                     steiner: None,
                 });
-                let end = write_land(&mut mesh, &marks, &mut out, before);
+                let end = land_pass(&mut mesh, &marks, &mut out, before, workers);
                 assert_eq!(end, before + want.len());
                 assert_eq!(&tris[before..end], &want[..]);
                 assert!(tris[..before]
@@ -266,11 +308,34 @@ mod tests {
                     assert!(a[before..end].iter().all(|&x| x == land));
                 }
             }
-            let mut copy = vec![[0u32; 2]; 6 * n];
-            let mut packed = mesh.copy_into(&mut copy);
-            let count = write_land(&mut packed, &marks, &mut Sink::Packed(&mut []), 0);
-            assert_eq!(count, want.len());
-            assert_eq!(&copy.as_flattened()[..3 * count], want.as_flattened());
+            for &workers in WORKERS {
+                let mut copy = vec![[0u32; 2]; 6 * n];
+                let mut packed = mesh.copy_into(&mut copy);
+                let count = land_pass(&mut packed, &marks, &mut Sink::Packed(&mut []), 0, workers);
+                assert_eq!(count, want.len());
+                assert_eq!(&copy.as_flattened()[..3 * count], want.as_flattened());
+            }
         }
+    }
+
+    /// The thread counts the land pass is tested with.
+    #[cfg(feature = "parallel")]
+    const WORKERS: &[usize] = &[1, 2, 3, 5];
+    #[cfg(not(feature = "parallel"))]
+    const WORKERS: &[usize] = &[1];
+
+    /// The land pass on `workers` threads, below the size where it would use one.
+    fn land_pass(
+        mesh: &mut Mesh,
+        marks: &Bits,
+        out: &mut Sink,
+        written: usize,
+        workers: usize,
+    ) -> usize {
+        #[cfg(feature = "parallel")]
+        if workers > 1 {
+            return crate::classify::land::write(mesh, marks.0, out, written, workers).unwrap();
+        }
+        write_land(mesh, marks, out, written, workers).unwrap()
     }
 }

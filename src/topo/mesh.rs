@@ -94,6 +94,26 @@ impl<'w> Mesh<'w> {
         }
     }
 
+    /// The triangles in use cut at the ids `cuts` (increasing, at most `triangles`) into
+    /// meshes of their own, each numbering its triangles from 0: for passes that read or
+    /// rewrite each part on its own (the parallel land pass), which follow no twin.
+    #[cfg(feature = "parallel")]
+    pub fn parts(&mut self, cuts: &[u32]) -> std::vec::Vec<Mesh<'_>> {
+        let mut parts = std::vec::Vec::with_capacity(cuts.len() + 1);
+        let mut rest: &mut [[u32; 2]] = &mut self.he[..3 * self.triangles as usize];
+        let mut start = 0u32;
+        for &cut in cuts.iter().chain(core::iter::once(&self.triangles)) {
+            let (part, tail) = core::mem::take(&mut rest).split_at_mut(3 * (cut - start) as usize);
+            parts.push(Mesh {
+                he: part,
+                triangles: cut - start,
+            });
+            rest = tail;
+            start = cut;
+        }
+        parts
+    }
+
     /// Entry `k` of the insertion order of `n` points, kept in the arena's last `n` words
     /// (see `delaunay::sort_order`) until the triangles fill them.
     #[inline(always)]
@@ -112,6 +132,38 @@ impl<'w> Mesh<'w> {
         debug_assert!(i <= t as usize);
         let words = self.he.as_flattened_mut();
         words[3 * i..3 * i + 3].copy_from_slice(&tri);
+    }
+
+    /// [`pack`](Self::pack) of the run of triangles `s .. s + count` as output triangles
+    /// `i .. i + count` (`i <= s`), one bounds check for the run: each triangle is read
+    /// before a later one's words are written, as in `pack`.
+    #[inline]
+    pub fn pack_run(&mut self, i: usize, s: u32, count: usize) {
+        let s = s as usize;
+        debug_assert!(i <= s);
+        let words = self.he.as_flattened_mut();
+        let Some(words) = words.get_mut(..6 * (s + count)) else {
+            return;
+        };
+        for j in 0..count {
+            let src = 6 * (s + j);
+            let tri = [words[src], words[src + 2], words[src + 4]];
+            let dst = 3 * (i + j);
+            words[dst..dst + 3].copy_from_slice(&tri);
+        }
+    }
+
+    /// The vertices of the run of triangles `s .. s + out.len()` into `out`, in order.
+    #[inline]
+    pub fn write_run(&self, s: u32, out: &mut [[u32; 3]]) {
+        let (triangles, _) = self.he.as_chunks::<3>();
+        let s = s as usize;
+        let Some(run) = triangles.get(s..s + out.len()) else {
+            return;
+        };
+        for (slot, [a, b, c]) in out.iter_mut().zip(run) {
+            *slot = [a[0], b[0], c[0]];
+        }
     }
 
     /// The vertices of triangle `t`, counter-clockwise: the origins of `3t, 3t+1, 3t+2`
