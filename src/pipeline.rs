@@ -134,7 +134,7 @@ pub(crate) fn run(
         // Without the edge table every run is the fast path's: `Options::check` refuses
         // the winding rule and refinement, and crossings are refused.
         let _ = added;
-        let (found, counts) = clean(input, options, &mut a, &mut out, observer)?;
+        let (found, counts) = clean(input, options, &mut a, &mut out, run.threads, observer)?;
         options.phase(Phase::Done);
         Ok(run.summary(found, counts, 0))
     }
@@ -170,7 +170,7 @@ fn with_edge_table(
                 .and_then(|()| embed.breaklines())
                 .map(|()| None)
         } else {
-            clean(input, options, &mut a, &mut out, threads, observer).map(Some)
+            clean(input, options, &mut a, &mut out, run.threads, observer).map(Some)
         };
         match fast {
             Ok(Some((found, counts))) => {
@@ -237,7 +237,7 @@ fn with_edge_table(
     } else if options.domain == Domain::HoleSeeds {
         let any = counts.constraint_edges > 0;
         let mut ctx = Ctx::new(input, &mut a.mesh, a.vinfo, &mut a.marks, &[]);
-        ctx.workers = workers(threads);
+        ctx.workers = workers(run.threads);
         hole_seeds(
             &verts,
             &mut ctx,
@@ -411,7 +411,8 @@ fn clean(
     Ok((found, counts))
 }
 
-/// How many threads the phases after the Delaunay one may use, from [`run`]'s `threads`.
+/// How many threads the phases after the Delaunay one use: as many as it ran on (one on
+/// the firmware path, with refinement, and below two strips of points).
 fn workers(threads: usize) -> usize {
     threads.clamp(1, MAX_THREADS)
 }

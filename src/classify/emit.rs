@@ -183,6 +183,7 @@ pub(crate) fn emit(mesh: &Mesh, out: &mut Output, i: usize, t: u32, face: Face) 
 
 /// Packs triangles `ts`, in increasing order, over the front of the arena
 /// ([`Sink::Packed`], see [`Mesh::pack`]); returns how many.
+#[cfg_attr(not(feature = "resolve"), allow(dead_code))]
 pub(crate) fn pack(mesh: &mut Mesh, ts: impl Iterator<Item = u32>) -> usize {
     let mut i = 0;
     for t in ts {

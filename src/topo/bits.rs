@@ -27,6 +27,7 @@ impl Bits<'_> {
     }
     /// The indices below `len` whose bit is `value`, in increasing order, found a word at
     /// a time (a word with none costs one test).
+    #[cfg_attr(not(feature = "resolve"), allow(dead_code))]
     pub(crate) fn indices(&self, value: bool, len: u32) -> Indices<'_> {
         Indices::new(self.0, value, 0, len)
     }
@@ -63,6 +64,7 @@ impl Bits<'_> {
 }
 
 /// The iterator of [`Bits::indices`].
+#[cfg_attr(not(feature = "resolve"), allow(dead_code))]
 pub(crate) struct Indices<'a> {
     words: core::slice::Iter<'a, u32>,
     /// `u32::MAX` to find clear bits, 0 to find set ones.
@@ -74,6 +76,7 @@ pub(crate) struct Indices<'a> {
     len: u32,
 }
 
+#[cfg_attr(not(feature = "resolve"), allow(dead_code))]
 impl<'a> Indices<'a> {
     /// The indices from `32 * first` and below `len` whose bit in `words` is `value`.
     pub(crate) fn new(words: &'a [u32], value: bool, first: usize, len: u32) -> Self {
