@@ -2,9 +2,10 @@
 //! caller's arrays with their region id and depth, or packed over the front of the
 //! workspace (delete mode without regions).
 
+use crate::classify::land;
 use crate::error::Error;
 use crate::output::Output;
-use crate::topo::bits::{clear_runs, Bits};
+use crate::topo::bits::Bits;
 use crate::topo::mesh::Mesh;
 
 /// What a classification found, in triangles.
@@ -82,7 +83,7 @@ impl<'o> Sink<'o> {
 
 /// The last pass: every triangle no flood has marked, as land, in arena order from
 /// output number `written`, on up to `workers` threads (feature `parallel`; the same
-/// output). Returns the new count.
+/// output, [`land`]). Returns the new count.
 pub(crate) fn write_land(
     mesh: &mut Mesh,
     marks: &Bits,
@@ -90,70 +91,34 @@ pub(crate) fn write_land(
     written: usize,
     workers: usize,
 ) -> Result<usize, Error> {
-    #[cfg(feature = "parallel")]
-    if workers > 1 && mesh.triangles >= crate::classify::land::MIN_TRIANGLES {
-        return crate::classify::land::write(mesh, marks.0, out, written, workers).ok_or(
-            Error::Internal {
-                what: "a thread of the land pass failed",
-            },
-        );
-    }
-    #[cfg(not(feature = "parallel"))]
-    let _ = workers;
-    Ok(land_in_order(mesh, marks, out, written))
+    let parts = land::parts(workers, mesh.triangles);
+    land_in_parts(mesh, marks, out, written, parts)
 }
 
-/// [`write_land`] on the calling thread.
-fn land_in_order(mesh: &mut Mesh, marks: &Bits, out: &mut Sink, written: usize) -> usize {
-    let total = mesh.triangles;
+/// [`write_land`] on `parts` threads.
+fn land_in_parts(
+    mesh: &mut Mesh,
+    marks: &Bits,
+    out: &mut Sink,
+    written: usize,
+    parts: usize,
+) -> Result<usize, Error> {
+    let failed = Error::Internal {
+        what: "a thread of the land pass failed",
+    };
     match out {
         Sink::Arrays(o) => {
             let slots = o.triangles.get_mut(written..).unwrap_or_default();
-            let n = write_land_runs(mesh, marks.0, 0, total, slots);
+            let n = land::write(mesh, marks.0, slots, parts).ok_or(failed)?;
             fill_face(o, written..written + n, LAND);
-            written + n
+            Ok(written + n)
         }
-        Sink::Domain => written,
+        Sink::Domain => Ok(written),
         Sink::Packed(_) => {
             debug_assert_eq!(written, 0);
-            pack_land_runs(mesh, marks.0, 0, total)
+            land::pack(mesh, marks.0, parts).ok_or(failed)
         }
     }
-}
-
-/// Writes the vertices of the triangles `a .. b` whose bit in `marks` is clear (`a` a
-/// multiple of 32) into `slots`, in order, a run of consecutive ones at a time; returns
-/// how many (fewer than there are only when `slots` is full).
-pub(crate) fn write_land_runs(
-    mesh: &Mesh,
-    marks: &[u32],
-    a: u32,
-    b: u32,
-    slots: &mut [[u32; 3]],
-) -> usize {
-    let mut i = 0;
-    for (s, e) in clear_runs(marks, a as usize / 32, b) {
-        let count = ((e - s) as usize).min(slots.len() - i);
-        mesh.write_run(s, &mut slots[i..i + count]);
-        i += count;
-        if i == slots.len() {
-            break;
-        }
-    }
-    i
-}
-
-/// Packs the triangles `a .. b` whose bit in `marks` is clear over the front of `part`,
-/// the mesh of those triangles numbered from `a` (a multiple of 32), a run at a time
-/// ([`Mesh::pack_run`]); returns how many.
-pub(crate) fn pack_land_runs(part: &mut Mesh, marks: &[u32], a: u32, b: u32) -> usize {
-    let mut i = 0;
-    for (s, e) in clear_runs(marks, a as usize / 32, b) {
-        let count = (e - s) as usize;
-        part.pack_run(i, s - a, count);
-        i += count;
-    }
-    i
 }
 
 /// Gives output triangles `run` (written by [`emit_vertices`]) the region and depth of
@@ -333,10 +298,6 @@ mod tests {
         written: usize,
         workers: usize,
     ) -> usize {
-        #[cfg(feature = "parallel")]
-        if workers > 1 {
-            return crate::classify::land::write(mesh, marks.0, out, written, workers).unwrap();
-        }
-        write_land(mesh, marks, out, written, workers).unwrap()
+        land_in_parts(mesh, marks, out, written, workers).unwrap()
     }
 }

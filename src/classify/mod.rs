@@ -6,7 +6,6 @@
 pub(crate) mod ctx;
 pub(crate) mod emit;
 pub(crate) mod faces;
-#[cfg(feature = "parallel")]
 pub(crate) mod land;
 pub(crate) mod nesting;
 pub(crate) mod rings;
