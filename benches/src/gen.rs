@@ -317,3 +317,205 @@ pub fn from_poly(text: &str) -> Result<BenchInput, String> {
     }
     Ok(inp)
 }
+
+/// Side of the [`shore`] district's square (the size of issue #27's lake district).
+pub const SHORE_SIDE: f64 = 1_000.0;
+
+/// A lake district whose lakes crowd a concave shore and each other (issue #27), in a
+/// square of side [`SHORE_SIDE`]:
+/// - the shore (depth 0): a ring star-shaped around the centre, of radius about 0.38
+///   side with three bays (`1 + 0.14 sin 3θ + 0.05 sin(7θ + 1)`), 768 vertices before
+///   its features; about one feature in 24 base vertices: a sharp peninsula (a tip of
+///   33 to 60 degrees, the domain's angle there) or a narrow inlet (3 to 8 times as deep
+///   as it is wide), each spanning 2 to 5 base vertices;
+/// - `lakes` lakes (depth 1), placed one by one at a random centre inside the shore and
+///   outside every lake so far, with the radius that leaves a gap of 0.2 to 3 units to the
+///   nearest segment so far (at most 6 to 25 units, at least 2; a centre that leaves less
+///   is drawn again, up to 60 times a lake): star-shaped 10- to 23-gons within that
+///   radius, so the gap is kept whatever the shape, and the lakes hug the shore, its
+///   inlets and each other; an island (depth 2, a 5- to 8-gon within 0.3 to 0.55 of the
+///   lake's radius) in about one lake in three, and one hole seed per lake at 0.62 of its
+///   radius (lake vertices are at least 0.75 out and at most 48 degrees apart, so the
+///   shore stays beyond 0.68);
+/// - `n` survey points scattered uniformly inside the shore (in lakes and islands too).
+///
+/// Outside the shore is eaten from the convex hull.
+pub fn shore(n: usize, lakes: usize, seed: u64) -> BenchInput {
+    let mut rng = Rng::new(seed);
+    let mut inp = BenchInput::default();
+    let c = [0.5 * SHORE_SIDE, 0.5 * SHORE_SIDE];
+    let ring = shore_ring(&mut rng, c);
+    inp.begin_ring(0);
+    for &p in &ring {
+        inp.push_ring_point(p);
+    }
+    // Every segment so far, for the gaps, and each lake's disc, for "outside every lake".
+    let mut segs: Vec<[[f64; 2]; 2]> = (0..ring.len())
+        .map(|i| [ring[i], ring[(i + 1) % ring.len()]])
+        .collect();
+    let mut discs: Vec<([f64; 2], f64)> = Vec::new();
+    for _ in 0..lakes {
+        let Some((centre, radius)) = place_lake(&mut rng, &ring, &segs, &discs) else {
+            break;
+        };
+        let k = 10 + rng.below(14) as usize;
+        let lake = star(&mut rng, centre, radius, k, 0.3, 0.75);
+        inp.begin_ring(1);
+        for &p in &lake {
+            inp.push_ring_point(p);
+        }
+        segs.extend((0..k).map(|i| [lake[i], lake[(i + 1) % k]]));
+        discs.push((centre, radius));
+        if rng.unit() < 1.0 / 3.0 {
+            let ri = radius * rng.range(0.3, 0.55);
+            let k = 5 + rng.below(4) as usize;
+            inp.begin_ring(2);
+            for p in star(&mut rng, centre, ri, k, 0.2, 0.8) {
+                inp.push_ring_point(p);
+            }
+        }
+        let b = rng.range(0.0, TAU);
+        inp.seeds.push([
+            centre[0] + 0.62 * radius * b.cos(),
+            centre[1] + 0.62 * radius * b.sin(),
+        ]);
+    }
+    let (lo, hi) = bounds(&ring);
+    let mut left = n;
+    while left > 0 {
+        let p = [rng.range(lo[0], hi[0]), rng.range(lo[1], hi[1])];
+        if inside(&ring, p) {
+            inp.points.push(p);
+            left -= 1;
+        }
+    }
+    inp
+}
+
+/// The shore ring of [`shore`] around `c`, counter-clockwise.
+fn shore_ring(rng: &mut Rng, c: [f64; 2]) -> Vec<[f64; 2]> {
+    const BASE: usize = 768;
+    let radius =
+        |a: f64| 0.38 * SHORE_SIDE * (1.0 + 0.14 * (3.0 * a).sin() + 0.05 * (7.0 * a + 1.0).sin());
+    let at = |a: f64, r: f64| [c[0] + r * a.cos(), c[1] + r * a.sin()];
+    let step = TAU / BASE as f64;
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < BASE {
+        let a = step * i as f64;
+        let span = 2 + rng.below(4) as usize;
+        if rng.unit() < 1.0 / 24.0 && i + span < BASE {
+            // A feature from base vertex i to i + span: its tip on the perpendicular
+            // bisector of their chord (outwards for a peninsula, inwards for an inlet).
+            let (a0, a1) = (a, step * (i + span) as f64);
+            let (p0, p1) = (at(a0, radius(a0)), at(a1, radius(a1)));
+            let m = [0.5 * (p0[0] + p1[0]), 0.5 * (p0[1] + p1[1])];
+            let half = 0.5 * dist(p0, p1);
+            // The outward normal of a counter-clockwise ring's edge p0 -> p1.
+            let out_n = [
+                (p1[1] - p0[1]) / (2.0 * half),
+                -(p1[0] - p0[0]) / (2.0 * half),
+            ];
+            let len = if rng.unit() < 0.5 {
+                // A peninsula whose tip angle is 33 to 60 degrees.
+                let tip = rng.range(33.0f64, 60.0).to_radians();
+                half / (0.5 * tip).tan()
+            } else {
+                // An inlet 3 to 8 times as deep as it is wide (its bottom is reflex for
+                // the land).
+                -half * rng.range(3.0, 8.0)
+            };
+            out.push(p0);
+            out.push([m[0] + len * out_n[0], m[1] + len * out_n[1]]);
+            i += span;
+            continue;
+        }
+        out.push(at(a, radius(a)));
+        i += 1;
+    }
+    out
+}
+
+/// A lake's centre and radius for [`shore`], or `None` when 60 draws found none.
+fn place_lake(
+    rng: &mut Rng,
+    ring: &[[f64; 2]],
+    segs: &[[[f64; 2]; 2]],
+    discs: &[([f64; 2], f64)],
+) -> Option<([f64; 2], f64)> {
+    let (lo, hi) = bounds(ring);
+    for _ in 0..60 {
+        let p = [rng.range(lo[0], hi[0]), rng.range(lo[1], hi[1])];
+        let largest = rng.range(6.0, 25.0);
+        let gap = rng.range(0.2, 3.0);
+        if !inside(ring, p) || discs.iter().any(|&(q, r)| dist(p, q) < r + gap) {
+            continue;
+        }
+        let clear = segs
+            .iter()
+            .map(|&[a, b]| seg_dist(p, a, b))
+            .fold(f64::INFINITY, f64::min);
+        let r = largest.min(clear - gap);
+        if r >= 2.0 {
+            return Some((p, r));
+        }
+    }
+    None
+}
+
+/// A star-shaped `k`-gon around `c` within radius `r`: angles jittered by `jitter` of
+/// their spacing, radii in `[least, 1] r`.
+fn star(rng: &mut Rng, c: [f64; 2], r: f64, k: usize, jitter: f64, least: f64) -> Vec<[f64; 2]> {
+    (0..k)
+        .map(|v| {
+            let a = TAU * (v as f64 + rng.range(-jitter, jitter)) / k as f64;
+            let rr = r * rng.range(least, 1.0);
+            [c[0] + rr * a.cos(), c[1] + rr * a.sin()]
+        })
+        .collect()
+}
+
+fn dist(p: [f64; 2], q: [f64; 2]) -> f64 {
+    (p[0] - q[0]).hypot(p[1] - q[1])
+}
+
+/// The distance from `p` to segment `a b`.
+fn seg_dist(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let l2 = d[0] * d[0] + d[1] * d[1];
+    let t = if l2 > 0.0 {
+        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    dist(p, [a[0] + t * d[0], a[1] + t * d[1]])
+}
+
+/// The bounding box of `ring`.
+fn bounds(ring: &[[f64; 2]]) -> ([f64; 2], [f64; 2]) {
+    ring.iter().fold(
+        ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+        |(lo, hi), p| {
+            (
+                [lo[0].min(p[0]), lo[1].min(p[1])],
+                [hi[0].max(p[0]), hi[1].max(p[1])],
+            )
+        },
+    )
+}
+
+/// Is `p` inside polygon `ring` (even-odd)?
+fn inside(ring: &[[f64; 2]], p: [f64; 2]) -> bool {
+    let mut odd = false;
+    let mut j = ring.len() - 1;
+    for i in 0..ring.len() {
+        let (a, b) = (ring[i], ring[j]);
+        if (a[1] > p[1]) != (b[1] > p[1])
+            && p[0] < a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0])
+        {
+            odd = !odd;
+        }
+        j = i;
+    }
+    odd
+}

@@ -4,6 +4,7 @@
 //! islets-bench gen random N ISLETS SEED OUT     scattered points + islets in a square
 //! islets-bench gen lake N SEED OUT              scattered points, one big lake with an island
 //! islets-bench gen lakes N LAKES SEED OUT       a lake district: coast, lakes, islands, points
+//! islets-bench gen shore N LAKES SEED OUT       lakes crowding a concave shore, islands, points
 //! islets-bench gen crossings N K SEED OUT       scattered points, K crossing breaklines
 //! islets-bench gen lattice M OUT                an M x M integer lattice, no rings
 //! islets-bench gen poly IN.poly OUT             convert a ring-by-ring .poly file
@@ -222,6 +223,11 @@ fn real_main(args: &[String]) -> Result<(), String> {
                     num(args.get(3), "LAKES")?,
                     num(args.get(4), "SEED")?,
                 ),
+                Some("shore") => gen::shore(
+                    num(args.get(2), "N")?,
+                    num(args.get(3), "LAKES")?,
+                    num(args.get(4), "SEED")?,
+                ),
                 Some("crossings") => gen::crossings(
                     num(args.get(2), "N")?,
                     num(args.get(3), "K")?,
@@ -232,7 +238,7 @@ fn real_main(args: &[String]) -> Result<(), String> {
                     gen::from_poly(&std::fs::read_to_string(p).map_err(|e| format!("{p}: {e}"))?)
                         .map_err(|e| format!("{p}: {e}"))?
                 }
-                _ => return Err("gen random|lake|lakes|crossings|lattice|poly ...".into()),
+                _ => return Err("gen random|lake|lakes|shore|crossings|lattice|poly ...".into()),
             };
             let out = args
                 .last()

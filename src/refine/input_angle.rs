@@ -10,11 +10,13 @@ use super::*;
 impl Refine<'_, '_> {
     /// Is the small angle opposite `e` (the shortest edge `p -> q` of its triangle, apex
     /// `r`) forced by the input? Either an angle below the bound lies between two
-    /// segments, or `p` and `q` lie
-    /// on two segments with a common end `a`, at the same distance from it (within
-    /// [`SAME_SHELL`]): the concentric shells around `a` put them there, and splitting
+    /// segments, or `p` and `q` lie on two segments with a common end `a`, at the same
+    /// distance from it (within [`SAME_SHELL`]), and the segments meet there at an angle
+    /// below the bound: the concentric shells around `a` put them there, and splitting
     /// the triangle would only start the next shell (Shewchuk's rule for small input
-    /// angles, as in Triangle).
+    /// angles). Triangle applies the rule at any angle between the segments; at an angle
+    /// the input does not force it left a triangle of 29 degrees on the lake district
+    /// of `islets-bench gen shore 3000 300 4` that Triangle `pq30` splits.
     pub(super) fn input_limited(&self, e: u32) -> bool {
         // Any angle below the bound between two segments (in a nearly flat triangle the
         // two small angles are too close to tell which is smaller).
@@ -45,6 +47,7 @@ impl Refine<'_, '_> {
             let (dp, dq) = (dist2(pa, pp), dist2(pa, pq));
             orient(pa, pp, pq) != Orientation::Collinear
                 && (dp - dq).abs() <= SAME_SHELL * dp.max(dq)
+                && self.below(pp, pq, pa)
         })
     }
 
@@ -149,6 +152,11 @@ impl Refine<'_, '_> {
             self.at(self.mesh.dst(f)),
             self.at(self.mesh.apex(f)),
         );
+        self.below(p, q, r)
+    }
+
+    /// Is the angle `p r q` (at `r`) below the bound?
+    pub(super) fn below(&self, p: [f64; 2], q: [f64; 2], r: [f64; 2]) -> bool {
         let (u, w) = ([p[0] - r[0], p[1] - r[1]], [q[0] - r[0], q[1] - r[1]]);
         let dot = u[0] * w[0] + u[1] * w[1];
         dot > 0.0

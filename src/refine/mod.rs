@@ -132,6 +132,9 @@ pub(crate) struct Refine<'a, 'w> {
     pub(crate) tin: Option<Tin<'a, 'a>>,
     pub(crate) criteria: Criteria,
     pub(crate) split_segments: bool,
+    /// The domain is the convex hull (or hole seeds: what stops the domain's edge at
+    /// the hull), for [`Refine::bends_hull`].
+    pub(crate) domain: crate::options::Domain,
     /// Refinement points still allowed by `max_steiner`.
     pub(crate) allowed: usize,
     /// Steps left.
@@ -233,6 +236,7 @@ impl<'a, 'w> Refine<'a, 'w> {
             tin,
             criteria: Criteria::new(q),
             split_segments: q.split_segments,
+            domain: options.domain,
             allowed,
             steps: room_points
                 .saturating_add(triangles)

@@ -21,14 +21,13 @@ impl Refine<'_, '_> {
         }
         let (f, center) = self.split_fraction(u, v, pu, pv);
         let mut m = [pu[0] + f * (pv[0] - pu[0]), pu[1] + f * (pv[1] - pu[1])];
-        // A segment on the hull too (a ring or breakline along it) must keep it convex.
+        // A segment on the hull too (a ring or breakline along it) must keep it convex,
+        // strictly where it can (see `hull_point`).
         let hull = self.mesh.is_ghost(tri(h)) || self.mesh.is_ghost(tri(self.mesh.twin(h)));
-        if hull && !self.keeps_hull_convex(h, m) {
-            match nudge(m, |x| self.keeps_hull_convex(h, x) && between(pu, pv, x)) {
+        if hull && !self.bends_hull(u, v) {
+            match self.hull_point(h, pu, pv, f, m) {
                 Some(x) => m = x,
-                None => {
-                    return Ok(false);
-                }
+                None => return Ok(false),
             }
         }
         if !between(pu, pv, m) || self.next_to_apex(h, m) || !representable(m) {
@@ -64,7 +63,15 @@ impl Refine<'_, '_> {
             what: "triangle arena full (added points)",
         })?;
         let verts = Packed(self.coords);
-        let start = legalize::<_, true>(&verts, self.mesh, start, w, 4);
+        // On the hull only the two real triangles' far edges: the ghosts' would be flipped
+        // where `w` bends the hull in by rounding (`bends_hull`), taking a constraint's
+        // point off the hull (and with a convex hull they are never flipped).
+        let (start, degree) = if hull {
+            (self.first_real(start), 2)
+        } else {
+            (start, 4)
+        };
+        let start = legalize::<_, true>(&verts, self.mesh, start, w, degree);
         fix_star(self.mesh, self.vinfo, w, start);
         // The halves take no edge table entries: their segment is `w`'s
         // (`piece_segment`), and nothing after refinement reads their windings (the
@@ -73,9 +80,74 @@ impl Refine<'_, '_> {
         Ok(true)
     }
 
-    /// Does splitting hull edge `h` at `m` keep the hull convex (`m` on or outside the
-    /// edge's line, and no reflex turn at its ends)?
-    pub(super) fn keeps_hull_convex(&self, h: u32, m: [f64; 2]) -> bool {
+    /// May hull edge `u - v` be split where rounding puts the point, bending the hull in
+    /// by an ulp (as any segment is split)? Yes for a ring's piece outside a convex-hull
+    /// domain, and for any constraint with hole seeds: the domain's edge is the
+    /// constraint, not the hull, whose shape nothing after refinement reads (the walks
+    /// stop at segments; a point inserted inside a triangle never reaches a ghost). The
+    /// hull of a convex-hull domain (and of a nesting domain along a breakline) must stay
+    /// convex: its edges are the output's boundary.
+    pub(super) fn bends_hull(&self, u: u32, v: u32) -> bool {
+        use crate::options::Domain;
+        let s = self.piece_segment(u, v);
+        if s == NONE {
+            return false;
+        }
+        match self.domain {
+            Domain::ConvexHull => false,
+            Domain::HoleSeeds => true,
+            _ => (s as usize) < self.input.rings.indices.len(),
+        }
+    }
+
+    /// The half-edge out of split point `w` (`start`, one of its four) in the first of its
+    /// two real triangles counter-clockwise.
+    fn first_real(&self, start: u32) -> u32 {
+        let mut g = start;
+        for _ in 0..4 {
+            let prev_g = self.mesh.rot_ccw(self.mesh.rot_ccw(self.mesh.rot_ccw(g)));
+            if !self.mesh.is_ghost(tri(g)) && self.mesh.is_ghost(tri(prev_g)) {
+                return g;
+            }
+            g = self.mesh.rot_ccw(g);
+        }
+        start
+    }
+
+    /// The point at which to split hull edge `h` (`pu -> pv`, at fraction `f`: `m`): the
+    /// nearest double to `m` that keeps the hull strictly convex at it and at the edge's
+    /// ends, or failing that convex ([`Self::hull_turns`]), searched next to `m`
+    /// and along the edge ([`along`]). A point exactly on the line of an oblique edge
+    /// leaves its halves with no double on their line between their ends, and so no
+    /// point to split them at that keeps the hull convex; a point bent out leaves a strip
+    /// between the halves' lines and their neighbours' that holds doubles.
+    pub(super) fn hull_point(
+        &self,
+        h: u32,
+        pu: [f64; 2],
+        pv: [f64; 2],
+        f: f64,
+        m: [f64; 2],
+    ) -> Option<[f64; 2]> {
+        let axis = pu[0] == pv[0] || pu[1] == pv[1];
+        let strict = |x| self.hull_turns(h, x) == Some(true) && between(pu, pv, x);
+        let convex = |x| self.hull_turns(h, x).is_some() && between(pu, pv, x);
+        let near = |ok: &dyn Fn([f64; 2]) -> bool| {
+            along(pu, pv, f, |x| if ok(x) { Some(x) } else { nudge(x, ok) })
+        };
+        // Along the axes every double between the ends is on the line.
+        if axis || self.hull_turns(h, m) == Some(true) {
+            if convex(m) {
+                return Some(m);
+            }
+        }
+        near(&strict).or_else(|| near(&convex))
+    }
+
+    /// How splitting hull edge `h` at `m` turns the hull: `None` with a reflex turn (`m`
+    /// inside the edge's line, or at its ends), `Some(true)` when every turn is strictly
+    /// convex, `Some(false)` when one is straight.
+    pub(super) fn hull_turns(&self, h: u32, m: [f64; 2]) -> Option<bool> {
         // `k`: the hull edge `a -> b` with the mesh on its left.
         let k = if self.mesh.is_ghost(tri(h)) {
             self.mesh.twin(h)
@@ -87,12 +159,18 @@ impl Refine<'_, '_> {
         let after = self.mesh.org(prev(self.mesh.twin(prev(g))));
         let (a, b) = (self.mesh.org(k), self.mesh.dst(k));
         if [before, after].contains(&GHOST) {
-            return false;
+            return None;
         }
         let (pa, pb) = (self.at(a), self.at(b));
-        orient(pa, pb, m) != Orientation::Ccw
-            && orient(self.at(before), pa, m) != Orientation::Cw
-            && orient(m, pb, self.at(after)) != Orientation::Cw
+        let turns = [
+            orient(pb, pa, m),
+            orient(self.at(before), pa, m),
+            orient(m, pb, self.at(after)),
+        ];
+        if turns.contains(&Orientation::Cw) {
+            return None;
+        }
+        Some(!turns.contains(&Orientation::Collinear))
     }
 
     /// Would split point `m` of segment `h` fall next to an apex beside it (within
@@ -211,4 +289,32 @@ impl Refine<'_, '_> {
     pub(super) fn shell_of(&self, v: u32) -> u32 {
         self.refined(v).map_or(NONE, |k| self.shell[k])
     }
+}
+
+/// How many positions either side of the split point [`along`] tries.
+const ALONG: u32 = 48;
+
+/// The first point that `pick` finds next to the point at fraction `f` of `u -> v`, or
+/// next to one of the [`ALONG`] positions either side of it, an ulp of the coordinates
+/// apart along the segment (nearest first). Between two hull points bent out by an ulp,
+/// the strip that keeps the hull convex is narrower than an ulp: no double next to the
+/// midpoint may lie in it, but some a few ulps along it does (the lake district of
+/// `islets-bench gen shore` left triangles of 5 degrees beside such pieces, unsplit).
+fn along(
+    pu: [f64; 2],
+    pv: [f64; 2],
+    f: f64,
+    pick: impl Fn([f64; 2]) -> Option<[f64; 2]>,
+) -> Option<[f64; 2]> {
+    let len = libm::sqrt(dist2(pu, pv));
+    let size = [pu, pv]
+        .iter()
+        .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+    // An ulp of the larger coordinate, as a fraction of the length.
+    let step = (crate::geom::intersect::next_up(size) - size) / len;
+    let at = |g: f64| [pu[0] + g * (pv[0] - pu[0]), pu[1] + g * (pv[1] - pu[1])];
+    (0..=ALONG).find_map(|k| {
+        let d = f64::from(k) * step;
+        pick(at(f - d)).or_else(|| (k > 0).then(|| pick(at(f + d))).flatten())
+    })
 }
