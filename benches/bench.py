@@ -93,6 +93,8 @@ def matrix_specs(quick):
 REFINE_PEERS = ["islets_refine", "islets_refine_petal", "islets_refine_farthest"]
 REFINE_GSHHG = ["africa_l", "australia_l", "north_america_l", "baltic_islands_l"]
 REFINE_LAKES = (20_000, 300)
+# Lakes crowding a concave shore (issue #27): points, lakes.
+REFINE_SHORE = (3_000, 300)
 REFINE_BOUND = 30.0
 
 
@@ -106,6 +108,8 @@ def refine_specs(quick):
             specs.append(Spec(f"refine_{f}", ["poly", p], "refine", poly=f))
     n, k = REFINE_LAKES
     specs.append(Spec(f"refine_lakes_n{n}_k{k}", ["lakes", str(n), str(k), str(SEED)], "refine", n=n, k=k))
+    n, k = REFINE_SHORE
+    specs.append(Spec(f"refine_shore_n{n}_k{k}", ["shore", str(n), str(k), str(SEED)], "refine", n=n, k=k))
     return specs
 
 
@@ -717,6 +721,13 @@ def refine_section(L, args, rows):
              f"{k} lakes (star-shaped 12- to 31-gons on a jittered grid, never touching), an island in about one "
              f"lake in four, one hole seed per lake between its island and its shore, and {n} survey points "
              "scattered in the disc of radius 4 300 (in lakes and islands too).")
+    sn, sk = REFINE_SHORE
+    L.append(f"- `refine_shore_n{sn}_k{sk}`: `islets-bench gen shore {sn} {sk} {SEED}` (issue #27): lakes "
+             "crowding a concave shore in a 1 000 x 1 000 square: a shore ring with three bays, sharp "
+             "peninsulas (tips of 33 to 60 degrees) and narrow inlets, up to "
+             f"{sk} lakes (star-shaped 10- to 23-gons) each placed 0.2 to 3 units from the nearest shore or lake, "
+             f"an island in about one lake in three, one hole seed per lake, and {sn} points scattered inside the "
+             "shore.")
     L.append("")
     for peer, what in (("islets_refine_farthest", "`Placement::Farthest` (the default)"),
                        ("islets_refine", "`Placement::OffCenter` (Triangle's placement; the C "

@@ -327,7 +327,8 @@ pub const SHORE_SIDE: f64 = 1_000.0;
 ///   side with three bays (`1 + 0.14 sin 3θ + 0.05 sin(7θ + 1)`), 768 vertices before
 ///   its features; about one feature in 24 base vertices: a sharp peninsula (a tip of
 ///   33 to 60 degrees, the domain's angle there) or a narrow inlet (3 to 8 times as deep
-///   as it is wide), each spanning 2 to 5 base vertices;
+///   as it is wide), each spanning 2 to 5 base vertices, never two side by side (so
+///   that no angle of the input is below 30 degrees);
 /// - `lakes` lakes (depth 1), placed one by one at a random centre inside the shore and
 ///   outside every lake so far, with the radius that leaves a gap of 0.2 to 3 units to the
 ///   nearest segment so far (at most 6 to 25 units, at least 2; a centre that leaves less
@@ -401,10 +402,14 @@ fn shore_ring(rng: &mut Rng, c: [f64; 2]) -> Vec<[f64; 2]> {
     let step = TAU / BASE as f64;
     let mut out = Vec::new();
     let mut i = 0;
+    // No feature right after another: two side by side would meet at a corner the bound
+    // cannot be kept at (an angle the input forces).
+    let mut after_feature = false;
     while i < BASE {
         let a = step * i as f64;
         let span = 2 + rng.below(4) as usize;
-        if rng.unit() < 1.0 / 24.0 && i + span < BASE {
+        if !after_feature && rng.unit() < 1.0 / 24.0 && i + span < BASE {
+            after_feature = true;
             // A feature from base vertex i to i + span: its tip on the perpendicular
             // bisector of their chord (outwards for a peninsula, inwards for an inlet).
             let (a0, a1) = (a, step * (i + span) as f64);
@@ -431,6 +436,7 @@ fn shore_ring(rng: &mut Rng, c: [f64; 2]) -> Vec<[f64; 2]> {
             continue;
         }
         out.push(at(a, radius(a)));
+        after_feature = false;
         i += 1;
     }
     out

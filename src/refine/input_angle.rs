@@ -7,6 +7,10 @@
 
 use super::*;
 
+/// Two angles of a triangle within this fraction of each other are tied for the smallest
+/// (their rounding, in a nearly flat triangle, can order them either way).
+const TIED: f64 = 1e-6;
+
 impl Refine<'_, '_> {
     /// Is the small angle opposite `e` (the shortest edge `p -> q` of its triangle, apex
     /// `r`) forced by the input? Either an angle below the bound lies between two
@@ -18,11 +22,15 @@ impl Refine<'_, '_> {
     /// the input does not force it left a triangle of 29 degrees on the lake district
     /// of `islets-bench gen shore 3000 300 4` that Triangle `pq30` splits.
     pub(super) fn input_limited(&self, e: u32) -> bool {
-        // Any angle below the bound between two segments (in a nearly flat triangle the
-        // two small angles are too close to tell which is smaller).
+        // The smallest angle, below the bound, between two segments (or, in a nearly flat
+        // triangle, either of the two small angles when they are within rounding of each
+        // other). A smaller angle beside a forced one is not forced: Triangle splits it.
         let b = 3 * tri(e);
+        let angles = [b, b + 1, b + 2].map(|f| self.apex_angle(f));
+        let least = angles[0].min(angles[1]).min(angles[2]);
         for f in b..b + 3 {
-            if !self.below_at_apex(f) {
+            let a = angles[(f - b) as usize];
+            if !self.below_at_apex(f) || a > least * (1.0 + TIED) + f64::MIN_POSITIVE {
                 continue;
             }
             // Each edge a segment edge or a chord of one input segment; both may be
@@ -38,6 +46,12 @@ impl Refine<'_, '_> {
             return false;
         }
         let aq = self.joins(q);
+        // On one segment, `p` and `q` are at one distance from its ends only because they
+        // are close together: no shells of a corner put them there.
+        let (sp, sq) = (self.segments_at(p), self.segments_at(q));
+        if sp.iter().any(|s| *s != NONE && sq.contains(s)) {
+            return false;
+        }
         let (pp, pq) = (self.at(p), self.at(q));
         ap.iter().filter(|a| aq.contains(a)).any(|&a| {
             if a == p || a == q {
@@ -143,6 +157,17 @@ impl Refine<'_, '_> {
         }
         let (pa, pb, pv) = (self.at(a), self.at(b), self.at(v));
         orient(pa, pb, pv) == Orientation::Collinear && between(pa, pb, pv)
+    }
+
+    /// The angle at the apex of `f` (opposite it), in radians.
+    pub(super) fn apex_angle(&self, f: u32) -> f64 {
+        let (p, q, r) = (
+            self.at(self.mesh.org(f)),
+            self.at(self.mesh.dst(f)),
+            self.at(self.mesh.apex(f)),
+        );
+        let (u, w) = ([p[0] - r[0], p[1] - r[1]], [q[0] - r[0], q[1] - r[1]]);
+        libm::atan2((u[0] * w[1] - u[1] * w[0]).abs(), u[0] * w[0] + u[1] * w[1])
     }
 
     /// Is the angle at the apex of `f` (opposite it) below the bound?
