@@ -136,10 +136,8 @@ impl Refine<'_, '_> {
             along(pu, pv, f, |x| if ok(x) { Some(x) } else { nudge(x, ok) })
         };
         // Along the axes every double between the ends is on the line.
-        if axis || self.hull_turns(h, m) == Some(true) {
-            if convex(m) {
-                return Some(m);
-            }
+        if (axis || self.hull_turns(h, m) == Some(true)) && convex(m) {
+            return Some(m);
         }
         near(&strict).or_else(|| near(&convex))
     }
