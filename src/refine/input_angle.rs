@@ -26,17 +26,19 @@ impl Refine<'_, '_> {
         // triangle, either of the two small angles when they are within rounding of each
         // other). A smaller angle beside a forced one is not forced: Triangle splits it.
         let b = 3 * tri(e);
-        let angles = [b, b + 1, b + 2].map(|f| self.apex_angle(f));
-        let least = angles[0].min(angles[1]).min(angles[2]);
         for f in b..b + 3 {
-            let a = angles[(f - b) as usize];
-            if !self.below_at_apex(f) || a > least * (1.0 + TIED) + f64::MIN_POSITIVE {
-                continue;
-            }
             // Each edge a segment edge or a chord of one input segment; both may be
             // chords (a crossing rounded next to two points exactly on its segment leaves
             // two flat triangles, and the second one's edges are all chords).
-            if self.along_segment(next(f)) && self.along_segment(prev(f)) {
+            if !self.below_at_apex(f)
+                || !self.along_segment(next(f))
+                || !self.along_segment(prev(f))
+            {
+                continue;
+            }
+            let angles = [b, b + 1, b + 2].map(|g| self.apex_angle(g));
+            let least = angles[0].min(angles[1]).min(angles[2]);
+            if angles[(f - b) as usize] <= least * (1.0 + TIED) + f64::MIN_POSITIVE {
                 return true;
             }
         }
@@ -46,14 +48,8 @@ impl Refine<'_, '_> {
             return false;
         }
         let aq = self.joins(q);
-        // On one segment, `p` and `q` are at one distance from its ends only because they
-        // are close together: no shells of a corner put them there.
-        let (sp, sq) = (self.segments_at(p), self.segments_at(q));
-        if sp.iter().any(|s| *s != NONE && sq.contains(s)) {
-            return false;
-        }
         let (pp, pq) = (self.at(p), self.at(q));
-        ap.iter().filter(|a| aq.contains(a)).any(|&a| {
+        let shells = ap.iter().filter(|a| aq.contains(a)).any(|&a| {
             if a == p || a == q {
                 return false;
             }
@@ -62,7 +58,13 @@ impl Refine<'_, '_> {
             orient(pa, pp, pq) != Orientation::Collinear
                 && (dp - dq).abs() <= SAME_SHELL * dp.max(dq)
                 && self.below(pp, pq, pa)
-        })
+        });
+        // On one segment, `p` and `q` are at one distance from its ends only because they
+        // are close together: no shells of a corner put them there.
+        shells && {
+            let (sp, sq) = (self.segments_at(p), self.segments_at(q));
+            !sp.iter().any(|s| *s != NONE && sq.contains(s))
+        }
     }
 
     /// Does edge `e` lie along a segment: a segment edge, or a chord between two points
