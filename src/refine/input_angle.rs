@@ -7,26 +7,38 @@
 
 use super::*;
 
+/// Two angles of a triangle within this fraction of each other are tied for the smallest
+/// (their rounding, in a nearly flat triangle, can order them either way).
+const TIED: f64 = 1e-6;
+
 impl Refine<'_, '_> {
     /// Is the small angle opposite `e` (the shortest edge `p -> q` of its triangle, apex
     /// `r`) forced by the input? Either an angle below the bound lies between two
-    /// segments, or `p` and `q` lie
-    /// on two segments with a common end `a`, at the same distance from it (within
-    /// [`SAME_SHELL`]): the concentric shells around `a` put them there, and splitting
+    /// segments, or `p` and `q` lie on two segments with a common end `a`, at the same
+    /// distance from it (within [`SAME_SHELL`]), and the segments meet there at an angle
+    /// below the bound: the concentric shells around `a` put them there, and splitting
     /// the triangle would only start the next shell (Shewchuk's rule for small input
-    /// angles, as in Triangle).
+    /// angles). Triangle applies the rule at any angle between the segments; at an angle
+    /// the input does not force it left a triangle of 29 degrees on the lake district
+    /// of `islets-bench gen shore 3000 300 4` that Triangle `pq30` splits.
     pub(super) fn input_limited(&self, e: u32) -> bool {
-        // Any angle below the bound between two segments (in a nearly flat triangle the
-        // two small angles are too close to tell which is smaller).
+        // The smallest angle, below the bound, between two segments (or, in a nearly flat
+        // triangle, either of the two small angles when they are within rounding of each
+        // other). A smaller angle beside a forced one is not forced: Triangle splits it.
         let b = 3 * tri(e);
         for f in b..b + 3 {
-            if !self.below_at_apex(f) {
-                continue;
-            }
             // Each edge a segment edge or a chord of one input segment; both may be
             // chords (a crossing rounded next to two points exactly on its segment leaves
             // two flat triangles, and the second one's edges are all chords).
-            if self.along_segment(next(f)) && self.along_segment(prev(f)) {
+            if !self.below_at_apex(f)
+                || !self.along_segment(next(f))
+                || !self.along_segment(prev(f))
+            {
+                continue;
+            }
+            let angles = [b, b + 1, b + 2].map(|g| self.apex_angle(g));
+            let least = angles[0].min(angles[1]).min(angles[2]);
+            if angles[(f - b) as usize] <= least * (1.0 + TIED) + f64::MIN_POSITIVE {
                 return true;
             }
         }
@@ -37,7 +49,7 @@ impl Refine<'_, '_> {
         }
         let aq = self.joins(q);
         let (pp, pq) = (self.at(p), self.at(q));
-        ap.iter().filter(|a| aq.contains(a)).any(|&a| {
+        let shells = ap.iter().filter(|a| aq.contains(a)).any(|&a| {
             if a == p || a == q {
                 return false;
             }
@@ -45,7 +57,14 @@ impl Refine<'_, '_> {
             let (dp, dq) = (dist2(pa, pp), dist2(pa, pq));
             orient(pa, pp, pq) != Orientation::Collinear
                 && (dp - dq).abs() <= SAME_SHELL * dp.max(dq)
-        })
+                && self.below(pp, pq, pa)
+        });
+        // On one segment, `p` and `q` are at one distance from its ends only because they
+        // are close together: no shells of a corner put them there.
+        shells && {
+            let (sp, sq) = (self.segments_at(p), self.segments_at(q));
+            !sp.iter().any(|s| *s != NONE && sq.contains(s))
+        }
     }
 
     /// Does edge `e` lie along a segment: a segment edge, or a chord between two points
@@ -142,6 +161,17 @@ impl Refine<'_, '_> {
         orient(pa, pb, pv) == Orientation::Collinear && between(pa, pb, pv)
     }
 
+    /// The angle at the apex of `f` (opposite it), in radians.
+    pub(super) fn apex_angle(&self, f: u32) -> f64 {
+        let (p, q, r) = (
+            self.at(self.mesh.org(f)),
+            self.at(self.mesh.dst(f)),
+            self.at(self.mesh.apex(f)),
+        );
+        let (u, w) = ([p[0] - r[0], p[1] - r[1]], [q[0] - r[0], q[1] - r[1]]);
+        libm::atan2((u[0] * w[1] - u[1] * w[0]).abs(), u[0] * w[0] + u[1] * w[1])
+    }
+
     /// Is the angle at the apex of `f` (opposite it) below the bound?
     pub(super) fn below_at_apex(&self, f: u32) -> bool {
         let (p, q, r) = (
@@ -149,6 +179,11 @@ impl Refine<'_, '_> {
             self.at(self.mesh.dst(f)),
             self.at(self.mesh.apex(f)),
         );
+        self.below(p, q, r)
+    }
+
+    /// Is the angle `p r q` (at `r`) below the bound?
+    pub(super) fn below(&self, p: [f64; 2], q: [f64; 2], r: [f64; 2]) -> bool {
         let (u, w) = ([p[0] - r[0], p[1] - r[1]], [q[0] - r[0], q[1] - r[1]]);
         let dot = u[0] * w[0] + u[1] * w[1];
         dot > 0.0
