@@ -218,6 +218,10 @@ fn walk_left(ctx: &Ctx, v: u32, h0: u32) -> Reach {
         if mesh.is_ghost(tri(y)) {
             return Reach::Outside;
         }
+        // Both ways on are asked for before the apex's point is read, so that the next
+        // triangle arrives while it does (no effect on the result).
+        mesh.prefetch(tri(mesh.twin(prev(y))));
+        mesh.prefetch(tri(mesh.twin(next(y))));
         let e = mesh.apex(y);
         cur = if above(e) { prev(y) } else { next(y) };
     }

@@ -60,21 +60,17 @@ fn first_step<P: Verts + ?Sized>(
     b: u32,
 ) -> Option<Step> {
     let start = vinfo[a as usize];
-    // Most segments are an edge already (ring vertices are close): find it by its end
-    // before any geometry.
+    let (pa, pb) = (pt(points, a), pt(points, b));
+    // One turn around `a`. Where `a -> b` is an edge no triangle at `a` has `b` strictly
+    // inside its angle and no vertex lies strictly between them, so the edge is the
+    // first answer found; testing its end first spares most steps their geometry (ring
+    // vertices are close, and many segments are edges already).
     let mut h = start;
     loop {
-        if mesh.dst(h) == b {
+        let c = mesh.dst(h);
+        if c == b {
             return Some(Step::Along(h));
         }
-        h = mesh.rot_ccw(h);
-        if h == start {
-            break;
-        }
-    }
-    let (pa, pb) = (pt(points, a), pt(points, b));
-    loop {
-        let c = mesh.dst(h);
         if c != GHOST {
             let pc = pt(points, c);
             if orient(pa, pb, pc) == Orientation::Collinear && strictly_between(pa, pb, pc) {
