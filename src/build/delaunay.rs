@@ -37,7 +37,7 @@ pub struct Built {
     pub vertices: usize,
 }
 
-#[inline(always)]
+#[cfg_attr(not(feature = "compact"), inline(always))]
 fn pt<P: Verts + ?Sized>(points: &P, v: u32) -> [f64; 2] {
     points.at(v)
 }
@@ -176,7 +176,7 @@ pub(crate) enum Loc {
 /// in by (`p` is strictly left of it), so it tests the other two, both every time, and
 /// picks the one to cross by a select rather than a branch per test: which edge a walk
 /// leaves by is a coin toss to the branch predictor.
-#[inline(always)]
+#[cfg_attr(not(feature = "compact"), inline(always))]
 pub(crate) fn locate<P: Verts + ?Sized>(
     points: &P,
     mesh: &Mesh,
@@ -229,7 +229,7 @@ pub(crate) fn locate<P: Verts + ?Sized>(
 /// The walk's first triangle, the one of `start`: every edge but those to the ghost
 /// vertex is tested. `Ok` with the answer when `p` is in it (or outside the hull next to
 /// it), else `Err` with the half-edge of the next triangle that `p` is strictly left of.
-#[inline(always)]
+#[cfg_attr(not(feature = "compact"), inline(always))]
 fn first_step<P: Verts + ?Sized>(
     points: &P,
     mesh: &Mesh,
@@ -312,7 +312,7 @@ fn scan<P: Verts + ?Sized>(points: &P, mesh: &Mesh, p: [f64; 2]) -> (u32, Loc) {
 
 /// Does the link edge `l` of the new vertex at `p` (its triangle is `x y p`) need a flip?
 /// Inlined into the legalisation loop, which reads `p` once.
-#[inline(always)]
+#[cfg_attr(not(feature = "compact"), inline(always))]
 fn needs_flip<P: Verts + ?Sized, const CDT: bool>(
     points: &P,
     mesh: &Mesh,

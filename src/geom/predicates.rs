@@ -55,7 +55,8 @@ const ICC_BOUND: f64 = (10.0 + 96.0 * EPSILON) * EPSILON;
 ///
 /// The float determinant decides when it is farther from zero than its error bound (the
 /// first, inlined stage of Shewchuk's adaptive test); otherwise `robust` decides exactly.
-#[inline(always)]
+#[cfg_attr(not(feature = "compact"), inline(always))]
+#[cfg_attr(feature = "compact", inline(never))]
 pub fn orient(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Orientation {
     let left = (a[0] - cc[0]) * (b[1] - cc[1]);
     let right = (a[1] - cc[1]) * (b[0] - cc[0]);
@@ -111,7 +112,8 @@ fn orient_slow(a: [f64; 2], b: [f64; 2], cc: [f64; 2], det: f64, sum: f64) -> f6
 /// exact, and when the four points are cocircular decided by the symbolic perturbation of
 /// [`cocircular_inside`], so that no four points are ever cocircular and the (constrained)
 /// Delaunay triangulation is unique, whatever the insertion order or partition.
-#[inline(always)]
+#[cfg_attr(not(feature = "compact"), inline(always))]
+#[cfg_attr(feature = "compact", inline(never))]
 pub fn in_circle(a: [f64; 2], b: [f64; 2], cc: [f64; 2], d: [f64; 2]) -> bool {
     let (adx, ady) = (a[0] - d[0], a[1] - d[1]);
     let (bdx, bdy) = (b[0] - d[0], b[1] - d[1]);

@@ -12,7 +12,8 @@ pub(crate) trait Verts {
 }
 
 impl Verts for [[f64; 2]] {
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
+    #[cfg_attr(feature = "compact", inline(never))]
     fn at(&self, v: u32) -> [f64; 2] {
         self[v as usize]
     }
@@ -39,7 +40,8 @@ impl WithAdded<'_> {
 }
 
 impl Verts for WithAdded<'_> {
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
+    #[cfg_attr(feature = "compact", inline(never))]
     fn at(&self, v: u32) -> [f64; 2] {
         let v = v as usize;
         match self.input.get(v) {
@@ -68,7 +70,8 @@ pub(crate) fn pack(p: [f64; 2]) -> [u32; 4] {
 }
 
 impl Verts for Packed<'_> {
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
+    #[cfg_attr(feature = "compact", inline(never))]
     fn at(&self, v: u32) -> [f64; 2] {
         let w = self.0[v as usize];
         let x = u64::from(w[0]) | u64::from(w[1]) << 32;

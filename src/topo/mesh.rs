@@ -31,7 +31,7 @@ pub const INNER: u32 = 1 << 30;
 const INDEX: u32 = (1 << 30) - 1;
 
 /// Next half-edge of the same triangle (counter-clockwise).
-#[inline(always)]
+#[cfg_attr(not(feature = "compact"), inline(always))]
 pub fn next(e: u32) -> u32 {
     // `e % 3 == 2`, as the divisibility test of `e + 1` (a multiply and a compare, where
     // the remainder takes a multiply, a shift and a subtraction).
@@ -43,7 +43,7 @@ pub fn next(e: u32) -> u32 {
 }
 
 /// Previous half-edge of the same triangle.
-#[inline(always)]
+#[cfg_attr(not(feature = "compact"), inline(always))]
 pub fn prev(e: u32) -> u32 {
     if e.is_multiple_of(3) {
         e + 2
@@ -53,7 +53,7 @@ pub fn prev(e: u32) -> u32 {
 }
 
 /// The triangle that owns half-edge `e`.
-#[inline(always)]
+#[cfg_attr(not(feature = "compact"), inline(always))]
 pub fn tri(e: u32) -> u32 {
     e / 3
 }
@@ -96,7 +96,7 @@ impl<'w> Mesh<'w> {
 
     /// Entry `k` of the insertion order of `n` points, kept in the arena's last `n` words
     /// (see `delaunay::sort_order`) until the triangles fill them.
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn order(&self, n: usize, k: usize) -> u32 {
         let w = 2 * self.he.len() - n + k;
         self.he[w / 2][w % 2]
@@ -116,7 +116,7 @@ impl<'w> Mesh<'w> {
 
     /// The vertices of triangle `t`, counter-clockwise: the origins of `3t, 3t+1, 3t+2`
     /// (one bounds check for the three).
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn vertices(&self, t: u32) -> [u32; 3] {
         let (triangles, _) = self.he.as_chunks::<3>();
         let [a, b, c] = triangles[t as usize];
@@ -125,7 +125,7 @@ impl<'w> Mesh<'w> {
 
     /// Hints the CPU to fetch triangle `t`'s half-edges (both ends: they may straddle a
     /// cache line); no effect on the result.
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn prefetch(&self, t: u32) {
         let (triangles, _) = self.he.as_chunks::<3>();
         if let Some([first, _, last]) = triangles.get(t as usize) {
@@ -135,59 +135,59 @@ impl<'w> Mesh<'w> {
     }
 
     /// Origin vertex of `e`.
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn org(&self, e: u32) -> u32 {
         self.he[e as usize][0]
     }
 
     /// Destination vertex of `e`.
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn dst(&self, e: u32) -> u32 {
         self.he[next(e) as usize][0]
     }
 
     /// The vertex opposite `e` in its triangle.
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn apex(&self, e: u32) -> u32 {
         self.he[prev(e) as usize][0]
     }
 
     /// Opposite half-edge of `e`.
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn twin(&self, e: u32) -> u32 {
         self.he[e as usize][1] & INDEX
     }
 
     /// The twin word of `e`: its twin's index and its flags.
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn word(&self, e: u32) -> u32 {
         self.he[e as usize][1]
     }
 
     /// Flags of `e` ([`CONSTRAINT`], [`INNER`]).
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn flags(&self, e: u32) -> u32 {
         self.he[e as usize][1] & !INDEX
     }
 
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn is_constraint(&self, e: u32) -> bool {
         self.he[e as usize][1] & CONSTRAINT != 0
     }
 
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn is_inner(&self, e: u32) -> bool {
         self.he[e as usize][1] & INNER != 0
     }
 
     /// A ring edge: a constraint one of whose halves is inner (the constraint test comes
     /// first: it reads only `e`'s own word, and most edges are not constraints).
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn is_ring(&self, e: u32) -> bool {
         self.is_constraint(e) && (self.is_inner(e) || self.is_inner(self.twin(e)))
     }
 
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn set_flags(&mut self, e: u32, flags: u32) {
         let w = &mut self.he[e as usize][1];
         *w |= flags;
@@ -217,7 +217,7 @@ impl<'w> Mesh<'w> {
     }
 
     /// True when triangle `t` has the ghost vertex.
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn is_ghost(&self, t: u32) -> bool {
         // One bounds check for the three words.
         let [a, b, c] = self.vertices(t);
@@ -225,7 +225,7 @@ impl<'w> Mesh<'w> {
     }
 
     /// Links `a` and `b` as twins, keeping each one's flags.
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn link(&mut self, a: u32, b: u32) {
         let fa = self.he[a as usize][1] & !INDEX;
         let fb = self.he[b as usize][1] & !INDEX;
@@ -235,7 +235,7 @@ impl<'w> Mesh<'w> {
 
     /// Writes origin and raw twin word (index and flags) of `e`, and points the twin back
     /// at `e`. The twin must be linked.
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     fn put(&mut self, e: u32, org: u32, word: u32) {
         self.he[e as usize] = [org, word];
         self.relink(word, e);
@@ -243,7 +243,7 @@ impl<'w> Mesh<'w> {
 
     /// Points the twin named by `word` (a half-edge's twin word) back at `e`, keeping the
     /// twin's flags.
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     fn relink(&mut self, word: u32, e: u32) {
         let t = (word & INDEX) as usize;
         debug_assert_ne!(t, NONE as usize, "moving an unlinked half-edge");
@@ -253,7 +253,7 @@ impl<'w> Mesh<'w> {
 
     /// Counter-clockwise rotation around the origin of `e`: the next half-edge out of the
     /// same vertex.
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn rot_ccw(&self, e: u32) -> u32 {
         self.twin(prev(e))
     }
@@ -409,7 +409,7 @@ impl<'w> Mesh<'w> {
     ///       \ /              \|/
     ///        d                d
     /// ```
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
     pub fn flip(&mut self, e: u32) {
         let f = self.twin(e);
         let (n1, n2) = (next(e), prev(e));
