@@ -31,6 +31,7 @@ use crate::constrain::Counts;
 #[cfg(feature = "resolve")]
 use crate::constrain::{edges::Edges, resolve::Resolve};
 use crate::error::Error;
+use crate::geom::verts::input_verts;
 #[cfg(feature = "resolve")]
 use crate::geom::verts::WithAdded;
 use crate::input::Input;
@@ -389,7 +390,8 @@ fn clean(
     let found = if options.domain == Domain::HoleSeeds {
         let any = counts.constraint_edges > 0;
         let mut ctx = Ctx::new(input, mesh, vinfo, marks, &[]);
-        hole_seeds(input.points, &mut ctx, spill, options, any, out, observer)?
+        let verts = input_verts!(input.points);
+        hole_seeds(verts, &mut ctx, spill, options, any, out, observer)?
     } else {
         let table = rings::table(input, input.points, vinfo, mesh, pairs)?;
         let mut ctx = Ctx::new(input, mesh, vinfo, marks, table);

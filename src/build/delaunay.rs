@@ -21,7 +21,7 @@
 use crate::build::sort::hilbert_sort;
 use crate::error::Error;
 use crate::geom::predicates::{in_circle, orient, Orientation};
-use crate::geom::verts::Verts;
+use crate::geom::verts::{input_verts, Verts};
 use crate::output::Observer;
 use crate::topo::mesh::{next, prev, tri, Mesh, GHOST, NONE};
 use crate::topo::prefetch;
@@ -134,7 +134,7 @@ pub fn build(
             observer.progress(k, n);
         }
         let p = pt(points, v);
-        let (e, loc) = locate(points, mesh, hint, p, &mut step);
+        let (e, loc) = locate(input_verts!(points), mesh, hint, p, &mut step);
         let out = match loc {
             Loc::Vertex => {
                 vinfo[v as usize] = DUP | mesh.org(e);
@@ -145,7 +145,7 @@ pub fn build(
             Loc::OnEdge => mesh.split_edge(e, v).ok_or_else(cap)?,
         };
         let degree = if loc == Loc::OnEdge { 4 } else { 3 };
-        hint = legalize::<_, false>(points, mesh, out, v, degree);
+        hint = legalize::<_, false>(input_verts!(points), mesh, out, v, degree);
     }
     // One outgoing half-edge per vertex.
     for e in 0..3 * mesh.triangles {

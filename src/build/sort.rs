@@ -100,9 +100,57 @@ const DIGIT_MAX: u32 = 12;
 
 /// Sorts pairs of words by the first, then the second, as one `u64` comparison: the
 /// one instance of the slice sort in the core (the ring table sorts with it too), since
-/// each instance costs about 6 KiB of code.
+/// each instance costs about 6 KiB of code. Under feature `compact`, [`heapsort_pairs`]
+/// instead: the key is the whole pair, so every correct sort leaves the same slice.
 pub(crate) fn sort_pairs(pairs: &mut [[u32; 2]]) {
+    #[cfg(not(feature = "compact"))]
     pairs.sort_unstable_by_key(|p| u64::from(p[0]) << 32 | u64::from(p[1]));
+    #[cfg(feature = "compact")]
+    heapsort_pairs(pairs);
+}
+
+/// A pair as one `u64`: the first word, then the second (the key of [`sort_pairs`]).
+#[cfg_attr(not(feature = "compact"), allow(dead_code))]
+#[inline(always)]
+fn pair_key(p: [u32; 2]) -> u64 {
+    u64::from(p[0]) << 32 | u64::from(p[1])
+}
+
+/// [`sort_pairs`] by a heapsort: in place, `O(n log n)` at worst, no recursion, and a few
+/// hundred bytes of code where the slice sort takes kilobytes (feature `compact`).
+#[cfg_attr(not(feature = "compact"), allow(dead_code))]
+fn heapsort_pairs(pairs: &mut [[u32; 2]]) {
+    let n = pairs.len();
+    for root in (0..n / 2).rev() {
+        sift_down(pairs, root);
+    }
+    for end in (1..n).rev() {
+        pairs.swap(0, end);
+        sift_down(&mut pairs[..end], 0);
+    }
+}
+
+/// Moves `heap[root]` down the max-heap below it until neither child is larger.
+#[cfg_attr(not(feature = "compact"), allow(dead_code))]
+fn sift_down(heap: &mut [[u32; 2]], mut root: usize) {
+    loop {
+        let mut child = 2 * root + 1;
+        let Some(&c) = heap.get(child) else {
+            return;
+        };
+        let mut larger = pair_key(c);
+        if let Some(&d) = heap.get(child + 1) {
+            if pair_key(d) > larger {
+                child += 1;
+                larger = pair_key(d);
+            }
+        }
+        if pair_key(heap[root]) >= larger {
+            return;
+        }
+        heap.swap(root, child);
+        root = child;
+    }
 }
 
 /// Fills `pairs[i] = [key, i]` for every point (its [`round`], then its Hilbert index) and
@@ -295,6 +343,25 @@ mod tests {
             hilbert_sort(&pts, &mut expected, &mut []);
             assert_eq!(pairs, expected, "n = {n}");
             assert!(expected.windows(2).all(|w| w[0] < w[1]));
+        }
+    }
+
+    #[test]
+    fn the_heapsort_sorts_as_the_slice_sort() {
+        // Empty, one, small and large slices, with many equal pairs and equal first words.
+        let mut s = 7u64;
+        for n in [0usize, 1, 2, 3, 5, 16, 17, 100, 1000, 4097] {
+            let pairs: Vec<[u32; 2]> = (0..n)
+                .map(|_| {
+                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1);
+                    [(s >> 60) as u32, (s >> 33) as u32 % 5]
+                })
+                .collect();
+            let mut expected = pairs.clone();
+            expected.sort_unstable();
+            let mut got = pairs.clone();
+            heapsort_pairs(&mut got);
+            assert_eq!(got, expected, "n = {n}");
         }
     }
 

@@ -14,6 +14,7 @@ use crate::constrain::ring::extreme;
 use crate::constrain::segment;
 use crate::error::Error;
 use crate::geom::predicates::{orient, Orientation};
+use crate::geom::verts::input_verts;
 use crate::topo::mesh::{next, prev, tri, NONE};
 
 /// Flag of a `depth` word before it is resolved.
@@ -55,7 +56,8 @@ pub(crate) fn nesting(ctx: &Ctx, depth: &mut [u32], parent: &mut [u32]) -> Resul
         } else {
             a
         };
-        let h0 = segment::along(points, ctx.mesh, ctx.vinfo, v, w).ok_or(Error::Internal {
+        let verts = input_verts!(points);
+        let h0 = segment::along(verts, ctx.mesh, ctx.vinfo, v, w).ok_or(Error::Internal {
             what: "ring chain lost",
         })?;
         parent[k] = match walk_left(ctx, v, h0) {

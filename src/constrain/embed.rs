@@ -8,6 +8,7 @@ use crate::constrain::ring::{ring_ccw, Chain};
 use crate::constrain::segment::{self, Hit};
 use crate::error::{Error, Polyline, Segment};
 use crate::geom::predicates::{orient, Orientation};
+use crate::geom::verts::input_verts;
 use crate::input::Input;
 use crate::output::Observer;
 use crate::topo::arenas::Arenas;
@@ -135,7 +136,7 @@ impl Embed<'_, '_> {
         let mut refused = NONE;
         let marks = &mut *self.marks;
         let r = segment::insert(
-            self.points,
+            input_verts!(self.points),
             self.mesh,
             self.vinfo,
             self.pairs,
@@ -189,7 +190,7 @@ impl Embed<'_, '_> {
                         edge: lpos,
                     };
                     let r = segment::insert(
-                        self.points,
+                        input_verts!(self.points),
                         self.mesh,
                         self.vinfo,
                         self.pairs,

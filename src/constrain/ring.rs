@@ -5,6 +5,7 @@
 use crate::constrain::polyline::{Cursor, Effective};
 use crate::constrain::segment;
 use crate::geom::predicates::{lex_less, orient, Orientation};
+use crate::geom::verts::input_verts;
 use crate::topo::mesh::{Mesh, NONE};
 
 /// True when the ring (by its effective vertices) is counter-clockwise, false when
@@ -102,7 +103,7 @@ impl Chain {
             }
             (self.from, self.at, self.to) = (self.to, self.to, v);
         }
-        let h = segment::along(points, mesh, vinfo, self.at, self.to)?;
+        let h = segment::along(input_verts!(points), mesh, vinfo, self.at, self.to)?;
         let first = self.at == self.from;
         self.at = mesh.dst(h);
         Some((h, first, self.at == self.to))

@@ -19,6 +19,27 @@ impl Verts for [[f64; 2]] {
     }
 }
 
+/// The input points `$points` (`&[[f64; 2]]`) as an argument of the stages that are
+/// generic over [`Verts`]: the slice itself, or under feature `compact` a [`WithAdded`]
+/// without added points, so that those stages are compiled for one vertex type instead of
+/// one per kind of caller (the same coordinates; a test more per lookup).
+#[cfg(not(feature = "compact"))]
+macro_rules! input_verts {
+    ($points:expr) => {
+        $points
+    };
+}
+#[cfg(feature = "compact")]
+macro_rules! input_verts {
+    ($points:expr) => {
+        &$crate::geom::verts::WithAdded {
+            input: $points,
+            added: &[],
+        }
+    };
+}
+pub(crate) use input_verts;
+
 /// The input points followed by the added points made so far.
 #[derive(Clone, Copy)]
 #[cfg_attr(not(feature = "resolve"), allow(dead_code))]

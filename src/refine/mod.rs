@@ -153,6 +153,27 @@ pub(crate) struct Refine<'a, 'w> {
     pub(crate) coords: &'a mut [[u32; 4]],
 }
 
+/// The vertices of refinement `$r` as it passes them to the stages generic over [`Verts`]
+/// (point location, insertion, flips): the [`Packed`] array, or under feature `compact`
+/// the input and added points ([`WithAdded`]: the same coordinates, and the vertex type
+/// those stages are compiled for there anyway).
+#[cfg(not(feature = "compact"))]
+macro_rules! stage_verts {
+    ($r:expr) => {
+        Packed($r.coords)
+    };
+}
+#[cfg(feature = "compact")]
+macro_rules! stage_verts {
+    ($r:expr) => {
+        WithAdded {
+            input: $r.input.points,
+            added: &$r.added[..$r.n_added],
+        }
+    };
+}
+use stage_verts;
+
 fn internal() -> Error {
     Error::Internal {
         what: "refinement out of step with the mesh",
@@ -713,7 +734,7 @@ impl Refine<'_, '_> {
         self.shell[self.n_added - self.first] = NONE;
         self.add_coords(p);
         self.n_added += 1;
-        let verts = Packed(self.coords);
+        let verts = stage_verts!(self);
         // By the cavity when it is whole and the star is what flips would make, else by
         // flips.
         let seen = &*self.seen;
@@ -762,7 +783,7 @@ impl Refine<'_, '_> {
         let Some(tin) = self.tin.as_ref() else {
             return (f64::NAN, 0);
         };
-        let verts = self.verts();
+        let verts = stage_verts!(self);
         let mut step = 0;
         let (e, _) = locate(&verts, &tin.mesh, hint, p, &mut step);
         let b = 3 * tri(e);

@@ -63,7 +63,7 @@ impl Refine<'_, '_> {
         let start = self.mesh.split_edge(h, w).ok_or(Error::Internal {
             what: "triangle arena full (added points)",
         })?;
-        let verts = Packed(self.coords);
+        let verts = stage_verts!(self);
         let start = legalize::<_, true>(&verts, self.mesh, start, w, 4);
         fix_star(self.mesh, self.vinfo, w, start);
         // The halves take no edge table entries: their segment is `w`'s
