@@ -1,18 +1,17 @@
 #!/usr/bin/env bash
 # The flash size of the core (issue #27): builds the no_std cdylib of .ci/flash (one
 # exported function calling `islets::triangulate_into`, options from the caller; opt-level
-# "s", LTO, one codegen unit, panic = "abort", x86-64) in two configurations and fails
-# when the `.text` of either is above its limit:
+# "s", LTO, one codegen unit, panic = "abort", x86-64), with the firmware setting
+# `compact` (README, "Features"), in two configurations and fails when the `.text` of
+# either is above its limit:
 # - minimal: `default-features = false` (neither `resolve` nor `refine`): at most 64 KiB;
 # - everything: every stage of the core (`resolve` and `refine`; `alloc`, `check` and
-#   `parallel` are not firmware's): FULL_LIMIT (the issue's target is 128 KiB).
+#   `parallel` are not firmware's): at most 128 KiB.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 probe="$root/.ci/flash"
 MINIMAL_LIMIT=$((64 * 1024))
-# The issue's target is 128 KiB; the core is not there yet (README, "Features"), so this
-# is a ratchet just above today's size until it is.
-FULL_LIMIT=$((172 * 1024))
+FULL_LIMIT=$((128 * 1024))
 
 # The `.text` bytes of the probe built with `$@` (cargo arguments).
 text_bytes() {
@@ -30,8 +29,8 @@ check() {
         failed=1
     fi
 }
-minimal="$(text_bytes)"
-full="$(text_bytes --features full)"
+minimal="$(text_bytes --features compact)"
+full="$(text_bytes --features full,compact)"
 check minimal "$minimal" "$MINIMAL_LIMIT"
 check everything "$full" "$FULL_LIMIT"
 exit "$failed"
