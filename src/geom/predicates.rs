@@ -14,7 +14,8 @@
 //! float determinant against its forward error bound, with his constants). When that
 //! stage cannot decide and every coordinate is an integer below 2^29 in magnitude, the
 //! determinant is evaluated exactly in `i128`; otherwise in fixed-point integers as wide
-//! as the coordinates need (`geom/exact.rs`).
+//! as the coordinates need (`geom/exact.rs`). Under feature `compact` (firmware's) the two
+//! are called instead of inlined: the same answers from less code.
 
 use crate::geom::exact;
 use robust::Coord;
