@@ -2,7 +2,9 @@
 //! cross (ids `n, n + 1, ...`). Phases that run before any point is added read the input
 //! slice directly; the others take any [`Verts`], so a run without added points costs
 //! nothing more. Refinement, which adds many, reads a copy of them all in one array
-//! ([`Packed`]).
+//! ([`Packed`]). Under feature `compact` every stage generic over [`Verts`] is passed a
+//! [`WithAdded`] instead (`input_verts!`, refinement's `stage_verts!`): the same
+//! coordinates, and that code compiled once.
 
 use crate::output::Steiner;
 
