@@ -14,6 +14,7 @@ use crate::constrain::ring::extreme;
 use crate::constrain::segment;
 use crate::error::Error;
 use crate::geom::predicates::{orient, Orientation};
+use crate::geom::verts::input_verts;
 use crate::topo::mesh::{next, prev, tri, NONE};
 
 /// Flag of a `depth` word before it is resolved.
@@ -152,7 +153,8 @@ fn walks_in_order(
         } else {
             a
         };
-        let h0 = segment::along(points, ctx.mesh, ctx.vinfo, v, w).ok_or(Error::Internal {
+        let verts = input_verts!(points);
+        let h0 = segment::along(verts, ctx.mesh, ctx.vinfo, v, w).ok_or(Error::Internal {
             what: "ring chain lost",
         })?;
         *p = match walk_left(ctx, v, h0) {

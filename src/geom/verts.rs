@@ -2,7 +2,9 @@
 //! cross (ids `n, n + 1, ...`). Phases that run before any point is added read the input
 //! slice directly; the others take any [`Verts`], so a run without added points costs
 //! nothing more. Refinement, which adds many, reads a copy of them all in one array
-//! ([`Packed`]).
+//! ([`Packed`]). Under feature `compact` every stage generic over [`Verts`] is passed a
+//! [`WithAdded`] instead (`input_verts!`, refinement's `stage_verts!`): the same
+//! coordinates, and that code compiled once.
 
 use crate::output::Steiner;
 
@@ -12,11 +14,33 @@ pub(crate) trait Verts {
 }
 
 impl Verts for [[f64; 2]] {
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
+    #[cfg_attr(feature = "compact", inline(never))]
     fn at(&self, v: u32) -> [f64; 2] {
         self[v as usize]
     }
 }
+
+/// The input points `$points` (`&[[f64; 2]]`) as an argument of the stages that are
+/// generic over [`Verts`]: the slice itself, or under feature `compact` a [`WithAdded`]
+/// without added points, so that those stages are compiled for one vertex type instead of
+/// one per kind of caller (the same coordinates; a test more per lookup).
+#[cfg(not(feature = "compact"))]
+macro_rules! input_verts {
+    ($points:expr) => {
+        $points
+    };
+}
+#[cfg(feature = "compact")]
+macro_rules! input_verts {
+    ($points:expr) => {
+        &$crate::geom::verts::WithAdded {
+            input: $points,
+            added: &[],
+        }
+    };
+}
+pub(crate) use input_verts;
 
 /// The input points followed by the added points made so far.
 #[derive(Clone, Copy)]
@@ -39,7 +63,8 @@ impl WithAdded<'_> {
 }
 
 impl Verts for WithAdded<'_> {
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
+    #[cfg_attr(feature = "compact", inline(never))]
     fn at(&self, v: u32) -> [f64; 2] {
         let v = v as usize;
         match self.input.get(v) {
@@ -68,7 +93,8 @@ pub(crate) fn pack(p: [f64; 2]) -> [u32; 4] {
 }
 
 impl Verts for Packed<'_> {
-    #[inline(always)]
+    #[cfg_attr(not(feature = "compact"), inline(always))]
+    #[cfg_attr(feature = "compact", inline(never))]
     fn at(&self, v: u32) -> [f64; 2] {
         let w = self.0[v as usize];
         let x = u64::from(w[0]) | u64::from(w[1]) << 32;

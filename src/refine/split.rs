@@ -62,7 +62,7 @@ impl Refine<'_, '_> {
         let start = self.mesh.split_edge(h, w).ok_or(Error::Internal {
             what: "triangle arena full (added points)",
         })?;
-        let verts = Packed(self.coords);
+        let verts = stage_verts!(self);
         // On the hull only the two real triangles' far edges: the ghosts' would be flipped
         // where `w` bends the hull in by rounding (`bends_hull`), taking a constraint's
         // point off the hull (and with a convex hull they are never flipped).
