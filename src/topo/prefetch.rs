@@ -10,7 +10,9 @@
 /// Asks the CPU to bring `p`'s cache line in; no effect on the program's results.
 #[inline(always)]
 pub fn read<T>(p: &T) {
-    #[cfg(target_arch = "x86_64")]
+    // A hint is speed, not results: the firmware build (`compact`) leaves it out, and the
+    // reads that only compute what to hint go with it.
+    #[cfg(all(target_arch = "x86_64", not(feature = "compact")))]
     // SAFETY: `_mm_prefetch` is only a hint: it never faults, does not read the value
     // into the program, and `p` is a valid reference anyway. SSE is part of the x86_64
     // baseline, so the instruction exists on every x86_64 CPU.
@@ -19,6 +21,6 @@ pub fn read<T>(p: &T) {
             (p as *const T).cast(),
         );
     }
-    #[cfg(not(target_arch = "x86_64"))]
+    #[cfg(any(not(target_arch = "x86_64"), feature = "compact"))]
     let _ = p;
 }
