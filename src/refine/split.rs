@@ -21,12 +21,18 @@ impl Refine<'_, '_> {
         }
         let (f, center) = self.split_fraction(u, v, pu, pv);
         let mut m = [pu[0] + f * (pv[0] - pu[0]), pu[1] + f * (pv[1] - pu[1])];
+        let mut f = f;
         // A segment on the hull too (a ring or breakline along it) must keep it convex,
         // strictly where it can (see `hull_point`).
         let hull = self.mesh.is_ghost(tri(h)) || self.mesh.is_ghost(tri(self.mesh.twin(h)));
         if hull && !self.bends_hull(u, v) {
             match self.hull_point(h, pu, pv, f, m) {
-                Some(x) => m = x,
+                Some(x) if x != m => {
+                    // The point moved along the edge: its height is the segment's there.
+                    f = fraction_along(pu, pv, x);
+                    m = x;
+                }
+                Some(_) => {}
                 None => return Ok(false),
             }
         }
@@ -315,4 +321,12 @@ fn along(
         let d = f64::from(k) * step;
         pick(at(f - d)).or_else(|| (k > 0).then(|| pick(at(f + d))).flatten())
     })
+}
+
+/// Where `x` projects onto the segment `pu -> pv`, as a fraction of it (0 at `pu`, 1 at
+/// `pv`): the parameter of a split point moved off the one its fraction gave.
+fn fraction_along(pu: [f64; 2], pv: [f64; 2], x: [f64; 2]) -> f64 {
+    let (dx, dy) = (pv[0] - pu[0], pv[1] - pu[1]);
+    let t = ((x[0] - pu[0]) * dx + (x[1] - pu[1]) * dy) / (dx * dx + dy * dy);
+    t.clamp(0.0, 1.0)
 }
