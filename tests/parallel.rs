@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::Rng;
+use common::{push_circle, Rng};
 use islets::predicates::{in_circle, orient, Orientation};
 use islets::{triangulate, Crossings, Domain, Input, Options, PolylineSet, MIN_STRIP_POINTS};
 use std::num::NonZeroUsize;
@@ -190,21 +190,13 @@ fn lakes_islands_and_crossing_breaklines() {
     let mut rng = Rng(11);
     let mut pts = scattered(100_000, 5);
     let mut rings: Vec<Vec<u32>> = Vec::new();
-    let mut ring = |pts: &mut Vec<[f64; 2]>, c: [f64; 2], r: f64, k: usize| {
-        let first = pts.len() as u32;
-        for i in 0..k {
-            let a = i as f64 / k as f64 * std::f64::consts::TAU;
-            pts.push([c[0] + r * a.cos(), c[1] + r * a.sin()]);
-        }
-        rings.push((first..first + k as u32).collect());
-    };
-    ring(&mut pts, [500.0, 500.0], 499.0, 400);
+    push_circle(&mut pts, &mut rings, [500.0, 500.0], 499.0, 400);
     for _ in 0..60 {
         let c = [100.0 + rng.f() * 800.0, 100.0 + rng.f() * 800.0];
         // Lakes of radius 12, islands inside of radius 5: none overlaps a neighbour's
         // lake when their centres are far enough apart, which the filter keeps.
-        ring(&mut pts, c, 12.0, 24);
-        ring(&mut pts, c, 5.0, 12);
+        push_circle(&mut pts, &mut rings, c, 12.0, 24);
+        push_circle(&mut pts, &mut rings, c, 5.0, 12);
     }
     // Drop lakes that would overlap: keep the first of any pair closer than 30.
     let centre = |r: &Vec<u32>| {
@@ -339,15 +331,7 @@ fn many_islets_on_the_fast_path() {
     let mut pts = scattered(150_000, 21);
     let mut rings: Vec<Vec<u32>> = Vec::new();
     let mut seeds = Vec::new();
-    let mut ring = |pts: &mut Vec<[f64; 2]>, c: [f64; 2], r: f64, k: usize| {
-        let first = pts.len() as u32;
-        for i in 0..k {
-            let a = i as f64 / k as f64 * std::f64::consts::TAU;
-            pts.push([c[0] + r * a.cos(), c[1] + r * a.sin()]);
-        }
-        rings.push((first..first + k as u32).collect());
-    };
-    ring(&mut pts, [500.0, 500.0], 499.0, 600);
+    push_circle(&mut pts, &mut rings, [500.0, 500.0], 499.0, 600);
     // A 24 x 24 grid of lakes of radius 9 (cells of 28), each with an island of radius 4.
     for i in 0..24 {
         for j in 0..24 {
@@ -355,8 +339,8 @@ fn many_islets_on_the_fast_path() {
                 500.0 + (i as f64 - 11.5) * 28.0,
                 500.0 + (j as f64 - 11.5) * 28.0,
             ];
-            ring(&mut pts, c, 9.0, 10 + (i + j) % 7);
-            ring(&mut pts, c, 4.0, 8);
+            push_circle(&mut pts, &mut rings, c, 9.0, 10 + (i + j) % 7);
+            push_circle(&mut pts, &mut rings, c, 4.0, 8);
             seeds.push([c[0] + 6.5, c[1]]);
         }
     }

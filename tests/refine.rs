@@ -316,14 +316,6 @@ fn domain(k: u8) -> Domain {
     [Domain::Nesting, Domain::ConvexHull, Domain::HoleSeeds][k as usize % 3]
 }
 
-/// Proptest cases: `PROPTEST_CASES` when set, else `default`.
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(cases(40)))]
 

@@ -9,7 +9,7 @@
 //! passes `check::check_mesh` and `check::check_quality`.
 
 mod common;
-use common::{Case, Rng};
+use common::{cases, Case, Rng};
 use islets::check::{check_mesh, check_quality};
 use islets::{triangulate, Domain, Input, Options, Placement, Quality};
 use proptest::prelude::*;
@@ -281,13 +281,6 @@ fn run(d: &District, placement: Placement) -> Result<(), TestCaseError> {
     }
     prop_assert!(below <= s.left_input_angle, "{below} below, {s:?}");
     Ok(())
-}
-
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
 }
 
 proptest! {

@@ -4,6 +4,31 @@
 use islets::predicates::{orient, Orientation};
 use islets::{Input, PolylineSet};
 
+/// Proptest cases: `PROPTEST_CASES` when set, else `default`.
+pub fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+/// A ring of `k` points on the circle of radius `r` about `c`, counter-clockwise: its
+/// points pushed onto `pts`, its indices onto `rings`.
+pub fn push_circle(
+    pts: &mut Vec<[f64; 2]>,
+    rings: &mut Vec<Vec<u32>>,
+    c: [f64; 2],
+    r: f64,
+    k: usize,
+) {
+    let first = pts.len() as u32;
+    for i in 0..k {
+        let a = i as f64 / k as f64 * std::f64::consts::TAU;
+        pts.push([c[0] + r * a.cos(), c[1] + r * a.sin()]);
+    }
+    rings.push((first..first + k as u32).collect());
+}
+
 /// A deterministic generator (SplitMix64).
 pub struct Rng(pub u64);
 impl Rng {
