@@ -398,6 +398,40 @@ fn a_layer_longer_than_its_chunk_is_refused() {
     assert!(e.starts_with("f.las: LAZ chunk 0: its layers have "), "{e}");
 }
 
+/// A coded stream that starts with `FF FF FF FF` (which no coder writes) had the `laz`
+/// crate index past its symbol tables: a named error instead, for a layered chunk's layer
+/// (format 6) and for a chunk of format 1.
+#[test]
+fn a_coded_stream_no_coder_writes_is_refused() {
+    let offset = |b: &[u8]| u32::from_le_bytes([b[96], b[97], b[98], b[99]]) as usize;
+    let layered = file(6, true, &records(20), vec![], vec![]);
+    let first = offset(&layered) + 8 + 30;
+    let sizes: Vec<usize> = (0..9)
+        .map(|l| {
+            let at = first + 4 + 4 * l;
+            u32::from_le_bytes(layered[at..at + 4].try_into().expect("4 bytes")) as usize
+        })
+        .collect();
+    // Layer 0 (x, y and returns) has data in any file of more than one point.
+    assert!(sizes[0] >= 4, "{sizes:?}");
+    let at = first + 4 + 4 * 9;
+    let e = read(patched(&layered, at, &[0xff; 4]), &all()).expect_err("layer");
+    assert!(
+        e.starts_with("f.las: LAZ: the coded stream of chunk 0's layer 0 starts with FF FF FF FF"),
+        "{e}"
+    );
+    let pointwise = file(1, true, &records(20), vec![], vec![]);
+    let at = offset(&pointwise) + 8 + 28;
+    let e = read(patched(&pointwise, at, &[0xff; 4]), &all()).expect_err("chunk");
+    assert!(
+        e.starts_with("f.las: LAZ: the coded stream of chunk 0 starts with FF FF FF FF"),
+        "{e}"
+    );
+    // The files as written read.
+    assert_eq!(read(layered, &all()).expect("format 6").points.len(), 20);
+    assert_eq!(read(pointwise, &all()).expect("format 1").points.len(), 20);
+}
+
 #[test]
 fn an_extended_vlr_longer_than_the_file_is_refused() {
     let evlr = projection_vlr(2112, b"LOCAL_CS[\"x\"]".to_vec());

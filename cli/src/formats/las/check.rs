@@ -195,6 +195,13 @@ pub fn laz_chunks<R: Read + Seek>(
         ));
     }
     let layers = layer_count(vlr);
+    if compressor(vlr) == POINTWISE {
+        // One arithmetic-coded stream after the first point, without a chunk table.
+        let at = layout.offset_to_point_data + layout.record_len;
+        coder_start(name, source, at, "the points")?;
+        source.seek(SeekFrom::Start(0)).map_err(io)?;
+        return Ok(Parallel::No);
+    }
     let Some(table_at) = chunk_table_offset(source, layout).map_err(io)? else {
         source.seek(SeekFrom::Start(0)).map_err(io)?;
         return if vlr.uses_variable_size_chunks() {
@@ -205,7 +212,16 @@ pub fn laz_chunks<R: Read + Seek>(
             Err(laz_error(
                 "missing; the layered chunks of formats 6-10 are checked against it".into(),
             ))
+        } else if n > u64::from(vlr.chunk_size()) {
+            Err(laz_error(format!(
+                "missing; {n} points are more than one chunk of {}, and the chunks after \
+                 the first are found and checked only through it",
+                vlr.chunk_size()
+            )))
         } else {
+            let at = layout.offset_to_point_data + 8 + layout.record_len;
+            coder_start(name, source, at, "chunk 0")?;
+            source.seek(SeekFrom::Start(0)).map_err(io)?;
             Ok(Parallel::No)
         };
     };
@@ -234,7 +250,6 @@ pub fn laz_chunks<R: Read + Seek>(
         }
         e => laz_error(e.to_string()),
     })?;
-    source.seek(SeekFrom::Start(0)).map_err(io)?;
     let bytes: u64 = table
         .as_ref()
         .iter()
@@ -248,9 +263,11 @@ pub fn laz_chunks<R: Read + Seek>(
             layout.len
         )));
     }
-    if let Some(k) = layers {
-        check_layers(name, source, layout, &table, k)?;
+    match layers {
+        Some(k) => check_layers(name, source, layout, &table, k)?,
+        None => check_chunk_coders(name, source, layout, &table)?,
     }
+    source.seek(SeekFrom::Start(0)).map_err(io)?;
     let held = if vlr.uses_variable_size_chunks() {
         table
             .as_ref()
@@ -347,23 +364,89 @@ fn check_layers<R: Read + Seek>(
             )));
         }
         source.seek(SeekFrom::Start(sizes_at)).map_err(io)?;
-        let mut total = 0u64;
+        let mut sizes = Vec::with_capacity(layers as usize);
         for _ in 0..layers {
             let mut b = [0u8; 4];
             source
                 .read_exact(&mut b)
                 .map_err(|_| bad("the file ends inside its layer sizes".into()))?;
-            total += u64::from(u32::from_le_bytes(b));
+            sizes.push(u64::from(u32::from_le_bytes(b)));
         }
+        let total: u64 = sizes.iter().sum();
         if head + total > entry.byte_count {
             return Err(bad(format!(
                 "its layers have {total} bytes, more than the chunk's {}",
                 entry.byte_count
             )));
         }
+        // The layers follow the sizes in the same order, each its own coded stream.
+        let mut at = start + head;
+        for (l, &size) in sizes.iter().enumerate() {
+            if size >= 4 {
+                coder_start(name, source, at, &format!("chunk {k}'s layer {l}"))?;
+            }
+            at += size;
+        }
         start += entry.byte_count;
     }
     Ok(())
+}
+
+/// Checks that the arithmetic-coded stream of each chunk of a file whose items are not
+/// layered (point formats 0-5) starts with a value the coder can have written; see
+/// [`coder_start`]. A chunk holds its first point whole, then the stream.
+fn check_chunk_coders<R: Read + Seek>(
+    name: &str,
+    source: &mut R,
+    layout: &Layout,
+    table: &laz::laszip::ChunkTable,
+) -> Result<()> {
+    let mut start = layout.offset_to_point_data + 8;
+    for (k, entry) in table.as_ref().iter().enumerate() {
+        if entry.byte_count >= layout.record_len + 4 {
+            let what = format!("chunk {k}");
+            coder_start(name, source, start + layout.record_len, &what)?;
+        }
+        start += entry.byte_count;
+    }
+    Ok(())
+}
+
+/// Checks the first four bytes of an arithmetic-coded stream at `at`, `what` in the
+/// message. They are the decoder's starting value, which is below its starting interval
+/// of `0xFFFF_FFFF` in any stream a coder wrote; the `laz` crate (0.13) does not check
+/// it, and a stream starting with `FF FF FF FF` has it index past its symbol tables (a
+/// panic) a few symbols later. A stream that ends before four bytes is left to the
+/// decoder, which reports the end of the data.
+fn coder_start<R: Read + Seek>(name: &str, source: &mut R, at: u64, what: &str) -> Result<()> {
+    source
+        .seek(SeekFrom::Start(at))
+        .map_err(|e| CliError::io(name, &e))?;
+    let mut b = [0u8; 4];
+    if source.read_exact(&mut b).is_ok() && b == [0xff; 4] {
+        return Err(CliError::file(
+            name,
+            format!(
+                "LAZ: the coded stream of {what} starts with FF FF FF FF (byte {at}), which \
+                 no arithmetic coder writes: the data is corrupt"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The LAZ VLR's compressor of the point-wise scheme without chunks (LASzip 1.x).
+const POINTWISE: u16 = 1;
+
+/// The compressor the LAZ VLR names: its first u16 (0 none, 1 point-wise, 2 point-wise in
+/// chunks, 3 layered in chunks).
+fn compressor(vlr: &laz::LazVlr) -> u16 {
+    let mut bytes = Vec::new();
+    // Writing to a Vec does not fail; an empty Vec reads as compressor 0.
+    let _ = vlr.write_to(&mut bytes);
+    bytes
+        .get(..2)
+        .map_or(0, |b| u16::from_le_bytes([b[0], b[1]]))
 }
 
 /// Where the chunk table starts: the i64 at the start of the point data, or (when the
