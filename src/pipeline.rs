@@ -238,7 +238,7 @@ fn with_edge_table(
     } else if options.domain == Domain::HoleSeeds {
         let any = counts.constraint_edges > 0;
         let mut ctx = Ctx::new(input, &mut a.mesh, a.vinfo, &mut a.marks, &[]);
-        ctx.workers = workers(run.threads);
+        ctx.workers = run.threads;
         hole_seeds(
             &verts,
             &mut ctx,
@@ -392,13 +392,13 @@ fn clean(
     let found = if options.domain == Domain::HoleSeeds {
         let any = counts.constraint_edges > 0;
         let mut ctx = Ctx::new(input, mesh, vinfo, marks, &[]);
-        ctx.workers = workers(threads);
+        ctx.workers = threads;
         let verts = input_verts!(input.points);
         hole_seeds(verts, &mut ctx, spill, options, any, out, observer)?
     } else {
         let table = rings::table(input, input.points, vinfo, mesh, pairs)?;
         let mut ctx = Ctx::new(input, mesh, vinfo, marks, table);
-        ctx.workers = workers(threads);
+        ctx.workers = threads;
         rings::check_crossings(&mut ctx)?;
         let (depth, parent) = nesting::ring_words(ring_words, n_rings);
         nesting::nesting(&ctx, depth, parent)?;
@@ -411,12 +411,6 @@ fn clean(
         search(&mut ctx, spill, depths, options, out, observer)?
     };
     Ok((found, counts))
-}
-
-/// How many threads the phases after the Delaunay one use: as many as it ran on (one on
-/// the firmware path, with refinement, and below two strips of points).
-fn workers(threads: usize) -> usize {
-    threads.clamp(1, MAX_THREADS)
 }
 
 /// How many strips (threads) the Delaunay phase of `n` points uses when `threads` may run.

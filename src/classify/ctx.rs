@@ -13,8 +13,8 @@ pub(crate) struct Ctx<'a, 'w> {
     pub(crate) marks: &'a mut Bits<'w>,
     /// The ring table (see [`ring_of`](crate::classify::rings::ring_of)).
     pub(crate) table: &'a [[u32; 2]],
-    /// Threads the passes that can use them may run on (1 by default; feature
-    /// `parallel`).
+    /// Threads the passes that can use them may run on: as many as the Delaunay phase ran
+    /// on (1 by default, on the firmware path and below two strips; feature `parallel`).
     pub(crate) workers: usize,
 }
 

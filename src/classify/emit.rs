@@ -260,7 +260,7 @@ mod tests {
                     depths: faces.then_some(&mut depths[..]),
                     steiner: None,
                 });
-                let end = land_pass(&mut mesh, &marks, &mut out, before, workers);
+                let end = land_in_parts(&mut mesh, &marks, &mut out, before, workers).unwrap();
                 assert_eq!(end, before + want.len());
                 assert_eq!(&tris[before..end], &want[..]);
                 assert!(tris[..before]
@@ -277,7 +277,9 @@ mod tests {
             for &workers in WORKERS {
                 let mut copy = vec![[0u32; 2]; 6 * n];
                 let mut packed = mesh.copy_into(&mut copy);
-                let count = land_pass(&mut packed, &marks, &mut Sink::Packed(&mut []), 0, workers);
+                let count =
+                    land_in_parts(&mut packed, &marks, &mut Sink::Packed(&mut []), 0, workers)
+                        .unwrap();
                 assert_eq!(count, want.len());
                 assert_eq!(&copy.as_flattened()[..3 * count], want.as_flattened());
             }
@@ -289,15 +291,4 @@ mod tests {
     const WORKERS: &[usize] = &[1, 2, 3, 5];
     #[cfg(not(feature = "parallel"))]
     const WORKERS: &[usize] = &[1];
-
-    /// The land pass on `workers` threads, below the size where it would use one.
-    fn land_pass(
-        mesh: &mut Mesh,
-        marks: &Bits,
-        out: &mut Sink,
-        written: usize,
-        workers: usize,
-    ) -> usize {
-        land_in_parts(mesh, marks, out, written, workers).unwrap()
-    }
 }

@@ -42,7 +42,7 @@ pub(crate) fn ring_words(words: &mut [u32], n_rings: usize) -> (&mut [u32], &mut
 /// per ring it returns them in.
 pub(crate) fn nesting(ctx: &Ctx, depth: &mut [u32], parent: &mut [u32]) -> Result<(), Error> {
     let n_rings = depth.len();
-    walks(ctx, 0, depth, parent)?;
+    walks(ctx, depth, parent)?;
     // Resolve: a ring met from the inside is the parent, one met from the outside is a
     // sibling. The ring met has a smaller extreme vertex, so following the links always
     // ends; the path down is kept by reversing the links (no stack), then resolved on
@@ -106,12 +106,12 @@ pub(crate) fn nesting(ctx: &Ctx, depth: &mut [u32], parent: &mut [u32]) -> Resul
 #[cfg(feature = "parallel")]
 const PARALLEL_RINGS: usize = 256;
 
-/// The walks of rings `first ..` (as many as `depth` holds), on up to `ctx.workers`
+/// The walks of every ring, on up to `ctx.workers`
 /// threads (feature `parallel`): `parent[k]` is the ring met (with [`INSIDE`]) or
 /// [`NONE`] for the hull, `depth[k]` is [`NOT_DONE`]. The walks only read the mesh, and
 /// each ring's words are its own, so the rings are cut into runs, one a thread; the first
 /// error in ring order is the one returned, as on one thread.
-fn walks(ctx: &Ctx, first: usize, depth: &mut [u32], parent: &mut [u32]) -> Result<(), Error> {
+fn walks(ctx: &Ctx, depth: &mut [u32], parent: &mut [u32]) -> Result<(), Error> {
     #[cfg(feature = "parallel")]
     if ctx.workers > 1 && depth.len() >= PARALLEL_RINGS {
         let run = depth.len().div_ceil(ctx.workers);
@@ -119,7 +119,7 @@ fn walks(ctx: &Ctx, first: usize, depth: &mut [u32], parent: &mut [u32]) -> Resu
             .chunks_mut(run)
             .zip(parent.chunks_mut(run))
             .enumerate()
-            .map(|(i, (d, p))| (first + i * run, d, p))
+            .map(|(i, (d, p))| (i * run, d, p))
             .collect();
         let results =
             crate::topo::threads::run_each(jobs, |(at, d, p)| walks_in_order(ctx, at, d, p))
@@ -128,7 +128,7 @@ fn walks(ctx: &Ctx, first: usize, depth: &mut [u32], parent: &mut [u32]) -> Resu
                 })?;
         return results.into_iter().collect();
     }
-    walks_in_order(ctx, first, depth, parent)
+    walks_in_order(ctx, 0, depth, parent)
 }
 
 /// [`walks`] on the calling thread.
