@@ -432,6 +432,32 @@ fn a_coded_stream_no_coder_writes_is_refused() {
     assert_eq!(read(pointwise, &all()).expect("format 1").points.len(), 20);
 }
 
+/// LAZ items that do not make the point format's record (here a wave packet item of 20
+/// bytes for format 0's point) had the `laz` crate panic cutting the record: a named
+/// error instead.
+#[test]
+fn laz_items_that_do_not_make_the_record_are_refused() {
+    let bytes = file(0, true, &records(8), vec![], vec![]);
+    let user = bytes
+        .windows(14)
+        .position(|w| w == b"laszip encoded")
+        .expect("the LAZ VLR");
+    // The VLR's header starts 2 bytes before its user id; its data 54 bytes after that,
+    // and the first item (type, size, version) 34 bytes into the data.
+    let item = user - 2 + 54 + 34;
+    assert_eq!(&bytes[item..item + 4], &[6, 0, 20, 0], "Point10 of 20 bytes");
+    let e = read(patched(&bytes, item, &[9, 0]), &all()).expect_err("items");
+    assert!(
+        e.starts_with(
+            "f.las: header: LAZ: point format 0: the LAZ items are [WavePacket13 (20 bytes)], \
+             LASzip writes [Point10 (20 bytes)]"
+        ),
+        "{e}"
+    );
+    let e = read(patched(&bytes, item + 4, &[9, 0]), &all()).expect_err("version");
+    assert!(e.contains("LAZ item Point10 in version 9"), "{e}");
+}
+
 #[test]
 fn an_extended_vlr_longer_than_the_file_is_refused() {
     let evlr = projection_vlr(2112, b"LOCAL_CS[\"x\"]".to_vec());

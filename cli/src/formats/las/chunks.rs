@@ -7,6 +7,7 @@ use std::io::{Read, Seek};
 use las::{LazParallelism, PointData, PointDataBuilder, Reader, ReaderOptions};
 
 use super::check::{self, Layout};
+use super::laz_check;
 use crate::crs::Crs;
 use crate::error::{CliError, Result};
 
@@ -69,12 +70,12 @@ impl Chunks {
         let header = las::Header::new(&mut source).map_err(|e| check::header_error(name, e))?;
         let total = header.number_of_points();
         let crs = super::crs::of_header(name, &header)?;
-        let mut parallel = check::Parallel::No;
+        let mut parallel = laz_check::Parallel::No;
         if layout.compressed {
             let vlr = header
                 .laz_vlr()
                 .map_err(|e| check::header_error(name, format!("LAZ: {e}")))?;
-            parallel = check::laz_chunks(name, &mut source, &layout, &vlr, total)?;
+            parallel = laz_check::laz_chunks(name, &mut source, &layout, &vlr, total)?;
         } else {
             check::points_fit(name, &layout, total)?;
         }
@@ -82,8 +83,8 @@ impl Chunks {
             .seek(std::io::SeekFrom::Start(0))
             .map_err(|e| CliError::io(name, &e))?;
         let laz = match parallel {
-            check::Parallel::Yes => LazParallelism::Yes,
-            check::Parallel::No => LazParallelism::No,
+            laz_check::Parallel::Yes => LazParallelism::Yes,
+            laz_check::Parallel::No => LazParallelism::No,
         };
         let options = ReaderOptions::default().with_laz_parallelism(laz);
         let reader =

@@ -8,6 +8,7 @@
 pub mod check;
 pub mod chunks;
 pub mod crs;
+pub mod laz_check;
 
 use std::io::{Read, Seek};
 
