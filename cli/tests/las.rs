@@ -445,7 +445,11 @@ fn laz_items_that_do_not_make_the_record_are_refused() {
     // The VLR's header starts 2 bytes before its user id; its data 54 bytes after that,
     // and the first item (type, size, version) 34 bytes into the data.
     let item = user - 2 + 54 + 34;
-    assert_eq!(&bytes[item..item + 4], &[6, 0, 20, 0], "Point10 of 20 bytes");
+    assert_eq!(
+        &bytes[item..item + 4],
+        &[6, 0, 20, 0],
+        "Point10 of 20 bytes"
+    );
     let e = read(patched(&bytes, item, &[9, 0]), &all()).expect_err("items");
     assert!(
         e.starts_with(
