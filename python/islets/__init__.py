@@ -239,7 +239,7 @@ class Mesh:
             int(self.points.shape[0]) - len(self.steiner),
             bool(np.any(self.regions != 0)),
         )
-        z = np.zeros(0) if self.z is None else np.ascontiguousarray(self.z, np.float64)
+        z = np.zeros(0) if self.z is None else _c_array(self.z, np.float64)
         wkt, epsg = _crs_parts(self.crs)
         if cell is not None:
             try:
@@ -249,11 +249,11 @@ class Mesh:
         _native.write_mesh(
             os.fspath(path),
             (
-                np.ascontiguousarray(self.points, np.float64),
+                _c_array(self.points, np.float64),
                 z,
-                np.ascontiguousarray(self.triangles, np.uint32),
-                np.ascontiguousarray(self.regions, np.uint32),
-                np.ascontiguousarray(self.depths, np.uint32),
+                _c_array(self.triangles, np.uint32),
+                _c_array(self.regions, np.uint32),
+                _c_array(self.depths, np.uint32),
             ),
             (ring_flat, line_flat, n_input),
             (keep, wkt, epsg, cell),
@@ -284,11 +284,11 @@ class Mesh:
         shape = xb.shape
         out = _native.interpolate(
             self.points,
-            np.ascontiguousarray(z, dtype=np.float64),
-            np.ascontiguousarray(self.triangles, dtype=np.uint32),
-            np.ascontiguousarray(self.regions, dtype=np.uint32),
-            np.ascontiguousarray(xb.ravel()),
-            np.ascontiguousarray(yb.ravel()),
+            _c_array(z, dtype=np.float64),
+            _c_array(self.triangles, dtype=np.uint32),
+            _c_array(self.regions, dtype=np.uint32),
+            _c_array(xb.ravel()),
+            _c_array(yb.ravel()),
         )
         if shape == ():
             return float(out[0])
@@ -309,8 +309,8 @@ class Mesh:
             ) from e
         return _native.contours(
             self.points,
-            np.ascontiguousarray(z, dtype=np.float64),
-            np.ascontiguousarray(self.triangles, dtype=np.uint32),
+            _c_array(z, dtype=np.float64),
+            _c_array(self.triangles, dtype=np.uint32),
             interval,
             base,
         )
@@ -344,6 +344,13 @@ def _bad(message: str, status: str = _native.BAD_ARGUMENT, **detail: Any) -> Isl
     return IsletsError(message, status, detail)
 
 
+def _c_array(a: Any, dtype: Any = None) -> np.ndarray:
+    """``a`` as a C-contiguous, aligned array of ``dtype`` in the machine's byte order:
+    ``a`` itself when it already is one, else a copy. ``np.ascontiguousarray`` alone
+    keeps an unaligned array (``np.frombuffer`` at an odd offset, or one that dask
+    deserialised) as it is, which the native module cannot read in place."""
+    return np.require(np.asarray(a, dtype=dtype), requirements=("C", "A"))
+
 def _points(
     points: Any, name: str = "points", allow_z: bool = True
 ) -> Tuple[np.ndarray, Optional[np.ndarray]]:
@@ -371,9 +378,9 @@ def _points(
         )
     _native.check_point_count(arr.shape[0])
     if arr.shape[1] == 2:
-        xy = np.ascontiguousarray(arr, dtype=np.float64)
+        xy = _c_array(arr, dtype=np.float64)
         return xy, None
-    xy = np.ascontiguousarray(arr[:, :2], dtype=np.float64)
+    xy = _c_array(arr[:, :2], dtype=np.float64)
     z = np.array(arr[:, 2], dtype=np.float64)
     return xy, z
 
@@ -447,7 +454,7 @@ def _polylines(
             breaklines=kind == "breakline",
             position=bad,
         )
-    return flat, np.ascontiguousarray(st, dtype=np.uint32)
+    return flat, _c_array(st, dtype=np.uint32)
 
 
 def _checked_u32(
@@ -467,7 +474,7 @@ def _checked_u32(
             _native.POINT_INDEX_OUT_OF_RANGE,
             **{kind: k, "position": pos, "index": index},
         )
-    return np.ascontiguousarray(flat, dtype=np.uint32)
+    return _c_array(flat, dtype=np.uint32)
 
 
 def _option(option: str, value: Any, names: Tuple[str, ...]) -> str:
@@ -680,7 +687,7 @@ def triangulate(
                 option="holes",
             )
         seeds, _ = _points(holes, "holes", allow_z=False)
-    zin = np.zeros(0) if z is None else np.ascontiguousarray(z, dtype=np.float64)
+    zin = np.zeros(0) if z is None else _c_array(z, dtype=np.float64)
     options = {
         "domain": domain,
         "keep_islets": bool(keep_islets),

@@ -27,7 +27,8 @@ use islets::{
 use islets_cli::run::{Timings, Tin, Watch};
 use islets_cli::tools::{self, Sample};
 use numpy::{
-    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArray,
+    PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
@@ -224,6 +225,7 @@ fn contiguous<'a, T: numpy::Element>(
     a: &'a PyReadonlyArray1<'_, T>,
     name: &str,
 ) -> Result<&'a [T], Failure> {
+    in_place(a.as_untyped(), name)?;
     a.as_slice().map_err(|_| {
         Failure::new(
             status::BAD_ARGUMENT,
@@ -232,13 +234,39 @@ fn contiguous<'a, T: numpy::Element>(
     })
 }
 
+/// Checks that an array can be read in place as a slice: C-contiguous (row-major) and
+/// aligned to its element. Either failure is a `BAD_ARGUMENT` naming that cause (the
+/// package's Python layer copies such arrays before they get here).
+fn in_place(a: &Bound<'_, PyUntypedArray>, name: &str) -> Result<(), Failure> {
+    let bad = |msg: String| Failure::new(status::BAD_ARGUMENT, format!("{name} {msg}"));
+    if !a.is_c_contiguous() {
+        let layout = if a.is_fortran_contiguous() {
+            "Fortran-ordered (column-major)"
+        } else {
+            "strided"
+        };
+        return Err(bad(format!(
+            "must be C-contiguous (row-major), got a {layout} array; \
+             numpy.ascontiguousarray(a) copies it"
+        )));
+    }
+    if !a.is_aligned() {
+        return Err(bad(
+            "is not aligned to its element size (numpy.frombuffer at an odd offset makes \
+             such an array); numpy.require(a, requirements=\"CA\") copies it"
+                .into(),
+        ));
+    }
+    Ok(())
+}
+
 /// `(n, 2)` C-contiguous `float64` as `&[[f64; 2]]`, in place.
 fn xy<'a>(a: &'a PyReadonlyArray2<'_, f64>, name: &str) -> Result<&'a [[f64; 2]], Failure> {
     let bad = || {
         Failure::new(
             status::BAD_ARGUMENT,
             format!(
-                "{name} must be a C-contiguous float64 array of shape (n, 2), got shape {:?}",
+                "{name} must be a float64 array of shape (n, 2), got shape {:?}",
                 a.shape()
             ),
         )
@@ -246,6 +274,7 @@ fn xy<'a>(a: &'a PyReadonlyArray2<'_, f64>, name: &str) -> Result<&'a [[f64; 2]]
     if a.shape()[1] != 2 {
         return Err(bad());
     }
+    in_place(a.as_untyped(), name)?;
     let flat = a.as_slice().map_err(|_| bad())?;
     let (pairs, rest) = flat.as_chunks::<2>();
     if !rest.is_empty() {

@@ -192,3 +192,43 @@ def test_errors_pickle():
     e = IsletsError("ring 0 has zero area or a spike", "ISLETS_RING_DEGENERATE", {"ring": 0})
     back = pickle.loads(pickle.dumps(e))
     assert (back.message, back.status, back.detail) == (e.message, e.status, e.detail)
+
+
+def _unaligned(a):
+    """A copy of ``a`` (float64) in a buffer one byte off 8-byte alignment, as
+    ``np.frombuffer`` at an odd offset (or a dask worker's deserialisation) makes."""
+    buf = bytearray(1 + a.nbytes)
+    buf[1:] = np.ascontiguousarray(a, dtype=np.float64).tobytes()
+    out = np.frombuffer(buf, dtype=np.float64, offset=1).reshape(a.shape)
+    assert out.flags["C_CONTIGUOUS"] and not out.flags["ALIGNED"]
+    return out
+
+
+def test_unaligned_and_fortran_arrays_are_accepted():
+    rng = np.random.default_rng(7)
+    pts = rng.random((300, 2)) * 10
+    want = islets.triangulate(pts, rings=[[0, 1, 2]], keep_islets=True)
+    for a in (_unaligned(pts), np.asfortranarray(pts)):
+        got = islets.triangulate(a, rings=[[0, 1, 2]], keep_islets=True)
+        assert np.array_equal(got.triangles, want.triangles)
+        assert np.array_equal(got.regions, want.regions)
+    xyz = np.column_stack([pts, rng.random(300)])
+    got = islets.triangulate(_unaligned(xyz))
+    assert np.array_equal(got.z, xyz[:, 2])
+
+
+def test_the_native_module_names_the_real_cause_of_an_array_it_cannot_read(monkeypatch):
+    pts = np.random.default_rng(8).random((50, 2))
+    # The arguments the package passes, taken from a call of its own.
+    native = islets._native.triangulate
+    seen = []
+    monkeypatch.setattr(
+        islets._native, "triangulate", lambda *a: seen.append(a) or native(*a)
+    )
+    islets.triangulate(pts)
+    args = seen[0][1:]
+    with pytest.raises(IsletsError, match="points is not aligned to its element size") as e:
+        native(_unaligned(pts), *args)
+    assert e.value.status == "ISLETS_BAD_ARGUMENT"
+    with pytest.raises(IsletsError, match="points must be C-contiguous .* Fortran-ordered"):
+        native(np.asfortranarray(pts), *args)
