@@ -101,12 +101,68 @@ pub fn orient_value(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> f64 {
 fn orient_slow(a: [f64; 2], b: [f64; 2], cc: [f64; 2], det: f64, sum: f64) -> f64 {
     if sum < EXACT && small_integers(&[a, b, cc]) {
         det
+    } else if let Some(sign) = orient_exact_differences(a, b, cc) {
+        sign
     } else if let Some(sign) = orient_small_integers(a, b, cc) {
         sign
     } else {
         // (Outside the range, where nothing is exact, the float determinant.)
         exact::orient_sign(a, b, cc).unwrap_or(det)
     }
+}
+
+/// The exact sign of the orientation determinant `acx * bcy - acy * bcx` when its four
+/// differences are exact in doubles (as they are between nearby points, by Sterbenz's
+/// lemma, and where the filter fails most: points on or next to a line through their
+/// neighbours), else `None`. Each product is split into its rounded value and its exact
+/// error (Dekker's product); rounding is monotonic, so unequal rounded products order the
+/// exact ones, and equal ones leave the difference of the errors, whose float sign is
+/// exact. Some 40 float operations, against the full exact stage's hundreds.
+#[inline(never)]
+fn orient_exact_differences(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Option<f64> {
+    let ds = [
+        exact_diff(a[0], cc[0])?,
+        exact_diff(b[1], cc[1])?,
+        exact_diff(a[1], cc[1])?,
+        exact_diff(b[0], cc[0])?,
+    ];
+    // Where Dekker's split and product neither overflow nor lose their error below the
+    // normal range.
+    const LIMIT: f64 = f64::from_bits((1023 + 400) << 52);
+    if ds
+        .iter()
+        .any(|&d| d != 0.0 && !(1.0 / LIMIT..=LIMIT).contains(&d.abs()))
+    {
+        return None;
+    }
+    let (p, ep) = two_product(ds[0], ds[1]);
+    let (q, eq) = two_product(ds[2], ds[3]);
+    Some(if p != q { p - q } else { ep - eq })
+}
+
+/// `x - y` when it is exact in doubles (its rounding error, Knuth's two-difference tail,
+/// is zero), else `None`.
+#[inline(always)]
+fn exact_diff(x: f64, y: f64) -> Option<f64> {
+    let d = x - y;
+    let bv = x - d;
+    let av = d + bv;
+    ((x - av) + (bv - y) == 0.0).then_some(d)
+}
+
+/// `x * y` as its rounded value and the exact error (`x * y = p + e` exactly), by
+/// Veltkamp's split of each factor into 26-bit halves (Dekker, 1971).
+#[inline(always)]
+fn two_product(x: f64, y: f64) -> (f64, f64) {
+    let split = |v: f64| {
+        let c = 134_217_729.0 * v; // 2^27 + 1
+        let hi = c - (c - v);
+        (hi, v - hi)
+    };
+    let p = x * y;
+    let ((xh, xl), (yh, yl)) = (split(x), split(y));
+    let e = ((xh * yh - p) + xh * yl + xl * yh) + xl * yl;
+    (p, e)
 }
 
 /// True when `d` is inside the circumcircle of the counter-clockwise triangle `a, b, c`:
@@ -401,5 +457,66 @@ mod tests {
         assert!(coordinate_ok(6.0e6));
         assert!(!coordinate_ok(1e300));
         assert!(!coordinate_ok(1e-300));
+    }
+
+    /// Points on or within a few ulps of the line through two others, at scales from
+    /// 2^-60 to 2^60 and offsets from the origin: the exact-difference stage gives the
+    /// sign `robust` gives whenever it answers, and it answers for most of them.
+    #[test]
+    fn exact_differences_agree_with_robust_near_a_line() {
+        let sign = |v: f64| v.signum() * f64::from(v != 0.0);
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let nudge = |v: f64, k: i64| f64::from_bits((v.to_bits() as i64 + k) as u64);
+        let (mut answered, mut zero, cases) = (0, 0, 40_000);
+        for i in 0..cases {
+            let scale = libm::exp2(f64::from(i % 121) - 60.0);
+            let off = (next() - 0.5) * 1e3 * scale;
+            let a = [off + next() * scale, off + next() * scale];
+            let b = [off + next() * scale, off + next() * scale];
+            let t = next() * 2.0 - 0.5;
+            let on = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+            let k = (i as i64 % 5) - 2;
+            let mut c = [nudge(on[0], k), nudge(on[1], (i as i64 / 5) % 3 - 1)];
+            let (mut a, mut b) = (a, b);
+            if i % 7 == 0 {
+                // Exactly on a line: a horizontal one, or one through points of a grid
+                // of step `scale / 8` (exact in doubles).
+                if i % 2 == 0 {
+                    (b[1], c[1]) = (a[1], a[1]);
+                } else {
+                    let g = |v: f64| libm::round(v / scale * 8.0) * scale / 8.0;
+                    let (x, y) = (g(a[0]), g(a[1]));
+                    let (dx, dy) = (f64::from(i % 9 + 1), f64::from(i % 4) - 1.5);
+                    let h = scale / 8.0;
+                    a = [x, y];
+                    b = [x + 3.0 * dx * h, y + 3.0 * dy * h];
+                    c = [x + dx * h, y + dy * h];
+                }
+            }
+            let want = sign(robust::orient2d(
+                Coord { x: a[0], y: a[1] },
+                Coord { x: b[0], y: b[1] },
+                Coord { x: c[0], y: c[1] },
+            ));
+            if let Some(v) = orient_exact_differences(a, b, c) {
+                assert_eq!(sign(v), want, "{a:?} {b:?} {c:?}");
+                answered += 1;
+                zero += usize::from(want == 0.0);
+            }
+            let got = match orient(a, b, c) {
+                Orientation::Ccw => 1.0,
+                Orientation::Cw => -1.0,
+                Orientation::Collinear => 0.0,
+            };
+            assert_eq!(got, want, "{a:?} {b:?} {c:?}");
+        }
+        assert!(answered > cases / 2, "answered {answered} of {cases}");
+        assert!(zero > 100, "exactly collinear: {zero}");
     }
 }
