@@ -12,11 +12,11 @@
 //!
 //! `orient` and `in_circle` inline the first stage of Shewchuk's adaptive tests (the
 //! float determinant against its forward error bound, with his constants). When that
-//! stage cannot decide and every coordinate is an integer below 2^29 in magnitude, the
-//! determinant is evaluated exactly in `i128`. `orient` next tries its differences: when
-//! all four are exact in doubles (nearby points, the usual near-degenerate case), Dekker's
-//! product decides the sign in some 40 float operations. Otherwise the determinant is
-//! evaluated in fixed-point integers as wide as the coordinates need (`geom/exact.rs`). Under feature `compact` (firmware's) the two
+//! stage cannot decide, `orient` first tries its differences: when all four are exact in
+//! doubles (nearby points, the usual near-degenerate case), Dekker's product decides the
+//! sign in some 40 float operations. Then, when every coordinate is an integer below 2^29
+//! in magnitude, the determinant is evaluated exactly in `i128`; otherwise in fixed-point
+//! integers as wide as the coordinates need (`geom/exact.rs`). Under feature `compact` (firmware's) the two
 //! are called instead of inlined: the same answers from less code.
 
 use crate::geom::exact;
