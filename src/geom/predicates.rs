@@ -98,19 +98,21 @@ pub fn orient_value(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> f64 {
 }
 
 /// [`orient`] when the float filter cannot decide: exact in floats for small integers
-/// with a small permanent, else in `i128`, else in [`exact`]'s integers.
+/// with a small permanent, else by exact differences (not under `compact`), else in
+/// `i128` for small integers, else in [`exact`]'s integers.
 #[inline(never)]
 fn orient_slow(a: [f64; 2], b: [f64; 2], cc: [f64; 2], det: f64, sum: f64) -> f64 {
     if sum < EXACT && small_integers(&[a, b, cc]) {
-        det
-    } else if let Some(sign) = orient_exact_differences(a, b, cc) {
-        sign
-    } else if let Some(sign) = orient_small_integers(a, b, cc) {
-        sign
-    } else {
-        // (Outside the range, where nothing is exact, the float determinant.)
-        exact::orient_sign(a, b, cc).unwrap_or(det)
+        return det;
     }
+    // A shortcut to the same signs as the stages after it: firmware's `compact` builds
+    // leave it out.
+    #[cfg(not(feature = "compact"))]
+    if let Some(sign) = orient_exact_differences(a, b, cc) {
+        return sign;
+    }
+    // (Outside the range, where nothing is exact, the float determinant.)
+    orient_small_integers(a, b, cc).unwrap_or_else(|| exact::orient_sign(a, b, cc).unwrap_or(det))
 }
 
 /// The exact sign of the orientation determinant `acx * bcy - acy * bcx` when its four
@@ -120,6 +122,7 @@ fn orient_slow(a: [f64; 2], b: [f64; 2], cc: [f64; 2], det: f64, sum: f64) -> f6
 /// error (Dekker's product); rounding is monotonic, so unequal rounded products order the
 /// exact ones, and equal ones leave the difference of the errors, whose float sign is
 /// exact. Some 40 float operations, against the full exact stage's hundreds.
+#[cfg(not(feature = "compact"))]
 #[inline(never)]
 fn orient_exact_differences(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Option<f64> {
     let ds = [
@@ -144,6 +147,7 @@ fn orient_exact_differences(a: [f64; 2], b: [f64; 2], cc: [f64; 2]) -> Option<f6
 
 /// `x - y` when it is exact in doubles (its rounding error, Knuth's two-difference tail,
 /// is zero), else `None`.
+#[cfg(not(feature = "compact"))]
 #[inline(always)]
 fn exact_diff(x: f64, y: f64) -> Option<f64> {
     let d = x - y;
@@ -154,6 +158,7 @@ fn exact_diff(x: f64, y: f64) -> Option<f64> {
 
 /// `x * y` as its rounded value and the exact error (`x * y = p + e` exactly), by
 /// Veltkamp's split of each factor into 26-bit halves (Dekker, 1971).
+#[cfg(not(feature = "compact"))]
 #[inline(always)]
 fn two_product(x: f64, y: f64) -> (f64, f64) {
     let split = |v: f64| {
@@ -461,6 +466,7 @@ mod tests {
         assert!(!coordinate_ok(1e-300));
     }
 
+    #[cfg(not(feature = "compact"))]
     /// Points on or within a few ulps of the line through two others, at scales from
     /// 2^-60 to 2^60 and offsets from the origin: the exact-difference stage gives the
     /// sign `robust` gives whenever it answers, and it answers for most of them.
