@@ -54,12 +54,11 @@ pub fn laz_chunks<R: Read + Seek>(
     if compressor(vlr) == POINTWISE {
         // One arithmetic-coded stream after the first point, without a chunk table.
         let at = layout.offset_to_point_data + layout.record_len;
-        coder_start(name, source, at, "the points")?;
+        coder_start(name, source, at, format_args!("the points"))?;
         source.seek(SeekFrom::Start(0)).map_err(io)?;
         return Ok(Parallel::No);
     }
     let Some(table_at) = chunk_table_offset(source, layout).map_err(io)? else {
-        source.seek(SeekFrom::Start(0)).map_err(io)?;
         return if vlr.uses_variable_size_chunks() {
             Err(laz_error(
                 "missing; chunks of variable size cannot be read without it".into(),
@@ -76,7 +75,7 @@ pub fn laz_chunks<R: Read + Seek>(
             )))
         } else {
             let at = layout.offset_to_point_data + 8 + layout.record_len;
-            coder_start(name, source, at, "chunk 0")?;
+            coder_start(name, source, at, format_args!("chunk 0"))?;
             source.seek(SeekFrom::Start(0)).map_err(io)?;
             Ok(Parallel::No)
         };
@@ -268,10 +267,11 @@ fn check_layers<R: Read + Seek>(
 ) -> Result<()> {
     let io = |e: std::io::Error| CliError::io(name, &e);
     let mut start = layout.offset_to_point_data + 8;
+    let head = layout.record_len + 4 + 4 * layers;
+    let mut sizes = Vec::with_capacity(layers as usize);
     for (k, entry) in table.as_ref().iter().enumerate() {
         let bad = |msg: String| CliError::file(name, format!("LAZ chunk {k}: {msg}"));
         let sizes_at = start + layout.record_len + 4;
-        let head = layout.record_len + 4 + 4 * layers;
         if head > entry.byte_count {
             return Err(bad(format!(
                 "{} bytes, too few for its first point and {layers} layer sizes",
@@ -279,7 +279,7 @@ fn check_layers<R: Read + Seek>(
             )));
         }
         source.seek(SeekFrom::Start(sizes_at)).map_err(io)?;
-        let mut sizes = Vec::with_capacity(layers as usize);
+        sizes.clear();
         for _ in 0..layers {
             let mut b = [0u8; 4];
             source
@@ -298,7 +298,7 @@ fn check_layers<R: Read + Seek>(
         let mut at = start + head;
         for (l, &size) in sizes.iter().enumerate() {
             if size >= 4 {
-                coder_start(name, source, at, &format!("chunk {k}'s layer {l}"))?;
+                coder_start(name, source, at, format_args!("chunk {k}'s layer {l}"))?;
             }
             at += size;
         }
@@ -319,8 +319,8 @@ fn check_chunk_coders<R: Read + Seek>(
     let mut start = layout.offset_to_point_data + 8;
     for (k, entry) in table.as_ref().iter().enumerate() {
         if entry.byte_count >= layout.record_len + 4 {
-            let what = format!("chunk {k}");
-            coder_start(name, source, start + layout.record_len, &what)?;
+            let at = start + layout.record_len;
+            coder_start(name, source, at, format_args!("chunk {k}"))?;
         }
         start += entry.byte_count;
     }
@@ -333,7 +333,12 @@ fn check_chunk_coders<R: Read + Seek>(
 /// it, and a stream starting with `FF FF FF FF` has it index past its symbol tables (a
 /// panic) a few symbols later. A stream that ends before four bytes is left to the
 /// decoder, which reports the end of the data.
-fn coder_start<R: Read + Seek>(name: &str, source: &mut R, at: u64, what: &str) -> Result<()> {
+fn coder_start<R: Read + Seek>(
+    name: &str,
+    source: &mut R,
+    at: u64,
+    what: std::fmt::Arguments,
+) -> Result<()> {
     source
         .seek(SeekFrom::Start(at))
         .map_err(|e| CliError::io(name, &e))?;
